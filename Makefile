@@ -1,0 +1,29 @@
+# Thin wrapper around CMake: the README's two commands, `make demo` and `make test`.
+BUILD ?= build
+JOBS  ?= $(shell nproc)
+OUT   ?= out
+
+.PHONY: all deps configure build demo test bench clean
+
+all: build
+
+deps:
+	@scripts/install-deps.sh
+
+configure: deps
+	@cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null
+
+build: configure
+	@cmake --build $(BUILD) -j $(JOBS)
+
+demo: build
+	@scripts/demo.sh $(BUILD) $(OUT)
+
+test: build
+	@cd $(BUILD) && ctest --output-on-failure -LE bench -j $(JOBS)
+
+bench: build
+	@cd $(BUILD) && ctest -L bench -V
+
+clean:
+	rm -rf $(BUILD) $(OUT)

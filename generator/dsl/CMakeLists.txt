@@ -1,0 +1,1 @@
+# sources of the dsl stage: added as they are written

@@ -1,0 +1,1 @@
+# sources of the emit stage: added as they are written

@@ -1,0 +1,19 @@
+# C89 kernels: compiled as they are (prefix rti_) into rti_kernels for host tools and
+# tests, and embedded into the generator, which copies them into generated solvers.
+set(RTIGEN_KERNEL_FILES)
+file(GLOB RTIGEN_KERNEL_FILES CONFIGURE_DEPENDS
+  "${CMAKE_CURRENT_SOURCE_DIR}/*.c" "${CMAKE_CURRENT_SOURCE_DIR}/*.h")
+file(GLOB kernel_c CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.c")
+if(kernel_c)
+  add_library(rti_kernels STATIC ${kernel_c})
+else()
+  add_library(rti_kernels INTERFACE)
+endif()
+if(kernel_c)
+  target_include_directories(rti_kernels PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+  set_target_properties(rti_kernels PROPERTIES C_STANDARD 90 C_EXTENSIONS OFF)
+  target_compile_options(rti_kernels PRIVATE -Wall -Wextra -pedantic-errors)
+  target_link_libraries(rti_kernels PUBLIC m)
+endif()
+target_sources(rtigen_core PRIVATE kernel_registry.hpp)
+rtigen_embed_kernels(TARGET rtigen_core FILES ${RTIGEN_KERNEL_FILES})

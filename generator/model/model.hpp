@@ -1,0 +1,55 @@
+#pragma once
+// A model after elaboration: the symbols, their time (or spatial) derivatives and the
+// named outputs, all as expressions in one Graph. This is what the DSL front end
+// produces and what every emitter consumes.
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dsl/source_location.hpp"
+#include "symbolic/graph.hpp"
+
+namespace rtigen::model {
+
+struct Symbol {
+  std::string name;      // "om[2]" for element 2 of a vector declaration
+  sym::Expr var;         // the Var node
+  dsl::SourceLoc loc;    // where it was declared
+};
+
+struct Output {
+  std::string name;
+  std::vector<sym::Expr> values;
+  dsl::SourceLoc loc;
+};
+
+// The independent variable of a spatial (or otherwise reparametrised) model: every
+// `der` was divided by `rate`, the derivative of this variable with respect to time.
+struct Independent {
+  std::string name;  // e.g. "s"
+  sym::Expr rate;    // e.g. sdot, in terms of states, controls and parameters
+  dsl::SourceLoc loc;
+};
+
+struct Model {
+  std::string name;
+  dsl::SourceLoc loc;
+  std::shared_ptr<sym::Graph> graph = std::make_shared<sym::Graph>();
+  std::vector<Symbol> states, controls, params;
+  std::vector<sym::Expr> xdot;       // one per state, same order; already divided by rate
+  std::vector<Output> outputs;       // in declaration order
+  std::optional<Independent> independent;
+  std::map<std::string, double> constants;  // named scalar constants (for reports, OCPs)
+
+  int nx() const { return static_cast<int>(states.size()); }
+  int nu() const { return static_cast<int>(controls.size()); }
+  int np() const { return static_cast<int>(params.size()); }
+  std::vector<sym::Expr> x_vars() const;
+  std::vector<sym::Expr> u_vars() const;
+  std::vector<sym::Expr> p_vars() const;
+  const Output* find_output(const std::string& name) const;
+};
+
+}  // namespace rtigen::model

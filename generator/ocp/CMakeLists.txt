@@ -1,0 +1,1 @@
+# sources of the ocp stage: added as they are written

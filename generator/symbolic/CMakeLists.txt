@@ -1,0 +1,1 @@
+# sources of the symbolic stage: added as they are written

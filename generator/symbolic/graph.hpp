@@ -1,0 +1,95 @@
+#pragma once
+// The symbolic core: a hash-consed expression DAG in the spirit of CasADi's SX.
+//
+// Every node is created through Graph, which returns the existing node when an
+// identical one (same op, same operands, same constant bits) already exists, so
+// common subexpressions are shared by construction. The builders fold constants
+// and apply only simplifications that are exact in IEEE arithmetic for finite
+// operands (x*0 -> 0, x*1 -> x, x+0 -> x, x-x -> 0, --x -> x, ...).
+//
+// Nodes are referenced by Expr, a thin handle (an index into the graph). A node's
+// operands always have smaller indices than the node itself, so the node list is a
+// topological order: interpreters and emitters walk it front to back.
+#include <cstdint>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+namespace rtigen::sym {
+
+enum class Op : std::uint8_t {
+  Const,  // value
+  Var,    // an input symbol; var = its index in Graph::variables()
+  Add, Sub, Mul, Div,
+  Neg,
+  Pow,    // a ^ b, general real exponent (b not a small integer constant)
+  PowInt, // a ^ n, n = integer constant in ivalue (|n| <= 64): emitted as products
+  Sq,     // a*a, the most frequent power
+  Sin, Cos, Tan, Asin, Acos, Atan, Atan2 /* atan2(a, b) */, Exp, Log, Sqrt, Tanh,
+};
+
+const char* op_name(Op op);
+int op_arity(Op op);  // 0, 1 or 2
+
+struct Expr {
+  std::uint32_t id = 0;
+  friend bool operator==(Expr a, Expr b) { return a.id == b.id; }
+  friend bool operator!=(Expr a, Expr b) { return a.id != b.id; }
+  friend bool operator<(Expr a, Expr b) { return a.id < b.id; }
+};
+
+struct Node {
+  Op op = Op::Const;
+  Expr a, b;           // operands (unused ones are 0)
+  double value = 0.0;  // Const
+  int ivalue = 0;      // Var: variable index; PowInt: exponent
+};
+
+class Graph {
+ public:
+  Graph();  // node 0 is the constant 0, node 1 the constant 1
+
+  // Leaves.
+  Expr constant(double v);
+  Expr variable(const std::string& name);  // always a new variable
+  Expr zero() const { return Expr{0}; }
+  Expr one() const { return Expr{1}; }
+
+  // Operations (with folding and simplification).
+  Expr add(Expr a, Expr b);
+  Expr sub(Expr a, Expr b);
+  Expr mul(Expr a, Expr b);
+  Expr div(Expr a, Expr b);
+  Expr neg(Expr a);
+  Expr pow(Expr a, Expr b);  // dispatches to sq / powi when b is a small integer constant
+  Expr powi(Expr a, int n);
+  Expr sq(Expr a);
+  Expr unary(Op op, Expr a);          // Neg, Sq, Sin ... Tanh
+  Expr binary(Op op, Expr a, Expr b); // Add ... Div, Pow, Atan2
+
+  // Inspection.
+  const Node& node(Expr e) const { return nodes_[e.id]; }
+  std::size_t size() const { return nodes_.size(); }
+  bool is_const(Expr e) const { return nodes_[e.id].op == Op::Const; }
+  bool is_const(Expr e, double v) const;  // a constant equal to v
+  bool is_zero(Expr e) const { return is_const(e, 0.0); }
+  bool is_one(Expr e) const { return is_const(e, 1.0); }
+  double value(Expr e) const { return nodes_[e.id].value; }
+
+  // Variables in creation order; variable(i) is the Expr of variable index i.
+  std::size_t num_variables() const { return var_nodes_.size(); }
+  Expr variable_expr(int index) const { return var_nodes_[index]; }
+  const std::string& variable_name(int index) const { return var_names_[index]; }
+
+  // Does `e` depend on any variable (not a constant expression)?
+  bool depends_on_variables(Expr e) const;
+
+ private:
+  Expr intern(const Node& n);
+  std::vector<Node> nodes_;
+  std::vector<Expr> var_nodes_;
+  std::vector<std::string> var_names_;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> table_;  // hash -> ids
+};
+
+}  // namespace rtigen::sym
