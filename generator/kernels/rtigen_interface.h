@@ -1,0 +1,35 @@
+/* A solver-independent view of a generated solver, so host programs (rtigen-sim, the
+ * benchmarks) can drive any generated NMPC or MHE through one table of functions.
+ * Embedded code does not need it: it calls the prefixed functions directly.
+ * This header is copied unchanged into every output folder; its names carry no solver
+ * prefix on purpose, and identical copies may be included together. */
+#ifndef RTIGEN_INTERFACE_H
+#define RTIGEN_INTERFACE_H
+
+/* The kind of problem a solver solves. */
+#define RTIGEN_KIND_NMPC 1
+#define RTIGEN_KIND_MHE 2
+
+typedef struct rtigen_solver_interface {
+  const char *name;      /* the ocp or mhe block's name, e.g. "swingup" */
+  const char *model;     /* the model's name */
+  int kind;              /* RTIGEN_KIND_* */
+  int nx, nu, np, N;     /* states, controls, parameters, intervals */
+  int ny, nyN;           /* stage / terminal residual sizes (NMPC); measurement size (MHE) */
+  double horizon;        /* length of the horizon in the independent variable */
+  unsigned long memory_bytes; /* sizeof the solver struct */
+  void *(*placement)(void *buffer); /* the solver struct lives in caller memory of memory_bytes */
+  int (*init)(void *solver);
+  int (*prepare)(void *solver);
+  /* NMPC: y = x0 (nx), out = u0 (nu). MHE: y = newest measurement (ny) with the control
+     applied before it in u_applied (nu), out = the state estimate at the end (nx). */
+  int (*feedback)(void *solver, const double *y, const double *u_applied, double *out);
+  int (*shift)(void *solver);
+  int (*set_reference)(void *solver, int stage, const double *yref); /* stage N: terminal */
+  int (*set_params)(void *solver, int stage, const double *p);       /* stage -1: all */
+  int (*set_threads)(void *solver, int threads);
+  const char *(*status_string)(int status);
+  void (*get_stats)(const void *solver, int *qp_iterations, double *kkt, int *qp_status);
+} rtigen_solver_interface;
+
+#endif
