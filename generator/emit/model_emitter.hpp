@@ -1,0 +1,39 @@
+#pragma once
+// Emits a model's functions (f, its Jacobians, the outputs and their Jacobians) as C89,
+// for the standalone `<m>_model.{h,c}` unit and, with static linkage, inside other
+// generated units (integrators, solvers) that carry their own prefix.
+#include <string>
+#include <vector>
+
+#include "emit/c_function.hpp"
+#include "model/model.hpp"
+
+namespace rtigen::emit {
+
+struct EmittedModelFunctions {
+  std::string declarations;  // prototypes (for a header) or nothing for static functions
+  std::string definitions;   // the function bodies (and the CCS pattern tables)
+  struct Entry { std::string name; OpCount ops; };
+  std::vector<Entry> functions;  // name (full, prefixed) and operation count per call
+};
+
+// `prefix` is the lower-case prefix without trailing underscore ("pendulum"); the real
+// type is `<prefix>_real`, the int type `<prefix>_int` (declared by the caller's
+// preamble). Functions emitted: <prefix>_f, <prefix>_f_jac, and for every output y
+// <prefix>_<y>, <prefix>_<y>_jac, with the signatures of docs/generated_c.md.
+EmittedModelFunctions emit_model_functions(const model::Model& m, const std::string& prefix,
+                                           bool static_linkage);
+
+// Writes DIR/<m>_model.h and DIR/<m>_model.c (and returns their contents' reports).
+struct ModelUnitReport {
+  std::vector<EmittedModelFunctions::Entry> functions;
+  std::vector<std::string> files;
+};
+ModelUnitReport write_model_unit(const model::Model& m, const std::string& dir);
+
+// The preamble every generated unit starts with: typedefs <prefix>_real / <prefix>_int
+// (double / int; float when <PREFIX>_SINGLE is defined), the C89 math mapping, and the
+// dimension macros <PREFIX>_NX, _NU, _NP, _NY_<OUT>.
+std::string unit_preamble(const model::Model& m, const std::string& prefix);
+
+}  // namespace rtigen::emit
