@@ -24,12 +24,19 @@ struct EmittedModelFunctions {
 EmittedModelFunctions emit_model_functions(const model::Model& m, const std::string& prefix,
                                            bool static_linkage);
 
-// Writes DIR/<m>_model.h and DIR/<m>_model.c (and returns their contents' reports).
-struct ModelUnitReport {
-  std::vector<EmittedModelFunctions::Entry> functions;
-  std::vector<std::string> files;
+// The files of a generated unit, in memory: the CLI writes them only once every stage
+// has succeeded, so an error leaves no partial output behind.
+struct GeneratedFile {
+  std::string name;     // file name inside the output folder
+  std::string content;
 };
-ModelUnitReport write_model_unit(const model::Model& m, const std::string& dir);
+struct UnitReport {
+  std::vector<EmittedModelFunctions::Entry> functions;
+  std::vector<GeneratedFile> files;
+};
+
+// <m>_model.h and <m>_model.c.
+UnitReport model_unit(const model::Model& m);
 
 // The preamble every generated unit starts with: typedefs <prefix>_real / <prefix>_int
 // (double / int; float when <PREFIX>_SINGLE is defined), the C89 math mapping, and the

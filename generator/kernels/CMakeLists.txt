@@ -15,5 +15,9 @@ if(kernel_c)
   target_compile_options(rti_kernels PRIVATE -Wall -Wextra -pedantic-errors)
   target_link_libraries(rti_kernels PUBLIC m)
 endif()
-target_sources(rtigen_core PRIVATE kernel_registry.hpp)
-rtigen_embed_kernels(TARGET rtigen_core FILES ${RTIGEN_KERNEL_FILES})
+# The embedded text is its own library: custom-command outputs are visible only to
+# targets of the folder that declares them.
+add_library(rtigen_kernel_text STATIC)
+target_include_directories(rtigen_kernel_text PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/..")
+rtigen_embed_kernels(TARGET rtigen_kernel_text FILES ${RTIGEN_KERNEL_FILES})
+target_link_libraries(rtigen_core PUBLIC rtigen_kernel_text)

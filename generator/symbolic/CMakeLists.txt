@@ -1,1 +1,2 @@
-# sources of the symbolic stage: added as they are written
+# The expression DAG, differentiation, sparsity and the interpreter.
+target_sources(rtigen_core PRIVATE graph.cpp derivative.cpp sparsity.cpp)

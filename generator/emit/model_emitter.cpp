@@ -1,0 +1,191 @@
+#include "emit/model_emitter.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <sstream>
+
+#include "symbolic/derivative.hpp"
+
+namespace rtigen::emit {
+
+namespace {
+
+std::string upper(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::vector<sym::Expr> concat(std::vector<sym::Expr> a, const std::vector<sym::Expr>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+// The block of columns [c0, c0 + n) of a Jacobian as a dense column-major vector.
+std::vector<sym::Expr> columns(const std::vector<sym::Expr>& dense, int rows, int c0, int n) {
+  return std::vector<sym::Expr>(dense.begin() + static_cast<long>(rows) * c0,
+                                dense.begin() + static_cast<long>(rows) * (c0 + n));
+}
+
+std::string int_list(const std::vector<int>& v) {
+  std::ostringstream s;
+  for (size_t k = 0; k < v.size(); ++k) s << (k ? ", " : "") << v[k];
+  return s.str();
+}
+
+// Emits f (or an output) and its Jacobian function for one vector of expressions.
+void emit_pair(const model::Model& m, const std::string& prefix, bool is_static,
+               const std::string& base, const std::string& what,
+               const std::vector<sym::Expr>& values, EmittedModelFunctions& out) {
+  sym::Graph& g = *m.graph;
+  const std::string real = prefix + "_real";
+  const auto x = m.x_vars(), u = m.u_vars(), p = m.p_vars();
+  std::vector<CArg> in = {{"x", x}, {"u", u}, {"p", p}};
+  const std::string out_name = base == "f" ? "xdot" : "y";
+
+  CFunction f;
+  f.name = prefix + "_" + base;
+  f.comment = what;
+  f.is_static = is_static;
+  f.inputs = in;
+  f.outputs = {{out_name, values, false}};
+  EmittedFunction ef = emit_c_function(g, f, real);
+
+  const int rows = static_cast<int>(values.size());
+  sym::SparseExprMatrix J = sym::jacobian(g, values, concat(concat(x, u), p));
+  std::vector<sym::Expr> dense = J.dense_column_major(g);
+  const std::string d = base == "f" ? "dfd" : "dyd";
+  CFunction fj;
+  fj.name = prefix + "_" + base + "_jac";
+  fj.comment = what + " and its Jacobians (dense column-major; structural zeros not written)";
+  fj.is_static = is_static;
+  fj.inputs = in;
+  fj.outputs = {{out_name, values, false},
+                {d + "x", columns(dense, rows, 0, m.nx()), true},
+                {d + "u", columns(dense, rows, m.nx(), m.nu()), true},
+                {d + "p", columns(dense, rows, m.nx() + m.nu(), m.np()), true}};
+  EmittedFunction ej = emit_c_function(g, fj, real);
+
+  // CCS patterns of the three blocks, so users and tests can see the structure.
+  std::ostringstream tables;
+  const char* blocks[3] = {"x", "u", "p"};
+  const int offs[3] = {0, m.nx(), m.nx() + m.nu()};
+  const int sizes[3] = {m.nx(), m.nu(), m.np()};
+  for (int b = 0; b < 3; ++b) {
+    if (sizes[b] == 0 || rows == 0) continue;
+    std::vector<int> colptr(1, 0), rowind;
+    for (int j = offs[b]; j < offs[b] + sizes[b]; ++j) {
+      for (int k = J.pattern.colptr[j]; k < J.pattern.colptr[j + 1]; ++k)
+        rowind.push_back(J.pattern.rowind[k]);
+      colptr.push_back(static_cast<int>(rowind.size()));
+    }
+    std::string tname = prefix + "_" + base + "_jac_" + blocks[b];
+    std::string storage = is_static ? "static const " : "const ";
+    tables << storage << prefix << "_int " << tname << "_colptr[" << colptr.size()
+           << "] = {" << int_list(colptr) << "};\n";
+    if (!rowind.empty())
+      tables << storage << prefix << "_int " << tname << "_rowind[" << rowind.size()
+             << "] = {" << int_list(rowind) << "};\n";
+    if (!is_static) {
+      out.declarations += "extern const " + prefix + "_int " + tname + "_colptr[" +
+                          std::to_string(colptr.size()) + "];\n";
+      if (!rowind.empty())
+        out.declarations += "extern const " + prefix + "_int " + tname + "_rowind[" +
+                            std::to_string(rowind.size()) + "];\n";
+    }
+  }
+
+  if (!is_static) {
+    out.declarations += "/* " + what + " */\n" + ef.prototype + ";\n";
+    out.declarations += "/* " + what + " with Jacobians */\n" + ej.prototype + ";\n";
+  }
+  out.definitions += ef.code + "\n" + ej.code + "\n" + tables.str() + "\n";
+  out.functions.push_back({f.name, ef.ops});
+  out.functions.push_back({fj.name, ej.ops});
+}
+
+}  // namespace
+
+EmittedModelFunctions emit_model_functions(const model::Model& m, const std::string& prefix,
+                                           bool static_linkage) {
+  EmittedModelFunctions out;
+  const std::string der = m.independent ? "d/d" + m.independent->name : "d/dt";
+  emit_pair(m, prefix, static_linkage, "f", "xdot = " + der + " x = f(x, u, p)", m.xdot, out);
+  for (const model::Output& o : m.outputs)
+    emit_pair(m, prefix, static_linkage, o.name, "output " + o.name, o.values, out);
+  return out;
+}
+
+std::string unit_preamble(const model::Model& m, const std::string& prefix) {
+  const std::string P = upper(prefix);
+  std::ostringstream s;
+  s << "#ifndef " << P << "_TYPES_DEFINED\n"
+    << "#define " << P << "_TYPES_DEFINED\n"
+    << "/* Define " << P << "_SINGLE to compute in single precision. */\n"
+    << "#ifdef " << P << "_SINGLE\n"
+    << "typedef float " << prefix << "_real;\n"
+    << "#else\n"
+    << "typedef double " << prefix << "_real;\n"
+    << "#endif\n"
+    << "typedef int " << prefix << "_int;\n"
+    << "#endif\n\n";
+  s << "#define " << P << "_NX " << m.nx() << " /* states */\n"
+    << "#define " << P << "_NU " << m.nu() << " /* controls */\n"
+    << "#define " << P << "_NP " << m.np() << " /* online parameters */\n";
+  for (const model::Output& o : m.outputs)
+    s << "#define " << P << "_NY_" << upper(o.name) << " " << o.values.size() << " /* output "
+      << o.name << " */\n";
+  return s.str();
+}
+
+namespace {
+
+// Only the file name: output must not depend on where the checkout lives.
+std::string base_name(const std::string& path) {
+  size_t k = path.find_last_of('/');
+  return k == std::string::npos ? path : path.substr(k + 1);
+}
+
+std::string symbol_table(const model::Model& m) {
+  std::ostringstream s;
+  auto list = [&s](const char* what, const std::vector<model::Symbol>& v) {
+    s << " * " << what << ":";
+    if (v.empty()) s << " none";
+    for (size_t k = 0; k < v.size(); ++k) s << (k % 8 == 0 ? "\n *   " : " ") << k << ":" << v[k].name;
+    s << "\n";
+  };
+  list("states x", m.states);
+  list("controls u", m.controls);
+  list("parameters p", m.params);
+  if (m.independent)
+    s << " * independent variable: " << m.independent->name
+      << " (every derivative is taken with respect to it)\n";
+  return s.str();
+}
+
+}  // namespace
+
+UnitReport model_unit(const model::Model& m) {
+  const std::string prefix = m.name;
+  const std::string P = upper(prefix);
+  EmittedModelFunctions fns = emit_model_functions(m, prefix, false);
+  UnitReport r;
+  r.functions = fns.functions;
+  std::ostringstream h;
+  h << "/* " << prefix << "_model.h: functions of the model '" << m.name
+    << "', generated by rtigen from " << base_name(m.loc.file) << ".\n"
+    << symbol_table(m) << " */\n"
+    << "#ifndef " << P << "_MODEL_H\n#define " << P << "_MODEL_H\n\n"
+    << unit_preamble(m, prefix) << "\n"
+    << "#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n"
+    << fns.declarations << "\n"
+    << "#ifdef __cplusplus\n}\n#endif\n\n#endif\n";
+  std::ostringstream c;
+  c << "/* " << prefix << "_model.c: generated by rtigen; do not edit. */\n"
+    << "#include <math.h>\n#include \"" << prefix << "_model.h\"\n\n"
+    << fns.definitions;
+  r.files.push_back({prefix + "_model.h", h.str()});
+  r.files.push_back({prefix + "_model.c", c.str()});
+  return r;
+}
+
+}  // namespace rtigen::emit
