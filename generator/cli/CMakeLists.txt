@@ -1,2 +1,3 @@
-add_executable(rtigen main.cpp)
+add_executable(rtigen main.cpp generate.cpp)
 target_link_libraries(rtigen PRIVATE rtigen_core CLI11::CLI11)
+target_include_directories(rtigen PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/..")

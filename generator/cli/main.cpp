@@ -1,1 +1,85 @@
-int main(){return 0;}
+// rtigen: reads a model file, generates C for every model (and, from the OCP and MHE
+// blocks, their solvers) into the output folder, and writes report.json.
+//
+// Exit status: 0 on success, 2 for any error in the input or the arguments (with a
+// file:line:col diagnostic for the DSL). Nothing is written unless every stage succeeded.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "cli/generate.hpp"
+#include "dsl/error.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// "-D name=value": an override of a `const` in the model file.
+bool parse_define(const std::string& text, std::map<std::string, double>& out, std::string& err) {
+  size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    err = "expected NAME=VALUE, got '" + text + "'";
+    return false;
+  }
+  std::string name = text.substr(0, eq), value = text.substr(eq + 1);
+  char* end = nullptr;
+  double v = std::strtod(value.c_str(), &end);
+  if (value.empty() || *end != '\0' || !std::isfinite(v)) {
+    err = "the value of " + name + " is not a finite number: '" + value + "'";
+    return false;
+  }
+  out[name] = v;
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "rtigen: generates allocation-free C89 model functions, integrators and real-time\n"
+      "iteration NMPC/MHE solvers from a model file (.rti)."};
+  rtigen::cli::Options opt;
+  std::vector<std::string> defines;
+  app.add_option("model", opt.model_file, "model file (.rti)")->required();
+  app.add_option("-o,--out", opt.out_dir, "output folder (created if missing)")->required();
+  app.add_option("-D,--define", defines, "override a const of the model file: NAME=VALUE");
+  app.add_option("--integrator", opt.integrator.method,
+                 "standalone integrator method: gl1, gl2, radau3 or rk4")
+      ->check(CLI::IsMember({"gl1", "gl2", "radau3", "rk4"}));
+  app.add_option("--steps", opt.integrator.steps, "integrator steps per interval")
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--newton", opt.integrator.newton, "Newton iterations per step")
+      ->check(CLI::Range(1, 100));
+  app.add_option("--interval", opt.integrator.interval, "interval length of the standalone "
+                 "integrator, in the model's independent variable")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--openmp", opt.integrator.openmp, "emit OpenMP pragmas over shooting intervals");
+  app.add_flag("-q,--quiet", opt.quiet, "print no report");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  for (const std::string& d : defines) {
+    std::string err;
+    if (!parse_define(d, opt.overrides, err)) {
+      std::cerr << "rtigen: error: -D " << err << "\n";
+      return 2;
+    }
+  }
+  try {
+    return rtigen::cli::generate(opt, std::cout, std::cerr);
+  } catch (const rtigen::dsl::Error& e) {
+    std::cerr << rtigen::dsl::format_diagnostic(e);
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << opt.model_file << ": error: " << e.what() << "\n";
+    return 2;
+  }
+}

@@ -1,0 +1,95 @@
+#include "cli/generate.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "dsl/frontend.hpp"
+#include "emit/model_emitter.hpp"
+#include "kernels/kernel_registry.hpp"
+
+namespace rtigen::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+nlohmann::json functions_json(const std::vector<emit::EmittedModelFunctions::Entry>& fns) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& f : fns)
+    a.push_back({{"name", f.name},
+                 {"ops", f.ops.total()},
+                 {"add", f.ops.add},
+                 {"mul", f.ops.mul},
+                 {"div", f.ops.div},
+                 {"fun", f.ops.fun}});
+  return a;
+}
+
+void write_file(const fs::path& path, const std::string& content) {
+  std::ofstream f(path, std::ios::binary);
+  f << content;
+  if (!f) throw std::runtime_error("cannot write " + path.string());
+}
+
+}  // namespace
+
+int generate(const Options& opt, std::ostream& out, std::ostream& err) {
+  (void)err;
+  auto t0 = std::chrono::steady_clock::now();
+  dsl::Program program = dsl::parse_file(opt.model_file, opt.overrides);
+  if (program.models.empty())
+    throw std::runtime_error("the file defines no model");
+
+  std::vector<emit::GeneratedFile> files;
+  nlohmann::json report;
+  report["generator"] = "rtigen";
+  report["source"] = fs::path(opt.model_file).filename().string();
+  report["models"] = nlohmann::json::array();
+  for (const model::Model& m : program.models) {
+    emit::UnitReport unit = emit::model_unit(m);
+    files.insert(files.end(), unit.files.begin(), unit.files.end());
+    nlohmann::json jm;
+    jm["name"] = m.name;
+    jm["nx"] = m.nx();
+    jm["nu"] = m.nu();
+    jm["np"] = m.np();
+    jm["outputs"] = nlohmann::json::object();
+    for (const model::Output& o : m.outputs) jm["outputs"][o.name] = o.values.size();
+    jm["independent"] = m.independent ? m.independent->name : "t";
+    jm["graph_nodes"] = m.graph->size();
+    jm["functions"] = functions_json(unit.functions);
+    report["models"].push_back(jm);
+  }
+  // Top-level dimensions of the first model, the figures most users look for.
+  const model::Model& first = program.models.front();
+  report["nx"] = first.nx();
+  report["nu"] = first.nu();
+  report["np"] = first.np();
+  files.push_back({"rtigen_interface.h", std::string(kernels::source("rtigen_interface.h"))});
+
+  fs::create_directories(opt.out_dir);
+  nlohmann::json names = nlohmann::json::array();
+  for (const emit::GeneratedFile& f : files) {
+    write_file(fs::path(opt.out_dir) / f.name, f.content);
+    names.push_back(f.name);
+  }
+  report["files"] = names;
+  write_file(fs::path(opt.out_dir) / "report.json", report.dump(2) + "\n");
+
+  double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  if (!opt.quiet) {
+    out << "rtigen: " << opt.model_file << " -> " << opt.out_dir << " (" << ms << " ms)\n";
+    for (const auto& jm : report["models"]) {
+      out << "  model " << jm["name"].get<std::string>() << ": nx=" << jm["nx"] << " nu=" << jm["nu"]
+          << " np=" << jm["np"] << ", " << jm["graph_nodes"] << " graph nodes\n";
+      for (const auto& f : jm["functions"])
+        out << "    " << f["name"].get<std::string>() << ": " << f["ops"] << " ops\n";
+    }
+  }
+  return 0;
+}
+
+}  // namespace rtigen::cli
