@@ -6,6 +6,19 @@
 #ifndef RTIGEN_INTERFACE_H
 #define RTIGEN_INTERFACE_H
 
+/* A model's right-hand side, for plant simulation on the host (real must be double). */
+typedef struct rtigen_model_interface {
+  const char *name;
+  int nx, nu, np;
+  const char *const *state_names;    /* nx names ("om[2]" for vector elements) */
+  const char *const *control_names;  /* nu names */
+  const char *const *param_names;    /* np names */
+  const char *independent;           /* "t", or the name of the spatial variable */
+  void (*f)(const double *x, const double *u, const double *p, double *xdot);
+  /* spatial models: *rate = d(independent)/dt, so dx/dt = f * rate; 0 for time models */
+  void (*rate)(const double *x, const double *u, const double *p, double *rate);
+} rtigen_model_interface;
+
 /* The kind of problem a solver solves. */
 #define RTIGEN_KIND_NMPC 1
 #define RTIGEN_KIND_MHE 2

@@ -1,0 +1,103 @@
+#pragma once
+// An optimal control problem (NMPC) or estimation problem (MHE) after elaboration:
+// what the `ocp NAME of MODEL ... end` and `mhe NAME of MODEL ... end` blocks say, with
+// every expression in the model's Graph. The DSL front end fills it; the solver emitter
+// consumes it. Both the NMPC and the MHE solver are built from this one description:
+// an MHE is a least-squares OCP whose initial state is free and carries an arrival cost.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "model/model.hpp"
+
+namespace rtigen::ocp {
+
+enum class IntegratorMethod { GL1, GL2, Radau3, RK4 };
+
+struct IntegratorSpec {
+  IntegratorMethod method = IntegratorMethod::GL1;
+  int steps = 1;   // integrator steps per shooting interval
+  int newton = 2;  // Newton iterations per step (implicit methods)
+  dsl::SourceLoc loc;
+};
+
+enum class WeightKind {
+  Diagonal,  // weight holds the ny diagonal entries
+  Full,      // weight holds ny*ny entries, column-major, symmetric positive semidefinite
+  Riccati,   // terminal only: from the discrete algebraic Riccati equation (generation time)
+};
+
+// ½ ‖residual(x, u) − yref_k‖²_W, yref_k and W settable at run time (W's initial value
+// from the file). For the terminal term the residual may depend on x only.
+struct LeastSquares {
+  std::vector<sym::Expr> residual;
+  WeightKind kind = WeightKind::Diagonal;
+  std::vector<double> weight;
+  std::vector<double> yref;  // initial reference (zeros when the file gives none)
+  dsl::SourceLoc loc;
+};
+
+// Where the Riccati terminal weight is computed: the DARE of the discretised model
+// linearised at (x, u) with the stage weight mapped through the residual's Jacobian.
+struct RiccatiPoint {
+  std::vector<double> x, u, p;  // p: parameter values for the linearisation
+  dsl::SourceLoc loc;
+};
+
+// lo <= expr(x, u) <= hi on every stage (±inf for a missing side). A bound on a single
+// control or state is a simple bound; anything else a general (linearised) constraint.
+// Soft: a non-negative slack per stage and constraint, penalised by l1*s + ½ l2*s², and
+// the constraint becomes lo + backoff − s <= expr <= hi − backoff + s.
+struct Constraint {
+  sym::Expr expr;
+  double lo = -1e300, hi = 1e300;
+  bool soft = false;
+  double l1 = 0.0, l2 = 0.0, backoff = 0.0;
+  bool terminal = false;  // also imposed on the terminal state (state-only, hard)
+  dsl::SourceLoc loc;
+};
+
+// Σ_k cᵀ z_k for z = a control: e.g. the L1 part of a Huber penalty written as
+// `minimize linear rho*(wp + wm)`. Stored as a linear expression in the controls.
+struct LinearCost {
+  sym::Expr expr;  // must be linear in the controls and independent of the states
+  dsl::SourceLoc loc;
+};
+
+// MHE only: a measured output with its standard deviation (weight σ⁻²).
+struct Measurement {
+  std::string name;
+  std::vector<sym::Expr> values;
+  std::vector<double> sigma;
+  dsl::SourceLoc loc;
+};
+
+struct ArrivalCost {
+  std::vector<double> x_prior;        // initial prior (nx)
+  std::vector<double> sigma_prior;    // initial prior standard deviation (nx)
+  std::vector<double> sigma_process;  // state-noise standard deviation (nx), keeps it bounded
+  dsl::SourceLoc loc;
+};
+
+enum class Kind { Nmpc, Mhe };
+
+struct Problem {
+  Kind kind = Kind::Nmpc;
+  std::string name;
+  const model::Model* model = nullptr;  // owned by the Program
+  dsl::SourceLoc loc;
+  int N = 10;             // shooting intervals
+  double horizon = 1.0;   // length in the model's independent variable
+  IntegratorSpec integrator;
+  LeastSquares stage;
+  std::optional<LeastSquares> terminal;
+  std::optional<RiccatiPoint> riccati_at;
+  std::vector<Constraint> constraints;
+  std::vector<LinearCost> linear_costs;
+  double levenberg_marquardt = 0.0;  // added to the condensed Hessian's diagonal
+  // MHE:
+  std::vector<Measurement> measurements;
+  std::optional<ArrivalCost> arrival;
+};
+
+}  // namespace rtigen::ocp
