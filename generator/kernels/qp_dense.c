@@ -1,0 +1,646 @@
+/* Dense dual active-set QP solver; see qp_dense.h for the method and its use. */
+#include <math.h>
+#include "rti_types.h"
+#include "qp_dense.h"
+
+void rti_qp_default_settings(rti_qp_settings *s)
+{
+    s->max_iter = 10000;
+    s->max_prox_iter = 2000;
+    s->prox = 2;
+    s->eps_prox = 1e-6;
+    s->tol_primal = 1e-9;
+    s->tol_dual = 1e-10;
+    s->tol_dep = 1e-11;
+    s->tol_singular = 1e-12;
+}
+
+rti_int rti_qp_init(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
+                    rti_int *ibuf)
+{
+    rti_int i;
+    rti_real *p = rbuf;
+    if (n < 1 || m < 0 || rbuf == 0 || ibuf == 0) {
+        return RTI_QP_BAD_INPUT;
+    }
+    w->n = n;
+    w->m = m;
+    rti_qp_default_settings(&w->settings);
+    w->L = p; p += n * n;
+    w->J = p; p += n * n;
+    w->R = p; p += n * n;
+    w->z = p; p += n;
+    w->lam = p; p += n + m;
+    w->zdir = p; p += n;
+    w->d = p; p += n;
+    w->r = p; p += n;
+    w->u = p; p += n;
+    w->y = p; p += n;
+    w->gk = p; p += n;
+    w->zk = p; p += n;
+    w->tmp = p; p += n;
+    w->av = p; p += m;
+    w->anorm = p;
+    w->act = ibuf;
+    w->side = ibuf + n;
+    w->cstate = ibuf + 2 * n;
+    for (i = 0; i < n + m; ++i) {
+        w->cstate[i] = 0;
+        w->lam[i] = 0;
+    }
+    for (i = 0; i < n; ++i) {
+        w->z[i] = 0;
+    }
+    w->H = 0;
+    w->A = 0;
+    w->eps = 0;
+    w->nact = 0;
+    w->factored = 0;
+    w->have_z = 0;
+    w->iter = 0;
+    w->prox_iter = 0;
+    w->solver = RTI_QP_SOLVER_NONE;
+    return RTI_QP_SOLVED;
+}
+
+void rti_qp_cold_start(rti_qp_workspace *w)
+{
+    rti_int i;
+    for (i = 0; i < w->nact; ++i) {
+        w->cstate[w->act[i]] = 0;
+    }
+    w->nact = 0;
+    w->have_z = 0;
+}
+
+/* d = J' n_c for constraint c on side s (normal s e_c or s A_c) */
+static void rti_qp_jt_normal(const rti_qp_workspace *w, rti_int c, rti_int s, rti_real *d)
+{
+    rti_int n = w->n, j, k;
+    const rti_real *J = w->J, *a;
+    rti_real t;
+    if (c < n) {
+        for (k = 0; k < n; ++k) {
+            d[k] = s * J[c + k * n];
+        }
+    } else {
+        a = w->A + (c - n) * n;
+        for (k = 0; k < n; ++k) {
+            t = 0;
+            for (j = 0; j < n; ++j) {
+                t += J[j + k * n] * a[j];
+            }
+            d[k] = s * t;
+        }
+    }
+}
+
+/* append constraint (c, s) with multiplier mu; d = J' n_c. Givens rotations zero
+ * d[q+1..n-1] and rotate the columns of J alike; R gains column q = d[0..q]. */
+static void rti_qp_add_factor(rti_qp_workspace *w, rti_int c, rti_int s, rti_real mu,
+                              rti_real *d)
+{
+    rti_int n = w->n, q = w->nact, j, k;
+    rti_real *J = w->J, *R = w->R;
+    rti_real cc, ss, h, xny, t1, t2;
+    for (j = n - 1; j > q; --j) {
+        cc = d[j - 1];
+        ss = d[j];
+        if (ss == 0) {
+            continue;
+        }
+        h = sqrt(cc * cc + ss * ss);
+        d[j] = 0;
+        cc /= h;
+        ss /= h;
+        if (cc < 0) {
+            cc = -cc;
+            ss = -ss;
+            d[j - 1] = -h;
+        } else {
+            d[j - 1] = h;
+        }
+        xny = ss / (1 + cc);
+        for (k = 0; k < n; ++k) {
+            t1 = J[k + (j - 1) * n];
+            t2 = J[k + j * n];
+            J[k + (j - 1) * n] = t1 * cc + t2 * ss;
+            J[k + j * n] = xny * (t1 + J[k + (j - 1) * n]) - t2;
+        }
+    }
+    for (k = 0; k <= q; ++k) {
+        R[k + q * n] = d[k];
+    }
+    w->act[q] = c;
+    w->side[q] = s;
+    w->u[q] = mu;
+    w->cstate[c] = 1;
+    w->nact = q + 1;
+}
+
+/* remove the active constraint at position k; restore R upper triangular */
+static void rti_qp_drop_factor(rti_qp_workspace *w, rti_int k)
+{
+    rti_int n = w->n, q = w->nact, i, j, l;
+    rti_real *J = w->J, *R = w->R;
+    rti_real cc, ss, h, xny, t1, t2;
+    w->cstate[w->act[k]] = 0;
+    for (i = k; i < q - 1; ++i) {
+        w->act[i] = w->act[i + 1];
+        w->side[i] = w->side[i + 1];
+        w->u[i] = w->u[i + 1];
+        for (j = 0; j <= i + 1; ++j) {
+            R[j + i * n] = R[j + (i + 1) * n];
+        }
+    }
+    for (j = 0; j < q; ++j) {
+        R[j + (q - 1) * n] = 0;
+    }
+    q -= 1;
+    w->nact = q;
+    for (j = k; j < q; ++j) {
+        cc = R[j + j * n];
+        ss = R[j + 1 + j * n];
+        if (ss == 0) {
+            continue;
+        }
+        h = sqrt(cc * cc + ss * ss);
+        cc /= h;
+        ss /= h;
+        R[j + 1 + j * n] = 0;
+        if (cc < 0) {
+            R[j + j * n] = -h;
+            cc = -cc;
+            ss = -ss;
+        } else {
+            R[j + j * n] = h;
+        }
+        xny = ss / (1 + cc);
+        for (l = j + 1; l < q; ++l) {
+            t1 = R[j + l * n];
+            t2 = R[j + 1 + l * n];
+            R[j + l * n] = t1 * cc + t2 * ss;
+            R[j + 1 + l * n] = xny * (t1 + R[j + l * n]) - t2;
+        }
+        for (l = 0; l < n; ++l) {
+            t1 = J[l + j * n];
+            t2 = J[l + (j + 1) * n];
+            J[l + j * n] = t1 * cc + t2 * ss;
+            J[l + (j + 1) * n] = xny * (J[l + j * n] + t1) - t2;
+        }
+    }
+}
+
+/* r = R^-1 d (q x q upper triangular, column-major with leading dimension n) */
+static void rti_qp_rsolve(const rti_qp_workspace *w, const rti_real *d, rti_real *r)
+{
+    rti_int n = w->n, q = w->nact, i, k;
+    const rti_real *R = w->R;
+    rti_real t;
+    for (i = q - 1; i >= 0; --i) {
+        t = d[i];
+        for (k = i + 1; k < q; ++k) {
+            t -= R[i + k * n] * r[k];
+        }
+        r[i] = t / R[i + i * n];
+    }
+}
+
+/* bounds of constraint c: lo, hi */
+static void rti_qp_bounds_of(const rti_qp_workspace *w, rti_int c, const rti_real *lb,
+                             const rti_real *ub, const rti_real *lbA,
+                             const rti_real *ubA, rti_real *lo, rti_real *hi)
+{
+    if (c < w->n) {
+        *lo = lb[c];
+        *hi = ub[c];
+    } else {
+        *lo = lbA[c - w->n];
+        *hi = ubA[c - w->n];
+    }
+}
+
+static rti_int rti_qp_is_eq(rti_real lo, rti_real hi)
+{
+    return lo == hi && lo > -RTI_INF && hi < RTI_INF;
+}
+
+/* value of constraint c at z (row values from w->av) */
+static rti_real rti_qp_value(const rti_qp_workspace *w, rti_int c)
+{
+    return c < w->n ? w->z[c] : w->av[c - w->n];
+}
+
+static void rti_qp_row_values(rti_qp_workspace *w)
+{
+    rti_int n = w->n, i, j;
+    const rti_real *a;
+    rti_real t;
+    for (i = 0; i < w->m; ++i) {
+        a = w->A + i * n;
+        t = 0;
+        for (j = 0; j < n; ++j) {
+            t += a[j] * w->z[j];
+        }
+        w->av[i] = t;
+    }
+}
+
+/* primal-dual point of the active set: z = J [R^-T b; -J2' g], u = R^-1 (R^-T b + J1' g) */
+static void rti_qp_active_point(rti_qp_workspace *w, const rti_real *g, const rti_real *lb,
+                                const rti_real *ub, const rti_real *lbA,
+                                const rti_real *ubA)
+{
+    rti_int n = w->n, q = w->nact, i, k;
+    const rti_real *J = w->J, *R = w->R;
+    rti_real *y = w->y, *yb = w->tmp, t, lo, hi;
+    for (k = 0; k < n; ++k) {
+        t = 0;
+        for (i = 0; i < n; ++i) {
+            t += J[i + k * n] * g[i];
+        }
+        y[k] = t;
+    }
+    for (i = 0; i < q; ++i) {
+        rti_qp_bounds_of(w, w->act[i], lb, ub, lbA, ubA, &lo, &hi);
+        t = w->side[i] > 0 ? lo : -hi;
+        for (k = 0; k < i; ++k) {
+            t -= R[k + i * n] * yb[k];
+        }
+        yb[i] = t / R[i + i * n];
+    }
+    for (i = q; i < n; ++i) {
+        yb[i] = -y[i];
+    }
+    for (i = 0; i < n; ++i) {
+        w->z[i] = 0;
+    }
+    for (k = 0; k < n; ++k) {
+        t = yb[k];
+        if (t != 0) {
+            for (i = 0; i < n; ++i) {
+                w->z[i] += J[i + k * n] * t;
+            }
+        }
+    }
+    for (i = 0; i < q; ++i) {
+        w->d[i] = yb[i] + y[i];
+    }
+    rti_qp_rsolve(w, w->d, w->u);
+}
+
+/* one dual active-set solve with linear term g, warm started from the active set;
+ * *iter counts active-set changes against the cap */
+static rti_int rti_qp_inner(rti_qp_workspace *w, const rti_real *g, const rti_real *lb,
+                            const rti_real *ub, const rti_real *lbA, const rti_real *ubA,
+                            rti_int *iter)
+{
+    rti_int n = w->n, m = w->m, nc = n + m;
+    rti_int i, k, c, p, sp, q, kb, dep;
+    rti_real lo, hi, v, viol, best, bp, sv, t, t1, t2, nrm2, dd, up, umin, tol;
+    const rti_qp_settings *st = &w->settings;
+    rti_real *d = w->d, *r = w->r, *zdir = w->zdir, *J = w->J;
+
+    /* warm start: drop members whose active side vanished, then wrong-signed ones */
+    for (i = w->nact - 1; i >= 0; --i) {
+        rti_qp_bounds_of(w, w->act[i], lb, ub, lbA, ubA, &lo, &hi);
+        if ((w->side[i] > 0 && lo <= -RTI_INF) || (w->side[i] < 0 && hi >= RTI_INF)) {
+            rti_qp_drop_factor(w, i);
+            *iter += 1;
+        }
+    }
+    for (;;) {
+        rti_qp_active_point(w, g, lb, ub, lbA, ubA);
+        kb = -1;
+        umin = 0;
+        for (i = 0; i < w->nact; ++i) {
+            rti_qp_bounds_of(w, w->act[i], lb, ub, lbA, ubA, &lo, &hi);
+            if (!rti_qp_is_eq(lo, hi) && w->u[i] < umin) {
+                umin = w->u[i];
+                kb = i;
+            }
+        }
+        if (kb < 0) {
+            break;
+        }
+        rti_qp_drop_factor(w, kb);
+        *iter += 1;
+    }
+    for (c = 0; c < nc; ++c) {
+        if (w->cstate[c] == 2) {
+            w->cstate[c] = 0;
+        }
+    }
+
+    for (;;) {
+        rti_qp_row_values(w);
+        /* choose: an equality not yet active, else the most violated constraint */
+        p = -1;
+        sp = 0;
+        best = 0;
+        for (c = 0; c < nc && p < 0; ++c) {
+            if (w->cstate[c] == 0) {
+                rti_qp_bounds_of(w, c, lb, ub, lbA, ubA, &lo, &hi);
+                if (rti_qp_is_eq(lo, hi)) {
+                    p = c;
+                    sp = rti_qp_value(w, c) < lo ? 1 : -1;
+                }
+            }
+        }
+        for (c = 0; c < nc && p < 0; ++c) {
+            if (w->cstate[c] == 1) {
+                continue;
+            }
+            rti_qp_bounds_of(w, c, lb, ub, lbA, ubA, &lo, &hi);
+            v = rti_qp_value(w, c);
+            if (lo > -RTI_INF) {
+                viol = lo - v;
+                if (viol > st->tol_primal * rti_fmax(1, rti_fabs(lo))) {
+                    if (c >= n && w->anorm[c - n] == 0) {
+                        return RTI_QP_PRIMAL_INFEASIBLE;
+                    }
+                    viol = c < n ? viol : viol / w->anorm[c - n];
+                    if (viol > best) {
+                        best = viol;
+                        kb = c;
+                        sp = 1;
+                    }
+                }
+            }
+            if (hi < RTI_INF) {
+                viol = v - hi;
+                if (viol > st->tol_primal * rti_fmax(1, rti_fabs(hi))) {
+                    if (c >= n && w->anorm[c - n] == 0) {
+                        return RTI_QP_PRIMAL_INFEASIBLE;
+                    }
+                    viol = c < n ? viol : viol / w->anorm[c - n];
+                    if (viol > best) {
+                        best = viol;
+                        kb = c;
+                        sp = -1;
+                    }
+                }
+            }
+        }
+        if (p < 0 && best > 0) {
+            p = kb;
+        }
+        if (p < 0) {
+            return RTI_QP_SOLVED;
+        }
+        rti_qp_bounds_of(w, p, lb, ub, lbA, ubA, &lo, &hi);
+        bp = sp > 0 ? lo : -hi;
+        tol = st->tol_primal * rti_fmax(1, rti_fabs(bp));
+        up = 0;
+        /* step loop: move z and the multipliers until p becomes active */
+        for (;;) {
+            if (*iter >= st->max_iter) {
+                return RTI_QP_MAX_ITER;
+            }
+            q = w->nact;
+            rti_qp_jt_normal(w, p, sp, d);
+            nrm2 = 0;
+            dd = 0;
+            for (k = 0; k < q; ++k) {
+                dd += d[k] * d[k];
+            }
+            for (k = q; k < n; ++k) {
+                nrm2 += d[k] * d[k];
+            }
+            dd += nrm2;
+            dep = nrm2 <= st->tol_dep * st->tol_dep * dd;
+            rti_qp_rsolve(w, d, r);
+            t1 = RTI_INF;
+            kb = -1;
+            for (k = 0; k < q; ++k) {
+                rti_qp_bounds_of(w, w->act[k], lb, ub, lbA, ubA, &lo, &hi);
+                if (r[k] > 0 && !rti_qp_is_eq(lo, hi)) {
+                    t = w->u[k] / r[k];
+                    if (t < t1) {
+                        t1 = t;
+                        kb = k;
+                    }
+                }
+            }
+            sv = (p < n ? w->z[p] : w->av[p - n]) * sp - bp;
+            if (dep && sv > -tol) {
+                /* dependent and (numerically) satisfied: skip it this solve */
+                w->cstate[p] = 2;
+                break;
+            }
+            t2 = dep ? RTI_INF : -sv / nrm2;
+            if (t2 < 0) {
+                t2 = 0;
+            }
+            if (kb < 0 && dep) {
+                return RTI_QP_PRIMAL_INFEASIBLE;
+            }
+            t = t2 < t1 ? t2 : t1;
+            if (!dep) {
+                for (i = 0; i < n; ++i) {
+                    zdir[i] = 0;
+                }
+                for (k = q; k < n; ++k) {
+                    if (d[k] != 0) {
+                        for (i = 0; i < n; ++i) {
+                            zdir[i] += J[i + k * n] * d[k];
+                        }
+                    }
+                }
+                for (i = 0; i < n; ++i) {
+                    w->z[i] += t * zdir[i];
+                }
+            }
+            for (k = 0; k < q; ++k) {
+                w->u[k] -= t * r[k];
+            }
+            up += t;
+            *iter += 1;
+            if (!dep && t2 <= t1) {
+                rti_qp_add_factor(w, p, sp, up, d);
+                break;
+            }
+            rti_qp_drop_factor(w, kb);
+            if (!dep && p >= n) {
+                rti_qp_row_values(w);
+            }
+            if (!dep && p < n) {
+                /* only z[p] is read for a bound */
+            }
+        }
+        if (!rti_is_finite(w->z[0])) {
+            return RTI_QP_NUMERICAL;
+        }
+    }
+}
+
+/* Cholesky H + eps I = L L' (row-major lower); 0 on success, 1 if a pivot is below
+ * thr (singular or indefinite) */
+static rti_int rti_qp_cholesky(rti_int n, const rti_real *H, rti_real eps, rti_real thr,
+                               rti_real *L)
+{
+    rti_int i, j, k;
+    rti_real s;
+    for (j = 0; j < n; ++j) {
+        for (i = j; i < n; ++i) {
+            s = H[i * n + j];
+            if (i == j) {
+                s += eps;
+            }
+            for (k = 0; k < j; ++k) {
+                s -= L[i * n + k] * L[j * n + k];
+            }
+            if (i == j) {
+                if (!(s > thr)) {
+                    return 1;
+                }
+                L[j * n + j] = sqrt(s);
+            } else {
+                L[i * n + j] = s / L[j * n + j];
+            }
+        }
+        for (i = 0; i < j; ++i) {
+            L[i * n + j] = 0;
+        }
+    }
+    return 0;
+}
+
+rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A)
+{
+    rti_int n = w->n, m = w->m, i, j, k, q, c, s;
+    rti_real hmax, t, nrm2, dd;
+    rti_real *L = w->L, *J = w->J;
+    const rti_qp_settings *st = &w->settings;
+    if (rti_qp_check_finite(n * n, H) != RTI_QP_SOLVED ||
+        (m > 0 && rti_qp_check_finite(m * n, A) != RTI_QP_SOLVED)) {
+        return RTI_QP_BAD_INPUT;
+    }
+    w->factored = 0;
+    hmax = 0;
+    for (i = 0; i < n; ++i) {
+        hmax = rti_fmax(hmax, rti_fabs(H[i * n + i]));
+    }
+    w->eps = st->prox == 1 ? st->eps_prox * rti_fmax(1, hmax) : 0;
+    if (rti_qp_cholesky(n, H, w->eps, st->tol_singular * rti_fmax(hmax, 1e-300), L)) {
+        if (st->prox == 0 || w->eps > 0) {
+            return RTI_QP_NOT_POSDEF;
+        }
+        w->eps = st->eps_prox * rti_fmax(1, hmax);
+        if (rti_qp_cholesky(n, H, w->eps, 0, L)) {
+            return RTI_QP_NOT_POSDEF;
+        }
+    }
+    /* J = L^-T, column-major: column j solves L' x = e_j */
+    for (j = 0; j < n; ++j) {
+        for (i = n - 1; i > j; --i) {
+            J[i + j * n] = 0;
+        }
+        for (i = j; i >= 0; --i) {
+            t = i == j ? 1 : 0;
+            for (k = i + 1; k <= j; ++k) {
+                t -= L[k * n + i] * J[k + j * n];
+            }
+            J[i + j * n] = t / L[i * n + i];
+        }
+    }
+    w->H = H;
+    w->A = A;
+    for (i = 0; i < m; ++i) {
+        t = 0;
+        for (j = 0; j < n; ++j) {
+            t += A[i * n + j] * A[i * n + j];
+        }
+        w->anorm[i] = sqrt(t);
+    }
+    /* rebuild J, R for the kept active set (drop members now dependent) */
+    q = w->nact;
+    w->nact = 0;
+    for (i = 0; i < q; ++i) {
+        c = w->act[i];
+        s = w->side[i];
+        w->cstate[c] = 0;
+        rti_qp_jt_normal(w, c, s, w->d);
+        nrm2 = 0;
+        dd = 0;
+        for (k = 0; k < n; ++k) {
+            dd += w->d[k] * w->d[k];
+            if (k >= w->nact) {
+                nrm2 += w->d[k] * w->d[k];
+            }
+        }
+        if (nrm2 > st->tol_dep * st->tol_dep * dd) {
+            rti_qp_add_factor(w, c, s, 0, w->d);
+        }
+    }
+    w->factored = 1;
+    return RTI_QP_SOLVED;
+}
+
+rti_int rti_qp_solve(rti_qp_workspace *w, const rti_real *g, const rti_real *lb,
+                     const rti_real *ub, const rti_real *lbA, const rti_real *ubA)
+{
+    rti_int n = w->n, m = w->m, i, k, status, iter;
+    rti_real ginf, dz, t;
+    const rti_qp_settings *st = &w->settings;
+    status = rti_qp_check_vectors(n, m, g, lb, ub, lbA, ubA);
+    if (status != RTI_QP_SOLVED) {
+        return status;
+    }
+    if (!w->factored) {
+        return RTI_QP_NOT_FACTORED;
+    }
+    for (i = 0; i < n; ++i) {
+        if (lb[i] > ub[i]) {
+            return RTI_QP_PRIMAL_INFEASIBLE;
+        }
+    }
+    for (i = 0; i < m; ++i) {
+        if (lbA[i] > ubA[i]) {
+            return RTI_QP_PRIMAL_INFEASIBLE;
+        }
+    }
+    iter = 0;
+    w->prox_iter = 0;
+    if (w->eps == 0) {
+        w->solver = RTI_QP_SOLVER_ACTIVE_SET;
+        status = rti_qp_inner(w, g, lb, ub, lbA, ubA, &iter);
+    } else {
+        w->solver = RTI_QP_SOLVER_PROXIMAL;
+        ginf = 1;
+        for (i = 0; i < n; ++i) {
+            ginf = rti_fmax(ginf, rti_fabs(g[i]));
+            w->zk[i] = w->have_z ? w->z[i] : 0;
+        }
+        status = RTI_QP_MAX_ITER;
+        for (k = 0; k < st->max_prox_iter; ++k) {
+            for (i = 0; i < n; ++i) {
+                w->gk[i] = g[i] - w->eps * w->zk[i];
+            }
+            status = rti_qp_inner(w, w->gk, lb, ub, lbA, ubA, &iter);
+            w->prox_iter = k + 1;
+            if (status != RTI_QP_SOLVED) {
+                break;
+            }
+            dz = 0;
+            for (i = 0; i < n; ++i) {
+                t = rti_fabs(w->z[i] - w->zk[i]);
+                dz = rti_fmax(dz, t);
+                w->zk[i] = w->z[i];
+            }
+            if (w->eps * dz <= st->tol_dual * ginf) {
+                break;
+            }
+            status = RTI_QP_MAX_ITER;
+        }
+    }
+    w->iter = iter;
+    for (i = 0; i < n + m; ++i) {
+        w->lam[i] = 0;
+    }
+    for (i = 0; i < w->nact; ++i) {
+        w->lam[w->act[i]] = -w->side[i] * w->u[i];
+    }
+    w->have_z = status == RTI_QP_SOLVED;
+    return status;
+}

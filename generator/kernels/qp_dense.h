@@ -1,0 +1,88 @@
+/* Dense dual active-set QP solver (Goldfarb-Idnani family, as in DAQP / quadprog), with
+ * a factor / solve split for real-time iterations, warm start from the previous active
+ * set, hard iteration caps and a proximal outer loop for positive semidefinite H.
+ * Problem, status codes and multiplier signs: see qp_common.h.
+ *
+ * Method. With H = L L' and the active normals N (columns, sign-adjusted so that the
+ * active constraints read N' z >= b), the solver keeps J = L^-T Q and the upper
+ * triangular R of L^-1 N = Q [R; 0]. Adding or dropping one constraint updates J and R
+ * with Givens rotations in O(n^2); a simple bound has normal e_i, so J' e_i is a row of
+ * J (O(n)) and bounds cost no more than that. J and R depend only on H, A and the
+ * active set, so rti_qp_factor (preparation phase) computes them for the active set of
+ * the previous solve; rti_qp_solve (feedback phase) takes new g and bounds, computes the
+ * primal-dual point of that active set in O(n^2), drops members whose multiplier has
+ * the wrong sign or whose bound vanished, and continues the dual iterations from there.
+ *
+ * Proximal variant (prox = 1, or prox = 2 and H found singular): the factor uses
+ * H + eps I and the solve repeats  z_{k+1} = argmin 1/2 z'(H + eps I) z + (g - eps z_k)'z
+ * over the constraints, each inner solve warm started, until eps |z_{k+1} - z_k| is
+ * below tol_dual.
+ *
+ * Use:
+ *   rti_real rbuf[RTI_QP_WORKSPACE_REALS(N, M)]; rti_int ibuf[RTI_QP_WORKSPACE_INTS(N, M)];
+ *   rti_qp_workspace w;
+ *   rti_qp_init(&w, N, M, rbuf, ibuf);            once; sets default settings
+ *   each sample:  rti_qp_factor(&w, H, A);        preparation (H, A must stay valid)
+ *                 rti_qp_solve(&w, g, lb, ub, lbA, ubA);   feedback; result in w.z, w.lam
+ *   rti_qp_cold_start(&w) forgets the active set. */
+#ifndef RTI_QP_DENSE_H
+#define RTI_QP_DENSE_H
+
+#include "rti_types.h"
+#include "qp_common.h"
+
+/* Workspace sizes (numbers of rti_real and rti_int) for n variables and m rows. */
+#define RTI_QP_WORKSPACE_REALS(n, m) (3 * (n) * (n) + 12 * (n) + 3 * (m) + 4)
+#define RTI_QP_WORKSPACE_INTS(n, m) (3 * (n) + (m) + 4)
+
+/* Settings (set by rti_qp_init; change between calls as needed). */
+typedef struct {
+    rti_int max_iter;      /* cap on active-set changes per solve (all prox rounds) */
+    rti_int max_prox_iter; /* cap on proximal rounds per solve */
+    rti_int prox;          /* 0: never, 1: always, 2: when H is (near) singular */
+    rti_real eps_prox;     /* proximal weight, relative to max(1, max_i H_ii) */
+    rti_real tol_primal;   /* constraint violation accepted, times max(1, |bound|) */
+    rti_real tol_dual;     /* proximal stop: eps |z_{k+1} - z_k|_inf <= tol_dual */
+    rti_real tol_dep;      /* linear dependence test of a new normal (relative) */
+    rti_real tol_singular; /* Cholesky pivot below tol_singular * max H_ii: singular */
+} rti_qp_settings;
+
+typedef struct {
+    rti_int n, m;
+    rti_qp_settings settings;
+    /* outputs of the last solve */
+    rti_real *z;    /* n: primal solution */
+    rti_real *lam;  /* n + m: multipliers, [bounds; rows] */
+    rti_int iter;      /* active-set changes in the last solve */
+    rti_int prox_iter; /* proximal rounds in the last solve (0 without prox) */
+    rti_int solver;    /* rti_qp_solver_id of the last answer */
+    rti_int nact;      /* size of the active set */
+    rti_int *act;      /* n: active constraint indices (0..n-1 bounds, n.. rows) */
+    rti_int *side;     /* n: +1 lower side active, -1 upper side active */
+    /* internal state */
+    const rti_real *H, *A; /* data of the last factor */
+    rti_real eps;          /* proximal weight in use (0: none) */
+    rti_int factored;
+    rti_int have_z;        /* z holds a previous solution (proximal start point) */
+    rti_real *L, *J, *R, *zdir, *d, *r, *u, *y, *av, *anorm, *gk, *zk, *tmp;
+    rti_int *cstate;       /* n + m: 0 inactive, 1 active, 2 dependent (skip) */
+} rti_qp_workspace;
+
+/* Lays the workspace out in the caller's buffers (sizes above); default settings. */
+rti_int rti_qp_init(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
+                    rti_int *ibuf);
+void rti_qp_default_settings(rti_qp_settings *s);
+
+/* Preparation phase: Cholesky of H (+ eps I), and J, R for the kept active set.
+ * H (n x n) and A (m x n, row-major) are referenced, not copied, until the next factor. */
+rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A);
+
+/* Feedback phase: solve with linear term g and bounds, warm started. Inputs are checked
+ * first; on RTI_QP_BAD_INPUT the workspace is untouched. */
+rti_int rti_qp_solve(rti_qp_workspace *w, const rti_real *g, const rti_real *lb,
+                     const rti_real *ub, const rti_real *lbA, const rti_real *ubA);
+
+/* Forget the active set (next solve starts from the unconstrained minimiser). */
+void rti_qp_cold_start(rti_qp_workspace *w);
+
+#endif
