@@ -118,6 +118,46 @@ void crane_load(const T* x, T* y) {
 }
 
 // ---------------------------------------------------------------------------------------
+// Chain of masses (models/chain.rti; Wirsching, Bock, Diehl 2006; acados' layout).
+//   n moving masses after an anchor at the origin; x = [pos (3n: x y z of mass 0..n-1,
+//   the last the controlled end), vel (3(n-1): the free masses)], u = end velocity (3).
+struct ChainConstants {
+  static constexpr double mass = 0.033;  // [kg]
+  static constexpr double D = 1.0;       // spring constant [N/m]
+  static constexpr double L = 0.033;     // rest length [m]
+  static constexpr double g = 9.81;      // [m/s^2], along -z
+};
+
+template <class T>
+void chain_rhs(int n_masses, const T* x, const T* u, T* xdot) {
+  using std::sqrt;
+  using K = ChainConstants;
+  const int n_free = n_masses - 1;
+  const T* pos = x;
+  const T* vel = x + 3 * n_masses;
+  T* acc = xdot + 3 * n_masses;
+  for (int i = 0; i < n_free; ++i) {
+    acc[3 * i + 0] = T(0.0);
+    acc[3 * i + 1] = T(0.0);
+    acc[3 * i + 2] = T(-K::g);
+  }
+  // spring j joins point j-1 (the anchor for j = 0) to mass j; its tension acts on both
+  for (int j = 0; j < n_masses; ++j) {
+    T d[3];
+    for (int k = 0; k < 3; ++k) d[k] = pos[3 * j + k] - (j > 0 ? pos[3 * (j - 1) + k] : T(0.0));
+    const T len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    const T tension_per_len = K::D * (1.0 - K::L / len);  // force = tension_per_len * d
+    for (int k = 0; k < 3; ++k) {
+      const T f = tension_per_len * d[k] / K::mass;
+      if (j < n_free) acc[3 * j + k] -= f;             // pulls mass j back towards j-1
+      if (j > 0) acc[3 * (j - 1) + k] += f;             // pulls mass j-1 towards j
+    }
+  }
+  for (int i = 0; i < 3 * n_free; ++i) xdot[i] = vel[i];
+  for (int k = 0; k < 3; ++k) xdot[3 * n_free + k] = u[k];
+}
+
+// ---------------------------------------------------------------------------------------
 // The paper's four-wheel vehicle (models/vehicle.rti, models/include/vehicle_body.rti),
 // written from /work/shared/VEHICLE.md with vectors and frames rather than from the DSL
 // text. Shares with the DSL file only the parameter values, the state / control order and
