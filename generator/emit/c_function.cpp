@@ -102,6 +102,12 @@ class Printer {
     // Silence unused-parameter warnings for inputs no output depends on.
     for (const CArg& a : f_.inputs)
       if (!used_args_.count(a.name)) code << "  (void)" << a.name << ";\n";
+    // ... and for outputs of which nothing is written (all structural zeros, or empty).
+    for (const COut& o : f_.outputs) {
+      bool written = false;
+      for (Expr v : o.values) written = written || !(o.skip_zeros && g_.is_zero(v));
+      if (!written) code << "  (void)" << o.name << ";\n";
+    }
     code << body.str() << "}\n";
     out.code = code.str();
     out.ops = ops_;

@@ -106,10 +106,11 @@ void emit_pair(const model::Model& m, const std::string& prefix, bool is_static,
 }  // namespace
 
 EmittedModelFunctions emit_model_functions(const model::Model& m, const std::string& prefix,
-                                           bool static_linkage) {
+                                           bool static_linkage, bool outputs) {
   EmittedModelFunctions out;
   const std::string der = m.independent ? "d/d" + m.independent->name : "d/dt";
   emit_pair(m, prefix, static_linkage, "f", "xdot = " + der + " x = f(x, u, p)", m.xdot, out);
+  if (!outputs) return out;
   for (const model::Output& o : m.outputs)
     emit_pair(m, prefix, static_linkage, o.name, "output " + o.name, o.values, out);
   if (m.independent) {

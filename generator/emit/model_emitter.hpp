@@ -21,8 +21,10 @@ struct EmittedModelFunctions {
 // type is `<prefix>_real`, the int type `<prefix>_int` (declared by the caller's
 // preamble). Functions emitted: <prefix>_f, <prefix>_f_jac, and for every output y
 // <prefix>_<y>, <prefix>_<y>_jac, with the signatures of docs/generated_c.md.
+// With outputs = false only f and f_jac are emitted (what an embedded integrator needs:
+// unused static functions would trip -Wunused-function).
 EmittedModelFunctions emit_model_functions(const model::Model& m, const std::string& prefix,
-                                           bool static_linkage);
+                                           bool static_linkage, bool outputs = true);
 
 // The files of a generated unit, in memory: the CLI writes them only once every stage
 // has succeeded, so an error leaves no partial output behind.

@@ -4,6 +4,10 @@ set(RTIGEN_KERNEL_FILES)
 file(GLOB RTIGEN_KERNEL_FILES CONFIGURE_DEPENDS
   "${CMAKE_CURRENT_SOURCE_DIR}/*.c" "${CMAKE_CURRENT_SOURCE_DIR}/*.h")
 file(GLOB kernel_c CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.c")
+# templates/: kernels that need a generated unit's sizes and functions around them;
+# embedded only (the solver tests compile them inside generated units).
+file(GLOB kernel_templates CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/templates/*")
+list(APPEND RTIGEN_KERNEL_FILES ${kernel_templates})
 if(kernel_c)
   add_library(rti_kernels STATIC ${kernel_c})
 else()

@@ -1,0 +1,12 @@
+#pragma once
+// A kernel's text (generator/kernels/) ready to paste into a generated unit: the
+// prefix rti_/RTI_ replaced by the unit's, and its local #include "..." lines dropped
+// (the unit provides what they declare, in the right order).
+#include <string>
+#include <string_view>
+
+namespace rtigen::emit {
+std::string kernel_text(std::string_view name, const std::string& prefix);
+// The same for any text written with the rti_ prefix.
+std::string with_prefix(std::string_view text, const std::string& prefix);
+}  // namespace rtigen::emit

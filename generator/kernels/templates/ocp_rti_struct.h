@@ -1,0 +1,81 @@
+/* The RTI solver's struct. All sizes are fixed by the macros the generated header
+ * defines before this text (RTI_NX, RTI_NU, RTI_NS, RTI_NP, RTI_N, RTI_NY, RTI_NYN,
+ * RTI_NH, RTI_NHN, RTI_NROW, RTI_NROWN and the derived sizes below). */
+#define RTI_NV (RTI_NU + RTI_NS)              /* decision variables per stage */
+#define RTI_NZ (RTI_N * RTI_NV)               /* condensed QP variables */
+#define RTI_NC (RTI_N * RTI_NROW + RTI_NROWN) /* condensed QP rows */
+#define RTI_NPP (RTI_NP > 0 ? RTI_NP : 1)
+#define RTI_NHP (RTI_NH > 0 ? RTI_NH : 1)
+#define RTI_NHNP (RTI_NHN > 0 ? RTI_NHN : 1)
+#define RTI_NCP (RTI_NC > 0 ? RTI_NC : 1)
+#define RTI_NGAMMA (RTI_N * (RTI_N + 1) / 2)  /* blocks Gamma(k, j), 0 <= j < k <= N */
+
+/* Status of every solver call. */
+typedef enum {
+  RTI_SOLVED = 0,             /* the QP was solved; the step was taken */
+  RTI_QP_ITERATION_LIMIT = 1, /* QP hit its iteration cap; its last iterate was used */
+  RTI_QP_FAILED = 2,          /* QP infeasible or broke down: the previous plan was kept
+                                 (u0 is the shifted previous solution) */
+  RTI_INTEGRATOR_FAILED = 3,  /* singular Newton matrix or non-finite state: not prepared */
+  RTI_NAN_INPUT = 4,          /* NaN or Inf in an argument: nothing was changed */
+  RTI_BAD_ARGUMENT = 5,       /* index out of range, lower > upper, ...: nothing changed */
+  RTI_NOT_PREPARED = 6,       /* feedback without a successful prepare */
+  RTI_STATUS_COUNT
+} rti_status;
+
+typedef struct {
+  /* settable data (through the rti_set_* calls) */
+  rti_real x[(RTI_N + 1) * RTI_NX]; /* state trajectory: the linearisation point */
+  rti_real u[RTI_N * RTI_NV];       /* controls and slacks per stage */
+  rti_real p[(RTI_N + 1) * RTI_NPP];/* online parameters per stage */
+  rti_real yref[RTI_N * RTI_NY];    /* stage references */
+  rti_real yrefN[RTI_NYN > 0 ? RTI_NYN : 1]; /* terminal reference */
+  rti_real W[RTI_NY * RTI_NY];      /* stage weight (column-major) */
+  rti_real WN[RTI_NYN > 0 ? RTI_NYN * RTI_NYN : 1]; /* terminal weight */
+  rti_real lbu[RTI_N * RTI_NV], ubu[RTI_N * RTI_NV]; /* bounds of controls (slacks: >= 0) */
+  rti_real lbh[RTI_N * RTI_NHP], ubh[RTI_N * RTI_NHP]; /* path constraint bounds */
+  rti_real lbhN[RTI_NHNP], ubhN[RTI_NHNP];              /* terminal constraint bounds */
+  rti_real levenberg;               /* added to the condensed Hessian's diagonal */
+  rti_int threads;                  /* OpenMP threads for the preparation phase */
+
+  /* linearisation (preparation phase) */
+  rti_real xend[RTI_N * RTI_NX];          /* end states of the intervals */
+  rti_real A[RTI_N * RTI_NX * RTI_NX];    /* d xend / d x_k */
+  rti_real B[RTI_N * RTI_NX * RTI_NU];    /* d xend / d u_k */
+  rti_real Q[(RTI_N + 1) * RTI_NX * RTI_NX];
+  rti_real S[RTI_N * RTI_NX * RTI_NU];
+  rti_real R[RTI_N * RTI_NU * RTI_NU];
+  rti_real q[(RTI_N + 1) * RTI_NX];
+  rti_real r[RTI_N * RTI_NU];
+  rti_real res[(RTI_N + 1) * (RTI_NY > RTI_NYN ? RTI_NY : RTI_NYN)]; /* residual - ref */
+  rti_real Jx[RTI_N * RTI_NY * RTI_NX];   /* residual Jacobians (zeros never written) */
+  rti_real Ju[RTI_N * RTI_NY * RTI_NU];
+  rti_real JxN[RTI_NYN > 0 ? RTI_NYN * RTI_NX : 1];
+  rti_real h[RTI_N * RTI_NHP], Dx[RTI_N * RTI_NHP * RTI_NX], Du[RTI_N * RTI_NHP * RTI_NU];
+  rti_real hN[RTI_NHNP], DxN[RTI_NHNP * RTI_NX];
+  rti_real Gam[RTI_NGAMMA * RTI_NX * RTI_NU]; /* d x_k / d u_j */
+  rti_real M[(RTI_N + 1) * RTI_NX * RTI_NX];  /* d x_k / d x_0 */
+  rti_real d[(RTI_N + 1) * RTI_NX];           /* x_k offsets from the defects */
+  rti_real Wk[RTI_NX * RTI_NU], Wk2[RTI_NX * RTI_NU];  /* condensing scratch */
+  rti_real lam[RTI_NX], lam2[RTI_NX], Lam[RTI_NX * RTI_NX], Lam2[RTI_NX * RTI_NX];
+  rti_real rowtmp[RTI_NHP * RTI_NU];
+
+  /* condensed QP: g = g0 + G dx0, row bounds = bA0 - AX0 dx0 */
+  rti_real Hc[RTI_NZ * RTI_NZ];
+  rti_real g0[RTI_NZ], G[RTI_NZ * RTI_NX], g[RTI_NZ];
+  rti_real Ac[RTI_NCP * RTI_NZ];                 /* row-major */
+  rti_real AX0[RTI_NCP * RTI_NX];
+  rti_real lbA0[RTI_NCP], ubA0[RTI_NCP], lbA[RTI_NCP], ubA[RTI_NCP];
+  rti_real lbz[RTI_NZ], ubz[RTI_NZ];
+  rti_real dx0[RTI_NX];
+  rti_qp_workspace qp;
+  rti_real qp_reals[RTI_QP_WORKSPACE_REALS(RTI_NZ, RTI_NC)];
+  rti_int qp_ints[RTI_QP_WORKSPACE_INTS(RTI_NZ, RTI_NC)];
+
+  /* integrator workspaces, one per interval (no sharing between threads) */
+  RTI_INTEGRATOR_MEMBERS
+
+  /* information on the last calls */
+  rti_int prepared;
+  rti_int qp_status, qp_iterations, status;
+} rti_solver;
