@@ -1,1 +1,11 @@
-# sources of the dsl stage: added as they are written
+# The DSL front end (lexer, parser, elaboration into model::Model) and the model's
+# helper methods.
+target_sources(rtigen_core PRIVATE
+  builtins.cpp
+  diagnostics.cpp
+  elaborate.cpp
+  frontend.cpp
+  lexer.cpp
+  parser.cpp
+  source.cpp
+  ../model/model.cpp)

@@ -1,0 +1,70 @@
+#pragma once
+// The syntax tree: what the parser produces and elaboration consumes. Deliberately
+// small: one expression node type, one statement type, one block type; includes are
+// already spliced in (their statements carry their own file in SourceLoc).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dsl/source_location.hpp"
+
+namespace rtigen::dsl::ast {
+
+struct Expr;
+using ExprPtr = std::unique_ptr<Expr>;
+
+struct Expr {
+  enum class Kind {
+    Number,  // number
+    Name,    // name
+    Index,   // name[args[0]]
+    Call,    // name(args...)
+    Neg,     // -args[0]
+    Binary,  // args[0] op args[1], op one of + - * / ^
+    Vector,  // [args...]
+  };
+  Kind kind = Kind::Number;
+  char op = 0;
+  double number = 0.0;
+  std::string name;
+  std::vector<ExprPtr> args;
+  SourceLoc loc;  // the name, the operator or the opening bracket
+};
+
+// The left side of a definition or one item of a declaration: `x`, `om[w]`, `pos[nm]`.
+struct Target {
+  std::string name;
+  ExprPtr index;  // null for a scalar; the size in a declaration
+  SourceLoc loc;
+};
+
+struct Binding {
+  Target target;
+  ExprPtr value;  // null in a state/control/param declaration
+};
+
+struct Stmt {
+  enum class Kind { Const, State, Control, Param, Let, Der, Output, Independent, Def, For };
+  Kind kind = Kind::Let;
+  SourceLoc loc;                  // the keyword
+  std::vector<Binding> bindings;  // Independent: {name, rate}; Def: {name, body}; For: {var}
+  std::vector<Target> params;     // Def
+  ExprPtr lo, hi;                 // For: inclusive range
+  std::vector<Stmt> body;         // For
+};
+
+// A top-level block. Ocp and Mhe are parsed into the same shape when their issue lands;
+// `of` names the model they refer to.
+struct Block {
+  enum class Kind { Model, Ocp, Mhe };
+  Kind kind = Kind::Model;
+  std::string name, of;
+  SourceLoc loc, name_loc;
+  std::vector<Stmt> stmts;
+};
+
+struct File {
+  std::vector<Block> blocks;
+};
+
+}  // namespace rtigen::dsl::ast

@@ -1,0 +1,62 @@
+// Function tables (see builtins.hpp and the Functions section of docs/dsl.md).
+#include "dsl/builtins.hpp"
+
+#include <cmath>
+
+namespace rtigen::dsl {
+namespace {
+
+using K = Builtin::Kind;
+const Builtin kBuiltins[] = {
+    {"sin", 1, K::Unary, sym::Op::Sin},   {"cos", 1, K::Unary, sym::Op::Cos},
+    {"tan", 1, K::Unary, sym::Op::Tan},   {"asin", 1, K::Unary, sym::Op::Asin},
+    {"acos", 1, K::Unary, sym::Op::Acos}, {"atan", 1, K::Unary, sym::Op::Atan},
+    {"exp", 1, K::Unary, sym::Op::Exp},   {"log", 1, K::Unary, sym::Op::Log},
+    {"sqrt", 1, K::Unary, sym::Op::Sqrt}, {"tanh", 1, K::Unary, sym::Op::Tanh},
+    {"atan2", 2, K::Atan2, sym::Op::Atan2},
+    {"sabs", 2, K::Sabs, sym::Op::Sqrt},  {"smax", 3, K::Smax, sym::Op::Sqrt},
+    {"smin", 3, K::Smin, sym::Op::Sqrt},  {"sum", 1, K::Sum, sym::Op::Add},
+};
+
+double f_abs(const double* a) { return std::fabs(a[0]); }
+double f_min(const double* a) { return std::fmin(a[0], a[1]); }
+double f_max(const double* a) { return std::fmax(a[0], a[1]); }
+double f_sign(const double* a) { return a[0] > 0 ? 1.0 : a[0] < 0 ? -1.0 : 0.0; }
+double f_floor(const double* a) { return std::floor(a[0]); }
+double f_ceil(const double* a) { return std::ceil(a[0]); }
+double f_round(const double* a) { return std::round(a[0]); }
+double f_fmod(const double* a) { return std::fmod(a[0], a[1]); }
+
+const NonSmooth kNonSmooth[] = {
+    {"abs", 1, "use sabs(x, eps) = sqrt(x^2 + eps^2)", f_abs},
+    {"fabs", 1, "use sabs(x, eps) = sqrt(x^2 + eps^2)", f_abs},
+    {"min", 2, "use smin(a, b, w)", f_min},
+    {"max", 2, "use smax(a, b, w)", f_max},
+    {"fmin", 2, "use smin(a, b, w)", f_min},
+    {"fmax", 2, "use smax(a, b, w)", f_max},
+    {"sign", 1, "use tanh(x/eps) or x/sabs(x, eps)", f_sign},
+    {"floor", 1, "it has no smooth stand-in: reformulate, or use it on constants only", f_floor},
+    {"ceil", 1, "it has no smooth stand-in: reformulate, or use it on constants only", f_ceil},
+    {"round", 1, "it has no smooth stand-in: reformulate, or use it on constants only", f_round},
+    {"fmod", 2, "it has no smooth stand-in: reformulate, or use it on constants only", f_fmod},
+};
+
+}  // namespace
+
+const Builtin* find_builtin(const std::string& name) {
+  for (const Builtin& b : kBuiltins)
+    if (name == b.name) return &b;
+  return nullptr;
+}
+
+const NonSmooth* find_nonsmooth(const std::string& name) {
+  for (const NonSmooth& n : kNonSmooth)
+    if (name == n.name) return &n;
+  return nullptr;
+}
+
+bool is_builtin_name(const std::string& name) {
+  return name == "pi" || find_builtin(name) || find_nonsmooth(name);
+}
+
+}  // namespace rtigen::dsl

@@ -1,0 +1,31 @@
+#pragma once
+// The one error type of the front end. Everything that is wrong with an input file,
+// from a stray NUL byte to a state without `der`, is thrown as dsl::Error and printed
+// with format_diagnostic, so every message has the same shape.
+#include <stdexcept>
+#include <string>
+
+#include "dsl/source_location.hpp"
+
+namespace rtigen::dsl {
+
+class Error : public std::runtime_error {
+ public:
+  Error(SourceLoc loc, std::string message);
+  SourceLoc loc;        // line 0 = no position (e.g. a command-line override)
+  std::string message;  // without the "error:" prefix
+  // The text of line loc.line, filled in by parse_file / parse_string before the
+  // error leaves the front end (the thrower does not need access to the source).
+  std::string source_line;
+};
+
+// "file:line:col: error: message", then the source line and a caret under the column
+// (columns count UTF-8 code points; tabs in the line are copied so the caret lines up).
+// Ends with a newline.
+std::string format_diagnostic(const Error& e);
+
+// "file:line:col" (or "file" when there is no line): for messages that mention a
+// second place ("first defined at ...").
+std::string to_string(const SourceLoc& loc);
+
+}  // namespace rtigen::dsl

@@ -1,0 +1,65 @@
+// parse_file / parse_string: load, parse, elaborate, and give every error its source
+// line on the way out (one diagnostic path for all stages).
+#include "dsl/frontend.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+
+#include "dsl/elaborate.hpp"
+#include "dsl/parser.hpp"
+#include "dsl/source.hpp"
+
+namespace rtigen::dsl {
+namespace {
+
+template <class Load>
+Program run(Load load, const std::string& name, const std::map<std::string, double>& overrides) {
+  SourceSet sources;
+  try {
+    const SourceFile& f = load(sources);
+    ast::File file = parse_source(sources, f);
+    Program p;
+    p.models = elaborate(file, name, overrides);
+    return p;
+  } catch (Error& e) {
+    sources.attach_line(e);
+    throw;
+  }
+}
+
+}  // namespace
+
+const model::Model* Program::find_model(const std::string& name) const {
+  for (const model::Model& m : models)
+    if (m.name == name) return &m;
+  return nullptr;
+}
+
+Program parse_file(const std::string& path, const std::map<std::string, double>& overrides) {
+  return run([&](SourceSet& s) -> const SourceFile& { return s.load(path, SourceLoc{}); }, path,
+             overrides);
+}
+
+Program parse_string(const std::string& text, const std::string& filename,
+                     const std::map<std::string, double>& overrides) {
+  return run([&](SourceSet& s) -> const SourceFile& { return s.add(filename, text); }, filename,
+             overrides);
+}
+
+void add_override(const std::string& a, std::map<std::string, double>& overrides) {
+  const SourceLoc cl{"<command line>", 0, 0};
+  std::size_t eq = a.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw Error(cl, "override '" + a + "' must have the form name=value");
+  std::string name = a.substr(0, eq), val = a.substr(eq + 1);
+  errno = 0;
+  char* end = nullptr;
+  double v = std::strtod(val.c_str(), &end);
+  if (val.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v))
+    throw Error(cl, "override '" + a + "': '" + val + "' is not a finite number");
+  if (!overrides.emplace(name, v).second)
+    throw Error(cl, "override '" + name + "' is given twice");
+}
+
+}  // namespace rtigen::dsl

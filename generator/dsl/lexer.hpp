@@ -1,0 +1,34 @@
+#pragma once
+// Tokens of the .rti language. Statements end at a newline; the lexer drops newlines
+// inside unclosed ( or [ and after a trailing backslash, so the parser sees a
+// Newline token only where a statement really ends.
+#include <string>
+#include <vector>
+
+#include "dsl/source.hpp"
+
+namespace rtigen::dsl {
+
+enum class Tok {
+  Ident, Number, String, Newline,
+  LParen, RParen, LBracket, RBracket, Comma, Assign,
+  Plus, Minus, Star, Slash, Caret, DotDot,
+  Eof,
+};
+
+struct Token {
+  Tok kind = Tok::Eof;
+  std::string text;     // identifier name, string contents, or the spelling
+  double number = 0.0;  // Number
+  SourceLoc loc;
+};
+
+// The whole file as tokens, ending in Newline, Eof. Throws dsl::Error on a malformed
+// number (or one that overflows a double), an unterminated string or a stray character.
+std::vector<Token> lex(const SourceFile& file);
+
+// "identifier", "')'", "end of line", ... for "expected X, found Y" messages.
+std::string describe(const Token& t);
+const char* tok_spelling(Tok k);
+
+}  // namespace rtigen::dsl

@@ -1,0 +1,391 @@
+// The parser (see parser.hpp and docs/dsl.md for the grammar).
+#include "dsl/parser.hpp"
+
+#include <filesystem>
+#include <functional>
+#include <set>
+#include <vector>
+
+#include "dsl/lexer.hpp"
+#include "dsl/limits.hpp"
+
+namespace rtigen::dsl {
+
+bool is_keyword(const std::string& n) {
+  static const std::set<std::string> kw = {"model", "end", "const", "state", "control",
+                                           "param", "let", "der", "output", "independent",
+                                           "def", "for", "include", "ocp", "mhe"};
+  return kw.count(n) > 0;
+}
+
+namespace {
+
+using ast::Expr;
+using ast::ExprPtr;
+using ast::Stmt;
+
+// State shared by the parsers of a file and of the files it includes.
+struct Context {
+  SourceSet& sources;
+  int depth = 0;                         // current nesting (all kinds together)
+  std::vector<std::string> include_stack;  // canonical paths, outermost first
+};
+
+std::string canonical(const std::string& path) {
+  std::error_code ec;
+  auto p = std::filesystem::weakly_canonical(path, ec);
+  return ec ? std::filesystem::path(path).lexically_normal().string() : p.string();
+}
+
+class DepthGuard {
+ public:
+  DepthGuard(Context& c, const SourceLoc& loc) : c_(c) {
+    if (++c_.depth > limits::kMaxNesting) {
+      --c_.depth;
+      throw Error(loc, "nesting is too deep (the limit is 200 levels of parentheses, calls, "
+                       "loops and includes)");
+    }
+  }
+  ~DepthGuard() { --c_.depth; }
+  DepthGuard(const DepthGuard&) = delete;
+  DepthGuard& operator=(const DepthGuard&) = delete;
+
+ private:
+  Context& c_;
+};
+
+class Parser {
+ public:
+  Parser(Context& ctx, const SourceFile& f) : ctx_(ctx), toks_(lex(f)), file_(f) {}
+
+  void top_level(ast::File& out) {
+    for (;;) {
+      skip_newlines();
+      if (at(Tok::Eof)) return;
+      const Token& t = cur();
+      if (is_kw("model")) out.blocks.push_back(model_block());
+      else if (is_kw("include")) include([&](Parser& p) { p.top_level(out); });
+      else if (is_kw("ocp") || is_kw("mhe"))
+        // The OCP/MHE issue adds these as new Block kinds; until then say so plainly
+        // instead of silently generating a solver without the user's problem.
+        throw Error(t.loc, "'" + t.text + "' blocks are not supported yet; this version "
+                           "reads model blocks only");
+      else if (t.kind == Tok::Ident && !is_keyword(t.text))
+        throw Error(t.loc, "expected 'model' at the top level, found '" + t.text +
+                               "' (statements belong inside a model ... end block)");
+      else
+        throw Error(t.loc, "expected 'model' at the top level, found " + describe(t));
+    }
+  }
+
+  // Statements up to the end of the file (an include inside a block or loop).
+  void stmts_to_eof(std::vector<Stmt>& out) { stmts(out, nullptr); }
+
+ private:
+  // --- token helpers --------------------------------------------------------------
+  const Token& cur() const { return toks_[pos_]; }
+  bool at(Tok k) const { return cur().kind == k; }
+  bool is_kw(const char* k) const { return at(Tok::Ident) && cur().text == k; }
+  const Token& next() { const Token& t = toks_[pos_]; if (pos_ + 1 < toks_.size()) ++pos_; return t; }
+  void skip_newlines() { while (at(Tok::Newline)) next(); }
+
+  const Token& expect(Tok k, const std::string& what) {
+    if (!at(k)) throw Error(cur().loc, "expected " + what + ", found " + describe(cur()));
+    return next();
+  }
+
+  void expect_eol(const char* after) {
+    if (at(Tok::Newline) || at(Tok::Eof)) { if (at(Tok::Newline)) next(); return; }
+    throw Error(cur().loc, std::string("expected end of line after ") + after + ", found " +
+                               describe(cur()));
+  }
+
+  // A name being defined: an identifier that is not a keyword.
+  const Token& name(const char* what) {
+    if (at(Tok::Ident) && is_keyword(cur().text))
+      throw Error(cur().loc, "'" + cur().text + "' is a keyword and cannot be used as " + what);
+    return expect(Tok::Ident, what);
+  }
+
+  // --- blocks and includes ---------------------------------------------------------
+  ast::Block model_block() {
+    ast::Block b;
+    b.kind = ast::Block::Kind::Model;
+    b.loc = next().loc;
+    const Token& n = name("a model name");
+    b.name = n.text;
+    b.name_loc = n.loc;
+    expect_eol("the model name");
+    if (!stmts(b.stmts, &b.loc))
+      throw Error(b.loc, "model '" + b.name + "' has no matching 'end'");
+    return b;
+  }
+
+  // Statements until `end` (returns true, `end` consumed) or end of file (returns
+  // false). `opener` null: no `end` may appear (a whole included file).
+  bool stmts(std::vector<Stmt>& out, const SourceLoc* opener) {
+    for (;;) {
+      skip_newlines();
+      if (at(Tok::Eof)) return false;
+      if (is_kw("end")) {
+        if (!opener)
+          throw Error(cur().loc, "'end' without a matching 'model' or 'for' in this file "
+                                 "(a block must begin and end in the same file)");
+        next();
+        expect_eol("'end'");
+        return true;
+      }
+      if (is_kw("include")) {
+        include([&](Parser& p) { p.stmts_to_eof(out); });
+        continue;
+      }
+      out.push_back(stmt());
+    }
+  }
+
+  void include(const std::function<void(Parser&)>& body) {
+    SourceLoc kw = next().loc;
+    const Token& s = expect(Tok::String, "a file name in double quotes after 'include'");
+    SourceLoc sloc = s.loc;
+    std::string given = s.text;
+    expect_eol("the included file name");
+    namespace fs = std::filesystem;
+    fs::path p(given);
+    if (p.is_relative()) p = fs::path(file_.path).parent_path() / p;
+    std::string path = p.lexically_normal().string();
+    std::string canon = canonical(path);
+    for (const std::string& open : ctx_.include_stack)
+      if (open == canon) throw Error(sloc, "include cycle: '" + given + "' is already being included");
+    if (static_cast<int>(ctx_.include_stack.size()) > limits::kMaxIncludeDepth)
+      throw Error(kw, "includes are nested too deeply (the limit is 64 levels)");
+    DepthGuard guard(ctx_, kw);
+    const SourceFile& f = ctx_.sources.load(path, sloc);
+    ctx_.include_stack.push_back(canon);
+    Parser sub(ctx_, f);
+    body(sub);
+    if (!sub.at(Tok::Eof)) throw Error(sub.cur().loc, "unexpected " + describe(sub.cur()));
+    ctx_.include_stack.pop_back();
+  }
+
+  // --- statements --------------------------------------------------------------------
+  Stmt stmt() {
+    const Token& t = cur();
+    Stmt s;
+    s.loc = t.loc;
+    if (t.kind != Tok::Ident) throw Error(t.loc, "expected a statement, found " + describe(t));
+    const std::string kw = t.text;
+    if (kw == "const" || kw == "let") {
+      next();
+      s.kind = kw == "const" ? Stmt::Kind::Const : Stmt::Kind::Let;
+      do s.bindings.push_back(binding()); while (at(Tok::Comma) && (next(), true));
+      expect_eol(kw == "const" ? "a const definition" : "a let definition");
+    } else if (kw == "state" || kw == "control" || kw == "param") {
+      next();
+      s.kind = kw == "state" ? Stmt::Kind::State : kw == "control" ? Stmt::Kind::Control
+                                                                  : Stmt::Kind::Param;
+      do s.bindings.push_back({target(), nullptr}); while (at(Tok::Comma) && (next(), true));
+      expect_eol("a declaration");
+    } else if (kw == "der" || kw == "output") {
+      next();
+      s.kind = kw == "der" ? Stmt::Kind::Der : Stmt::Kind::Output;
+      s.bindings.push_back(binding());
+      expect_eol(kw == "der" ? "a der equation" : "an output");
+    } else if (kw == "independent") {
+      next();
+      s.kind = Stmt::Kind::Independent;
+      const Token& n = name("the name of the independent variable");
+      ast::Target tg{n.text, nullptr, n.loc};
+      if (!(at(Tok::Ident) && cur().text == "rate"))
+        throw Error(cur().loc, "expected 'rate' after 'independent " + tg.name + "', found " +
+                                   describe(cur()));
+      next();
+      s.bindings.push_back({std::move(tg), expr()});
+      expect_eol("the rate");
+    } else if (kw == "def") {
+      next();
+      s.kind = Stmt::Kind::Def;
+      const Token& n = name("a function name");
+      ast::Target tg{n.text, nullptr, n.loc};
+      expect(Tok::LParen, "'(' after the function name");
+      if (!at(Tok::RParen)) {
+        do {
+          const Token& p = name("a parameter name");
+          s.params.push_back({p.text, nullptr, p.loc});
+        } while (at(Tok::Comma) && (next(), true));
+      }
+      expect(Tok::RParen, "')' or ',' in the parameter list");
+      expect(Tok::Assign, "'=' after the parameter list");
+      s.bindings.push_back({std::move(tg), expr()});
+      expect_eol("a function definition");
+    } else if (kw == "for") {
+      next();
+      s.kind = Stmt::Kind::For;
+      const Token& v = name("a loop variable");
+      s.bindings.push_back({{v.text, nullptr, v.loc}, nullptr});
+      if (!(at(Tok::Ident) && cur().text == "in"))
+        throw Error(cur().loc, "expected 'in' after the loop variable, found " + describe(cur()));
+      next();
+      s.lo = expr();
+      expect(Tok::DotDot, "'..' in the loop range (for i in 0..n-1)");
+      s.hi = expr();
+      expect_eol("the loop range");
+      DepthGuard guard(ctx_, s.loc);
+      if (!stmts(s.body, &s.loc)) throw Error(s.loc, "'for' loop has no matching 'end'");
+    } else if (kw == "model") {
+      throw Error(t.loc, "'model' inside a block: is an 'end' missing?");
+    } else if (kw == "ocp" || kw == "mhe") {
+      throw Error(t.loc, "'" + kw + "' inside a block: is an 'end' missing?");
+    } else {
+      throw Error(t.loc, "expected a statement (const, state, control, param, let, der, output, "
+                         "independent, def, for or include), found '" + kw + "'");
+    }
+    return s;
+  }
+
+  ast::Target target() {
+    const Token& n = name("a name");
+    ast::Target t{n.text, nullptr, n.loc};
+    if (at(Tok::LBracket)) {
+      next();
+      t.index = expr();
+      expect(Tok::RBracket, "']'");
+    }
+    return t;
+  }
+
+  ast::Binding binding() {
+    ast::Binding b{target(), nullptr};
+    expect(Tok::Assign, "'=' after '" + b.target.name + "'");
+    b.value = expr();
+    return b;
+  }
+
+  // --- expressions ---------------------------------------------------------------------
+  static ExprPtr make(Expr::Kind k, const SourceLoc& loc) {
+    auto e = std::make_unique<Expr>();
+    e->kind = k;
+    e->loc = loc;
+    return e;
+  }
+  static ExprPtr binary(char op, const SourceLoc& loc, ExprPtr a, ExprPtr b) {
+    ExprPtr e = make(Expr::Kind::Binary, loc);
+    e->op = op;
+    e->args.push_back(std::move(a));
+    e->args.push_back(std::move(b));
+    return e;
+  }
+
+  // expr := term { (+|-) term }
+  ExprPtr expr() {
+    DepthGuard guard(ctx_, cur().loc);
+    ExprPtr e = term();
+    while (at(Tok::Plus) || at(Tok::Minus)) {
+      const Token& op = next();
+      e = binary(op.text[0], op.loc, std::move(e), term());
+    }
+    return e;
+  }
+
+  // term := unary { (*|/) unary }
+  ExprPtr term() {
+    ExprPtr e = unary();
+    while (at(Tok::Star) || at(Tok::Slash)) {
+      const Token& op = next();
+      e = binary(op.text[0], op.loc, std::move(e), unary());
+    }
+    return e;
+  }
+
+  // unary := (-|+) unary | power. Unary minus binds looser than ^: -x^2 = -(x^2).
+  ExprPtr unary() {
+    if (at(Tok::Minus) || at(Tok::Plus)) {
+      const Token& op = next();
+      DepthGuard guard(ctx_, op.loc);
+      ExprPtr a = unary();
+      if (op.kind == Tok::Plus) return a;
+      ExprPtr e = make(Expr::Kind::Neg, op.loc);
+      e->args.push_back(std::move(a));
+      return e;
+    }
+    return power();
+  }
+
+  // power := primary [ ^ unary ]: right associative, and the exponent may be negated
+  // (x^-2).
+  ExprPtr power() {
+    ExprPtr base = primary();
+    if (!at(Tok::Caret)) return base;
+    const Token& op = next();
+    DepthGuard guard(ctx_, op.loc);
+    return binary('^', op.loc, std::move(base), unary());
+  }
+
+  ExprPtr primary() {
+    const Token& t = cur();
+    switch (t.kind) {
+      case Tok::Number: {
+        ExprPtr e = make(Expr::Kind::Number, t.loc);
+        e->number = t.number;
+        next();
+        return e;
+      }
+      case Tok::LParen: {
+        next();
+        ExprPtr e = expr();
+        expect(Tok::RParen, "')'");
+        return e;
+      }
+      case Tok::LBracket: {
+        ExprPtr e = make(Expr::Kind::Vector, t.loc);
+        next();
+        if (at(Tok::RBracket)) throw Error(cur().loc, "empty vector literal: a vector has at least one element");
+        do e->args.push_back(expr()); while (at(Tok::Comma) && (next(), true));
+        expect(Tok::RBracket, "']' or ',' in the vector literal");
+        return e;
+      }
+      case Tok::Ident: {
+        if (is_keyword(t.text))
+          throw Error(t.loc, "unexpected keyword '" + t.text + "' in an expression");
+        next();
+        if (at(Tok::LParen)) {
+          ExprPtr e = make(Expr::Kind::Call, t.loc);
+          e->name = t.text;
+          next();
+          if (!at(Tok::RParen))
+            do e->args.push_back(expr()); while (at(Tok::Comma) && (next(), true));
+          expect(Tok::RParen, "')' or ',' in the argument list of " + t.text + "()");
+          return e;
+        }
+        if (at(Tok::LBracket)) {
+          ExprPtr e = make(Expr::Kind::Index, t.loc);
+          e->name = t.text;
+          next();
+          e->args.push_back(expr());
+          expect(Tok::RBracket, "']' after the index");
+          return e;
+        }
+        ExprPtr e = make(Expr::Kind::Name, t.loc);
+        e->name = t.text;
+        return e;
+      }
+      default:
+        throw Error(t.loc, "expected an expression, found " + describe(t));
+    }
+  }
+
+  Context& ctx_;
+  std::vector<Token> toks_;
+  const SourceFile& file_;
+  std::size_t pos_ = 0;
+};
+
+}  // namespace
+
+ast::File parse_source(SourceSet& sources, const SourceFile& file) {
+  Context ctx{sources, 0, {canonical(file.path)}};
+  ast::File out;
+  Parser(ctx, file).top_level(out);
+  return out;
+}
+
+}  // namespace rtigen::dsl

@@ -1,0 +1,3 @@
+rtigen_add_gtest(test_dsl LABEL unit
+  SOURCES test_dsl_errors.cpp test_dsl_models.cpp test_dsl_limits.cpp dsl_test_util.cpp
+  LIBS rtigen_core)
