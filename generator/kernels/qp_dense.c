@@ -63,6 +63,8 @@ rti_int rti_qp_init(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
     return RTI_QP_SOLVED;
 }
 
+static void rti_qp_reset_j(rti_qp_workspace *w);
+
 void rti_qp_cold_start(rti_qp_workspace *w)
 {
     rti_int i;
@@ -71,6 +73,9 @@ void rti_qp_cold_start(rti_qp_workspace *w)
     }
     w->nact = 0;
     w->have_z = 0;
+    if (w->factored) {
+        rti_qp_reset_j(w); /* fresh J = L^-T: no rotation round-off carried over */
+    }
 }
 
 /* d = J' n_c for constraint c on side s (normal s e_c or s A_c) */
@@ -95,6 +100,18 @@ static void rti_qp_jt_normal(const rti_qp_workspace *w, rti_int c, rti_int s, rt
     }
 }
 
+/* sqrt(a^2 + b^2) without underflow or overflow */
+static rti_real rti_qp_hypot(rti_real a, rti_real b)
+{
+    rti_real s = rti_fmax(rti_fabs(a), rti_fabs(b));
+    if (s == 0) {
+        return 0;
+    }
+    a /= s;
+    b /= s;
+    return s * sqrt(a * a + b * b);
+}
+
 /* append constraint (c, s) with multiplier mu; d = J' n_c. Givens rotations zero
  * d[q+1..n-1] and rotate the columns of J alike; R gains column q = d[0..q]. */
 static void rti_qp_add_factor(rti_qp_workspace *w, rti_int c, rti_int s, rti_real mu,
@@ -109,7 +126,7 @@ static void rti_qp_add_factor(rti_qp_workspace *w, rti_int c, rti_int s, rti_rea
         if (ss == 0) {
             continue;
         }
-        h = sqrt(cc * cc + ss * ss);
+        h = rti_qp_hypot(cc, ss);
         d[j] = 0;
         cc /= h;
         ss /= h;
@@ -164,7 +181,7 @@ static void rti_qp_drop_factor(rti_qp_workspace *w, rti_int k)
         if (ss == 0) {
             continue;
         }
-        h = sqrt(cc * cc + ss * ss);
+        h = rti_qp_hypot(cc, ss);
         cc /= h;
         ss /= h;
         R[j + 1 + j * n] = 0;
@@ -408,7 +425,7 @@ static rti_int rti_qp_inner(rti_qp_workspace *w, const rti_real *g, const rti_re
                 nrm2 += d[k] * d[k];
             }
             dd += nrm2;
-            dep = nrm2 <= st->tol_dep * st->tol_dep * dd;
+            dep = q >= n || nrm2 <= st->tol_dep * st->tol_dep * dd;
             rti_qp_rsolve(w, d, r);
             t1 = RTI_INF;
             kb = -1;
@@ -460,12 +477,12 @@ static rti_int rti_qp_inner(rti_qp_workspace *w, const rti_real *g, const rti_re
                 rti_qp_add_factor(w, p, sp, up, d);
                 break;
             }
+            if (kb < 0) {
+                return RTI_QP_NUMERICAL; /* NaN step: lost accuracy */
+            }
             rti_qp_drop_factor(w, kb);
             if (!dep && p >= n) {
                 rti_qp_row_values(w);
-            }
-            if (!dep && p < n) {
-                /* only z[p] is read for a bound */
             }
         }
         if (!rti_is_finite(w->z[0])) {
@@ -506,11 +523,31 @@ static rti_int rti_qp_cholesky(rti_int n, const rti_real *H, rti_real eps, rti_r
     return 0;
 }
 
+/* J = L^-T, column-major: column j solves L' x = e_j */
+static void rti_qp_reset_j(rti_qp_workspace *w)
+{
+    rti_int n = w->n, i, j, k;
+    const rti_real *L = w->L;
+    rti_real *J = w->J, t;
+    for (j = 0; j < n; ++j) {
+        for (i = n - 1; i > j; --i) {
+            J[i + j * n] = 0;
+        }
+        for (i = j; i >= 0; --i) {
+            t = i == j ? 1 : 0;
+            for (k = i + 1; k <= j; ++k) {
+                t -= L[k * n + i] * J[k + j * n];
+            }
+            J[i + j * n] = t / L[i * n + i];
+        }
+    }
+}
+
 rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A)
 {
     rti_int n = w->n, m = w->m, i, j, k, q, c, s;
     rti_real hmax, t, nrm2, dd;
-    rti_real *L = w->L, *J = w->J;
+    rti_real *L = w->L;
     const rti_qp_settings *st = &w->settings;
     if (rti_qp_check_finite(n * n, H) != RTI_QP_SOLVED ||
         (m > 0 && rti_qp_check_finite(m * n, A) != RTI_QP_SOLVED)) {
@@ -526,24 +563,18 @@ rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A)
         if (st->prox == 0 || w->eps > 0) {
             return RTI_QP_NOT_POSDEF;
         }
+        /* singular (or slightly indefinite by rounding): proximal weight, raised
+         * a hundredfold at a time until H + eps I factors */
         w->eps = st->eps_prox * rti_fmax(1, hmax);
-        if (rti_qp_cholesky(n, H, w->eps, 0, L)) {
-            return RTI_QP_NOT_POSDEF;
-        }
-    }
-    /* J = L^-T, column-major: column j solves L' x = e_j */
-    for (j = 0; j < n; ++j) {
-        for (i = n - 1; i > j; --i) {
-            J[i + j * n] = 0;
-        }
-        for (i = j; i >= 0; --i) {
-            t = i == j ? 1 : 0;
-            for (k = i + 1; k <= j; ++k) {
-                t -= L[k * n + i] * J[k + j * n];
+        for (k = 0; rti_qp_cholesky(n, H, w->eps, 0, L); ++k) {
+            if (k == 3) {
+                w->eps = 0;
+                return RTI_QP_NOT_POSDEF;
             }
-            J[i + j * n] = t / L[i * n + i];
+            w->eps *= 100;
         }
     }
+    rti_qp_reset_j(w);
     w->H = H;
     w->A = A;
     for (i = 0; i < m; ++i) {

@@ -1,0 +1,87 @@
+// rtigen-qp end to end: exit 0 solved, 1 not solved (infeasible), 2 malformed/unreadable.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "mm_reader.hpp"
+
+namespace {
+
+std::string tmp(const std::string& name) { return std::string(RTIGEN_BINARY_DIR) + "/qp_cli_" + name; }
+
+void write(const std::string& path, const std::string& text) {
+  std::ofstream(path) << text;
+}
+
+int run(const std::string& file, std::string* out, std::string* err) {
+  std::string cmd = std::string(RTIGEN_QP_EXE) + " " + file + " > " + tmp("out.txt") + " 2> " + tmp("err.txt");
+  int rc = std::system(cmd.c_str());
+  std::ifstream o(tmp("out.txt")), e(tmp("err.txt"));
+  std::stringstream so, se;
+  so << o.rdbuf();
+  se << e.rdbuf();
+  *out = so.str();
+  *err = se.str();
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+const char* kHs21 =
+    "name HS21\nn 2\nm 1\nobjective_constant -100\noptimal_cost -9.9960000e+01\n"
+    "P\n0.02 0\n0 2\nq\n0 0\nA\n10 -1\nl\n10\nu\ninf\nlb\n2 -50\nub\n50 50\n";
+
+TEST(RtigenQpCli, SolvedExitsZero) {
+  write(tmp("hs21.qp"), kHs21);
+  std::string out, err;
+  EXPECT_EQ(run(tmp("hs21.qp"), &out, &err), 0) << err;
+  EXPECT_NE(out.find("\"status\":\"solved\""), std::string::npos) << out;
+  EXPECT_NE(out.find("\"objective\":-99.96"), std::string::npos) << out;
+  EXPECT_NE(out.find("\"kkt\""), std::string::npos);
+  EXPECT_NE(out.find("\"solver\":\"active_set\""), std::string::npos);
+}
+
+TEST(RtigenQpCli, InfeasibleExitsOne) {
+  // x1 + x2 >= 3 with 0 <= x <= 1
+  write(tmp("infeasible.qp"),
+        "name INF\nn 2\nm 1\nobjective_constant 0\nP\n1 0\n0 1\nq\n0 0\nA\n1 1\nl\n3\nu\ninf\n"
+        "lb\n0 0\nub\n1 1\n");
+  std::string out, err;
+  EXPECT_EQ(run(tmp("infeasible.qp"), &out, &err), 1) << out << err;
+  EXPECT_NE(out.find("\"status\":\"infeasible\""), std::string::npos) << out;
+}
+
+TEST(RtigenQpCli, MalformedExitsTwoWithLine) {
+  std::string bad = kHs21;
+  bad.replace(bad.find("10 -1"), 5, "10 x1");  // line 11
+  write(tmp("bad.qp"), bad);
+  std::string out, err;
+  EXPECT_EQ(run(tmp("bad.qp"), &out, &err), 2);
+  EXPECT_NE(err.find("bad.qp:11:"), std::string::npos) << err;
+
+  std::string shortrow = kHs21;
+  shortrow.replace(shortrow.find("0 2\n"), 4, "0\n");  // line 8: one number in a row of P
+  write(tmp("short.qp"), shortrow);
+  EXPECT_EQ(run(tmp("short.qp"), &out, &err), 2);
+  EXPECT_NE(err.find("short.qp:8:"), std::string::npos) << err;
+
+  write(tmp("trunc.qp"), std::string(kHs21).substr(0, 60));
+  EXPECT_EQ(run(tmp("trunc.qp"), &out, &err), 2);
+  EXPECT_FALSE(err.empty());
+
+  write(tmp("empty.qp"), "");
+  EXPECT_EQ(run(tmp("empty.qp"), &out, &err), 2);
+
+  EXPECT_EQ(run(tmp("does_not_exist.qp"), &out, &err), 2);
+  EXPECT_NE(err.find("cannot open"), std::string::npos) << err;
+}
+
+TEST(MarosMeszarosReader, RejectsGarbageWithoutThrowingOther) {
+  const char* cases[] = {"n -1\nm 0\n", "n 2\nm 1\nP\n1 0\n0 1\nP\n", "n 2\nm 0\nP\n1 nan\n0 1\n",
+                         "n 1e9\nm 1\nP\n", "name x\nn 2\nm 0\nq\n1 2\n", "\xff\xfe\x00garbage"};
+  for (const char* c : cases) EXPECT_THROW(rtigen::qp::parse_maros_meszaros(c), rtigen::qp::ParseError) << c;
+}
+
+}  // namespace
