@@ -103,7 +103,11 @@ static void rti_qp_jt_normal(const rti_qp_workspace *w, rti_int c, rti_int s, rt
 /* sqrt(a^2 + b^2) without underflow or overflow */
 static rti_real rti_qp_hypot(rti_real a, rti_real b)
 {
-    rti_real s = rti_fmax(rti_fabs(a), rti_fabs(b));
+    rti_real s = sqrt(a * a + b * b);
+    if (s > 1e-150 || s == 0) {
+        return s; /* no underflow */
+    }
+    s = rti_fmax(rti_fabs(a), rti_fabs(b));
     if (s == 0) {
         return 0;
     }
@@ -448,6 +452,10 @@ static rti_int rti_qp_inner(rti_qp_workspace *w, const rti_real *g, const rti_re
             t2 = dep ? RTI_INF : -sv / nrm2;
             if (t2 < 0) {
                 t2 = 0;
+            }
+            if (!(t2 < RTI_INF)) {
+                dep = 1; /* step overflows: numerically dependent */
+                t2 = RTI_INF;
             }
             if (kb < 0 && dep) {
                 return RTI_QP_PRIMAL_INFEASIBLE;

@@ -55,11 +55,11 @@ TEST(RtigenQpCli, InfeasibleExitsOne) {
 
 TEST(RtigenQpCli, MalformedExitsTwoWithLine) {
   std::string bad = kHs21;
-  bad.replace(bad.find("10 -1"), 5, "10 x1");  // line 11
+  bad.replace(bad.find("10 -1"), 5, "10 x1");  // line 12
   write(tmp("bad.qp"), bad);
   std::string out, err;
   EXPECT_EQ(run(tmp("bad.qp"), &out, &err), 2);
-  EXPECT_NE(err.find("bad.qp:11:"), std::string::npos) << err;
+  EXPECT_NE(err.find("bad.qp:12:"), std::string::npos) << err;
 
   std::string shortrow = kHs21;
   shortrow.replace(shortrow.find("0 2\n"), 4, "0\n");  // line 8: one number in a row of P
