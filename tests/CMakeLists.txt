@@ -18,7 +18,13 @@ endfunction()
 # One folder per pipeline stage; each has its own CMakeLists.txt.
 file(GLOB children LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/*")
 list(SORT children)
+# RTIGEN_TEST_FOLDERS (a list of folder names) restricts the build to some stages.
+set(RTIGEN_TEST_FOLDERS "" CACHE STRING "only these tests/ folders (empty: all)")
 foreach(child ${children})
+  get_filename_component(folder "${child}" NAME)
+  if(RTIGEN_TEST_FOLDERS AND NOT folder IN_LIST RTIGEN_TEST_FOLDERS)
+    continue()
+  endif()
   if(IS_DIRECTORY "${child}" AND EXISTS "${child}/CMakeLists.txt")
     add_subdirectory("${child}")
   endif()

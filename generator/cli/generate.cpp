@@ -8,6 +8,7 @@
 
 #include "dsl/frontend.hpp"
 #include "emit/model_emitter.hpp"
+#include "emit/solver_emitter.hpp"
 #include "kernels/kernel_registry.hpp"
 
 namespace rtigen::cli {
@@ -63,6 +64,12 @@ int generate(const Options& opt, std::ostream& out, std::ostream& err) {
     jm["functions"] = functions_json(unit.functions);
     report["models"].push_back(jm);
   }
+  report["solvers"] = nlohmann::json::array();
+  for (const ocp::Problem& P : program.problems) {
+    emit::SolverUnit unit = emit::solver_unit(P);
+    files.insert(files.end(), unit.files.begin(), unit.files.end());
+    report["solvers"].push_back(unit.report);
+  }
   // Top-level dimensions of the first model, the figures most users look for.
   const model::Model& first = program.models.front();
   report["nx"] = first.nx();
@@ -88,6 +95,11 @@ int generate(const Options& opt, std::ostream& out, std::ostream& err) {
       for (const auto& f : jm["functions"])
         out << "    " << f["name"].get<std::string>() << ": " << f["ops"] << " ops\n";
     }
+    for (const auto& js : report["solvers"])
+      out << "  solver " << js["name"].get<std::string>() << " (" << js["kind"].get<std::string>()
+          << "): N=" << js["N"] << ", QP " << js["qp_variables"] << " variables x " << js["qp_rows"]
+          << " rows, integrator " << js["integrator"].get<std::string>() << " x" << js["integrator_steps"]
+          << "\n";
   }
   return 0;
 }

@@ -6,6 +6,7 @@ target_sources(rtigen_core PRIVATE
   elaborate.cpp
   frontend.cpp
   lexer.cpp
+  ocp_elaborate.cpp
   parser.cpp
   source.cpp
   ../model/model.cpp)

@@ -53,14 +53,28 @@ struct Stmt {
   std::vector<Stmt> body;         // For
 };
 
-// A top-level block. Ocp and Mhe are parsed into the same shape when their issue lands;
-// `of` names the model they refer to.
+// One statement of an ocp/mhe block: a keyword, then words (identifiers of a fixed
+// list, see ocp_words in parser.cpp) and expressions, in the order written. The
+// meaning of the sequence is the OCP elaborator's business (ocp_elaborate.cpp).
+struct OcpItem {
+  std::string word;  // non-empty: a word
+  ExprPtr expr;      // otherwise: an expression
+  SourceLoc loc;
+};
+struct OcpStmt {
+  std::string keyword;
+  SourceLoc loc;
+  std::vector<OcpItem> items;
+};
+
+// A top-level block; `of` names the model an ocp/mhe block refers to.
 struct Block {
   enum class Kind { Model, Ocp, Mhe };
   Kind kind = Kind::Model;
   std::string name, of;
-  SourceLoc loc, name_loc;
-  std::vector<Stmt> stmts;
+  SourceLoc loc, name_loc, of_loc;
+  std::vector<Stmt> stmts;          // Model
+  std::vector<OcpStmt> ocp_stmts;   // Ocp, Mhe
 };
 
 struct File {

@@ -7,6 +7,7 @@
 #include <cstdlib>
 
 #include "dsl/elaborate.hpp"
+#include "dsl/ocp_elaborate.hpp"
 #include "dsl/parser.hpp"
 #include "dsl/source.hpp"
 
@@ -21,6 +22,7 @@ Program run(Load load, const std::string& name, const std::map<std::string, doub
     ast::File file = parse_source(sources, f);
     Program p;
     p.models = elaborate(file, name, overrides);
+    p.problems = elaborate_problems(file, p.models);
     return p;
   } catch (Error& e) {
     sources.attach_line(e);

@@ -14,12 +14,20 @@
 
 #include "dsl/error.hpp"
 #include "model/model.hpp"
+#include "ocp/ocp.hpp"
 
 namespace rtigen::dsl {
 
 // Everything a file defines. OCP and MHE blocks join as new members in their issue.
+// Not copyable: the problems point into `models` (moving keeps those addresses).
 struct Program {
+  Program() = default;
+  Program(const Program&) = delete;
+  Program& operator=(const Program&) = delete;
+  Program(Program&&) = default;
+  Program& operator=(Program&&) = default;
   std::vector<model::Model> models;  // in file order, names unique
+  std::vector<ocp::Problem> problems;  // ocp (and mhe) blocks, in file order
   const model::Model* find_model(const std::string& name) const;
 };
 

@@ -66,10 +66,7 @@ class Parser {
       if (is_kw("model")) out.blocks.push_back(model_block());
       else if (is_kw("include")) include([&](Parser& p) { p.top_level(out); });
       else if (is_kw("ocp") || is_kw("mhe"))
-        // The OCP/MHE issue adds these as new Block kinds; until then say so plainly
-        // instead of silently generating a solver without the user's problem.
-        throw Error(t.loc, "'" + t.text + "' blocks are not supported yet; this version "
-                           "reads model blocks only");
+        out.blocks.push_back(ocp_block());
       else if (t.kind == Tok::Ident && !is_keyword(t.text))
         throw Error(t.loc, "expected 'model' at the top level, found '" + t.text +
                                "' (statements belong inside a model ... end block)");
@@ -119,6 +116,61 @@ class Parser {
     if (!stmts(b.stmts, &b.loc))
       throw Error(b.loc, "model '" + b.name + "' has no matching 'end'");
     return b;
+  }
+
+  // `ocp NAME of MODEL` / `mhe NAME of MODEL`, then statements of words and
+  // expressions until `end`.
+  ast::Block ocp_block() {
+    ast::Block b;
+    const Token& kw = next();
+    b.kind = kw.text == "ocp" ? ast::Block::Kind::Ocp : ast::Block::Kind::Mhe;
+    b.loc = kw.loc;
+    const Token& n = name("a problem name");
+    b.name = n.text;
+    b.name_loc = n.loc;
+    if (!(at(Tok::Ident) && cur().text == "of"))
+      throw Error(cur().loc, "expected 'of MODEL' after the " + kw.text + " name, found " +
+                                 describe(cur()));
+    next();
+    const Token& m = expect(Tok::Ident, "the name of a model");
+    b.of = m.text;
+    b.of_loc = m.loc;
+    expect_eol("the model name");
+    for (;;) {
+      skip_newlines();
+      if (at(Tok::Eof))
+        throw Error(b.loc, kw.text + " '" + b.name + "' has no matching 'end'");
+      if (is_kw("end")) {
+        next();
+        expect_eol("'end'");
+        return b;
+      }
+      const Token& k = expect(Tok::Ident, "an " + kw.text + " statement");
+      ast::OcpStmt st;
+      st.keyword = k.text;
+      st.loc = k.loc;
+      while (!at(Tok::Newline) && !at(Tok::Eof)) {
+        ast::OcpItem item;
+        item.loc = cur().loc;
+        if (at(Tok::Ident) && is_ocp_word(cur().text)) {
+          item.word = next().text;
+        } else {
+          item.expr = expr();
+        }
+        st.items.push_back(std::move(item));
+      }
+      b.ocp_stmts.push_back(std::move(st));
+    }
+  }
+
+  // Words of ocp/mhe statements; anything else is parsed as an expression.
+  static bool is_ocp_word(const std::string& w) {
+    static const char* const words[] = {"intervals", "over", "steps", "newton", "weight", "at",
+                                        "soft", "l1", "l2", "backoff", "in", "lsq", "sigma",
+                                        "prior", "process", "rho", "ref", "linear"};
+    for (const char* x : words)
+      if (w == x) return true;
+    return false;
   }
 
   // Statements until `end` (returns true, `end` consumed) or end of file (returns

@@ -70,7 +70,7 @@ void emit_pair(const model::Model& m, const std::string& prefix, bool is_static,
   const char* blocks[3] = {"x", "u", "p"};
   const int offs[3] = {0, m.nx(), m.nx() + m.nu()};
   const int sizes[3] = {m.nx(), m.nu(), m.np()};
-  for (int b = 0; b < 3; ++b) {
+  for (int b = 0; b < 3 && !is_static; ++b) {  // embedded units have no use for them
     if (sizes[b] == 0 || rows == 0) continue;
     std::vector<int> colptr(1, 0), rowind;
     for (int j = offs[b]; j < offs[b] + sizes[b]; ++j) {

@@ -1,1 +1,2 @@
-# sources of the ocp stage: added as they are written
+# The OCP / MHE layer: generation-time computations on a problem (Riccati weight).
+target_sources(rtigen_core PRIVATE riccati.cpp)

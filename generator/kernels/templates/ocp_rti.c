@@ -1,7 +1,7 @@
 /* Real-time iteration for a least-squares OCP: multiple shooting, Gauss-Newton, full
  * condensing in O(N^2), a dense warm-started QP. Template: the generated unit defines
  * the sizes and these functions before this text:
- *   rti_int rti_shoot(rti_solver *s, rti_int k)     interval k: xend, A, B
+ *   rti_int rti_shoot_all(rti_solver *s)            all intervals: xend, A, B (0: ok)
  *   void rti_stage_res(x, u, p, r, drdx, drdu)       stage residual (NY) and Jacobians
  *   void rti_term_res(x, p, r, drdx)                 terminal residual (NYN)
  *   void rti_path(x, u, p, h, dhdx, dhdu)            path constraints (NH), if any
@@ -258,12 +258,11 @@ const rti_real *rti_get_control(const rti_solver *s, rti_int stage)
   return s->u + (stage < 0 ? 0 : stage >= RTI_N ? RTI_N - 1 : stage) * RTI_NV;
 }
 
-/* Everything of one stage that does not need the other stages: the interval's
- * integration and sensitivities, the Gauss-Newton blocks and the constraint
- * linearisation. Stages run in parallel. */
+/* Everything of one stage that does not need the other stages, after the integration:
+ * the Gauss-Newton blocks and the constraint linearisation. Stages run in parallel. */
 static rti_int rti_prepare_stage(rti_solver *s, rti_int k)
 {
-  rti_int i, j, status;
+  rti_int i, j;
   const rti_real *x = s->x + k * RTI_NX, *u = s->u + k * RTI_NV, *p = s->p + k * RTI_NPP;
   rti_real *res = s->res + k * (RTI_NY > RTI_NYN ? RTI_NY : RTI_NYN);
   rti_real *Jx = s->Jx + k * RTI_NY * RTI_NX, *Ju = s->Ju + k * RTI_NY * RTI_NU;
@@ -271,8 +270,6 @@ static rti_int rti_prepare_stage(rti_solver *s, rti_int k)
   rti_real *R = s->R + k * RTI_NU * RTI_NU, *q = s->q + k * RTI_NX, *r = s->r + k * RTI_NU;
   rti_real WJx[RTI_NY * RTI_NX], WJu[RTI_NY * RTI_NU];
 
-  status = rti_shoot(s, k);
-  if (status != 0) return status;
   rti_stage_res(x, u, p, res, Jx, Ju);
   for (i = 0; i < RTI_NY; ++i) res[i] -= s->yref[k * RTI_NY + i];
   /* Q = Jx' W Jx, S = Jx' W Ju, R = Ju' W Ju, q = Jx' W res, r = Ju' W res */
@@ -512,6 +509,7 @@ rti_int rti_prepare(rti_solver *s)
 {
   rti_int k, failed = 0, i;
   s->prepared = 0;
+  if (rti_shoot_all(s) != 0) return s->status = RTI_INTEGRATOR_FAILED;
 #ifdef _OPENMP
 #pragma omp parallel for num_threads(s->threads) schedule(static) reduction(| : failed)
 #endif

@@ -1,0 +1,15 @@
+#pragma once
+// Elaboration of ocp (and, in its issue, mhe) blocks: statements of words and
+// expressions into rtigen::ocp::Problem, against the already elaborated models.
+#include <vector>
+
+#include "dsl/ast.hpp"
+#include "ocp/ocp.hpp"
+
+namespace rtigen::dsl {
+
+// The problems point into `models`, which must outlive them and not move.
+std::vector<ocp::Problem> elaborate_problems(const ast::File& file,
+                                             const std::vector<model::Model>& models);
+
+}  // namespace rtigen::dsl

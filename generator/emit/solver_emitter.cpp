@@ -1,0 +1,414 @@
+#include "emit/solver_emitter.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <sstream>
+
+#include "dsl/error.hpp"
+#include "emit/c_number.hpp"
+#include "emit/integrator_emitter.hpp"
+#include "emit/kernel_text.hpp"
+#include "kernels/kernel_registry.hpp"
+#include "ocp/riccati.hpp"
+#include "symbolic/derivative.hpp"
+
+namespace rtigen::emit {
+
+namespace {
+
+using sym::Expr;
+
+std::string upper(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::string real_array(const std::string& type, const std::string& name,
+                       const std::vector<double>& v) {
+  std::ostringstream s;
+  s << "static const " << type << " " << name << "[" << std::max<size_t>(v.size(), 1) << "] = {";
+  if (v.empty()) s << "0";
+  for (size_t k = 0; k < v.size(); ++k) {
+    double x = v[k];
+    s << (k ? ", " : "") << (x >= 1e300 ? "RTI_INF" : x <= -1e300 ? "(-RTI_INF)" : c_number(x));
+  }
+  s << "};\n";
+  return s.str();
+}
+
+std::string int_array(const std::string& type, const std::string& name, const std::vector<int>& v) {
+  std::ostringstream s;
+  s << "static const " << type << " " << name << "[" << std::max<size_t>(v.size(), 1) << "] = {";
+  if (v.empty()) s << "0";
+  for (size_t k = 0; k < v.size(); ++k) s << (k ? ", " : "") << v[k];
+  s << "};\n";
+  return s.str();
+}
+
+bool depends_on_any(const sym::Graph& g, const std::vector<Expr>& f, const std::vector<Expr>& vars) {
+  if (vars.empty() || f.empty()) return false;
+  return sym::dependency_pattern(g, f, vars).nnz() > 0;
+}
+
+// Which variable index a Var node is, among a list of Var nodes (-1: none).
+int index_in(const std::vector<Expr>& vars, Expr e) {
+  for (size_t k = 0; k < vars.size(); ++k)
+    if (vars[k] == e) return static_cast<int>(k);
+  return -1;
+}
+
+std::vector<double> full_weight(const ocp::LeastSquares& ls) {
+  const size_t n = ls.residual.size();
+  std::vector<double> W(n * n, 0.0);
+  if (ls.kind == ocp::WeightKind::Diagonal)
+    for (size_t i = 0; i < n; ++i) W[i + n * i] = ls.weight.at(i);
+  else
+    W = ls.weight;
+  return W;
+}
+
+struct Classified {
+  std::vector<double> lbu, ubu;          // per model control
+  std::vector<const ocp::Constraint*> path;      // stage rows
+  std::vector<const ocp::Constraint*> terminal;  // hard, state-only: also at N
+};
+
+Classified classify(const ocp::Problem& P) {
+  const model::Model& m = *P.model;
+  const sym::Graph& g = *m.graph;
+  const auto u = m.u_vars(), x = m.x_vars();
+  Classified c;
+  c.lbu.assign(m.nu(), -1e300);
+  c.ubu.assign(m.nu(), 1e300);
+  for (const ocp::Constraint& k : P.constraints) {
+    int iu = index_in(u, k.expr);
+    if (iu >= 0 && !k.soft) {
+      c.lbu[iu] = std::max(c.lbu[iu], k.lo);
+      c.ubu[iu] = std::min(c.ubu[iu], k.hi);
+      if (c.lbu[iu] > c.ubu[iu])
+        throw dsl::Error(k.loc, "the bounds of control " + m.controls[iu].name + " admit no value");
+      continue;
+    }
+    if (!g.depends_on_variables(k.expr))
+      throw dsl::Error(k.loc, "this constraint does not depend on any state or control");
+    c.path.push_back(&k);
+    if (!k.soft && !depends_on_any(g, {k.expr}, u)) c.terminal.push_back(&k);
+  }
+  return c;
+}
+
+}  // namespace
+
+SolverUnit solver_unit(const ocp::Problem& P) {
+  const model::Model& m = *P.model;
+  sym::Graph& g = *m.graph;
+  const std::string p = P.name, PU = upper(p), real = p + "_real", ity = p + "_int";
+  const auto x = m.x_vars(), u = m.u_vars(), pv = m.p_vars();
+  const int nx = m.nx(), nu = m.nu(), np = m.np();
+
+  if (P.N < 1) throw dsl::Error(P.loc, "the horizon needs at least one interval");
+  if (P.stage.residual.empty()) throw dsl::Error(P.loc, "the problem has no stage residual");
+  const int ny = static_cast<int>(P.stage.residual.size());
+  const int nyn = P.terminal ? static_cast<int>(P.terminal->residual.size()) : 0;
+  if (P.terminal && depends_on_any(g, P.terminal->residual, u))
+    throw dsl::Error(P.terminal->loc, "the terminal residual must not depend on the controls");
+
+  Classified cl = classify(P);
+  const int nh = static_cast<int>(cl.path.size()), nhn = static_cast<int>(cl.terminal.size());
+  int ns = 0;
+  std::vector<int> slack(std::max(nh, 1), -1), uses_u(std::max(nh, 1), 0);
+  std::vector<double> l1(std::max(nh, 1), 0.0), l2(std::max(nh, 1), 0.0), backoff(std::max(nh, 1), 0.0);
+  std::vector<double> lbh, ubh, lbhN, ubhN;
+  int nrow = 0;
+  for (int i = 0; i < nh; ++i) {
+    const ocp::Constraint& k = *cl.path[i];
+    if (k.soft) {
+      slack[i] = ns++;
+      l1[i] = k.l1;
+      l2[i] = k.l2;
+      backoff[i] = k.backoff;
+      nrow += 2;
+    } else {
+      ++nrow;
+    }
+    uses_u[i] = depends_on_any(g, {k.expr}, u) ? 1 : 0;
+    lbh.push_back(k.lo);
+    ubh.push_back(k.hi);
+  }
+  for (const ocp::Constraint* k : cl.terminal) {
+    lbhN.push_back(k->lo);
+    ubhN.push_back(k->hi);
+  }
+  const int nv = nu + ns;
+
+  // Linear cost: constant gradient over the controls.
+  std::vector<double> lin(std::max(nv, 1), 0.0);
+  for (const ocp::LinearCost& lc : P.linear_costs) {
+    if (depends_on_any(g, {lc.expr}, x))
+      throw dsl::Error(lc.loc, "a linear cost term must not depend on the states");
+    sym::SparseExprMatrix J = sym::jacobian(g, {lc.expr}, u);
+    for (int j = 0; j < nu; ++j) {
+      Expr d = J.at(0, j, g);
+      if (g.depends_on_variables(d))
+        throw dsl::Error(lc.loc, "this cost term is not linear in the controls");
+      lin[j] += g.value(d);
+    }
+  }
+
+  // Weights; the terminal one may come from the Riccati equation.
+  std::vector<double> W = full_weight(P.stage), WN;
+  nlohmann::json riccati_report;
+  if (P.terminal) {
+    if (P.terminal->kind == ocp::WeightKind::Riccati) {
+      ocp::RiccatiResult rr = ocp::terminal_weight_from_riccati(P);
+      WN = rr.WN;
+      riccati_report = {{"iterations", rr.iterations}, {"residual", rr.residual}};
+    } else {
+      WN = full_weight(*P.terminal);
+    }
+  }
+  std::vector<double> yref = P.stage.yref, yrefN = P.terminal ? P.terminal->yref : std::vector<double>{};
+  yref.resize(ny, 0.0);
+  yrefN.resize(nyn, 0.0);
+  std::vector<double> lbu = cl.lbu, ubu = cl.ubu;
+  for (int i = 0; i < ns; ++i) {
+    lbu.push_back(0.0);
+    ubu.push_back(1e300);
+  }
+
+  // ---- the header ----
+  std::ostringstream h;
+  h << "/* " << p << ".h: real-time iteration NMPC solver '" << p << "' for the model '" << m.name
+    << "', generated by rtigen.\n"
+    << " *\n"
+    << " * minimise over x_0..x_N, u_0..u_{N-1} (N = " << P.N << ", horizon " << c_number(P.horizon)
+    << " in " << (m.independent ? m.independent->name : std::string("t")) << "):\n"
+    << " *   sum_k 1/2 |r(x_k, u_k) - yref_k|^2_W + 1/2 |rN(x_N) - yrefN|^2_WN\n"
+    << " *   + sum_k (l1' s_k + 1/2 s_k' diag(l2) s_k) + linear cost\n"
+    << " * subject to x_0 = x0 (the measured state), x_{k+1} = F(x_k, u_k, p_k) (integrator),\n"
+    << " *   lbu <= u_k <= ubu, lbh - s_k <= h(x_k, u_k) <= ubh + s_k (soft rows), s_k >= 0.\n"
+    << " * One Gauss-Newton step per sample: prepare() before the measurement, feedback(x0).\n"
+    << " * Sizes: nx " << nx << ", nu " << nu << ", np " << np << ", slacks " << ns << ", ny " << ny
+    << ", nyN " << nyn << ", path constraints " << nh << ", terminal constraints " << nhn << ".\n"
+    << " */\n"
+    << "#ifndef " << PU << "_H\n#define " << PU << "_H\n\n";
+  h << unit_preamble(m, p) << "\n";
+  h << "#define " << PU << "_N " << P.N << "\n#define " << PU << "_NS " << ns << "\n#define " << PU
+    << "_NY " << ny << "\n#define " << PU << "_NYN " << nyn << "\n#define " << PU << "_NH " << nh
+    << "\n#define " << PU << "_NHN " << nhn << "\n#define " << PU << "_NROW " << nrow << "\n#define "
+    << PU << "_NROWN " << nhn << "\n#define " << PU << "_LEVENBERG " << c_number(P.levenberg_marquardt)
+    << "\n\n";
+  h << with_prefix(R"(#ifndef RTI_INF
+#ifdef RTI_SINGLE
+#define RTI_INF 3.0e38f
+#define RTI_EPS 1.1920929e-07f
+#else
+#define RTI_INF 1.0e300
+#define RTI_EPS 2.220446049250313e-16
+#endif
+#endif
+#define rti_fmin(a, b) ((a) < (b) ? (a) : (b))
+#define rti_fmax(a, b) ((a) > (b) ? (a) : (b))
+#define rti_fabs(a) ((a) < 0 ? -(a) : (a))
+#define rti_is_finite(x) (((x) - (x)) == 0)
+)", p);
+  h << kernel_text("qp_common.h", p) << kernel_text("qp_dense.h", p) << kernel_text("qp_ipm.h", p);
+
+  IntegratorOptions io;
+  switch (P.integrator.method) {
+    case ocp::IntegratorMethod::GL1: io.method = IntegratorMethod::GaussLegendre1; break;
+    case ocp::IntegratorMethod::GL2: io.method = IntegratorMethod::GaussLegendre2; break;
+    case ocp::IntegratorMethod::Radau3: io.method = IntegratorMethod::RadauIIA3; break;
+    case ocp::IntegratorMethod::RK4: io.method = IntegratorMethod::RK4; break;
+  }
+  io.steps = P.integrator.steps;
+  io.newton = P.integrator.newton;
+  io.interval_length = P.horizon / P.N;
+  io.intervals = P.N;
+  io.openmp = true;
+  IntegratorNaming naming;
+  naming.prefix = naming.model_prefix = p;
+  naming.static_linkage = true;
+  naming.single_interval_api = false;
+  naming.status_string = false;
+  EmittedIntegrator integ = emit_integrator(integrator_dims(m), io, naming);
+  h << integ.types << "\n";
+
+  std::string st(kernels::source("ocp_rti_struct.h"));
+  auto replace = [](std::string& s, const std::string& what, const std::string& by) {
+    for (size_t k = s.find(what); k != std::string::npos; k = s.find(what, k + by.size()))
+      s.replace(k, what.size(), by);
+  };
+  replace(st, "RTI_INTEGRATOR_MEMBERS",
+          "rti_integrator_ms integ;          /* the N intervals' integrator memory */\n"
+          "  rti_real umod[RTI_N * (RTI_NU > 0 ? RTI_NU : 1)]; /* model controls, packed */\n"
+          "  rti_real Psens[RTI_N * RTI_NX * RTI_NPP];         /* d xend / d p (unused) */");
+  h << with_prefix(st, p) << "\n";
+  h << "#ifdef __cplusplus\nextern \"C\" {\n#endif\n";
+  const char* api[] = {
+      "rti_int rti_init(rti_solver *s)",
+      "rti_int rti_prepare(rti_solver *s)",
+      "rti_int rti_feedback(rti_solver *s, const rti_real *x0, rti_real *u0)",
+      "rti_int rti_shift(rti_solver *s)",
+      "rti_int rti_set_reference(rti_solver *s, rti_int stage, const rti_real *yref)",
+      "rti_int rti_set_weight(rti_solver *s, rti_int terminal, const rti_real *W)",
+      "rti_int rti_set_params(rti_solver *s, rti_int stage, const rti_real *p)",
+      "rti_int rti_set_constraint_bounds(rti_solver *s, rti_int stage, const rti_real *lo, const rti_real *hi)",
+      "rti_int rti_set_control_bounds(rti_solver *s, rti_int stage, const rti_real *lo, const rti_real *hi)",
+      "rti_int rti_set_state_guess(rti_solver *s, rti_int stage, const rti_real *x)",
+      "rti_int rti_set_control_guess(rti_solver *s, rti_int stage, const rti_real *u)",
+      "rti_int rti_set_threads(rti_solver *s, rti_int threads)",
+      "const rti_real *rti_get_state(const rti_solver *s, rti_int stage)",
+      "const rti_real *rti_get_control(const rti_solver *s, rti_int stage)",
+      "const char *rti_status_string(rti_int status)"};
+  for (const char* a : api) h << with_prefix(a, p) << ";\n";
+  h << "struct rtigen_solver_interface;\n"
+    << "const struct rtigen_solver_interface *" << p << "_interface(void);\n";
+  h << "#ifdef __cplusplus\n}\n#endif\n\n#endif\n";
+
+  // ---- the C file ----
+  std::ostringstream c;
+  c << "/* " << p << ".c: generated by rtigen; do not edit. */\n#include <math.h>\n#include \"" << p
+    << ".h\"\n\n";
+  EmittedModelFunctions mf = emit_model_functions(m, p, true, false);
+  c << mf.definitions;
+
+  // Residuals and constraints with their Jacobians (dense column-major, zeros skipped).
+  nlohmann::json fn_ops = nlohmann::json::object();
+  auto emit_fn = [&](const std::string& name, const std::string& comment, bool with_u,
+                     const std::vector<Expr>& values) {
+    sym::SparseExprMatrix Jx = sym::jacobian(g, values, x);
+    CFunction f;
+    f.name = p + "_" + name;
+    f.comment = comment;
+    f.is_static = true;
+    f.inputs = {{"x", x}};
+    if (with_u) f.inputs.push_back({"u", u});
+    f.inputs.push_back({"p", pv});
+    f.outputs = {{"r", values, false}, {"drdx", Jx.dense_column_major(g), true}};
+    if (with_u) {
+      sym::SparseExprMatrix Ju = sym::jacobian(g, values, u);
+      f.outputs.push_back({"drdu", Ju.dense_column_major(g), true});
+    }
+    EmittedFunction e = emit_c_function(g, f, real);
+    c << e.code << "\n";
+    fn_ops[f.name] = e.ops.total();
+  };
+  emit_fn("stage_res", "stage residual and its Jacobians", true, P.stage.residual);
+  if (nyn > 0) emit_fn("term_res", "terminal residual and its Jacobian", false, P.terminal->residual);
+  std::vector<Expr> hx, hnx;
+  for (const ocp::Constraint* k : cl.path) hx.push_back(k->expr);
+  for (const ocp::Constraint* k : cl.terminal) hnx.push_back(k->expr);
+  if (nh > 0) emit_fn("path", "path constraints and their Jacobians", true, hx);
+  if (nhn > 0) emit_fn("term_path", "terminal constraints and their Jacobian", false, hnx);
+
+  c << with_prefix(real_array("rti_real", "rti_init_W", W) + real_array("rti_real", "rti_init_WN", WN) +
+                       real_array("rti_real", "rti_init_yref", yref) +
+                       real_array("rti_real", "rti_init_yrefN", yrefN) +
+                       real_array("rti_real", "rti_init_lbu", lbu) +
+                       real_array("rti_real", "rti_init_ubu", ubu) +
+                       real_array("rti_real", "rti_init_lbh", lbh) +
+                       real_array("rti_real", "rti_init_ubh", ubh) +
+                       real_array("rti_real", "rti_init_lbhN", lbhN) +
+                       real_array("rti_real", "rti_init_ubhN", ubhN) +
+                       real_array("rti_real", "rti_soft_l1", l1) +
+                       real_array("rti_real", "rti_soft_l2", l2) +
+                       real_array("rti_real", "rti_backoff", backoff) +
+                       real_array("rti_real", "rti_lin_cost", lin) +
+                       int_array("rti_int", "rti_soft_slack", slack) +
+                       int_array("rti_int", "rti_h_uses_u", uses_u),
+                   p)
+    << "\n";
+  c << kernel_text("qp_common.c", p) << kernel_text("qp_dense.c", p) << kernel_text("qp_ipm.c", p);
+  c << integ.definitions << "\n";
+  c << with_prefix(R"(/* All intervals at once (the integrator runs them in parallel under OpenMP). */
+static rti_int rti_shoot_all(rti_solver *s)
+{
+  rti_int k, i;
+  for (k = 0; k < RTI_N; ++k)
+    for (i = 0; i < RTI_NU; ++i) s->umod[k * RTI_NU + i] = s->u[k * RTI_NV + i];
+  rti_integrator_ms_set_threads(&s->integ, s->threads);
+  return rti_integrate_ms(&s->integ, s->x, s->umod, s->p, s->xend, s->A, s->B, s->Psens);
+}
+)",
+                   p);
+  std::string kern(kernels::source("ocp_rti.c"));
+  replace(kern, "RTI_INTEGRATOR_INIT", "rti_integrator_ms_init(&s->integ);");
+  replace(kern, "RTI_INTEGRATOR_SHIFT", "");
+  {
+    // #include lines of the template are the unit's business.
+    std::istringstream in(kern);
+    std::string line, body;
+    while (std::getline(in, line))
+      if (line.rfind("#include \"", 0) != 0) body += line + "\n";
+    c << "/* ---- kernel ocp_rti.c ---- */\n" << with_prefix(body, p);
+  }
+
+  // ---- the host-side descriptor ----
+  std::ostringstream ic;
+  ic << "/* " << p << "_interface.c: host-side descriptor of the solver '" << p
+     << "' (rtigen_interface.h); generated by rtigen. */\n"
+     << "#include \"rtigen_interface.h\"\n#include \"" << p << ".h\"\n\n"
+     << with_prefix(R"(static void *placement(void *buffer) { return buffer; }
+static int init(void *s) { return rti_init((rti_solver *)s); }
+static int prepare(void *s) { return rti_prepare((rti_solver *)s); }
+static int feedback(void *s, const double *y, const double *u_applied, double *out)
+{
+  (void)u_applied;
+  return rti_feedback((rti_solver *)s, y, out);
+}
+static int shift(void *s) { return rti_shift((rti_solver *)s); }
+static int set_reference(void *s, int stage, const double *yref)
+{
+  return rti_set_reference((rti_solver *)s, stage, yref);
+}
+static int set_params(void *s, int stage, const double *p)
+{
+  return rti_set_params((rti_solver *)s, stage, p);
+}
+static int set_threads(void *s, int threads) { return rti_set_threads((rti_solver *)s, threads); }
+static void get_stats(const void *s, int *qp_iterations, double *kkt, int *qp_status)
+{
+  const rti_solver *r = (const rti_solver *)s;
+  if (qp_iterations) *qp_iterations = r->qp_iterations;
+  if (kkt) *kkt = 0;
+  if (qp_status) *qp_status = r->qp_status;
+}
+)",
+                    p)
+     << "static const rtigen_solver_interface descriptor = {\n  \"" << p << "\", \"" << m.name
+     << "\", RTIGEN_KIND_NMPC,\n  " << nx << ", " << nu << ", " << np << ", " << P.N << ", " << ny
+     << ", " << nyn << ", " << c_number(P.horizon) << ",\n  (unsigned long)sizeof(" << p
+     << "_solver),\n  placement, init, prepare, feedback, shift, set_reference, set_params,\n  "
+     << "set_threads, " << p << "_status_string, get_stats\n};\n\n"
+     << "const rtigen_solver_interface *" << p << "_interface(void)\n{\n  return &descriptor;\n}\n";
+
+  SolverUnit out;
+  out.files.push_back({p + ".h", h.str()});
+  out.files.push_back({p + ".c", c.str()});
+  out.files.push_back({p + "_interface.c", ic.str()});
+  out.report = {{"name", p},
+                {"model", m.name},
+                {"kind", "nmpc"},
+                {"N", P.N},
+                {"horizon", P.horizon},
+                {"nx", nx},
+                {"nu", nu},
+                {"np", np},
+                {"slacks", ns},
+                {"ny", ny},
+                {"nyN", nyn},
+                {"path_constraints", nh},
+                {"terminal_constraints", nhn},
+                {"qp_variables", P.N * nv},
+                {"qp_rows", P.N * nrow + nhn},
+                {"integrator", integrator_method_name(io.method)},
+                {"integrator_steps", io.steps},
+                {"newton", io.newton},
+                {"function_ops", fn_ops},
+                {"integrator_ops_per_interval", integ.cost_sens.total_ops()}};
+  if (!riccati_report.is_null()) out.report["riccati"] = riccati_report;
+  return out;
+}
+
+}  // namespace rtigen::emit
