@@ -1,0 +1,219 @@
+#include "emit/integrator_emitter.hpp"
+
+#include <cctype>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "kernels/kernel_registry.hpp"
+
+namespace rtigen::emit {
+namespace {
+
+std::string upper(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// The shortest %.Ng form that reads back to the same double, always with a '.' or an
+// exponent so it is a floating constant.
+std::string real_literal(double v) {
+  char buf[64];
+  for (int prec = 15; prec <= 17; ++prec) {
+    std::snprintf(buf, sizeof buf, "%.*g", prec, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  std::string s = buf;
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+// A kernel's text with the unit's prefix, its local #include lines dropped (the unit
+// provides what they declare).
+std::string kernel_text(const char* name, const std::string& prefix) {
+  const std::string lower = prefix + "_", up = upper(prefix) + "_";
+  std::istringstream in{std::string(kernels::source(name))};
+  std::string out = "/* ---- kernel " + std::string(name) + " ---- */\n", line;
+  while (std::getline(in, line)) {
+    if (line.rfind("#include \"", 0) == 0) continue;
+    std::string r;
+    r.reserve(line.size());
+    for (std::size_t i = 0; i < line.size();) {
+      if (line.compare(i, 4, "rti_") == 0) { r += lower; i += 4; }
+      else if (line.compare(i, 4, "RTI_") == 0) { r += up; i += 4; }
+      else r += line[i++];
+    }
+    out += r + "\n";
+  }
+  return out;
+}
+
+std::string array(const std::string& type, const std::string& name,
+                  const std::vector<double>& v, double scale) {
+  std::string s = "static const " + type + " " + name + "[" + std::to_string(v.size()) + "] = {";
+  for (std::size_t i = 0; i < v.size(); ++i)
+    s += (i ? ", " : "") + real_literal(v[i] * scale);
+  return s + "};\n";
+}
+
+}  // namespace
+
+IntegratorDims integrator_dims(const model::Model& m) {
+  return IntegratorDims{m.name, m.nx(), m.nu(), m.np()};
+}
+
+EmittedIntegrator emit_integrator(const IntegratorDims& d, const IntegratorOptions& o,
+                                  const IntegratorNaming& nm) {
+  validate(o);
+  if (nm.prefix.empty() || nm.model_prefix.empty())
+    throw std::invalid_argument("integrator: empty prefix");
+  if (d.nx < 1) throw std::invalid_argument("integrator: the model has no states");
+  const ButcherTableau t = butcher_tableau(o.method);
+  const std::string p = nm.prefix, P = upper(p), mp = nm.model_prefix;
+  const std::string real = p + "_real";
+  const double hstep = o.interval_length / o.steps;
+
+  EmittedIntegrator e;
+  std::ostringstream ty;
+  ty << "/* Integrator: " << integrator_method_name(o.method) << " (" << t.stages
+     << " stage" << (t.stages > 1 ? "s" : "") << ", order " << t.order << "), " << o.steps
+     << " step" << (o.steps > 1 ? "s" : "") << " per interval of length "
+     << real_literal(o.interval_length);
+  if (!t.is_explicit) ty << ", " << o.newton << " Newton iteration" << (o.newton > 1 ? "s" : "") << " per step";
+  ty << "; " << o.intervals << " interval" << (o.intervals > 1 ? "s" : "")
+     << " in the multiple-shooting call. */\n";
+  auto def = [&](const std::string& n, const std::string& v) {
+    ty << "#define " << P << "_IRK_" << n << " " << v << "\n";
+  };
+  def("NX", std::to_string(d.nx));
+  def("NU", std::to_string(d.nu));
+  def("NP", std::to_string(d.np));
+  def("STAGES", std::to_string(t.stages));
+  def("STEPS", std::to_string(o.steps));
+  def("NEWTON", std::to_string(t.is_explicit ? 0 : o.newton));
+  def("EXPLICIT", t.is_explicit ? "1" : "0");
+  def("N", std::to_string(o.intervals));
+  def("OPENMP", o.openmp ? "1" : "0");
+  def("H", real_literal(o.interval_length) + " /* interval length */");
+  def("SINGLE_API", nm.single_interval_api ? "1" : "0");
+  def("STATUS_STRING", nm.status_string ? "1" : "0");
+  if (nm.static_linkage) {
+    ty << "#define " << P << "_IRK_STATIC\n#define " << P << "_IRK_API static\n";
+  }
+  if (p != mp) {
+    ty << "typedef " << mp << "_real " << real << ";\ntypedef " << mp << "_int " << p
+       << "_int;\n#if defined(" << upper(mp) << "_SINGLE) && !defined(" << P << "_SINGLE)\n#define "
+       << P << "_SINGLE\n#endif\n";
+  }
+  // C89 stand-ins the kernels use (rti_types.h), unless the unit's preamble has them.
+  ty << "#ifndef " << p << "_fabs\n#define " << p << "_fabs(a) ((a) < 0 ? -(a) : (a))\n#endif\n"
+     << "#ifndef " << p << "_fmax\n#define " << p << "_fmax(a, b) ((a) > (b) ? (a) : (b))\n#endif\n"
+     << "#ifndef " << p << "_is_finite\n#define " << p << "_is_finite(x) (((x) - (x)) == 0)\n#endif\n"
+     << "#ifndef " << P << "_INF\n#ifdef " << P << "_SINGLE\n#define " << P
+     << "_INF 3.0e38f\n#else\n#define " << P << "_INF 1.0e300\n#endif\n#endif\n";
+  ty << kernel_text("irk_integrator.h", p);
+  e.types = ty.str();
+
+  std::ostringstream df;
+  df << "#define " << P << "_IRK_F " << mp << "_f\n#define " << P << "_IRK_F_JAC " << mp
+     << "_f_jac\n";
+  df << "/* Butcher tableau times the step length " << real_literal(hstep) << " */\n";
+  df << array(real, p + "_irk_hA", t.A, hstep) << array(real, p + "_irk_hb", t.b, hstep);
+  if (!t.is_explicit) {
+    df << "#ifndef " << P << "_LINALG_API\n#define " << P << "_LINALG_API static\n#endif\n";
+    df << kernel_text("linalg_lu.h", p) << kernel_text("linalg_lu.c", p)
+       << kernel_text("irk_implicit.c", p);
+  } else {
+    df << kernel_text("irk_explicit.c", p);
+  }
+  df << kernel_text("irk_shooting.c", p);
+  e.definitions = df.str();
+
+  e.cost_sens = integrator_cost(o, d.nx, d.nu, d.np, true);
+  e.cost_plain = integrator_cost(o, d.nx, d.nu, d.np, false);
+  e.functions = {p + "_integrator_init", p + "_integrator_ms_init",
+                 p + "_integrator_ms_set_threads", p + "_integrate_ms"};
+  if (nm.single_interval_api) {
+    e.functions.push_back(p + "_integrate");
+    e.functions.push_back(p + "_integrate_sens");
+  }
+  if (nm.status_string) e.functions.push_back(p + "_integrator_status_string");
+  return e;
+}
+
+std::string integrator_c_text(const model::Model& m, const IntegratorOptions& o,
+                              const std::string& prefix) {
+  IntegratorNaming nm;
+  nm.prefix = nm.model_prefix = prefix;
+  nm.static_linkage = true;
+  const EmittedIntegrator e = emit_integrator(integrator_dims(m), o, nm);
+  return e.types + e.definitions;
+}
+
+std::string IntegratorUnitReport::json() const {
+  auto cost = [](const IntegratorCost& c) {
+    return nlohmann::ordered_json{{"f_calls", c.f_calls},
+                                  {"f_jac_calls", c.f_jac_calls},
+                                  {"lu_factorizations", c.lu_factorizations},
+                                  {"linalg_flops", c.linalg_flops},
+                                  {"model_ops", c.model_ops},
+                                  {"total_ops", c.total_ops()}};
+  };
+  nlohmann::ordered_json j{
+      {"files", files},
+      {"method", integrator_method_name(options.method)},
+      {"steps", options.steps},
+      {"newton", options.newton},
+      {"interval_length", options.interval_length},
+      {"intervals", options.intervals},
+      {"openmp", options.openmp},
+      {"functions", functions},
+      {"ops_per_interval_sens", cost(cost_sens)},
+      {"ops_per_interval", cost(cost_plain)}};
+  return j.dump(2);
+}
+
+IntegratorUnitReport write_integrator_unit(const IntegratorDims& d, const IntegratorOptions& o,
+                                           const std::string& dir, const std::string& prefix,
+                                           long f_ops, long f_jac_ops) {
+  IntegratorNaming nm;
+  nm.prefix = prefix;
+  nm.model_prefix = d.name;
+  const EmittedIntegrator e = emit_integrator(d, o, nm);
+  const std::string P = upper(prefix);
+  const std::string h = dir + "/" + prefix + "_integrator.h", c = dir + "/" + prefix + "_integrator.c";
+  {
+    std::ofstream f(h);
+    if (!f) throw std::runtime_error("cannot write " + h);
+    f << "/* " << prefix << "_integrator.h: shooting integrator of the model " << d.name
+      << ", generated by rtigen. */\n#ifndef " << P << "_INTEGRATOR_H\n#define " << P
+      << "_INTEGRATOR_H\n\n#include \"" << d.name << "_model.h\"\n\n#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n"
+      << e.types << "\n#ifdef __cplusplus\n}\n#endif\n\n#endif\n";
+    if (!f) throw std::runtime_error("cannot write " + h);
+  }
+  {
+    std::ofstream f(c);
+    if (!f) throw std::runtime_error("cannot write " + c);
+    f << "/* " << prefix << "_integrator.c: generated by rtigen. */\n#include \"" << prefix
+      << "_integrator.h\"\n\n" << e.definitions;
+    if (!f) throw std::runtime_error("cannot write " + c);
+  }
+  IntegratorUnitReport r;
+  r.files = {h, c};
+  r.options = o;
+  r.cost_sens = integrator_cost(o, d.nx, d.nu, d.np, true, f_ops, f_jac_ops);
+  r.cost_plain = integrator_cost(o, d.nx, d.nu, d.np, false, f_ops, f_jac_ops);
+  r.functions = e.functions;
+  return r;
+}
+
+IntegratorUnitReport write_integrator_unit(const model::Model& m, const IntegratorOptions& o,
+                                           const std::string& dir, long f_ops, long f_jac_ops) {
+  return write_integrator_unit(integrator_dims(m), o, dir, m.name, f_ops, f_jac_ops);
+}
+
+}  // namespace rtigen::emit

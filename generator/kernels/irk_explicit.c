@@ -1,0 +1,80 @@
+/* Explicit Runge-Kutta steps (RK4) over one shooting interval, with forward
+ * sensitivities by differentiating the scheme (see irk_integrator.h):
+ *   X_i = x + sum_{j<i} hA_ij K_j,          K_i = f(X_i)
+ *   dX_i = S + sum_{j<i} hA_ij dK_j,       dK_i = J_i dX_i + (0 | df_i/du | df_i/dp)
+ *   x += sum_i hb_i K_i,                   S += sum_i hb_i dK_i
+ * which is the exact derivative of the discrete map. The unit defines rti_irk_hA
+ * (s x s, row-major, strictly lower) and rti_irk_hb before this text. */
+#include "irk_integrator.h"
+
+#if defined(RTI_IRK_NX) && RTI_IRK_EXPLICIT
+
+static rti_int rti_irk_run(rti_integrator *ws, const rti_real *u, const rti_real *p,
+                           rti_int sens)
+{
+    rti_int step, i, j, r, c, k;
+    for (step = 0; step < RTI_IRK_STEPS; ++step) {
+        rti_real *K = ws->K; /* stage slopes of this step (no warm start needed) */
+        for (i = 0; i < RTI_IRK_STAGES; ++i) {
+            const rti_real *J = ws->jx;
+            for (r = 0; r < RTI_IRK_NX; ++r)
+                ws->xs[r] = ws->x[r];
+            for (j = 0; j < i; ++j) {
+                const rti_real a = rti_irk_hA[i * RTI_IRK_STAGES + j];
+                if (a != 0)
+                    for (r = 0; r < RTI_IRK_NX; ++r)
+                        ws->xs[r] += a * K[j * RTI_IRK_NX + r];
+            }
+            if (!sens) {
+                RTI_IRK_F(ws->xs, u, p, K + i * RTI_IRK_NX);
+                continue;
+            }
+            RTI_IRK_F_JAC(ws->xs, u, p, K + i * RTI_IRK_NX, ws->jx, ws->ju, ws->jp);
+            for (c = 0; c < RTI_IRK_NV; ++c) { /* dX_i, column c */
+                rti_real *dx = ws->dX + RTI_IRK_NX * c;
+                for (r = 0; r < RTI_IRK_NX; ++r)
+                    dx[r] = ws->S[r + RTI_IRK_NX * c];
+                for (j = 0; j < i; ++j) {
+                    const rti_real a = rti_irk_hA[i * RTI_IRK_STAGES + j];
+                    if (a != 0)
+                        for (r = 0; r < RTI_IRK_NX; ++r)
+                            dx[r] += a * ws->R[RTI_IRK_NS * c + j * RTI_IRK_NX + r];
+                }
+            }
+            for (c = 0; c < RTI_IRK_NV; ++c) { /* dK_i = J_i dX_i + df/d(u, p) */
+                rti_real *dk = ws->R + RTI_IRK_NS * c + i * RTI_IRK_NX;
+                const rti_real *dx = ws->dX + RTI_IRK_NX * c;
+                for (r = 0; r < RTI_IRK_NX; ++r)
+                    dk[r] = 0;
+                for (k = 0; k < RTI_IRK_NX; ++k) {
+                    const rti_real s = dx[k];
+                    if (s != 0)
+                        for (r = 0; r < RTI_IRK_NX; ++r)
+                            dk[r] += J[r + RTI_IRK_NX * k] * s;
+                }
+                if (c >= RTI_IRK_NX && c < RTI_IRK_NX + RTI_IRK_NU)
+                    for (r = 0; r < RTI_IRK_NX; ++r)
+                        dk[r] += ws->ju[r + RTI_IRK_NX * (c - RTI_IRK_NX)];
+                else if (c >= RTI_IRK_NX + RTI_IRK_NU)
+                    for (r = 0; r < RTI_IRK_NX; ++r)
+                        dk[r] += ws->jp[r + RTI_IRK_NX * (c - RTI_IRK_NX - RTI_IRK_NU)];
+            }
+        }
+        for (i = 0; i < RTI_IRK_STAGES; ++i) {
+            const rti_real b = rti_irk_hb[i];
+            for (r = 0; r < RTI_IRK_NX; ++r)
+                ws->x[r] += b * K[i * RTI_IRK_NX + r];
+            if (sens)
+                for (c = 0; c < RTI_IRK_NV; ++c)
+                    for (r = 0; r < RTI_IRK_NX; ++r)
+                        ws->S[r + RTI_IRK_NX * c] +=
+                            b * ws->R[RTI_IRK_NS * c + i * RTI_IRK_NX + r];
+        }
+    }
+    ws->newton_step = 0;
+    return RTI_IRK_OK;
+}
+
+#else
+typedef int rti_irk_explicit_unused; /* ISO C forbids an empty translation unit */
+#endif

@@ -1,0 +1,176 @@
+/* Implicit Runge-Kutta steps (Gauss-Legendre, Radau IIA) over one shooting interval,
+ * with forward sensitivities by the implicit function theorem (see irk_integrator.h).
+ *
+ * Unknowns of a step are the stage slopes K_i (i < s), stage states
+ * X_i = x + sum_j hA_ij K_j, residual G_i = K_i - f(X_i). Newton matrix (s*nx square,
+ * block (i, j) = delta_ij I - hA_ij J_i with J_i = df/dx(X_i)). Per step:
+ *   - Newton: iteration 0 evaluates f and J at the current stage guesses and factorises
+ *     M, except after a sensitivity step, whose factorisation (at the previous step's
+ *     converged stages) is reused; the other iterations evaluate f only.
+ *   - sensitivities: f, J, df/du, df/dp at the converged stages, M factorised, and
+ *     M dK = [J_i dx + (0 | df_i/du | df_i/dp)]_i solved for all nx+nu+np columns;
+ *     then S += sum_i hb_i dK_i.
+ *   - x += sum_i hb_i K_i.
+ * The unit defines rti_irk_hA (s x s, row-major) and rti_irk_hb before this text. */
+#include "irk_integrator.h"
+#include "linalg_lu.h"
+
+#if defined(RTI_IRK_NX) && !RTI_IRK_EXPLICIT
+
+/* xs = x + sum_j hA_ij K_j */
+static void rti_irk_stage_state(const rti_real *x, const rti_real *K, rti_int i,
+                                rti_real *xs)
+{
+    rti_int j, r;
+    for (r = 0; r < RTI_IRK_NX; ++r)
+        xs[r] = x[r];
+    for (j = 0; j < RTI_IRK_STAGES; ++j) {
+        const rti_real a = rti_irk_hA[i * RTI_IRK_STAGES + j];
+        const rti_real *kj = K + j * RTI_IRK_NX;
+        for (r = 0; r < RTI_IRK_NX; ++r)
+            xs[r] += a * kj[r];
+    }
+}
+
+/* M = I - [hA_ij J_i] from the stage Jacobians in ws->jx, then factorised. */
+static rti_int rti_irk_factor_newton_matrix(rti_integrator *ws)
+{
+    rti_int i, j, r, c;
+    for (j = 0; j < RTI_IRK_STAGES; ++j)
+        for (c = 0; c < RTI_IRK_NX; ++c) {
+            rti_real *col = ws->M + RTI_IRK_NS * (j * RTI_IRK_NX + c);
+            for (i = 0; i < RTI_IRK_STAGES; ++i) {
+                const rti_real a = rti_irk_hA[i * RTI_IRK_STAGES + j];
+                const rti_real *jic = ws->jx + RTI_IRK_NX * (i * RTI_IRK_NX + c);
+                for (r = 0; r < RTI_IRK_NX; ++r)
+                    col[i * RTI_IRK_NX + r] = -a * jic[r];
+            }
+            col[j * RTI_IRK_NX + c] += 1;
+        }
+    return rti_lu_factor(RTI_IRK_NS, ws->M, ws->piv) == 0 ? RTI_IRK_OK : RTI_IRK_SINGULAR;
+}
+
+/* f and its Jacobians at every stage: values into ws->g, Jacobians into ws->jx/ju/jp. */
+static void rti_irk_stage_jacobians(rti_integrator *ws, const rti_real *K,
+                                    const rti_real *u, const rti_real *p)
+{
+    rti_int i;
+    for (i = 0; i < RTI_IRK_STAGES; ++i) {
+        rti_irk_stage_state(ws->x, K, i, ws->xs);
+        RTI_IRK_F_JAC(ws->xs, u, p, ws->g + i * RTI_IRK_NX,
+                      ws->jx + i * RTI_IRK_NX * RTI_IRK_NX,
+                      ws->ju + i * RTI_IRK_NX * RTI_IRK_NUD,
+                      ws->jp + i * RTI_IRK_NX * RTI_IRK_NPD);
+    }
+}
+
+/* The stage sensitivities dK = M^-1 [J_i S + (0 | ju_i | jp_i)] into ws->R, and
+ * S += sum_i hb_i dK_i. M holds the factorisation at the converged stages. */
+static void rti_irk_sensitivities(rti_integrator *ws, rti_int first_step)
+{
+    rti_int i, r, c, k;
+    for (i = 0; i < RTI_IRK_STAGES; ++i) {
+        const rti_real *J = ws->jx + i * RTI_IRK_NX * RTI_IRK_NX;
+        for (c = 0; c < RTI_IRK_NV; ++c) {
+            rti_real *rc = ws->R + RTI_IRK_NS * c + i * RTI_IRK_NX;
+            if (first_step) { /* S = [I 0 0]: J_i S = [J_i 0 0] */
+                if (c < RTI_IRK_NX)
+                    for (r = 0; r < RTI_IRK_NX; ++r)
+                        rc[r] = J[r + RTI_IRK_NX * c];
+            } else {
+                const rti_real *sc = ws->S + RTI_IRK_NX * c;
+                for (r = 0; r < RTI_IRK_NX; ++r)
+                    rc[r] = 0;
+                for (k = 0; k < RTI_IRK_NX; ++k) {
+                    const rti_real s = sc[k];
+                    if (s != 0)
+                        for (r = 0; r < RTI_IRK_NX; ++r)
+                            rc[r] += J[r + RTI_IRK_NX * k] * s;
+                }
+            }
+            if (c >= RTI_IRK_NX && c < RTI_IRK_NX + RTI_IRK_NU) {
+                const rti_real *ju = ws->ju + i * RTI_IRK_NX * RTI_IRK_NUD +
+                                     RTI_IRK_NX * (c - RTI_IRK_NX);
+                if (first_step)
+                    for (r = 0; r < RTI_IRK_NX; ++r)
+                        rc[r] = ju[r];
+                else
+                    for (r = 0; r < RTI_IRK_NX; ++r)
+                        rc[r] += ju[r];
+            } else if (c >= RTI_IRK_NX + RTI_IRK_NU) {
+                const rti_real *jp = ws->jp + i * RTI_IRK_NX * RTI_IRK_NPD +
+                                     RTI_IRK_NX * (c - RTI_IRK_NX - RTI_IRK_NU);
+                if (first_step)
+                    for (r = 0; r < RTI_IRK_NX; ++r)
+                        rc[r] = jp[r];
+                else
+                    for (r = 0; r < RTI_IRK_NX; ++r)
+                        rc[r] += jp[r];
+            }
+        }
+    }
+    rti_lu_solve(RTI_IRK_NS, ws->M, ws->piv, ws->R, RTI_IRK_NV);
+    for (c = 0; c < RTI_IRK_NV; ++c) {
+        rti_real *sc = ws->S + RTI_IRK_NX * c;
+        const rti_real *dk = ws->R + RTI_IRK_NS * c;
+        for (i = 0; i < RTI_IRK_STAGES; ++i) {
+            const rti_real b = rti_irk_hb[i];
+            for (r = 0; r < RTI_IRK_NX; ++r)
+                sc[r] += b * dk[i * RTI_IRK_NX + r];
+        }
+    }
+}
+
+/* Integrates ws->x over the interval (and ws->S with sens != 0; the caller set S to
+ * [I 0 0]). Returns RTI_IRK_OK or RTI_IRK_SINGULAR. */
+static rti_int rti_irk_run(rti_integrator *ws, const rti_real *u, const rti_real *p,
+                           rti_int sens)
+{
+    rti_int step, it, i, r;
+    rti_real step_max = 0;
+    for (step = 0; step < RTI_IRK_STEPS; ++step) {
+        rti_real *K = ws->K + step * RTI_IRK_NS;
+        if (!ws->warm) /* cold start: K = 0, so the first Newton iteration is a
+                          linearly implicit step from x (robust for stiff models, where
+                          K = f(x) would put the stage states far off) */
+            for (i = 0; i < RTI_IRK_NS; ++i)
+                K[i] = 0;
+        for (it = 0; it < RTI_IRK_NEWTON; ++it) {
+            if (it == 0 && !(sens && step > 0)) {
+                rti_irk_stage_jacobians(ws, K, u, p);
+                if (rti_irk_factor_newton_matrix(ws) != RTI_IRK_OK)
+                    return RTI_IRK_SINGULAR;
+            } else {
+                for (i = 0; i < RTI_IRK_STAGES; ++i) {
+                    rti_irk_stage_state(ws->x, K, i, ws->xs);
+                    RTI_IRK_F(ws->xs, u, p, ws->g + i * RTI_IRK_NX);
+                }
+            }
+            for (i = 0; i < RTI_IRK_NS; ++i) /* -G = f(X) - K */
+                ws->g[i] -= K[i];
+            rti_lu_solve(RTI_IRK_NS, ws->M, ws->piv, ws->g, 1);
+            step_max = 0;
+            for (i = 0; i < RTI_IRK_NS; ++i) {
+                K[i] += ws->g[i];
+                step_max = rti_fmax(step_max, rti_fabs(ws->g[i]));
+            }
+        }
+        if (sens) {
+            rti_irk_stage_jacobians(ws, K, u, p);
+            if (rti_irk_factor_newton_matrix(ws) != RTI_IRK_OK)
+                return RTI_IRK_SINGULAR;
+            rti_irk_sensitivities(ws, step == 0);
+        }
+        for (i = 0; i < RTI_IRK_STAGES; ++i) {
+            const rti_real b = rti_irk_hb[i];
+            for (r = 0; r < RTI_IRK_NX; ++r)
+                ws->x[r] += b * K[i * RTI_IRK_NX + r];
+        }
+    }
+    ws->newton_step = step_max;
+    return RTI_IRK_OK;
+}
+
+#else
+typedef int rti_irk_implicit_unused; /* ISO C forbids an empty translation unit */
+#endif

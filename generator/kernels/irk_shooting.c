@@ -1,0 +1,167 @@
+/* Public calls of the shooting integrator (see irk_integrator.h): input checks, the
+ * copy of results, failure handling, and the multiple-shooting loop over intervals,
+ * parallel with OpenMP. Needs rti_irk_run from irk_implicit.c or irk_explicit.c. */
+#include "irk_integrator.h"
+
+#ifdef RTI_IRK_NX
+
+RTI_IRK_API void rti_integrator_init(rti_integrator *ws)
+{
+    rti_int i;
+    for (i = 0; i < RTI_IRK_STEPS * RTI_IRK_NS; ++i)
+        ws->K[i] = 0;
+    for (i = 0; i < RTI_IRK_NX; ++i)
+        ws->x[i] = ws->xs[i] = 0;
+    for (i = 0; i < RTI_IRK_NX * RTI_IRK_NV; ++i)
+        ws->S[i] = ws->dX[i] = 0;
+    for (i = 0; i < RTI_IRK_NS; ++i) {
+        ws->g[i] = 0;
+        ws->piv[i] = 0;
+    }
+    for (i = 0; i < RTI_IRK_NM; ++i)
+        ws->M[i] = 0;
+    /* Structural zeros of the Jacobians are never written by the model: zero them here. */
+    for (i = 0; i < RTI_IRK_STAGES * RTI_IRK_NX * RTI_IRK_NX; ++i)
+        ws->jx[i] = 0;
+    for (i = 0; i < RTI_IRK_STAGES * RTI_IRK_NX * RTI_IRK_NUD; ++i)
+        ws->ju[i] = 0;
+    for (i = 0; i < RTI_IRK_STAGES * RTI_IRK_NX * RTI_IRK_NPD; ++i)
+        ws->jp[i] = 0;
+    for (i = 0; i < RTI_IRK_NS * RTI_IRK_NV; ++i)
+        ws->R[i] = 0;
+    ws->warm = 0;
+    ws->status = RTI_IRK_OK;
+    ws->newton_step = 0;
+}
+
+static rti_int rti_irk_all_finite(const rti_real *v, rti_int n)
+{
+    rti_int i;
+    for (i = 0; i < n; ++i)
+        if (!rti_is_finite(v[i]))
+            return 0;
+    return 1;
+}
+
+/* One interval; writes the outputs only on success. */
+static rti_int rti_irk_interval(rti_integrator *ws, const rti_real *x, const rti_real *u,
+                                const rti_real *p, rti_real *x_next, rti_real *A,
+                                rti_real *B, rti_real *P)
+{
+    rti_int i, status, sens = A != 0;
+    if (x == 0 || x_next == 0 || (RTI_IRK_NU > 0 && u == 0) || (RTI_IRK_NP > 0 && p == 0) ||
+        (sens && ((RTI_IRK_NU > 0 && B == 0) || (RTI_IRK_NP > 0 && P == 0))))
+        return ws->status = RTI_IRK_BAD_INPUT;
+    if (!rti_irk_all_finite(x, RTI_IRK_NX) || !rti_irk_all_finite(u, RTI_IRK_NU) ||
+        !rti_irk_all_finite(p, RTI_IRK_NP))
+        return ws->status = RTI_IRK_BAD_INPUT;
+    for (i = 0; i < RTI_IRK_NX; ++i)
+        ws->x[i] = x[i];
+    if (sens) {
+        for (i = 0; i < RTI_IRK_NX * RTI_IRK_NV; ++i)
+            ws->S[i] = 0;
+        for (i = 0; i < RTI_IRK_NX; ++i)
+            ws->S[i + RTI_IRK_NX * i] = 1;
+    }
+    status = rti_irk_run(ws, u, p, sens);
+    if (status == RTI_IRK_OK &&
+        (!rti_irk_all_finite(ws->x, RTI_IRK_NX) ||
+         !rti_irk_all_finite(ws->K, RTI_IRK_STEPS * RTI_IRK_NS) ||
+         (sens && !rti_irk_all_finite(ws->S, RTI_IRK_NX * RTI_IRK_NV))))
+        status = RTI_IRK_NOT_FINITE;
+    if (status != RTI_IRK_OK) {
+        ws->warm = 0; /* never warm-start from a failed solve */
+        return ws->status = status;
+    }
+    ws->warm = !RTI_IRK_EXPLICIT;
+    for (i = 0; i < RTI_IRK_NX; ++i)
+        x_next[i] = ws->x[i];
+    if (sens) {
+        for (i = 0; i < RTI_IRK_NX * RTI_IRK_NX; ++i)
+            A[i] = ws->S[i];
+        for (i = 0; i < RTI_IRK_NX * RTI_IRK_NU; ++i)
+            B[i] = ws->S[RTI_IRK_NX * RTI_IRK_NX + i];
+        for (i = 0; i < RTI_IRK_NX * RTI_IRK_NP; ++i)
+            P[i] = ws->S[RTI_IRK_NX * (RTI_IRK_NX + RTI_IRK_NU) + i];
+    }
+    return ws->status = RTI_IRK_OK;
+}
+
+#if RTI_IRK_SINGLE_API
+RTI_IRK_API rti_int rti_integrate(rti_integrator *ws, const rti_real *x, const rti_real *u,
+                                  const rti_real *p, rti_real *x_next)
+{
+    return rti_irk_interval(ws, x, u, p, x_next, 0, 0, 0);
+}
+
+RTI_IRK_API rti_int rti_integrate_sens(rti_integrator *ws, const rti_real *x,
+                                       const rti_real *u, const rti_real *p,
+                                       rti_real *x_next, rti_real *A, rti_real *B,
+                                       rti_real *P)
+{
+    if (A == 0)
+        return ws->status = RTI_IRK_BAD_INPUT;
+    return rti_irk_interval(ws, x, u, p, x_next, A, B, P);
+}
+#endif
+
+RTI_IRK_API void rti_integrator_ms_init(rti_integrator_ms *ws)
+{
+    rti_int k;
+    for (k = 0; k < RTI_IRK_N; ++k) {
+        rti_integrator_init(&ws->iv[k]);
+        ws->status[k] = RTI_IRK_OK;
+    }
+    ws->threads = 1;
+}
+
+RTI_IRK_API rti_int rti_integrator_ms_set_threads(rti_integrator_ms *ws, rti_int threads)
+{
+    if (threads < 1)
+        return RTI_IRK_BAD_INPUT;
+    ws->threads = threads;
+    return RTI_IRK_OK;
+}
+
+RTI_IRK_API rti_int rti_integrate_ms(rti_integrator_ms *ws, const rti_real *x,
+                                     const rti_real *u, const rti_real *p, rti_real *x_next,
+                                     rti_real *A, rti_real *B, rti_real *P)
+{
+    rti_int k;
+    if (x == 0 || x_next == 0 || (RTI_IRK_NU > 0 && u == 0) || (RTI_IRK_NP > 0 && p == 0) ||
+        (A != 0 && ((RTI_IRK_NU > 0 && B == 0) || (RTI_IRK_NP > 0 && P == 0))))
+        return RTI_IRK_BAD_INPUT;
+#if defined(_OPENMP) && RTI_IRK_OPENMP
+#pragma omp parallel for schedule(static) num_threads(ws->threads)
+#endif
+    for (k = 0; k < RTI_IRK_N; ++k) {
+        /* pointers are offset only when the array has elements (u or p may be NULL) */
+        ws->status[k] = rti_irk_interval(
+            &ws->iv[k], x + k * RTI_IRK_NX, RTI_IRK_NU > 0 ? u + k * RTI_IRK_NU : u,
+            RTI_IRK_NP > 0 ? p + k * RTI_IRK_NP : p, x_next + k * RTI_IRK_NX,
+            A != 0 ? A + k * RTI_IRK_NX * RTI_IRK_NX : A,
+            A != 0 && RTI_IRK_NU > 0 ? B + k * RTI_IRK_NX * RTI_IRK_NU : B,
+            A != 0 && RTI_IRK_NP > 0 ? P + k * RTI_IRK_NX * RTI_IRK_NP : P);
+    }
+    for (k = 0; k < RTI_IRK_N; ++k)
+        if (ws->status[k] != RTI_IRK_OK)
+            return ws->status[k];
+    return RTI_IRK_OK;
+}
+
+#if RTI_IRK_STATUS_STRING
+RTI_IRK_API const char *rti_integrator_status_string(rti_int status)
+{
+    switch (status) {
+    case RTI_IRK_OK: return "ok";
+    case RTI_IRK_BAD_INPUT: return "bad input (NaN/Inf or a missing array)";
+    case RTI_IRK_SINGULAR: return "singular Newton matrix";
+    case RTI_IRK_NOT_FINITE: return "model returned NaN/Inf";
+    default: return "unknown status";
+    }
+}
+#endif
+
+#else
+typedef int rti_irk_shooting_unused; /* ISO C forbids an empty translation unit */
+#endif
