@@ -1,0 +1,222 @@
+#include "closed_loop.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+#include <memory>
+#include <stdexcept>
+
+#include "noise.hpp"
+#include "plant.hpp"
+
+namespace rtigen::sim {
+
+const char* phase_name(int phase) {
+  static const char* const names[kPhaseCount] = {
+      "estimator_prepare", "estimator_feedback", "estimator_shift", "controller_prepare",
+      "controller_feedback", "controller_shift", "plant"};
+  return phase >= 0 && phase < kPhaseCount ? names[phase] : "?";
+}
+
+RunOptions run_options(const Scenario& sc, long long seed, int threads, long samples) {
+  RunOptions o;
+  o.seed = seed >= 0 ? static_cast<std::uint64_t>(seed) : sc.seed;
+  o.threads = threads > 0 ? threads : sc.threads;
+  o.samples = samples > 0 ? samples : sc.samples();
+  return o;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::int64_t since(Clock::time_point t0) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
+}
+
+// A generated solver in memory of its own (max-aligned), initialised.
+class SolverInstance {
+ public:
+  SolverInstance(const rtigen_solver_interface& itf, const char* role) : itf_(itf) {
+    std::size_t words = (itf.memory_bytes + sizeof(std::max_align_t) - 1) / sizeof(std::max_align_t);
+    buffer_.reset(new std::max_align_t[std::max<std::size_t>(words, 1)]);
+    solver_ = itf.placement ? itf.placement(buffer_.get()) : buffer_.get();
+    if (!solver_) throw std::runtime_error(std::string(role) + " '" + itf.name + "': placement failed");
+    if (int rc = itf.init(solver_); rc != 0)
+      throw std::runtime_error(std::string(role) + " '" + itf.name + "': init failed: " +
+                               status(rc));
+  }
+  const rtigen_solver_interface& itf() const { return itf_; }
+  void* get() { return solver_; }
+  std::string status(int rc) const {
+    const char* s = itf_.status_string ? itf_.status_string(rc) : nullptr;
+    return s ? s : std::to_string(rc);
+  }
+  SolverCall stats(int rc) const {
+    SolverCall c;
+    c.status = rc;
+    if (itf_.get_stats) itf_.get_stats(solver_, &c.qp_iterations, &c.kkt, &c.qp_status);
+    return c;
+  }
+
+ private:
+  const rtigen_solver_interface& itf_;
+  std::unique_ptr<std::max_align_t[]> buffer_;
+  void* solver_ = nullptr;
+};
+
+std::vector<std::string> names(const char* const* n, int count, const char* fallback) {
+  std::vector<std::string> out;
+  for (int i = 0; i < count; ++i)
+    out.push_back(n && n[i] ? n[i] : std::string(fallback) + std::to_string(i));
+  return out;
+}
+
+bool all_finite(const std::vector<double>& v) {
+  for (double a : v)
+    if (!std::isfinite(a)) return false;
+  return true;
+}
+
+}  // namespace
+
+RunLog run_closed_loop(const Scenario& sc, const Setup& st, const RunOptions& opt) {
+  const rtigen_model_interface& m = *st.model;
+  const int nx = m.nx, nu = m.nu;
+  Plant plant(m, sc.substeps, st.plant_params, sc.param_profiles, st.profile_param);
+  plant.reset(sc.x0, 0.0, sc.independent0);
+
+  std::unique_ptr<SolverInstance> ctrl, est;
+  if (st.controller) ctrl = std::make_unique<SolverInstance>(*st.controller, "controller");
+  if (st.estimator) est = std::make_unique<SolverInstance>(*st.estimator, "estimator");
+  const rtigen_solver_interface* ci = st.controller;
+  const rtigen_solver_interface* ei = st.estimator;
+
+  if (ctrl) {
+    if (ci->set_threads) ci->set_threads(ctrl->get(), opt.threads);
+    if (ci->np > 0 && ci->set_params) ci->set_params(ctrl->get(), -1, st.ctrl_params.data());
+  }
+  if (est && ei->set_threads) ei->set_threads(est->get(), opt.threads);
+  auto set_references = [&](int from_stage) {
+    if (!ctrl || !ci->set_reference) return;
+    if (!sc.yref.empty())
+      for (int k = from_stage; k < ci->N; ++k) ci->set_reference(ctrl->get(), k, sc.yref.data());
+    if (!sc.yref_terminal.empty()) ci->set_reference(ctrl->get(), ci->N, sc.yref_terminal.data());
+  };
+  set_references(0);
+
+  GaussianNoise act_noise(opt.seed, NoiseStream::actuator, sc.actuator_sigma);
+  GaussianNoise sens_noise(opt.seed, NoiseStream::sensor, sc.sensor_sigma);
+
+  RunLog log;
+  log.nx = nx;
+  log.nu = nu;
+  log.nxhat = est ? st.estimate_size : 0;
+  log.spatial = plant.spatial();
+  log.state_names = names(m.state_names, nx, "x");
+  log.control_names = names(m.control_names, nu, "u");
+  log.estimate_names = st.estimate_names;
+  const long N = opt.samples;
+  log.t.reserve(N);
+  log.independent.reserve(N);
+  log.x.reserve(N * nx);
+  log.u.reserve(N * nu);
+  log.u_applied.reserve(N * nu);
+  log.xhat.reserve(N * log.nxhat);
+  for (auto& v : log.ns) v.reserve(N);
+  if (ctrl) log.ctrl.reserve(N), log.ctrl_status_names.reserve(N);
+  if (est) log.est.reserve(N), log.est_status_names.reserve(N);
+
+  // Signals, allocated once.
+  std::vector<double> u_prev = sc.u0.empty() ? std::vector<double>(nu, 0.0) : sc.u0;
+  std::vector<double> u(nu), ua(nu), estimate(st.estimate_size), y(st.measured.size());
+  std::vector<double> x0c(ci ? ci->nx : 0), uc(ci ? std::max(ci->nu, 1) : 0);
+  std::vector<double> ue(ei ? std::max(ei->nu, 1) : 0, 0.0);
+  if (est && !sc.xhat0.empty()) estimate = sc.xhat0;
+
+  const double Ts = sc.sample_time;
+  for (long k = 0; k < N; ++k) {
+    std::array<std::int64_t, kPhaseCount> ns{};
+    Clock::time_point t0;
+    if (est) {
+      t0 = Clock::now();
+      est->itf().prepare(est->get());
+      ns[kEstPrepare] = since(t0);
+    }
+    if (ctrl) {
+      t0 = Clock::now();
+      ci->prepare(ctrl->get());
+      ns[kCtrlPrepare] = since(t0);
+    }
+    // The measurement arrives.
+    const double* x = plant.x();
+    if (est) {
+      for (std::size_t i = 0; i < st.measured.size(); ++i) y[i] = x[st.measured[i]];
+      sens_noise.add_to(y.data());
+      for (std::size_t j = 0; j < st.est_u_from.size(); ++j)
+        ue[j] = st.est_u_from[j] >= 0 ? u_prev[st.est_u_from[j]] : 0.0;
+      t0 = Clock::now();
+      int rc = ei->feedback(est->get(), y.data(), ue.data(), estimate.data());
+      ns[kEstFeedback] = since(t0);
+      log.est.push_back(est->stats(rc));
+      log.est_status_names.push_back(est->status(rc));
+    } else {
+      for (int i = 0; i < nx; ++i) estimate[i] = x[i];
+      sens_noise.add_to(estimate.data());
+    }
+    if (ctrl) {
+      for (std::size_t i = 0; i < x0c.size(); ++i) x0c[i] = estimate[st.ctrl_x_from[i]];
+      t0 = Clock::now();
+      int rc = ci->feedback(ctrl->get(), x0c.data(), uc.data(), uc.data());  // u_applied: unused by an NMPC
+      ns[kCtrlFeedback] = since(t0);
+      log.ctrl.push_back(ctrl->stats(rc));
+      log.ctrl_status_names.push_back(ctrl->status(rc));
+      for (int j = 0; j < nu; ++j) u[j] = uc[st.plant_u_from[j]];
+    } else {
+      u = u_prev;
+    }
+    if (!all_finite(u)) {
+      u = u_prev;
+      ++log.held;
+    }
+    ua = u;
+    act_noise.add_to(ua.data());
+
+    log.t.push_back(k * Ts);  // exact, not a running sum
+    log.independent.push_back(plant.independent());
+    log.x.insert(log.x.end(), x, x + nx);
+    log.u.insert(log.u.end(), u.begin(), u.end());
+    log.u_applied.insert(log.u_applied.end(), ua.begin(), ua.end());
+    if (est) log.xhat.insert(log.xhat.end(), estimate.begin(), estimate.end());
+
+    t0 = Clock::now();
+    plant.step(ua.data(), Ts);
+    ns[kPlant] = since(t0);
+
+    if (est) {
+      t0 = Clock::now();
+      ei->shift(est->get());
+      ns[kEstShift] = since(t0);
+    }
+    if (ctrl) {
+      t0 = Clock::now();
+      ci->shift(ctrl->get());
+      ns[kCtrlShift] = since(t0);
+      set_references(ci->N - 1);  // the new last stage (and the terminal one)
+    }
+    for (int p = 0; p < kPhaseCount; ++p) log.ns[p].push_back(ns[p]);
+    u_prev = u;
+    log.samples = k + 1;
+    if (!plant.finite()) {
+      log.aborted = true;
+      log.abort_reason = "the plant state is not finite after sample " + std::to_string(k);
+      break;
+    }
+  }
+  log.final_x = plant.state();
+  log.final_t = log.samples * Ts;
+  log.final_independent = plant.independent();
+  return log;
+}
+
+}  // namespace rtigen::sim

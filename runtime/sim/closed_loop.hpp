@@ -1,0 +1,76 @@
+#pragma once
+// The fixed-step loop, in the order an ECU runs a real-time iteration each sample k:
+//
+//   estimator.prepare()   controller.prepare()      (before the measurement arrives)
+//   y_k = measured plant states + sensor noise
+//   xhat_k = estimator.feedback(y_k, u_{k-1})         (or xhat_k = x_k + sensor noise)
+//   u_k = controller.feedback(xhat_k)                 (open loop: u_k = [initial] u)
+//   the plant integrates [t_k, t_k + Ts] with u_k + actuator noise
+//   estimator.shift()     controller.shift()
+//
+// Every phase is timed with std::chrono::steady_clock (ns), per sample. A control that is
+// not finite is not applied: the previous one is held (counted in RunLog::held). A plant
+// state that is no longer finite ends the run early (RunLog::aborted).
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "scenario.hpp"
+#include "scenario_check.hpp"
+
+namespace rtigen::sim {
+
+enum Phase : int {
+  kEstPrepare,
+  kEstFeedback,
+  kEstShift,
+  kCtrlPrepare,
+  kCtrlFeedback,
+  kCtrlShift,
+  kPlant,
+  kPhaseCount
+};
+const char* phase_name(int phase);  // "estimator_prepare", ..., "plant"
+
+struct RunOptions {
+  std::uint64_t seed = 0;
+  int threads = 1;
+  long samples = 0;  // the number of samples to run
+};
+// The scenario's values, with the CLI's overrides (negative: not given).
+RunOptions run_options(const Scenario& sc, long long seed = -1, int threads = -1, long samples = -1);
+
+struct SolverCall {
+  int status = 0;      // the feedback call's return value
+  int qp_status = 0;   // get_stats
+  int qp_iterations = 0;
+  double kkt = 0.0;
+};
+
+// One row per sample, flat arrays (row k: [k*n, (k+1)*n)).
+struct RunLog {
+  int nx = 0, nu = 0, nxhat = 0;  // nxhat = 0 without estimator
+  bool spatial = false;
+  std::vector<std::string> state_names, control_names, estimate_names;
+  std::vector<double> t, independent;  // at the start of the sample
+  std::vector<double> x;               // the true plant state at t_k
+  std::vector<double> u;               // commanded (the controller's output, plant controls)
+  std::vector<double> u_applied;       // with actuator noise
+  std::vector<double> xhat;            // the estimate (estimator only)
+  std::vector<SolverCall> ctrl, est;
+  std::array<std::vector<std::int64_t>, kPhaseCount> ns;  // per phase, per sample
+  std::vector<double> final_x;         // after the last sample
+  double final_t = 0.0, final_independent = 0.0;
+  long samples = 0;                    // completed samples
+  long held = 0;                       // samples where a non-finite u was not applied
+  bool aborted = false;
+  std::string abort_reason;
+  std::string ctrl_init_error, est_init_error;
+  std::vector<std::string> ctrl_status_names, est_status_names;  // per sample
+};
+
+// Throws std::runtime_error when a solver cannot be set up (init fails).
+RunLog run_closed_loop(const Scenario& sc, const Setup& setup, const RunOptions& opt);
+
+}  // namespace rtigen::sim

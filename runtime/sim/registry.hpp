@@ -1,0 +1,29 @@
+#pragma once
+// Names -> generated C interface tables (rtigen_interface.h). The simulator core takes a
+// Registry as an argument, so tests can run it on hand-written models; the built-in one
+// (builtin_registry(), in the rtigen_sim_registry library) lists the generated models and
+// solvers linked into rtigen-sim (see registry.cpp and runtime/sim/CMakeLists.txt).
+#include <map>
+#include <string>
+
+#include "rtigen_interface.h"
+
+namespace rtigen::sim {
+
+using ModelInterfaceFn = const rtigen_model_interface* (*)(void);
+using SolverInterfaceFn = const rtigen_solver_interface* (*)(void);
+
+struct Registry {
+  std::map<std::string, ModelInterfaceFn> models;    // model name (e.g. "pendulum")
+  std::map<std::string, SolverInterfaceFn> solvers;  // solver name (e.g. "pendulum_swingup")
+
+  const rtigen_model_interface* model(const std::string& name) const;    // null if unknown
+  const rtigen_solver_interface* solver(const std::string& name) const;  // null if unknown
+  std::string model_names() const;   // "a, b, c" for messages
+  std::string solver_names() const;
+};
+
+// The generated models and solvers linked into rtigen-sim.
+const Registry& builtin_registry();
+
+}  // namespace rtigen::sim

@@ -1,0 +1,97 @@
+#pragma once
+// A closed-loop scenario, as read from a TOML file (schema: runtime/sim/README.md).
+//
+// load_scenario() checks syntax, types and the keys it knows (an unknown key is an error,
+// so a typo never silently falls back to a default); check_scenario() (scenario_check.hpp)
+// then checks the sizes against the model and solvers the names resolve to.
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace rtigen::sim {
+
+// Every error in a scenario file: the message starts with "FILE:LINE: [table] key: " (the
+// line when known), e.g. "scenarios/x.toml:7: [initial] x: expected an array of numbers".
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A piecewise-constant parameter profile: value[i] holds for at[i] <= over < at[i+1]
+// (value[0] also before at[0], the last value after the last breakpoint).
+struct ParamProfile {
+  std::string name;   // a parameter of the plant model
+  std::string over;   // "t" (time) or the model's independent variable (e.g. "s")
+  std::vector<double> at;
+  std::vector<double> value;
+  double value_at(double where) const;
+};
+
+// An obstacle as a band a state must keep out of, over an interval of `over`: the state
+// must stay >= lower (pass above/left) or <= upper (pass below/right) for from <= over <= to.
+struct Obstacle {
+  std::string name;
+  std::string state;  // a state of the plant model, e.g. "ey"
+  std::string over;   // "t" or the independent variable
+  double from = 0.0, to = 0.0;
+  std::optional<double> lower, upper;
+};
+
+struct SuccessCriteria {
+  std::vector<double> target;     // nx values; empty: no state criterion
+  std::vector<double> tolerance;  // nx values (>= 0)
+  std::optional<double> after;    // if set: the error must hold for every sample with t >= after
+  std::vector<std::string> wrap;  // angle states whose error is wrapped to (-pi, pi]
+  std::optional<double> max_control_violation;  // default 1e-9 when [limits] u bounds exist
+  std::optional<double> max_state_violation;    // only checked when given
+  bool obstacles = true;                        // every obstacle must be cleared
+};
+
+struct Scenario {
+  std::string file;  // the path it was read from (for messages)
+  // [scenario]
+  std::string name, model, controller, estimator;  // controller "none": open loop; estimator "": none
+  double sample_time = 0.0;  // [s], always time, also for spatial models
+  double duration = 0.0;     // [s]
+  int substeps = 10;         // RK4 steps of the plant per sample
+  std::uint64_t seed = 0;
+  int threads = 1;
+  // [initial]
+  std::vector<double> x0;           // nx
+  std::vector<double> u0;           // nu; default zeros: the control "applied before" sample 0
+  std::vector<double> xhat0;        // the estimator's initial guess; default x0 (unused now)
+  double independent0 = 0.0;        // initial value of the independent variable (spatial)
+  // [reference]
+  std::vector<double> yref;         // controller ny, the same on every stage
+  std::vector<double> yref_terminal;  // controller nyN
+  // [params] name = value (plant parameters; others default to 0), [[param_profile]]
+  std::vector<std::pair<std::string, double>> params;
+  std::vector<ParamProfile> param_profiles;
+  // [noise]
+  std::vector<double> actuator_sigma;  // nu, empty: none
+  std::vector<double> sensor_sigma;    // nx (no estimator) or the measured states (estimator)
+  // [measurement]: which states the estimator measures (empty: all)
+  std::vector<std::string> measured_states;
+  // [limits]
+  std::vector<double> u_lower, u_upper, x_lower, x_upper;  // empty: none
+  // [[obstacle]]
+  std::vector<Obstacle> obstacles;
+  // [success]
+  SuccessCriteria success;
+
+  // "table.key" -> line in the file, for messages of later checks.
+  std::map<std::string, int> lines;
+  // "FILE:LINE: [table] key: " for a key ("table.key").
+  std::string where(const std::string& key) const;
+  long samples() const;  // round(duration / sample_time)
+};
+
+// Reads and checks a scenario file. Throws ScenarioError (never anything else).
+Scenario load_scenario(const std::string& path);
+// The same from text (file is used for messages only).
+Scenario parse_scenario(const std::string& text, const std::string& file);
+
+}  // namespace rtigen::sim

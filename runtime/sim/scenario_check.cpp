@@ -1,0 +1,220 @@
+#include "scenario_check.hpp"
+
+#include <algorithm>
+
+namespace rtigen::sim {
+
+namespace {
+
+std::vector<std::string> names_of(const char* const* names, int n, const char* what) {
+  std::vector<std::string> out;
+  for (int i = 0; i < n; ++i)
+    out.push_back(names && names[i] ? names[i] : std::string(what) + std::to_string(i));
+  return out;
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string out;
+  for (const std::string& s : v) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
+int index_of(const std::vector<std::string>& v, const std::string& name) {
+  auto it = std::find(v.begin(), v.end(), name);
+  return it == v.end() ? -1 : static_cast<int>(it - v.begin());
+}
+
+[[noreturn]] void fail(const Scenario& sc, const std::string& key, const std::string& what) {
+  throw ScenarioError(sc.where(key) + what);
+}
+
+void expect_size(const Scenario& sc, const std::string& key, const std::vector<double>& v,
+                 std::size_t n, const std::string& of) {
+  if (!v.empty() && v.size() != n)
+    fail(sc, key, "has " + std::to_string(v.size()) + " values, expected " + std::to_string(n) +
+                      " (" + of + ")");
+}
+
+struct Signals {
+  std::vector<std::string> x, u, p;
+  bool named = false;
+};
+
+Signals solver_signals(const rtigen_solver_interface& s, const Registry& reg) {
+  Signals sig;
+  if (const rtigen_model_interface* m = s.model ? reg.model(s.model) : nullptr;
+      m && m->nx == s.nx && m->nu == s.nu && m->np == s.np) {
+    sig.x = names_of(m->state_names, m->nx, "x");
+    sig.u = names_of(m->control_names, m->nu, "u");
+    sig.p = names_of(m->param_names, m->np, "p");
+    sig.named = true;
+  }
+  return sig;
+}
+
+// to[i] = index in `from` of the entry of the same name (or -1 if `optional`); positional
+// when either side has no names.
+std::vector<int> map_signals(const Scenario& sc, const std::string& key, const Signals& to_sig,
+                             const std::vector<std::string>& to, const std::vector<std::string>& from,
+                             bool named, bool optional, const std::string& what) {
+  std::vector<int> out(to.size(), -1);
+  if (!named || !to_sig.named) {
+    if (to.size() != from.size() && !optional)
+      fail(sc, key, what + ": sizes differ (" + std::to_string(to.size()) + " vs " +
+                        std::to_string(from.size()) + ") and the solver's model is not registered, "
+                        "so they cannot be matched by name");
+    for (std::size_t i = 0; i < to.size(); ++i)
+      out[i] = i < from.size() ? static_cast<int>(i) : -1;
+    return out;
+  }
+  for (std::size_t i = 0; i < to.size(); ++i) {
+    out[i] = index_of(from, to[i]);
+    if (out[i] < 0 && !optional)
+      fail(sc, key, what + ": '" + to[i] + "' has no source (available: " + join(from) + ")");
+  }
+  return out;
+}
+
+}  // namespace
+
+Setup check_scenario(const Scenario& sc, const Registry& reg) {
+  Setup st;
+  st.model = reg.model(sc.model);
+  if (!st.model)
+    fail(sc, "scenario.model", "unknown model '" + sc.model + "' (known: " + reg.model_names() + ")");
+  const rtigen_model_interface& m = *st.model;
+  if (!m.f) fail(sc, "scenario.model", "the model '" + sc.model + "' has no right-hand side");
+  const bool spatial = m.independent && std::string(m.independent) != "t";
+  if (spatial && !m.rate)
+    fail(sc, "scenario.model", "the spatial model '" + sc.model + "' has no rate function");
+  const auto xs = names_of(m.state_names, m.nx, "x");
+  const auto us = names_of(m.control_names, m.nu, "u");
+  const auto ps = names_of(m.param_names, m.np, "p");
+  const std::string indep = m.independent ? m.independent : "t";
+
+  if (sc.controller != "none") {
+    st.controller = reg.solver(sc.controller);
+    if (!st.controller)
+      fail(sc, "scenario.controller", "unknown controller '" + sc.controller + "' (known: none" +
+                                          (reg.solvers.empty() ? "" : ", " + reg.solver_names()) + ")");
+    if (st.controller->kind != RTIGEN_KIND_NMPC)
+      fail(sc, "scenario.controller", "'" + sc.controller + "' is not an NMPC solver");
+  }
+  if (!sc.estimator.empty()) {
+    st.estimator = reg.solver(sc.estimator);
+    if (!st.estimator)
+      fail(sc, "scenario.estimator", "unknown estimator '" + sc.estimator + "' (known: " +
+                                         reg.solver_names() + ")");
+    if (st.estimator->kind != RTIGEN_KIND_MHE)
+      fail(sc, "scenario.estimator", "'" + sc.estimator + "' is not an MHE solver");
+  }
+
+  // Plant-side sizes.
+  expect_size(sc, "initial.x", sc.x0, m.nx, "the states of '" + sc.model + "': " + join(xs));
+  if (sc.x0.empty()) fail(sc, "initial.x", "must list the initial state");
+  expect_size(sc, "initial.u", sc.u0, m.nu, "the controls of '" + sc.model + "': " + join(us));
+  expect_size(sc, "noise.actuator_sigma", sc.actuator_sigma, m.nu, "one per control: " + join(us));
+  expect_size(sc, "limits.u_lower", sc.u_lower, m.nu, "one per control: " + join(us));
+  expect_size(sc, "limits.x_lower", sc.x_lower, m.nx, "one per state: " + join(xs));
+  expect_size(sc, "success.target", sc.success.target, m.nx, "one per state: " + join(xs));
+  if (!spatial && sc.independent0 != 0.0)
+    fail(sc, "initial.independent", "only for spatial models ('" + sc.model + "' is a time model)");
+
+  st.plant_params.assign(m.np, 0.0);
+  for (const auto& [name, value] : sc.params) {
+    int i = index_of(ps, name);
+    if (i >= 0) st.plant_params[i] = value;
+  }
+  for (const ParamProfile& p : sc.param_profiles) {
+    int i = index_of(ps, p.name);
+    if (i < 0)
+      fail(sc, "param_profile.name", "'" + p.name + "' is not a parameter of '" + sc.model +
+                                         "' (parameters: " + (ps.empty() ? "none" : join(ps)) + ")");
+    if (p.over != "t" && p.over != indep)
+      fail(sc, "param_profile.over", "'" + p.over + "': expected \"t\" or \"" + indep + "\"");
+    st.profile_param.push_back(i);
+  }
+  for (const Obstacle& o : sc.obstacles) {
+    int i = index_of(xs, o.state);
+    if (i < 0) fail(sc, "obstacle.state", "'" + o.state + "' is not a state of '" + sc.model + "'");
+    if (o.over != "t" && o.over != indep)
+      fail(sc, "obstacle.over", "'" + o.over + "': expected \"t\" or \"" + indep + "\"");
+    st.obstacle_state.push_back(i);
+  }
+  for (const std::string& w : sc.success.wrap) {
+    int i = index_of(xs, w);
+    if (i < 0) fail(sc, "success.wrap", "'" + w + "' is not a state of '" + sc.model + "'");
+    st.wrap.push_back(i);
+  }
+
+  // The estimate vector: the estimator's states, or the (noisy) plant state.
+  std::vector<std::string> est_x = xs;
+  bool est_named = true;
+  if (st.estimator) {
+    const rtigen_solver_interface& e = *st.estimator;
+    Signals es = solver_signals(e, reg);
+    est_named = es.named;
+    est_x = es.named ? es.x : names_of(nullptr, e.nx, "xhat");
+    for (const std::string& name : sc.measured_states) {
+      int i = index_of(xs, name);
+      if (i < 0)
+        fail(sc, "measurement.states", "'" + name + "' is not a state of '" + sc.model + "'");
+      st.measured.push_back(i);
+    }
+    if (sc.measured_states.empty())
+      for (int i = 0; i < m.nx; ++i) st.measured.push_back(i);
+    if (static_cast<int>(st.measured.size()) != e.ny)
+      fail(sc, "measurement.states", "measures " + std::to_string(st.measured.size()) +
+                                         " states, the estimator '" + sc.estimator + "' expects " +
+                                         std::to_string(e.ny) + " measurements");
+    expect_size(sc, "noise.sensor_sigma", sc.sensor_sigma, st.measured.size(),
+                "one per measured state");
+    st.est_u_from = map_signals(sc, "scenario.estimator", es, es.named ? es.u : names_of(nullptr, e.nu, "u"),
+                                us, true, true, "estimator controls");
+    expect_size(sc, "initial.xhat", sc.xhat0, e.nx, "the estimator's states");
+  } else {
+    if (!sc.measured_states.empty())
+      fail(sc, "measurement.states", "only with an estimator (without one, the controller "
+                                     "gets the whole state plus [noise] sensor_sigma)");
+    expect_size(sc, "noise.sensor_sigma", sc.sensor_sigma, m.nx, "one per state: " + join(xs));
+    if (!sc.xhat0.empty()) fail(sc, "initial.xhat", "only with an estimator");
+  }
+  st.estimate_size = static_cast<int>(est_x.size());
+  st.estimate_names = est_x;
+
+  if (st.controller) {
+    const rtigen_solver_interface& c = *st.controller;
+    Signals cs = solver_signals(c, reg);
+    auto cx = cs.named ? cs.x : names_of(nullptr, c.nx, "x");
+    auto cu = cs.named ? cs.u : names_of(nullptr, c.nu, "u");
+    st.ctrl_x_from = map_signals(sc, "scenario.controller", cs, cx, est_x, est_named, false,
+                                 "controller states");
+    Signals plant_sig{xs, us, ps, true};
+    st.plant_u_from = map_signals(sc, "scenario.controller", plant_sig, us, cu, cs.named, false,
+                                  "plant controls");
+    expect_size(sc, "reference.yref", sc.yref, c.ny, "the controller's stage residual size");
+    expect_size(sc, "reference.yref_terminal", sc.yref_terminal, c.nyN,
+                "the controller's terminal residual size");
+    st.ctrl_params.assign(c.np, 0.0);
+    if (cs.named)
+      for (const auto& [name, value] : sc.params)
+        if (int i = index_of(cs.p, name); i >= 0) st.ctrl_params[i] = value;
+  } else {
+    if (!sc.yref.empty() || !sc.yref_terminal.empty())
+      fail(sc, "reference.yref", "a reference needs a controller (controller = \"none\")");
+  }
+  for (const auto& [name, value] : sc.params) {
+    bool used = index_of(ps, name) >= 0;
+    if (st.controller) {
+      Signals cs = solver_signals(*st.controller, reg);
+      used = used || index_of(cs.p, name) >= 0;
+    }
+    if (!used)
+      fail(sc, "params." + name, "not a parameter of the plant '" + sc.model + "'" +
+                                     (ps.empty() ? std::string(" (it has none)")
+                                                 : " (parameters: " + join(ps) + ")"));
+  }
+  return st;
+}
+
+}  // namespace rtigen::sim

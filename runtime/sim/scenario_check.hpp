@@ -1,0 +1,39 @@
+#pragma once
+// Resolves a scenario's names against a Registry and checks every size, giving the
+// index maps the closed loop needs. Throws ScenarioError ("FILE:LINE: [table] key: ...").
+//
+// Signals between plant, estimator and controller are matched by name when the solver's
+// model (rtigen_solver_interface::model) is in the registry, otherwise by position (and
+// then the sizes must agree):
+//   controller x0[i]   <- the estimate (or the measured plant state) of the same name
+//   plant u[j]         <- the controller's control of the same name (extra controller
+//                         controls, e.g. obstacle slacks, are not applied)
+//   estimator u[j]     <- the applied plant control of the same name, 0 for the others
+//                         (e.g. the friction rate u_mu of the vehicle MHE)
+#include <vector>
+
+#include "registry.hpp"
+#include "scenario.hpp"
+
+namespace rtigen::sim {
+
+struct Setup {
+  const rtigen_model_interface* model = nullptr;        // the plant
+  const rtigen_solver_interface* controller = nullptr;  // null: open loop ("none")
+  const rtigen_solver_interface* estimator = nullptr;   // null: none
+  std::vector<double> plant_params;        // np of the plant: [params], 0 otherwise
+  std::vector<int> profile_param;          // per [[param_profile]]: plant parameter index
+  std::vector<int> measured;               // estimator: the measured plant states
+  std::vector<int> ctrl_x_from;            // controller nx: index into the estimate vector
+  std::vector<int> plant_u_from;           // plant nu: index into the controller's u
+  std::vector<int> est_u_from;             // estimator nu: plant control index, -1 for 0
+  std::vector<double> ctrl_params;         // controller np, from [params] by name (or 0)
+  std::vector<int> obstacle_state;         // per obstacle: plant state index
+  std::vector<int> wrap;                   // plant state indices whose error is wrapped
+  int estimate_size = 0;                   // estimator nx, or plant nx without estimator
+  std::vector<std::string> estimate_names; // names of the estimate vector's entries
+};
+
+Setup check_scenario(const Scenario& sc, const Registry& reg);
+
+}  // namespace rtigen::sim

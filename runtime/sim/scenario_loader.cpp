@@ -1,0 +1,389 @@
+// Reading a scenario file with toml++: every key is looked up through a TableReader that
+// knows its table's name and remembers which keys it used, so that a missing, ill-typed or
+// unknown key is reported as "FILE:LINE: [table] key: what is wrong".
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "scenario.hpp"
+
+namespace rtigen::sim {
+
+namespace {
+
+std::string type_name(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a number";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::table: return "a table";
+    case toml::node_type::date:
+    case toml::node_type::time:
+    case toml::node_type::date_time: return "a date/time";
+    default: return "nothing";
+  }
+}
+
+class TableReader {
+ public:
+  TableReader(Scenario& sc, const toml::table* t, std::string section, int line)
+      : sc_(sc), t_(t), section_(std::move(section)), line_(line) {}
+
+  bool present() const { return t_ != nullptr; }
+  bool has(const std::string& key) const { return t_ && t_->get(key) != nullptr; }
+
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    std::ostringstream os;
+    os << sc_.file;
+    int line = line_;
+    if (t_ && !key.empty()) {
+      if (const toml::node* n = t_->get(key); n && n->source().begin.line > 0)
+        line = static_cast<int>(n->source().begin.line);
+    }
+    if (line > 0) os << ":" << line;
+    os << ": [" << section_ << "]";
+    if (!key.empty()) os << " " << key;
+    os << ": " << what;
+    throw ScenarioError(os.str());
+  }
+
+  const toml::node* node(const std::string& key, bool required) {
+    used_.insert(key);
+    const toml::node* n = t_ ? t_->get(key) : nullptr;
+    if (!n && required) fail(key, "missing (required)");
+    if (n && n->source().begin.line > 0)
+      sc_.lines[section_ + "." + key] = static_cast<int>(n->source().begin.line);
+    return n;
+  }
+
+  std::optional<std::string> str(const std::string& key, bool required) {
+    const toml::node* n = node(key, required);
+    if (!n) return std::nullopt;
+    if (!n->is_string()) fail(key, "expected a string, got " + type_name(*n));
+    return std::string(n->as_string()->get());
+  }
+
+  double as_number(const std::string& key, const toml::node& n, const std::string& ctx,
+                   bool allow_inf = false) const {
+    double v;
+    if (n.is_integer()) v = static_cast<double>(n.as_integer()->get());
+    else if (n.is_floating_point()) v = n.as_floating_point()->get();
+    else fail(key, "expected a number" + ctx + ", got " + type_name(n));
+    if (std::isnan(v) || (!allow_inf && std::isinf(v)))
+      fail(key, "expected a finite number" + ctx);
+    return v;
+  }
+
+  std::optional<double> num(const std::string& key, bool required) {
+    const toml::node* n = node(key, required);
+    if (!n) return std::nullopt;
+    return as_number(key, *n, "");
+  }
+
+  std::optional<std::int64_t> integer(const std::string& key, bool required) {
+    const toml::node* n = node(key, required);
+    if (!n) return std::nullopt;
+    if (!n->is_integer()) fail(key, "expected an integer, got " + type_name(*n));
+    return n->as_integer()->get();
+  }
+
+  std::optional<bool> boolean(const std::string& key, bool required) {
+    const toml::node* n = node(key, required);
+    if (!n) return std::nullopt;
+    if (!n->is_boolean()) fail(key, "expected true or false, got " + type_name(*n));
+    return n->as_boolean()->get();
+  }
+
+  std::vector<double> numbers(const std::string& key, bool required, bool allow_inf = false) {
+    const toml::node* n = node(key, required);
+    if (!n) return {};
+    if (!n->is_array()) fail(key, "expected an array of numbers, got " + type_name(*n));
+    std::vector<double> out;
+    const toml::array& a = *n->as_array();
+    for (std::size_t i = 0; i < a.size(); ++i)
+      out.push_back(as_number(key, a[i], " at index " + std::to_string(i), allow_inf));
+    return out;
+  }
+
+  std::vector<std::string> strings(const std::string& key, bool required) {
+    const toml::node* n = node(key, required);
+    if (!n) return {};
+    if (!n->is_array()) fail(key, "expected an array of strings, got " + type_name(*n));
+    std::vector<std::string> out;
+    const toml::array& a = *n->as_array();
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if (!a[i].is_string())
+        fail(key, "expected a string at index " + std::to_string(i) + ", got " + type_name(a[i]));
+      out.emplace_back(a[i].as_string()->get());
+    }
+    return out;
+  }
+
+  // Every key of the table must have been read.
+  void finish() const {
+    if (!t_) return;
+    for (const auto& [k, v] : *t_) {
+      std::string key(k.str());
+      if (!used_.count(key)) {
+        std::string known;
+        for (const std::string& u : used_) known += (known.empty() ? "" : ", ") + u;
+        fail(key, "unknown key (known here: " + known + ")");
+      }
+    }
+  }
+
+  // The keys of a free-form table (for [params]).
+  std::vector<std::string> keys() const {
+    std::vector<std::string> out;
+    if (t_)
+      for (const auto& [k, v] : *t_) out.emplace_back(k.str());
+    return out;
+  }
+
+ private:
+  Scenario& sc_;
+  const toml::table* t_;
+  std::string section_;
+  int line_;
+  std::set<std::string> used_;
+};
+
+int line_of(const toml::node* n) {
+  return n && n->source().begin.line > 0 ? static_cast<int>(n->source().begin.line) : 0;
+}
+
+TableReader table(Scenario& sc, const toml::table& root, const std::string& name, bool required) {
+  const toml::node* n = root.get(name);
+  if (n && !n->is_table()) {
+    std::ostringstream os;
+    os << sc.file;
+    if (line_of(n)) os << ":" << line_of(n);
+    os << ": [" << name << "]: expected a table, got " << type_name(*n)
+       << (n->is_array() ? " (write [" + name + "], not [[" + name + "]])" : std::string());
+    throw ScenarioError(os.str());
+  }
+  TableReader r(sc, n ? n->as_table() : nullptr, name, line_of(n));
+  if (!n && required) {
+    throw ScenarioError(sc.file + ": [" + name + "]: missing (required table)");
+  }
+  return r;
+}
+
+// [[name]]: an array of tables (absent: empty).
+std::vector<const toml::table*> table_array(Scenario& sc, const toml::table& root,
+                                            const std::string& name) {
+  std::vector<const toml::table*> out;
+  const toml::node* n = root.get(name);
+  if (!n) return out;
+  auto bad = [&](const std::string& what) {
+    std::ostringstream os;
+    os << sc.file;
+    if (line_of(n)) os << ":" << line_of(n);
+    os << ": [[" << name << "]]: " << what;
+    throw ScenarioError(os.str());
+  };
+  if (!n->is_array_of_tables()) bad("expected an array of tables (write [[" + name + "]])");
+  for (const toml::node& e : *n->as_array()) out.push_back(e.as_table());
+  return out;
+}
+
+void read_scenario_table(Scenario& sc, const toml::table& root) {
+  TableReader t = table(sc, root, "scenario", true);
+  sc.name = *t.str("name", true);
+  sc.model = *t.str("model", true);
+  sc.controller = *t.str("controller", true);
+  sc.estimator = t.str("estimator", false).value_or("");
+  sc.sample_time = *t.num("sample_time", true);
+  if (!(sc.sample_time > 0)) t.fail("sample_time", "must be > 0");
+  sc.duration = *t.num("duration", true);
+  if (!(sc.duration > 0)) t.fail("duration", "must be > 0");
+  if (sc.samples() < 1) t.fail("duration", "shorter than one sample_time");
+  if (sc.samples() > 100000000) t.fail("duration", "more than 1e8 samples");
+  if (auto n = t.integer("substeps", false)) {
+    if (*n < 1 || *n > 100000) t.fail("substeps", "must be in 1..100000");
+    sc.substeps = static_cast<int>(*n);
+  }
+  if (auto n = t.integer("seed", false)) {
+    if (*n < 0) t.fail("seed", "must be >= 0");
+    sc.seed = static_cast<std::uint64_t>(*n);
+  }
+  if (auto n = t.integer("threads", false)) {
+    if (*n < 1 || *n > 256) t.fail("threads", "must be in 1..256");
+    sc.threads = static_cast<int>(*n);
+  }
+  t.finish();
+}
+
+void read_profiles(Scenario& sc, const toml::table& root) {
+  int k = 0;
+  for (const toml::table* pt : table_array(sc, root, "param_profile")) {
+    TableReader t(sc, pt, "param_profile " + std::to_string(k++), line_of(pt));
+    ParamProfile p;
+    p.name = *t.str("name", true);
+    p.over = t.str("over", false).value_or("t");
+    p.at = t.numbers("at", true);
+    p.value = t.numbers("value", true);
+    if (p.at.empty()) t.fail("at", "must not be empty");
+    if (p.at.size() != p.value.size())
+      t.fail("value", "has " + std::to_string(p.value.size()) + " values, `at` has " +
+                          std::to_string(p.at.size()));
+    for (std::size_t i = 1; i < p.at.size(); ++i)
+      if (!(p.at[i] > p.at[i - 1])) t.fail("at", "must be strictly increasing");
+    t.finish();
+    sc.param_profiles.push_back(std::move(p));
+  }
+}
+
+void read_obstacles(Scenario& sc, const toml::table& root) {
+  int k = 0;
+  for (const toml::table* ot : table_array(sc, root, "obstacle")) {
+    TableReader t(sc, ot, "obstacle " + std::to_string(k), line_of(ot));
+    Obstacle o;
+    o.name = t.str("name", false).value_or("obstacle " + std::to_string(k));
+    o.state = *t.str("state", true);
+    o.over = t.str("over", false).value_or("t");
+    o.from = *t.num("from", true);
+    o.to = *t.num("to", true);
+    if (!(o.to >= o.from)) t.fail("to", "must be >= from");
+    o.lower = t.num("lower", false);
+    o.upper = t.num("upper", false);
+    if (!o.lower && !o.upper) t.fail("", "needs `lower` or `upper` (the side to pass on)");
+    t.finish();
+    sc.obstacles.push_back(std::move(o));
+    ++k;
+  }
+}
+
+}  // namespace
+
+double ParamProfile::value_at(double where) const {
+  std::size_t i = 0;
+  while (i + 1 < at.size() && where >= at[i + 1]) ++i;
+  return value[i];
+}
+
+std::string Scenario::where(const std::string& key) const {
+  std::string out = file;
+  if (auto it = lines.find(key); it != lines.end()) out += ":" + std::to_string(it->second);
+  std::size_t dot = key.find('.');
+  out += ": [" + key.substr(0, dot) + "]";
+  if (dot != std::string::npos) out += " " + key.substr(dot + 1);
+  return out + ": ";
+}
+
+long Scenario::samples() const {
+  return static_cast<long>(std::llround(duration / sample_time));
+}
+
+Scenario parse_scenario(const std::string& text, const std::string& file) {
+  Scenario sc;
+  sc.file = file;
+  toml::table root;
+  try {
+    root = toml::parse(text, file);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream os;
+    os << file << ":" << e.source().begin.line << ":" << e.source().begin.column
+       << ": TOML syntax error: " << e.description();
+    throw ScenarioError(os.str());
+  }
+  static const std::set<std::string> known = {"scenario", "initial", "reference", "params",
+                                              "param_profile", "noise", "measurement",
+                                              "limits", "obstacle", "success"};
+  for (const auto& [k, v] : root) {
+    if (!known.count(std::string(k.str()))) {
+      std::ostringstream os;
+      os << file;
+      if (line_of(&v)) os << ":" << line_of(&v);
+      os << ": [" << k.str() << "]: unknown table (known: scenario, initial, reference, params, "
+         << "param_profile, noise, measurement, limits, obstacle, success)";
+      throw ScenarioError(os.str());
+    }
+  }
+  read_scenario_table(sc, root);
+  {
+    TableReader t = table(sc, root, "initial", true);
+    sc.x0 = t.numbers("x", true);
+    sc.u0 = t.numbers("u", false);
+    sc.xhat0 = t.numbers("xhat", false);
+    sc.independent0 = t.num("independent", false).value_or(0.0);
+    t.finish();
+  }
+  {
+    TableReader t = table(sc, root, "reference", false);
+    sc.yref = t.numbers("yref", false);
+    sc.yref_terminal = t.numbers("yref_terminal", false);
+    t.finish();
+  }
+  {
+    TableReader t = table(sc, root, "params", false);
+    for (const std::string& k : t.keys()) sc.params.emplace_back(k, *t.num(k, true));
+    t.finish();
+  }
+  read_profiles(sc, root);
+  {
+    TableReader t = table(sc, root, "noise", false);
+    sc.actuator_sigma = t.numbers("actuator_sigma", false);
+    sc.sensor_sigma = t.numbers("sensor_sigma", false);
+    for (double s : sc.actuator_sigma)
+      if (s < 0) t.fail("actuator_sigma", "standard deviations must be >= 0");
+    for (double s : sc.sensor_sigma)
+      if (s < 0) t.fail("sensor_sigma", "standard deviations must be >= 0");
+    t.finish();
+  }
+  {
+    TableReader t = table(sc, root, "measurement", false);
+    sc.measured_states = t.strings("states", false);
+    t.finish();
+  }
+  {
+    TableReader t = table(sc, root, "limits", false);
+    sc.u_lower = t.numbers("u_lower", false, true);  // -inf / inf: no bound
+    sc.u_upper = t.numbers("u_upper", false, true);
+    sc.x_lower = t.numbers("x_lower", false, true);
+    sc.x_upper = t.numbers("x_upper", false, true);
+    if (sc.u_lower.size() != sc.u_upper.size())
+      t.fail("u_upper", "must have as many values as u_lower");
+    if (sc.x_lower.size() != sc.x_upper.size())
+      t.fail("x_upper", "must have as many values as x_lower");
+    t.finish();
+  }
+  read_obstacles(sc, root);
+  {
+    TableReader t = table(sc, root, "success", false);
+    sc.success.target = t.numbers("target", false);
+    sc.success.tolerance = t.numbers("tolerance", false);
+    if (sc.success.target.size() != sc.success.tolerance.size())
+      t.fail(sc.success.target.empty() ? "tolerance" : "target",
+             "`target` and `tolerance` go together, with one value per state");
+    for (double v : sc.success.tolerance)
+      if (v < 0) t.fail("tolerance", "must be >= 0");
+    sc.success.after = t.num("after", false);
+    sc.success.wrap = t.strings("wrap", false);
+    sc.success.max_control_violation = t.num("max_control_violation", false);
+    sc.success.max_state_violation = t.num("max_state_violation", false);
+    sc.success.obstacles = t.boolean("obstacles", false).value_or(true);
+    t.finish();
+  }
+  return sc;
+}
+
+Scenario load_scenario(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw ScenarioError(path + ": no such file");
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw ScenarioError(path + ": not a regular file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError(path + ": cannot open the scenario file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw ScenarioError(path + ": cannot read the scenario file");
+  return parse_scenario(ss.str(), path);
+}
+
+}  // namespace rtigen::sim

@@ -1,0 +1,275 @@
+#include "summary.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "timing_stats.hpp"
+
+namespace rtigen::sim {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double wrap_angle(double a) {
+  double w = std::remainder(a, 2.0 * kPi);  // in [-pi, pi]
+  return w <= -kPi ? w + 2.0 * kPi : w;
+}
+
+nlohmann::ordered_json named(const std::vector<std::string>& names, const double* v) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (std::size_t i = 0; i < names.size(); ++i) j[names[i]] = v[i];
+  return j;
+}
+
+std::string fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+// max(0, lo - v, v - hi) over a flat log of rows of n values.
+double max_violation(const std::vector<double>& rows, std::size_t n,
+                     const std::vector<double>& lo, const std::vector<double>& hi) {
+  double worst = 0.0;
+  if (lo.empty()) return worst;
+  for (std::size_t r = 0; r * n < rows.size(); ++r)
+    for (std::size_t i = 0; i < n; ++i) {
+      double v = rows[r * n + i];
+      worst = std::max({worst, lo[i] - v, v - hi[i]});
+    }
+  return worst;
+}
+
+}  // namespace
+
+using json = nlohmann::ordered_json;
+
+std::vector<double> state_error(const double* x, const std::vector<double>& target,
+                                const std::vector<int>& wrap) {
+  std::vector<double> e(target.size());
+  for (std::size_t i = 0; i < target.size(); ++i) e[i] = x[i] - target[i];
+  for (int i : wrap) e[i] = wrap_angle(e[i]);
+  for (double& v : e) v = std::abs(v);
+  return e;
+}
+
+Evaluation evaluate(const Scenario& sc, const Setup& st, const RunOptions& opt,
+                    const RunLog& log) {
+  Evaluation ev;
+  nlohmann::ordered_json& j = ev.summary;
+  const std::size_t nx = log.nx, nu = log.nu;
+  j["scenario"] = sc.name;
+  j["file"] = sc.file;
+  j["model"] = sc.model;
+  j["controller"] = sc.controller;
+  j["estimator"] = sc.estimator.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(sc.estimator);
+  j["seed"] = opt.seed;
+  j["threads"] = opt.threads;
+  j["sample_time"] = sc.sample_time;
+  j["substeps"] = sc.substeps;
+  j["samples_requested"] = opt.samples;
+  j["samples"] = log.samples;
+  j["completed"] = !log.aborted;
+  if (log.aborted) j["abort_reason"] = log.abort_reason;
+  j["final_time"] = log.final_t;
+  if (log.spatial) j["final_independent"] = log.final_independent;
+  j["final_state"] = named(log.state_names, log.final_x.data());
+  j["held_controls"] = log.held;
+
+  // Bounds (of the commanded controls, and of the true states).
+  const double uviol = max_violation(log.u, nu, sc.u_lower, sc.u_upper);
+  j["max_control_bound_violation"] = sc.u_lower.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(uviol);
+  std::vector<double> xs = log.x;
+  xs.insert(xs.end(), log.final_x.begin(), log.final_x.end());
+  const double xviol = max_violation(xs, nx, sc.x_lower, sc.x_upper);
+  j["max_state_bound_violation"] = sc.x_lower.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(xviol);
+
+  // Timing.
+  nlohmann::ordered_json timing = nlohmann::ordered_json::object();
+  for (int p = 0; p < kPhaseCount; ++p) {
+    bool used = (p == kPlant) || ((p == kEstPrepare || p == kEstFeedback || p == kEstShift)
+                                      ? st.estimator != nullptr : st.controller != nullptr);
+    if (!used) continue;
+    TimingStats t = timing_stats(log.ns[p]);
+    timing[phase_name(p)] = {{"median", t.median_us}, {"p99", t.p99_us}, {"max", t.max_us},
+                             {"mean", t.mean_us}, {"count", t.count}};
+  }
+  j["timing_us"] = timing;
+
+  // Status counts (by the solver's own status strings, and the QP's status codes).
+  auto counts = [](const std::vector<std::string>& names, const std::vector<SolverCall>& calls) {
+    nlohmann::ordered_json c;
+    std::map<std::string, long> by_name, by_qp;
+    long iters = 0, max_iters = 0;
+    for (const std::string& s : names) ++by_name[s];
+    for (const SolverCall& call : calls) {
+      ++by_qp[std::to_string(call.qp_status)];
+      iters += call.qp_iterations;
+      max_iters = std::max<long>(max_iters, call.qp_iterations);
+    }
+    c["status"] = by_name;
+    c["qp_status"] = by_qp;
+    c["qp_iterations_total"] = iters;
+    c["qp_iterations_max"] = max_iters;
+    return c;
+  };
+  nlohmann::ordered_json status = nlohmann::ordered_json::object();
+  if (st.controller) status["controller"] = counts(log.ctrl_status_names, log.ctrl);
+  if (st.estimator) status["estimator"] = counts(log.est_status_names, log.est);
+  j["status_counts"] = status;
+
+  // Criteria.
+  nlohmann::ordered_json metrics = nlohmann::ordered_json::object();
+  ev.criteria.push_back({"completed", !log.aborted,
+                         log.aborted ? log.abort_reason : std::to_string(log.samples) + " samples"});
+  const SuccessCriteria& sx = sc.success;
+  if (!sx.target.empty()) {
+    auto e = state_error(log.final_x.data(), sx.target, st.wrap);
+    bool ok = true;
+    std::string worst;
+    for (std::size_t i = 0; i < nx; ++i)
+      if (!(e[i] <= sx.tolerance[i])) {
+        ok = false;
+        worst += (worst.empty() ? "" : ", ") + log.state_names[i] + " " + fmt(e[i]) + " > " +
+                 fmt(sx.tolerance[i]);
+      }
+    metrics["final_state_error"] = {{"error", named(log.state_names, e.data())},
+                                    {"tolerance", named(log.state_names, sx.tolerance.data())},
+                                    {"ok", ok}};
+    ev.criteria.push_back({"final_state_error", ok, ok ? "within tolerance" : worst});
+    if (sx.after) {
+      std::vector<double> worst_e(nx, 0.0);
+      long counted = 0;
+      auto take = [&](const double* x) {
+        auto ek = state_error(x, sx.target, st.wrap);
+        for (std::size_t i = 0; i < nx; ++i) worst_e[i] = std::max(worst_e[i], ek[i]);
+        ++counted;
+      };
+      for (long k = 0; k < log.samples; ++k)
+        if (log.t[k] >= *sx.after - 1e-12) take(&log.x[k * nx]);
+      if (log.final_t >= *sx.after - 1e-12) take(log.final_x.data());
+      bool ok2 = counted > 0;
+      std::string bad = counted ? "" : "no sample after t = " + fmt(*sx.after);
+      for (std::size_t i = 0; i < nx && counted; ++i)
+        if (!(worst_e[i] <= sx.tolerance[i])) {
+          ok2 = false;
+          bad += (bad.empty() ? "" : ", ") + log.state_names[i] + " " + fmt(worst_e[i]) + " > " +
+                 fmt(sx.tolerance[i]);
+        }
+      metrics["max_error_after"] = {{"after", *sx.after},
+                                    {"error", named(log.state_names, worst_e.data())},
+                                    {"samples", counted},
+                                    {"ok", ok2}};
+      ev.criteria.push_back({"max_error_after", ok2,
+                             ok2 ? "within tolerance for t >= " + fmt(*sx.after) : bad});
+    }
+  }
+  if (!sc.u_lower.empty() || sx.max_control_violation) {
+    double limit = sx.max_control_violation.value_or(1e-9);
+    bool ok = uviol <= limit;
+    metrics["max_control_violation"] = {{"value", uviol}, {"limit", limit}, {"ok", ok}};
+    ev.criteria.push_back({"max_control_violation", ok, fmt(uviol) + (ok ? " <= " : " > ") + fmt(limit)});
+  }
+  if (sx.max_state_violation) {
+    bool ok = xviol <= *sx.max_state_violation;
+    metrics["max_state_violation"] = {{"value", xviol}, {"limit", *sx.max_state_violation}, {"ok", ok}};
+    ev.criteria.push_back({"max_state_violation", ok,
+                           fmt(xviol) + (ok ? " <= " : " > ") + fmt(*sx.max_state_violation)});
+  }
+  nlohmann::ordered_json obstacles = nlohmann::ordered_json::array();
+  for (std::size_t o = 0; o < sc.obstacles.size(); ++o) {
+    const Obstacle& ob = sc.obstacles[o];
+    const int i = st.obstacle_state[o];
+    double margin = std::numeric_limits<double>::infinity();
+    long inside = 0;
+    for (long k = 0; k <= log.samples; ++k) {
+      const double* x = k < log.samples ? &log.x[k * nx] : log.final_x.data();
+      double w = ob.over == "t" ? (k < log.samples ? log.t[k] : log.final_t)
+                                : (k < log.samples ? log.independent[k] : log.final_independent);
+      if (w < ob.from || w > ob.to) continue;
+      ++inside;
+      if (ob.lower) margin = std::min(margin, x[i] - *ob.lower);
+      if (ob.upper) margin = std::min(margin, *ob.upper - x[i]);
+    }
+    bool reached = inside > 0;
+    bool ok = reached && margin >= 0.0;
+    obstacles.push_back({{"name", ob.name}, {"samples_inside", inside},
+                         {"margin", reached ? nlohmann::ordered_json(margin) : nlohmann::ordered_json()},
+                         {"ok", ok}});
+    if (sx.obstacles)
+      ev.criteria.push_back({"obstacle '" + ob.name + "'", ok,
+                             reached ? "margin " + fmt(margin) : "never reached"});
+  }
+  if (!sc.obstacles.empty()) metrics["obstacles"] = obstacles;
+  j["metrics"] = metrics;
+
+  ev.success = true;
+  nlohmann::ordered_json failed = nlohmann::ordered_json::array();
+  for (const Criterion& c : ev.criteria)
+    if (!c.ok) {
+      ev.success = false;
+      failed.push_back(c.name + ": " + c.detail);
+    }
+  j["failed_criteria"] = failed;
+  j["success"] = ev.success;
+  return ev;
+}
+
+void write_csv(const RunLog& log, const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path + ": cannot write");
+  out.precision(12);
+  out << "t";
+  if (log.spatial) out << ",independent";
+  for (const auto& n : log.state_names) out << ",x_" << n;
+  for (const auto& n : log.control_names) out << ",u_" << n;
+  for (const auto& n : log.control_names) out << ",ua_" << n;
+  for (const auto& n : log.estimate_names)
+    if (log.nxhat) out << ",xhat_" << n;
+  const bool has_c = !log.ctrl.empty(), has_e = !log.est.empty();
+  if (has_c) out << ",ctrl_status,ctrl_qp_status,ctrl_qp_iter,ctrl_kkt";
+  if (has_e) out << ",est_status,est_qp_status,est_qp_iter,est_kkt";
+  for (int p = 0; p < kPhaseCount; ++p) {
+    bool est_phase = p == kEstPrepare || p == kEstFeedback || p == kEstShift;
+    bool ctrl_phase = p == kCtrlPrepare || p == kCtrlFeedback || p == kCtrlShift;
+    if ((est_phase && !has_e) || (ctrl_phase && !has_c)) continue;
+    out << "," << phase_name(p) << "_us";
+  }
+  out << "\n";
+  for (long k = 0; k < log.samples; ++k) {
+    out << log.t[k];
+    if (log.spatial) out << "," << log.independent[k];
+    for (int i = 0; i < log.nx; ++i) out << "," << log.x[k * log.nx + i];
+    for (int i = 0; i < log.nu; ++i) out << "," << log.u[k * log.nu + i];
+    for (int i = 0; i < log.nu; ++i) out << "," << log.u_applied[k * log.nu + i];
+    for (int i = 0; i < log.nxhat; ++i) out << "," << log.xhat[k * log.nxhat + i];
+    auto call = [&](const SolverCall& c) {
+      out << "," << c.status << "," << c.qp_status << "," << c.qp_iterations << "," << c.kkt;
+    };
+    if (has_c) call(log.ctrl[k]);
+    if (has_e) call(log.est[k]);
+    for (int p = 0; p < kPhaseCount; ++p) {
+      bool est_phase = p == kEstPrepare || p == kEstFeedback || p == kEstShift;
+      bool ctrl_phase = p == kCtrlPrepare || p == kCtrlFeedback || p == kCtrlShift;
+      if ((est_phase && !has_e) || (ctrl_phase && !has_c)) continue;
+      out << "," << static_cast<double>(log.ns[p][k]) * 1e-3;
+    }
+    out << "\n";
+  }
+  if (!out) throw std::runtime_error(path + ": write failed");
+}
+
+void write_json(const nlohmann::ordered_json& j, const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path + ": cannot write");
+  out << j.dump(2) << "\n";
+  if (!out) throw std::runtime_error(path + ": write failed");
+}
+
+}  // namespace rtigen::sim

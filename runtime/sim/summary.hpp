@@ -1,0 +1,37 @@
+#pragma once
+// What a run is judged by: metrics, the scenario's success criteria, and the files of a
+// run folder (log.csv, summary.json).
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "closed_loop.hpp"
+
+namespace rtigen::sim {
+
+struct Criterion {
+  std::string name;    // e.g. "final_state_error", "max_control_violation", "obstacle 0"
+  bool ok = false;
+  std::string detail;  // one line for humans
+};
+
+struct Evaluation {
+  bool success = false;  // completed and every criterion holds
+  std::vector<Criterion> criteria;
+  nlohmann::ordered_json summary;  // the contents of summary.json (keys in insertion order)
+};
+
+// The error of x against target, state by state, with the listed angle states wrapped to
+// (-pi, pi].
+std::vector<double> state_error(const double* x, const std::vector<double>& target,
+                                const std::vector<int>& wrap);
+
+Evaluation evaluate(const Scenario& sc, const Setup& setup, const RunOptions& opt,
+                    const RunLog& log);
+
+// log.csv: time, [independent,] states, controls (commanded, applied), estimates, solver
+// status / QP status / QP iterations / KKT, and every phase's time in microseconds.
+void write_csv(const RunLog& log, const std::string& path);
+void write_json(const nlohmann::ordered_json& j, const std::string& path);
+
+}  // namespace rtigen::sim
