@@ -48,13 +48,13 @@ static void rti_gemv_t(rti_int m, rti_int n, rti_real alpha, const rti_real *A,
   }
 }
 
-/* C = beta C + A B, column-major, A m x k, B k x n. */
+/* C = beta C + A B, column-major, A m x k, B k x n; C is not read when beta == 0. */
 static void rti_gemm_nn(rti_int m, rti_int n, rti_int k, const rti_real *A, const rti_real *B,
                         rti_real beta, rti_real *C)
 {
   rti_int i, j, l;
   for (j = 0; j < n; ++j) {
-    for (i = 0; i < m; ++i) C[i + m * j] *= beta;
+    for (i = 0; i < m; ++i) C[i + m * j] = beta == 0 ? 0 : beta * C[i + m * j];
     for (l = 0; l < k; ++l) {
       rti_real b = B[l + k * j];
       if (b == 0) continue;
@@ -63,7 +63,7 @@ static void rti_gemm_nn(rti_int m, rti_int n, rti_int k, const rti_real *A, cons
   }
 }
 
-/* C = beta C + A' B, column-major, A k x m, B k x n. */
+/* C = beta C + A' B, column-major, A k x m, B k x n; C is not read when beta == 0. */
 static void rti_gemm_tn(rti_int m, rti_int n, rti_int k, const rti_real *A, const rti_real *B,
                         rti_real beta, rti_real *C)
 {
@@ -72,7 +72,7 @@ static void rti_gemm_tn(rti_int m, rti_int n, rti_int k, const rti_real *A, cons
     for (i = 0; i < m; ++i) {
       rti_real acc = 0;
       for (l = 0; l < k; ++l) acc += A[l + k * i] * B[l + k * j];
-      C[i + m * j] = beta * C[i + m * j] + acc;
+      C[i + m * j] = beta == 0 ? acc : beta * C[i + m * j] + acc;
     }
 }
 

@@ -1,0 +1,96 @@
+// Bad input never corrupts the solver, and the real-time loop never touches the heap.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+
+#include "pendulum_model.h"
+#include "pendulum_swingup.h"
+
+// Counts every heap allocation of the process while `counting` is set (glibc).
+extern "C" void* __libc_malloc(size_t);
+extern "C" void* __libc_calloc(size_t, size_t);
+extern "C" void* __libc_realloc(void*, size_t);
+static std::atomic<long> g_allocs{0};
+static std::atomic<bool> g_counting{false};
+extern "C" void* malloc(size_t n) {
+  if (g_counting) ++g_allocs;
+  return __libc_malloc(n);
+}
+extern "C" void* calloc(size_t a, size_t b) {
+  if (g_counting) ++g_allocs;
+  return __libc_calloc(a, b);
+}
+extern "C" void* realloc(void* p, size_t n) {
+  if (g_counting) ++g_allocs;
+  return __libc_realloc(p, n);
+}
+
+namespace {
+pendulum_swingup_solver s;
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+const double kInf = std::numeric_limits<double>::infinity();
+
+void start(std::vector<double>& x) {
+  ASSERT_EQ(pendulum_swingup_init(&s), 0);
+  x = {0, 0.5, 0, 0};
+  ASSERT_EQ(pendulum_swingup_set_state_guess(&s, -1, x.data()), 0);
+}
+}  // namespace
+
+TEST(Robustness, NoHeapAllocationIn1000Samples) {
+  std::vector<double> x, u(1);
+  start(x);
+  g_allocs = 0;
+  g_counting = true;
+  for (int k = 0; k < 1000; ++k) {
+    pendulum_swingup_prepare(&s);
+    pendulum_swingup_feedback(&s, x.data(), u.data());
+    pendulum_swingup_shift(&s);
+    x[1] *= 0.99;
+  }
+  g_counting = false;
+  EXPECT_EQ(g_allocs.load(), 0);
+}
+
+TEST(Robustness, NaNOrInfInputsAreRejectedAndTheSolverStaysUsable) {
+  std::vector<double> x, u(1), u_ref(1);
+  // Reference: a clean run of two samples.
+  start(x);
+  ASSERT_EQ(pendulum_swingup_prepare(&s), 0);
+  ASSERT_EQ(pendulum_swingup_feedback(&s, x.data(), u_ref.data()), 0);
+
+  start(x);
+  ASSERT_EQ(pendulum_swingup_prepare(&s), 0);
+  for (double bad : {kNaN, kInf, -kInf}) {
+    std::vector<double> xb = x;
+    xb[2] = bad;
+    EXPECT_EQ(pendulum_swingup_feedback(&s, xb.data(), u.data()), PENDULUM_SWINGUP_NAN_INPUT);
+    std::vector<double> yref(PENDULUM_SWINGUP_NY, 0.0);
+    yref[1] = bad;
+    EXPECT_EQ(pendulum_swingup_set_reference(&s, 3, yref.data()), PENDULUM_SWINGUP_NAN_INPUT);
+    std::vector<double> W(PENDULUM_SWINGUP_NY * PENDULUM_SWINGUP_NY, 1.0);
+    W[0] = bad;
+    EXPECT_EQ(pendulum_swingup_set_weight(&s, 0, W.data()), PENDULUM_SWINGUP_NAN_INPUT);
+    double lo[1] = {bad}, hi[1] = {1};
+    EXPECT_EQ(pendulum_swingup_set_control_bounds(&s, -1, lo, hi),
+              bad != bad ? PENDULUM_SWINGUP_NAN_INPUT : (lo[0] > hi[0] ? PENDULUM_SWINGUP_BAD_ARGUMENT : 0));
+  }
+  // Restore the control bounds the -inf case may have widened: the file's [-40, 40].
+  double lo[1] = {-40}, hi[1] = {40};
+  ASSERT_EQ(pendulum_swingup_set_control_bounds(&s, -1, lo, hi), 0);
+  EXPECT_EQ(pendulum_swingup_set_reference(&s, PENDULUM_SWINGUP_N + 1, x.data()),
+            PENDULUM_SWINGUP_BAD_ARGUMENT);
+  // The same good call after all that gives the clean run's answer.
+  ASSERT_EQ(pendulum_swingup_feedback(&s, x.data(), u.data()), 0);
+  EXPECT_NEAR(u[0], u_ref[0], 1e-12);
+}
+
+TEST(Robustness, FeedbackWithoutPrepareIsAnError) {
+  std::vector<double> x, u(1);
+  start(x);
+  EXPECT_EQ(pendulum_swingup_feedback(&s, x.data(), u.data()), PENDULUM_SWINGUP_NOT_PREPARED);
+  EXPECT_STREQ(pendulum_swingup_status_string(PENDULUM_SWINGUP_NOT_PREPARED), "not_prepared");
+}
