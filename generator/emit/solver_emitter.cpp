@@ -332,17 +332,10 @@ static rti_int rti_shoot_all(rti_solver *s)
 }
 )",
                    p);
-  std::string kern(kernels::source("ocp_rti.c"));
-  replace(kern, "RTI_INTEGRATOR_INIT", "rti_integrator_ms_init(&s->integ);");
-  replace(kern, "RTI_INTEGRATOR_SHIFT", "");
-  {
-    // #include lines of the template are the unit's business.
-    std::istringstream in(kern);
-    std::string line, body;
-    while (std::getline(in, line))
-      if (line.rfind("#include \"", 0) != 0) body += line + "\n";
-    c << "/* ---- kernel ocp_rti.c ---- */\n" << with_prefix(body, p);
-  }
+  std::string kern = kernel_text("ocp_rti.c", p);
+  replace(kern, PU + "_INTEGRATOR_INIT", p + "_integrator_ms_init(&s->integ);");
+  replace(kern, PU + "_INTEGRATOR_SHIFT", "");
+  c << kernel_text("rti_linalg.c", p) << kern;
 
   // ---- the host-side descriptor ----
   std::ostringstream ic;
