@@ -138,15 +138,18 @@ RunLog run_closed_loop(const Scenario& sc, const Setup& st, const RunOptions& op
   for (long k = 0; k < N; ++k) {
     std::array<std::int64_t, kPhaseCount> ns{};
     Clock::time_point t0;
+    int est_prep = 0, ctrl_prep = 0;
     if (est) {
       t0 = Clock::now();
-      est->itf().prepare(est->get());
+      est_prep = est->itf().prepare(est->get());
       ns[kEstPrepare] = since(t0);
+      log.est_prepare_names.push_back(est->status(est_prep));
     }
     if (ctrl) {
       t0 = Clock::now();
-      ci->prepare(ctrl->get());
+      ctrl_prep = ci->prepare(ctrl->get());
       ns[kCtrlPrepare] = since(t0);
+      log.ctrl_prepare_names.push_back(ctrl->status(ctrl_prep));
     }
     // The measurement arrives.
     const double* x = plant.x();
@@ -159,6 +162,7 @@ RunLog run_closed_loop(const Scenario& sc, const Setup& st, const RunOptions& op
       int rc = ei->feedback(est->get(), y.data(), ue.data(), estimate.data());
       ns[kEstFeedback] = since(t0);
       log.est.push_back(est->stats(rc));
+      log.est.back().prepare_status = est_prep;
       log.est_status_names.push_back(est->status(rc));
     } else {
       for (int i = 0; i < nx; ++i) estimate[i] = x[i];
@@ -170,6 +174,7 @@ RunLog run_closed_loop(const Scenario& sc, const Setup& st, const RunOptions& op
       int rc = ci->feedback(ctrl->get(), x0c.data(), uc.data(), uc.data());  // u_applied: unused by an NMPC
       ns[kCtrlFeedback] = since(t0);
       log.ctrl.push_back(ctrl->stats(rc));
+      log.ctrl.back().prepare_status = ctrl_prep;
       log.ctrl_status_names.push_back(ctrl->status(rc));
       for (int j = 0; j < nu; ++j) u[j] = uc[st.plant_u_from[j]];
     } else {

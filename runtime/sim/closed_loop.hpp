@@ -42,6 +42,7 @@ struct RunOptions {
 RunOptions run_options(const Scenario& sc, long long seed = -1, int threads = -1, long samples = -1);
 
 struct SolverCall {
+  int prepare_status = 0;  // the prepare call's return value
   int status = 0;      // the feedback call's return value
   int qp_status = 0;   // get_stats
   int qp_iterations = 0;
@@ -67,7 +68,8 @@ struct RunLog {
   bool aborted = false;
   std::string abort_reason;
   std::string ctrl_init_error, est_init_error;
-  std::vector<std::string> ctrl_status_names, est_status_names;  // per sample
+  std::vector<std::string> ctrl_status_names, est_status_names;  // feedback, per sample
+  std::vector<std::string> ctrl_prepare_names, est_prepare_names;  // prepare, per sample
 };
 
 // Throws std::runtime_error when a solver cannot be set up (init fails).

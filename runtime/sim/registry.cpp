@@ -1,10 +1,11 @@
 // The built-in registry of rtigen-sim: every generated model and solver linked into it.
 //
-// The lists come from runtime/sim/CMakeLists.txt (RTIGEN_SIM_MODELS, RTIGEN_SIM_SOLVERS),
-// which writes them as X-macro lines into sim_registry_entries.inc:
+// The lists come from runtime/sim/CMakeLists.txt (RTIGEN_SIM_MODELS and, per model,
+// RTIGEN_SIM_SOLVERS_<model>), which writes them as X-macro lines into
+// sim_registry_entries.inc:
 //   RTIGEN_SIM_MODEL(pendulum)          -> "pendulum"  -> pendulum_model_interface()
 //   RTIGEN_SIM_SOLVER(pendulum_swingup) -> "pendulum_swingup" -> pendulum_swingup_interface()
-// Adding a solver: one name in RTIGEN_SIM_SOLVERS (its library target must exist).
+// Adding a solver: its name in RTIGEN_SIM_SOLVERS_<model>.
 #include "registry.hpp"
 
 extern "C" {

@@ -43,7 +43,9 @@ void print_summary(const Evaluation& ev, const fs::path& out, std::ostream& os) 
     os << buf;
   }
   for (const auto& [who, c] : j["status_counts"].items()) {
-    os << "  " << who << " status:";
+    os << "  " << who << " prepare:";
+    for (const auto& [s, n] : c["prepare_status"].items()) os << " " << s << "=" << n;
+    os << "; feedback:";
     for (const auto& [s, n] : c["status"].items()) os << " " << s << "=" << n;
     os << "\n";
   }

@@ -103,9 +103,11 @@ Evaluation evaluate(const Scenario& sc, const Setup& st, const RunOptions& opt,
   j["timing_us"] = timing;
 
   // Status counts (by the solver's own status strings, and the QP's status codes).
-  auto counts = [](const std::vector<std::string>& names, const std::vector<SolverCall>& calls) {
-    nlohmann::ordered_json c;
-    std::map<std::string, long> by_name, by_qp;
+  auto counts = [](const std::vector<std::string>& prep, const std::vector<std::string>& names,
+                   const std::vector<SolverCall>& calls) {
+    json c;
+    std::map<std::string, long> by_prep, by_name, by_qp;
+    for (const std::string& s : prep) ++by_prep[s];
     long iters = 0, max_iters = 0;
     for (const std::string& s : names) ++by_name[s];
     for (const SolverCall& call : calls) {
@@ -113,6 +115,7 @@ Evaluation evaluate(const Scenario& sc, const Setup& st, const RunOptions& opt,
       iters += call.qp_iterations;
       max_iters = std::max<long>(max_iters, call.qp_iterations);
     }
+    c["prepare_status"] = by_prep;
     c["status"] = by_name;
     c["qp_status"] = by_qp;
     c["qp_iterations_total"] = iters;
@@ -120,8 +123,8 @@ Evaluation evaluate(const Scenario& sc, const Setup& st, const RunOptions& opt,
     return c;
   };
   nlohmann::ordered_json status = nlohmann::ordered_json::object();
-  if (st.controller) status["controller"] = counts(log.ctrl_status_names, log.ctrl);
-  if (st.estimator) status["estimator"] = counts(log.est_status_names, log.est);
+  if (st.controller) status["controller"] = counts(log.ctrl_prepare_names, log.ctrl_status_names, log.ctrl);
+  if (st.estimator) status["estimator"] = counts(log.est_prepare_names, log.est_status_names, log.est);
   j["status_counts"] = status;
 
   // Criteria.
@@ -233,8 +236,8 @@ void write_csv(const RunLog& log, const std::string& path) {
   for (const auto& n : log.estimate_names)
     if (log.nxhat) out << ",xhat_" << n;
   const bool has_c = !log.ctrl.empty(), has_e = !log.est.empty();
-  if (has_c) out << ",ctrl_status,ctrl_qp_status,ctrl_qp_iter,ctrl_kkt";
-  if (has_e) out << ",est_status,est_qp_status,est_qp_iter,est_kkt";
+  if (has_c) out << ",ctrl_prepare_status,ctrl_status,ctrl_qp_status,ctrl_qp_iter,ctrl_kkt";
+  if (has_e) out << ",est_prepare_status,est_status,est_qp_status,est_qp_iter,est_kkt";
   for (int p = 0; p < kPhaseCount; ++p) {
     bool est_phase = p == kEstPrepare || p == kEstFeedback || p == kEstShift;
     bool ctrl_phase = p == kCtrlPrepare || p == kCtrlFeedback || p == kCtrlShift;
@@ -250,7 +253,7 @@ void write_csv(const RunLog& log, const std::string& path) {
     for (int i = 0; i < log.nu; ++i) out << "," << log.u_applied[k * log.nu + i];
     for (int i = 0; i < log.nxhat; ++i) out << "," << log.xhat[k * log.nxhat + i];
     auto call = [&](const SolverCall& c) {
-      out << "," << c.status << "," << c.qp_status << "," << c.qp_iterations << "," << c.kkt;
+      out << "," << c.prepare_status << "," << c.status << "," << c.qp_status << "," << c.qp_iterations << "," << c.kkt;
     };
     if (has_c) call(log.ctrl[k]);
     if (has_e) call(log.est[k]);

@@ -1,0 +1,29 @@
+# Tests of the closed-loop runtime (runtime/sim): unit tests on hand-written and generated
+# models and on fake solvers; scenario tests once the generated solvers exist.
+rtigen_add_generated(sim_test_oscillator MODEL "${CMAKE_CURRENT_SOURCE_DIR}/oscillator.rti"
+  SOURCES sim_oscillator_model.c sim_oscillator_model_interface.c sim_oscillator_model.h)
+rtigen_add_generated(sim_test_spatial MODEL "${CMAKE_CURRENT_SOURCE_DIR}/spatial.rti"
+  SOURCES sim_spatial_model.c sim_spatial_model_interface.c sim_spatial_model.h)
+foreach(t sim_test_oscillator sim_test_spatial)
+  target_include_directories(${t} PUBLIC "${PROJECT_SOURCE_DIR}/generator/kernels")
+endforeach()
+
+rtigen_add_gtest(test_sim_unit LABEL unit
+  SOURCES test_timing_stats.cpp test_noise.cpp test_scenario_loader.cpp test_rk4_plant.cpp
+          test_closed_loop.cpp fake_solvers.cpp
+  LIBS rtigen_sim_registry sim_test_oscillator sim_test_spatial)
+target_include_directories(test_sim_unit PRIVATE "${PROJECT_SOURCE_DIR}/tests")
+
+# The command line: exit codes and output files, on open-loop scenarios.
+rtigen_add_gtest(test_sim_cli LABEL unit SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(test_sim_cli PRIVATE RTIGEN_SIM_EXE="$<TARGET_FILE:rtigen-sim>"
+  SIM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+add_dependencies(test_sim_cli rtigen-sim)
+
+# Closed-loop scenarios with the generated solvers (linked into rtigen-sim).
+foreach(scenario pendulum_swingup crane)
+  add_test(NAME scenario.${scenario}
+    COMMAND rtigen-sim "${PROJECT_SOURCE_DIR}/scenarios/${scenario}.toml"
+            --out "${PROJECT_BINARY_DIR}/scenario-runs/${scenario}")
+  set_tests_properties(scenario.${scenario} PROPERTIES LABELS scenario TIMEOUT 900)
+endforeach()
