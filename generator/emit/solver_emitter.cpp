@@ -335,7 +335,9 @@ static rti_int rti_shoot_all(rti_solver *s)
   std::string kern = kernel_text("ocp_rti.c", p);
   replace(kern, PU + "_INTEGRATOR_INIT", p + "_integrator_ms_init(&s->integ);");
   replace(kern, PU + "_INTEGRATOR_SHIFT", "");
-  c << kernel_text("rti_linalg.c", p) << kern;
+  replace(kern, PU + "_EXTRA_INIT", "");
+  c << kernel_text("rti_linalg.c", p) << kern << kernel_text("ocp_condense.c", p)
+    << kernel_text("nmpc_phases.c", p);
 
   // ---- the host-side descriptor ----
   std::ostringstream ic;

@@ -1,0 +1,89 @@
+/* The NMPC's real-time iteration: prepare (linearise, condense, factor) before the
+ * state is measured, feedback (embed x0, solve, step), shift. Template: pasted after
+ * ocp_rti.c and ocp_condense.c. */
+
+rti_int rti_prepare(rti_solver *s)
+{
+  rti_int k, failed = 0, i;
+  s->prepared = 0;
+  if (rti_shoot_all(s) != 0) return s->status = RTI_INTEGRATOR_FAILED;
+#ifdef _OPENMP
+#pragma omp parallel for num_threads(s->threads) schedule(static) reduction(| : failed)
+#endif
+  for (k = 0; k < RTI_N; ++k)
+    if (rti_prepare_stage(s, k) != 0) failed |= 1;
+  if (failed) return s->status = RTI_INTEGRATOR_FAILED;
+  rti_prepare_terminal(s);
+  rti_condense_dynamics(s);
+  rti_condense_hessian(s);
+  rti_condense_gradient(s);
+  rti_condense_constraints(s);
+  for (k = 0; k < RTI_N; ++k)
+    for (i = 0; i < RTI_NV; ++i) {
+      rti_int c = k * RTI_NV + i;
+      s->lbz[c] = s->lbu[c] <= -RTI_INF ? -RTI_INF : s->lbu[c] - s->u[c];
+      s->ubz[c] = s->ubu[c] >= RTI_INF ? RTI_INF : s->ubu[c] - s->u[c];
+    }
+  k = rti_qp_factor(&s->qp, s->Hc, s->Ac);
+  if (k != RTI_QP_SOLVED) {
+    s->qp_status = k;
+    return s->status = RTI_QP_FAILED;
+  }
+  s->prepared = 1;
+  return s->status = RTI_SOLVED;
+}
+
+/* The feedback phase: embed x0, solve the QP, take the step, return u0. */
+rti_int rti_feedback(rti_solver *s, const rti_real *x0, rti_real *u0)
+{
+  rti_int i, k, qs;
+  if (!rti_all_finite(RTI_NX, x0)) return RTI_NAN_INPUT;
+  if (!s->prepared) return RTI_NOT_PREPARED;
+  for (i = 0; i < RTI_NX; ++i) s->dx0[i] = x0[i] - s->x[i];
+  rti_copy(RTI_NZ, s->g0, s->g);
+  rti_gemv(RTI_NZ, RTI_NX, 1, s->G, s->dx0, s->g);
+  for (i = 0; i < RTI_NC; ++i) {
+    rti_real acc = 0;
+    rti_int l;
+    for (l = 0; l < RTI_NX; ++l) acc += s->AX0[i * RTI_NX + l] * s->dx0[l];
+    s->lbA[i] = s->lbA0[i] <= -RTI_INF ? -RTI_INF : s->lbA0[i] - acc;
+    s->ubA[i] = s->ubA0[i] >= RTI_INF ? RTI_INF : s->ubA0[i] - acc;
+  }
+  qs = rti_qp_solve(&s->qp, s->g, s->lbz, s->ubz, s->lbA, s->ubA);
+  s->qp_status = qs;
+  s->qp_iterations = s->qp.iter;
+  s->prepared = 0;
+  if (qs != RTI_QP_SOLVED && qs != RTI_QP_MAX_ITER) {
+    /* keep the plan: u0 is the current linearisation point (the shifted previous
+       solution); the solver state stays consistent for the next prepare */
+    rti_copy(RTI_NU, s->u, u0);
+    return s->status = RTI_QP_FAILED;
+  }
+  /* full step: controls, then states by the linearised dynamics */
+  for (i = 0; i < RTI_NZ; ++i) s->u[i] += s->qp.z[i];
+  {
+    rti_real dx[RTI_NX], dxn[RTI_NX];
+    rti_copy(RTI_NX, s->dx0, dx);
+    rti_copy(RTI_NX, x0, s->x);
+    for (k = 0; k < RTI_N; ++k) {
+      for (i = 0; i < RTI_NX; ++i)
+        dxn[i] = s->xend[k * RTI_NX + i] - s->x[(k + 1) * RTI_NX + i];
+      rti_gemv(RTI_NX, RTI_NX, 1, s->A + k * RTI_NX * RTI_NX, dx, dxn);
+      rti_gemv(RTI_NX, RTI_NU, 1, s->B + k * RTI_NX * RTI_NU, s->qp.z + k * RTI_NV, dxn);
+      for (i = 0; i < RTI_NX; ++i) s->x[(k + 1) * RTI_NX + i] += dxn[i];
+      rti_copy(RTI_NX, dxn, dx);
+    }
+  }
+  rti_copy(RTI_NU, s->u, u0);
+  return s->status = qs == RTI_QP_SOLVED ? RTI_SOLVED : RTI_QP_ITERATION_LIMIT;
+}
+
+/* Moves the plan one interval ahead: the warm start for the next sample. */
+rti_int rti_shift(rti_solver *s)
+{
+  rti_int k;
+  for (k = 0; k < RTI_N; ++k) rti_copy(RTI_NX, s->x + (k + 1) * RTI_NX, s->x + k * RTI_NX);
+  for (k = 0; k + 1 < RTI_N; ++k) rti_copy(RTI_NV, s->u + (k + 1) * RTI_NV, s->u + k * RTI_NV);
+  RTI_INTEGRATOR_SHIFT
+  return RTI_SOLVED;
+}

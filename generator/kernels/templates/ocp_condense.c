@@ -1,0 +1,254 @@
+/* Linearisation and condensing shared by the NMPC (ocp_rti.c) and MHE (mhe_rti.c)
+ * templates: the stage Gauss-Newton blocks, the terminal cost, and the condensed
+ * Hessian, gradient and constraint rows in the controls, with the parts that depend on
+ * the initial state kept apart (G, Lam, AX0), so NMPC embeds x0 at feedback and MHE
+ * keeps it as a variable. See ocp_rti.c for the recursions. Template: pasted after
+ * rti_linalg.c. */
+
+/* Everything of one stage that does not need the other stages, after the integration:
+ * the Gauss-Newton blocks and the constraint linearisation. Stages run in parallel. */
+static rti_int rti_prepare_stage(rti_solver *s, rti_int k)
+{
+  rti_int i, j;
+  const rti_real *x = s->x + k * RTI_NX, *u = s->u + k * RTI_NV, *p = s->p + k * RTI_NPP;
+  rti_real *res = s->res + k * (RTI_NY > RTI_NYN ? RTI_NY : RTI_NYN);
+  rti_real *Jx = s->Jx + k * RTI_NY * RTI_NX, *Ju = s->Ju + k * RTI_NY * RTI_NU;
+  rti_real *Q = s->Q + k * RTI_NX * RTI_NX, *S = s->S + k * RTI_NX * RTI_NU;
+  rti_real *R = s->R + k * RTI_NU * RTI_NU, *q = s->q + k * RTI_NX, *r = s->r + k * RTI_NU;
+  rti_real WJx[RTI_NY * RTI_NX], WJu[RTI_NY * RTI_NU];
+
+  rti_stage_res(x, u, p, res, Jx, Ju);
+  for (i = 0; i < RTI_NY; ++i) res[i] -= s->yref[k * RTI_NY + i];
+  /* Q = Jx' W Jx, S = Jx' W Ju, R = Ju' W Ju, q = Jx' W res, r = Ju' W res */
+  rti_zero(RTI_NY * RTI_NX, WJx);
+  rti_gemm_nn(RTI_NY, RTI_NX, RTI_NY, s->W, Jx, 0, WJx);
+  rti_zero(RTI_NY * RTI_NU, WJu);
+  rti_gemm_nn(RTI_NY, RTI_NU, RTI_NY, s->W, Ju, 0, WJu);
+  rti_gemm_tn(RTI_NX, RTI_NX, RTI_NY, Jx, WJx, 0, Q);
+  rti_gemm_tn(RTI_NX, RTI_NU, RTI_NY, WJx, Ju, 0, S);
+  rti_gemm_tn(RTI_NU, RTI_NU, RTI_NY, Ju, WJu, 0, R);
+  rti_zero(RTI_NX, q);
+  rti_gemv_t(RTI_NY, RTI_NX, 1, WJx, res, q);
+  rti_zero(RTI_NU, r);
+  rti_gemv_t(RTI_NY, RTI_NU, 1, WJu, res, r);
+#if RTI_NH > 0
+  rti_path(x, u, p, s->h + k * RTI_NHP, s->Dx + k * RTI_NHP * RTI_NX,
+           s->Du + k * RTI_NHP * RTI_NU);
+#endif
+  for (i = 0; i < RTI_NX; ++i)
+    if (!rti_is_finite(s->xend[k * RTI_NX + i])) return RTI_INTEGRATOR_FAILED;
+  for (j = 0; j < RTI_NX * RTI_NX; ++j)
+    if (!rti_is_finite(Q[j])) return RTI_INTEGRATOR_FAILED;
+  return 0;
+}
+
+static void rti_prepare_terminal(rti_solver *s)
+{
+  rti_int i;
+  const rti_real *x = s->x + RTI_N * RTI_NX, *p = s->p + RTI_N * RTI_NPP;
+  rti_real *Q = s->Q + RTI_N * RTI_NX * RTI_NX, *q = s->q + RTI_N * RTI_NX;
+#if RTI_NYN > 0
+  rti_real *res = s->res + RTI_N * (RTI_NY > RTI_NYN ? RTI_NY : RTI_NYN);
+  rti_real WJ[RTI_NYN * RTI_NX];
+  rti_term_res(x, p, res, s->JxN);
+  for (i = 0; i < RTI_NYN; ++i) res[i] -= s->yrefN[i];
+  rti_zero(RTI_NYN * RTI_NX, WJ);
+  rti_gemm_nn(RTI_NYN, RTI_NX, RTI_NYN, s->WN, s->JxN, 0, WJ);
+  rti_gemm_tn(RTI_NX, RTI_NX, RTI_NYN, s->JxN, WJ, 0, Q);
+  rti_zero(RTI_NX, q);
+  rti_gemv_t(RTI_NYN, RTI_NX, 1, WJ, res, q);
+#else
+  rti_zero(RTI_NX * RTI_NX, Q);
+  rti_zero(RTI_NX, q);
+  (void)i;
+  (void)x;
+#endif
+#if RTI_NHN > 0
+  rti_term_path(x, p, s->hN, s->DxN);
+#else
+  (void)p;
+#endif
+}
+
+/* Gam, M, d from the interval sensitivities. */
+static void rti_condense_dynamics(rti_solver *s)
+{
+  rti_int k, j, i;
+  rti_zero(RTI_NX * RTI_NX, s->M);
+  for (i = 0; i < RTI_NX; ++i) s->M[i + RTI_NX * i] = 1;
+  rti_zero(RTI_NX, s->d);
+  for (k = 0; k < RTI_N; ++k) {
+    const rti_real *Ak = s->A + k * RTI_NX * RTI_NX;
+    rti_real *dk1 = s->d + (k + 1) * RTI_NX;
+    for (j = 0; j < k; ++j) {
+      rti_real *G1 = RTI_GAM(s, k + 1, j);
+      rti_zero(RTI_NX * RTI_NU, G1);
+      rti_gemm_nn(RTI_NX, RTI_NU, RTI_NX, Ak, RTI_GAM(s, k, j), 0, G1);
+    }
+    rti_copy(RTI_NX * RTI_NU, s->B + k * RTI_NX * RTI_NU, RTI_GAM(s, k + 1, k));
+    rti_zero(RTI_NX * RTI_NX, s->M + (k + 1) * RTI_NX * RTI_NX);
+    rti_gemm_nn(RTI_NX, RTI_NX, RTI_NX, Ak, s->M + k * RTI_NX * RTI_NX, 0,
+                s->M + (k + 1) * RTI_NX * RTI_NX);
+    /* d_{k+1} = A_k d_k + (xend_k - x_{k+1}) */
+    for (i = 0; i < RTI_NX; ++i)
+      dk1[i] = s->xend[k * RTI_NX + i] - s->x[(k + 1) * RTI_NX + i];
+    rti_gemv(RTI_NX, RTI_NX, 1, Ak, s->d + k * RTI_NX, dk1);
+  }
+}
+
+/* Hc(row block kr, column block kc) += blk (NU x NU), and its transpose. */
+static void rti_put_block(rti_solver *s, rti_int kr, rti_int kc, const rti_real *blk)
+{
+  rti_int i, j;
+  for (j = 0; j < RTI_NU; ++j)
+    for (i = 0; i < RTI_NU; ++i) {
+      rti_int row = kr * RTI_NV + i, col = kc * RTI_NV + j;
+      s->Hc[row + RTI_NZ * col] = blk[i + RTI_NU * j];
+      s->Hc[col + RTI_NZ * row] = blk[i + RTI_NU * j];
+    }
+}
+
+static void rti_condense_hessian(rti_solver *s)
+{
+  rti_int j, k, i;
+  rti_real blk[RTI_NU * RTI_NU];
+  rti_zero(RTI_NZ * RTI_NZ, s->Hc);
+  for (j = 0; j < RTI_N; ++j) {
+    /* W = Q_N Gam(N, j) */
+    rti_zero(RTI_NX * RTI_NU, s->Wk);
+    rti_gemm_nn(RTI_NX, RTI_NU, RTI_NX, s->Q + RTI_N * RTI_NX * RTI_NX, RTI_GAM(s, RTI_N, j), 0,
+                s->Wk);
+    for (k = RTI_N - 1; k > j; --k) {
+      const rti_real *Gkj = RTI_GAM(s, k, j);
+      /* H(k, j) = S_k' Gam(k, j) + B_k' W */
+      rti_gemm_tn(RTI_NU, RTI_NU, RTI_NX, s->S + k * RTI_NX * RTI_NU, Gkj, 0, blk);
+      rti_gemm_tn(RTI_NU, RTI_NU, RTI_NX, s->B + k * RTI_NX * RTI_NU, s->Wk, 1, blk);
+      rti_put_block(s, k, j, blk);
+      /* W = Q_k Gam(k, j) + A_k' W */
+      rti_gemm_tn(RTI_NX, RTI_NU, RTI_NX, s->A + k * RTI_NX * RTI_NX, s->Wk, 0, s->Wk2);
+      rti_gemm_nn(RTI_NX, RTI_NU, RTI_NX, s->Q + k * RTI_NX * RTI_NX, Gkj, 1, s->Wk2);
+      rti_copy(RTI_NX * RTI_NU, s->Wk2, s->Wk);
+    }
+    rti_copy(RTI_NU * RTI_NU, s->R + j * RTI_NU * RTI_NU, blk);
+    rti_gemm_tn(RTI_NU, RTI_NU, RTI_NX, s->B + j * RTI_NX * RTI_NU, s->Wk, 1, blk);
+    rti_put_block(s, j, j, blk);
+    /* slacks: diagonal L2 weight */
+    for (i = 0; i < RTI_NH; ++i)
+      if (rti_soft_slack[i] >= 0) {
+        rti_int c = j * RTI_NV + RTI_NU + rti_soft_slack[i];
+        s->Hc[c + RTI_NZ * c] += rti_soft_l2[i];
+      }
+  }
+  for (i = 0; i < RTI_NZ; ++i) s->Hc[i + RTI_NZ * i] += s->levenberg;
+}
+
+/* g0 and G: backward recursion on lam (offset part) and Lam (dx0 part). */
+static void rti_condense_gradient(rti_solver *s)
+{
+  rti_int k, i;
+  const rti_real *QN = s->Q + RTI_N * RTI_NX * RTI_NX;
+  /* lam = Q_N d_N + q_N, Lam = Q_N M_N */
+  rti_copy(RTI_NX, s->q + RTI_N * RTI_NX, s->lam);
+  rti_gemv(RTI_NX, RTI_NX, 1, QN, s->d + RTI_N * RTI_NX, s->lam);
+  rti_zero(RTI_NX * RTI_NX, s->Lam);
+  rti_gemm_nn(RTI_NX, RTI_NX, RTI_NX, QN, s->M + RTI_N * RTI_NX * RTI_NX, 0, s->Lam);
+  for (k = RTI_N - 1; k >= 0; --k) {
+    const rti_real *Ak = s->A + k * RTI_NX * RTI_NX, *Bk = s->B + k * RTI_NX * RTI_NU;
+    const rti_real *Sk = s->S + k * RTI_NX * RTI_NU, *Qk = s->Q + k * RTI_NX * RTI_NX;
+    const rti_real *dk = s->d + k * RTI_NX, *Mk = s->M + k * RTI_NX * RTI_NX;
+    rti_real *gk = s->g0 + k * RTI_NV;
+    rti_real Gk[RTI_NU * RTI_NX];
+    /* g_k = r_k + S_k' d_k + B_k' lam */
+    rti_copy(RTI_NU, s->r + k * RTI_NU, gk);
+    rti_gemv_t(RTI_NX, RTI_NU, 1, Sk, dk, gk);
+    rti_gemv_t(RTI_NX, RTI_NU, 1, Bk, s->lam, gk);
+    for (i = 0; i < RTI_NV; ++i) gk[i] += rti_lin_cost[i];
+    for (i = 0; i < RTI_NH; ++i)
+      if (rti_soft_slack[i] >= 0) {
+        rti_int c = RTI_NU + rti_soft_slack[i];
+        gk[c] += rti_soft_l2[i] * s->u[k * RTI_NV + c] + rti_soft_l1[i];
+      }
+    /* G_k = S_k' M_k + B_k' Lam (NU x NX), stored in rows k*NV.. of G (NZ x NX) */
+    rti_gemm_tn(RTI_NU, RTI_NX, RTI_NX, Sk, Mk, 0, Gk);
+    rti_gemm_tn(RTI_NU, RTI_NX, RTI_NX, Bk, s->Lam, 1, Gk);
+    for (i = 0; i < RTI_NX; ++i) {
+      rti_int r2;
+      for (r2 = 0; r2 < RTI_NV; ++r2)
+        s->G[k * RTI_NV + r2 + RTI_NZ * i] = r2 < RTI_NU ? Gk[r2 + RTI_NU * i] : 0;
+    }
+    /* lam = Q_k d_k + q_k + A_k' lam;  Lam = Q_k M_k + A_k' Lam */
+    rti_copy(RTI_NX, s->q + k * RTI_NX, s->lam2);
+    rti_gemv(RTI_NX, RTI_NX, 1, Qk, dk, s->lam2);
+    rti_gemv_t(RTI_NX, RTI_NX, 1, Ak, s->lam, s->lam2);
+    rti_copy(RTI_NX, s->lam2, s->lam);
+    rti_gemm_tn(RTI_NX, RTI_NX, RTI_NX, Ak, s->Lam, 0, s->Lam2);
+    rti_gemm_nn(RTI_NX, RTI_NX, RTI_NX, Qk, Mk, 1, s->Lam2);
+    rti_copy(RTI_NX * RTI_NX, s->Lam2, s->Lam);
+  }
+}
+
+/* One constraint row of stage k: coefficients Dx Gam(k, j) for j < k, the stage's own
+ * Du and slack, offset Dx d_k + h, x0 part Dx M_k. */
+static void rti_condense_row(rti_solver *s, rti_int row, rti_int k, const rti_real *Dx,
+                             rti_int ldD, const rti_real *Du, rti_int slack_col,
+                             rti_real slack_sign, rti_real h, rti_real lo, rti_real hi)
+{
+  rti_int j, c, i;
+  rti_real *a = s->Ac + row * RTI_NZ, off = h;
+  for (c = 0; c < RTI_NZ; ++c) a[c] = 0;
+  for (j = 0; j < k; ++j) {
+    const rti_real *G = RTI_GAM(s, k, j);
+    for (c = 0; c < RTI_NU; ++c) {
+      rti_real acc = 0;
+      for (i = 0; i < RTI_NX; ++i) acc += Dx[ldD * i] * G[i + RTI_NX * c];
+      a[j * RTI_NV + c] = acc;
+    }
+  }
+  if (k < RTI_N) {
+    if (Du)
+      for (c = 0; c < RTI_NU; ++c) a[k * RTI_NV + c] = Du[ldD * c];
+    if (slack_col >= 0) {
+      a[k * RTI_NV + RTI_NU + slack_col] = slack_sign;
+      off += slack_sign * s->u[k * RTI_NV + RTI_NU + slack_col];
+    }
+  }
+  for (i = 0; i < RTI_NX; ++i) {
+    rti_real acc = 0;
+    rti_int l;
+    off += Dx[ldD * i] * s->d[k * RTI_NX + i];
+    for (l = 0; l < RTI_NX; ++l) acc += Dx[ldD * l] * s->M[k * RTI_NX * RTI_NX + l + RTI_NX * i];
+    s->AX0[row * RTI_NX + i] = acc;
+  }
+  s->lbA0[row] = lo <= -RTI_INF ? -RTI_INF : lo - off;
+  s->ubA0[row] = hi >= RTI_INF ? RTI_INF : hi - off;
+}
+
+static void rti_condense_constraints(rti_solver *s)
+{
+  rti_int k, i, row = 0;
+  for (k = 0; k < RTI_N; ++k) {
+    for (i = 0; i < RTI_NH; ++i) {
+      const rti_real *Dx = s->Dx + k * RTI_NHP * RTI_NX + i;
+      const rti_real *Du = s->Du + k * RTI_NHP * RTI_NU + i;
+      rti_real h = s->h[k * RTI_NHP + i];
+      rti_real lo = s->lbh[k * RTI_NHP + i], hi = s->ubh[k * RTI_NHP + i];
+      if (rti_soft_slack[i] >= 0) {
+        rti_real b = rti_backoff[i];
+        rti_condense_row(s, row++, k, Dx, RTI_NHP, Du, rti_soft_slack[i], 1, h,
+                         lo <= -RTI_INF ? -RTI_INF : lo + b, RTI_INF);
+        rti_condense_row(s, row++, k, Dx, RTI_NHP, Du, rti_soft_slack[i], -1, h, -RTI_INF,
+                         hi >= RTI_INF ? RTI_INF : hi - b);
+      } else if (k == 0 && !rti_h_uses_u[i]) {
+        /* a hard constraint on the fixed initial state: nothing to decide */
+        rti_condense_row(s, row++, k, Dx, RTI_NHP, Du, -1, 0, h, -RTI_INF, RTI_INF);
+      } else {
+        rti_condense_row(s, row++, k, Dx, RTI_NHP, Du, -1, 0, h, lo, hi);
+      }
+    }
+  }
+  for (i = 0; i < RTI_NHN; ++i)
+    rti_condense_row(s, row++, RTI_N, s->DxN + i, RTI_NHNP, 0, -1, 0, s->hN[i], s->lbhN[i],
+                     s->ubhN[i]);
+  (void)row;
+}
+
