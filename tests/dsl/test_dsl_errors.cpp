@@ -43,8 +43,15 @@ TEST(DslErrors, NonAsciiNameColumnInCodePoints) {
 TEST(DslErrors, StatementAtTopLevel) {
   EXPECT_DSL_ERROR("state x\n", 1, 1, "expected 'model' at the top level");
 }
-TEST(DslErrors, OcpNotSupportedYet) {
-  EXPECT_DSL_ERROR(model("") + "ocp o of m\nend\n", 4, 1, "not supported yet");
+TEST(DslErrors, OcpOfUnknownModel) {
+  EXPECT_DSL_ERROR(model("  der x = 1\n") + "ocp o of mm\nend\n", 5, 10, "unknown model 'mm'");
+}
+TEST(DslErrors, MheNotSupportedYet) {
+  EXPECT_DSL_ERROR(model("  der x = 1\n") + "mhe e of m\nend\n", 5, 1, "not supported yet");
+}
+TEST(DslErrors, OcpWithoutEnd) {
+  EXPECT_DSL_ERROR(model("  der x = 1\n") + "ocp o of m\n  horizon 10 intervals over 1\n", 5, 1,
+                   "has no matching 'end'");
 }
 TEST(DslErrors, BackslashNotAtEndOfLine) {
   EXPECT_DSL_ERROR(model("  der x = x \\ + 1\n"), 3, 13, "must be the last thing");
