@@ -98,6 +98,7 @@ EmittedIntegrator emit_integrator(const IntegratorDims& d, const IntegratorOptio
   def("EXPLICIT", t.is_explicit ? "1" : "0");
   def("N", std::to_string(o.intervals));
   def("OPENMP", o.openmp ? "1" : "0");
+  def("REUSE_LU", o.reuse_lu ? "1" : "0");
   def("H", real_literal(o.interval_length) + " /* interval length */");
   def("SINGLE_API", nm.single_interval_api ? "1" : "0");
   def("STATUS_STRING", nm.status_string ? "1" : "0");
@@ -171,6 +172,7 @@ std::string IntegratorUnitReport::json() const {
       {"interval_length", options.interval_length},
       {"intervals", options.intervals},
       {"openmp", options.openmp},
+      {"reuse_lu", options.reuse_lu},
       {"functions", functions},
       {"ops_per_interval_sens", cost(cost_sens)},
       {"ops_per_interval", cost(cost_plain)}};

@@ -102,7 +102,7 @@ IntegratorCost integrator_cost(const IntegratorOptions& o, int nx, int nu, int n
     }
     for (int it = 0; it < o.newton; ++it) {
       c.linalg_flops += s * stage_state;
-      if (it == 0 && !(sens && step > 0)) {
+      if (it == 0 && !(sens && step > 0) && !(o.reuse_lu && step == 0)) {
         c.f_jac_calls += s;
         lu();
       } else {

@@ -25,6 +25,8 @@ struct IntegratorOptions {
   double interval_length = 0.1;  // in the model's independent variable (time, or s)
   int intervals = 20;            // N of the multiple-shooting call
   bool openmp = true;            // emit the (#ifdef _OPENMP) parallel loop over intervals
+  bool reuse_lu = true;          // warm calls start Newton with the previous call's
+                                 // factorisation (one LU fewer per interval)
 };
 
 // "gl1", "gl2", "radau3", "rk4" (and the inverse).
@@ -45,8 +47,10 @@ struct ButcherTableau {
 };
 ButcherTableau butcher_tableau(IntegratorMethod m);
 
-// Operations of one shooting interval, counted from the same loops the kernel runs
-// (model evaluations are counted as calls; their own cost is the model emitter's).
+// Operations of one shooting interval in a warm call (the steady state of RTI),
+// counted from the same loops the kernel runs (model evaluations are counted as calls;
+// their own cost is the model emitter's). With reuse_lu a cold call adds one LU and
+// turns s f calls into f_jac calls.
 struct IntegratorCost {
   long f_calls = 0;          // evaluations of f
   long f_jac_calls = 0;      // evaluations of f and its Jacobians

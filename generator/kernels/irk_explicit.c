@@ -30,34 +30,36 @@ static rti_int rti_irk_run(rti_integrator *ws, const rti_real *u, const rti_real
                 continue;
             }
             RTI_IRK_F_JAC(ws->xs, u, p, K + i * RTI_IRK_NX, ws->jx, ws->ju, ws->jp);
-            for (c = 0; c < RTI_IRK_NV; ++c) { /* dX_i, column c */
-                rti_real *dx = ws->dX + RTI_IRK_NX * c;
-                for (r = 0; r < RTI_IRK_NX; ++r)
-                    dx[r] = ws->S[r + RTI_IRK_NX * c];
+            /* S, R (stage sensitivities dK_j) and dX are stored by rows of length nv */
+            for (r = 0; r < RTI_IRK_NX; ++r) { /* dX_i = S + sum_j hA_ij dK_j */
+                rti_real *dx = ws->dX + RTI_IRK_NV * r;
+                const rti_real *sr = ws->S + RTI_IRK_NV * r;
+                for (c = 0; c < RTI_IRK_NV; ++c)
+                    dx[c] = sr[c];
                 for (j = 0; j < i; ++j) {
                     const rti_real a = rti_irk_hA[i * RTI_IRK_STAGES + j];
+                    const rti_real *dk = ws->R + RTI_IRK_NV * (j * RTI_IRK_NX + r);
                     if (a != 0)
-                        for (r = 0; r < RTI_IRK_NX; ++r)
-                            dx[r] += a * ws->R[RTI_IRK_NS * c + j * RTI_IRK_NX + r];
+                        for (c = 0; c < RTI_IRK_NV; ++c)
+                            dx[c] += a * dk[c];
                 }
             }
-            for (c = 0; c < RTI_IRK_NV; ++c) { /* dK_i = J_i dX_i + df/d(u, p) */
-                rti_real *dk = ws->R + RTI_IRK_NS * c + i * RTI_IRK_NX;
-                const rti_real *dx = ws->dX + RTI_IRK_NX * c;
-                for (r = 0; r < RTI_IRK_NX; ++r)
-                    dk[r] = 0;
+            for (r = 0; r < RTI_IRK_NX; ++r) { /* dK_i = J_i dX_i + df/d(u, p) */
+                rti_real *dk = ws->R + RTI_IRK_NV * (i * RTI_IRK_NX + r);
+                for (c = 0; c < RTI_IRK_NV; ++c)
+                    dk[c] = 0;
                 for (k = 0; k < RTI_IRK_NX; ++k) {
-                    const rti_real s = dx[k];
-                    if (s != 0)
-                        for (r = 0; r < RTI_IRK_NX; ++r)
-                            dk[r] += J[r + RTI_IRK_NX * k] * s;
+                    const rti_real jrk = J[r + RTI_IRK_NX * k];
+                    if (jrk != 0) {
+                        const rti_real *dxk = ws->dX + RTI_IRK_NV * k;
+                        for (c = 0; c < RTI_IRK_NV; ++c)
+                            dk[c] += jrk * dxk[c];
+                    }
                 }
-                if (c >= RTI_IRK_NX && c < RTI_IRK_NX + RTI_IRK_NU)
-                    for (r = 0; r < RTI_IRK_NX; ++r)
-                        dk[r] += ws->ju[r + RTI_IRK_NX * (c - RTI_IRK_NX)];
-                else if (c >= RTI_IRK_NX + RTI_IRK_NU)
-                    for (r = 0; r < RTI_IRK_NX; ++r)
-                        dk[r] += ws->jp[r + RTI_IRK_NX * (c - RTI_IRK_NX - RTI_IRK_NU)];
+                for (c = 0; c < RTI_IRK_NU; ++c)
+                    dk[RTI_IRK_NX + c] += ws->ju[r + RTI_IRK_NX * c];
+                for (c = 0; c < RTI_IRK_NP; ++c)
+                    dk[RTI_IRK_NX + RTI_IRK_NU + c] += ws->jp[r + RTI_IRK_NX * c];
             }
         }
         for (i = 0; i < RTI_IRK_STAGES; ++i) {
@@ -65,10 +67,10 @@ static rti_int rti_irk_run(rti_integrator *ws, const rti_real *u, const rti_real
             for (r = 0; r < RTI_IRK_NX; ++r)
                 ws->x[r] += b * K[i * RTI_IRK_NX + r];
             if (sens)
-                for (c = 0; c < RTI_IRK_NV; ++c)
-                    for (r = 0; r < RTI_IRK_NX; ++r)
-                        ws->S[r + RTI_IRK_NX * c] +=
-                            b * ws->R[RTI_IRK_NS * c + i * RTI_IRK_NX + r];
+                for (r = 0; r < RTI_IRK_NX; ++r)
+                    for (c = 0; c < RTI_IRK_NV; ++c)
+                        ws->S[RTI_IRK_NV * r + c] +=
+                            b * ws->R[RTI_IRK_NV * (i * RTI_IRK_NX + r) + c];
         }
     }
     ws->newton_step = 0;

@@ -47,7 +47,8 @@ static rti_int rti_irk_factor_newton_matrix(rti_integrator *ws)
             }
             col[j * RTI_IRK_NX + c] += 1;
         }
-    return rti_lu_factor(RTI_IRK_NS, ws->M, ws->piv) == 0 ? RTI_IRK_OK : RTI_IRK_SINGULAR;
+    ws->lu_valid = rti_lu_factor(RTI_IRK_NS, ws->M, ws->piv) == 0;
+    return ws->lu_valid ? RTI_IRK_OK : RTI_IRK_SINGULAR;
 }
 
 /* f and its Jacobians at every stage: values into ws->g, Jacobians into ws->jx/ju/jp. */
@@ -65,64 +66,55 @@ static void rti_irk_stage_jacobians(rti_integrator *ws, const rti_real *K,
 }
 
 /* The stage sensitivities dK = M^-1 [J_i S + (0 | ju_i | jp_i)] into ws->R, and
- * S += sum_i hb_i dK_i. M holds the factorisation at the converged stages. */
+ * S += sum_i hb_i dK_i. M holds the factorisation at the converged stages. R and S are
+ * stored by rows (row r of S at S + r*nv), so the products with J (zero entries of J
+ * skipped) and the solve run along rows of constant length nv. */
 static void rti_irk_sensitivities(rti_integrator *ws, rti_int first_step)
 {
     rti_int i, r, c, k;
     for (i = 0; i < RTI_IRK_STAGES; ++i) {
         const rti_real *J = ws->jx + i * RTI_IRK_NX * RTI_IRK_NX;
-        for (c = 0; c < RTI_IRK_NV; ++c) {
-            rti_real *rc = ws->R + RTI_IRK_NS * c + i * RTI_IRK_NX;
+        const rti_real *ju = ws->ju + i * RTI_IRK_NX * RTI_IRK_NUD;
+        const rti_real *jp = ws->jp + i * RTI_IRK_NX * RTI_IRK_NPD;
+        for (r = 0; r < RTI_IRK_NX; ++r) {
+            rti_real *row = ws->R + RTI_IRK_NV * (i * RTI_IRK_NX + r);
             if (first_step) { /* S = [I 0 0]: J_i S = [J_i 0 0] */
-                if (c < RTI_IRK_NX)
-                    for (r = 0; r < RTI_IRK_NX; ++r)
-                        rc[r] = J[r + RTI_IRK_NX * c];
+                for (c = 0; c < RTI_IRK_NX; ++c)
+                    row[c] = J[r + RTI_IRK_NX * c];
+                for (c = RTI_IRK_NX; c < RTI_IRK_NV; ++c)
+                    row[c] = 0;
             } else {
-                const rti_real *sc = ws->S + RTI_IRK_NX * c;
-                for (r = 0; r < RTI_IRK_NX; ++r)
-                    rc[r] = 0;
+                for (c = 0; c < RTI_IRK_NV; ++c)
+                    row[c] = 0;
                 for (k = 0; k < RTI_IRK_NX; ++k) {
-                    const rti_real s = sc[k];
-                    if (s != 0)
-                        for (r = 0; r < RTI_IRK_NX; ++r)
-                            rc[r] += J[r + RTI_IRK_NX * k] * s;
+                    const rti_real jrk = J[r + RTI_IRK_NX * k];
+                    if (jrk != 0) {
+                        const rti_real *sk = ws->S + RTI_IRK_NV * k;
+                        for (c = 0; c < RTI_IRK_NV; ++c)
+                            row[c] += jrk * sk[c];
+                    }
                 }
             }
-            if (c >= RTI_IRK_NX && c < RTI_IRK_NX + RTI_IRK_NU) {
-                const rti_real *ju = ws->ju + i * RTI_IRK_NX * RTI_IRK_NUD +
-                                     RTI_IRK_NX * (c - RTI_IRK_NX);
-                if (first_step)
-                    for (r = 0; r < RTI_IRK_NX; ++r)
-                        rc[r] = ju[r];
-                else
-                    for (r = 0; r < RTI_IRK_NX; ++r)
-                        rc[r] += ju[r];
-            } else if (c >= RTI_IRK_NX + RTI_IRK_NU) {
-                const rti_real *jp = ws->jp + i * RTI_IRK_NX * RTI_IRK_NPD +
-                                     RTI_IRK_NX * (c - RTI_IRK_NX - RTI_IRK_NU);
-                if (first_step)
-                    for (r = 0; r < RTI_IRK_NX; ++r)
-                        rc[r] = jp[r];
-                else
-                    for (r = 0; r < RTI_IRK_NX; ++r)
-                        rc[r] += jp[r];
-            }
+            for (c = 0; c < RTI_IRK_NU; ++c)
+                row[RTI_IRK_NX + c] += ju[r + RTI_IRK_NX * c];
+            for (c = 0; c < RTI_IRK_NP; ++c)
+                row[RTI_IRK_NX + RTI_IRK_NU + c] += jp[r + RTI_IRK_NX * c];
         }
     }
-    rti_lu_solve(RTI_IRK_NS, ws->M, ws->piv, ws->R, RTI_IRK_NV);
-    for (c = 0; c < RTI_IRK_NV; ++c) {
-        rti_real *sc = ws->S + RTI_IRK_NX * c;
-        const rti_real *dk = ws->R + RTI_IRK_NS * c;
-        for (i = 0; i < RTI_IRK_STAGES; ++i) {
-            const rti_real b = rti_irk_hb[i];
-            for (r = 0; r < RTI_IRK_NX; ++r)
-                sc[r] += b * dk[i * RTI_IRK_NX + r];
+    rti_lu_solve_rows(RTI_IRK_NS, ws->M, ws->piv, ws->R, RTI_IRK_NV);
+    for (i = 0; i < RTI_IRK_STAGES; ++i) {
+        const rti_real b = rti_irk_hb[i];
+        for (r = 0; r < RTI_IRK_NX; ++r) {
+            rti_real *sr = ws->S + RTI_IRK_NV * r;
+            const rti_real *dk = ws->R + RTI_IRK_NV * (i * RTI_IRK_NX + r);
+            for (c = 0; c < RTI_IRK_NV; ++c)
+                sr[c] += b * dk[c];
         }
     }
 }
 
 /* Integrates ws->x over the interval (and ws->S with sens != 0; the caller set S to
- * [I 0 0]). Returns RTI_IRK_OK or RTI_IRK_SINGULAR. */
+ * [I 0 0], stored by rows). Returns RTI_IRK_OK or RTI_IRK_SINGULAR. */
 static rti_int rti_irk_run(rti_integrator *ws, const rti_real *u, const rti_real *p,
                            rti_int sens)
 {
@@ -136,7 +128,11 @@ static rti_int rti_irk_run(rti_integrator *ws, const rti_real *u, const rti_real
             for (i = 0; i < RTI_IRK_NS; ++i)
                 K[i] = 0;
         for (it = 0; it < RTI_IRK_NEWTON; ++it) {
-            if (it == 0 && !(sens && step > 0)) {
+            /* a fresh factorisation unless one at a nearby point is at hand: the
+               previous step's (at its converged stages), or on a warm call the one
+               the previous call left (RTI_IRK_REUSE_LU) */
+            if (it == 0 && !(sens && step > 0) &&
+                !(RTI_IRK_REUSE_LU && step == 0 && ws->warm && ws->lu_valid)) {
                 rti_irk_stage_jacobians(ws, K, u, p);
                 if (rti_irk_factor_newton_matrix(ws) != RTI_IRK_OK)
                     return RTI_IRK_SINGULAR;

@@ -17,6 +17,8 @@
  *   RTI_IRK_NX, RTI_IRK_NU, RTI_IRK_NP   states, controls, parameters
  *   RTI_IRK_STAGES, RTI_IRK_STEPS, RTI_IRK_NEWTON, RTI_IRK_EXPLICIT (0 or 1)
  *   RTI_IRK_N        intervals of the multiple-shooting call
+ *   RTI_IRK_REUSE_LU 1: a warm call's first Newton iterations reuse the factorisation
+ *                    the previous call left (else: factorise at the first stage guess)
  *   RTI_IRK_OPENMP   1: parallelise the multiple-shooting call when _OPENMP is defined
  *   RTI_IRK_API      linkage of the public functions (empty, or static)
  *   RTI_IRK_STATIC   defined: static linkage, no prototypes here (definitions only)
@@ -58,10 +60,11 @@ typedef enum {
 typedef struct rti_integrator {
     rti_real K[RTI_IRK_STEPS * RTI_IRK_NS]; /* stage slopes of every step (warm start) */
     rti_int warm;                           /* 1: K holds the previous call's stages */
+    rti_int lu_valid;                       /* 1: M holds a factorised Newton matrix */
     rti_int status;                         /* status of the last call */
     rti_real newton_step;                   /* max-norm of the last Newton update */
     rti_real x[RTI_IRK_NX];                 /* current state within the interval */
-    rti_real S[RTI_IRK_NX * RTI_IRK_NV];    /* sensitivities [A B P], column-major */
+    rti_real S[RTI_IRK_NX * RTI_IRK_NV];    /* sensitivities [A B P], by rows (nv each) */
     rti_real xs[RTI_IRK_NX];                /* a stage's state */
     rti_real g[RTI_IRK_NS];                 /* stage function values / Newton step */
     rti_real M[RTI_IRK_NM];                 /* Newton matrix, then its LU factors */
@@ -69,8 +72,8 @@ typedef struct rti_integrator {
     rti_real jx[RTI_IRK_STAGES * RTI_IRK_NX * RTI_IRK_NX];  /* df/dx at each stage */
     rti_real ju[RTI_IRK_STAGES * RTI_IRK_NX * RTI_IRK_NUD]; /* df/du at each stage */
     rti_real jp[RTI_IRK_STAGES * RTI_IRK_NX * RTI_IRK_NPD]; /* df/dp at each stage */
-    rti_real R[RTI_IRK_NS * RTI_IRK_NV];    /* stage sensitivities dK */
-    rti_real dX[RTI_IRK_NX * RTI_IRK_NV];   /* a stage state's sensitivities */
+    rti_real R[RTI_IRK_NS * RTI_IRK_NV];    /* stage sensitivities dK, by rows */
+    rti_real dX[RTI_IRK_NX * RTI_IRK_NV];   /* a stage state's sensitivities, by rows */
 } rti_integrator;
 
 /* Multiple shooting: the memory of RTI_IRK_N intervals, each its own (no data shared

@@ -30,6 +30,7 @@ RTI_IRK_API void rti_integrator_init(rti_integrator *ws)
     for (i = 0; i < RTI_IRK_NS * RTI_IRK_NV; ++i)
         ws->R[i] = 0;
     ws->warm = 0;
+    ws->lu_valid = 0;
     ws->status = RTI_IRK_OK;
     ws->newton_step = 0;
 }
@@ -60,8 +61,8 @@ static rti_int rti_irk_interval(rti_integrator *ws, const rti_real *x, const rti
     if (sens) {
         for (i = 0; i < RTI_IRK_NX * RTI_IRK_NV; ++i)
             ws->S[i] = 0;
-        for (i = 0; i < RTI_IRK_NX; ++i)
-            ws->S[i + RTI_IRK_NX * i] = 1;
+        for (i = 0; i < RTI_IRK_NX; ++i) /* [I 0 0], stored by rows */
+            ws->S[RTI_IRK_NV * i + i] = 1;
     }
     status = rti_irk_run(ws, u, p, sens);
     if (status == RTI_IRK_OK &&
@@ -71,18 +72,23 @@ static rti_int rti_irk_interval(rti_integrator *ws, const rti_real *x, const rti
         status = RTI_IRK_NOT_FINITE;
     if (status != RTI_IRK_OK) {
         ws->warm = 0; /* never warm-start from a failed solve */
+        ws->lu_valid = 0;
         return ws->status = status;
     }
     ws->warm = !RTI_IRK_EXPLICIT;
     for (i = 0; i < RTI_IRK_NX; ++i)
         x_next[i] = ws->x[i];
     if (sens) {
-        for (i = 0; i < RTI_IRK_NX * RTI_IRK_NX; ++i)
-            A[i] = ws->S[i];
-        for (i = 0; i < RTI_IRK_NX * RTI_IRK_NU; ++i)
-            B[i] = ws->S[RTI_IRK_NX * RTI_IRK_NX + i];
-        for (i = 0; i < RTI_IRK_NX * RTI_IRK_NP; ++i)
-            P[i] = ws->S[RTI_IRK_NX * (RTI_IRK_NX + RTI_IRK_NU) + i];
+        rti_int j; /* S by rows -> A, B, P column-major */
+        for (i = 0; i < RTI_IRK_NX; ++i) {
+            const rti_real *si = ws->S + RTI_IRK_NV * i;
+            for (j = 0; j < RTI_IRK_NX; ++j)
+                A[i + RTI_IRK_NX * j] = si[j];
+            for (j = 0; j < RTI_IRK_NU; ++j)
+                B[i + RTI_IRK_NX * j] = si[RTI_IRK_NX + j];
+            for (j = 0; j < RTI_IRK_NP; ++j)
+                P[i + RTI_IRK_NX * j] = si[RTI_IRK_NX + RTI_IRK_NU + j];
+        }
     }
     return ws->status = RTI_IRK_OK;
 }

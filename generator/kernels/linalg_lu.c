@@ -77,4 +77,44 @@ RTI_LINALG_API void rti_lu_solve(rti_int n, const rti_real *lu, const rti_int *p
     }
 }
 
+RTI_LINALG_API void rti_lu_solve_rows(rti_int n, const rti_real *lu, const rti_int *piv,
+                                      rti_real *b, rti_int nrhs)
+{
+    rti_int i, k, c;
+    for (k = 0; k < n; ++k) /* the row swaps, in elimination order */
+        if (piv[k] != k) {
+            rti_real *bk = b + nrhs * k, *bp = b + nrhs * piv[k];
+            for (c = 0; c < nrhs; ++c) {
+                const rti_real t = bk[c];
+                bk[c] = bp[c];
+                bp[c] = t;
+            }
+        }
+    for (k = 0; k < n; ++k) { /* L (unit diagonal) */
+        const rti_real *bk = b + nrhs * k;
+        for (i = k + 1; i < n; ++i) {
+            const rti_real l = lu[i + n * k];
+            if (l != 0) {
+                rti_real *bi = b + nrhs * i;
+                for (c = 0; c < nrhs; ++c)
+                    bi[c] -= l * bk[c];
+            }
+        }
+    }
+    for (k = n - 1; k >= 0; --k) { /* U */
+        rti_real *bk = b + nrhs * k;
+        const rti_real d = 1 / lu[k + n * k];
+        for (c = 0; c < nrhs; ++c)
+            bk[c] *= d;
+        for (i = 0; i < k; ++i) {
+            const rti_real u = lu[i + n * k];
+            if (u != 0) {
+                rti_real *bi = b + nrhs * i;
+                for (c = 0; c < nrhs; ++c)
+                    bi[c] -= u * bk[c];
+            }
+        }
+    }
+}
+
 #endif

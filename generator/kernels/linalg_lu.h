@@ -33,4 +33,11 @@ RTI_LINALG_API rti_int rti_lu_factor(rti_int n, rti_real *a, rti_int *piv);
 RTI_LINALG_API void rti_lu_solve(rti_int n, const rti_real *lu, const rti_int *piv,
                                  rti_real *b, rti_int nrhs);
 
+/* The same with the right-hand sides stored by rows: b is n x nrhs row-major (row i
+ * at b + i*nrhs), so every update runs along a row of constant length nrhs, which
+ * vectorises well for many right-hand sides (sensitivities); zero multipliers of L and
+ * U (structural zeros of a sparse matrix) are skipped. */
+RTI_LINALG_API void rti_lu_solve_rows(rti_int n, const rti_real *lu, const rti_int *piv,
+                                      rti_real *b, rti_int nrhs);
+
 #endif

@@ -40,7 +40,7 @@ list(APPEND specs
   "pendms_gl1,pend,4,1,1,gl1,1,2,0.05,20,0"
   "scal_gl1,scal,1,0,2,gl1,1,3,0.125,1,0"
   "scal_rk4,scal,1,0,2,rk4,1,0,0.125,1,0")
-set(outs "${gen}/variants.inc" "${gen}/variants.json")
+set(outs "${gen}/variants.inc" "${gen}/variants.json" "${gen}/embed_pemb_integrator.c")
 set(csrcs)
 foreach(s ${specs})
   string(REPLACE "," ";" f "${s}")
@@ -65,3 +65,37 @@ rtigen_add_gtest(test_integrator LABEL unit
   LIBS irk_generated rtigen_core OpenMP::OpenMP_CXX)
 target_include_directories(test_integrator PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_definitions(test_integrator PRIVATE IRK_GENERATED_DIR="${gen}")
+
+# The generated C: strict C89 (gcc, with and without OpenMP), Cortex-M7, no heap.
+add_test(NAME integrator.c89_cortex_m7_heap_free
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/check_c89.sh" "${gen}" "${CMAKE_CURRENT_SOURCE_DIR}/models"
+          carms_gl1 carms_gl2 carms_radau3 carms_rk4 pend_gl2_s4 scal_gl1 scal_rk4 embed_pemb)
+set_tests_properties(integrator.c89_cortex_m7_heap_free PROPERTIES LABELS unit)
+
+# ThreadSanitizer (gcc -fsanitize=thread): the OpenMP multiple-shooting call (libgomp's
+# fork/join edges classified as false positives by tsan_check.sh, races inside the
+# region fail), and the same intervals on two POSIX threads without OpenMP (strict).
+foreach(kind omp pthreads)
+  if(kind STREQUAL "omp")
+    set(main tsan_ms.c)
+    set(flags -fopenmp)
+    set(strict "")
+  else()
+    set(main tsan_pthreads.c)
+    set(flags -pthread)
+    set(strict --strict)
+  endif()
+  add_executable(irk_tsan_${kind} ${main} "${gen}/carms_gl2_integrator.c" models/car_model.c)
+  target_include_directories(irk_tsan_${kind} PRIVATE "${gen}" models)
+  target_compile_options(irk_tsan_${kind} PRIVATE -O1 -g -fsanitize=thread ${flags})
+  target_link_options(irk_tsan_${kind} PRIVATE -fsanitize=thread ${flags})
+  target_link_libraries(irk_tsan_${kind} PRIVATE m)
+  add_test(NAME integrator.tsan_${kind}
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/tsan_check.sh" ${strict} $<TARGET_FILE:irk_tsan_${kind}>)
+  set_tests_properties(integrator.tsan_${kind} PROPERTIES LABELS unit)
+endforeach()
+
+rtigen_add_gtest(bench_integrator LABEL bench
+  SOURCES bench_integrator.cpp reference.cpp variant.cpp
+  LIBS irk_generated nlohmann_json::nlohmann_json)
+target_include_directories(bench_integrator PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")

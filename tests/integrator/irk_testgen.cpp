@@ -68,6 +68,33 @@ int main(int argc, char** argv) {
           << r.cost_sens.f_calls << ", " << r.cost_sens.linalg_flops << "},\n";
   }
   report << "\n]\n";
+  {
+    // A stand-in of a solver unit that embeds the integrator with its own prefix and
+    // static linkage, the workspace a member of its struct (compiled by check_c89.sh).
+    IntegratorNaming nm;
+    nm.prefix = "pemb";
+    nm.model_prefix = "pend";
+    nm.static_linkage = true;
+    nm.single_interval_api = false;
+    nm.status_string = false;
+    IntegratorOptions o;
+    o.method = IntegratorMethod::GaussLegendre2;
+    o.intervals = 10;
+    const EmittedIntegrator e = emit_integrator(IntegratorDims{"pend", 4, 1, 1}, o, nm);
+    std::ofstream f(dir + "/embed_pemb_integrator.c");
+    f << "/* A solver-like unit embedding the integrator (static linkage). */\n"
+      << "#include \"pend_model.h\"\n" << e.types
+      << "typedef struct pemb_solver {\n    pemb_real x0[4];\n    pemb_integrator_ms integrator;\n} pemb_solver;\n"
+      << e.definitions
+      << "void pemb_init(pemb_solver *s, int threads);\n"
+      << "int pemb_prepare(pemb_solver *s, const pemb_real *X, const pemb_real *U, const pemb_real *P,\n"
+      << "                 pemb_real *Xn, pemb_real *A, pemb_real *B, pemb_real *Pd);\n"
+      << "void pemb_init(pemb_solver *s, int threads)\n{\n    pemb_integrator_ms_init(&s->integrator);\n"
+      << "    (void)pemb_integrator_ms_set_threads(&s->integrator, threads);\n}\n"
+      << "int pemb_prepare(pemb_solver *s, const pemb_real *X, const pemb_real *U, const pemb_real *P,\n"
+      << "                 pemb_real *Xn, pemb_real *A, pemb_real *B, pemb_real *Pd)\n{\n"
+      << "    return pemb_integrate_ms(&s->integrator, X, U, P, Xn, A, B, Pd);\n}\n";
+  }
   table << "};\n";
   std::ofstream(dir + "/variants.inc") << inc.str() << table.str();
   return 0;
