@@ -49,6 +49,25 @@ const Builtin* find_builtin(const std::string& name) {
   return nullptr;
 }
 
+sym::Expr apply_builtin(sym::Graph& g, const Builtin& b, const std::vector<sym::Expr>& a) {
+  switch (b.kind) {
+    case K::Unary: return g.unary(b.op, a[0]);
+    case K::Atan2: return g.binary(sym::Op::Atan2, a[0], a[1]);
+    case K::Sabs: return g.unary(sym::Op::Sqrt, g.add(g.sq(a[0]), g.sq(a[1])));
+    case K::Smax:
+    case K::Smin: {
+      sym::Expr root = g.unary(sym::Op::Sqrt, g.add(g.sq(g.sub(a[0], a[1])), g.sq(a[2])));
+      sym::Expr ab = g.add(a[0], a[1]);
+      return g.mul(g.constant(0.5), b.kind == K::Smax ? g.add(ab, root) : g.sub(ab, root));
+    }
+    case K::Sum: break;
+  }
+  // Sum takes a vector; callers add its elements themselves.
+  sym::Expr s = a[0];
+  for (std::size_t i = 1; i < a.size(); ++i) s = g.add(s, a[i]);
+  return s;
+}
+
 const NonSmooth* find_nonsmooth(const std::string& name) {
   for (const NonSmooth& n : kNonSmooth)
     if (name == n.name) return &n;

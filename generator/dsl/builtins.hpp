@@ -3,6 +3,7 @@
 // operations) and the non-smooth functions users reach for, which are refused with the
 // smooth stand-in to use (they are still allowed on constants, where they are exact).
 #include <string>
+#include <vector>
 
 #include "symbolic/graph.hpp"
 
@@ -24,6 +25,9 @@ struct NonSmooth {
 };
 
 const Builtin* find_builtin(const std::string& name);
+// The built-in applied to scalar arguments (args.size() == b.arity; not Sum), written
+// out in graph operations, so every block kind expands sabs/smax/smin the same way.
+sym::Expr apply_builtin(sym::Graph& g, const Builtin& b, const std::vector<sym::Expr>& args);
 const NonSmooth* find_nonsmooth(const std::string& name);
 // A built-in function or constant name (cannot be redefined).
 bool is_builtin_name(const std::string& name);

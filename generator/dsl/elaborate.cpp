@@ -349,21 +349,7 @@ class ModelElaborator {
     }
     std::vector<Expr> a;
     for (const auto& arg : x.args) a.push_back(scalar(*arg, f));
-    Expr r;
-    const Expr half = g_->constant(0.5);
-    switch (b.kind) {
-      case Builtin::Kind::Unary: r = g_->unary(b.op, a[0]); break;
-      case Builtin::Kind::Atan2: r = g_->binary(sym::Op::Atan2, a[0], a[1]); break;
-      case Builtin::Kind::Sabs: r = g_->unary(sym::Op::Sqrt, g_->add(g_->sq(a[0]), g_->sq(a[1]))); break;
-      case Builtin::Kind::Smax:
-      case Builtin::Kind::Smin: {
-        Expr root = g_->unary(sym::Op::Sqrt, g_->add(g_->sq(g_->sub(a[0], a[1])), g_->sq(a[2])));
-        Expr ab = g_->add(a[0], a[1]);
-        r = g_->mul(half, b.kind == Builtin::Kind::Smax ? g_->add(ab, root) : g_->sub(ab, root));
-        break;
-      }
-      case Builtin::Kind::Sum: break;
-    }
+    Expr r = apply_builtin(*g_, b, a);
     check_finite(r, x.loc, "the result");
     return one(r);
   }
