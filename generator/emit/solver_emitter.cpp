@@ -334,10 +334,10 @@ static rti_int rti_shoot_all(rti_solver *s)
                    p);
   std::string kern = kernel_text("ocp_rti.c", p);
   replace(kern, PU + "_INTEGRATOR_INIT", p + "_integrator_ms_init(&s->integ);");
-  replace(kern, PU + "_INTEGRATOR_SHIFT", "");
   replace(kern, PU + "_EXTRA_INIT", "");
-  c << kernel_text("rti_linalg.c", p) << kern << kernel_text("ocp_condense.c", p)
-    << kernel_text("nmpc_phases.c", p);
+  std::string phases = kernel_text("nmpc_phases.c", p);
+  replace(phases, PU + "_INTEGRATOR_SHIFT", "");
+  c << kernel_text("rti_linalg.c", p) << kern << kernel_text("ocp_condense.c", p) << phases;
 
   // ---- the host-side descriptor ----
   std::ostringstream ic;
