@@ -134,20 +134,7 @@ class Scope {
                              (b->arity == 1 ? "" : "s") + ", found " + std::to_string(e.args.size()));
     std::vector<Expr> a;
     for (const auto& x : e.args) a.push_back(scalar(*x));
-    auto half = g_.constant(0.5);
-    switch (b->kind) {
-      case Builtin::Kind::Unary: return {g_.unary(b->op, a[0])};
-      case Builtin::Kind::Atan2: return {g_.binary(sym::Op::Atan2, a[0], a[1])};
-      case Builtin::Kind::Sabs: return {g_.unary(sym::Op::Sqrt, g_.add(g_.sq(a[0]), g_.sq(a[1])))};
-      case Builtin::Kind::Smax:
-      case Builtin::Kind::Smin: {
-        Expr r = g_.unary(sym::Op::Sqrt, g_.add(g_.sq(g_.sub(a[0], a[1])), g_.sq(a[2])));
-        Expr s = g_.add(a[0], a[1]);
-        return {g_.mul(half, b->kind == Builtin::Kind::Smax ? g_.add(s, r) : g_.sub(s, r))};
-      }
-      default: break;
-    }
-    throw Error(e.loc, "function '" + e.name + "' cannot be used here");
+    return {apply_builtin(g_, *b, a)};
   }
 
   const model::Model& m_;
@@ -370,9 +357,8 @@ ocp::Problem elaborate_ocp(const ast::Block& b, const model::Model& m) {
   if (!have_horizon) throw Error(b.loc, "ocp '" + b.name + "' has no 'horizon' statement");
   if (P.stage.residual.empty())
     throw Error(b.loc, "ocp '" + b.name + "' has no 'minimize lsq' statement");
-  if (P.terminal && P.terminal->kind == ocp::WeightKind::Riccati &&
-      P.terminal->residual.size() != static_cast<size_t>(m.nx()) && !P.riccati_at)
-    ;  // allowed: the Riccati weight is fitted to the residual (see ocp/riccati.hpp)
+  // A Riccati terminal weight on a residual that is not the full state is fitted to
+  // the residual's space (see ocp/riccati.hpp), so no size check here.
   return P;
 }
 

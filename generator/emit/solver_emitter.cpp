@@ -362,6 +362,10 @@ static int set_params(void *s, int stage, const double *p)
   return rti_set_params((rti_solver *)s, stage, p);
 }
 static int set_threads(void *s, int threads) { return rti_set_threads((rti_solver *)s, threads); }
+static int set_state_guess(void *s, int stage, const double *x)
+{
+  return rti_set_state_guess((rti_solver *)s, stage, x);
+}
 static void get_stats(const void *s, int *qp_iterations, double *kkt, int *qp_status)
 {
   const rti_solver *r = (const rti_solver *)s;
@@ -375,7 +379,7 @@ static void get_stats(const void *s, int *qp_iterations, double *kkt, int *qp_st
      << "\", RTIGEN_KIND_NMPC,\n  " << nx << ", " << nu << ", " << np << ", " << P.N << ", " << ny
      << ", " << nyn << ", " << c_number(P.horizon) << ",\n  (unsigned long)sizeof(" << p
      << "_solver),\n  placement, init, prepare, feedback, shift, set_reference, set_params,\n  "
-     << "set_threads, " << p << "_status_string, get_stats\n};\n\n"
+     << "set_threads, " << p << "_status_string, get_stats, set_state_guess\n};\n\n"
      << "const rtigen_solver_interface *" << p << "_interface(void)\n{\n  return &descriptor;\n}\n";
 
   SolverUnit out;

@@ -43,6 +43,8 @@ typedef struct rtigen_solver_interface {
   int (*set_threads)(void *solver, int threads);
   const char *(*status_string)(int status);
   void (*get_stats)(const void *solver, int *qp_iterations, double *kkt, int *qp_status);
+  /* initial guess of the state trajectory: stage 0..N, or every stage for -1 */
+  int (*set_state_guess)(void *solver, int stage, const double *x);
 } rtigen_solver_interface;
 
 #endif
