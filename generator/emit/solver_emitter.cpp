@@ -196,7 +196,8 @@ SolverUnit solver_unit(const ocp::Problem& P) {
   h << "#define " << PU << "_N " << P.N << "\n#define " << PU << "_NS " << ns << "\n#define " << PU
     << "_NY " << ny << "\n#define " << PU << "_NYN " << nyn << "\n#define " << PU << "_NH " << nh
     << "\n#define " << PU << "_NHN " << nhn << "\n#define " << PU << "_NROW " << nrow << "\n#define "
-    << PU << "_NROWN " << nhn << "\n#define " << PU << "_LEVENBERG " << c_number(P.levenberg_marquardt)
+    << PU << "_NROWN " << nhn << "\n#define " << PU << "_FREE_X0 " << (P.kind == ocp::Kind::Mhe ? 1 : 0)
+    << "\n#define " << PU << "_LEVENBERG " << c_number(P.levenberg_marquardt)
     << "\n\n";
   h << with_prefix(R"(#ifndef RTI_INF
 #ifdef RTI_SINGLE

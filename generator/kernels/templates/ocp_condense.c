@@ -238,8 +238,8 @@ static void rti_condense_constraints(rti_solver *s)
                          lo <= -RTI_INF ? -RTI_INF : lo + b, RTI_INF);
         rti_condense_row(s, row++, k, Dx, RTI_NHP, Du, rti_soft_slack[i], -1, h, -RTI_INF,
                          hi >= RTI_INF ? RTI_INF : hi - b);
-      } else if (k == 0 && !rti_h_uses_u[i]) {
-        /* a hard constraint on the fixed initial state: nothing to decide */
+      } else if (k == 0 && !rti_h_uses_u[i] && !RTI_FREE_X0) {
+        /* a hard constraint on the fixed initial state (NMPC): nothing to decide */
         rti_condense_row(s, row++, k, Dx, RTI_NHP, Du, -1, 0, h, -RTI_INF, RTI_INF);
       } else {
         rti_condense_row(s, row++, k, Dx, RTI_NHP, Du, -1, 0, h, lo, hi);
