@@ -1,9 +1,13 @@
 # Tests of the shooting integrator (generator/kernels/irk_*.c, generator/emit/integrator_*).
-# irk_testgen writes integrator units for the hand-written models in models/ (stand-ins
-# for generated model units until the DSL pipeline produces models/pendulum.rti and
-# models/vehicle.rti); every unit is compiled into irk_generated and driven through the
-# table variants.inc.
+# The model units come from `rtigen` (models/pendulum.rti, models/vehicle.rti); irk_testgen
+# writes integrator units for them (and for the hand-written scalar model in models/,
+# which makes the Newton matrix singular or the model return NaN on demand); every
+# unit is compiled into irk_generated and driven through the table variants.inc.
 include("${PROJECT_SOURCE_DIR}/generator/emit/integrator.cmake")
+rtigen_add_generated(irk_model_vehicle MODEL "${PROJECT_SOURCE_DIR}/models/vehicle.rti"
+  SOURCES vehicle_model.c vehicle_model.h)
+rtigen_add_generated(irk_model_pendulum MODEL "${PROJECT_SOURCE_DIR}/models/pendulum.rti"
+  SOURCES pendulum_model.c pendulum_model.h)
 
 add_executable(irk_testgen irk_testgen.cpp)
 target_link_libraries(irk_testgen PRIVATE rtigen_core)
@@ -11,17 +15,17 @@ target_link_libraries(irk_testgen PRIVATE rtigen_core)
 set(gen "${CMAKE_CURRENT_BINARY_DIR}/generated")
 set(specs)
 # Convergence orders: every method, 1..64 steps per interval, converged Newton.
-foreach(model pend car)
-  if(model STREQUAL "pend")
-    set(dims 4,1,1)
+foreach(model pendulum vehicle)
+  if(model STREQUAL "pendulum")
+    set(dims 4,1,0)
     set(H 0.5)
   else()
-    set(dims 15,8,1)
+    set(dims 15,6,2)
     set(H 1.0)
   endif()
   foreach(method gl1 gl2 radau3 rk4)
     set(steplist 1 2 4 8 16 32 64)
-    if(method STREQUAL "rk4" AND model STREQUAL "car")
+    if(method STREQUAL "rk4" AND model STREQUAL "vehicle")
       list(APPEND steplist 128 256)
     endif()
     foreach(steps ${steplist})
@@ -32,12 +36,11 @@ endforeach()
 # The paper's setting: N = 20 intervals of 1 m (at 10 m/s), each method with the steps
 # and Newton iterations we choose for it (README of this folder), OpenMP.
 list(APPEND specs
-  "carms_gl1,car,15,8,1,gl1,4,2,1.0,20,1"
-  "carms_gl2,car,15,8,1,gl2,2,2,1.0,20,1"
-  "carms_radau3,car,15,8,1,radau3,2,2,1.0,20,1"
-  "carms_rk4,car,15,8,1,rk4,16,0,1.0,20,1"
-  "pendms_gl2,pend,4,1,1,gl2,2,3,0.05,20,1"
-  "pendms_gl1,pend,4,1,1,gl1,1,2,0.05,20,0"
+  "vehms_gl1,vehicle,15,6,2,gl1,4,2,1.0,20,1"
+  "vehms_gl2,vehicle,15,6,2,gl2,2,2,1.0,20,1"
+  "vehms_radau3,vehicle,15,6,2,radau3,2,2,1.0,20,1"
+  "vehms_rk4,vehicle,15,6,2,rk4,16,0,1.0,20,1"
+  "pendms_gl2,pendulum,4,1,0,gl2,2,3,0.05,20,1"
   "scal_gl1,scal,1,0,2,gl1,1,3,0.125,1,0"
   "scal_rk4,scal,1,0,2,rk4,1,0,0.125,1,0")
 set(outs "${gen}/variants.inc" "${gen}/variants.json" "${gen}/embed_pemb_integrator.c")
@@ -53,12 +56,11 @@ add_custom_command(OUTPUT ${outs}
   COMMAND irk_testgen "${gen}" ${specs}
   DEPENDS irk_testgen COMMENT "irk_testgen: integrator variants" VERBATIM)
 
-set(models models/pend_model.c models/car_model.c models/scal_model.c)
-add_library(irk_generated STATIC ${csrcs} ${models})
+add_library(irk_generated STATIC ${csrcs} models/scal_model.c)
 target_include_directories(irk_generated PUBLIC "${gen}" "${CMAKE_CURRENT_SOURCE_DIR}/models")
 set_target_properties(irk_generated PROPERTIES C_STANDARD 90 C_EXTENSIONS OFF)
 target_compile_options(irk_generated PRIVATE -Wall -Wextra)
-target_link_libraries(irk_generated PUBLIC OpenMP::OpenMP_C m)
+target_link_libraries(irk_generated PUBLIC irk_model_vehicle irk_model_pendulum OpenMP::OpenMP_C m)
 
 rtigen_add_gtest(test_integrator LABEL unit
   SOURCES test_integrator.cpp reference.cpp variant.cpp
@@ -68,8 +70,9 @@ target_compile_definitions(test_integrator PRIVATE IRK_GENERATED_DIR="${gen}")
 
 # The generated C: strict C89 (gcc, with and without OpenMP), Cortex-M7, no heap.
 add_test(NAME integrator.c89_cortex_m7_heap_free
-  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/check_c89.sh" "${gen}" "${CMAKE_CURRENT_SOURCE_DIR}/models"
-          carms_gl1 carms_gl2 carms_radau3 carms_rk4 pend_gl2_s4 scal_gl1 scal_rk4 embed_pemb)
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/check_c89.sh" "${gen}"
+          "${CMAKE_CURRENT_SOURCE_DIR}/models:${CMAKE_CURRENT_BINARY_DIR}/irk_model_vehicle:${CMAKE_CURRENT_BINARY_DIR}/irk_model_pendulum"
+          vehms_gl1 vehms_gl2 vehms_radau3 vehms_rk4 pendulum_gl2_s4 scal_gl1 scal_rk4 embed_pemb)
 set_tests_properties(integrator.c89_cortex_m7_heap_free PROPERTIES LABELS unit)
 
 # ThreadSanitizer (gcc -fsanitize=thread): the OpenMP multiple-shooting call (libgomp's
@@ -85,8 +88,9 @@ foreach(kind omp pthreads)
     set(flags -pthread)
     set(strict --strict)
   endif()
-  add_executable(irk_tsan_${kind} ${main} "${gen}/carms_gl2_integrator.c" models/car_model.c)
-  target_include_directories(irk_tsan_${kind} PRIVATE "${gen}" models)
+  add_executable(irk_tsan_${kind} ${main} "${gen}/vehms_gl2_integrator.c"
+    "${CMAKE_CURRENT_BINARY_DIR}/irk_model_vehicle/vehicle_model.c")
+  target_include_directories(irk_tsan_${kind} PRIVATE "${gen}" "${CMAKE_CURRENT_BINARY_DIR}/irk_model_vehicle")
   target_compile_options(irk_tsan_${kind} PRIVATE -O1 -g -fsanitize=thread ${flags})
   target_link_options(irk_tsan_${kind} PRIVATE -fsanitize=thread ${flags})
   target_link_libraries(irk_tsan_${kind} PRIVATE m)

@@ -26,14 +26,14 @@ Stats stats(std::vector<double> t) {
 }
 
 TEST(Bench, VehicleHorizonWithSensitivities) {
-  const TestPoint tp = test_point("car");
+  const TestPoint tp = test_point("vehicle");
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
-  std::printf("\nvehicle N=20, 1 m intervals, sensitivities (model: hand-written dual-number stand-in)\n");
+  std::printf("\nvehicle N=20, 1 m intervals, sensitivities (model: generated from models/vehicle.rti)\n");
   std::printf("%-7s %5s %6s | %10s %10s | %10s %10s | %7s | %4s %6s %5s %9s\n", "method", "steps",
               "newton", "1T med us", "1T max us", "2T med us", "2T max us", "speedup", "LU",
               "f_jac", "f", "linalg fl");
   for (const char* method : {"gl1", "gl2", "radau3", "rk4"}) {
-    const Variant* v = find_variant(std::string("carms_") + method);
+    const Variant* v = find_variant(std::string("vehms_") + method);
     ASSERT_TRUE(v);
     const int N = v->intervals, nx = v->nx, nu = v->nu, np = v->np;
     std::vector<double> X(N * nx), U(N * nu), P(N * np), Xn(N * nx), A(N * nx * nx),
@@ -78,8 +78,19 @@ TEST(Bench, VehicleHorizonWithSensitivities) {
                                      {"f_calls", v->f_per_interval},
                                      {"linalg_flops", v->linalg_flops}}}});
   }
+  // The machine's load during the run: on a shared 2-core machine a busy second core
+  // makes the 2-thread figures meaningless (the team waits for a descheduled thread).
+  double load[3] = {0, 0, 0};
+  if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
+    if (std::fscanf(f, "%lf %lf %lf", &load[0], &load[1], &load[2]) != 3) load[0] = -1;
+    std::fclose(f);
+  }
+  std::printf("load average during the run: %.2f (1 min)\n", load[0]);
+  nlohmann::ordered_json doc{{"benchmark", "vehicle N=20 multiple shooting with sensitivities"},
+                             {"load_average_1min", load[0]},
+                             {"methods", out}};
   const std::string path = std::string(RTIGEN_BINARY_DIR) + "/bench_integrator.json";
-  std::ofstream(path) << out.dump(2) << "\n";
+  std::ofstream(path) << doc.dump(2) << "\n";
   std::printf("written %s\n", path.c_str());
 }
 }  // namespace

@@ -73,17 +73,17 @@ int main(int argc, char** argv) {
     // static linkage, the workspace a member of its struct (compiled by check_c89.sh).
     IntegratorNaming nm;
     nm.prefix = "pemb";
-    nm.model_prefix = "pend";
+    nm.model_prefix = "pendulum";
     nm.static_linkage = true;
     nm.single_interval_api = false;
     nm.status_string = false;
     IntegratorOptions o;
     o.method = IntegratorMethod::GaussLegendre2;
     o.intervals = 10;
-    const EmittedIntegrator e = emit_integrator(IntegratorDims{"pend", 4, 1, 1}, o, nm);
+    const EmittedIntegrator e = emit_integrator(IntegratorDims{"pendulum", 4, 1, 0}, o, nm);
     std::ofstream f(dir + "/embed_pemb_integrator.c");
     f << "/* A solver-like unit embedding the integrator (static linkage). */\n"
-      << "#include \"pend_model.h\"\n" << e.types
+      << "#include \"pendulum_model.h\"\n" << e.types
       << "typedef struct pemb_solver {\n    pemb_real x0[4];\n    pemb_integrator_ms integrator;\n} pemb_solver;\n"
       << e.definitions
       << "void pemb_init(pemb_solver *s, int threads);\n"

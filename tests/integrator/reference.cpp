@@ -3,29 +3,29 @@
 #include <stdexcept>
 
 extern "C" {
-#include "car_model.h"
-#include "pend_model.h"
+#include "pendulum_model.h"
 #include "scal_model.h"
+#include "vehicle_model.h"
 }
 
 ModelFns model_fns(const std::string& name) {
   ModelFns m;
-  if (name == "pend") { m.nx = PEND_NX; m.nu = PEND_NU; m.np = PEND_NP; m.f = pend_f; m.f_jac = pend_f_jac; }
-  else if (name == "car") { m.nx = CAR_NX; m.nu = CAR_NU; m.np = CAR_NP; m.f = car_f; m.f_jac = car_f_jac; }
+  if (name == "pendulum") { m.nx = PENDULUM_NX; m.nu = PENDULUM_NU; m.np = PENDULUM_NP; m.f = pendulum_f; m.f_jac = pendulum_f_jac; }
+  else if (name == "vehicle") { m.nx = VEHICLE_NX; m.nu = VEHICLE_NU; m.np = VEHICLE_NP; m.f = vehicle_f; m.f_jac = vehicle_f_jac; }
   else if (name == "scal") { m.nx = SCAL_NX; m.nu = SCAL_NU; m.np = SCAL_NP; m.f = scal_f; m.f_jac = scal_f_jac; }
   else throw std::runtime_error("no test model " + name);
   return m;
 }
 
 TestPoint test_point(const std::string& model) {
-  if (model == "pend") return {{0.1, 0.5, -0.2, 0.3}, {2.0}, {0.1}};
-  if (model == "car") {
+  if (model == "pendulum") return {{0.1, 0.5, -0.2, 0.3}, {2.0}, {}};
+  if (model == "vehicle") {
     const double Re = 0.344, v = 10.0;
     // A slight left turn at 10 m/s, driving torque on the rear, light braking.
     return {{0.2, 0.05, v, 0.1, 0.05, 0.01, 0.005, 0.0, 0.0, v / Re * 1.002, v / Re * 0.999,
              v / Re * 1.01, v / Re * 1.008, 0.02, 0.0},
-            {0.05, 300.0, -20.0, -20.0, -10.0, -10.0, 0.0, 0.0},
-            {0.3}};
+            {0.05, 300.0, -20.0, -20.0, -10.0, -10.0},
+            {0.0, 0.3}};  // straight road, friction 0.3 (the paper's icy road)
   }
   if (model == "scal") return {{1.0}, {}, {-0.5, 0.25}};
   throw std::runtime_error("no test point for " + model);

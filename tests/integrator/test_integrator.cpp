@@ -51,8 +51,8 @@ struct Case { const char* model; const char* method; };
 std::string case_name(const testing::TestParamInfo<Case>& i) {
   return std::string(i.param.model) + "_" + i.param.method;
 }
-const Case kCases[] = {{"pend", "gl1"}, {"pend", "gl2"}, {"pend", "radau3"}, {"pend", "rk4"},
-                       {"car", "gl1"},  {"car", "gl2"},  {"car", "radau3"},  {"car", "rk4"}};
+const Case kCases[] = {{"pendulum", "gl1"}, {"pendulum", "gl2"}, {"pendulum", "radau3"}, {"pendulum", "rk4"},
+                       {"vehicle", "gl1"}, {"vehicle", "gl2"}, {"vehicle", "radau3"}, {"vehicle", "rk4"}};
 
 class PerMethod : public testing::TestWithParam<Case> {};
 
@@ -165,8 +165,8 @@ INSTANTIATE_TEST_SUITE_P(Integrator, PerMethod, testing::ValuesIn(kCases), case_
 // one interval and 20 chained intervals (a 20 m horizon, constant controls) against a
 // fine RK4; stable (finite, bounded) and within the stated error.
 TEST(Vehicle, PaperIntervalErrorPerMethod) {
-  const ModelFns m = model_fns("car");
-  const TestPoint t = test_point("car");
+  const ModelFns m = model_fns("vehicle");
+  const TestPoint t = test_point("vehicle");
   const Vec ref1 = reference_end(m, t, 1.0, 1 << 13);
   Vec ref20 = t.x;
   {
@@ -178,7 +178,7 @@ TEST(Vehicle, PaperIntervalErrorPerMethod) {
                           {"rk4", 1e-3, 1e-2}};
   std::printf("vehicle, 1 m intervals: method steps newton | err 1 interval | err 20 m (state max-norm, relative to max|x|)\n");
   for (const Bound& b : bounds) {
-    const Variant* v = find_variant(std::string("carms_") + b.method);
+    const Variant* v = find_variant(std::string("vehms_") + b.method);
     ASSERT_TRUE(v);
     Workspace w(v->ws_bytes);
     v->init(w.get());
@@ -259,11 +259,11 @@ void check_multiple_shooting(const char* prefix, const std::string& model) {
     EXPECT_EQ(0, std::memcmp(r.S.data(), Ac.data() + k * nx * nx, nx * nx * sizeof(double))) << k;
   }
 }
-TEST(MultipleShooting, PendulumThreadsBitwiseIdentical) { check_multiple_shooting("pendms_gl2", "pend"); }
+TEST(MultipleShooting, PendulumThreadsBitwiseIdentical) { check_multiple_shooting("pendms_gl2", "pendulum"); }
 TEST(MultipleShooting, VehicleThreadsBitwiseIdentical) {
-  for (const char* p : {"carms_gl1", "carms_gl2", "carms_radau3", "carms_rk4"}) {
+  for (const char* p : {"vehms_gl1", "vehms_gl2", "vehms_radau3", "vehms_rk4"}) {
     SCOPED_TRACE(p);
-    check_multiple_shooting(p, "car");
+    check_multiple_shooting(p, "vehicle");
   }
 }
 
@@ -303,9 +303,9 @@ TEST(Status, SingularNanAndBadInput) {
 
 // Warm start: with the previous call's stages, Newton starts converged.
 TEST(WarmStart, SecondCallStartsFromPreviousStages) {
-  const Variant* v = find_variant("pend_gl2_s4");
+  const Variant* v = find_variant("pendulum_gl2_s4");
   ASSERT_TRUE(v);
-  const TestPoint t = test_point("pend");
+  const TestPoint t = test_point("pendulum");
   Workspace w(v->ws_bytes);
   v->init(w.get());
   Vec xn(v->nx);

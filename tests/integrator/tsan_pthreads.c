@@ -5,19 +5,19 @@
  * intervals would be reported. */
 #include <pthread.h>
 #include <stdio.h>
-#include "carms_gl2_integrator.h"
+#include "vehms_gl2_integrator.h"
 
-static carms_gl2_integrator_ms ws;
-static double X[20 * 15], U[20 * 8], P[20], Xn[20 * 15], A[20 * 225], B[20 * 120], Pd[20 * 15];
+static vehms_gl2_integrator_ms ws;
+static double X[20 * 15], U[20 * 6], P[20 * 2], Xn[20 * 15], A[20 * 225], B[20 * 90], Pd[20 * 30];
 
 static void *worker(void *arg)
 {
     int t = *(int *)arg, k, call;
     for (call = 0; call < 3; ++call)
         for (k = t; k < 20; k += 2)
-            ws.status[k] = carms_gl2_integrate_sens(&ws.iv[k], X + 15 * k, U + 8 * k, P + k,
-                                                    Xn + 15 * k, A + 225 * k, B + 120 * k,
-                                                    Pd + 15 * k);
+            ws.status[k] = vehms_gl2_integrate_sens(&ws.iv[k], X + 15 * k, U + 6 * k, P + 2 * k,
+                                                    Xn + 15 * k, A + 225 * k, B + 90 * k,
+                                                    Pd + 30 * k);
     return 0;
 }
 
@@ -30,11 +30,11 @@ int main(void)
         double x[15] = {0.2, 0.05, 10.0, 0.1, 0.05, 0.01, 0.005, 0, 0, 0, 0, 0, 0, 0.02, 0};
         for (i = 9; i < 13; ++i) x[i] = v / Re * (1.0 + 0.001 * i);
         for (i = 0; i < 15; ++i) X[k * 15 + i] = x[i] * (1 + 0.01 * k);
-        U[k * 8 + 0] = 0.05; U[k * 8 + 1] = 300;
-        for (i = 2; i < 8; ++i) U[k * 8 + i] = i < 6 ? -10.0 : 0.0;
-        P[k] = 0.3;
+        U[k * 6 + 0] = 0.05; U[k * 6 + 1] = 300;
+        for (i = 2; i < 6; ++i) U[k * 6 + i] = -10.0;
+        P[2 * k] = 0.0; P[2 * k + 1] = 0.3;
     }
-    carms_gl2_integrator_ms_init(&ws);
+    vehms_gl2_integrator_ms_init(&ws);
     for (i = 0; i < 2; ++i) pthread_create(&th[i], 0, worker, &id[i]);
     for (i = 0; i < 2; ++i) pthread_join(th[i], 0);
     for (k = 0; k < 20; ++k) status |= ws.status[k];
