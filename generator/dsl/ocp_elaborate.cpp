@@ -6,6 +6,7 @@
 
 #include "dsl/builtins.hpp"
 #include "dsl/error.hpp"
+#include "symbolic/sparsity.hpp"
 
 namespace rtigen::dsl {
 
@@ -255,6 +256,87 @@ ocp::LeastSquares read_lsq(Items& it, const Scope& sc, bool terminal, ocp::Probl
   return ls;
 }
 
+// Statements that ocp and mhe blocks share: horizon, integrator, bound, levenberg.
+// Returns false for any other keyword.
+bool common_statement(const ast::OcpStmt& st, Items& it, const Scope& sc, ocp::Problem& P,
+                      bool& have_horizon) {
+  if (st.keyword == "horizon") {
+    const ast::Expr& ne = it.expr("the number of intervals");
+    double n = sc.number(ne);
+    if (n != std::floor(n) || n < 1 || n > 10000)
+      throw Error(ne.loc, "the number of intervals must be an integer in 1..10000");
+    it.expect_word("intervals");
+    it.expect_word("over");
+    const ast::Expr& le = it.expr("the horizon length");
+    double L = sc.number(le);
+    if (!(L > 0) || !std::isfinite(L)) throw Error(le.loc, "the horizon length must be positive");
+    it.finish();
+    P.N = static_cast<int>(n);
+    P.horizon = L;
+    have_horizon = true;
+  } else if (st.keyword == "integrator") {
+    SourceLoc ml = it.loc();
+    std::string meth = it.bare_name();
+    if (meth == "gl1") P.integrator.method = ocp::IntegratorMethod::GL1;
+    else if (meth == "gl2") P.integrator.method = ocp::IntegratorMethod::GL2;
+    else if (meth == "radau3") P.integrator.method = ocp::IntegratorMethod::Radau3;
+    else if (meth == "rk4") P.integrator.method = ocp::IntegratorMethod::RK4;
+    else throw Error(ml, "unknown integrator; use gl1, gl2, radau3 or rk4");
+    P.integrator.loc = st.loc;
+    while (!it.done()) {
+      bool steps = it.word("steps");
+      if (!steps) it.expect_word("newton");
+      const ast::Expr& e = it.expr("a count");
+      double v = sc.number(e);
+      if (v != std::floor(v) || v < 1 || v > 1000) throw Error(e.loc, "expected an integer in 1..1000");
+      (steps ? P.integrator.steps : P.integrator.newton) = static_cast<int>(v);
+    }
+  } else if (st.keyword == "bound") {
+    ocp::Constraint c;
+    c.loc = it.loc();
+    Values ex = sc.eval(it.expr("the bounded expression"));
+    it.expect_word("in");
+    const ast::Expr& re = it.expr("[lower, upper]");
+    std::vector<double> lh = sc.numbers(re);
+    if (lh.size() != 2) throw Error(re.loc, "expected [lower, upper]");
+    for (double& v : lh) v = v >= 1e300 ? 1e300 : v <= -1e300 ? -1e300 : v;
+    if (lh[0] > lh[1]) throw Error(re.loc, "the lower bound exceeds the upper bound");
+    c.lo = lh[0];
+    c.hi = lh[1];
+    while (!it.done()) {
+      if (it.word("soft")) {
+        c.soft = true;
+      } else if (it.word("l1")) {
+        c.l1 = sc.number(it.expr("the L1 weight"));
+      } else if (it.word("l2")) {
+        c.l2 = sc.number(it.expr("the L2 weight"));
+      } else if (it.word("backoff")) {
+        c.backoff = sc.number(it.expr("the backoff"));
+      } else {
+        throw Error(it.loc(), "expected 'soft', 'l1', 'l2' or 'backoff'");
+      }
+    }
+    if ((c.l1 != 0 || c.l2 != 0 || c.backoff != 0) && !c.soft)
+      throw Error(c.loc, "l1, l2 and backoff need 'soft'");
+    if (c.soft && c.l1 <= 0 && c.l2 <= 0)
+      throw Error(c.loc, "a soft constraint needs a positive l1 or l2 weight");
+    if (c.l1 < 0 || c.l2 < 0 || c.backoff < 0)
+      throw Error(c.loc, "l1, l2 and backoff must be non-negative");
+    for (Expr e : ex) {
+      c.expr = e;
+      P.constraints.push_back(c);
+    }
+  } else if (st.keyword == "levenberg") {
+    const ast::Expr& e = it.expr("the Levenberg-Marquardt term");
+    P.levenberg_marquardt = sc.number(e);
+    if (P.levenberg_marquardt < 0) throw Error(e.loc, "must be non-negative");
+    it.finish();
+  } else {
+    return false;
+  }
+  return true;
+}
+
 ocp::Problem elaborate_ocp(const ast::Block& b, const model::Model& m) {
   ocp::Problem P;
   P.kind = ocp::Kind::Nmpc;
@@ -265,37 +347,8 @@ ocp::Problem elaborate_ocp(const ast::Block& b, const model::Model& m) {
   bool have_horizon = false;
   for (const ast::OcpStmt& st : b.ocp_stmts) {
     Items it(st);
-    if (st.keyword == "horizon") {
-      const ast::Expr& ne = it.expr("the number of intervals");
-      double n = sc.number(ne);
-      if (n != std::floor(n) || n < 1 || n > 10000)
-        throw Error(ne.loc, "the number of intervals must be an integer in 1..10000");
-      it.expect_word("intervals");
-      it.expect_word("over");
-      const ast::Expr& le = it.expr("the horizon length");
-      double L = sc.number(le);
-      if (!(L > 0) || !std::isfinite(L)) throw Error(le.loc, "the horizon length must be positive");
-      P.N = static_cast<int>(n);
-      P.horizon = L;
-      have_horizon = true;
-    } else if (st.keyword == "integrator") {
-      SourceLoc ml = it.loc();
-      std::string meth = it.bare_name();
-      if (meth == "gl1") P.integrator.method = ocp::IntegratorMethod::GL1;
-      else if (meth == "gl2") P.integrator.method = ocp::IntegratorMethod::GL2;
-      else if (meth == "radau3") P.integrator.method = ocp::IntegratorMethod::Radau3;
-      else if (meth == "rk4") P.integrator.method = ocp::IntegratorMethod::RK4;
-      else throw Error(ml, "unknown integrator; use gl1, gl2, radau3 or rk4");
-      P.integrator.loc = st.loc;
-      while (!it.done()) {
-        bool steps = it.word("steps");
-        if (!steps) it.expect_word("newton");
-        const ast::Expr& e = it.expr("a count");
-        double v = sc.number(e);
-        if (v != std::floor(v) || v < 1 || v > 1000) throw Error(e.loc, "expected an integer in 1..1000");
-        (steps ? P.integrator.steps : P.integrator.newton) = static_cast<int>(v);
-      }
-    } else if (st.keyword == "minimize") {
+    if (common_statement(st, it, sc, P, have_horizon)) continue;
+    if (st.keyword == "minimize") {
       if (it.word("linear")) {
         ocp::LinearCost lc;
         lc.loc = it.loc();
@@ -309,46 +362,6 @@ ocp::Problem elaborate_ocp(const ast::Block& b, const model::Model& m) {
     } else if (st.keyword == "terminal") {
       it.expect_word("lsq");
       P.terminal = read_lsq(it, sc, true, P);
-    } else if (st.keyword == "bound") {
-      ocp::Constraint c;
-      c.loc = it.loc();
-      Values ex = sc.eval(it.expr("the bounded expression"));
-      it.expect_word("in");
-      const ast::Expr& re = it.expr("[lower, upper]");
-      std::vector<double> lh = sc.numbers(re);
-      if (lh.size() != 2) throw Error(re.loc, "expected [lower, upper]");
-      for (double& v : lh) v = v >= 1e300 ? 1e300 : v <= -1e300 ? -1e300 : v;
-      if (lh[0] > lh[1]) throw Error(re.loc, "the lower bound exceeds the upper bound");
-      c.lo = lh[0];
-      c.hi = lh[1];
-      while (!it.done()) {
-        if (it.word("soft")) {
-          c.soft = true;
-        } else if (it.word("l1")) {
-          c.l1 = sc.number(it.expr("the L1 weight"));
-        } else if (it.word("l2")) {
-          c.l2 = sc.number(it.expr("the L2 weight"));
-        } else if (it.word("backoff")) {
-          c.backoff = sc.number(it.expr("the backoff"));
-        } else {
-          throw Error(it.loc(), "expected 'soft', 'l1', 'l2' or 'backoff'");
-        }
-      }
-      if ((c.l1 != 0 || c.l2 != 0 || c.backoff != 0) && !c.soft)
-        throw Error(c.loc, "l1, l2 and backoff need 'soft'");
-      if (c.soft && c.l1 <= 0 && c.l2 <= 0)
-        throw Error(c.loc, "a soft constraint needs a positive l1 or l2 weight");
-      if (c.l1 < 0 || c.l2 < 0 || c.backoff < 0)
-        throw Error(c.loc, "l1, l2 and backoff must be non-negative");
-      for (Expr e : ex) {
-        c.expr = e;
-        P.constraints.push_back(c);
-      }
-    } else if (st.keyword == "levenberg") {
-      const ast::Expr& e = it.expr("the Levenberg-Marquardt term");
-      P.levenberg_marquardt = sc.number(e);
-      if (P.levenberg_marquardt < 0) throw Error(e.loc, "must be non-negative");
-      it.finish();
     } else {
       throw Error(st.loc, "unknown ocp statement '" + st.keyword +
                               "' (horizon, integrator, minimize, terminal, bound, levenberg)");
@@ -357,8 +370,155 @@ ocp::Problem elaborate_ocp(const ast::Block& b, const model::Model& m) {
   if (!have_horizon) throw Error(b.loc, "ocp '" + b.name + "' has no 'horizon' statement");
   if (P.stage.residual.empty())
     throw Error(b.loc, "ocp '" + b.name + "' has no 'minimize lsq' statement");
-  // A Riccati terminal weight on a residual that is not the full state is fitted to
-  // the residual's space (see ocp/riccati.hpp), so no size check here.
+  return P;
+}
+
+// sigma [...]: one positive standard deviation per entry (or one for all).
+std::vector<double> read_sigma(Items& it, const Scope& sc, size_t n) {
+  it.expect_word("sigma");
+  const ast::Expr& e = it.expr("the standard deviations");
+  std::vector<double> s = sc.numbers(e);
+  if (s.size() == 1) s.assign(n, s[0]);
+  if (s.size() != n)
+    throw Error(e.loc, "expected " + std::to_string(n) + " standard deviations, found " +
+                           std::to_string(s.size()));
+  for (double v : s)
+    if (!(v > 0) || !std::isfinite(v)) throw Error(e.loc, "standard deviations must be positive");
+  return s;
+}
+
+int control_index(const model::Model& m, Expr e) {
+  for (int i = 0; i < m.nu(); ++i)
+    if (m.controls[i].var == e) return i;
+  return -1;
+}
+
+ocp::Problem elaborate_mhe(const ast::Block& b, const model::Model& m) {
+  ocp::Problem P;
+  P.kind = ocp::Kind::Mhe;
+  P.name = b.name;
+  P.loc = b.loc;
+  // The Huber split variables become controls of an augmented copy of the model (the
+  // copy shares the graph; the dynamics do not depend on the new controls).
+  P.augmented = std::make_shared<model::Model>(m);
+  model::Model& am = *P.augmented;
+  P.model = &am;
+  sym::Graph& g = *am.graph;
+  Scope sc0(m);
+  for (const ast::OcpStmt& st : b.ocp_stmts) {
+    if (st.keyword != "huber") continue;
+    Items it(st);
+    SourceLoc cl = it.loc();
+    int c = control_index(m, sc0.scalar(it.expr("a control")));
+    if (c < 0) throw Error(cl, "a Huber penalty applies to a control of the model");
+    for (const ocp::Huber& h : P.hubers)
+      if (h.control == c) throw Error(cl, "this control already has a Huber penalty");
+    ocp::Huber h;
+    h.control = c;
+    h.loc = st.loc;
+    it.expect_word("rho");
+    const ast::Expr& re = it.expr("the Huber threshold rho");
+    h.rho = sc0.number(re);
+    if (!(h.rho > 0)) throw Error(re.loc, "rho must be positive");
+    h.sigma = read_sigma(it, sc0, 1)[0];
+    it.finish();
+    P.hubers.push_back(h);
+  }
+  for (const ocp::Huber& h : P.hubers) {
+    const std::string base = m.controls[h.control].name;
+    for (const char* side : {"_wp", "_wm"})
+      am.controls.push_back({base + side, g.variable(base + side), h.loc});
+  }
+  Scope sc(am);
+  bool have_horizon = false;
+  std::vector<Expr> ymeas;
+  std::vector<double> ysig;
+  for (const ast::OcpStmt& st : b.ocp_stmts) {
+    Items it(st);
+    if (st.keyword == "huber") continue;
+    if (common_statement(st, it, sc, P, have_horizon)) continue;
+    if (st.keyword == "measure") {
+      SourceLoc ml = it.loc();
+      Values v = sc.eval(it.expr("the measured output or expression"));
+      std::vector<double> sig = read_sigma(it, sc, v.size());
+      it.finish();
+      ocp::Measurement meas;
+      meas.values = v;
+      meas.sigma = sig;
+      meas.loc = ml;
+      for (size_t k = 0; k < v.size(); ++k) {
+        int c = control_index(am, v[k]);
+        if (c >= 0) {
+          P.measured_controls.push_back(c);
+          P.control_sigma.push_back(sig[k]);
+        } else if (sym::dependency_pattern(g, {v[k]}, am.u_vars()).nnz() > 0) {
+          throw Error(ml, "a measurement is a function of the states (and parameters) or one "
+                          "control of the model (an applied control), not a mix");
+        } else if (!g.depends_on_variables(v[k])) {
+          throw Error(ml, "a measured entry is constant");
+        } else {
+          ymeas.push_back(v[k]);
+          ysig.push_back(sig[k]);
+        }
+      }
+      P.measurements.push_back(meas);
+    } else if (st.keyword == "arrival") {
+      ocp::ArrivalCost ac;
+      ac.loc = st.loc;
+      const size_t nx = m.nx();
+      it.expect_word("prior");
+      const ast::Expr& pe = it.expr("the prior state");
+      ac.x_prior = sc.numbers(pe);
+      if (ac.x_prior.size() != nx)
+        throw Error(pe.loc, "the prior needs " + std::to_string(nx) + " values");
+      ac.sigma_prior = read_sigma(it, sc, nx);
+      it.expect_word("process");
+      ac.sigma_process = read_sigma(it, sc, nx);
+      it.finish();
+      P.arrival = ac;
+    } else {
+      throw Error(st.loc, "unknown mhe statement '" + st.keyword +
+                              "' (horizon, integrator, measure, huber, arrival, bound, levenberg)");
+    }
+  }
+  if (!have_horizon) throw Error(b.loc, "mhe '" + b.name + "' has no 'horizon' statement");
+  if (ymeas.empty()) throw Error(b.loc, "mhe '" + b.name + "' measures no function of the states");
+  if (!P.arrival) throw Error(b.loc, "mhe '" + b.name + "' needs an 'arrival' statement");
+  // Stage residual: state measurements, applied controls, Huber residuals; terminal: the
+  // state measurements. Weights sigma^-2.
+  P.stage.residual = ymeas;
+  P.stage.kind = ocp::WeightKind::Diagonal;
+  for (double s : ysig) P.stage.weight.push_back(1.0 / (s * s));
+  const auto u = am.u_vars();
+  for (size_t k = 0; k < P.measured_controls.size(); ++k) {
+    P.stage.residual.push_back(u[P.measured_controls[k]]);
+    P.stage.weight.push_back(1.0 / (P.control_sigma[k] * P.control_sigma[k]));
+  }
+  for (size_t k = 0; k < P.hubers.size(); ++k) {
+    const ocp::Huber& h = P.hubers[k];
+    Expr wp = u[m.nu() + 2 * k], wm = u[m.nu() + 2 * k + 1];
+    P.stage.residual.push_back(g.add(g.sub(u[h.control], wp), wm));
+    P.stage.weight.push_back(1.0 / (h.sigma * h.sigma));
+    for (Expr w : {wp, wm}) {
+      ocp::Constraint c;
+      c.expr = w;
+      c.lo = 0.0;
+      c.hi = 1e300;
+      c.loc = h.loc;
+      P.constraints.push_back(c);
+    }
+    ocp::LinearCost lc;
+    lc.expr = g.mul(g.constant(h.rho), g.add(wp, wm));
+    lc.loc = h.loc;
+    P.linear_costs.push_back(lc);
+  }
+  P.stage.loc = P.loc;
+  ocp::LeastSquares term;
+  term.residual = ymeas;
+  term.kind = ocp::WeightKind::Diagonal;
+  for (double s : ysig) term.weight.push_back(1.0 / (s * s));
+  term.loc = P.loc;
+  P.terminal = term;
   return P;
 }
 
@@ -377,9 +537,7 @@ std::vector<ocp::Problem> elaborate_problems(const ast::File& file,
       if (x.name == b.name) throw Error(b.name_loc, "'" + b.name + "' already names a model");
     for (const ocp::Problem& p : out)
       if (p.name == b.name) throw Error(b.name_loc, "a problem named '" + b.name + "' is defined twice");
-    if (b.kind == ast::Block::Kind::Mhe)
-      throw Error(b.loc, "mhe blocks are not supported yet");
-    out.push_back(elaborate_ocp(b, *m));
+    out.push_back(b.kind == ast::Block::Kind::Mhe ? elaborate_mhe(b, *m) : elaborate_ocp(b, *m));
   }
   return out;
 }

@@ -97,6 +97,22 @@ Classified classify(const ocp::Problem& P) {
   return c;
 }
 
+// Fields of the MHE's solver struct beyond the NMPC's (sizes in rti_ macros).
+std::string mhe_members() {
+  return R"(rti_real Pa[RTI_NX * RTI_NX];      /* arrival cost: square-root weight, upper triangular */
+  rti_real xbar[RTI_NX];             /* arrival cost: prior of x_0 */
+  rti_real Wproc[RTI_NX];            /* 1 / process noise standard deviations */
+  rti_real Hm[RTI_NZQ * RTI_NZQ];    /* QP in (dx_0, du): Hessian */
+  rti_real gbase[RTI_NZQ], gm[RTI_NZQ];
+  rti_real Gy[RTI_NZQ * RTI_NYN];    /* d gradient / d newest measurement */
+  rti_real Am[RTI_NCP * RTI_NZQ];    /* rows, row-major */
+  rti_real lbzm[RTI_NZQ], ubzm[RTI_NZQ];
+  rti_real yN_prep[RTI_NYN];         /* the terminal reference at preparation */
+  rti_real x0_lin[RTI_NX], u0_lin[RTI_NV]; /* node 0 at preparation (arrival update) */
+  rti_real qr[(2 * RTI_NX + RTI_NY) * (2 * RTI_NX + RTI_NV + 1)]; /* arrival update scratch */
+  rti_real xest[RTI_NX];             /* the newest estimate)";
+}
+
 }  // namespace
 
 SolverUnit solver_unit(const ocp::Problem& P) {
@@ -244,6 +260,7 @@ SolverUnit solver_unit(const ocp::Problem& P) {
           "rti_integrator_ms integ;          /* the N intervals' integrator memory */\n"
           "  rti_real umod[RTI_N * (RTI_NU > 0 ? RTI_NU : 1)]; /* model controls, packed */\n"
           "  rti_real Psens[RTI_N * RTI_NX * RTI_NPP];         /* d xend / d p (unused) */");
+  replace(st, "RTI_MHE_MEMBERS", P.kind == ocp::Kind::Mhe ? mhe_members() : std::string("/* none */"));
   h << with_prefix(st, p) << "\n";
   h << "#ifdef __cplusplus\nextern \"C\" {\n#endif\n";
   const char* api[] = {

@@ -4,6 +4,7 @@
 // every expression in the model's Graph. The DSL front end fills it; the solver emitter
 // consumes it. Both the NMPC and the MHE solver are built from this one description:
 // an MHE is a least-squares OCP whose initial state is free and carries an arrival cost.
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -72,6 +73,17 @@ struct Measurement {
   dsl::SourceLoc loc;
 };
 
+// MHE: a Huber penalty on a control c in its smooth slack form: two non-negative
+// variables wp, wm (added to the controls; the dynamics do not see them) with the
+// least-squares residual (c - wp + wm) / sigma and the linear cost rho (wp + wm).
+// Minimising over the split gives sigma^-2 c^2 / 2 for |c| <= rho sigma^2, linear growth
+// beyond: small changes are smoothed, a jump is followed quickly.
+struct Huber {
+  int control = -1;  // index among the model's controls
+  double rho = 0.0, sigma = 1.0;
+  dsl::SourceLoc loc;
+};
+
 struct ArrivalCost {
   std::vector<double> x_prior;        // initial prior (nx)
   std::vector<double> sigma_prior;    // initial prior standard deviation (nx)
@@ -95,9 +107,16 @@ struct Problem {
   std::vector<Constraint> constraints;
   std::vector<LinearCost> linear_costs;
   double levenberg_marquardt = 0.0;  // added to the condensed Hessian's diagonal
-  // MHE:
+  // MHE: the state measurements (state-only outputs) are the terminal residual and the
+  // first part of each stage residual; the input measurements (model controls) follow;
+  // then one Huber residual per `huber`. `model` then points to `augmented`, the model
+  // with the Huber split variables appended to its controls.
   std::vector<Measurement> measurements;
+  std::vector<int> measured_controls;      // control index of each input measurement
+  std::vector<double> control_sigma;       // their standard deviations
+  std::vector<Huber> hubers;
   std::optional<ArrivalCost> arrival;
+  std::shared_ptr<model::Model> augmented;
 };
 
 }  // namespace rtigen::ocp

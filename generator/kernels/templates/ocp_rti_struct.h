@@ -9,6 +9,7 @@
 #define RTI_NHNP (RTI_NHN > 0 ? RTI_NHN : 1)
 #define RTI_NCP (RTI_NC > 0 ? RTI_NC : 1)
 #define RTI_NGAMMA (RTI_N * (RTI_N + 1) / 2)  /* blocks Gamma(k, j), 0 <= j < k <= N */
+#define RTI_NZQ (RTI_NZ + (RTI_FREE_X0 ? RTI_NX : 0)) /* QP variables (MHE: x0 too) */
 
 /* Status of every solver call. */
 typedef enum {
@@ -69,8 +70,11 @@ typedef struct {
   rti_real lbz[RTI_NZ], ubz[RTI_NZ];
   rti_real dx0[RTI_NX];
   rti_qp_workspace qp;
-  rti_real qp_reals[RTI_QP_WORKSPACE_REALS(RTI_NZ, RTI_NC)];
-  rti_int qp_ints[RTI_QP_WORKSPACE_INTS(RTI_NZ, RTI_NC)];
+  rti_real qp_reals[RTI_QP_WORKSPACE_REALS(RTI_NZQ, RTI_NC)];
+  rti_int qp_ints[RTI_QP_WORKSPACE_INTS(RTI_NZQ, RTI_NC)];
+
+  /* estimation (MHE) only: arrival cost, the QP with the free initial state */
+  RTI_MHE_MEMBERS
 
   /* integrator workspaces, one per interval (no sharing between threads) */
   RTI_INTEGRATOR_MEMBERS
