@@ -32,27 +32,27 @@ static rti_int rti_irk_run(rti_integrator *ws, const rti_real *u, const rti_real
             RTI_IRK_F_JAC(ws->xs, u, p, K + i * RTI_IRK_NX, ws->jx, ws->ju, ws->jp);
             /* S, R (stage sensitivities dK_j) and dX are stored by rows of length nv */
             for (r = 0; r < RTI_IRK_NX; ++r) { /* dX_i = S + sum_j hA_ij dK_j */
-                rti_real *dx = ws->dX + RTI_IRK_NV * r;
-                const rti_real *sr = ws->S + RTI_IRK_NV * r;
-                for (c = 0; c < RTI_IRK_NV; ++c)
+                rti_real *dx = ws->dX + RTI_IRK_NVR * r;
+                const rti_real *sr = ws->S + RTI_IRK_NVR * r;
+                for (c = 0; c < RTI_IRK_NVR; ++c)
                     dx[c] = sr[c];
                 for (j = 0; j < i; ++j) {
                     const rti_real a = rti_irk_hA[i * RTI_IRK_STAGES + j];
-                    const rti_real *dk = ws->R + RTI_IRK_NV * (j * RTI_IRK_NX + r);
+                    const rti_real *dk = ws->R + RTI_IRK_NVR * (j * RTI_IRK_NX + r);
                     if (a != 0)
-                        for (c = 0; c < RTI_IRK_NV; ++c)
+                        for (c = 0; c < RTI_IRK_NVR; ++c)
                             dx[c] += a * dk[c];
                 }
             }
             for (r = 0; r < RTI_IRK_NX; ++r) { /* dK_i = J_i dX_i + df/d(u, p) */
-                rti_real *dk = ws->R + RTI_IRK_NV * (i * RTI_IRK_NX + r);
-                for (c = 0; c < RTI_IRK_NV; ++c)
+                rti_real *dk = ws->R + RTI_IRK_NVR * (i * RTI_IRK_NX + r);
+                for (c = 0; c < RTI_IRK_NVR; ++c)
                     dk[c] = 0;
                 for (k = 0; k < RTI_IRK_NX; ++k) {
                     const rti_real jrk = J[r + RTI_IRK_NX * k];
                     if (jrk != 0) {
-                        const rti_real *dxk = ws->dX + RTI_IRK_NV * k;
-                        for (c = 0; c < RTI_IRK_NV; ++c)
+                        const rti_real *dxk = ws->dX + RTI_IRK_NVR * k;
+                        for (c = 0; c < RTI_IRK_NVR; ++c)
                             dk[c] += jrk * dxk[c];
                     }
                 }
@@ -68,9 +68,9 @@ static rti_int rti_irk_run(rti_integrator *ws, const rti_real *u, const rti_real
                 ws->x[r] += b * K[i * RTI_IRK_NX + r];
             if (sens)
                 for (r = 0; r < RTI_IRK_NX; ++r)
-                    for (c = 0; c < RTI_IRK_NV; ++c)
-                        ws->S[RTI_IRK_NV * r + c] +=
-                            b * ws->R[RTI_IRK_NV * (i * RTI_IRK_NX + r) + c];
+                    for (c = 0; c < RTI_IRK_NVR; ++c)
+                        ws->S[RTI_IRK_NVR * r + c] +=
+                            b * ws->R[RTI_IRK_NVR * (i * RTI_IRK_NX + r) + c];
         }
     }
     ws->newton_step = 0;

@@ -77,20 +77,20 @@ static void rti_irk_sensitivities(rti_integrator *ws, rti_int first_step)
         const rti_real *ju = ws->ju + i * RTI_IRK_NX * RTI_IRK_NUD;
         const rti_real *jp = ws->jp + i * RTI_IRK_NX * RTI_IRK_NPD;
         for (r = 0; r < RTI_IRK_NX; ++r) {
-            rti_real *row = ws->R + RTI_IRK_NV * (i * RTI_IRK_NX + r);
+            rti_real *row = ws->R + RTI_IRK_NVR * (i * RTI_IRK_NX + r);
             if (first_step) { /* S = [I 0 0]: J_i S = [J_i 0 0] */
                 for (c = 0; c < RTI_IRK_NX; ++c)
                     row[c] = J[r + RTI_IRK_NX * c];
-                for (c = RTI_IRK_NX; c < RTI_IRK_NV; ++c)
+                for (c = RTI_IRK_NX; c < RTI_IRK_NVR; ++c)
                     row[c] = 0;
             } else {
-                for (c = 0; c < RTI_IRK_NV; ++c)
+                for (c = 0; c < RTI_IRK_NVR; ++c)
                     row[c] = 0;
                 for (k = 0; k < RTI_IRK_NX; ++k) {
                     const rti_real jrk = J[r + RTI_IRK_NX * k];
                     if (jrk != 0) {
-                        const rti_real *sk = ws->S + RTI_IRK_NV * k;
-                        for (c = 0; c < RTI_IRK_NV; ++c)
+                        const rti_real *sk = ws->S + RTI_IRK_NVR * k;
+                        for (c = 0; c < RTI_IRK_NVR; ++c)
                             row[c] += jrk * sk[c];
                     }
                 }
@@ -101,13 +101,13 @@ static void rti_irk_sensitivities(rti_integrator *ws, rti_int first_step)
                 row[RTI_IRK_NX + RTI_IRK_NU + c] += jp[r + RTI_IRK_NX * c];
         }
     }
-    rti_lu_solve_rows(RTI_IRK_NS, ws->M, ws->piv, ws->R, RTI_IRK_NV);
+    rti_lu_solve_rows(RTI_IRK_NS, ws->M, ws->piv, ws->R, RTI_IRK_NVR);
     for (i = 0; i < RTI_IRK_STAGES; ++i) {
         const rti_real b = rti_irk_hb[i];
         for (r = 0; r < RTI_IRK_NX; ++r) {
-            rti_real *sr = ws->S + RTI_IRK_NV * r;
-            const rti_real *dk = ws->R + RTI_IRK_NV * (i * RTI_IRK_NX + r);
-            for (c = 0; c < RTI_IRK_NV; ++c)
+            rti_real *sr = ws->S + RTI_IRK_NVR * r;
+            const rti_real *dk = ws->R + RTI_IRK_NVR * (i * RTI_IRK_NX + r);
+            for (c = 0; c < RTI_IRK_NVR; ++c)
                 sr[c] += b * dk[c];
         }
     }

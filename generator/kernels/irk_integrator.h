@@ -41,6 +41,9 @@
 /* Derived sizes; a zero size becomes 1 in array declarations (C89 has no empty arrays). */
 #define RTI_IRK_NS (RTI_IRK_STAGES * RTI_IRK_NX)              /* stage unknowns */
 #define RTI_IRK_NV (RTI_IRK_NX + RTI_IRK_NU + RTI_IRK_NP)     /* sensitivity columns */
+/* row length of the sensitivity arrays: nv rounded up to a multiple of 4, so row
+   updates vectorise without remainder loops (the padding stays zero) */
+#define RTI_IRK_NVR ((RTI_IRK_NV + 3) / 4 * 4)
 #define RTI_IRK_NUD (RTI_IRK_NU > 0 ? RTI_IRK_NU : 1)
 #define RTI_IRK_NPD (RTI_IRK_NP > 0 ? RTI_IRK_NP : 1)
 #define RTI_IRK_NM (RTI_IRK_EXPLICIT ? 1 : RTI_IRK_NS * RTI_IRK_NS)
@@ -64,7 +67,7 @@ typedef struct rti_integrator {
     rti_int status;                         /* status of the last call */
     rti_real newton_step;                   /* max-norm of the last Newton update */
     rti_real x[RTI_IRK_NX];                 /* current state within the interval */
-    rti_real S[RTI_IRK_NX * RTI_IRK_NV];    /* sensitivities [A B P], by rows (nv each) */
+    rti_real S[RTI_IRK_NX * RTI_IRK_NVR];   /* sensitivities [A B P], by rows (nvr each) */
     rti_real xs[RTI_IRK_NX];                /* a stage's state */
     rti_real g[RTI_IRK_NS];                 /* stage function values / Newton step */
     rti_real M[RTI_IRK_NM];                 /* Newton matrix, then its LU factors */
@@ -72,8 +75,8 @@ typedef struct rti_integrator {
     rti_real jx[RTI_IRK_STAGES * RTI_IRK_NX * RTI_IRK_NX];  /* df/dx at each stage */
     rti_real ju[RTI_IRK_STAGES * RTI_IRK_NX * RTI_IRK_NUD]; /* df/du at each stage */
     rti_real jp[RTI_IRK_STAGES * RTI_IRK_NX * RTI_IRK_NPD]; /* df/dp at each stage */
-    rti_real R[RTI_IRK_NS * RTI_IRK_NV];    /* stage sensitivities dK, by rows */
-    rti_real dX[RTI_IRK_NX * RTI_IRK_NV];   /* a stage state's sensitivities, by rows */
+    rti_real R[RTI_IRK_NS * RTI_IRK_NVR];   /* stage sensitivities dK, by rows */
+    rti_real dX[RTI_IRK_NX * RTI_IRK_NVR];  /* a stage state's sensitivities, by rows */
 } rti_integrator;
 
 /* Multiple shooting: the memory of RTI_IRK_N intervals, each its own (no data shared

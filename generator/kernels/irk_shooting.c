@@ -12,7 +12,7 @@ RTI_IRK_API void rti_integrator_init(rti_integrator *ws)
         ws->K[i] = 0;
     for (i = 0; i < RTI_IRK_NX; ++i)
         ws->x[i] = ws->xs[i] = 0;
-    for (i = 0; i < RTI_IRK_NX * RTI_IRK_NV; ++i)
+    for (i = 0; i < RTI_IRK_NX * RTI_IRK_NVR; ++i)
         ws->S[i] = ws->dX[i] = 0;
     for (i = 0; i < RTI_IRK_NS; ++i) {
         ws->g[i] = 0;
@@ -27,7 +27,7 @@ RTI_IRK_API void rti_integrator_init(rti_integrator *ws)
         ws->ju[i] = 0;
     for (i = 0; i < RTI_IRK_STAGES * RTI_IRK_NX * RTI_IRK_NPD; ++i)
         ws->jp[i] = 0;
-    for (i = 0; i < RTI_IRK_NS * RTI_IRK_NV; ++i)
+    for (i = 0; i < RTI_IRK_NS * RTI_IRK_NVR; ++i)
         ws->R[i] = 0;
     ws->warm = 0;
     ws->lu_valid = 0;
@@ -59,16 +59,16 @@ static rti_int rti_irk_interval(rti_integrator *ws, const rti_real *x, const rti
     for (i = 0; i < RTI_IRK_NX; ++i)
         ws->x[i] = x[i];
     if (sens) {
-        for (i = 0; i < RTI_IRK_NX * RTI_IRK_NV; ++i)
+        for (i = 0; i < RTI_IRK_NX * RTI_IRK_NVR; ++i)
             ws->S[i] = 0;
         for (i = 0; i < RTI_IRK_NX; ++i) /* [I 0 0], stored by rows */
-            ws->S[RTI_IRK_NV * i + i] = 1;
+            ws->S[RTI_IRK_NVR * i + i] = 1;
     }
     status = rti_irk_run(ws, u, p, sens);
     if (status == RTI_IRK_OK &&
         (!rti_irk_all_finite(ws->x, RTI_IRK_NX) ||
          !rti_irk_all_finite(ws->K, RTI_IRK_STEPS * RTI_IRK_NS) ||
-         (sens && !rti_irk_all_finite(ws->S, RTI_IRK_NX * RTI_IRK_NV))))
+         (sens && !rti_irk_all_finite(ws->S, RTI_IRK_NX * RTI_IRK_NVR))))
         status = RTI_IRK_NOT_FINITE;
     if (status != RTI_IRK_OK) {
         ws->warm = 0; /* never warm-start from a failed solve */
@@ -81,7 +81,7 @@ static rti_int rti_irk_interval(rti_integrator *ws, const rti_real *x, const rti
     if (sens) {
         rti_int j; /* S by rows -> A, B, P column-major */
         for (i = 0; i < RTI_IRK_NX; ++i) {
-            const rti_real *si = ws->S + RTI_IRK_NV * i;
+            const rti_real *si = ws->S + RTI_IRK_NVR * i;
             for (j = 0; j < RTI_IRK_NX; ++j)
                 A[i + RTI_IRK_NX * j] = si[j];
             for (j = 0; j < RTI_IRK_NU; ++j)

@@ -7,14 +7,14 @@
 RTI_LINALG_API rti_int rti_lu_factor(rti_int n, rti_real *a, rti_int *piv)
 {
     rti_int i, j, k, p;
-    rti_real amax = 0, tol, t;
-    for (i = 0; i < n * n; ++i) {
+    rti_real amax = 0, sum = 0, tol, t;
+    for (i = 0; i < n * n; ++i) { /* branch-free, so it vectorises */
         t = rti_fabs(a[i]);
-        if (!(t <= RTI_INF)) /* NaN or Inf anywhere: not factorisable */
-            return 1;
-        if (t > amax)
-            amax = t;
+        sum += t;
+        amax = rti_fmax(amax, t);
     }
+    if (!rti_is_finite(sum)) /* NaN or Inf anywhere: not factorisable */
+        return 1;
     tol = (rti_real)n * RTI_LU_EPS * amax;
     for (k = 0; k < n; ++k) {
         rti_real *ck = a + n * k;
