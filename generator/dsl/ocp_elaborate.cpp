@@ -373,9 +373,8 @@ ocp::Problem elaborate_ocp(const ast::Block& b, const model::Model& m) {
   return P;
 }
 
-// sigma [...]: one positive standard deviation per entry (or one for all).
-std::vector<double> read_sigma(Items& it, const Scope& sc, size_t n) {
-  it.expect_word("sigma");
+// [...] of n positive standard deviations (or one for all).
+std::vector<double> read_deviations(Items& it, const Scope& sc, size_t n) {
   const ast::Expr& e = it.expr("the standard deviations");
   std::vector<double> s = sc.numbers(e);
   if (s.size() == 1) s.assign(n, s[0]);
@@ -385,6 +384,12 @@ std::vector<double> read_sigma(Items& it, const Scope& sc, size_t n) {
   for (double v : s)
     if (!(v > 0) || !std::isfinite(v)) throw Error(e.loc, "standard deviations must be positive");
   return s;
+}
+
+// sigma [...]
+std::vector<double> read_sigma(Items& it, const Scope& sc, size_t n) {
+  it.expect_word("sigma");
+  return read_deviations(it, sc, n);
 }
 
 int control_index(const model::Model& m, Expr e) {
@@ -473,7 +478,7 @@ ocp::Problem elaborate_mhe(const ast::Block& b, const model::Model& m) {
         throw Error(pe.loc, "the prior needs " + std::to_string(nx) + " values");
       ac.sigma_prior = read_sigma(it, sc, nx);
       it.expect_word("process");
-      ac.sigma_process = read_sigma(it, sc, nx);
+      ac.sigma_process = read_deviations(it, sc, nx);
       it.finish();
       P.arrival = ac;
     } else {

@@ -110,10 +110,62 @@ std::string mhe_members() {
   rti_real yN_prep[RTI_NYN];         /* the terminal reference at preparation */
   rti_real x0_lin[RTI_NX], u0_lin[RTI_NV]; /* node 0 at preparation (arrival update) */
   rti_real qr[(2 * RTI_NX + RTI_NY) * (2 * RTI_NX + RTI_NV + 1)]; /* arrival update scratch */
-  rti_real xest[RTI_NX];             /* the newest estimate)";
+  rti_real xest[RTI_NX];             /* the newest estimate */)";
 }
 
 }  // namespace
+
+// The static adapters of the host-side descriptor (rtigen_interface.h).
+std::string interface_text(bool mhe) {
+  std::string t = R"(static void *placement(void *buffer) { return buffer; }
+static int init(void *s) { return rti_init((rti_solver *)s); }
+static int prepare(void *s) { return rti_prepare((rti_solver *)s); }
+static int feedback(void *s, const double *y, const double *u_applied, double *out)
+{
+  RTI_FEEDBACK_CALL
+}
+static int shift(void *s) { return rti_shift((rti_solver *)s); }
+static int set_reference(void *s, int stage, const double *yref)
+{
+  return rti_set_reference((rti_solver *)s, stage, yref);
+}
+static int set_params(void *s, int stage, const double *p)
+{
+  return rti_set_params((rti_solver *)s, stage, p);
+}
+static int set_threads(void *s, int threads) { return rti_set_threads((rti_solver *)s, threads); }
+static int set_state_guess(void *s, int stage, const double *x)
+{
+  return rti_set_state_guess((rti_solver *)s, stage, x);
+}
+static void get_stats(const void *s, int *qp_iterations, double *kkt, int *qp_status)
+{
+  const rti_solver *r = (const rti_solver *)s;
+  if (qp_iterations) *qp_iterations = r->qp_iterations;
+  if (kkt) *kkt = 0;
+  if (qp_status) *qp_status = r->qp_status;
+}
+)";
+  const std::string call = mhe ? "return rti_feedback((rti_solver *)s, y, u_applied, out);"
+                               : "(void)u_applied;\n  return rti_feedback((rti_solver *)s, y, out);";
+  t.replace(t.find("RTI_FEEDBACK_CALL"), 17, call);
+  return t;
+}
+
+// The MHE's constant tables (see mhe_phases.c); nothing for an NMPC.
+std::string mhe_tables(const ocp::Problem& P) {
+  if (P.kind != ocp::Kind::Mhe) return "";
+  std::ostringstream s;
+  const model::Model& m = *P.model;
+  const int nup = m.nu() - 2 * static_cast<int>(P.hubers.size());
+  s << "#define RTI_NMC " << P.measured_controls.size() << " /* applied controls measured */\n"
+    << "#define RTI_NUP " << nup << " /* controls of the plant */\n";
+  s << int_array("rti_int", "rti_meas_ctrl", P.measured_controls)
+    << real_array("rti_real", "rti_init_xbar", P.arrival->x_prior)
+    << real_array("rti_real", "rti_init_sigma_prior", P.arrival->sigma_prior)
+    << real_array("rti_real", "rti_init_sigma_process", P.arrival->sigma_process);
+  return s.str();
+}
 
 SolverUnit solver_unit(const ocp::Problem& P) {
   const model::Model& m = *P.model;
@@ -122,7 +174,9 @@ SolverUnit solver_unit(const ocp::Problem& P) {
   const auto x = m.x_vars(), u = m.u_vars(), pv = m.p_vars();
   const int nx = m.nx(), nu = m.nu(), np = m.np();
 
+  const bool mhe = P.kind == ocp::Kind::Mhe;
   if (P.N < 1) throw dsl::Error(P.loc, "the horizon needs at least one interval");
+  if (mhe && P.N < 2) throw dsl::Error(P.loc, "an estimation window needs at least two intervals");
   if (P.stage.residual.empty()) throw dsl::Error(P.loc, "the problem has no stage residual");
   const int ny = static_cast<int>(P.stage.residual.size());
   const int nyn = P.terminal ? static_cast<int>(P.terminal->residual.size()) : 0;
@@ -266,7 +320,8 @@ SolverUnit solver_unit(const ocp::Problem& P) {
   const char* api[] = {
       "rti_int rti_init(rti_solver *s)",
       "rti_int rti_prepare(rti_solver *s)",
-      "rti_int rti_feedback(rti_solver *s, const rti_real *x0, rti_real *u0)",
+      mhe ? "rti_int rti_feedback(rti_solver *s, const rti_real *y, const rti_real *u_applied, rti_real *x_est)"
+          : "rti_int rti_feedback(rti_solver *s, const rti_real *x0, rti_real *u0)",
       "rti_int rti_shift(rti_solver *s)",
       "rti_int rti_set_reference(rti_solver *s, rti_int stage, const rti_real *yref)",
       "rti_int rti_set_weight(rti_solver *s, rti_int terminal, const rti_real *W)",
@@ -280,6 +335,9 @@ SolverUnit solver_unit(const ocp::Problem& P) {
       "const rti_real *rti_get_control(const rti_solver *s, rti_int stage)",
       "const char *rti_status_string(rti_int status)"};
   for (const char* a : api) h << with_prefix(a, p) << ";\n";
+  if (mhe)
+    h << with_prefix("const rti_real *rti_arrival_weight(const rti_solver *s);\n"
+                     "const rti_real *rti_arrival_prior(const rti_solver *s);\n", p);
   h << "struct rtigen_solver_interface;\n"
     << "const struct rtigen_solver_interface *" << p << "_interface(void);\n";
   h << "#ifdef __cplusplus\n}\n#endif\n\n#endif\n";
@@ -332,7 +390,7 @@ SolverUnit solver_unit(const ocp::Problem& P) {
                        real_array("rti_real", "rti_soft_l1", l1) +
                        real_array("rti_real", "rti_soft_l2", l2) +
                        real_array("rti_real", "rti_backoff", backoff) +
-                       real_array("rti_real", "rti_lin_cost", lin) +
+                       real_array("rti_real", "rti_lin_cost", lin) + mhe_tables(P) +
                        int_array("rti_int", "rti_soft_slack", slack) +
                        int_array("rti_int", "rti_h_uses_u", uses_u),
                    p)
@@ -352,9 +410,10 @@ static rti_int rti_shoot_all(rti_solver *s)
                    p);
   std::string kern = kernel_text("ocp_rti.c", p);
   replace(kern, PU + "_INTEGRATOR_INIT", p + "_integrator_ms_init(&s->integ);");
-  replace(kern, PU + "_EXTRA_INIT", "");
-  std::string phases = kernel_text("nmpc_phases.c", p);
+  replace(kern, PU + "_EXTRA_INIT", mhe ? p + "_mhe_init(s);" : std::string());
+  std::string phases = kernel_text(mhe ? "mhe_phases.c" : "nmpc_phases.c", p);
   replace(phases, PU + "_INTEGRATOR_SHIFT", "");
+  if (mhe) c << "static void " << p << "_mhe_init(" << p << "_solver *s);\n";
   c << kernel_text("rti_linalg.c", p) << kern << kernel_text("ocp_condense.c", p) << phases;
 
   // ---- the host-side descriptor ----
@@ -362,39 +421,9 @@ static rti_int rti_shoot_all(rti_solver *s)
   ic << "/* " << p << "_interface.c: host-side descriptor of the solver '" << p
      << "' (rtigen_interface.h); generated by rtigen. */\n"
      << "#include \"rtigen_interface.h\"\n#include \"" << p << ".h\"\n\n"
-     << with_prefix(R"(static void *placement(void *buffer) { return buffer; }
-static int init(void *s) { return rti_init((rti_solver *)s); }
-static int prepare(void *s) { return rti_prepare((rti_solver *)s); }
-static int feedback(void *s, const double *y, const double *u_applied, double *out)
-{
-  (void)u_applied;
-  return rti_feedback((rti_solver *)s, y, out);
-}
-static int shift(void *s) { return rti_shift((rti_solver *)s); }
-static int set_reference(void *s, int stage, const double *yref)
-{
-  return rti_set_reference((rti_solver *)s, stage, yref);
-}
-static int set_params(void *s, int stage, const double *p)
-{
-  return rti_set_params((rti_solver *)s, stage, p);
-}
-static int set_threads(void *s, int threads) { return rti_set_threads((rti_solver *)s, threads); }
-static int set_state_guess(void *s, int stage, const double *x)
-{
-  return rti_set_state_guess((rti_solver *)s, stage, x);
-}
-static void get_stats(const void *s, int *qp_iterations, double *kkt, int *qp_status)
-{
-  const rti_solver *r = (const rti_solver *)s;
-  if (qp_iterations) *qp_iterations = r->qp_iterations;
-  if (kkt) *kkt = 0;
-  if (qp_status) *qp_status = r->qp_status;
-}
-)",
-                    p)
+     << with_prefix(interface_text(mhe), p)
      << "static const rtigen_solver_interface descriptor = {\n  \"" << p << "\", \"" << m.name
-     << "\", RTIGEN_KIND_NMPC,\n  " << nx << ", " << nu << ", " << np << ", " << P.N << ", " << ny
+     << "\", " << (mhe ? "RTIGEN_KIND_MHE" : "RTIGEN_KIND_NMPC") << ",\n  " << nx << ", " << nu << ", " << np << ", " << P.N << ", " << ny
      << ", " << nyn << ", " << c_number(P.horizon) << ",\n  (unsigned long)sizeof(" << p
      << "_solver),\n  placement, init, prepare, feedback, shift, set_reference, set_params,\n  "
      << "set_threads, " << p << "_status_string, get_stats, set_state_guess\n};\n\n"
@@ -406,7 +435,7 @@ static void get_stats(const void *s, int *qp_iterations, double *kkt, int *qp_st
   out.files.push_back({p + "_interface.c", ic.str()});
   out.report = {{"name", p},
                 {"model", m.name},
-                {"kind", "nmpc"},
+                {"kind", mhe ? "mhe" : "nmpc"},
                 {"N", P.N},
                 {"horizon", P.horizon},
                 {"nx", nx},
@@ -417,7 +446,7 @@ static void get_stats(const void *s, int *qp_iterations, double *kkt, int *qp_st
                 {"nyN", nyn},
                 {"path_constraints", nh},
                 {"terminal_constraints", nhn},
-                {"qp_variables", P.N * nv},
+                {"qp_variables", P.N * nv + (mhe ? nx : 0)},
                 {"qp_rows", P.N * nrow + nhn},
                 {"integrator", integrator_method_name(io.method)},
                 {"integrator_steps", io.steps},

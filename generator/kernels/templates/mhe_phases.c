@@ -1,0 +1,266 @@
+/* The MHE's real-time iteration. The window holds nodes 0..N; node N is the newest.
+ * Stage k's residual is [h(x_k) - y_k; u_k - u_applied_k; Huber parts], the terminal
+ * residual h(x_N) - y_N, and node 0 carries the arrival cost |Pa (x_0 - xbar)|^2.
+ *
+ * prepare (before the measurement): linearise and condense as the NMPC does; the QP
+ * variables are (dx_0, du), its Hessian [[Lam_0 + Pa'Pa, G'], [G, Hc]]: the NMPC's
+ * condensing already holds every block (G is d g / d dx_0, Lam_0 the x_0 block).
+ * feedback(y, u_applied): the newest measurement enters the gradient linearly through
+ * Gy = -(d dx_N / d z)' JxN' WN, the applied control through stage N-1's weight; solve,
+ * step, return x_N. shift: the arrival cost is updated with node 0 (the QR update of
+ * Kuehl et al. 2011, which keeps the weight bounded by the process noise), then the
+ * window moves by one interval.
+ *
+ * Template: pasted after ocp_rti.c and ocp_condense.c; the unit defines RTI_NMC (input
+ * measurements), rti_meas_ctrl[] (their controls), RTI_NUP (controls of the plant: the
+ * model's before the Huber split), rti_init_xbar[], rti_init_sigma_prior[] and
+ * rti_init_sigma_process[]. */
+
+static void rti_mhe_init(rti_solver *s)
+{
+  rti_int i, k;
+  for (i = 0; i < RTI_NX; ++i) {
+    s->Pa[i + RTI_NX * i] = 1 / rti_init_sigma_prior[i];
+    s->xbar[i] = rti_init_xbar[i];
+    s->Wproc[i] = 1 / rti_init_sigma_process[i];
+    s->xest[i] = rti_init_xbar[i];
+  }
+  for (k = 0; k <= RTI_N; ++k) rti_copy(RTI_NX, rti_init_xbar, s->x + k * RTI_NX);
+}
+
+/* The current arrival cost (square-root weight, column-major upper triangular; prior). */
+const rti_real *rti_arrival_weight(const rti_solver *s) { return s->Pa; }
+const rti_real *rti_arrival_prior(const rti_solver *s) { return s->xbar; }
+
+rti_int rti_prepare(rti_solver *s)
+{
+  rti_int k, i, j, failed = 0;
+  const rti_int n = RTI_NZQ;
+  s->prepared = 0;
+  rti_copy(RTI_NX, s->x, s->x0_lin);
+  rti_copy(RTI_NV, s->u, s->u0_lin);
+  rti_copy(RTI_NYN, s->yrefN, s->yN_prep);
+  if (rti_shoot_all(s) != 0) return s->status = RTI_INTEGRATOR_FAILED;
+#ifdef _OPENMP
+#pragma omp parallel for num_threads(s->threads) schedule(static) reduction(| : failed)
+#endif
+  for (k = 0; k < RTI_N; ++k)
+    if (rti_prepare_stage(s, k) != 0) failed |= 1;
+  if (failed) return s->status = RTI_INTEGRATOR_FAILED;
+  rti_prepare_terminal(s);
+  rti_condense_dynamics(s);
+  rti_condense_hessian(s);
+  rti_condense_gradient(s);  /* leaves lam = lambda_0, Lam = Lambda_0 */
+  rti_condense_constraints(s);
+
+  /* Hessian [[Lam_0 + Pa'Pa + lm, G'], [G, Hc]] */
+  for (j = 0; j < RTI_NX; ++j)
+    for (i = 0; i < RTI_NX; ++i) {
+      rti_real acc = s->Lam[i + RTI_NX * j];
+      rti_int l;
+      for (l = 0; l < RTI_NX; ++l) acc += s->Pa[l + RTI_NX * i] * s->Pa[l + RTI_NX * j];
+      s->Hm[i + n * j] = acc + (i == j ? s->levenberg : 0);
+    }
+  for (j = 0; j < RTI_NX; ++j)
+    for (i = 0; i < RTI_NZ; ++i) {
+      s->Hm[RTI_NX + i + n * j] = s->G[i + RTI_NZ * j];
+      s->Hm[j + n * (RTI_NX + i)] = s->G[i + RTI_NZ * j];
+    }
+  for (j = 0; j < RTI_NZ; ++j)
+    for (i = 0; i < RTI_NZ; ++i) s->Hm[RTI_NX + i + n * (RTI_NX + j)] = s->Hc[i + RTI_NZ * j];
+  /* gradient [lambda_0 + Pa'Pa (x_0 - xbar); g0] */
+  {
+    rti_real e[RTI_NX], pe[RTI_NX];
+    for (i = 0; i < RTI_NX; ++i) e[i] = s->x[i] - s->xbar[i];
+    rti_zero(RTI_NX, pe);
+    rti_gemv(RTI_NX, RTI_NX, 1, s->Pa, e, pe);
+    rti_copy(RTI_NX, s->lam, s->gbase);
+    rti_gemv_t(RTI_NX, RTI_NX, 1, s->Pa, pe, s->gbase);
+    rti_copy(RTI_NZ, s->g0, s->gbase + RTI_NX);
+  }
+  /* rows [AX0, Ac], bounds as condensed (x_0 is a variable, nothing to embed) */
+  for (i = 0; i < RTI_NC; ++i) {
+    rti_copy(RTI_NX, s->AX0 + i * RTI_NX, s->Am + i * n);
+    rti_copy(RTI_NZ, s->Ac + i * RTI_NZ, s->Am + i * n + RTI_NX);
+  }
+  for (i = 0; i < RTI_NX; ++i) {
+    s->lbzm[i] = -RTI_INF;
+    s->ubzm[i] = RTI_INF;
+  }
+  for (k = 0; k < RTI_N; ++k)
+    for (i = 0; i < RTI_NV; ++i) {
+      rti_int c = k * RTI_NV + i;
+      s->lbzm[RTI_NX + c] = s->lbu[c] <= -RTI_INF ? -RTI_INF : s->lbu[c] - s->u[c];
+      s->ubzm[RTI_NX + c] = s->ubu[c] >= RTI_INF ? RTI_INF : s->ubu[c] - s->u[c];
+    }
+  /* Gy = -[M_N'; Gam(N, k)'] T with T = JxN' WN (NX x NYN) */
+  {
+    rti_real T[RTI_NX * RTI_NYN], WJ[RTI_NYN * RTI_NX];
+    rti_gemm_nn(RTI_NYN, RTI_NX, RTI_NYN, s->WN, s->JxN, 0, WJ);
+    for (i = 0; i < RTI_NX; ++i)
+      for (j = 0; j < RTI_NYN; ++j) T[i + RTI_NX * j] = WJ[j + RTI_NYN * i];
+    rti_zero(n * RTI_NYN, s->Gy);
+    for (j = 0; j < RTI_NYN; ++j) {
+      rti_real *col = s->Gy + n * j;
+      rti_gemv_t(RTI_NX, RTI_NX, -1, s->M + RTI_N * RTI_NX * RTI_NX, T + RTI_NX * j, col);
+      for (k = 0; k < RTI_N; ++k)
+        rti_gemv_t(RTI_NX, RTI_NU, -1, RTI_GAM(s, RTI_N, k), T + RTI_NX * j,
+                   col + RTI_NX + k * RTI_NV);
+    }
+  }
+  k = rti_qp_factor(&s->qp, s->Hm, s->Am);
+  if (k != RTI_QP_SOLVED) {
+    s->qp_status = k;
+    return s->status = RTI_QP_FAILED;
+  }
+  s->prepared = 1;
+  return s->status = RTI_SOLVED;
+}
+
+/* The feedback phase: embed the newest measurement y (NYN) and the control applied over
+ * the last interval (RTI_NUP), solve, step; x_est = the estimate of the newest state. */
+rti_int rti_feedback(rti_solver *s, const rti_real *y, const rti_real *u_applied,
+                     rti_real *x_est)
+{
+  rti_int i, k, qs;
+  rti_real dy[RTI_NYN > 0 ? RTI_NYN : 1];
+  const rti_int n = RTI_NZQ;
+  if (!rti_all_finite(RTI_NYN, y) || !rti_all_finite(RTI_NUP, u_applied)) return RTI_NAN_INPUT;
+  if (!s->prepared) return RTI_NOT_PREPARED;
+  for (i = 0; i < RTI_NYN; ++i) dy[i] = y[i] - s->yN_prep[i];
+  rti_copy(n, s->gbase, s->gm);
+  rti_gemv(n, RTI_NYN, 1, s->Gy, dy, s->gm);
+  for (i = 0; i < RTI_NMC; ++i) {
+    rti_int r = RTI_NYN + i, c = rti_meas_ctrl[i];
+    rti_real *ref = s->yref + (RTI_N - 1) * RTI_NY + r;
+    s->gm[RTI_NX + (RTI_N - 1) * RTI_NV + c] -= s->W[r + RTI_NY * r] * (u_applied[c] - *ref);
+  }
+  qs = rti_qp_solve(&s->qp, s->gm, s->lbzm, s->ubzm, s->lbA0, s->ubA0);
+  s->qp_status = qs;
+  s->qp_iterations = s->qp.iter;
+  s->prepared = 0;
+  /* the measurement and the control belong to the window whatever the QP did */
+  rti_copy(RTI_NYN, y, s->yrefN);
+  for (i = 0; i < RTI_NMC; ++i)
+    s->yref[(RTI_N - 1) * RTI_NY + RTI_NYN + i] = u_applied[rti_meas_ctrl[i]];
+  if (qs != RTI_QP_SOLVED && qs != RTI_QP_MAX_ITER) {
+    rti_copy(RTI_NX, s->x + RTI_N * RTI_NX, x_est);
+    return s->status = RTI_QP_FAILED;
+  }
+  {
+    rti_real dx[RTI_NX], dxn[RTI_NX];
+    const rti_real *z = s->qp.z;
+    rti_copy(RTI_NX, z, dx);
+    for (i = 0; i < RTI_NX; ++i) s->x[i] += dx[i];
+    for (i = 0; i < RTI_NZ; ++i) s->u[i] += z[RTI_NX + i];
+    for (k = 0; k < RTI_N; ++k) {
+      for (i = 0; i < RTI_NX; ++i)
+        dxn[i] = s->xend[k * RTI_NX + i] - s->x[(k + 1) * RTI_NX + i];
+      rti_gemv(RTI_NX, RTI_NX, 1, s->A + k * RTI_NX * RTI_NX, dx, dxn);
+      rti_gemv(RTI_NX, RTI_NU, 1, s->B + k * RTI_NX * RTI_NU, z + RTI_NX + k * RTI_NV, dxn);
+      for (i = 0; i < RTI_NX; ++i) s->x[(k + 1) * RTI_NX + i] += dxn[i];
+      rti_copy(RTI_NX, dxn, dx);
+    }
+  }
+  rti_copy(RTI_NX, s->x + RTI_N * RTI_NX, s->xest);
+  rti_copy(RTI_NX, s->xest, x_est);
+  return s->status = qs == RTI_QP_SOLVED ? RTI_SOLVED : RTI_QP_ITERATION_LIMIT;
+}
+
+/* Householder QR of the m x n column-major matrix X (m >= n) in place, applied to the
+ * extra column X[:, n] too: X becomes [R rho] in its first n rows. */
+static void rti_qr_inplace(rti_int m, rti_int n, rti_real *X)
+{
+  rti_int j, i, c;
+  for (j = 0; j < n; ++j) {
+    rti_real norm = 0, alpha, vnorm2 = 0;
+    for (i = j; i < m; ++i) norm += X[i + m * j] * X[i + m * j];
+    norm = sqrt(norm);
+    if (norm == 0) continue;
+    alpha = X[j + m * j] > 0 ? -norm : norm;
+    X[j + m * j] -= alpha; /* v = x - alpha e1, stored in place below the diagonal */
+    for (i = j; i < m; ++i) vnorm2 += X[i + m * j] * X[i + m * j];
+    for (c = j + 1; c <= n; ++c) {
+      rti_real dot = 0, f;
+      for (i = j; i < m; ++i) dot += X[i + m * j] * X[i + m * c];
+      f = 2 * dot / vnorm2;
+      for (i = j; i < m; ++i) X[i + m * c] -= f * X[i + m * j];
+    }
+    X[j + m * j] = alpha;
+    for (i = j + 1; i < m; ++i) X[i + m * j] = 0;
+  }
+}
+
+/* Arrival cost update with node 0 at the preparation point:
+ *   min over x0, u0 of |Pa (x0 - xbar)|^2 + |V (yref_0 - Hx x0 - Hu u0 - ht)|^2
+ *                      + |Wp (x1 - Xx x0 - Xu u0 - xt)|^2 = |Pa+ (x1 - xbar+)|^2 + const. */
+static void rti_arrival_update(rti_solver *s)
+{
+  enum { m = 2 * RTI_NX + RTI_NY, n = 2 * RTI_NX + RTI_NV };
+  rti_real *X = s->qr;
+  rti_real ht[RTI_NY], xt[RTI_NX];
+  rti_int i, j;
+  const rti_real *Jx = s->Jx, *Ju = s->Ju, *A0 = s->A, *B0 = s->B;
+  rti_zero(m * (n + 1), X);
+  /* linearisation offsets: r(x, u) ~ Jx x + Ju u + ht, x1 ~ A0 x + B0 u + xt */
+  for (i = 0; i < RTI_NY; ++i) ht[i] = s->res[i] + s->yref[i];
+  rti_gemv(RTI_NY, RTI_NX, -1, Jx, s->x0_lin, ht);
+  rti_gemv(RTI_NY, RTI_NU, -1, Ju, s->u0_lin, ht);
+  rti_copy(RTI_NX, s->xend, xt);
+  rti_gemv(RTI_NX, RTI_NX, -1, A0, s->x0_lin, xt);
+  rti_gemv(RTI_NX, RTI_NU, -1, B0, s->u0_lin, xt);
+  /* rows of the prior */
+  for (j = 0; j < RTI_NX; ++j)
+    for (i = 0; i < RTI_NX; ++i) X[i + m * j] = s->Pa[i + RTI_NX * j];
+  for (i = 0; i < RTI_NX; ++i) {
+    rti_real acc = 0;
+    for (j = 0; j < RTI_NX; ++j) acc += s->Pa[i + RTI_NX * j] * s->xbar[j];
+    X[i + m * n] = -acc;
+  }
+  /* rows of node 0's residual, weighted by V = sqrt(diag W) */
+  for (i = 0; i < RTI_NY; ++i) {
+    rti_real v = sqrt(s->W[i + RTI_NY * i]);
+    rti_int r = RTI_NX + i;
+    for (j = 0; j < RTI_NX; ++j) X[r + m * j] = -v * Jx[i + RTI_NY * j];
+    for (j = 0; j < RTI_NU; ++j) X[r + m * (RTI_NX + j)] = -v * Ju[i + RTI_NY * j];
+    X[r + m * n] = v * (s->yref[i] - ht[i]);
+  }
+  /* rows of the dynamics with the process noise weight */
+  for (i = 0; i < RTI_NX; ++i) {
+    rti_real w = s->Wproc[i];
+    rti_int r = RTI_NX + RTI_NY + i;
+    for (j = 0; j < RTI_NX; ++j) X[r + m * j] = -w * A0[i + RTI_NX * j];
+    for (j = 0; j < RTI_NU; ++j) X[r + m * (RTI_NX + j)] = -w * B0[i + RTI_NX * j];
+    X[r + m * (RTI_NX + RTI_NV + i)] = w;
+    X[r + m * n] = -w * xt[i];
+  }
+  rti_qr_inplace(m, n, X);
+  /* trailing block: Pa+ = R33, xbar+ = -R33^-1 rho3 */
+  {
+    const rti_int o = RTI_NX + RTI_NV;
+    for (j = 0; j < RTI_NX; ++j)
+      for (i = 0; i < RTI_NX; ++i) s->Pa[i + RTI_NX * j] = i <= j ? X[o + i + m * (o + j)] : 0;
+    for (i = RTI_NX - 1; i >= 0; --i) {
+      rti_real acc = -X[o + i + m * n];
+      for (j = i + 1; j < RTI_NX; ++j) acc -= s->Pa[i + RTI_NX * j] * s->xbar[j];
+      s->xbar[i] = s->Pa[i + RTI_NX * i] != 0 ? acc / s->Pa[i + RTI_NX * i] : s->x[RTI_NX + i];
+    }
+  }
+}
+
+/* Moves the window one interval: arrival cost from node 0, then everything shifts; the
+ * newest node is predicted as the last one until the next measurement. */
+rti_int rti_shift(rti_solver *s)
+{
+  rti_int k, i;
+  rti_arrival_update(s);
+  for (k = 0; k < RTI_N; ++k) rti_copy(RTI_NX, s->x + (k + 1) * RTI_NX, s->x + k * RTI_NX);
+  for (k = 0; k + 1 < RTI_N; ++k) {
+    rti_copy(RTI_NV, s->u + (k + 1) * RTI_NV, s->u + k * RTI_NV);
+    rti_copy(RTI_NY, s->yref + (k + 1) * RTI_NY, s->yref + k * RTI_NY);
+  }
+  /* stage N-1 now ends at the newest node: its state measurement is the last terminal one */
+  for (i = 0; i < RTI_NYN; ++i) s->yref[(RTI_N - 1) * RTI_NY + i] = s->yrefN[i];
+  RTI_INTEGRATOR_SHIFT
+  return RTI_SOLVED;
+}
