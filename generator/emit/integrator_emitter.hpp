@@ -64,7 +64,22 @@ struct IntegratorUnitReport {
   std::string json() const;  // the report as a JSON object (for report.json)
 };
 
-// Writes DIR/<m>_integrator.h (includes "<m>_model.h") and DIR/<m>_integrator.c.
+// The standalone unit in memory: <m>_integrator.h (includes "<m>_model.h") and
+// <m>_integrator.c, with the report (for a pipeline that writes files only when
+// everything succeeded). report.files holds the file names.
+struct IntegratorUnit {
+  struct File { std::string name, text; };
+  std::vector<File> files;
+  IntegratorUnitReport report;
+};
+IntegratorUnit emit_integrator_unit(const model::Model& m, const IntegratorOptions& o,
+                                    long f_ops = 0, long f_jac_ops = 0);
+IntegratorUnit emit_integrator_unit(const IntegratorDims& d, const IntegratorOptions& o,
+                                    const std::string& prefix, long f_ops = 0,
+                                    long f_jac_ops = 0);
+
+// Writes DIR/<m>_integrator.h and DIR/<m>_integrator.c (emit_integrator_unit); the
+// report's files are then the paths written.
 // f_ops / f_jac_ops: the model functions' operation counts, for the totals (0: unknown).
 IntegratorUnitReport write_integrator_unit(const model::Model& m, const IntegratorOptions& o,
                                            const std::string& dir, long f_ops = 0,

@@ -103,3 +103,6 @@ rtigen_add_gtest(bench_integrator LABEL bench
   SOURCES bench_integrator.cpp reference.cpp variant.cpp
   LIBS irk_generated nlohmann_json::nlohmann_json)
 target_include_directories(bench_integrator PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+
+rtigen_add_gtest(test_integrator_emitter LABEL unit
+  SOURCES test_integrator_emitter.cpp LIBS rtigen_core)
