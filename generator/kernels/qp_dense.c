@@ -27,7 +27,7 @@ rti_int rti_qp_init(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
     w->m = m;
     rti_qp_default_settings(&w->settings);
     w->L = p; p += n * n;
-    w->J = p; p += n * n;
+    w->Q = p; p += n * n;
     w->R = p; p += n * n;
     w->z = p; p += n;
     w->lam = p; p += n + m;
@@ -39,6 +39,7 @@ rti_int rti_qp_init(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
     w->gk = p; p += n;
     w->zk = p; p += n;
     w->tmp = p; p += n;
+    w->dinv = p; p += n;
     w->av = p; p += m;
     w->anorm = p;
     w->act = ibuf;
@@ -63,8 +64,6 @@ rti_int rti_qp_init(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
     return RTI_QP_SOLVED;
 }
 
-static void rti_qp_reset_j(rti_qp_workspace *w);
-
 void rti_qp_cold_start(rti_qp_workspace *w)
 {
     rti_int i;
@@ -73,31 +72,144 @@ void rti_qp_cold_start(rti_qp_workspace *w)
     }
     w->nact = 0;
     w->have_z = 0;
-    if (w->factored) {
-        rti_qp_reset_j(w); /* fresh J = L^-T: no rotation round-off carried over */
+}
+
+/* v = L^-1 v in place (L column-major lower), from index lo on (v[0..lo) must be 0);
+ * zero entries skip their column, so sparse right-hand sides cost little */
+static void rti_qp_lsolve(const rti_qp_workspace *w, rti_int lo, rti_real *v)
+{
+    rti_int n = w->n, i, j;
+    const rti_real *L = w->L, *col;
+    rti_real t;
+    for (j = lo; j < n; ++j) {
+        t = v[j];
+        if (t == 0) {
+            continue;
+        }
+        col = L + j * n;
+        t *= w->dinv[j];
+        v[j] = t;
+        for (i = j + 1; i < n; ++i) {
+            v[i] -= col[i] * t;
+        }
     }
 }
 
-/* d = J' n_c for constraint c on side s (normal s e_c or s A_c) */
-static void rti_qp_jt_normal(const rti_qp_workspace *w, rti_int c, rti_int s, rti_real *d)
+/* v = L^-T v in place */
+static void rti_qp_ltsolve(const rti_qp_workspace *w, rti_real *v)
 {
-    rti_int n = w->n, j, k;
-    const rti_real *J = w->J, *a;
-    rti_real t;
-    if (c < n) {
-        for (k = 0; k < n; ++k) {
-            d[k] = s * J[c + k * n];
+    rti_int n = w->n, i, k;
+    const rti_real *L = w->L, *col;
+    rti_real t0, t1;
+    for (i = n - 1; i >= 0; --i) {
+        col = L + i * n;
+        t0 = v[i];
+        t1 = 0;
+        for (k = i + 1; k + 1 < n; k += 2) {
+            t0 -= col[k] * v[k];
+            t1 -= col[k + 1] * v[k + 1];
         }
+        if (k < n) {
+            t0 -= col[k] * v[k];
+        }
+        v[i] = (t0 + t1) * w->dinv[i];
+    }
+}
+
+/* Projection of the normal of constraint c on side s: v = L^-1 n_c (|v|^2 in *dd),
+ * d[0..q) = Q1' v and t = v - Q1 d (Gram-Schmidt, repeated once when it cancels);
+ * returns |t|^2. In the basis J = L^-T Q these are d = J' n_c, |J2' n_c|^2, and
+ * J2 J2' n_c = L^-T t. */
+static rti_real rti_qp_project(const rti_qp_workspace *w, rti_int c, rti_int s,
+                               rti_real *v, rti_real *d, rti_real *t, rti_real *dd)
+{
+    rti_int n = w->n, q = w->nact, i, k, lo, hi, pass;
+    const rti_real *Q = w->Q, *col, *a;
+    rti_real x, vv, tt;
+    for (i = 0; i < n; ++i) {
+        v[i] = 0;
+    }
+    if (c < n) {
+        v[c] = s;
+        lo = c;
     } else {
         a = w->A + (c - n) * n;
-        for (k = 0; k < n; ++k) {
-            t = 0;
-            for (j = 0; j < n; ++j) {
-                t += J[j + k * n] * a[j];
+        lo = n;
+        for (i = 0; i < n; ++i) {
+            v[i] = s * a[i];
+            if (lo == n && a[i] != 0) {
+                lo = i;
             }
-            d[k] = s * t;
         }
     }
+    rti_qp_lsolve(w, lo, v);
+    hi = n - 1;
+    while (hi >= lo && v[hi] == 0) {
+        --hi;
+    }
+    vv = 0;
+    for (i = lo; i <= hi; ++i) {
+        vv += v[i] * v[i];
+        t[i] = v[i];
+    }
+    for (i = 0; i < lo; ++i) {
+        t[i] = 0;
+    }
+    for (i = hi + 1; i < n; ++i) {
+        t[i] = 0;
+    }
+    *dd = vv;
+    for (k = 0; k < q; ++k) {
+        d[k] = 0;
+    }
+    for (pass = 0; pass < 2; ++pass) {
+        for (k = 0; k < q; ++k) {
+            col = Q + k * n;
+            x = 0;
+            for (i = lo; i <= hi; ++i) {
+                x += col[i] * t[i];
+            }
+            if (x != 0) {
+                d[k] += x;
+                for (i = 0; i < n; ++i) {
+                    t[i] -= col[i] * x;
+                }
+                lo = 0;
+                hi = n - 1;
+            }
+        }
+        tt = 0;
+        for (i = lo; i <= hi; ++i) {
+            tt += t[i] * t[i];
+        }
+        /* twice is enough (a first pass that changed nothing is exact) */
+        if (lo > 0 || hi < n - 1) {
+            break;
+        }
+    }
+    return tt;
+}
+
+/* append constraint (c, s) with multiplier mu; d = Q1' v and t = v - Q1 d from
+ * rti_qp_project, nrm2 = |t|^2 > 0: Q1 gains t / |t|, R gains column [d; |t|] */
+static void rti_qp_add_factor(rti_qp_workspace *w, rti_int c, rti_int s, rti_real mu,
+                              const rti_real *d, const rti_real *t, rti_real nrm2)
+{
+    rti_int n = w->n, q = w->nact, k;
+    rti_real *Qc = w->Q + q * n, *R = w->R;
+    rti_real h = sqrt(nrm2), hinv = 1 / h;
+    for (k = 0; k < n; ++k) {
+        Qc[k] = t[k] * hinv;
+    }
+    for (k = 0; k < q; ++k) {
+        R[k + q * n] = d[k];
+    }
+    R[q + q * n] = h;
+    w->act[q] = c;
+    w->side[q] = s;
+    w->u[q] = mu;
+    w->cstate[c] = 1;
+    w->nact = q + 1;
 }
 
 /* sqrt(a^2 + b^2) without underflow or overflow */
@@ -116,54 +228,12 @@ static rti_real rti_qp_hypot(rti_real a, rti_real b)
     return s * sqrt(a * a + b * b);
 }
 
-/* append constraint (c, s) with multiplier mu; d = J' n_c. Givens rotations zero
- * d[q+1..n-1] and rotate the columns of J alike; R gains column q = d[0..q]. */
-static void rti_qp_add_factor(rti_qp_workspace *w, rti_int c, rti_int s, rti_real mu,
-                              rti_real *d)
-{
-    rti_int n = w->n, q = w->nact, j, k;
-    rti_real *J = w->J, *R = w->R;
-    rti_real cc, ss, h, xny, t1, t2;
-    for (j = n - 1; j > q; --j) {
-        cc = d[j - 1];
-        ss = d[j];
-        if (ss == 0) {
-            continue;
-        }
-        h = rti_qp_hypot(cc, ss);
-        d[j] = 0;
-        cc /= h;
-        ss /= h;
-        if (cc < 0) {
-            cc = -cc;
-            ss = -ss;
-            d[j - 1] = -h;
-        } else {
-            d[j - 1] = h;
-        }
-        xny = ss / (1 + cc);
-        for (k = 0; k < n; ++k) {
-            t1 = J[k + (j - 1) * n];
-            t2 = J[k + j * n];
-            J[k + (j - 1) * n] = t1 * cc + t2 * ss;
-            J[k + j * n] = xny * (t1 + J[k + (j - 1) * n]) - t2;
-        }
-    }
-    for (k = 0; k <= q; ++k) {
-        R[k + q * n] = d[k];
-    }
-    w->act[q] = c;
-    w->side[q] = s;
-    w->u[q] = mu;
-    w->cstate[c] = 1;
-    w->nact = q + 1;
-}
-
-/* remove the active constraint at position k; restore R upper triangular */
+/* remove the active constraint at position k; restore R upper triangular, rotating the
+ * columns of Q1 alike (the last one leaves the basis) */
 static void rti_qp_drop_factor(rti_qp_workspace *w, rti_int k)
 {
     rti_int n = w->n, q = w->nact, i, j, l;
-    rti_real *J = w->J, *R = w->R;
+    rti_real *J = w->Q, *R = w->R;
     rti_real cc, ss, h, xny, t1, t2;
     w->cstate[w->act[k]] = 0;
     for (i = k; i < q - 1; ++i) {
@@ -267,21 +337,20 @@ static void rti_qp_row_values(rti_qp_workspace *w)
     }
 }
 
-/* primal-dual point of the active set: z = J [R^-T b; -J2' g], u = R^-1 (R^-T b + J1' g) */
+/* primal-dual point of the active set: with v = L^-1 g, y1 = Q1' v and yb = R^-T b,
+ * z = L^-T (Q1 (yb + y1) - v) and u = R^-1 (yb + y1) (in the basis J = L^-T Q:
+ * z = J [R^-T b; -J2' g], u = R^-1 (R^-T b + J1' g)) */
 static void rti_qp_active_point(rti_qp_workspace *w, const rti_real *g, const rti_real *lb,
                                 const rti_real *ub, const rti_real *lbA,
                                 const rti_real *ubA)
 {
-    rti_int n = w->n, q = w->nact, i, k;
-    const rti_real *J = w->J, *R = w->R;
-    rti_real *y = w->y, *yb = w->tmp, t, lo, hi;
-    for (k = 0; k < n; ++k) {
-        t = 0;
-        for (i = 0; i < n; ++i) {
-            t += J[i + k * n] * g[i];
-        }
-        y[k] = t;
+    rti_int n = w->n, q = w->nact, i, k, pass;
+    const rti_real *Q = w->Q, *R = w->R, *col;
+    rti_real *v = w->y, *yb = w->tmp, *z = w->z, t, lo, hi;
+    for (i = 0; i < n; ++i) {
+        v[i] = g[i];
     }
+    rti_qp_lsolve(w, 0, v);
     for (i = 0; i < q; ++i) {
         rti_qp_bounds_of(w, w->act[i], lb, ub, lbA, ubA, &lo, &hi);
         t = w->side[i] > 0 ? lo : -hi;
@@ -290,23 +359,39 @@ static void rti_qp_active_point(rti_qp_workspace *w, const rti_real *g, const rt
         }
         yb[i] = t / R[i + i * n];
     }
-    for (i = q; i < n; ++i) {
-        yb[i] = -y[i];
-    }
+    /* z = -(v - Q1 y1), twice (the active rows see only its part in range Q1) */
     for (i = 0; i < n; ++i) {
-        w->z[i] = 0;
+        z[i] = -v[i];
     }
-    for (k = 0; k < n; ++k) {
-        t = yb[k];
-        if (t != 0) {
+    for (k = 0; k < q; ++k) {
+        w->d[k] = yb[k];
+    }
+    for (pass = 0; pass < 2; ++pass) {
+        for (k = 0; k < q; ++k) {
+            col = Q + k * n;
+            t = 0;
             for (i = 0; i < n; ++i) {
-                w->z[i] += J[i + k * n] * t;
+                t -= col[i] * z[i];
+            }
+            w->d[k] += t;
+            if (t != 0) {
+                for (i = 0; i < n; ++i) {
+                    z[i] += col[i] * t;
+                }
             }
         }
     }
-    for (i = 0; i < q; ++i) {
-        w->d[i] = yb[i] + y[i];
+    /* z = Q1 yb - (v - Q1 y1) */
+    for (k = 0; k < q; ++k) {
+        col = Q + k * n;
+        t = yb[k];
+        if (t != 0) {
+            for (i = 0; i < n; ++i) {
+                z[i] += col[i] * t;
+            }
+        }
     }
+    rti_qp_ltsolve(w, z);
     rti_qp_rsolve(w, w->d, w->u);
 }
 
@@ -320,7 +405,7 @@ static rti_int rti_qp_inner(rti_qp_workspace *w, const rti_real *g, const rti_re
     rti_int i, k, c, p, sp, q, kb, dep;
     rti_real lo, hi, v, viol, best, bp, sv, t, t1, t2, nrm2, dd, up, umin, tol;
     const rti_qp_settings *st = &w->settings;
-    rti_real *d = w->d, *r = w->r, *zdir = w->zdir, *J = w->J;
+    rti_real *d = w->d, *r = w->r, *zdir = w->zdir;
 
     /* warm start: drop members whose active side vanished, then wrong-signed ones */
     for (i = w->nact - 1; i >= 0; --i) {
@@ -419,16 +504,7 @@ static rti_int rti_qp_inner(rti_qp_workspace *w, const rti_real *g, const rti_re
                 return RTI_QP_MAX_ITER;
             }
             q = w->nact;
-            rti_qp_jt_normal(w, p, sp, d);
-            nrm2 = 0;
-            dd = 0;
-            for (k = 0; k < q; ++k) {
-                dd += d[k] * d[k];
-            }
-            for (k = q; k < n; ++k) {
-                nrm2 += d[k] * d[k];
-            }
-            dd += nrm2;
+            nrm2 = rti_qp_project(w, p, sp, w->tmp, d, w->y, &dd);
             dep = q >= n || nrm2 <= st->tol_dep * st->tol_dep * dd;
             rti_qp_rsolve(w, d, r);
             t1 = RTI_INF;
@@ -463,15 +539,9 @@ static rti_int rti_qp_inner(rti_qp_workspace *w, const rti_real *g, const rti_re
             t = t2 < t1 ? t2 : t1;
             if (!dep) {
                 for (i = 0; i < n; ++i) {
-                    zdir[i] = 0;
+                    zdir[i] = w->y[i];
                 }
-                for (k = q; k < n; ++k) {
-                    if (d[k] != 0) {
-                        for (i = 0; i < n; ++i) {
-                            zdir[i] += J[i + k * n] * d[k];
-                        }
-                    }
-                }
+                rti_qp_ltsolve(w, zdir);
                 for (i = 0; i < n; ++i) {
                     w->z[i] += t * zdir[i];
                 }
@@ -482,7 +552,7 @@ static rti_int rti_qp_inner(rti_qp_workspace *w, const rti_real *g, const rti_re
             up += t;
             *iter += 1;
             if (!dep && t2 <= t1) {
-                rti_qp_add_factor(w, p, sp, up, d);
+                rti_qp_add_factor(w, p, sp, up, d, w->y, nrm2);
                 break;
             }
             if (kb < 0) {
@@ -499,66 +569,72 @@ static rti_int rti_qp_inner(rti_qp_workspace *w, const rti_real *g, const rti_re
     }
 }
 
-/* Cholesky H + eps I = L L' (row-major lower); 0 on success, 1 if a pivot is below
- * thr (singular or indefinite) */
+/* Cholesky H + eps I = L L' (L column-major lower, from the lower triangle of H, its
+ * inverse diagonal in dinv), right-looking so the inner loops run down contiguous
+ * columns, and zero multipliers skip their update (decoupled variables such as slacks
+ * cost nothing); 0 on success, 1 if a pivot is below thr (singular or indefinite) */
 static rti_int rti_qp_cholesky(rti_int n, const rti_real *H, rti_real eps, rti_real thr,
-                               rti_real *L)
+                               rti_real *L, rti_real *dinv)
 {
     rti_int i, j, k;
-    rti_real s;
+    rti_real s, *cj, *ck, lkj;
     for (j = 0; j < n; ++j) {
+        cj = L + j * n;
         for (i = j; i < n; ++i) {
-            s = H[i * n + j];
-            if (i == j) {
-                s += eps;
-            }
-            for (k = 0; k < j; ++k) {
-                s -= L[i * n + k] * L[j * n + k];
-            }
-            if (i == j) {
-                if (!(s > thr)) {
-                    return 1;
-                }
-                L[j * n + j] = sqrt(s);
-            } else {
-                L[i * n + j] = s / L[j * n + j];
-            }
+            cj[i] = H[i * n + j];
         }
-        for (i = 0; i < j; ++i) {
-            L[i * n + j] = 0;
+        cj[j] += eps;
+    }
+    for (j = 0; j < n; ++j) {
+        cj = L + j * n;
+        s = cj[j];
+        if (!(s > thr)) {
+            return 1;
+        }
+        s = sqrt(s);
+        cj[j] = s;
+        s = 1 / s;
+        dinv[j] = s;
+        for (i = j + 1; i < n; ++i) {
+            cj[i] *= s;
+        }
+        for (k = j + 1; k < n; ++k) {
+            lkj = cj[k];
+            if (lkj == 0) {
+                continue;
+            }
+            ck = L + k * n;
+            for (i = k; i < n; ++i) {
+                ck[i] -= cj[i] * lkj;
+            }
         }
     }
     return 0;
 }
 
-/* J = L^-T, column-major: column j solves L' x = e_j */
-static void rti_qp_reset_j(rti_qp_workspace *w)
+/* 1 if all k values are finite (a sum of v - v: NaN on any Inf or NaN) */
+static rti_int rti_qp_finite(rti_int k, const rti_real *v)
 {
-    rti_int n = w->n, i, j, k;
-    const rti_real *L = w->L;
-    rti_real *J = w->J, t;
-    for (j = 0; j < n; ++j) {
-        for (i = n - 1; i > j; --i) {
-            J[i + j * n] = 0;
-        }
-        for (i = j; i >= 0; --i) {
-            t = i == j ? 1 : 0;
-            for (k = i + 1; k <= j; ++k) {
-                t -= L[k * n + i] * J[k + j * n];
-            }
-            J[i + j * n] = t / L[i * n + i];
-        }
+    rti_int i;
+    rti_real a0 = 0, a1 = 0;
+    for (i = 0; i + 1 < k; i += 2) {
+        a0 += v[i] - v[i];
+        a1 += v[i + 1] - v[i + 1];
     }
+    if (i < k) {
+        a0 += v[i] - v[i];
+    }
+    return a0 + a1 == 0;
 }
 
 rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A)
 {
     rti_int n = w->n, m = w->m, i, j, k, q, c, s;
-    rti_real hmax, t, nrm2, dd;
+    rti_real hmax, t0, t1, nrm2, dd;
     rti_real *L = w->L;
+    const rti_real *a;
     const rti_qp_settings *st = &w->settings;
-    if (rti_qp_check_finite(n * n, H) != RTI_QP_SOLVED ||
-        (m > 0 && rti_qp_check_finite(m * n, A) != RTI_QP_SOLVED)) {
+    if (!rti_qp_finite(n * n, H) || (m > 0 && !rti_qp_finite(m * n, A))) {
         return RTI_QP_BAD_INPUT;
     }
     w->factored = 0;
@@ -567,14 +643,15 @@ rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A)
         hmax = rti_fmax(hmax, rti_fabs(H[i * n + i]));
     }
     w->eps = st->prox == 1 ? st->eps_prox * rti_fmax(1, hmax) : 0;
-    if (rti_qp_cholesky(n, H, w->eps, st->tol_singular * rti_fmax(hmax, 1e-300), L)) {
+    if (rti_qp_cholesky(n, H, w->eps, st->tol_singular * rti_fmax(hmax, 1e-300), L,
+                        w->dinv)) {
         if (st->prox == 0 || w->eps > 0) {
             return RTI_QP_NOT_POSDEF;
         }
         /* singular (or slightly indefinite by rounding): proximal weight, raised
          * a hundredfold at a time until H + eps I factors */
         w->eps = st->eps_prox * rti_fmax(1, hmax);
-        for (k = 0; rti_qp_cholesky(n, H, w->eps, 0, L); ++k) {
+        for (k = 0; rti_qp_cholesky(n, H, w->eps, 0, L, w->dinv); ++k) {
             if (k == 3) {
                 w->eps = 0;
                 return RTI_QP_NOT_POSDEF;
@@ -582,34 +659,31 @@ rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A)
             w->eps *= 100;
         }
     }
-    rti_qp_reset_j(w);
     w->H = H;
     w->A = A;
     for (i = 0; i < m; ++i) {
-        t = 0;
-        for (j = 0; j < n; ++j) {
-            t += A[i * n + j] * A[i * n + j];
+        a = A + i * n;
+        t0 = 0;
+        t1 = 0;
+        for (j = 0; j + 1 < n; j += 2) {
+            t0 += a[j] * a[j];
+            t1 += a[j + 1] * a[j + 1];
         }
-        w->anorm[i] = sqrt(t);
+        if (j < n) {
+            t0 += a[j] * a[j];
+        }
+        w->anorm[i] = sqrt(t0 + t1);
     }
-    /* rebuild J, R for the kept active set (drop members now dependent) */
+    /* rebuild Q1, R for the kept active set (drop members now dependent) */
     q = w->nact;
     w->nact = 0;
     for (i = 0; i < q; ++i) {
         c = w->act[i];
         s = w->side[i];
         w->cstate[c] = 0;
-        rti_qp_jt_normal(w, c, s, w->d);
-        nrm2 = 0;
-        dd = 0;
-        for (k = 0; k < n; ++k) {
-            dd += w->d[k] * w->d[k];
-            if (k >= w->nact) {
-                nrm2 += w->d[k] * w->d[k];
-            }
-        }
-        if (nrm2 > st->tol_dep * st->tol_dep * dd) {
-            rti_qp_add_factor(w, c, s, 0, w->d);
+        nrm2 = rti_qp_project(w, c, s, w->tmp, w->d, w->y, &dd);
+        if (w->nact < n && nrm2 > st->tol_dep * st->tol_dep * dd) {
+            rti_qp_add_factor(w, c, s, 0, w->d, w->y, nrm2);
         }
     }
     w->factored = 1;

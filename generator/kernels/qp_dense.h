@@ -4,14 +4,19 @@
  * Problem, status codes and multiplier signs: see qp_common.h.
  *
  * Method. With H = L L' and the active normals N (columns, sign-adjusted so that the
- * active constraints read N' z >= b), the solver keeps J = L^-T Q and the upper
- * triangular R of L^-1 N = Q [R; 0]. Adding or dropping one constraint updates J and R
- * with Givens rotations in O(n^2); a simple bound has normal e_i, so J' e_i is a row of
- * J (O(n)) and bounds cost no more than that. J and R depend only on H, A and the
- * active set, so rti_qp_factor (preparation phase) computes them for the active set of
- * the previous solve; rti_qp_solve (feedback phase) takes new g and bounds, computes the
- * primal-dual point of that active set in O(n^2), drops members whose multiplier has
- * the wrong sign or whose bound vanished, and continues the dual iterations from there.
+ * active constraints read N' z >= b), the Goldfarb-Idnani basis is J = L^-T Q with
+ * L^-1 N = Q [R; 0]. Only L (Cholesky, column-major), Q1 (the first q columns of Q,
+ * an orthonormal basis of L^-1 N, by Gram-Schmidt with one re-orthogonalisation when
+ * it cancels) and the upper triangular R are stored: every product with J or J2 J2' is
+ * a triangular solve with L and products with Q1, since J2 J2' = L^-T (I - Q1 Q1') L^-1.
+ * Adding a constraint costs O(n^2) (one solve, O(n q) for Q1); dropping one re-
+ * triangularises R with Givens rotations applied to Q1. A simple bound has normal e_i
+ * and L^-1 e_i is as sparse as column i of L, so bounds on decoupled variables (slacks)
+ * cost O(n + q). rti_qp_factor (preparation phase) computes L and rebuilds Q1, R for the
+ * active set of the previous solve, never L^-1 itself; rti_qp_solve (feedback phase)
+ * takes new g and bounds, computes the primal-dual point of that active set in O(n^2),
+ * drops members whose multiplier has the wrong sign or whose bound vanished, and
+ * continues the dual iterations from there.
  *
  * Proximal variant (prox = 1, or prox = 2 and H found singular): the factor uses
  * H + eps I and the solve repeats  z_{k+1} = argmin 1/2 z'(H + eps I) z + (g - eps z_k)'z
@@ -32,7 +37,7 @@
 #include "qp_common.h"
 
 /* Workspace sizes (numbers of rti_real and rti_int) for n variables and m rows. */
-#define RTI_QP_WORKSPACE_REALS(n, m) (3 * (n) * (n) + 12 * (n) + 3 * (m) + 4)
+#define RTI_QP_WORKSPACE_REALS(n, m) (3 * (n) * (n) + 13 * (n) + 3 * (m) + 4)
 #define RTI_QP_WORKSPACE_INTS(n, m) (3 * (n) + (m) + 4)
 
 /* Settings (set by rti_qp_init; change between calls as needed). */
@@ -64,7 +69,7 @@ typedef struct {
     rti_real eps;          /* proximal weight in use (0: none) */
     rti_int factored;
     rti_int have_z;        /* z holds a previous solution (proximal start point) */
-    rti_real *L, *J, *R, *zdir, *d, *r, *u, *y, *av, *anorm, *gk, *zk, *tmp;
+    rti_real *L, *Q, *R, *zdir, *d, *r, *u, *y, *av, *anorm, *gk, *zk, *tmp, *dinv;
     rti_int *cstate;       /* n + m: 0 inactive, 1 active, 2 dependent (skip) */
 } rti_qp_workspace;
 
@@ -73,7 +78,7 @@ rti_int rti_qp_init(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
                     rti_int *ibuf);
 void rti_qp_default_settings(rti_qp_settings *s);
 
-/* Preparation phase: Cholesky of H (+ eps I), and J, R for the kept active set.
+/* Preparation phase: Cholesky of H (+ eps I), and Q1, R for the kept active set.
  * H (n x n) and A (m x n, row-major) are referenced, not copied, until the next factor. */
 rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A);
 
