@@ -115,6 +115,25 @@ std::string mhe_members() {
 
 }  // namespace
 
+// The order of the constraints that set_constraint_bounds takes, for the header.
+std::string constraint_list(const ocp::Problem& P, const Classified& cl) {
+  std::ostringstream s;
+  auto where = [](const dsl::SourceLoc& l) { return "line " + std::to_string(l.line); };
+  if (!cl.path.empty()) {
+    s << " *\n * Path constraints (set_constraint_bounds, stages 0..N-1), in this order:\n";
+    for (size_t i = 0; i < cl.path.size(); ++i)
+      s << " *   " << i << ": " << (cl.path[i]->soft ? "soft" : "hard") << ", from "
+        << where(cl.path[i]->loc) << " of the model file\n";
+  }
+  if (!cl.terminal.empty()) {
+    s << " * Terminal constraints (set_constraint_bounds with stage N), in this order:\n";
+    for (size_t i = 0; i < cl.terminal.size(); ++i)
+      s << " *   " << i << ": from " << where(cl.terminal[i]->loc) << "\n";
+  }
+  (void)P;
+  return s.str();
+}
+
 // The static adapters of the host-side descriptor (rtigen_interface.h).
 std::string interface_text(bool mhe) {
   std::string t = R"(static void *placement(void *buffer) { return buffer; }
@@ -260,6 +279,7 @@ SolverUnit solver_unit(const ocp::Problem& P) {
     << " * One Gauss-Newton step per sample: prepare() before the measurement, feedback(x0).\n"
     << " * Sizes: nx " << nx << ", nu " << nu << ", np " << np << ", slacks " << ns << ", ny " << ny
     << ", nyN " << nyn << ", path constraints " << nh << ", terminal constraints " << nhn << ".\n"
+    << constraint_list(P, cl)
     << " */\n"
     << "#ifndef " << PU << "_H\n#define " << PU << "_H\n\n";
   h << unit_preamble(m, p) << "\n";
