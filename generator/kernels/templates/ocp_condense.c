@@ -108,30 +108,44 @@ static void rti_put_block(rti_solver *s, rti_int kr, rti_int kc, const rti_real 
     }
 }
 
+/* The cost-to-go P_k = Q_k + A_k' P_{k+1} A_k (P_N = Q_N) turns the backward recursion
+ * of the column blocks (W = Q_k Gam(k, j) + A_k' W) into W = P_k Gam(k, j), so with
+ * E_k = S_k' + B_k' P_{k+1} A_k (NU x NX, kept for the gradient) the blocks are
+ * H(k, j) = E_k Gam(k, j) for k > j and H(j, j) = R_j + B_j' P_{j+1} B_j: O(N nx^3) for
+ * the P_k and O(N^2 nx nu^2) for the blocks. Leaves Lam = P_0. */
 static void rti_condense_hessian(rti_solver *s)
 {
   rti_int j, k, i;
-  rti_real blk[RTI_NU * RTI_NU];
+  rti_real blk[RTI_NU * RTI_NU], BP[RTI_NU * RTI_NX], PA[RTI_NX * RTI_NX];
+  rti_real *P = s->Lam, *Pk = s->Lam2;
   rti_zero(RTI_NZ * RTI_NZ, s->Hc);
+  rti_copy(RTI_NX * RTI_NX, s->Q + RTI_N * RTI_NX * RTI_NX, P);
+  for (k = RTI_N - 1; k >= 0; --k) {
+    const rti_real *Ak = s->A + k * RTI_NX * RTI_NX, *Bk = s->B + k * RTI_NX * RTI_NU;
+    const rti_real *Sk = s->S + k * RTI_NX * RTI_NU;
+    rti_real *Ek = s->E + k * RTI_NU * RTI_NX, *t;
+    /* BP = B_k' P_{k+1}; E_k = S_k' + BP A_k; H(k, k) = R_k + BP B_k */
+    rti_gemm_tn(RTI_NU, RTI_NX, RTI_NX, Bk, P, 0, BP);
+    for (j = 0; j < RTI_NX; ++j)
+      for (i = 0; i < RTI_NU; ++i) Ek[i + RTI_NU * j] = Sk[j + RTI_NX * i];
+    rti_gemm_nn(RTI_NU, RTI_NX, RTI_NX, BP, Ak, 1, Ek);
+    rti_copy(RTI_NU * RTI_NU, s->R + k * RTI_NU * RTI_NU, blk);
+    rti_gemm_nn(RTI_NU, RTI_NU, RTI_NX, BP, Bk, 1, blk);
+    rti_put_block(s, k, k, blk);
+    /* P_k = Q_k + A_k' (P_{k+1} A_k) */
+    rti_gemm_nn(RTI_NX, RTI_NX, RTI_NX, P, Ak, 0, PA);
+    rti_copy(RTI_NX * RTI_NX, s->Q + k * RTI_NX * RTI_NX, Pk);
+    rti_gemm_tn(RTI_NX, RTI_NX, RTI_NX, Ak, PA, 1, Pk);
+    t = P;
+    P = Pk;
+    Pk = t;
+  }
+  if (P != s->Lam) rti_copy(RTI_NX * RTI_NX, P, s->Lam);
   for (j = 0; j < RTI_N; ++j) {
-    /* W = Q_N Gam(N, j) */
-    rti_zero(RTI_NX * RTI_NU, s->Wk);
-    rti_gemm_nn(RTI_NX, RTI_NU, RTI_NX, s->Q + RTI_N * RTI_NX * RTI_NX, RTI_GAM(s, RTI_N, j), 0,
-                s->Wk);
-    for (k = RTI_N - 1; k > j; --k) {
-      const rti_real *Gkj = RTI_GAM(s, k, j);
-      /* H(k, j) = S_k' Gam(k, j) + B_k' W */
-      rti_gemm_tn(RTI_NU, RTI_NU, RTI_NX, s->S + k * RTI_NX * RTI_NU, Gkj, 0, blk);
-      rti_gemm_tn(RTI_NU, RTI_NU, RTI_NX, s->B + k * RTI_NX * RTI_NU, s->Wk, 1, blk);
+    for (k = j + 1; k < RTI_N; ++k) {
+      rti_gemm_nn(RTI_NU, RTI_NU, RTI_NX, s->E + k * RTI_NU * RTI_NX, RTI_GAM(s, k, j), 0, blk);
       rti_put_block(s, k, j, blk);
-      /* W = Q_k Gam(k, j) + A_k' W */
-      rti_gemm_tn(RTI_NX, RTI_NU, RTI_NX, s->A + k * RTI_NX * RTI_NX, s->Wk, 0, s->Wk2);
-      rti_gemm_nn(RTI_NX, RTI_NU, RTI_NX, s->Q + k * RTI_NX * RTI_NX, Gkj, 1, s->Wk2);
-      rti_copy(RTI_NX * RTI_NU, s->Wk2, s->Wk);
     }
-    rti_copy(RTI_NU * RTI_NU, s->R + j * RTI_NU * RTI_NU, blk);
-    rti_gemm_tn(RTI_NU, RTI_NU, RTI_NX, s->B + j * RTI_NX * RTI_NU, s->Wk, 1, blk);
-    rti_put_block(s, j, j, blk);
     /* slacks: diagonal L2 weight */
     for (i = 0; i < RTI_NH; ++i)
       if (rti_soft_slack[i] >= 0) {
@@ -142,16 +156,16 @@ static void rti_condense_hessian(rti_solver *s)
   for (i = 0; i < RTI_NZ; ++i) s->Hc[i + RTI_NZ * i] += s->levenberg;
 }
 
-/* g0 and G: backward recursion on lam (offset part) and Lam (dx0 part). */
+/* g0 and G: backward recursion on lam (offset part); the dx0 part is G_k = E_k M_k
+ * (E_k from rti_condense_hessian, which runs first). Leaves lam = lambda_0 and, from
+ * the Hessian, Lam = P_0 = Lambda_0 (M_0 = I). */
 static void rti_condense_gradient(rti_solver *s)
 {
   rti_int k, i;
   const rti_real *QN = s->Q + RTI_N * RTI_NX * RTI_NX;
-  /* lam = Q_N d_N + q_N, Lam = Q_N M_N */
+  /* lam = Q_N d_N + q_N */
   rti_copy(RTI_NX, s->q + RTI_N * RTI_NX, s->lam);
   rti_gemv(RTI_NX, RTI_NX, 1, QN, s->d + RTI_N * RTI_NX, s->lam);
-  rti_zero(RTI_NX * RTI_NX, s->Lam);
-  rti_gemm_nn(RTI_NX, RTI_NX, RTI_NX, QN, s->M + RTI_N * RTI_NX * RTI_NX, 0, s->Lam);
   for (k = RTI_N - 1; k >= 0; --k) {
     const rti_real *Ak = s->A + k * RTI_NX * RTI_NX, *Bk = s->B + k * RTI_NX * RTI_NU;
     const rti_real *Sk = s->S + k * RTI_NX * RTI_NU, *Qk = s->Q + k * RTI_NX * RTI_NX;
@@ -168,22 +182,18 @@ static void rti_condense_gradient(rti_solver *s)
         rti_int c = RTI_NU + rti_soft_slack[i];
         gk[c] += rti_soft_l2[i] * s->u[k * RTI_NV + c] + rti_soft_l1[i];
       }
-    /* G_k = S_k' M_k + B_k' Lam (NU x NX), stored in rows k*NV.. of G (NZ x NX) */
-    rti_gemm_tn(RTI_NU, RTI_NX, RTI_NX, Sk, Mk, 0, Gk);
-    rti_gemm_tn(RTI_NU, RTI_NX, RTI_NX, Bk, s->Lam, 1, Gk);
+    /* G_k = E_k M_k (NU x NX), stored in rows k*NV.. of G (NZ x NX) */
+    rti_gemm_nn(RTI_NU, RTI_NX, RTI_NX, s->E + k * RTI_NU * RTI_NX, Mk, 0, Gk);
     for (i = 0; i < RTI_NX; ++i) {
       rti_int r2;
       for (r2 = 0; r2 < RTI_NV; ++r2)
         s->G[k * RTI_NV + r2 + RTI_NZ * i] = r2 < RTI_NU ? Gk[r2 + RTI_NU * i] : 0;
     }
-    /* lam = Q_k d_k + q_k + A_k' lam;  Lam = Q_k M_k + A_k' Lam */
+    /* lam = Q_k d_k + q_k + A_k' lam */
     rti_copy(RTI_NX, s->q + k * RTI_NX, s->lam2);
     rti_gemv(RTI_NX, RTI_NX, 1, Qk, dk, s->lam2);
     rti_gemv_t(RTI_NX, RTI_NX, 1, Ak, s->lam, s->lam2);
     rti_copy(RTI_NX, s->lam2, s->lam);
-    rti_gemm_tn(RTI_NX, RTI_NX, RTI_NX, Ak, s->Lam, 0, s->Lam2);
-    rti_gemm_nn(RTI_NX, RTI_NX, RTI_NX, Qk, Mk, 1, s->Lam2);
-    rti_copy(RTI_NX * RTI_NX, s->Lam2, s->Lam);
   }
 }
 
