@@ -32,6 +32,7 @@ struct IntegratorNaming {
   bool static_linkage = false;     // static functions (embedding in another unit)
   bool single_interval_api = true; // emit <prefix>_integrate / _integrate_sens
   bool status_string = true;       // emit <prefix>_integrator_status_string
+  bool shift_api = true;           // emit <prefix>_integrator_ms_shift
 };
 
 struct EmittedIntegrator {

@@ -32,7 +32,8 @@ static void rti_irk_stage_state(const rti_real *x, const rti_real *K, rti_int i,
     }
 }
 
-/* M = I - [hA_ij J_i] from the stage Jacobians in ws->jx, then factorised. */
+/* M = I - [hA_ij J_i] from the stage Jacobians in ws->jx, then factorised; a NaN/Inf
+ * from the model gives RTI_IRK_NOT_FINITE, a singular M RTI_IRK_SINGULAR. */
 static rti_int rti_irk_factor_newton_matrix(rti_integrator *ws)
 {
     rti_int i, j, r, c;
@@ -47,8 +48,9 @@ static rti_int rti_irk_factor_newton_matrix(rti_integrator *ws)
             }
             col[j * RTI_IRK_NX + c] += 1;
         }
-    ws->lu_valid = rti_lu_factor(RTI_IRK_NS, ws->M, ws->piv) == 0;
-    return ws->lu_valid ? RTI_IRK_OK : RTI_IRK_SINGULAR;
+    i = rti_lu_factor(RTI_IRK_NS, ws->M, ws->piv);
+    ws->lu_valid = i == 0;
+    return i == 0 ? RTI_IRK_OK : i < 0 ? RTI_IRK_NOT_FINITE : RTI_IRK_SINGULAR;
 }
 
 /* f and its Jacobians at every stage: values into ws->g, Jacobians into ws->jx/ju/jp. */
@@ -114,11 +116,11 @@ static void rti_irk_sensitivities(rti_integrator *ws, rti_int first_step)
 }
 
 /* Integrates ws->x over the interval (and ws->S with sens != 0; the caller set S to
- * [I 0 0], stored by rows). Returns RTI_IRK_OK or RTI_IRK_SINGULAR. */
+ * [I 0 0], stored by rows). Returns RTI_IRK_OK, _SINGULAR or _NOT_FINITE. */
 static rti_int rti_irk_run(rti_integrator *ws, const rti_real *u, const rti_real *p,
                            rti_int sens)
 {
-    rti_int step, it, i, r;
+    rti_int step, it, i, r, status;
     rti_real step_max = 0;
     for (step = 0; step < RTI_IRK_STEPS; ++step) {
         rti_real *K = ws->K + step * RTI_IRK_NS;
@@ -134,8 +136,8 @@ static rti_int rti_irk_run(rti_integrator *ws, const rti_real *u, const rti_real
             if (it == 0 && !(sens && step > 0) &&
                 !(RTI_IRK_REUSE_LU && step == 0 && ws->warm && ws->lu_valid)) {
                 rti_irk_stage_jacobians(ws, K, u, p);
-                if (rti_irk_factor_newton_matrix(ws) != RTI_IRK_OK)
-                    return RTI_IRK_SINGULAR;
+                if ((status = rti_irk_factor_newton_matrix(ws)) != RTI_IRK_OK)
+                    return status;
             } else {
                 for (i = 0; i < RTI_IRK_STAGES; ++i) {
                     rti_irk_stage_state(ws->x, K, i, ws->xs);
@@ -153,8 +155,8 @@ static rti_int rti_irk_run(rti_integrator *ws, const rti_real *u, const rti_real
         }
         if (sens) {
             rti_irk_stage_jacobians(ws, K, u, p);
-            if (rti_irk_factor_newton_matrix(ws) != RTI_IRK_OK)
-                return RTI_IRK_SINGULAR;
+            if ((status = rti_irk_factor_newton_matrix(ws)) != RTI_IRK_OK)
+                return status;
             rti_irk_sensitivities(ws, step == 0);
         }
         for (i = 0; i < RTI_IRK_STAGES; ++i) {

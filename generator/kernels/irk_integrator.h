@@ -22,8 +22,9 @@
  *   RTI_IRK_OPENMP   1: parallelise the multiple-shooting call when _OPENMP is defined
  *   RTI_IRK_API      linkage of the public functions (empty, or static)
  *   RTI_IRK_STATIC   defined: static linkage, no prototypes here (definitions only)
- *   RTI_IRK_SINGLE_API, RTI_IRK_STATUS_STRING  1: emit rti_integrate/_sens, resp.
- *                    rti_integrator_status_string (an embedding unit may leave them out)
+ *   RTI_IRK_SINGLE_API, RTI_IRK_STATUS_STRING, RTI_IRK_SHIFT_API  1: emit
+ *                    rti_integrate/_sens, rti_integrator_status_string, resp.
+ *                    rti_integrator_ms_shift (an embedding unit may leave them out)
  *   RTI_IRK_F, RTI_IRK_F_JAC  the model functions (docs/generated_c.md signatures)
  * Without RTI_IRK_NX this file declares nothing (the host library rti_kernels compiles
  * every kernel as it is). */
@@ -106,6 +107,12 @@ RTI_IRK_API rti_int rti_integrate_sens(rti_integrator *ws, const rti_real *x,
 
 /* Clears every interval's memory and sets one thread. */
 RTI_IRK_API void rti_integrator_ms_init(rti_integrator_ms *ws);
+
+#if RTI_IRK_SHIFT_API
+/* Shifts the warm starts by one interval, as an RTI solver shifts its trajectory:
+ * interval k takes interval k+1's stages and factorisation, the last keeps its own. */
+RTI_IRK_API void rti_integrator_ms_shift(rti_integrator_ms *ws);
+#endif
 
 /* Threads used by rti_integrate_ms (>= 1; ignored without OpenMP). */
 RTI_IRK_API rti_int rti_integrator_ms_set_threads(rti_integrator_ms *ws, rti_int threads);

@@ -121,6 +121,25 @@ RTI_IRK_API void rti_integrator_ms_init(rti_integrator_ms *ws)
     ws->threads = 1;
 }
 
+#if RTI_IRK_SHIFT_API
+RTI_IRK_API void rti_integrator_ms_shift(rti_integrator_ms *ws)
+{
+    rti_int k, i;
+    for (k = 0; k + 1 < RTI_IRK_N; ++k) {
+        rti_integrator *a = &ws->iv[k];
+        const rti_integrator *b = &ws->iv[k + 1];
+        for (i = 0; i < RTI_IRK_STEPS * RTI_IRK_NS; ++i)
+            a->K[i] = b->K[i];
+        for (i = 0; i < RTI_IRK_NM; ++i)
+            a->M[i] = b->M[i];
+        for (i = 0; i < RTI_IRK_NS; ++i)
+            a->piv[i] = b->piv[i];
+        a->warm = b->warm;
+        a->lu_valid = b->lu_valid;
+    }
+}
+#endif
+
 RTI_IRK_API rti_int rti_integrator_ms_set_threads(rti_integrator_ms *ws, rti_int threads)
 {
     if (threads < 1)

@@ -14,7 +14,7 @@ RTI_LINALG_API rti_int rti_lu_factor(rti_int n, rti_real *a, rti_int *piv)
         amax = rti_fmax(amax, t);
     }
     if (!rti_is_finite(sum)) /* NaN or Inf anywhere: not factorisable */
-        return 1;
+        return -1;
     tol = (rti_real)n * RTI_LU_EPS * amax;
     for (k = 0; k < n; ++k) {
         rti_real *ck = a + n * k;

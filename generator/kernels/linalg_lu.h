@@ -23,9 +23,9 @@
 #define RTI_LU_EPS 2.220446049250313e-16
 #endif
 
-/* Factorises A in place. Returns 0, or k + 1 when elimination step k found no usable
- * pivot (A singular to working precision, or not finite); A is then left partly
- * factorised and must not be used for solves. */
+/* Factorises A in place. Returns 0; -1 when A holds a NaN or Inf (A untouched); or
+ * k + 1 when elimination step k found no usable pivot (A singular to working
+ * precision), A then partly factorised: in both failures it must not be used. */
 RTI_LINALG_API rti_int rti_lu_factor(rti_int n, rti_real *a, rti_int *piv);
 
 /* Solves A X = B for nrhs right-hand sides stored column-major in b (leading

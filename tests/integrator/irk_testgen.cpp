@@ -64,6 +64,8 @@ int main(int argc, char** argv) {
           << "   [](void* w, const double* x, const double* u, const double* p, double* xn, double* A, double* B, double* P) { return (int)"
           << pre << "_integrate_ms((" << WM << "*)w, x, u, p, xn, A, B, P); },\n"
           << "   [](const void* w) { return (double)((const " << W << "*)w)->newton_step; },\n"
+          << "   [](void* w) { " << pre << "_integrator_ms_shift((" << WM << "*)w); },\n"
+          << "   [](const void* w, int k) { return (double)((const " << WM << "*)w)->iv[k].newton_step; },\n"
           << "   " << r.cost_sens.lu_factorizations << ", " << r.cost_sens.f_jac_calls << ", "
           << r.cost_sens.f_calls << ", " << r.cost_sens.linalg_flops << "},\n";
   }
@@ -77,6 +79,7 @@ int main(int argc, char** argv) {
     nm.static_linkage = true;
     nm.single_interval_api = false;
     nm.status_string = false;
+    nm.shift_api = false;
     IntegratorOptions o;
     o.method = IntegratorMethod::GaussLegendre2;
     o.intervals = 10;

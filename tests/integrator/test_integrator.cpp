@@ -288,6 +288,8 @@ TEST(Status, SingularNanAndBadInput) {
     EXPECT_EQ(v->integrate_sens(w.get(), x, nullptr, nan_model, xn, A, nullptr, P), kNotFinite);
     EXPECT_EQ(xn[0], -7.0);
     EXPECT_EQ(A[0], -7.0);
+    const double nan_jac[2] = {std::nan(""), 0.25};  // is an input NaN: bad input
+    EXPECT_EQ(v->integrate(w.get(), x, nullptr, nan_jac, xn), kBadInput);
     const double nan_in[1] = {std::nan("")}, good[2] = {-0.5, 0.25};
     EXPECT_EQ(v->integrate(w.get(), nan_in, nullptr, good, xn), kBadInput);
     const double inf_p[2] = {-0.5, HUGE_VAL};
@@ -315,3 +317,41 @@ TEST(WarmStart, SecondCallStartsFromPreviousStages) {
 }
 
 }  // namespace
+
+// Shifting the warm starts with the trajectory (as RTI does): interval k, now started
+// from the old x_{k+1}, u_{k+1}, starts its Newton iterations at that interval's
+// solution.
+TEST(WarmStart, ShiftFollowsTheTrajectory) {
+  const Variant* v = find_variant("vehms_gl2");
+  ASSERT_TRUE(v);
+  const TestPoint t = test_point("vehicle");
+  const int N = v->intervals, nx = v->nx, nu = v->nu, np = v->np;
+  Vec X(N * nx), U(N * nu), P(N * np), Xn(N * nx), A(N * nx * nx), B(N * nx * nu), Pd(N * nx * np);
+  for (int k = 0; k < N; ++k) {  // a different operating point on every interval
+    for (int i = 0; i < nx; ++i) X[k * nx + i] = t.x[i] * (i >= 2 && i <= 12 ? 1 + 0.03 * k : 1.0);
+    for (int i = 0; i < nu; ++i) U[k * nu + i] = t.u[i] * (1 + 0.05 * k);
+    for (int i = 0; i < np; ++i) P[k * np + i] = t.p[i];
+  }
+  Workspace w(v->ms_bytes);
+  v->ms_init(w.get());
+  for (int it = 0; it < 4; ++it)  // the same inputs: warm starts converge
+    ASSERT_EQ(v->integrate_ms(w.get(), X.data(), U.data(), P.data(), Xn.data(), A.data(), B.data(), Pd.data()), kOk);
+  Vec X2(X), U2(U);
+  for (int k = 0; k + 1 < N; ++k) {
+    for (int i = 0; i < nx; ++i) X2[k * nx + i] = X[(k + 1) * nx + i];
+    for (int i = 0; i < nu; ++i) U2[k * nu + i] = U[(k + 1) * nu + i];
+  }
+  Workspace ws(v->ms_bytes);  // the same state, then shifted
+  std::memcpy(ws.get(), w.get(), v->ms_bytes);
+  v->ms_shift(ws.get());
+  ASSERT_EQ(v->integrate_ms(ws.get(), X2.data(), U2.data(), P.data(), Xn.data(), A.data(), B.data(), Pd.data()), kOk);
+  ASSERT_EQ(v->integrate_ms(w.get(), X2.data(), U2.data(), P.data(), Xn.data(), A.data(), B.data(), Pd.data()), kOk);
+  double shifted = 0, unshifted = 0;
+  for (int k = 0; k + 1 < N; ++k) {
+    shifted = std::max(shifted, v->ms_newton_step(ws.get(), k));
+    unshifted = std::max(unshifted, v->ms_newton_step(w.get(), k));
+  }
+  std::printf("last Newton update after a shift: %.2e shifted, %.2e without shifting the warm start\n",
+              shifted, unshifted);
+  EXPECT_LT(shifted, 0.1 * unshifted);
+}

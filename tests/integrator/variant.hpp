@@ -22,6 +22,8 @@ struct Variant {
   int (*integrate_ms)(void*, const double*, const double*, const double*, double*, double*,
                       double*, double*);
   double (*newton_step)(const void*);
+  void (*ms_shift)(void*);
+  double (*ms_newton_step)(const void*, int interval);
   long lu_per_interval, f_jac_per_interval, f_per_interval, linalg_flops;
 };
 
