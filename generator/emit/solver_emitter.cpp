@@ -110,7 +110,9 @@ std::string mhe_members() {
   rti_real yN_prep[RTI_NYN];         /* the terminal reference at preparation */
   rti_real x0_lin[RTI_NX], u0_lin[RTI_NV]; /* node 0 at preparation (arrival update) */
   rti_real qr[(2 * RTI_NX + RTI_NY) * (2 * RTI_NX + RTI_NV + 1)]; /* arrival update scratch */
-  rti_real xest[RTI_NX];             /* the newest estimate */)";
+  rti_real xest[RTI_NX];             /* the newest estimate */
+  rti_real cs[RTI_NZQ], rs[RTI_NCP]; /* QP scaling: variables z = cs .* zs, rows times rs */
+  rti_real lbAm[RTI_NCP], ubAm[RTI_NCP]; /* scaled row bounds */)";
 }
 
 }  // namespace
@@ -432,7 +434,7 @@ static rti_int rti_shoot_all(rti_solver *s)
   replace(kern, PU + "_INTEGRATOR_INIT", p + "_integrator_ms_init(&s->integ);");
   replace(kern, PU + "_EXTRA_INIT", mhe ? p + "_mhe_init(s);" : std::string());
   std::string phases = kernel_text(mhe ? "mhe_phases.c" : "nmpc_phases.c", p);
-  replace(phases, PU + "_INTEGRATOR_SHIFT", "");
+  replace(phases, PU + "_INTEGRATOR_SHIFT", p + "_integrator_ms_shift(&s->integ);");
   if (mhe) c << "static void " << p << "_mhe_init(" << p << "_solver *s);\n";
   c << kernel_text("rti_linalg.c", p) << kern << kernel_text("ocp_condense.c", p) << phases;
 

@@ -32,6 +32,37 @@ static void rti_mhe_init(rti_solver *s)
 const rti_real *rti_arrival_weight(const rti_solver *s) { return s->Pa; }
 const rti_real *rti_arrival_prior(const rti_solver *s) { return s->xbar; }
 
+/* Scales the QP before it is factored: measurement weights span many decades (sigma
+ * from 1e-3 to 5e2 in the vehicle), and an active-set method on the raw problem loses
+ * its dependence tests. Variables get z = cs .* zs with cs = diag(H)^-1/2 (a unit
+ * diagonal), rows are normalised to unit length. feedback scales g and unscales z. */
+static void rti_mhe_scale(rti_solver *s)
+{
+  const rti_int n = RTI_NZQ;
+  rti_int i, j;
+  for (i = 0; i < n; ++i) {
+    rti_real d = s->Hm[i + n * i];
+    s->cs[i] = d > 0 ? 1 / sqrt(d) : 1;
+  }
+  for (j = 0; j < n; ++j)
+    for (i = 0; i < n; ++i) s->Hm[i + n * j] *= s->cs[i] * s->cs[j];
+  for (i = 0; i < n; ++i) {
+    if (s->lbzm[i] > -RTI_INF) s->lbzm[i] /= s->cs[i];
+    if (s->ubzm[i] < RTI_INF) s->ubzm[i] /= s->cs[i];
+  }
+  for (i = 0; i < RTI_NC; ++i) {
+    rti_real *a = s->Am + i * n, norm = 0;
+    for (j = 0; j < n; ++j) {
+      a[j] *= s->cs[j];
+      norm += a[j] * a[j];
+    }
+    s->rs[i] = norm > 0 ? 1 / sqrt(norm) : 1;
+    for (j = 0; j < n; ++j) a[j] *= s->rs[i];
+    s->lbAm[i] = s->lbA0[i] <= -RTI_INF ? -RTI_INF : s->lbA0[i] * s->rs[i];
+    s->ubAm[i] = s->ubA0[i] >= RTI_INF ? RTI_INF : s->ubA0[i] * s->rs[i];
+  }
+}
+
 rti_int rti_prepare(rti_solver *s)
 {
   rti_int k, i, j, failed = 0;
@@ -108,6 +139,7 @@ rti_int rti_prepare(rti_solver *s)
                    col + RTI_NX + k * RTI_NV);
     }
   }
+  rti_mhe_scale(s);
   k = rti_qp_factor(&s->qp, s->Hm, s->Am);
   if (k != RTI_QP_SOLVED) {
     s->qp_status = k;
@@ -135,7 +167,9 @@ rti_int rti_feedback(rti_solver *s, const rti_real *y, const rti_real *u_applied
     rti_real *ref = s->yref + (RTI_N - 1) * RTI_NY + r;
     s->gm[RTI_NX + (RTI_N - 1) * RTI_NV + c] -= s->W[r + RTI_NY * r] * (u_applied[c] - *ref);
   }
-  qs = rti_qp_solve(&s->qp, s->gm, s->lbzm, s->ubzm, s->lbA0, s->ubA0);
+  for (i = 0; i < n; ++i) s->gm[i] *= s->cs[i];
+  qs = rti_qp_solve(&s->qp, s->gm, s->lbzm, s->ubzm, s->lbAm, s->ubAm);
+  for (i = 0; i < n; ++i) s->qp.z[i] *= s->cs[i];
   s->qp_status = qs;
   s->qp_iterations = s->qp.iter;
   s->prepared = 0;
