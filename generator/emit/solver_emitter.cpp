@@ -159,6 +159,14 @@ static int set_state_guess(void *s, int stage, const double *x)
 {
   return rti_set_state_guess((rti_solver *)s, stage, x);
 }
+static int set_constraint_bounds(void *s, int stage, const double *lo, const double *hi)
+{
+  return rti_set_constraint_bounds((rti_solver *)s, stage, lo, hi);
+}
+static const double *get_state(const void *s, int stage)
+{
+  return rti_get_state((const rti_solver *)s, stage);
+}
 static void get_stats(const void *s, int *qp_iterations, double *kkt, int *qp_status)
 {
   const rti_solver *r = (const rti_solver *)s;
@@ -448,7 +456,8 @@ static rti_int rti_shoot_all(rti_solver *s)
      << "\", " << (mhe ? "RTIGEN_KIND_MHE" : "RTIGEN_KIND_NMPC") << ",\n  " << nx << ", " << nu << ", " << np << ", " << P.N << ", " << ny
      << ", " << nyn << ", " << c_number(P.horizon) << ",\n  (unsigned long)sizeof(" << p
      << "_solver),\n  placement, init, prepare, feedback, shift, set_reference, set_params,\n  "
-     << "set_threads, " << p << "_status_string, get_stats, set_state_guess\n};\n\n"
+     << "set_threads, " << p << "_status_string, get_stats, set_state_guess,\n  " << nh << ", " << nhn
+     << ", set_constraint_bounds, get_state\n};\n\n"
      << "const rtigen_solver_interface *" << p << "_interface(void)\n{\n  return &descriptor;\n}\n";
 
   SolverUnit out;

@@ -45,6 +45,12 @@ typedef struct rtigen_solver_interface {
   void (*get_stats)(const void *solver, int *qp_iterations, double *kkt, int *qp_status);
   /* initial guess of the state trajectory: stage 0..N, or every stage for -1 */
   int (*set_state_guess)(void *solver, int stage, const double *x);
+  /* bounds of the path constraints (nh values, the order the solver's header lists) of
+     stage 0..N-1, N: the terminal constraints, -1: every stage; nh = 0: none */
+  int nh, nhN;
+  int (*set_constraint_bounds)(void *solver, int stage, const double *lo, const double *hi);
+  /* the current plan or window: state of stage 0..N */
+  const double *(*get_state)(const void *solver, int stage);
 } rtigen_solver_interface;
 
 #endif
