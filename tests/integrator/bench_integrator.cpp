@@ -19,19 +19,20 @@
 namespace {
 using Clock = std::chrono::steady_clock;
 
-struct Stats { double median_us, max_us; };
+struct Stats { double min_us, median_us, max_us; };
 Stats stats(std::vector<double> t) {
   std::sort(t.begin(), t.end());
-  return {t[t.size() / 2], t.back()};
+  return {t.front(), t[t.size() / 2], t.back()};
 }
 
 TEST(Bench, VehicleHorizonWithSensitivities) {
   const TestPoint tp = test_point("vehicle");
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
-  std::printf("\nvehicle N=20, 1 m intervals, sensitivities (model: generated from models/vehicle.rti)\n");
-  std::printf("%-7s %5s %6s | %10s %10s | %10s %10s | %7s | %4s %6s %5s %9s\n", "method", "steps",
-              "newton", "1T med us", "1T max us", "2T med us", "2T max us", "speedup", "LU",
-              "f_jac", "f", "linalg fl");
+  std::printf("\nvehicle N=20, 1 m intervals, sensitivities (model: generated from models/vehicle.rti); "
+              "times per call in us, 1T/2T = 1/2 OpenMP threads, interleaved\n");
+  std::printf("%-7s %5s %6s | %8s %8s %8s | %8s %8s %8s | %7s %7s | %3s %5s %3s %9s\n", "method",
+              "steps", "newton", "1T min", "1T med", "1T max", "2T min", "2T med", "2T max",
+              "spd med", "spd min", "LU", "f_jac", "f", "linalg fl");
   for (const char* method : {"gl1", "gl2", "radau3", "rk4"}) {
     const Variant* v = find_variant(std::string("vehms_") + method);
     ASSERT_TRUE(v);
@@ -64,15 +65,16 @@ TEST(Bench, VehicleHorizonWithSensitivities) {
     }
     const Stats s1 = stats(t1), s2 = stats(t2);
     const double speedup = s1.median_us / s2.median_us;
-    std::printf("%-7s %5d %6d | %10.1f %10.1f | %10.1f %10.1f | %7.2f | %4ld %6ld %5ld %9ld\n",
-                method, v->steps, v->newton, s1.median_us, s1.max_us, s2.median_us, s2.max_us,
-                speedup, v->lu_per_interval, v->f_jac_per_interval, v->f_per_interval,
-                v->linalg_flops);
+    std::printf("%-7s %5d %6d | %8.1f %8.1f %8.1f | %8.1f %8.1f %8.1f | %7.2f %7.2f | %3ld %5ld %3ld %9ld\n",
+                method, v->steps, v->newton, s1.min_us, s1.median_us, s1.max_us, s2.min_us,
+                s2.median_us, s2.max_us, speedup, s1.min_us / s2.min_us, v->lu_per_interval,
+                v->f_jac_per_interval, v->f_per_interval, v->linalg_flops);
     out.push_back({{"method", method}, {"steps", v->steps}, {"newton", v->newton},
                    {"intervals", N}, {"interval_length", v->interval}, {"calls", reps},
-                   {"threads1_median_us", s1.median_us}, {"threads1_max_us", s1.max_us},
+                   {"threads1_min_us", s1.min_us}, {"threads1_median_us", s1.median_us},
+                   {"threads1_max_us", s1.max_us}, {"threads2_min_us", s2.min_us},
                    {"threads2_median_us", s2.median_us}, {"threads2_max_us", s2.max_us},
-                   {"speedup_median", speedup},
+                   {"speedup_median", speedup}, {"speedup_min", s1.min_us / s2.min_us},
                    {"per_interval", {{"lu_factorizations", v->lu_per_interval},
                                      {"f_jac_calls", v->f_jac_per_interval},
                                      {"f_calls", v->f_per_interval},
