@@ -46,8 +46,38 @@ TEST(DslErrors, StatementAtTopLevel) {
 TEST(DslErrors, OcpOfUnknownModel) {
   EXPECT_DSL_ERROR(model("  der x = 1\n") + "ocp o of mm\nend\n", 5, 10, "unknown model 'mm'");
 }
-TEST(DslErrors, MheNotSupportedYet) {
-  EXPECT_DSL_ERROR(model("  der x = 1\n") + "mhe e of m\nend\n", 5, 1, "not supported yet");
+// ---- ocp and mhe blocks -------------------------------------------------------------
+// model("  control u\n  der x = u\n") ends at line 5, so a block starts at line 6.
+const char* kCtl = "  control u\n  der x = u\n";
+TEST(DslErrors, MheWithoutHorizon) {
+  EXPECT_DSL_ERROR(model("  der x = 1\n") +
+                       "mhe e of m\n  measure x sigma 1\n  arrival prior [0] sigma [1] process [1]\nend\n",
+                   5, 1, "has no 'horizon' statement");
+}
+TEST(DslErrors, MheMeasurementMixesStatesAndControls) {
+  EXPECT_DSL_ERROR(model(kCtl) + "mhe e of m\n  horizon 5 intervals over 1\n  measure x + u sigma 1\nend\n",
+                   8, 11, "not a mix");
+}
+TEST(DslErrors, MheHuberOnAState) {
+  EXPECT_DSL_ERROR(model(kCtl) + "mhe e of m\n  horizon 5 intervals over 1\n  huber x rho 1 sigma 1\nend\n",
+                   8, 9, "applies to a control");
+}
+TEST(DslErrors, OcpWeightOfTheWrongSize) {
+  EXPECT_DSL_ERROR(model(kCtl) + "ocp o of m\n  horizon 5 intervals over 1\n"
+                                 "  minimize lsq [x, u] weight diag(1, 2, 3)\nend\n",
+                   8, 30, "needs 2 entries");
+}
+TEST(DslErrors, OcpBoundLowerAboveUpper) {
+  EXPECT_DSL_ERROR(model(kCtl) + "ocp o of m\n  horizon 5 intervals over 1\n  bound u in [2, 1]\nend\n",
+                   8, 14, "lower bound exceeds");
+}
+TEST(DslErrors, OcpUnknownStatement) {
+  EXPECT_DSL_ERROR(model(kCtl) + "ocp o of m\n  horizon 5 intervals over 1\n  maximize x\nend\n", 8, 3,
+                   "unknown ocp statement");
+}
+TEST(DslErrors, OcpWithoutStageCost) {
+  EXPECT_DSL_ERROR(model(kCtl) + "ocp o of m\n  horizon 5 intervals over 1\nend\n", 6, 1,
+                   "has no 'minimize lsq'");
 }
 TEST(DslErrors, OcpWithoutEnd) {
   EXPECT_DSL_ERROR(model("  der x = 1\n") + "ocp o of m\n  horizon 10 intervals over 1\n", 5, 1,
