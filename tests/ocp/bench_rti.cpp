@@ -1,13 +1,19 @@
 // Benchmark (reports, asserts nothing): preparation and feedback times of the generated
-// RTI solvers in closed loop — median, p99, max — with QP iterations and solver memory.
-#include <algorithm>
-#include <chrono>
+// RTI solvers in closed loop — median, p99, max — with QP iterations, solver memory
+// (sizeof the struct), the Cortex-M7 code size of each solver's .c (-O2), and how the
+// step grows with N and with the state dimension (chain of masses).
+//
+//   bench_rti OUT.json [--chain EXE]... [--size NAME=FILE.c]... [--arm-gcc PATH]
+//
+// The --chain executables (bench_chain.cpp, one per n_masses / N) write one row each;
+// their rows are merged into OUT.json and the table.
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <nlohmann/json.hpp>
-#include <vector>
+#include <map>
+#include <string>
 
+#include "bench_common.hpp"
 #include "crane_model.h"
 #include "crane_nmpc.h"
 #include "crane_nmpc50.h"
@@ -17,60 +23,50 @@
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-struct Stats {
-  double median, p99, max;
-};
-Stats stats(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  auto at = [&](double q) { return v[std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5))]; };
-  return {at(0.5), at(0.99), v.back()};
-}
-
 pendulum_swingup_solver pend;
 crane_nmpc_solver crane10;
 crane_nmpc50_solver crane50;
 
-template <class Init, class Prep, class Fb, class Shift, class Plant>
-nlohmann::json run(const char* name, int N, size_t bytes, std::vector<double> x, int nu, int samples,
-                   Init init, Prep prep, Fb fb, Shift shift, Plant plant, const int* qp_iter) {
-  init(x);
-  std::vector<double> u(nu), tp, tf, iters;
-  for (int k = 0; k < samples; ++k) {
-    auto t0 = Clock::now();
-    prep();
-    auto t1 = Clock::now();
-    fb(x, u);
-    auto t2 = Clock::now();
-    plant(x, u);
-    shift();
-    tp.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
-    tf.push_back(std::chrono::duration<double, std::micro>(t2 - t1).count());
-    iters.push_back(*qp_iter);
-  }
-  Stats p = stats(tp), f = stats(tf), it = stats(iters);
-  std::printf("%-18s N=%-3d prepare %8.1f %8.1f %8.1f | feedback %7.1f %7.1f %7.1f | QP it %4.0f %4.0f | %8zu B\n",
-              name, N, p.median, p.p99, p.max, f.median, f.p99, f.max, it.median, it.max, bytes);
-  return {{"solver", name}, {"N", N}, {"samples", samples}, {"memory_bytes", bytes},
-          {"prepare_us", {{"median", p.median}, {"p99", p.p99}, {"max", p.max}}},
-          {"feedback_us", {{"median", f.median}, {"p99", f.p99}, {"max", f.max}}},
-          {"step_us_median", p.median + f.median},
-          {"qp_iterations", {{"median", it.median}, {"max", it.max}}}};
+// text bytes of FILE compiled for a Cortex-M7 (-O2), -1 if the compiler is missing
+long cortex_m7_text(const std::string& gcc, const std::string& file) {
+  std::string size = gcc.substr(0, gcc.rfind("gcc")) + "size";
+  std::string obj = "bench_rti_m7.o";
+  std::string cmd = "'" + gcc + "' -mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard -mthumb -std=c89 -O2 -c '" +
+                    file + "' -o " + obj + " 2>/dev/null && '" + size + "' " + obj + " | tail -1";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return -1;
+  long text = -1;
+  if (std::fscanf(p, "%ld", &text) != 1) text = -1;
+  pclose(p);
+  std::remove(obj.c_str());
+  return text;
 }
+
+// exponent a of t ~ n^a between two points
+double exponent(double t0, double t1, double n0, double n1) { return std::log(t1 / t0) / std::log(n1 / n0); }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::string out_file = argc > 1 ? argv[1] : "", arm_gcc;
+  std::vector<std::string> chains;
+  std::map<std::string, std::string> sources;
+  for (int i = 2; i + 1 < argc; i += 2) {
+    std::string opt = argv[i], val = argv[i + 1];
+    if (opt == "--chain") chains.push_back(val);
+    else if (opt == "--arm-gcc") arm_gcc = val;
+    else if (opt == "--size" && val.find('=') != std::string::npos)
+      sources[val.substr(0, val.find('='))] = val.substr(val.find('=') + 1);
+  }
+
   nlohmann::json out = nlohmann::json::array();
-  std::printf("%-18s %-5s %-32s | %-30s | %-12s | memory\n", "solver", "N", "prepare us (median p99 max)",
-              "feedback us (median p99 max)", "QP iter");
   auto pend_plant = [](std::vector<double>& x, const std::vector<double>& u) {
     rk4_plant([](const double* a, const double* b, double* f) { pendulum_f(a, b, nullptr, f); }, x, u,
               2.0 / PENDULUM_SWINGUP_N, 20);
   };
-  out.push_back(run(
-      "pendulum_swingup", PENDULUM_SWINGUP_N, sizeof pend, {0, M_PI, 0, 0}, 1, 400,
+  out.push_back(bench::run(
+      "pendulum_swingup", PENDULUM_SWINGUP_N, PENDULUM_NX, PENDULUM_SWINGUP_NZ, PENDULUM_SWINGUP_NC, sizeof pend,
+      {0, M_PI, 0, 0}, 1, 400,
       [](std::vector<double>& x) { pendulum_swingup_init(&pend); pendulum_swingup_set_state_guess(&pend, -1, x.data()); },
       [] { pendulum_swingup_prepare(&pend); },
       [](std::vector<double>& x, std::vector<double>& u) { pendulum_swingup_feedback(&pend, x.data(), u.data()); },
@@ -80,18 +76,78 @@ int main(int argc, char** argv) {
       rk4_plant([](const double* a, const double* b, double* f) { crane_f(a, b, nullptr, f); }, x, u, dt, 50);
     };
   };
-  out.push_back(run(
-      "crane_nmpc", CRANE_NMPC_N, sizeof crane10, {0, 0, 0.8, 0, 0, 0}, 2, 400,
+  out.push_back(bench::run(
+      "crane_nmpc", CRANE_NMPC_N, CRANE_NX, CRANE_NMPC_NZ, CRANE_NMPC_NC, sizeof crane10, {0, 0, 0.8, 0, 0, 0}, 2, 400,
       [](std::vector<double>& x) { crane_nmpc_init(&crane10); crane_nmpc_set_state_guess(&crane10, -1, x.data()); },
       [] { crane_nmpc_prepare(&crane10); },
       [](std::vector<double>& x, std::vector<double>& u) { crane_nmpc_feedback(&crane10, x.data(), u.data()); },
       [] { crane_nmpc_shift(&crane10); }, crane_plant(0.1), &crane10.qp_iterations));
-  out.push_back(run(
-      "crane_nmpc50", CRANE_NMPC50_N, sizeof crane50, {0, 0, 0.8, 0, 0, 0}, 2, 400,
+  out.push_back(bench::run(
+      "crane_nmpc50", CRANE_NMPC50_N, CRANE_NX, CRANE_NMPC50_NZ, CRANE_NMPC50_NC, sizeof crane50, {0, 0, 0.8, 0, 0, 0},
+      2, 400,
       [](std::vector<double>& x) { crane_nmpc50_init(&crane50); crane_nmpc50_set_state_guess(&crane50, -1, x.data()); },
       [] { crane_nmpc50_prepare(&crane50); },
       [](std::vector<double>& x, std::vector<double>& u) { crane_nmpc50_feedback(&crane50, x.data(), u.data()); },
       [] { crane_nmpc50_shift(&crane50); }, crane_plant(0.05), &crane50.qp_iterations));
-  if (argc > 1) std::ofstream(argv[1]) << out.dump(2) << "\n";
+
+  for (size_t c = 0; c < chains.size(); ++c) {
+    std::string tmp = "bench_chain_row_" + std::to_string(c) + ".json";
+    if (std::system(("'" + chains[c] + "' " + tmp).c_str()) != 0) continue;
+    std::ifstream in(tmp);
+    nlohmann::json rows = nlohmann::json::parse(in, nullptr, false);
+    std::remove(tmp.c_str());
+    if (rows.is_array())
+      for (auto& r : rows) out.push_back(r);
+  }
+  for (auto& r : out) {
+    std::string name = r["solver"], key = r.contains("n_masses") ? name : name;
+    auto it = sources.find(key);
+    r["cortex_m7_text_bytes"] = it != sources.end() && !arm_gcc.empty() ? cortex_m7_text(arm_gcc, it->second) : -1;
+  }
+
+  std::printf("%-18s %4s %3s %4s %4s | %-26s | %-26s | %-9s | %8s | %8s\n", "solver", "N", "nx", "nz", "nc",
+              "prepare us median p99 max", "feedback us median p99 max", "QP it", "memory B", "M7 text");
+  for (auto& r : out)
+    std::printf("%-18s %4d %3d %4d %4d | %8.1f %8.1f %8.1f | %8.1f %8.1f %8.1f | %4.0f %4.0f | %8zu | %8ld\n",
+                r["solver"].get<std::string>().c_str(), r["N"].get<int>(), r["nx"].get<int>(),
+                r["qp_variables"].get<int>(), r["qp_rows"].get<int>(), r["prepare_us"]["median"].get<double>(),
+                r["prepare_us"]["p99"].get<double>(), r["prepare_us"]["max"].get<double>(),
+                r["feedback_us"]["median"].get<double>(), r["feedback_us"]["p99"].get<double>(),
+                r["feedback_us"]["max"].get<double>(), r["qp_iterations"]["median"].get<double>(),
+                r["qp_iterations"]["max"].get<double>(), r["memory_bytes"].get<size_t>(),
+                r["cortex_m7_text_bytes"].get<long>());
+
+  // growth: the step (prepare + feedback medians) against N at n_masses 4, and against
+  // nx at N = 20; exponents between neighbouring points (O(N^2) condensing, O(N^3) factor)
+  nlohmann::json growth = {{"with_N", nlohmann::json::array()}, {"with_nx", nlohmann::json::array()}};
+  std::vector<const nlohmann::json*> byN, byNx;
+  for (auto& r : out)
+    if (r.contains("n_masses")) {
+      if (r["n_masses"] == 4) byN.push_back(&r);
+      if (r["N"] == 20) byNx.push_back(&r);
+    }
+  auto by = [](const char* k) {
+    return [k](const nlohmann::json* a, const nlohmann::json* b) { return (*a)[k].get<int>() < (*b)[k].get<int>(); };
+  };
+  std::sort(byN.begin(), byN.end(), by("N"));
+  std::sort(byNx.begin(), byNx.end(), by("nx"));
+  auto report = [&](const std::vector<const nlohmann::json*>& v, const char* k, nlohmann::json& dst) {
+    for (size_t i = 0; i + 1 < v.size(); ++i) {
+      const nlohmann::json &a = *v[i], &b = *v[i + 1];
+      double e = exponent(a["step_us_median"].get<double>(), b["step_us_median"].get<double>(), a[k].get<double>(),
+                          b[k].get<double>()),
+             ep = exponent(a["prepare_us"]["median"].get<double>(), b["prepare_us"]["median"].get<double>(),
+                           a[k].get<double>(), b[k].get<double>()),
+             ef = exponent(a["feedback_us"]["median"].get<double>(), b["feedback_us"]["median"].get<double>(),
+                           a[k].get<double>(), b[k].get<double>());
+      std::printf("growth with %-2s %3d -> %3d: step ~ %s^%.2f (prepare ^%.2f, feedback ^%.2f)\n", k,
+                  a[k].get<int>(), b[k].get<int>(), k, e, ep, ef);
+      dst.push_back({{"from", a[k]}, {"to", b[k]}, {"step_exponent", e}, {"prepare_exponent", ep},
+                     {"feedback_exponent", ef}});
+    }
+  };
+  report(byN, "N", growth["with_N"]);
+  report(byNx, "nx", growth["with_nx"]);
+  if (!out_file.empty()) std::ofstream(out_file) << nlohmann::json({{"solvers", out}, {"growth", growth}}).dump(2) << "\n";
   return 0;
 }
