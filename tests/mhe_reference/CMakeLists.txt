@@ -7,5 +7,11 @@
 rtigen_add_generated(mheref_pend_gen MODEL "${CMAKE_CURRENT_SOURCE_DIR}/pend_damp.rti"
   SOURCES pend_damp_model.c pend_damp_model_interface.c pend_mhe.c pend_mhe_interface.c
           pend_damp_model.h pend_mhe.h)
+rtigen_add_generated(mheref_fric_gen MODEL "${CMAKE_CURRENT_SOURCE_DIR}/friction.rti"
+  SOURCES friction_model.c friction_model_interface.c fric_huber.c fric_huber_interface.c
+          fric_l2.c fric_l2_interface.c friction_model.h fric_huber.h fric_l2.h)
+
 rtigen_add_gtest(test_mhe_ceres LABEL integration SOURCES test_mhe_ceres.cpp
   LIBS mheref_pend_gen Ceres::ceres Eigen3::Eigen)
+rtigen_add_gtest(test_mhe_huber LABEL unit SOURCES test_mhe_huber.cpp
+  LIBS mheref_fric_gen Eigen3::Eigen)
