@@ -504,6 +504,13 @@ ocp::Problem elaborate_mhe(const ast::Block& b, const model::Model& m) {
     Expr wp = u[m.nu() + 2 * k], wm = u[m.nu() + 2 * k + 1];
     P.stage.residual.push_back(g.add(g.sub(u[h.control], wp), wm));
     P.stage.weight.push_back(1.0 / (h.sigma * h.sigma));
+    // The split alone leaves the Hessian singular along wp = wm; a weight of 1e-6 of the
+    // Huber residual's on wp and wm makes it definite (the QP then needs no proximal
+    // loop) and moves the penalty by a relative 1e-6.
+    for (Expr w : {wp, wm}) {
+      P.stage.residual.push_back(w);
+      P.stage.weight.push_back(1e-6 / (h.sigma * h.sigma));
+    }
     for (Expr w : {wp, wm}) {
       ocp::Constraint c;
       c.expr = w;

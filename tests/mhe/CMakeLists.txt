@@ -6,3 +6,10 @@ get_property(dir TARGET mhe_lti_gen PROPERTY RTIGEN_OUTPUT_DIR)
 add_test(NAME mhe_lti_gen_c89_and_cortex_m7
   COMMAND sh "${PROJECT_SOURCE_DIR}/tests/ocp/check_embedded.sh" "${dir}")
 set_tests_properties(mhe_lti_gen_c89_and_cortex_m7 PROPERTIES LABELS unit)
+
+# NMPC + MHE in closed loop on the cart with a friction that jumps.
+rtigen_add_generated(mhe_cart_gen MODEL "${PROJECT_SOURCE_DIR}/models/cart_friction.rti"
+  SOURCES cart_model.c cart_estimation_model.c cart_nmpc.c cart_mhe.c
+          cart_model.h cart_estimation_model.h cart_nmpc.h cart_mhe.h)
+rtigen_add_gtest(test_mhe_closed_loop LABEL integration SOURCES test_closed_loop_estimation.cpp
+  LIBS mhe_cart_gen)

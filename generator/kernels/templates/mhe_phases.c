@@ -256,8 +256,11 @@ static void rti_arrival_update(rti_solver *s)
     rti_real v = sqrt(s->W[i + RTI_NY * i]);
     rti_int r = RTI_NX + i;
     for (j = 0; j < RTI_NX; ++j) X[r + m * j] = -v * Jx[i + RTI_NY * j];
-    for (j = 0; j < RTI_NU; ++j) X[r + m * (RTI_NX + j)] = -v * Ju[i + RTI_NY * j];
+    /* the Huber split variables (controls RTI_NUP..) are held at their values: free,
+       they would absorb their row and drop the penalised control's information */
+    for (j = 0; j < RTI_NUP; ++j) X[r + m * (RTI_NX + j)] = -v * Ju[i + RTI_NY * j];
     X[r + m * n] = v * (s->yref[i] - ht[i]);
+    for (j = RTI_NUP; j < RTI_NU; ++j) X[r + m * n] += v * Ju[i + RTI_NY * j] * s->u0_lin[j];
   }
   /* rows of the dynamics with the process noise weight */
   for (i = 0; i < RTI_NX; ++i) {
