@@ -15,3 +15,6 @@ rtigen_add_gtest(test_mhe_ceres LABEL integration SOURCES test_mhe_ceres.cpp
   LIBS mheref_pend_gen Ceres::ceres Eigen3::Eigen)
 rtigen_add_gtest(test_mhe_huber LABEL unit SOURCES test_mhe_huber.cpp
   LIBS mheref_fric_gen Eigen3::Eigen)
+rtigen_add_gtest(bench_mhe LABEL bench SOURCES bench_mhe.cpp
+  LIBS mheref_pend_gen mheref_fric_gen nlohmann_json::nlohmann_json)
+target_compile_definitions(bench_mhe PRIVATE MHEREF_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")

@@ -6,14 +6,15 @@
 
 namespace mheref {
 
-// fric_huber: stage residual [p; v; F; u_mu - wp + wm], controls [F, u_mu, wp, wm].
+// fric_huber: stage residual [p; v; F; u_mu - wp + wm; (any further penalty rows of the
+// split, with reference 0)], controls [F, u_mu, wp, wm].
 struct HuberMhe {
   static constexpr int N = FRIC_HUBER_N;
   static constexpr const char* name = "huber";
   fric_huber_solver s;
   void init() { fric_huber_init(&s); }
   void set_reference(int k, double yp, double yv, double F) {
-    double r[FRIC_HUBER_NY] = {yp, yv, F, 0.0};
+    double r[FRIC_HUBER_NY] = {yp, yv, F};  // the remaining (penalty) rows: 0
     fric_huber_set_reference(&s, k, r);
   }
   void set_state_guess(int k, double p, double v, double mu) {
@@ -37,7 +38,7 @@ struct L2Mhe {
   fric_l2_solver s;
   void init() { fric_l2_init(&s); }
   void set_reference(int k, double yp, double yv, double F) {
-    double r[FRIC_L2_NY] = {yp, yv, F, 0.0};
+    double r[FRIC_L2_NY] = {yp, yv, F};  // the remaining (penalty) rows: 0
     fric_l2_set_reference(&s, k, r);
   }
   void set_state_guess(int k, double p, double v, double mu) {
@@ -54,7 +55,7 @@ struct L2Mhe {
   const double* arrival_weight() const { return fric_l2_arrival_weight(&s); }
 };
 
-static_assert(FRIC_HUBER_NY == 4 && FRIC_L2_NY == 4 && FRIC_HUBER_NX == 3 && FRIC_HUBER_NU == 4 && FRIC_L2_NU == 2,
+static_assert(FRIC_HUBER_NY >= 4 && FRIC_L2_NY == 4 && FRIC_HUBER_NX == 3 && FRIC_HUBER_NU == 4 && FRIC_L2_NU == 2,
               "friction.rti changed");
 
 }  // namespace mheref
