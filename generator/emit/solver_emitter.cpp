@@ -110,6 +110,7 @@ std::string mhe_members() {
   rti_real yN_prep[RTI_NYN];         /* the terminal reference at preparation */
   rti_real x0_lin[RTI_NX], u0_lin[RTI_NV]; /* node 0 at preparation (arrival update) */
   rti_real qr[(2 * RTI_NX + RTI_NY) * (2 * RTI_NX + RTI_NV + 1)]; /* arrival update scratch */
+  rti_int qrpiv[2 * RTI_NX + RTI_NV];  /* its pivot rows */
   rti_real xest[RTI_NX];             /* the newest estimate */
   rti_real cs[RTI_NZQ], rs[RTI_NCP]; /* QP scaling: variables z = cs .* zs, rows times rs */
   rti_real lbAm[RTI_NCP], ubAm[RTI_NCP]; /* scaled row bounds */)";

@@ -86,11 +86,13 @@ TEST(ClosedLoopEstimation, CartTracksAndTheMheFollowsTheFrictionJump) {
               "after it (and stays), worst error from 2 s after it %.3f; largest position error "
               "after 2 s %.3f m\n",
               rms_before, settle_time, worst_after, track_err_end);
-  // Measured over seeds 1..5: rms before 0.05..0.13, settling 3.05..3.2 s, tracking
-  // 0.09..0.11 m (1 cm position noise, velocity only through the estimator).
+  // Measured over seeds 1..5: rms before 0.026..0.037, settling 1.50..1.55 s, worst error
+  // from 2 s after the jump 0.06..0.09, tracking 0.077..0.092 m (1 cm position noise; the
+  // velocity only through the estimator).
   EXPECT_EQ(failures, 0);
-  EXPECT_LT(rms_before, 0.15);
+  EXPECT_LT(rms_before, 0.06);
   EXPECT_GE(settle_time, 0.0);
-  EXPECT_LT(settle_time, 4.0);
-  EXPECT_LT(track_err_end, 0.15);
+  EXPECT_LT(settle_time, 2.0);
+  EXPECT_LT(worst_after, 0.15);
+  EXPECT_LT(track_err_end, 0.12);
 }

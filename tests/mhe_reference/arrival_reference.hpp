@@ -7,8 +7,10 @@
 // "MHE"), eliminate x_0, u_0 by least squares (pseudo-inverse: rank deficiency allowed),
 // leaving |Q (M3 x_1 + c)|^2 = information M3' Q M3 and prior xbar+.
 namespace mheref {
+// held: the controls from this index on (the Huber split variables) are held at their
+// preparation values instead of being eliminated.
 template <int NX, int NY, int NV, class Sol>
-void arrival_ref(const Sol& s, Eigen::MatrixXd& info, Eigen::VectorXd& xb) {
+void arrival_ref(const Sol& s, Eigen::MatrixXd& info, Eigen::VectorXd& xb, int held = NV) {
   const int m = 2 * NX + NY, n = 2 * NX + NV;
   Eigen::MatrixXd M = Eigen::MatrixXd::Zero(m, n);
   Eigen::VectorXd c = Eigen::VectorXd::Zero(m);
@@ -21,8 +23,8 @@ void arrival_ref(const Sol& s, Eigen::MatrixXd& info, Eigen::VectorXd& xb) {
   for (int i = 0; i < NY; ++i) {
     double v = std::sqrt(s.W[i + NY * i]);
     M.block(NX + i, 0, 1, NX) = v * Jx.row(i);
-    M.block(NX + i, NX, 1, NV) = v * Ju.row(i);
-    c[NX + i] = v * (res[i] - Jx.row(i).dot(xl) - Ju.row(i).dot(ul));
+    M.block(NX + i, NX, 1, held) = v * Ju.row(i).head(held);
+    c[NX + i] = v * (res[i] - Jx.row(i).dot(xl) - Ju.row(i).head(held).dot(ul.head(held)));
   }
   for (int i = 0; i < NX; ++i) {
     double w = s.Wproc[i];

@@ -113,3 +113,29 @@ TEST(MheHuber, L2ArrivalUpdateEqualsTheMarginalisation) {
   EXPECT_LE(ei, 1e-10);
   EXPECT_LE(ex, 1e-10);
 }
+
+TEST(MheHuber, HuberArrivalUpdateEqualsTheMarginalisationWithTheSplitHeld) {
+  // The split variables wp, wm (controls 2, 3 after F, u_mu) are held at their values in
+  // the update: eliminated, they would absorb the Huber row and drop u_mu's information.
+  auto sp = std::make_unique<HuberMhe>();
+  FrictionRun cfg;
+  cfg.samples = 60;
+  run_friction(*sp, cfg);
+  double est[3];
+  ASSERT_EQ(sp->prepare(), 0);
+  ASSERT_EQ(sp->feedback(sp->s.x[FRIC_HUBER_N * 3] + 0.2, 2.0, 1.0, est), 0);
+  Eigen::MatrixXd info;
+  Eigen::VectorXd xb;
+  arrival_ref<3, FRIC_HUBER_NY, FRIC_HUBER_NV>(sp->s, info, xb, 2);
+  ASSERT_EQ(sp->shift(), 0);
+  Eigen::Map<const Eigen::Matrix3d> Pa(sp->arrival_weight());
+  const Eigen::Matrix3d gen = Pa.transpose() * Pa;
+  const double ei = (gen - info).cwiseAbs().maxCoeff() / info.cwiseAbs().maxCoeff();
+  double ex = 0;
+  for (int i = 0; i < 3; ++i)
+    ex = std::max(ex, std::abs(sp->s.xbar[i] - xb[i]) / (1 + std::abs(xb[i])));
+  std::printf("Huber arrival update vs marginalisation: information %.2e, prior %.2e (relative)\n",
+              ei, ex);
+  EXPECT_LE(ei, 1e-10);
+  EXPECT_LE(ex, 1e-10);
+}

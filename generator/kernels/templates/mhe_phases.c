@@ -201,27 +201,34 @@ rti_int rti_feedback(rti_solver *s, const rti_real *y, const rti_real *u_applied
   return s->status = qs == RTI_QP_SOLVED ? RTI_SOLVED : RTI_QP_ITERATION_LIMIT;
 }
 
-/* Householder QR of the m x n column-major matrix X (m >= n) in place, applied to the
- * extra column X[:, n] too: X becomes [R rho] in its first n rows. */
-static void rti_qr_inplace(rti_int m, rti_int n, rti_real *X)
+/* Householder QR of the m x (n + 1) column-major matrix X in row-echelon form: column
+ * j gets the next free pivot row unless it has (numerically) nothing left below the
+ * rows already used, then piv[j] = -1. The last column (the right-hand side) is only
+ * transformed. Works for m < n and for zero columns (held or unused variables): no
+ * row's information is dropped by a skipped column. */
+static void rti_qr_echelon(rti_int m, rti_int n, rti_real *X, rti_int *piv)
 {
-  rti_int j, i, c;
+  rti_int j, i, c, r = 0;
   for (j = 0; j < n; ++j) {
-    rti_real norm = 0, alpha, vnorm2 = 0;
-    for (i = j; i < m; ++i) norm += X[i + m * j] * X[i + m * j];
+    rti_real norm = 0, big = 0, alpha, vnorm2 = 0;
+    piv[j] = -1;
+    if (r >= m) continue;
+    for (i = 0; i < m; ++i) big = rti_fmax(big, rti_fabs(X[i + m * j]));
+    for (i = r; i < m; ++i) norm += X[i + m * j] * X[i + m * j];
     norm = sqrt(norm);
-    if (norm == 0) continue;
-    alpha = X[j + m * j] > 0 ? -norm : norm;
-    X[j + m * j] -= alpha; /* v = x - alpha e1, stored in place below the diagonal */
-    for (i = j; i < m; ++i) vnorm2 += X[i + m * j] * X[i + m * j];
+    if (norm <= 1e-13 * big || norm == 0) continue;
+    alpha = X[r + m * j] > 0 ? -norm : norm;
+    X[r + m * j] -= alpha; /* v = x - alpha e_r, kept in place during the update */
+    for (i = r; i < m; ++i) vnorm2 += X[i + m * j] * X[i + m * j];
     for (c = j + 1; c <= n; ++c) {
       rti_real dot = 0, f;
-      for (i = j; i < m; ++i) dot += X[i + m * j] * X[i + m * c];
+      for (i = r; i < m; ++i) dot += X[i + m * j] * X[i + m * c];
       f = 2 * dot / vnorm2;
-      for (i = j; i < m; ++i) X[i + m * c] -= f * X[i + m * j];
+      for (i = r; i < m; ++i) X[i + m * c] -= f * X[i + m * j];
     }
-    X[j + m * j] = alpha;
-    for (i = j + 1; i < m; ++i) X[i + m * j] = 0;
+    X[r + m * j] = alpha;
+    for (i = r + 1; i < m; ++i) X[i + m * j] = 0;
+    piv[j] = r++;
   }
 }
 
@@ -271,16 +278,32 @@ static void rti_arrival_update(rti_solver *s)
     X[r + m * (RTI_NX + RTI_NV + i)] = w;
     X[r + m * n] = -w * xt[i];
   }
-  rti_qr_inplace(m, n, X);
-  /* trailing block: Pa+ = R33, xbar+ = -R33^-1 rho3 */
+  rti_qr_echelon(m, n, X, s->qrpiv);
+  /* The rows below the pivots of (x0, u0) carry everything known about x1: they are the
+   * new square-root weight (row-echelon, not necessarily triangular), and the prior
+   * solves Pa xbar = -rho there; a direction no row sees keeps the current estimate. */
   {
     const rti_int o = RTI_NX + RTI_NV;
-    for (j = 0; j < RTI_NX; ++j)
-      for (i = 0; i < RTI_NX; ++i) s->Pa[i + RTI_NX * j] = i <= j ? X[o + i + m * (o + j)] : 0;
-    for (i = RTI_NX - 1; i >= 0; --i) {
-      rti_real acc = -X[o + i + m * n];
-      for (j = i + 1; j < RTI_NX; ++j) acc -= s->Pa[i + RTI_NX * j] * s->xbar[j];
-      s->xbar[i] = s->Pa[i + RTI_NX * i] != 0 ? acc / s->Pa[i + RTI_NX * i] : s->x[RTI_NX + i];
+    rti_int r0 = 0, t, c;
+    rti_real rho3[RTI_NX];
+    for (j = 0; j < o; ++j) r0 += s->qrpiv[j] >= 0;
+    for (t = 0; t < RTI_NX; ++t) {
+      rti_int row = r0 + t;
+      for (c = 0; c < RTI_NX; ++c) s->Pa[t + RTI_NX * c] = row < m ? X[row + m * (o + c)] : 0;
+      rho3[t] = row < m ? X[row + m * n] : 0;
+    }
+    for (c = RTI_NX - 1; c >= 0; --c) {
+      rti_int prow = s->qrpiv[o + c];
+      if (prow < 0) {
+        s->xbar[c] = s->x[RTI_NX + c];
+        continue;
+      }
+      t = prow - r0;
+      {
+        rti_real acc = -rho3[t];
+        for (j = c + 1; j < RTI_NX; ++j) acc -= s->Pa[t + RTI_NX * j] * s->xbar[j];
+        s->xbar[c] = acc / s->Pa[t + RTI_NX * c];
+      }
     }
   }
 }
