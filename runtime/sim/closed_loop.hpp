@@ -59,6 +59,11 @@ struct RunLog {
   std::vector<double> u;               // commanded (the controller's output, plant controls)
   std::vector<double> u_applied;       // with actuator noise
   std::vector<double> xhat;            // the estimate (estimator only)
+  std::vector<double> truth;           // per estimate entry: the true value (NaN: none)
+  std::vector<double> slack;           // the controller's largest stage-0 slack (NaN: none)
+  // per obstacle, over every plant substep inside [from, to]: the smallest distance of the
+  // state to its bound (negative: violated), NaN if never inside
+  std::vector<double> obstacle_clearance;
   std::vector<SolverCall> ctrl, est;
   std::array<std::vector<std::int64_t>, kPhaseCount> ns;  // per phase, per sample
   std::vector<double> final_x;         // after the last sample

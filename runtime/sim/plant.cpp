@@ -57,6 +57,7 @@ void Plant::step(const double* u, double dt) {
     const double tk = t_ + k * h;
     update_params(tk, spatial_ ? z_[nx] : tk);
     rk4_.step(rhs, tk, z_.data(), h);
+    if (observer) observer(z_.data(), spatial_ ? z_[nx] : tk + h);
   }
   t_ += dt;
 }

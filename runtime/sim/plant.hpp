@@ -6,6 +6,7 @@
 // ds/dt = rate, so sample times stay in seconds. Parameters: constant values, overridden by
 // piecewise-constant profiles over t or s, evaluated at the start of every RK4 step (a jump
 // therefore lands on a step boundary, at most one substep late).
+#include <functional>
 #include <vector>
 
 #include "rk4.hpp"
@@ -22,6 +23,8 @@ class Plant {
   void reset(const std::vector<double>& x0, double t0 = 0.0, double independent0 = 0.0);
   // Holds u (nu values) over [t, t + dt] and advances.
   void step(const double* u, double dt);
+  // Called after every RK4 substep with the state and the independent variable (s, or t).
+  std::function<void(const double* x, double independent)> observer;
 
   const rtigen_model_interface& model() const { return model_; }
   bool spatial() const { return spatial_; }

@@ -16,6 +16,10 @@ extern "C" {
 #undef RTIGEN_SIM_SOLVER
 }
 
+// The solver extras and the models' output functions (see CMakeLists.txt), through the
+// generated headers.
+#include "sim_registry_extras.inc"
+
 namespace rtigen::sim {
 
 const Registry& builtin_registry() {
@@ -26,6 +30,7 @@ const Registry& builtin_registry() {
 #include "sim_registry_entries.inc"
 #undef RTIGEN_SIM_MODEL
 #undef RTIGEN_SIM_SOLVER
+    add_extras(reg);
     return reg;
   }();
   return r;

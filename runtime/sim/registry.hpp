@@ -13,9 +13,25 @@ namespace rtigen::sim {
 using ModelInterfaceFn = const rtigen_model_interface* (*)(void);
 using SolverInterfaceFn = const rtigen_solver_interface* (*)(void);
 
+// A model's output function (generated <model>_<output> in <model>_model.h).
+struct OutputFn {
+  int ny = 0;
+  void (*f)(const double* x, const double* u, const double* p, double* y) = nullptr;
+};
+
+// What a solver offers beyond rtigen_interface.h (null when unknown): its control guess
+// (nv = controls + slacks per stage, the values set_control_guess copies).
+struct SolverExtras {
+  int nv = 0;
+  int (*set_control_guess)(void* solver, int stage, const double* u) = nullptr;
+  const double* (*get_control)(const void* solver, int stage) = nullptr;
+};
+
 struct Registry {
   std::map<std::string, ModelInterfaceFn> models;    // model name (e.g. "pendulum")
   std::map<std::string, SolverInterfaceFn> solvers;  // solver name (e.g. "pendulum_swingup")
+  std::map<std::string, std::map<std::string, OutputFn>> outputs;  // model -> output name
+  std::map<std::string, SolverExtras> extras;                      // solver name
 
   const rtigen_model_interface* model(const std::string& name) const;    // null if unknown
   const rtigen_solver_interface* solver(const std::string& name) const;  // null if unknown

@@ -38,6 +38,16 @@ struct Obstacle {
   std::string over;   // "t" or the independent variable
   double from = 0.0, to = 0.0;
   std::optional<double> lower, upper;
+  // The controller's path constraint (index in its set_constraint_bounds order) that
+  // carries this obstacle: on every stage whose interval [s + k ds, s + (k+1) ds] meets
+  // [from, to], its lower / upper bound becomes `lower` / `upper`. -1: not passed on.
+  int constraint = -1;
+};
+
+// A named group of estimator states, for the RMS estimation error per group.
+struct EstimateGroup {
+  std::string name;
+  std::vector<std::string> states;
 };
 
 struct SuccessCriteria {
@@ -48,6 +58,10 @@ struct SuccessCriteria {
   std::optional<double> max_control_violation;  // default 1e-9 when [limits] u bounds exist
   std::optional<double> max_state_violation;    // only checked when given
   bool obstacles = true;                        // every obstacle must be cleared
+  // Estimation of a profiled parameter (e.g. friction mu, a state of the estimator):
+  // the distance after each jump until |estimate - truth| <= settle_tolerance.
+  double settle_tolerance = 0.05;
+  std::optional<double> max_settle_distance;    // criterion, when given
 };
 
 struct Scenario {
@@ -75,6 +89,19 @@ struct Scenario {
   std::vector<double> sensor_sigma;    // nx (no estimator) or the measured states (estimator)
   // [measurement]: which states the estimator measures (empty: all)
   std::vector<std::string> measured_states;
+  // ... or the named output functions of a model (registry outputs, e.g. "imu"), in this
+  // order, evaluated on the plant's state (the measurement model's states and parameters
+  // are matched by name from the plant's states, then the plant's parameters)
+  std::vector<std::string> measured_outputs;
+  std::string measurement_model;    // default: the estimator's model
+  // [scenario] params_from_estimate: controller parameters that take the estimator's
+  // state of the same name (e.g. "mu") after every estimator feedback
+  std::vector<std::string> params_from_estimate;
+  // [limits] constraint_lower / constraint_upper: the controller's path-constraint bounds
+  // on every stage (nh values, its header's order), before obstacles are applied
+  std::vector<double> constraint_lower, constraint_upper;
+  // [[estimate_group]]
+  std::vector<EstimateGroup> estimate_groups;
   // [limits]
   std::vector<double> u_lower, u_upper, x_lower, x_upper;  // empty: none
   // [[obstacle]]

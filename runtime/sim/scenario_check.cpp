@@ -43,9 +43,11 @@ struct Signals {
 Signals solver_signals(const rtigen_solver_interface& s, const Registry& reg) {
   Signals sig;
   if (const rtigen_model_interface* m = s.model ? reg.model(s.model) : nullptr;
-      m && m->nx == s.nx && m->nu == s.nu && m->np == s.np) {
+      m && m->nx == s.nx && m->nu <= s.nu && m->np == s.np) {
     sig.x = names_of(m->state_names, m->nx, "x");
     sig.u = names_of(m->control_names, m->nu, "u");
+    // the solver's own extra controls (e.g. an MHE's Huber split) after the model's
+    for (int j = m->nu; j < s.nu; ++j) sig.u.push_back("(solver control " + std::to_string(j) + ")");
     sig.p = names_of(m->param_names, m->np, "p");
     sig.named = true;
   }
@@ -155,24 +157,71 @@ Setup check_scenario(const Scenario& sc, const Registry& reg) {
     Signals es = solver_signals(e, reg);
     est_named = es.named;
     est_x = es.named ? es.x : names_of(nullptr, e.nx, "xhat");
+    const int ny_meas = e.nyN > 0 ? e.nyN : e.ny;  // MHE feedback reads the terminal size
+    if (!sc.measured_outputs.empty()) {
+      const std::string mm = sc.measurement_model.empty() ? (e.model ? e.model : "") : sc.measurement_model;
+      st.meas_model = reg.model(mm);
+      if (!st.meas_model)
+        fail(sc, "measurement.model", "unknown measurement model '" + mm + "'");
+      auto ot = reg.outputs.find(mm);
+      for (const std::string& o : sc.measured_outputs) {
+        if (ot == reg.outputs.end() || !ot->second.count(o))
+          fail(sc, "measurement.outputs", "'" + o + "' is not a registered output of '" + mm + "'");
+        st.meas_outputs.push_back(ot->second.at(o));
+        st.measurement_size += ot->second.at(o).ny;
+      }
+      const rtigen_model_interface& mmi = *st.meas_model;
+      for (const std::string& n : names_of(mmi.state_names, mmi.nx, "x")) {
+        int i = index_of(xs, n), j = index_of(ps, n);
+        st.meas_x_from.push_back(i >= 0 ? i : j >= 0 ? -(j + 2) : -1);
+      }
+      for (const std::string& n : names_of(mmi.control_names, mmi.nu, "u"))
+        st.meas_u_from.push_back(index_of(us, n));
+      for (const std::string& n : names_of(mmi.param_names, mmi.np, "p"))
+        st.meas_p_from.push_back(index_of(ps, n));
+      if (st.measurement_size != ny_meas)
+        fail(sc, "measurement.outputs", "give " + std::to_string(st.measurement_size) +
+                                           " measurements, the estimator '" + sc.estimator +
+                                           "' expects " + std::to_string(ny_meas));
+      expect_size(sc, "noise.sensor_sigma", sc.sensor_sigma, st.measurement_size,
+                  "one per measured output value");
+    }
     for (const std::string& name : sc.measured_states) {
       int i = index_of(xs, name);
       if (i < 0)
         fail(sc, "measurement.states", "'" + name + "' is not a state of '" + sc.model + "'");
       st.measured.push_back(i);
     }
-    if (sc.measured_states.empty())
-      for (int i = 0; i < m.nx; ++i) st.measured.push_back(i);
-    if (static_cast<int>(st.measured.size()) != e.ny)
-      fail(sc, "measurement.states", "measures " + std::to_string(st.measured.size()) +
-                                         " states, the estimator '" + sc.estimator + "' expects " +
-                                         std::to_string(e.ny) + " measurements");
-    expect_size(sc, "noise.sensor_sigma", sc.sensor_sigma, st.measured.size(),
-                "one per measured state");
+    if (st.meas_outputs.empty()) {
+      if (sc.measured_states.empty())
+        for (int i = 0; i < m.nx; ++i) st.measured.push_back(i);
+      if (static_cast<int>(st.measured.size()) != ny_meas)
+        fail(sc, "measurement.states", "measures " + std::to_string(st.measured.size()) +
+                                           " states, the estimator '" + sc.estimator + "' expects " +
+                                           std::to_string(ny_meas) + " measurements");
+      expect_size(sc, "noise.sensor_sigma", sc.sensor_sigma, st.measured.size(),
+                  "one per measured state");
+      st.measurement_size = static_cast<int>(st.measured.size());
+    }
+    if (auto it = reg.extras.find(e.name ? e.name : ""); it != reg.extras.end())
+      st.est_extras = it->second;
+    if (const rtigen_model_interface* em = e.model ? reg.model(e.model) : nullptr;
+        em && em->f && em->nx == e.nx && em->nu <= e.nu && em->np == e.np)
+      st.est_model = em;
+    st.est_p_plant.assign(e.np, -1);
+    if (es.named)
+      for (int i = 0; i < e.np; ++i) st.est_p_plant[i] = index_of(ps, es.p[i]);
+    else if (const rtigen_model_interface* em = e.model ? reg.model(e.model) : nullptr; em && em->np == e.np)
+      for (int i = 0; i < e.np; ++i)
+        st.est_p_plant[i] = index_of(ps, names_of(em->param_names, em->np, "p")[i]);
     st.est_u_from = map_signals(sc, "scenario.estimator", es, es.named ? es.u : names_of(nullptr, e.nu, "u"),
                                 us, true, true, "estimator controls");
     expect_size(sc, "initial.xhat", sc.xhat0, e.nx, "the estimator's states");
   } else {
+    if (!sc.measured_outputs.empty())
+      fail(sc, "measurement.outputs", "only with an estimator");
+    if (!sc.params_from_estimate.empty())
+      fail(sc, "scenario.params_from_estimate", "only with an estimator");
     if (!sc.measured_states.empty())
       fail(sc, "measurement.states", "only with an estimator (without one, the controller "
                                      "gets the whole state plus [noise] sensor_sigma)");
@@ -181,6 +230,20 @@ Setup check_scenario(const Scenario& sc, const Registry& reg) {
   }
   st.estimate_size = static_cast<int>(est_x.size());
   st.estimate_names = est_x;
+  for (const std::string& n : est_x) {
+    int i = index_of(xs, n), j = index_of(ps, n);
+    st.est_truth.push_back(i >= 0 ? i : j >= 0 ? -(j + 2) : -1);
+  }
+  for (const EstimateGroup& g : sc.estimate_groups) {
+    std::vector<int> idx;
+    for (const std::string& n : g.states) {
+      int i = index_of(est_x, n);
+      if (i < 0 || st.est_truth[i] == -1)
+        fail(sc, "estimate_group.states", "'" + n + "' is not an estimate with a known truth");
+      idx.push_back(i);
+    }
+    st.group_index.push_back(idx);
+  }
 
   if (st.controller) {
     const rtigen_solver_interface& c = *st.controller;
@@ -199,6 +262,30 @@ Setup check_scenario(const Scenario& sc, const Registry& reg) {
     if (cs.named)
       for (const auto& [name, value] : sc.params)
         if (int i = index_of(cs.p, name); i >= 0) st.ctrl_params[i] = value;
+    st.ctrl_p_plant.assign(c.np, -1);
+    st.ctrl_p_from_est.assign(c.np, -1);
+    if (cs.named)
+      for (int i = 0; i < c.np; ++i) st.ctrl_p_plant[i] = index_of(ps, cs.p[i]);
+    for (const std::string& n : sc.params_from_estimate) {
+      int i = cs.named ? index_of(cs.p, n) : -1, j = index_of(st.estimate_names, n);
+      if (i < 0) fail(sc, "scenario.params_from_estimate", "'" + n + "' is not a parameter of the controller");
+      if (j < 0) fail(sc, "scenario.params_from_estimate", "'" + n + "' is not an estimated state");
+      st.ctrl_p_from_est[i] = j;
+    }
+    if (auto it = reg.extras.find(c.name ? c.name : ""); it != reg.extras.end())
+      st.ctrl_extras = it->second;
+    if (!sc.constraint_lower.empty() && static_cast<int>(sc.constraint_lower.size()) != c.nh)
+      fail(sc, "limits.constraint_lower", "has " + std::to_string(sc.constraint_lower.size()) +
+                                              " values, the controller has " + std::to_string(c.nh) +
+                                              " path constraints");
+    for (const Obstacle& o : sc.obstacles)
+      if (o.constraint >= c.nh)
+        fail(sc, "obstacle.constraint", std::to_string(o.constraint) + ": the controller has " +
+                                            std::to_string(c.nh) + " path constraints");
+    for (const Obstacle& o : sc.obstacles)
+      if (o.constraint >= 0 && sc.constraint_lower.empty())
+        fail(sc, "obstacle.constraint", "needs [limits] constraint_lower / constraint_upper "
+                                        "(the bounds of the stages the obstacle does not touch)");
   } else {
     if (!sc.yref.empty() || !sc.yref_terminal.empty())
       fail(sc, "reference.yref", "a reference needs a controller (controller = \"none\")");

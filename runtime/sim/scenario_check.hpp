@@ -32,6 +32,23 @@ struct Setup {
   std::vector<int> wrap;                   // plant state indices whose error is wrapped
   int estimate_size = 0;                   // estimator nx, or plant nx without estimator
   std::vector<std::string> estimate_names; // names of the estimate vector's entries
+
+  // Measurements through a model's output functions ([measurement] outputs).
+  const rtigen_model_interface* meas_model = nullptr;
+  std::vector<OutputFn> meas_outputs;
+  std::vector<int> meas_x_from;   // meas model nx: >= 0 plant state, <= -2 plant param -(i+2), -1: 0
+  std::vector<int> meas_u_from;   // meas model nu: plant control index, -1: 0
+  std::vector<int> meas_p_from;   // meas model np: plant param index, -1: 0
+  int measurement_size = 0;       // the estimator's y
+  // Parameters of the solvers per stage: plant param index (constant or profile, evaluated
+  // at the stage's position), or -1 (the [params] value); controller params that come
+  // from the estimate: index into the estimate vector, -1 otherwise.
+  std::vector<int> ctrl_p_plant, ctrl_p_from_est, est_p_plant;
+  // Truth of each estimate entry: >= 0 plant state, <= -2 plant param -(i+2), -1 none.
+  std::vector<int> est_truth;
+  std::vector<std::vector<int>> group_index;  // per [[estimate_group]]: estimate indices
+  SolverExtras ctrl_extras, est_extras;        // zeros when the registry has none
+  const rtigen_model_interface* est_model = nullptr;  // the estimator's model, if registered
 };
 
 Setup check_scenario(const Scenario& sc, const Registry& reg);

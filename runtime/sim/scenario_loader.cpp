@@ -212,6 +212,7 @@ void read_scenario_table(Scenario& sc, const toml::table& root) {
     if (*n < 0) t.fail("seed", "must be >= 0");
     sc.seed = static_cast<std::uint64_t>(*n);
   }
+  sc.params_from_estimate = t.strings("params_from_estimate", false);
   if (auto n = t.integer("threads", false)) {
     if (*n < 1 || *n > 256) t.fail("threads", "must be in 1..256");
     sc.threads = static_cast<int>(*n);
@@ -253,6 +254,10 @@ void read_obstacles(Scenario& sc, const toml::table& root) {
     o.lower = t.num("lower", false);
     o.upper = t.num("upper", false);
     if (!o.lower && !o.upper) t.fail("", "needs `lower` or `upper` (the side to pass on)");
+    if (auto c = t.integer("constraint", false)) {
+      if (*c < 0) t.fail("constraint", "must be >= 0");
+      o.constraint = static_cast<int>(*c);
+    }
     t.finish();
     sc.obstacles.push_back(std::move(o));
     ++k;
@@ -294,14 +299,15 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
   }
   static const std::set<std::string> known = {"scenario", "initial", "reference", "params",
                                               "param_profile", "noise", "measurement",
-                                              "limits", "obstacle", "success"};
+                                              "limits", "obstacle", "success",
+                                              "estimate_group"};
   for (const auto& [k, v] : root) {
     if (!known.count(std::string(k.str()))) {
       std::ostringstream os;
       os << file;
       if (line_of(&v)) os << ":" << line_of(&v);
       os << ": [" << k.str() << "]: unknown table (known: scenario, initial, reference, params, "
-         << "param_profile, noise, measurement, limits, obstacle, success)";
+         << "param_profile, noise, measurement, limits, obstacle, success, estimate_group)";
       throw ScenarioError(os.str());
     }
   }
@@ -339,6 +345,10 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
   {
     TableReader t = table(sc, root, "measurement", false);
     sc.measured_states = t.strings("states", false);
+    sc.measured_outputs = t.strings("outputs", false);
+    sc.measurement_model = t.str("model", false).value_or("");
+    if (!sc.measured_states.empty() && !sc.measured_outputs.empty())
+      t.fail("outputs", "either `states` or `outputs`, not both");
     t.finish();
   }
   {
@@ -349,11 +359,26 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
     sc.x_upper = t.numbers("x_upper", false, true);
     if (sc.u_lower.size() != sc.u_upper.size())
       t.fail("u_upper", "must have as many values as u_lower");
+    sc.constraint_lower = t.numbers("constraint_lower", false, true);
+    sc.constraint_upper = t.numbers("constraint_upper", false, true);
+    if (sc.constraint_lower.size() != sc.constraint_upper.size())
+      t.fail("constraint_upper", "must have as many values as constraint_lower");
     if (sc.x_lower.size() != sc.x_upper.size())
       t.fail("x_upper", "must have as many values as x_lower");
     t.finish();
   }
   read_obstacles(sc, root);
+  {
+    int k = 0;
+    for (const toml::table* gt : table_array(sc, root, "estimate_group")) {
+      TableReader t(sc, gt, "estimate_group " + std::to_string(k++), line_of(gt));
+      EstimateGroup g;
+      g.name = *t.str("name", true);
+      g.states = t.strings("states", true);
+      t.finish();
+      sc.estimate_groups.push_back(std::move(g));
+    }
+  }
   {
     TableReader t = table(sc, root, "success", false);
     sc.success.target = t.numbers("target", false);
@@ -368,6 +393,8 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
     sc.success.max_control_violation = t.num("max_control_violation", false);
     sc.success.max_state_violation = t.num("max_state_violation", false);
     sc.success.obstacles = t.boolean("obstacles", false).value_or(true);
+    sc.success.settle_tolerance = t.num("settle_tolerance", false).value_or(0.05);
+    sc.success.max_settle_distance = t.num("max_settle_distance", false);
     t.finish();
   }
   return sc;
