@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 
@@ -142,16 +143,143 @@ RunLog run_closed_loop(const Scenario& sc, const Setup& st, const RunOptions& op
 
   // Signals, allocated once.
   std::vector<double> u_prev = sc.u0.empty() ? std::vector<double>(nu, 0.0) : sc.u0;
-  std::vector<double> u(nu), ua(nu), estimate(st.estimate_size), y(st.measured.size());
+  std::vector<double> u(nu), ua(nu), estimate(st.estimate_size), y(std::max(st.measurement_size, 1));
   std::vector<double> x0c(ci ? ci->nx : 0), uc(ci ? std::max(ci->nu, 1) : 0);
   std::vector<double> ue(ei ? std::max(ei->nu, 1) : 0, 0.0);
   if (est && !sc.xhat0.empty()) estimate = sc.xhat0;
+
+  // The true value of a plant parameter now (its profile at the current t / s).
+  auto plant_param_now = [&](int j) {
+    for (std::size_t q = 0; q < sc.param_profiles.size(); ++q)
+      if (st.profile_param[q] == j) {
+        const ParamProfile& pr = sc.param_profiles[q];
+        return pr.value_at(pr.over == "t" ? plant.time() : plant.independent());
+      }
+    return st.plant_params[j];
+  };
+  // ... and at a position of the independent variable ahead or behind (a map's preview:
+  // road curvature); a profile over t is taken at the current time.
+  auto plant_param_at = [&](int j, double where) {
+    for (std::size_t q = 0; q < sc.param_profiles.size(); ++q)
+      if (st.profile_param[q] == j) {
+        const ParamProfile& pr = sc.param_profiles[q];
+        return pr.value_at(pr.over == "t" ? plant.time() : where);
+      }
+    return st.plant_params[j];
+  };
+  const std::string indep = m.independent ? m.independent : "t";
+
+  // Measurements: the plant's states, or the output functions of the measurement model.
+  std::vector<double> xm(st.meas_model ? st.meas_model->nx : 0), um(st.meas_model ? std::max(st.meas_model->nu, 1) : 0),
+      pm(st.meas_model ? std::max(st.meas_model->np, 1) : 0);
+  auto measure = [&](const double* x, const std::vector<double>& u_applied) {
+    if (!st.meas_model) {
+      for (std::size_t i = 0; i < st.measured.size(); ++i) y[i] = x[st.measured[i]];
+    } else {
+      for (std::size_t i = 0; i < xm.size(); ++i) {
+        const int f = st.meas_x_from[i];
+        xm[i] = f >= 0 ? x[f] : f <= -2 ? plant_param_now(-(f + 2)) : 0.0;
+      }
+      for (std::size_t j = 0; j < st.meas_u_from.size(); ++j)
+        um[j] = st.meas_u_from[j] >= 0 ? u_applied[st.meas_u_from[j]] : 0.0;
+      for (std::size_t j = 0; j < st.meas_p_from.size(); ++j)
+        pm[j] = st.meas_p_from[j] >= 0 ? plant_param_now(st.meas_p_from[j]) : 0.0;
+      double* out = y.data();
+      for (const OutputFn& o : st.meas_outputs) {
+        o.f(xm.data(), um.data(), pm.data(), out);
+        out += o.ny;
+      }
+    }
+    sens_noise.add_to(y.data());
+  };
+
+  // Initial guesses: the controller's plan at the initial estimate and control; the
+  // estimator's window at its initial guess, its references at the first measurement.
+  std::vector<double> latest_est = estimate;
+  if (!est) latest_est.assign(sc.x0.begin(), sc.x0.end());
+  if (ctrl) {
+    for (std::size_t i = 0; i < x0c.size(); ++i) x0c[i] = latest_est[st.ctrl_x_from[i]];
+    if (ci->set_state_guess) ci->set_state_guess(ctrl->get(), -1, x0c.data());
+    if (st.ctrl_extras.set_control_guess) {
+      std::vector<double> g(st.ctrl_extras.nv, 0.0);
+      for (int j = 0; j < nu; ++j)
+        if (st.plant_u_from[j] >= 0 && st.plant_u_from[j] < st.ctrl_extras.nv) g[st.plant_u_from[j]] = u_prev[j];
+      st.ctrl_extras.set_control_guess(ctrl->get(), -1, g.data());
+    }
+  }
+  if (est) {
+    if (ei->set_state_guess && !sc.xhat0.empty()) ei->set_state_guess(est->get(), -1, sc.xhat0.data());
+    for (std::size_t j = 0; j < st.est_u_from.size(); ++j)
+      ue[j] = st.est_u_from[j] >= 0 ? u_prev[st.est_u_from[j]] : 0.0;
+    if (ei->set_reference && ei->nyN > 0 && ei->ny >= ei->nyN) {
+      // stage residual [measurement; measured controls (positional); the rest 0]
+      measure(plant.x(), u_prev);
+      std::vector<double> r(ei->ny, 0.0);
+      for (int i = 0; i < ei->nyN; ++i) r[i] = y[i];
+      for (int i = ei->nyN, j = 0; i < ei->ny && j < static_cast<int>(ue.size()); ++i, ++j) r[i] = ue[j];
+      for (int k = 0; k < ei->N; ++k) ei->set_reference(est->get(), k, r.data());
+    }
+  }
+
+  // Obstacles, on the fine plant trajectory (every substep).
+  log.obstacle_clearance.assign(sc.obstacles.size(), std::nan(""));
+  plant.observer = [&](const double* z, double where) {
+    for (std::size_t o = 0; o < sc.obstacles.size(); ++o) {
+      const Obstacle& ob = sc.obstacles[o];
+      const double w = ob.over == "t" ? plant.time() : where;
+      if (w < ob.from || w > ob.to) continue;
+      const double v = z[st.obstacle_state[o]];
+      double c = std::numeric_limits<double>::infinity();
+      if (ob.lower) c = std::min(c, v - *ob.lower);
+      if (ob.upper) c = std::min(c, *ob.upper - v);
+      double& mc = log.obstacle_clearance[o];
+      if (std::isnan(mc) || c < mc) mc = c;
+    }
+  };
+  std::vector<double> plo(ci ? std::max(ci->np, 1) : 0), clo, chi;
 
   const double Ts = sc.sample_time;
   for (long k = 0; k < N; ++k) {
     std::array<std::int64_t, kPhaseCount> ns{};
     Clock::time_point t0;
     int est_prep = 0, ctrl_prep = 0;
+    const double s_now = plant.independent();
+    // Per-stage data before the preparation phases: parameters (map preview at each
+    // stage's position, the estimate for params_from_estimate) and constraint bounds
+    // (obstacles on the stages whose interval meets them).
+    if (ctrl && ci->np > 0 && ci->set_params) {
+      const double ds = ci->horizon / ci->N;
+      for (int q = 0; q <= ci->N; ++q) {
+        for (int i = 0; i < ci->np; ++i) {
+          const int fe = st.ctrl_p_from_est[i], fp = st.ctrl_p_plant[i];
+          plo[i] = fe >= 0 ? latest_est[fe] : fp >= 0 ? plant_param_at(fp, s_now + q * ds) : st.ctrl_params[i];
+        }
+        ci->set_params(ctrl->get(), q, plo.data());
+      }
+    }
+    if (ctrl && ci->nh > 0 && ci->set_constraint_bounds && !sc.constraint_lower.empty()) {
+      const double ds = ci->horizon / ci->N;
+      for (int q = 0; q < ci->N; ++q) {
+        clo = sc.constraint_lower;
+        chi = sc.constraint_upper;
+        const double a = s_now + q * ds, b = s_now + (q + 1) * ds;
+        for (const Obstacle& ob : sc.obstacles) {
+          if (ob.constraint < 0 || ob.over != indep || ob.to < a || ob.from > b) continue;
+          if (ob.lower) clo[ob.constraint] = std::max(clo[ob.constraint], *ob.lower);
+          if (ob.upper) chi[ob.constraint] = std::min(chi[ob.constraint], *ob.upper);
+        }
+        ci->set_constraint_bounds(ctrl->get(), q, clo.data(), chi.data());
+      }
+    }
+    if (est && ei->np > 0 && ei->set_params) {
+      const double ds = ei->horizon / ei->N;
+      std::vector<double> pe(ei->np, 0.0);
+      for (int q = 0; q <= ei->N; ++q) {
+        for (int i = 0; i < ei->np; ++i)
+          pe[i] = st.est_p_plant[i] >= 0 ? plant_param_at(st.est_p_plant[i], s_now - (ei->N - q) * ds) : 0.0;
+        ei->set_params(est->get(), q, pe.data());
+      }
+    }
     if (est) {
       t0 = Clock::now();
       est_prep = est->itf().prepare(est->get());
@@ -167,8 +295,7 @@ RunLog run_closed_loop(const Scenario& sc, const Setup& st, const RunOptions& op
     // The measurement arrives.
     const double* x = plant.x();
     if (est) {
-      for (std::size_t i = 0; i < st.measured.size(); ++i) y[i] = x[st.measured[i]];
-      sens_noise.add_to(y.data());
+      measure(x, u_prev);
       for (std::size_t j = 0; j < st.est_u_from.size(); ++j)
         ue[j] = st.est_u_from[j] >= 0 ? u_prev[st.est_u_from[j]] : 0.0;
       t0 = Clock::now();
@@ -177,6 +304,7 @@ RunLog run_closed_loop(const Scenario& sc, const Setup& st, const RunOptions& op
       log.est.push_back(est->stats(rc));
       log.est.back().prepare_status = est_prep;
       log.est_status_names.push_back(est->status(rc));
+      if (all_finite(estimate)) latest_est = estimate;
     } else {
       for (int i = 0; i < nx; ++i) estimate[i] = x[i];
       sens_noise.add_to(estimate.data());
@@ -190,6 +318,13 @@ RunLog run_closed_loop(const Scenario& sc, const Setup& st, const RunOptions& op
       log.ctrl.back().prepare_status = ctrl_prep;
       log.ctrl_status_names.push_back(ctrl->status(rc));
       for (int j = 0; j < nu; ++j) u[j] = uc[st.plant_u_from[j]];
+      double sl = std::nan("");
+      if (st.ctrl_extras.get_control && st.ctrl_extras.nv > ci->nu) {
+        const double* u0 = st.ctrl_extras.get_control(ctrl->get(), 0);
+        sl = 0.0;
+        for (int j = ci->nu; j < st.ctrl_extras.nv; ++j) sl = std::max(sl, u0[j]);
+      }
+      log.slack.push_back(sl);
     } else {
       u = u_prev;
     }
@@ -206,6 +341,8 @@ RunLog run_closed_loop(const Scenario& sc, const Setup& st, const RunOptions& op
     log.u.insert(log.u.end(), u.begin(), u.end());
     log.u_applied.insert(log.u_applied.end(), ua.begin(), ua.end());
     if (est) log.xhat.insert(log.xhat.end(), estimate.begin(), estimate.end());
+    for (int f : st.est_truth)
+      log.truth.push_back(f >= 0 ? x[f] : f <= -2 ? plant_param_now(-(f + 2)) : std::nan(""));
 
     t0 = Clock::now();
     plant.step(ua.data(), Ts);
@@ -214,6 +351,36 @@ RunLog run_closed_loop(const Scenario& sc, const Setup& st, const RunOptions& op
     if (est) {
       t0 = Clock::now();
       ei->shift(est->get());
+      // The new last interval will be driven by the control just applied: start its
+      // linearisation there (the shift copied the previous interval's), so the feedback's
+      // single Gauss-Newton step does not have to bridge a step in the inputs.
+      if (st.est_extras.set_control_guess && st.est_extras.get_control) {
+        std::vector<double> g(st.est_extras.get_control(est->get(), ei->N - 1),
+                              st.est_extras.get_control(est->get(), ei->N - 1) + st.est_extras.nv);
+        for (std::size_t j = 0; j < st.est_u_from.size() && j < g.size(); ++j)
+          if (st.est_u_from[j] >= 0) g[j] = u[st.est_u_from[j]];
+        st.est_extras.set_control_guess(est->get(), ei->N - 1, g.data());
+        // ... and its end state, the newest node, at the model's prediction from the
+        // previous node with that control (the shift left the previous node's state
+        // there, 1 interval behind: its outputs would be linearised at the old steering
+        // angle and slips)
+        if (st.est_model && ei->get_state && ei->set_state_guess) {
+          const rtigen_model_interface& em = *st.est_model;
+          const double* xo = ei->get_state(est->get(), ei->N - 1);
+          std::vector<double> xg(xo, xo + em.nx), pe(std::max(em.np, 1), 0.0);
+          for (int i = 0; i < em.np; ++i)
+            pe[i] = st.est_p_plant[i] >= 0 ? plant_param_at(st.est_p_plant[i], plant.independent()) : 0.0;
+          g.resize(std::max<std::size_t>(g.size(), em.nu), 0.0);
+          for (int j = 0; j < em.nu; ++j)
+            if (j >= static_cast<int>(st.est_u_from.size()) || st.est_u_from[j] < 0) g[j] = 0.0;
+          Rk4 rk(em.nx);
+          auto f = [&](double, const double* z, double* zd) { em.f(z, g.data(), pe.data(), zd); };
+          const int steps = 20;
+          const double h = ei->horizon / ei->N / steps;
+          for (int q = 0; q < steps; ++q) rk.step(f, q * h, xg.data(), h);
+          if (all_finite(xg)) ei->set_state_guess(est->get(), ei->N, xg.data());
+        }
+      }
       ns[kEstShift] = since(t0);
     }
     if (ctrl) {
