@@ -49,6 +49,51 @@ void print_summary(const Evaluation& ev, const fs::path& out, std::ostream& os) 
     for (const auto& [s, n] : c["status"].items()) os << " " << s << "=" << n;
     os << "\n";
   }
+  // The obstacle scenario's figures (issue 6), when present.
+  auto num = [](const nlohmann::ordered_json& v, const char* f = "%.3f") {
+    char b[32];
+    if (v.is_null()) return std::string("-");
+    std::snprintf(b, sizeof b, f, v.get<double>());
+    return std::string(b);
+  };
+  if (j.contains("min_clearance_m")) {
+    os << "obstacles (collision: " << (j["collision"].get<bool>() ? "YES" : "no") << "):\n";
+    for (std::size_t o = 0; o < j["min_clearance_m"].size(); ++o)
+      os << "  min clearance to " << j["obstacle_names"][o].get<std::string>() << ": "
+         << num(j["min_clearance_m"][o]) << " m\n";
+    os << "  max slack (stage 0, constraint violation paid): " << num(j["max_slack_m"], "%.3g") << " m\n";
+  }
+  if (j.contains("estimation"))
+    for (const auto& e : j["estimation"]) {
+      os << "estimate of " << e["name"].get<std::string>() << " (tolerance "
+         << num(e["tolerance"], "%.3g") << "):\n";
+      for (const auto& seg : e["segments"])
+        os << "  from " << e["over"].get<std::string>() << " = " << num(seg["from"], "%.0f")
+           << " (true " << num(seg["true_value"], "%.2f") << "): RMS error " << num(seg["rms_error"])
+           << ", max " << num(seg["max_abs_error"]) << ", within tolerance after "
+           << num(seg["settle_distance"], "%.1f") << " (for good after "
+           << num(seg["settled_for_good_after"], "%.1f") << "), RMS after that "
+           << num(seg["rms_error_after_settling"]) << "\n";
+    }
+  if (j.contains("rms_estimation_error")) {
+    os << "RMS estimation error per group:\n";
+    for (const auto& [g, v] : j["rms_estimation_error"].items())
+      os << "  " << g << ": " << num(v["rms"], "%.3g") << "\n";
+  }
+  if (j.contains("timing") && !j["timing"].empty()) {
+    os << "Table 3 (ours: median / p99 / max in ms; the paper's value, 2.8 GHz i7 mobile):\n";
+    const char* keys[4] = {"nmpc_prepare_us", "nmpc_feedback_us", "mhe_prepare_us", "mhe_feedback_us"};
+    const char* paper[4] = {"nmpc_prepare", "nmpc_feedback", "mhe_prepare", "mhe_feedback"};
+    for (int q = 0; q < 4; ++q) {
+      if (!j["timing"].contains(keys[q])) continue;
+      const auto& t = j["timing"][keys[q]];
+      char b[160];
+      std::snprintf(b, sizeof b, "  %-14s %8.3f %8.3f %8.3f    paper %5.1f\n", paper[q],
+                    t["median"].get<double>() * 1e-3, t["p99"].get<double>() * 1e-3,
+                    t["max"].get<double>() * 1e-3, j["timing_paper_ms"][paper[q]].get<double>());
+      os << b;
+    }
+  }
   for (const Criterion& c : ev.criteria)
     os << "  [" << (c.ok ? "ok" : "FAIL") << "] " << c.name << ": " << c.detail << "\n";
   os << (ev.success ? "SUCCESS" : "FAILED") << " (" << (out / "summary.json").string() << ")\n";

@@ -200,6 +200,11 @@ Evaluation evaluate(const Scenario& sc, const Setup& st, const RunOptions& opt,
       if (ob.lower) margin = std::min(margin, x[i] - *ob.lower);
       if (ob.upper) margin = std::min(margin, *ob.upper - x[i]);
     }
+    // the fine trajectory (every plant substep) when recorded
+    if (o < log.obstacle_clearance.size() && !std::isnan(log.obstacle_clearance[o])) {
+      margin = std::min(margin, log.obstacle_clearance[o]);
+      inside = std::max<long>(inside, 1);
+    }
     bool reached = inside > 0;
     bool ok = reached && margin >= 0.0;
     obstacles.push_back({{"name", ob.name}, {"samples_inside", inside},
@@ -211,6 +216,119 @@ Evaluation evaluate(const Scenario& sc, const Setup& st, const RunOptions& opt,
   }
   if (!sc.obstacles.empty()) metrics["obstacles"] = obstacles;
   j["metrics"] = metrics;
+
+  // The obstacle scenario's figures (issue 6): clearances, slack, estimation, timing.
+  if (!sc.obstacles.empty()) {
+    bool collision = false;
+    json clear = json::array(), names = json::array();
+    for (const auto& o : obstacles) {
+      clear.push_back(o["margin"]);
+      names.push_back(o["name"]);
+      if (!o["ok"].get<bool>()) collision = true;
+    }
+    j["collision"] = collision;
+    j["min_clearance_m"] = clear;
+    j["obstacle_names"] = names;
+  }
+  {
+    double ms = -1;
+    for (double v : log.slack)
+      if (!std::isnan(v)) ms = std::max(ms, v);
+    j["max_slack_m"] = ms >= 0 ? json(ms) : json();
+  }
+  if (log.nxhat > 0 && !log.truth.empty()) {
+    const std::size_t ne = static_cast<std::size_t>(log.nxhat);
+    const long skip = st.estimator ? st.estimator->N : 0;  // the first window fills
+    auto err = [&](long k, std::size_t i) { return log.xhat[k * ne + i] - log.truth[k * ne + i]; };
+    json groups = json::object();
+    for (std::size_t g = 0; g < sc.estimate_groups.size(); ++g) {
+      json per = json::object();
+      double sum = 0;
+      long n = 0;
+      for (int i : st.group_index[g]) {
+        double si = 0;
+        long ni = 0;
+        for (long k = skip; k < log.samples; ++k) {
+          double e = err(k, i);
+          if (std::isfinite(e)) si += e * e, ++ni;
+        }
+        per[log.estimate_names[i]] = ni ? json(std::sqrt(si / ni)) : json();
+        sum += si, n += ni;
+      }
+      groups[sc.estimate_groups[g].name] = {{"rms", n ? json(std::sqrt(sum / n)) : json()},
+                                            {"states", per}};
+    }
+    j["rms_estimation_error"] = groups;
+    // Profiled parameters that are estimated: error before / after each jump, and the
+    // distance (or time) from the jump until the estimate is within settle_tolerance.
+    json est = json::array();
+    json settle_first;
+    for (std::size_t q = 0; q < sc.param_profiles.size(); ++q) {
+      const ParamProfile& pr = sc.param_profiles[q];
+      auto it = std::find(log.estimate_names.begin(), log.estimate_names.end(), pr.name);
+      if (it == log.estimate_names.end()) continue;
+      const std::size_t i = static_cast<std::size_t>(it - log.estimate_names.begin());
+      auto where = [&](long k) { return pr.over == "t" ? log.t[k] : log.independent[k]; };
+      const double tol = sx.settle_tolerance;
+      json segs = json::array();
+      for (std::size_t b = 0; b < pr.at.size(); ++b) {
+        const double from = pr.at[b], to = b + 1 < pr.at.size() ? pr.at[b + 1] : 1e300;
+        double first = -1, stays = -1, se = 0, me = 0, settled_se = 0;
+        long n = 0, ns = 0;
+        for (long k = skip; k < log.samples; ++k) {
+          const double w = where(k);
+          if (w < from || w >= to) continue;
+          const double e = err(k, i);
+          se += e * e, me = std::max(me, std::fabs(e)), ++n;
+          if (first < 0 && std::fabs(e) <= tol) first = w - from;
+          if (std::fabs(e) > tol) stays = -1;
+          else if (stays < 0) stays = w - from;
+        }
+        for (long k = skip; k < log.samples && first >= 0; ++k) {
+          const double w = where(k);
+          if (w < from + first || w >= to) continue;
+          settled_se += err(k, i) * err(k, i), ++ns;
+        }
+        json seg = {{"from", from}, {"true_value", pr.value[b]}, {"samples", n},
+                    {"rms_error", n ? json(std::sqrt(se / n)) : json()},
+                    {"max_abs_error", n ? json(me) : json()},
+                    {"settle_distance", first >= 0 ? json(first) : json()},
+                    {"settled_for_good_after", stays >= 0 ? json(stays) : json()},
+                    {"rms_error_after_settling", ns ? json(std::sqrt(settled_se / ns)) : json()}};
+        segs.push_back(seg);
+        if (b >= 1 && settle_first.is_null() && first >= 0) settle_first = first;
+        if (b >= 1 && sx.max_settle_distance) {
+          bool ok = first >= 0 && first <= *sx.max_settle_distance;
+          ev.criteria.push_back({pr.name + " settles after the jump at " + fmt(from), ok,
+                                 first >= 0 ? "within " + fmt(tol) + " after " + fmt(first) + " (limit " +
+                                                  fmt(*sx.max_settle_distance) + ")"
+                                            : "never within " + fmt(tol)});
+        }
+      }
+      est.push_back({{"name", pr.name}, {"over", pr.over}, {"tolerance", tol}, {"segments", segs}});
+    }
+    j["estimation"] = est;
+    j["mu_settle_distance_m"] = settle_first;
+  }
+  {
+    // Table 3 of the paper (ms), beside ours (us).
+    json t3 = json::object();
+    auto put = [&](const char* key, int phase) {
+      if (log.ns[phase].empty() || (phase <= kEstShift && !st.estimator) ||
+          (phase >= kCtrlPrepare && phase <= kCtrlShift && !st.controller))
+        return;
+      const TimingStats t = timing_stats(log.ns[phase]);
+      t3[key] = {{"median", t.median_us}, {"p99", t.p99_us}, {"max", t.max_us}};
+    };
+    put("nmpc_prepare_us", kCtrlPrepare);
+    put("nmpc_feedback_us", kCtrlFeedback);
+    put("mhe_prepare_us", kEstPrepare);
+    put("mhe_feedback_us", kEstFeedback);
+    j["timing"] = t3;
+    j["timing_paper_ms"] = {{"nmpc_prepare", 5.8}, {"nmpc_feedback", 15.2},
+                            {"mhe_prepare", 5.0}, {"mhe_feedback", 16.6},
+                            {"source", "Zanon et al. 2014, Table 3 (likely reading, VEHICLE.md); 2.8 GHz Intel i7 mobile"}};
+  }
 
   ev.success = true;
   nlohmann::ordered_json failed = nlohmann::ordered_json::array();
@@ -235,6 +353,17 @@ void write_csv(const RunLog& log, const std::string& path) {
   for (const auto& n : log.control_names) out << ",ua_" << n;
   for (const auto& n : log.estimate_names)
     if (log.nxhat) out << ",xhat_" << n;
+  // the true value of estimates that are plant parameters (e.g. friction), and the slack
+  std::vector<std::size_t> truth_cols;
+  for (std::size_t i = 0; log.nxhat && i < log.estimate_names.size(); ++i) {
+    bool is_state = std::find(log.state_names.begin(), log.state_names.end(), log.estimate_names[i]) != log.state_names.end();
+    if (!is_state && log.truth.size() == log.xhat.size() && !log.truth.empty() && !std::isnan(log.truth[i])) {
+      truth_cols.push_back(i);
+      out << ",true_" << log.estimate_names[i];
+    }
+  }
+  const bool has_slack = !log.slack.empty() && !std::isnan(log.slack[0]);
+  if (has_slack) out << ",ctrl_slack";
   const bool has_c = !log.ctrl.empty(), has_e = !log.est.empty();
   if (has_c) out << ",ctrl_prepare_status,ctrl_status,ctrl_qp_status,ctrl_qp_iter,ctrl_kkt";
   if (has_e) out << ",est_prepare_status,est_status,est_qp_status,est_qp_iter,est_kkt";
@@ -252,6 +381,8 @@ void write_csv(const RunLog& log, const std::string& path) {
     for (int i = 0; i < log.nu; ++i) out << "," << log.u[k * log.nu + i];
     for (int i = 0; i < log.nu; ++i) out << "," << log.u_applied[k * log.nu + i];
     for (int i = 0; i < log.nxhat; ++i) out << "," << log.xhat[k * log.nxhat + i];
+    for (std::size_t i : truth_cols) out << "," << log.truth[k * log.nxhat + i];
+    if (has_slack) out << "," << log.slack[k];
     auto call = [&](const SolverCall& c) {
       out << "," << c.prepare_status << "," << c.status << "," << c.qp_status << "," << c.qp_iterations << "," << c.kkt;
     };
