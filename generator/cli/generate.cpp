@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "dsl/frontend.hpp"
+#include "emit/integrator_emitter.hpp"
 #include "emit/model_emitter.hpp"
 #include "emit/solver_emitter.hpp"
 #include "kernels/kernel_registry.hpp"
@@ -52,6 +53,20 @@ int generate(const Options& opt, std::ostream& out, std::ostream& err) {
   for (const model::Model& m : program.models) {
     emit::UnitReport unit = emit::model_unit(m);
     files.insert(files.end(), unit.files.begin(), unit.files.end());
+    long f_ops = 0, f_jac_ops = 0;
+    for (const auto& f : unit.functions) {
+      if (f.name == m.name + "_f") f_ops = f.ops.total();
+      if (f.name == m.name + "_f_jac") f_jac_ops = f.ops.total();
+    }
+    emit::IntegratorOptions io;
+    io.method = *emit::parse_integrator_method(opt.integrator.method);
+    io.steps = opt.integrator.steps;
+    io.newton = opt.integrator.newton;
+    io.interval_length = opt.integrator.interval;
+    io.intervals = opt.integrator.intervals;
+    io.openmp = opt.integrator.openmp;
+    emit::IntegratorUnit iu = emit::emit_integrator_unit(m, io, f_ops, f_jac_ops);
+    for (const auto& f : iu.files) files.push_back({f.name, f.text});
     nlohmann::json jm;
     jm["name"] = m.name;
     jm["nx"] = m.nx();
@@ -62,6 +77,7 @@ int generate(const Options& opt, std::ostream& out, std::ostream& err) {
     jm["independent"] = m.independent ? m.independent->name : "t";
     jm["graph_nodes"] = m.graph->size();
     jm["functions"] = functions_json(unit.functions);
+    jm["integrator"] = nlohmann::json::parse(iu.report.json());
     report["models"].push_back(jm);
   }
   report["solvers"] = nlohmann::json::array();

@@ -7,12 +7,14 @@
 
 namespace rtigen::cli {
 
+// The standalone integrator unit <m>_integrator.{h,c} written beside every model.
 struct IntegratorChoice {
   std::string method = "gl1";
   int steps = 2;
   int newton = 2;
-  double interval = 0.05;
-  bool openmp = false;
+  double interval = 0.05;  // in the model's independent variable
+  int intervals = 20;      // N of the multiple-shooting call
+  bool openmp = true;      // (#ifdef _OPENMP) pragmas over the intervals
 };
 
 struct Options {

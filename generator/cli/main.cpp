@@ -49,7 +49,8 @@ int main(int argc, char** argv) {
   app.add_option("-o,--out", opt.out_dir, "output folder (created if missing)")->required();
   app.add_option("-D,--define", defines, "override a const of the model file: NAME=VALUE");
   app.add_option("--integrator", opt.integrator.method,
-                 "standalone integrator method: gl1, gl2, radau3 or rk4")
+                 "method of the standalone integrator <model>_integrator.{h,c}: gl1, gl2, "
+                 "radau3 or rk4 (an ocp/mhe block chooses its own)")
       ->check(CLI::IsMember({"gl1", "gl2", "radau3", "rk4"}));
   app.add_option("--steps", opt.integrator.steps, "integrator steps per interval")
       ->check(CLI::Range(1, 1000));
@@ -58,7 +59,11 @@ int main(int argc, char** argv) {
   app.add_option("--interval", opt.integrator.interval, "interval length of the standalone "
                  "integrator, in the model's independent variable")
       ->check(CLI::PositiveNumber);
-  app.add_flag("--openmp", opt.integrator.openmp, "emit OpenMP pragmas over shooting intervals");
+  app.add_option("--intervals", opt.integrator.intervals,
+                 "intervals of the standalone multiple-shooting call")
+      ->check(CLI::Range(1, 100000));
+  bool no_openmp = false;
+  app.add_flag("--no-openmp", no_openmp, "no OpenMP pragmas over the shooting intervals");
   app.add_flag("-q,--quiet", opt.quiet, "print no report");
   try {
     app.parse(argc, argv);
@@ -66,6 +71,7 @@ int main(int argc, char** argv) {
     int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
   }
+  opt.integrator.openmp = !no_openmp;
   for (const std::string& d : defines) {
     std::string err;
     if (!parse_define(d, opt.overrides, err)) {
