@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 #include <random>
 
+#include "heap_counter.hpp"
 #include "lti_mhe.h"
 
 namespace {
@@ -78,4 +79,17 @@ TEST(MheKalman, BadMeasurementIsRejectedAndTheEstimatorStaysUsable) {
   EXPECT_EQ(lti_mhe_feedback(&s, &good, winf, est), LTI_MHE_NAN_INPUT);
   EXPECT_EQ(lti_mhe_feedback(&s, &good, w, est), 0);
   EXPECT_TRUE(std::isfinite(est[0]) && std::isfinite(est[1]));
+}
+
+TEST(MheKalman, NoHeapAllocationIn1000Samples) {
+  ASSERT_EQ(lti_mhe_init(&s), 0);
+  double y = 0.1, w[1] = {0}, est[2];
+  rtigen::test::HeapCount heap;
+  for (int k = 0; k < 1000; ++k) {
+    lti_mhe_prepare(&s);
+    lti_mhe_feedback(&s, &y, w, est);
+    lti_mhe_shift(&s);
+    y = -0.9 * y + 0.01;
+  }
+  EXPECT_EQ(heap.allocations(), 0);
 }

@@ -11,7 +11,7 @@ rtigen_add_generated(ocp_crane_gen MODEL "${models}/crane.rti"
 rtigen_add_gtest(test_rti_closed_loop LABEL integration SOURCES test_closed_loop.cpp
   LIBS ocp_pendulum_gen ocp_crane_gen)
 rtigen_add_gtest(test_rti_robustness LABEL unit SOURCES test_robustness.cpp
-  LIBS ocp_pendulum_gen)
+  LIBS ocp_pendulum_gen rtigen_test_heap_counter)
 
 # Every generated solver file through the strict host compiler and the Cortex-M7 one,
 # and no heap / stdio symbol in the objects.

@@ -1,32 +1,13 @@
 // Bad input never corrupts the solver, and the real-time loop never touches the heap.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
 
+#include "heap_counter.hpp"
 #include "pendulum_model.h"
 #include "pendulum_swingup.h"
-
-// Counts every heap allocation of the process while `counting` is set (glibc).
-extern "C" void* __libc_malloc(size_t);
-extern "C" void* __libc_calloc(size_t, size_t);
-extern "C" void* __libc_realloc(void*, size_t);
-static std::atomic<long> g_allocs{0};
-static std::atomic<bool> g_counting{false};
-extern "C" void* malloc(size_t n) {
-  if (g_counting) ++g_allocs;
-  return __libc_malloc(n);
-}
-extern "C" void* calloc(size_t a, size_t b) {
-  if (g_counting) ++g_allocs;
-  return __libc_calloc(a, b);
-}
-extern "C" void* realloc(void* p, size_t n) {
-  if (g_counting) ++g_allocs;
-  return __libc_realloc(p, n);
-}
 
 namespace {
 pendulum_swingup_solver s;
@@ -43,16 +24,14 @@ void start(std::vector<double>& x) {
 TEST(Robustness, NoHeapAllocationIn1000Samples) {
   std::vector<double> x, u(1);
   start(x);
-  g_allocs = 0;
-  g_counting = true;
+  rtigen::test::HeapCount heap;
   for (int k = 0; k < 1000; ++k) {
     pendulum_swingup_prepare(&s);
     pendulum_swingup_feedback(&s, x.data(), u.data());
     pendulum_swingup_shift(&s);
     x[1] *= 0.99;
   }
-  g_counting = false;
-  EXPECT_EQ(g_allocs.load(), 0);
+  EXPECT_EQ(heap.allocations(), 0);
 }
 
 TEST(Robustness, NaNOrInfInputsAreRejectedAndTheSolverStaysUsable) {
@@ -93,4 +72,13 @@ TEST(Robustness, FeedbackWithoutPrepareIsAnError) {
   start(x);
   EXPECT_EQ(pendulum_swingup_feedback(&s, x.data(), u.data()), PENDULUM_SWINGUP_NOT_PREPARED);
   EXPECT_STREQ(pendulum_swingup_status_string(PENDULUM_SWINGUP_NOT_PREPARED), "not_prepared");
+}
+
+TEST(Robustness, TheHeapCounterSeesAllocations) {
+  // The zero above means something only if the interposed malloc counts.
+  rtigen::test::HeapCount heap;
+  std::vector<double>* v = new std::vector<double>(100);
+  long n = heap.allocations();
+  delete v;
+  EXPECT_GE(n, 2);
 }
