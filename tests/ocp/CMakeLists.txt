@@ -6,7 +6,8 @@ rtigen_add_generated(ocp_pendulum_gen MODEL "${models}/pendulum.rti"
           pendulum_swingup_interface.c pendulum_model.h pendulum_swingup.h)
 rtigen_add_generated(ocp_crane_gen MODEL "${models}/crane.rti"
   SOURCES crane_model.c crane_model_interface.c crane_nmpc.c crane_nmpc_interface.c
-          crane_nmpc50.c crane_nmpc50_interface.c crane_model.h crane_nmpc.h crane_nmpc50.h)
+          crane_nmpc50.c crane_nmpc50_interface.c crane_limited.c crane_model.h crane_nmpc.h
+          crane_nmpc50.h crane_limited.h)
 
 rtigen_add_gtest(test_rti_closed_loop LABEL integration SOURCES test_closed_loop.cpp
   LIBS ocp_pendulum_gen ocp_crane_gen)

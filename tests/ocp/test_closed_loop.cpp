@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "crane_model.h"
+#include "crane_limited.h"
 #include "crane_nmpc.h"
 #include "pendulum_model.h"
 #include "pendulum_swingup.h"
@@ -12,6 +13,7 @@
 namespace {
 pendulum_swingup_solver pend;  // large: static storage, as on an ECU
 crane_nmpc_solver crane;
+crane_limited_solver crane_lim;
 }  // namespace
 
 TEST(ClosedLoop, PendulumSwingUpFromHangingDown) {
@@ -61,4 +63,41 @@ TEST(ClosedLoop, CraneMovesTheLoadToTheTarget) {
   EXPECT_NEAR(x[2], 0.8, 0.01);
   EXPECT_LT(std::fabs(x[4]), 0.01);
   EXPECT_LE(max_u, 10.0 + 1e-9);
+}
+
+TEST(ClosedLoop, CraneLoadNeverOvershootsItsNonlinearLimit) {
+  // Unconstrained, the load swings past the target (crane_nmpc: see the first loop);
+  // with the nonlinear path constraint xC + xL sin(theta) <= 0.52 it must not.
+  auto load_x = [](const std::vector<double>& x) { return x[0] + x[2] * std::sin(x[4]); };
+  double free_max = 0, lim_max = 0;
+  for (int variant = 0; variant < 2; ++variant) {
+    std::vector<double> x = {0, 0, 0.8, 0, 0, 0}, u(2);
+    if (variant == 0) {
+      ASSERT_EQ(crane_nmpc_init(&crane), 0);
+      crane_nmpc_set_state_guess(&crane, -1, x.data());
+    } else {
+      ASSERT_EQ(crane_limited_init(&crane_lim), 0);
+      crane_limited_set_state_guess(&crane_lim, -1, x.data());
+    }
+    double& peak = variant == 0 ? free_max : lim_max;
+    for (int k = 0; k < 100; ++k) {
+      if (variant == 0) {
+        ASSERT_EQ(crane_nmpc_prepare(&crane), 0);
+        crane_nmpc_feedback(&crane, x.data(), u.data());
+      } else {
+        ASSERT_EQ(crane_limited_prepare(&crane_lim), 0);
+        EXPECT_EQ(crane_limited_feedback(&crane_lim, x.data(), u.data()), 0) << k;
+      }
+      rk4_plant([](const double* xx, const double* uu, double* f) { crane_f(xx, uu, nullptr, f); }, x,
+                u, 0.1, 50);
+      peak = std::max(peak, load_x(x));
+      if (variant == 0) crane_nmpc_shift(&crane); else crane_limited_shift(&crane_lim);
+    }
+    if (variant == 1) {
+      EXPECT_NEAR(x[0], 0.5, 0.02);
+    }
+  }
+  std::printf("crane load peak x: unconstrained %.4f m, with the limit %.4f m (limit 0.52)\n", free_max, lim_max);
+  EXPECT_GT(free_max, 0.52);  // the constraint has something to do
+  EXPECT_LE(lim_max, 0.52 + 2e-3);  // RTI: satisfied up to the linearisation error
 }
