@@ -90,17 +90,20 @@ TEST(MheHuber, FasterOnAParameterStepBoundedInSteadyState) {
 // The QR arrival-cost update of the L2 MHE (every stage variable in the least squares,
 // the stacked matrix tall and of full column rank) equals the marginalisation computed
 // with Eigen from the same linearisation: information Pa'Pa and prior.
-TEST(MheHuber, L2ArrivalUpdateEqualsTheMarginalisation) {
-  auto sp = std::make_unique<L2Mhe>();
+// One shift of a friction MHE after 60 samples: the generated arrival weight and prior
+// against the independent marginalisation (controls from `held` on held at their values).
+template <class Mhe, int NY, int NV>
+void check_arrival_update(const char* what, int held) {
+  auto sp = std::make_unique<Mhe>();
   FrictionRun cfg;
   cfg.samples = 60;
   run_friction(*sp, cfg);
   double est[3];
   ASSERT_EQ(sp->prepare(), 0);
-  ASSERT_EQ(sp->feedback(sp->s.x[FRIC_L2_N * 3] + 0.2, 2.0, 1.0, est), 0);
+  ASSERT_EQ(sp->feedback(sp->s.x[Mhe::N * 3] + 0.2, 2.0, 1.0, est), 0);
   Eigen::MatrixXd info;
   Eigen::VectorXd xb;
-  arrival_ref<3, FRIC_L2_NY, FRIC_L2_NV>(sp->s, info, xb);
+  arrival_ref<3, NY, NV>(sp->s, info, xb, held);
   ASSERT_EQ(sp->shift(), 0);
   Eigen::Map<const Eigen::Matrix3d> Pa(sp->arrival_weight());
   const Eigen::Matrix3d gen = Pa.transpose() * Pa;
@@ -108,34 +111,18 @@ TEST(MheHuber, L2ArrivalUpdateEqualsTheMarginalisation) {
   double ex = 0;
   for (int i = 0; i < 3; ++i)
     ex = std::max(ex, std::abs(sp->s.xbar[i] - xb[i]) / (1 + std::abs(xb[i])));
-  std::printf("L2 arrival update vs marginalisation: information %.2e, prior %.2e (relative)\n",
-              ei, ex);
+  std::printf("%s arrival update vs marginalisation: information %.2e, prior %.2e (relative)\n",
+              what, ei, ex);
   EXPECT_LE(ei, 1e-10);
   EXPECT_LE(ex, 1e-10);
+}
+
+TEST(MheHuber, L2ArrivalUpdateEqualsTheMarginalisation) {
+  check_arrival_update<L2Mhe, FRIC_L2_NY, FRIC_L2_NV>("L2", FRIC_L2_NV);
 }
 
 TEST(MheHuber, HuberArrivalUpdateEqualsTheMarginalisationWithTheSplitHeld) {
   // The split variables wp, wm (controls 2, 3 after F, u_mu) are held at their values in
   // the update: eliminated, they would absorb the Huber row and drop u_mu's information.
-  auto sp = std::make_unique<HuberMhe>();
-  FrictionRun cfg;
-  cfg.samples = 60;
-  run_friction(*sp, cfg);
-  double est[3];
-  ASSERT_EQ(sp->prepare(), 0);
-  ASSERT_EQ(sp->feedback(sp->s.x[FRIC_HUBER_N * 3] + 0.2, 2.0, 1.0, est), 0);
-  Eigen::MatrixXd info;
-  Eigen::VectorXd xb;
-  arrival_ref<3, FRIC_HUBER_NY, FRIC_HUBER_NV>(sp->s, info, xb, 2);
-  ASSERT_EQ(sp->shift(), 0);
-  Eigen::Map<const Eigen::Matrix3d> Pa(sp->arrival_weight());
-  const Eigen::Matrix3d gen = Pa.transpose() * Pa;
-  const double ei = (gen - info).cwiseAbs().maxCoeff() / info.cwiseAbs().maxCoeff();
-  double ex = 0;
-  for (int i = 0; i < 3; ++i)
-    ex = std::max(ex, std::abs(sp->s.xbar[i] - xb[i]) / (1 + std::abs(xb[i])));
-  std::printf("Huber arrival update vs marginalisation: information %.2e, prior %.2e (relative)\n",
-              ei, ex);
-  EXPECT_LE(ei, 1e-10);
-  EXPECT_LE(ex, 1e-10);
+  check_arrival_update<HuberMhe, FRIC_HUBER_NY, FRIC_HUBER_NV>("Huber", 2);
 }
