@@ -67,6 +67,8 @@ foreach(m ${RTIGEN_SIM_MODELS})
   rtigen_add_generated(sim_gen_${m} MODEL "${PROJECT_SOURCE_DIR}/models/${file}.rti"
     SOURCES ${sources})
   target_include_directories(sim_gen_${m} PUBLIC "${PROJECT_SOURCE_DIR}/generator/kernels")
+  # OpenMP over the shooting intervals (set_threads, --threads); one thread by default
+  target_link_libraries(sim_gen_${m} PUBLIC OpenMP::OpenMP_C)
   target_link_libraries(rtigen_sim_registry PUBLIC sim_gen_${m})
 endforeach()
 string(APPEND extras_body "}\n")

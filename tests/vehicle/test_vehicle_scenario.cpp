@@ -1,0 +1,88 @@
+// The paper's scenario in closed loop (scenarios/icy_obstacles.toml): the NMPC on the MHE's
+// estimate, the MHE's friction estimate as the NMPC's friction parameter, on the finely
+// integrated plant with sensor and actuator noise. Over 20 noise seeds, every run must
+//   - complete with every solver call solved (no QP failure, no integrator failure),
+//   - clear both obstacles against their true geometry on the fine plant trajectory (the
+//     bounds are on the centre of gravity: the obstacle's edge plus the car's half width),
+//   - keep the speed within 0.5 m/s of the 10 m/s reference on every sample,
+//   - bring the friction estimate within 0.05 of the new value within 20 m of the jump.
+// One seed per test case, so ctest spreads them over the cores (about 1.5 s each).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "closed_loop.hpp"
+#include "registry.hpp"
+#include "scenario.hpp"
+#include "scenario_check.hpp"
+#include "summary.hpp"
+
+using namespace rtigen::sim;
+
+namespace {
+
+const std::string kScenario = std::string(RTIGEN_SOURCE_DIR) + "/scenarios/icy_obstacles.toml";
+
+struct VehicleRun {
+  Scenario sc;
+  Setup st;
+  RunOptions opt;
+  RunLog log;
+  Evaluation ev;
+};
+
+VehicleRun run(long long seed) {
+  VehicleRun r;
+  r.sc = load_scenario(kScenario);
+  r.st = check_scenario(r.sc, builtin_registry());
+  r.opt = run_options(r.sc, seed);
+  r.log = run_closed_loop(r.sc, r.st, r.opt);
+  r.ev = evaluate(r.sc, r.st, r.opt, r.log);
+  return r;
+}
+
+class PaperScenario : public ::testing::TestWithParam<int> {};
+
+TEST_P(PaperScenario, ClearsBothObstaclesKeepsSpeedAndTracksTheFrictionJump) {
+  const VehicleRun r = run(GetParam());
+  const auto& j = r.ev.summary;
+  ASSERT_FALSE(r.log.aborted) << r.log.abort_reason;
+  ASSERT_EQ(r.log.samples, 190);
+  // every call solved
+  for (const char* who : {"controller", "estimator"}) {
+    const auto& c = j["status_counts"][who];
+    EXPECT_EQ(c["status"].size(), 1u) << who << ": " << c["status"].dump();
+    EXPECT_EQ(c["status"].value("solved", 0), 190) << who << ": " << c["status"].dump();
+    EXPECT_EQ(c["prepare_status"].value("solved", 0), 190) << who;
+  }
+  // obstacles: clearance on every plant substep inside [from, to]
+  EXPECT_FALSE(j["collision"].get<bool>());
+  ASSERT_EQ(j["min_clearance_m"].size(), 2u);
+  for (std::size_t o = 0; o < 2; ++o) {
+    ASSERT_FALSE(j["min_clearance_m"][o].is_null()) << "obstacle " << o << " never reached";
+    EXPECT_GT(j["min_clearance_m"][o].get<double>(), 0.0) << j["obstacle_names"][o];
+  }
+  // speed
+  const int ivx = 2;
+  ASSERT_EQ(r.log.state_names[ivx], "vx");
+  double worst = 0;
+  for (long k = 0; k < r.log.samples; ++k)
+    worst = std::max(worst, std::fabs(r.log.x[k * r.log.nx + ivx] - 10.0));
+  EXPECT_LT(worst, 0.5) << "largest |vx - 10| over the run";
+  // friction: within 0.05 of 0.5 within 20 m after the jump at s = 80 m
+  ASSERT_FALSE(j["mu_settle_distance_m"].is_null()) << "never within 0.05 after the jump";
+  EXPECT_LE(j["mu_settle_distance_m"].get<double>(), 20.0);
+  EXPECT_TRUE(r.ev.success) << j["failed_criteria"].dump();
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, PaperScenario, ::testing::Range(1, 21));
+
+// The same seed gives the same run (the noise comes only from the seeded generator).
+TEST(PaperScenarioDeterminism, SameSeedSameTrajectory) {
+  const VehicleRun a = run(3), b = run(3);
+  ASSERT_EQ(a.log.x.size(), b.log.x.size());
+  for (std::size_t i = 0; i < a.log.x.size(); ++i) ASSERT_EQ(a.log.x[i], b.log.x[i]) << i;
+}
+
+}  // namespace
