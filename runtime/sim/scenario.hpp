@@ -42,6 +42,9 @@ struct Obstacle {
   // carries this obstacle: on every stage whose interval [s + k ds, s + (k+1) ds] meets
   // [from, to], its lower / upper bound becomes `lower` / `upper`. -1: not passed on.
   int constraint = -1;
+  // The obstacle's own lateral extent [lo, hi] in the state's units (plots, reports;
+  // the criterion and the controller use lower / upper). Empty: not given.
+  std::vector<double> extent;
 };
 
 // A named group of estimator states, for the RMS estimation error per group.

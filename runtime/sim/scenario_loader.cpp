@@ -258,6 +258,9 @@ void read_obstacles(Scenario& sc, const toml::table& root) {
       if (*c < 0) t.fail("constraint", "must be >= 0");
       o.constraint = static_cast<int>(*c);
     }
+    o.extent = t.numbers("extent", false);
+    if (!o.extent.empty() && (o.extent.size() != 2 || !(o.extent[1] >= o.extent[0])))
+      t.fail("extent", "expected [lo, hi] with lo <= hi");
     t.finish();
     sc.obstacles.push_back(std::move(o));
     ++k;

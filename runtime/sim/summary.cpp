@@ -207,7 +207,9 @@ Evaluation evaluate(const Scenario& sc, const Setup& st, const RunOptions& opt,
     }
     bool reached = inside > 0;
     bool ok = reached && margin >= 0.0;
-    obstacles.push_back({{"name", ob.name}, {"samples_inside", inside},
+    obstacles.push_back({{"name", ob.name}, {"from", ob.from}, {"to", ob.to},
+                         {"extent", ob.extent.empty() ? json() : json(ob.extent)},
+                         {"samples_inside", inside},
                          {"margin", reached ? nlohmann::ordered_json(margin) : nlohmann::ordered_json()},
                          {"ok", ok}});
     if (sx.obstacles)

@@ -1,0 +1,124 @@
+#!/usr/bin/python3
+"""Plots of a vehicle scenario run (rtigen-sim ... --out DIR), after the paper's figures.
+
+  scripts/plot_scenario.py DIR [SCENARIO.toml]
+
+Writes DIR/figure2_trajectory.png (the lateral offset ey over s with the obstacles, the
+road edges and the MHE's estimate; below it the estimated and the true friction mu) and
+DIR/figure3_errors.png (the estimation errors over s, per state group). Reads
+DIR/log.csv and, for the obstacles and road edges, the scenario file (default: the
+`file` in DIR/summary.json). Needs Debian's python3-matplotlib: run it with /usr/bin/python3.
+"""
+import csv
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+try:
+    import tomllib  # Python 3.11
+except ImportError:  # pragma: no cover
+    tomllib = None
+
+
+def read_log(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    head, data = rows[0], rows[1:]
+    cols = {h: [float(r[i]) for r in data] for i, h in enumerate(head)}
+    return cols
+
+
+def read_toml(path):
+    if tomllib is None or not path or not os.path.exists(path):
+        return {}
+    with open(path, "rb") as f:
+        return tomllib.load(f)
+
+
+def main():
+    if len(sys.argv) < 2:
+        sys.exit(__doc__)
+    out = sys.argv[1]
+    log = read_log(os.path.join(out, "log.csv"))
+    summary = json.load(open(os.path.join(out, "summary.json")))
+    scen = read_toml(sys.argv[2] if len(sys.argv) > 2 else summary.get("file"))
+    s = log["independent"]
+
+    # ---- Figure 2: trajectory with obstacles, MHE estimates; friction ----
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(10, 6.5), sharex=True,
+                                   gridspec_kw={"height_ratios": [2, 1]})
+    lims = scen.get("limits", {})
+    lo, hi = lims.get("constraint_lower"), lims.get("constraint_upper")
+    # the car's half width: the gap between an obstacle's CoG bound and its extent
+    half = 0.9
+    for ob in scen.get("obstacle", []):
+        if "extent" in ob and "lower" in ob:
+            half = ob["lower"] - ob["extent"][1]
+        elif "extent" in ob and "upper" in ob:
+            half = ob["extent"][0] - ob["upper"]
+    if lo and hi and len(lo) > 1:
+        for y in (lo[1] - half, hi[1] + half):
+            ax1.axhline(y, color="k", lw=1.5)
+    for ob in scen.get("obstacle", []):
+        # the obstacle's own extent when given, else a sliver at its bound
+        bound = ob.get("lower", ob.get("upper"))
+        y0, y1 = ob.get("extent", [bound - 0.05, bound + 0.05])
+        ax1.add_patch(plt.Rectangle((ob["from"], y0), ob["to"] - ob["from"], y1 - y0,
+                                    color="tab:red", alpha=0.5, label=ob.get("name")))
+        bound = ob.get("lower", ob.get("upper"))
+        ax1.plot([ob["from"], ob["to"]], [bound, bound], "r--", lw=0.8)
+    ax1.plot(s, log["x_ey"], "k-", lw=1.5, label="true ey (CoG)")
+    if "xhat_ey" in log:
+        ax1.plot(s, log["xhat_ey"], "c--", lw=1.2, label="MHE estimate")
+    ax1.fill_between(s, [e - half for e in log["x_ey"]], [e + half for e in log["x_ey"]],
+                     color="0.6", alpha=0.3, label="car body (1.8 m)")
+    ax1.set_ylabel("ey [m]")
+    ax1.set_title("Figure 2: %s (seed %s): trajectory, obstacles, MHE estimates"
+                  % (summary.get("scenario"), summary.get("seed")))
+    ax1.legend(loc="lower left", fontsize=7, ncol=3)
+    ax1.grid(alpha=0.3)
+    if "xhat_mu" in log:
+        ax2.plot(s, log["xhat_mu"], "c-", label="estimated mu")
+    if "true_mu" in log:
+        ax2.plot(s, log["true_mu"], "k-", lw=1.5, label="true mu")
+    ax2.set_ylim(0, 1.25)
+    ax2.set_xlabel("s [m]")
+    ax2.set_ylabel("mu [-]")
+    ax2.legend(fontsize=8)
+    ax2.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "figure2_trajectory.png"), dpi=120)
+
+    # ---- Figure 3: estimation errors per group ----
+    groups = [g["states"] for g in scen.get("estimate_group", [])] or [
+        ["ey", "epsi"], ["vx", "vy", "dpsi"], ["r", "p", "wx", "wy"],
+        ["om[0]", "om[1]", "om[2]", "om[3]"], ["delta"], ["mu"]]
+    names = [g["name"] for g in scen.get("estimate_group", [])] or [", ".join(g) for g in groups]
+    fig, axes = plt.subplots(len(groups), 1, figsize=(10, 1.8 * len(groups)), sharex=True)
+    for ax, g, name in zip(axes, groups, names):
+        for st in g:
+            if "xhat_" + st not in log:
+                continue
+            truth = log.get("x_" + st, log.get("true_" + st))
+            if truth is None:
+                continue
+            ax.plot(s, [a - b for a, b in zip(log["xhat_" + st], truth)], lw=0.9, label=st)
+        ax.set_ylabel("error")
+        ax.set_title(name, fontsize=9)
+        ax.legend(fontsize=7, ncol=4, loc="upper right")
+        ax.grid(alpha=0.3)
+    axes[-1].set_xlabel("s [m]")
+    fig.suptitle("Figure 3: MHE estimation errors (estimate - truth)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "figure3_errors.png"), dpi=110)
+    print("plots: %s, %s" % (os.path.join(out, "figure2_trajectory.png"),
+                             os.path.join(out, "figure3_errors.png")))
+
+
+if __name__ == "__main__":
+    main()
