@@ -1,4 +1,4 @@
-// The paper's scenario in closed loop (scenarios/icy_obstacles.toml): the NMPC on the MHE's
+// The paper's scenario in closed loop (scenarios/icy_obstacles.toml; and a bend, below): the NMPC on the MHE's
 // estimate, the MHE's friction estimate as the NMPC's friction parameter, on the finely
 // integrated plant with sensor and actuator noise. Over 20 noise seeds, every run must
 //   - complete with every solver call solved (no QP failure, no integrator failure),
@@ -23,6 +23,7 @@ using namespace rtigen::sim;
 namespace {
 
 const std::string kScenario = std::string(RTIGEN_SOURCE_DIR) + "/scenarios/icy_obstacles.toml";
+const std::string kBend = std::string(RTIGEN_SOURCE_DIR) + "/scenarios/icy_bend.toml";
 
 struct VehicleRun {
   Scenario sc;
@@ -32,9 +33,9 @@ struct VehicleRun {
   Evaluation ev;
 };
 
-VehicleRun run(long long seed) {
+VehicleRun run(long long seed, const std::string& file = kScenario) {
   VehicleRun r;
-  r.sc = load_scenario(kScenario);
+  r.sc = load_scenario(file);
   r.st = check_scenario(r.sc, builtin_registry());
   r.opt = run_options(r.sc, seed);
   r.log = run_closed_loop(r.sc, r.st, r.opt);
@@ -77,6 +78,29 @@ TEST_P(PaperScenario, ClearsBothObstaclesKeepsSpeedAndTracksTheFrictionJump) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, PaperScenario, ::testing::Range(1, 21));
+
+// Beyond the paper (scenarios/icy_bend.toml): a bend on ice at 94 % of the friction
+// limit, the curvature as the solvers' parameter. Every call solved, the car stays in its
+// lane (|ey| <= 1 m through the bend) and within 1 m/s of 10 m/s, and the friction
+// estimate stays within 0.03 RMS of 0.3 (the bend excites the lateral tyre forces).
+class Bend : public ::testing::TestWithParam<int> {};
+
+TEST_P(Bend, KeepsItsLaneNearTheFrictionLimit) {
+  const VehicleRun r = run(GetParam(), kBend);
+  const auto& j = r.ev.summary;
+  ASSERT_FALSE(r.log.aborted) << r.log.abort_reason;
+  for (const char* who : {"controller", "estimator"}) {
+    EXPECT_EQ(j["status_counts"][who]["status"].value("solved", 0), r.log.samples) << who;
+    EXPECT_EQ(j["status_counts"][who]["prepare_status"].value("solved", 0), r.log.samples) << who;
+  }
+  EXPECT_FALSE(j["collision"].get<bool>());
+  EXPECT_GT(j["min_clearance_m"][0].get<double>(), 0.0);
+  ASSERT_EQ(j["estimation"].size(), 1u);
+  EXPECT_LT(j["estimation"][0]["segments"][0]["rms_error"].get<double>(), 0.03);
+  EXPECT_TRUE(r.ev.success) << j["failed_criteria"].dump();
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, Bend, ::testing::Range(1, 6));
 
 // The same seed gives the same run (the noise comes only from the seeded generator).
 TEST(PaperScenarioDeterminism, SameSeedSameTrajectory) {
