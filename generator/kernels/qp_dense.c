@@ -74,6 +74,24 @@ void rti_qp_cold_start(rti_qp_workspace *w)
     w->have_z = 0;
 }
 
+/* sum of a[i] b[i] over i in [lo, hi), four independent partial sums (the loop is a
+ * chain of dependent additions otherwise) */
+static rti_real rti_qp_dot(rti_int lo, rti_int hi, const rti_real *a, const rti_real *b)
+{
+    rti_int i;
+    rti_real s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+    for (i = lo; i + 3 < hi; i += 4) {
+        s0 += a[i] * b[i];
+        s1 += a[i + 1] * b[i + 1];
+        s2 += a[i + 2] * b[i + 2];
+        s3 += a[i + 3] * b[i + 3];
+    }
+    for (; i < hi; ++i) {
+        s0 += a[i] * b[i];
+    }
+    return (s0 + s1) + (s2 + s3);
+}
+
 /* v = L^-1 v in place (L column-major lower), from index lo on (v[0..lo) must be 0);
  * zero entries skip their column, so sparse right-hand sides cost little */
 static void rti_qp_lsolve(const rti_qp_workspace *w, rti_int lo, rti_real *v)
@@ -165,10 +183,7 @@ static rti_real rti_qp_project(const rti_qp_workspace *w, rti_int c, rti_int s,
     for (pass = 0; pass < 2; ++pass) {
         for (k = 0; k < q; ++k) {
             col = Q + k * n;
-            x = 0;
-            for (i = lo; i <= hi; ++i) {
-                x += col[i] * t[i];
-            }
+            x = rti_qp_dot(lo, hi + 1, col, t);
             if (x != 0) {
                 d[k] += x;
                 for (i = 0; i < n; ++i) {
@@ -183,9 +198,10 @@ static rti_real rti_qp_project(const rti_qp_workspace *w, rti_int c, rti_int s,
             tt += t[i] * t[i];
         }
         /* twice is enough (a first pass that changed nothing is exact) */
-        if (lo > 0 || hi < n - 1) {
+        if (lo > 0 || hi < n - 1 || tt > 0.5 * vv) {
             break;
         }
+        vv = tt;
     }
     return tt;
 }
@@ -324,16 +340,11 @@ static rti_real rti_qp_value(const rti_qp_workspace *w, rti_int c)
 
 static void rti_qp_row_values(rti_qp_workspace *w)
 {
-    rti_int n = w->n, i, j;
+    rti_int n = w->n, i;
     const rti_real *a;
-    rti_real t;
     for (i = 0; i < w->m; ++i) {
         a = w->A + i * n;
-        t = 0;
-        for (j = 0; j < n; ++j) {
-            t += a[j] * w->z[j];
-        }
-        w->av[i] = t;
+        w->av[i] = rti_qp_dot(0, n, a, w->z);
     }
 }
 
@@ -616,21 +627,23 @@ static rti_int rti_qp_cholesky(rti_int n, const rti_real *H, rti_real eps, rti_r
 static rti_int rti_qp_finite(rti_int k, const rti_real *v)
 {
     rti_int i;
-    rti_real a0 = 0, a1 = 0;
-    for (i = 0; i + 1 < k; i += 2) {
+    rti_real a0 = 0, a1 = 0, a2 = 0, a3 = 0;
+    for (i = 0; i + 3 < k; i += 4) {
         a0 += v[i] - v[i];
         a1 += v[i + 1] - v[i + 1];
+        a2 += v[i + 2] - v[i + 2];
+        a3 += v[i + 3] - v[i + 3];
     }
-    if (i < k) {
+    for (; i < k; ++i) {
         a0 += v[i] - v[i];
     }
-    return a0 + a1 == 0;
+    return (a0 + a1) + (a2 + a3) == 0;
 }
 
 rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A)
 {
-    rti_int n = w->n, m = w->m, i, j, k, q, c, s;
-    rti_real hmax, t0, t1, nrm2, dd;
+    rti_int n = w->n, m = w->m, i, k, q, c, s;
+    rti_real hmax, nrm2, dd;
     rti_real *L = w->L;
     const rti_real *a;
     const rti_qp_settings *st = &w->settings;
@@ -663,16 +676,7 @@ rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A)
     w->A = A;
     for (i = 0; i < m; ++i) {
         a = A + i * n;
-        t0 = 0;
-        t1 = 0;
-        for (j = 0; j + 1 < n; j += 2) {
-            t0 += a[j] * a[j];
-            t1 += a[j + 1] * a[j + 1];
-        }
-        if (j < n) {
-            t0 += a[j] * a[j];
-        }
-        w->anorm[i] = sqrt(t0 + t1);
+        w->anorm[i] = sqrt(rti_qp_dot(0, n, a, a));
     }
     /* rebuild Q1, R for the kept active set (drop members now dependent) */
     q = w->nact;

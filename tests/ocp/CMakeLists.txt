@@ -8,6 +8,9 @@ rtigen_add_generated(ocp_crane_gen MODEL "${models}/crane.rti"
   SOURCES crane_model.c crane_model_interface.c crane_nmpc.c crane_nmpc_interface.c
           crane_nmpc50.c crane_nmpc50_interface.c crane_limited.c crane_model.h crane_nmpc.h
           crane_nmpc50.h crane_limited.h)
+# The paper's vehicle NMPC (nx 15, nu 6 + 1 slack, N 20), for the benchmark.
+rtigen_add_generated(ocp_vehicle_gen MODEL "${models}/vehicle_nmpc.rti"
+  SOURCES vehicle_model.c vehicle_nmpc.c vehicle_model.h vehicle_nmpc.h)
 
 rtigen_add_gtest(test_rti_closed_loop LABEL integration SOURCES test_closed_loop.cpp
   LIBS ocp_pendulum_gen ocp_crane_gen)
@@ -16,13 +19,13 @@ rtigen_add_gtest(test_rti_robustness LABEL unit SOURCES test_robustness.cpp
 
 # Every generated solver file through the strict host compiler and the Cortex-M7 one,
 # and no heap / stdio symbol in the objects.
-foreach(gen ocp_pendulum_gen ocp_crane_gen)
+foreach(gen ocp_pendulum_gen ocp_crane_gen ocp_vehicle_gen)
   get_property(dir TARGET ${gen} PROPERTY RTIGEN_OUTPUT_DIR)
   add_test(NAME ${gen}_c89_and_cortex_m7
     COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/check_embedded.sh" "${dir}")
   set_tests_properties(${gen}_c89_and_cortex_m7 PROPERTIES LABELS unit)
 endforeach()
-add_custom_target(ocp_generated_all ALL DEPENDS ocp_pendulum_gen ocp_crane_gen)
+add_custom_target(ocp_generated_all ALL DEPENDS ocp_pendulum_gen ocp_crane_gen ocp_vehicle_gen)
 
 # Chain of masses for the benchmark: one generated unit per n_masses (models/chain.rti,
 # solvers chain_n10 .. chain_n80; every ocp block is generated, only the benchmarked
@@ -55,15 +58,18 @@ foreach(cfg "3;20" "5;20" "7;20" "10;20" "4;10" "4;20" "4;40" "4;80")
 endforeach()
 
 add_executable(bench_rti bench_rti.cpp)
-target_link_libraries(bench_rti PRIVATE ocp_pendulum_gen ocp_crane_gen nlohmann_json::nlohmann_json)
+target_link_libraries(bench_rti PRIVATE ocp_pendulum_gen ocp_crane_gen ocp_vehicle_gen
+  nlohmann_json::nlohmann_json)
 foreach(m 3 4 5 7 10)
   add_dependencies(bench_rti ocp_chain_m${m}_gen)
 endforeach()
 find_program(RTIGEN_ARM_GCC arm-none-eabi-gcc)
 get_property(pend_dir TARGET ocp_pendulum_gen PROPERTY RTIGEN_OUTPUT_DIR)
 get_property(crane_dir TARGET ocp_crane_gen PROPERTY RTIGEN_OUTPUT_DIR)
+get_property(vehicle_dir TARGET ocp_vehicle_gen PROPERTY RTIGEN_OUTPUT_DIR)
 set(bench_args --size pendulum_swingup=${pend_dir}/pendulum_swingup.c
     --size crane_nmpc=${crane_dir}/crane_nmpc.c --size crane_nmpc50=${crane_dir}/crane_nmpc50.c
+    --size vehicle_nmpc=${vehicle_dir}/vehicle_nmpc.c
     ${bench_chains})
 if(RTIGEN_ARM_GCC)
   list(APPEND bench_args --arm-gcc ${RTIGEN_ARM_GCC})

@@ -20,12 +20,24 @@
 #include "pendulum_model.h"
 #include "pendulum_swingup.h"
 #include "plant.hpp"
+#include "vehicle_model.h"
+#include "vehicle_nmpc.h"
 
 namespace {
 
 pendulum_swingup_solver pend;
 crane_nmpc_solver crane10;
 crane_nmpc50_solver crane50;
+vehicle_nmpc_solver vehicle;
+
+// The paper's vehicle NMPC (models/vehicle_nmpc.rti, spatial: 1 m per interval) on a
+// straight road at 10 m/s, mu = 0.3, starting 1 m left of the centreline with the drive
+// torque that holds the speed; the plant is the generated model (RK4, 1 cm steps).
+const double vehicle_p[2] = {0.0, 0.3};
+std::vector<double> vehicle_x0() {
+  const double om = 10 / 0.344;
+  return {1.0, 0, 10, 0, 0, 0, 0, 0, 0, om, om, om, om, 0, 0};
+}
 
 // text bytes of FILE compiled for a Cortex-M7 (-O2), -1 if the compiler is missing
 long cortex_m7_text(const std::string& gcc, const std::string& file) {
@@ -89,6 +101,25 @@ int main(int argc, char** argv) {
       [] { crane_nmpc50_prepare(&crane50); },
       [](std::vector<double>& x, std::vector<double>& u) { crane_nmpc50_feedback(&crane50, x.data(), u.data()); },
       [] { crane_nmpc50_shift(&crane50); }, crane_plant(0.05), &crane50.qp_iterations));
+
+  out.push_back(bench::run(
+      "vehicle_nmpc", VEHICLE_NMPC_N, VEHICLE_NX, VEHICLE_NMPC_NZ, VEHICLE_NMPC_NC, sizeof vehicle, vehicle_x0(),
+      VEHICLE_NU, 400,
+      [](std::vector<double>& x) {
+        const double u[VEHICLE_NU] = {0, 12.64, 0, 0, 0, 0};
+        vehicle_nmpc_init(&vehicle);
+        vehicle_nmpc_set_params(&vehicle, -1, vehicle_p);
+        vehicle_nmpc_set_state_guess(&vehicle, -1, x.data());
+        vehicle_nmpc_set_control_guess(&vehicle, -1, u);
+      },
+      [] { vehicle_nmpc_prepare(&vehicle); },
+      [](std::vector<double>& x, std::vector<double>& u) { vehicle_nmpc_feedback(&vehicle, x.data(), u.data()); },
+      [] { vehicle_nmpc_shift(&vehicle); },
+      [](std::vector<double>& x, const std::vector<double>& u) {
+        rk4_plant([](const double* a, const double* b, double* f) { vehicle_f(a, b, vehicle_p, f); }, x, u,
+                  20.0 / VEHICLE_NMPC_N, 100);
+      },
+      &vehicle.qp_iterations));
 
   for (size_t c = 0; c < chains.size(); ++c) {
     std::string tmp = "bench_chain_row_" + std::to_string(c) + ".json";

@@ -81,14 +81,11 @@ static void rti_condense_dynamics(rti_solver *s)
     const rti_real *Ak = s->A + k * RTI_NX * RTI_NX;
     rti_real *dk1 = s->d + (k + 1) * RTI_NX;
     for (j = 0; j < k; ++j) {
-      rti_real *G1 = RTI_GAM(s, k + 1, j);
-      rti_zero(RTI_NX * RTI_NU, G1);
-      rti_gemm_nn(RTI_NX, RTI_NU, RTI_NX, Ak, RTI_GAM(s, k, j), 0, G1);
+      rti_gemm_nn_dense(RTI_NX, RTI_NU, RTI_NX, Ak, RTI_GAM(s, k, j), 0, RTI_GAM(s, k + 1, j));
     }
     rti_copy(RTI_NX * RTI_NU, s->B + k * RTI_NX * RTI_NU, RTI_GAM(s, k + 1, k));
-    rti_zero(RTI_NX * RTI_NX, s->M + (k + 1) * RTI_NX * RTI_NX);
-    rti_gemm_nn(RTI_NX, RTI_NX, RTI_NX, Ak, s->M + k * RTI_NX * RTI_NX, 0,
-                s->M + (k + 1) * RTI_NX * RTI_NX);
+    rti_gemm_nn_dense(RTI_NX, RTI_NX, RTI_NX, Ak, s->M + k * RTI_NX * RTI_NX, 0,
+                      s->M + (k + 1) * RTI_NX * RTI_NX);
     /* d_{k+1} = A_k d_k + (xend_k - x_{k+1}) */
     for (i = 0; i < RTI_NX; ++i)
       dk1[i] = s->xend[k * RTI_NX + i] - s->x[(k + 1) * RTI_NX + i];
@@ -128,12 +125,12 @@ static void rti_condense_hessian(rti_solver *s)
     rti_gemm_tn(RTI_NU, RTI_NX, RTI_NX, Bk, P, 0, BP);
     for (j = 0; j < RTI_NX; ++j)
       for (i = 0; i < RTI_NU; ++i) Ek[i + RTI_NU * j] = Sk[j + RTI_NX * i];
-    rti_gemm_nn(RTI_NU, RTI_NX, RTI_NX, BP, Ak, 1, Ek);
+    rti_gemm_nn_dense(RTI_NU, RTI_NX, RTI_NX, BP, Ak, 1, Ek);
     rti_copy(RTI_NU * RTI_NU, s->R + k * RTI_NU * RTI_NU, blk);
-    rti_gemm_nn(RTI_NU, RTI_NU, RTI_NX, BP, Bk, 1, blk);
+    rti_gemm_nn_dense(RTI_NU, RTI_NU, RTI_NX, BP, Bk, 1, blk);
     rti_put_block(s, k, k, blk);
     /* P_k = Q_k + A_k' (P_{k+1} A_k) */
-    rti_gemm_nn(RTI_NX, RTI_NX, RTI_NX, P, Ak, 0, PA);
+    rti_gemm_nn_dense(RTI_NX, RTI_NX, RTI_NX, P, Ak, 0, PA);
     rti_copy(RTI_NX * RTI_NX, s->Q + k * RTI_NX * RTI_NX, Pk);
     rti_gemm_tn(RTI_NX, RTI_NX, RTI_NX, Ak, PA, 1, Pk);
     t = P;
@@ -143,7 +140,8 @@ static void rti_condense_hessian(rti_solver *s)
   if (P != s->Lam) rti_copy(RTI_NX * RTI_NX, P, s->Lam);
   for (j = 0; j < RTI_N; ++j) {
     for (k = j + 1; k < RTI_N; ++k) {
-      rti_gemm_nn(RTI_NU, RTI_NU, RTI_NX, s->E + k * RTI_NU * RTI_NX, RTI_GAM(s, k, j), 0, blk);
+      rti_gemm_nn_dense(RTI_NU, RTI_NU, RTI_NX, s->E + k * RTI_NU * RTI_NX, RTI_GAM(s, k, j), 0,
+                        blk);
       rti_put_block(s, k, j, blk);
     }
     /* slacks: diagonal L2 weight */
@@ -183,7 +181,7 @@ static void rti_condense_gradient(rti_solver *s)
         gk[c] += rti_soft_l2[i] * s->u[k * RTI_NV + c] + rti_soft_l1[i];
       }
     /* G_k = E_k M_k (NU x NX), stored in rows k*NV.. of G (NZ x NX) */
-    rti_gemm_nn(RTI_NU, RTI_NX, RTI_NX, s->E + k * RTI_NU * RTI_NX, Mk, 0, Gk);
+    rti_gemm_nn_dense(RTI_NU, RTI_NX, RTI_NX, s->E + k * RTI_NU * RTI_NX, Mk, 0, Gk);
     for (i = 0; i < RTI_NX; ++i) {
       rti_int r2;
       for (r2 = 0; r2 < RTI_NV; ++r2)
@@ -198,39 +196,50 @@ static void rti_condense_gradient(rti_solver *s)
 }
 
 /* One constraint row of stage k: coefficients Dx Gam(k, j) for j < k, the stage's own
- * Du and slack, offset Dx d_k + h, x0 part Dx M_k. */
+ * Du and slack, offset Dx d_k + h, x0 part Dx M_k. A soft constraint's second row
+ * (twin >= 0: slack sign -1, bounds -inf .. hi2) is a copy with the slack negated. */
 static void rti_condense_row(rti_solver *s, rti_int row, rti_int k, const rti_real *Dx,
-                             rti_int ldD, const rti_real *Du, rti_int slack_col,
-                             rti_real slack_sign, rti_real h, rti_real lo, rti_real hi)
+                             rti_int ldD, const rti_real *Du, rti_int slack_col, rti_int twin,
+                             rti_real h, rti_real lo, rti_real hi, rti_real hi2)
 {
   rti_int j, c, i;
-  rti_real *a = s->Ac + row * RTI_NZ, off = h;
-  for (c = 0; c < RTI_NZ; ++c) a[c] = 0;
+  rti_real *a = s->Ac + row * RTI_NZ, off = h, dx[RTI_NX], sl = 0;
+  for (i = 0; i < RTI_NX; ++i) dx[i] = Dx[ldD * i];
   for (j = 0; j < k; ++j) {
     const rti_real *G = RTI_GAM(s, k, j);
+    rti_real *aj = a + j * RTI_NV;
     for (c = 0; c < RTI_NU; ++c) {
       rti_real acc = 0;
-      for (i = 0; i < RTI_NX; ++i) acc += Dx[ldD * i] * G[i + RTI_NX * c];
-      a[j * RTI_NV + c] = acc;
+      for (i = 0; i < RTI_NX; ++i) acc += dx[i] * G[i + RTI_NX * c];
+      aj[c] = acc;
     }
+    for (c = RTI_NU; c < RTI_NV; ++c) aj[c] = 0;
   }
+  for (c = (k < RTI_N ? k : RTI_N) * RTI_NV; c < RTI_NZ; ++c) a[c] = 0;
   if (k < RTI_N) {
     if (Du)
       for (c = 0; c < RTI_NU; ++c) a[k * RTI_NV + c] = Du[ldD * c];
     if (slack_col >= 0) {
-      a[k * RTI_NV + RTI_NU + slack_col] = slack_sign;
-      off += slack_sign * s->u[k * RTI_NV + RTI_NU + slack_col];
+      a[k * RTI_NV + RTI_NU + slack_col] = 1;
+      sl = s->u[k * RTI_NV + RTI_NU + slack_col];
     }
   }
   for (i = 0; i < RTI_NX; ++i) {
     rti_real acc = 0;
     rti_int l;
-    off += Dx[ldD * i] * s->d[k * RTI_NX + i];
-    for (l = 0; l < RTI_NX; ++l) acc += Dx[ldD * l] * s->M[k * RTI_NX * RTI_NX + l + RTI_NX * i];
+    off += dx[i] * s->d[k * RTI_NX + i];
+    for (l = 0; l < RTI_NX; ++l) acc += dx[l] * s->M[k * RTI_NX * RTI_NX + l + RTI_NX * i];
     s->AX0[row * RTI_NX + i] = acc;
   }
-  s->lbA0[row] = lo <= -RTI_INF ? -RTI_INF : lo - off;
-  s->ubA0[row] = hi >= RTI_INF ? RTI_INF : hi - off;
+  s->lbA0[row] = lo <= -RTI_INF ? -RTI_INF : lo - (off + sl);
+  s->ubA0[row] = hi >= RTI_INF ? RTI_INF : hi - (off + sl);
+  if (twin >= 0) {
+    rti_copy(RTI_NZ, a, s->Ac + twin * RTI_NZ);
+    rti_copy(RTI_NX, s->AX0 + row * RTI_NX, s->AX0 + twin * RTI_NX);
+    s->Ac[twin * RTI_NZ + k * RTI_NV + RTI_NU + slack_col] = -1;
+    s->lbA0[twin] = -RTI_INF;
+    s->ubA0[twin] = hi2 >= RTI_INF ? RTI_INF : hi2 - (off - sl);
+  }
 }
 
 static void rti_condense_constraints(rti_solver *s)
@@ -244,21 +253,21 @@ static void rti_condense_constraints(rti_solver *s)
       rti_real lo = s->lbh[k * RTI_NHP + i], hi = s->ubh[k * RTI_NHP + i];
       if (rti_soft_slack[i] >= 0) {
         rti_real b = rti_backoff[i];
-        rti_condense_row(s, row++, k, Dx, RTI_NHP, Du, rti_soft_slack[i], 1, h,
-                         lo <= -RTI_INF ? -RTI_INF : lo + b, RTI_INF);
-        rti_condense_row(s, row++, k, Dx, RTI_NHP, Du, rti_soft_slack[i], -1, h, -RTI_INF,
+        rti_condense_row(s, row, k, Dx, RTI_NHP, Du, rti_soft_slack[i], row + 1, h,
+                         lo <= -RTI_INF ? -RTI_INF : lo + b, RTI_INF,
                          hi >= RTI_INF ? RTI_INF : hi - b);
+        row += 2;
       } else if (k == 0 && !rti_h_uses_u[i] && !RTI_FREE_X0) {
         /* a hard constraint on the fixed initial state (NMPC): nothing to decide */
-        rti_condense_row(s, row++, k, Dx, RTI_NHP, Du, -1, 0, h, -RTI_INF, RTI_INF);
+        rti_condense_row(s, row++, k, Dx, RTI_NHP, Du, -1, -1, h, -RTI_INF, RTI_INF, 0);
       } else {
-        rti_condense_row(s, row++, k, Dx, RTI_NHP, Du, -1, 0, h, lo, hi);
+        rti_condense_row(s, row++, k, Dx, RTI_NHP, Du, -1, -1, h, lo, hi, 0);
       }
     }
   }
   for (i = 0; i < RTI_NHN; ++i)
-    rti_condense_row(s, row++, RTI_N, s->DxN + i, RTI_NHNP, 0, -1, 0, s->hN[i], s->lbhN[i],
-                     s->ubhN[i]);
+    rti_condense_row(s, row++, RTI_N, s->DxN + i, RTI_NHNP, 0, -1, -1, s->hN[i], s->lbhN[i],
+                     s->ubhN[i], 0);
   (void)row;
 }
 

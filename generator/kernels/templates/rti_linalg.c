@@ -26,7 +26,8 @@ static void rti_gemv_t(rti_int m, rti_int n, rti_real alpha, const rti_real *A,
   }
 }
 
-/* C = beta C + A B, column-major, A m x k, B k x n; C is not read when beta == 0. */
+/* C = beta C + A B, column-major, A m x k, B k x n; C is not read when beta == 0.
+ * Zero entries of B skip their column of A (sparse Jacobians such as the residuals'). */
 static void rti_gemm_nn(rti_int m, rti_int n, rti_int k, const rti_real *A, const rti_real *B,
                         rti_real beta, rti_real *C)
 {
@@ -37,6 +38,27 @@ static void rti_gemm_nn(rti_int m, rti_int n, rti_int k, const rti_real *A, cons
       rti_real b = B[l + k * j];
       if (b == 0) continue;
       for (i = 0; i < m; ++i) C[i + m * j] += A[i + m * l] * b;
+    }
+  }
+}
+
+/* The same for dense B (the condensing's sensitivity blocks): no test per entry, and
+ * the sizes are constants at every call site, so the loops unroll and vectorise. */
+static void rti_gemm_nn_dense(rti_int m, rti_int n, rti_int k, const rti_real *A,
+                              const rti_real *B, rti_real beta, rti_real *C)
+{
+  rti_int i, j, l;
+  for (j = 0; j < n; ++j) {
+    rti_real *c = C + m * j;
+    const rti_real *b = B + k * j;
+    if (beta == 0)
+      for (i = 0; i < m; ++i) c[i] = A[i] * b[0];
+    else
+      for (i = 0; i < m; ++i) c[i] = beta * c[i] + A[i] * b[0];
+    for (l = 1; l < k; ++l) {
+      const rti_real *a = A + m * l;
+      rti_real bl = b[l];
+      for (i = 0; i < m; ++i) c[i] += a[i] * bl;
     }
   }
 }
