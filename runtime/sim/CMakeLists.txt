@@ -22,7 +22,7 @@ target_compile_options(rtigen_sim PRIVATE -Wall -Wextra)
 # the solvers of its ocp / mhe blocks. Adding a solver: its name in RTIGEN_SIM_SOLVERS_<model>
 # (the generator writes <name>.c, <name>_interface.c, <name>.h; registry.cpp maps the name
 # to <name>_interface()).
-set(RTIGEN_SIM_MODELS pendulum crane vehicle vehicle_mhe)
+set(RTIGEN_SIM_MODELS pendulum crane vehicle vehicle_mhe cart cart_estimation)
 set(RTIGEN_SIM_SOLVERS_pendulum pendulum_swingup)
 set(RTIGEN_SIM_SOLVERS_crane crane_nmpc)  # crane_nmpc50 (benchmarks): see README
 # The paper's vehicle (issue 6): the model file differs from the model's name.
@@ -30,8 +30,14 @@ set(RTIGEN_SIM_FILE_vehicle vehicle_nmpc)          # models/vehicle_nmpc.rti: mo
 set(RTIGEN_SIM_SOLVERS_vehicle vehicle_nmpc)
 set(RTIGEN_SIM_FILE_vehicle_mhe vehicle_estimator) # models/vehicle_estimator.rti: vehicle_mhe
 set(RTIGEN_SIM_SOLVERS_vehicle_mhe vehicle_est)
+# The small NMPC + MHE example (issue 5): a cart whose friction jumps.
+set(RTIGEN_SIM_FILE_cart cart_friction)
+set(RTIGEN_SIM_SOLVERS_cart cart_speed)
+set(RTIGEN_SIM_FILE_cart_estimation cart_friction)
+set(RTIGEN_SIM_SOLVERS_cart_estimation cart_mhe)
 # Output functions the simulator may use as measurements ([measurement] outputs).
 set(RTIGEN_SIM_OUTPUTS_vehicle_mhe imu position fz wheels steer inputs friction)
+set(RTIGEN_SIM_OUTPUTS_cart_estimation pos)
 
 add_library(rtigen_sim_registry STATIC registry.cpp)
 target_include_directories(rtigen_sim_registry PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")

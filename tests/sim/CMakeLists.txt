@@ -21,7 +21,7 @@ target_compile_definitions(test_sim_cli PRIVATE RTIGEN_SIM_EXE="$<TARGET_FILE:rt
 add_dependencies(test_sim_cli rtigen-sim)
 
 # Closed-loop scenarios with the generated solvers (linked into rtigen-sim).
-foreach(scenario pendulum_swingup crane)
+foreach(scenario pendulum_swingup crane cart_friction)
   add_test(NAME scenario.${scenario}
     COMMAND rtigen-sim "${PROJECT_SOURCE_DIR}/scenarios/${scenario}.toml"
             --out "${PROJECT_BINARY_DIR}/scenario-runs/${scenario}")
