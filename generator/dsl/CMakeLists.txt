@@ -7,6 +7,7 @@ target_sources(rtigen_core PRIVATE
   frontend.cpp
   lexer.cpp
   ocp_elaborate.cpp
+  mhe_elaborate.cpp
   parser.cpp
   source.cpp
   ../model/model.cpp)
