@@ -45,6 +45,17 @@ rti_int rti_qp_init(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
     w->act = ibuf;
     w->side = ibuf + n;
     w->cstate = ibuf + 2 * n;
+    w->perm = w->cstate + n + m;
+    w->pinv = w->perm + n;
+    w->qlo = w->pinv + n;
+    w->qhi = w->qlo + n;
+    w->iscr = w->qhi + n;
+    for (i = 0; i < n; ++i) {
+        w->perm[i] = i;
+        w->pinv[i] = i;
+    }
+    w->ncpl = n;
+    w->nfree = n;
     for (i = 0; i < n + m; ++i) {
         w->cstate[i] = 0;
         w->lam[i] = 0;
@@ -92,14 +103,15 @@ static rti_real rti_qp_dot(rti_int lo, rti_int hi, const rti_real *a, const rti_
     return (s0 + s1) + (s2 + s3);
 }
 
-/* v = L^-1 v in place (L column-major lower), from index lo on (v[0..lo) must be 0);
- * zero entries skip their column, so sparse right-hand sides cost little */
+/* v = L^-1 v in place (L column-major lower, internal order), from index lo on
+ * (v[0..lo) must be 0); zero entries skip their column, so sparse right-hand sides
+ * cost little; the decoupled variables (from ncpl on) only scale */
 static void rti_qp_lsolve(const rti_qp_workspace *w, rti_int lo, rti_real *v)
 {
-    rti_int n = w->n, i, j;
+    rti_int n = w->n, nc = w->ncpl, i, j;
     const rti_real *L = w->L, *col;
     rti_real t;
-    for (j = lo; j < n; ++j) {
+    for (j = lo; j < nc; ++j) {
         t = v[j];
         if (t == 0) {
             continue;
@@ -107,27 +119,33 @@ static void rti_qp_lsolve(const rti_qp_workspace *w, rti_int lo, rti_real *v)
         col = L + j * n;
         t *= w->dinv[j];
         v[j] = t;
-        for (i = j + 1; i < n; ++i) {
+        for (i = j + 1; i < nc; ++i) {
             v[i] -= col[i] * t;
         }
+    }
+    for (j = lo > nc ? lo : nc; j < n; ++j) {
+        v[j] *= w->dinv[j];
     }
 }
 
 /* v = L^-T v in place */
 static void rti_qp_ltsolve(const rti_qp_workspace *w, rti_real *v)
 {
-    rti_int n = w->n, i, k;
+    rti_int n = w->n, nc = w->ncpl, i, k;
     const rti_real *L = w->L, *col;
     rti_real t0, t1;
-    for (i = n - 1; i >= 0; --i) {
+    for (i = nc; i < n; ++i) {
+        v[i] *= w->dinv[i];
+    }
+    for (i = nc - 1; i >= 0; --i) {
         col = L + i * n;
         t0 = v[i];
         t1 = 0;
-        for (k = i + 1; k + 1 < n; k += 2) {
+        for (k = i + 1; k + 1 < nc; k += 2) {
             t0 -= col[k] * v[k];
             t1 -= col[k + 1] * v[k + 1];
         }
-        if (k < n) {
+        if (k < nc) {
             t0 -= col[k] * v[k];
         }
         v[i] = (t0 + t1) * w->dinv[i];
@@ -137,26 +155,29 @@ static void rti_qp_ltsolve(const rti_qp_workspace *w, rti_real *v)
 /* Projection of the normal of constraint c on side s: v = L^-1 n_c (|v|^2 in *dd),
  * d[0..q) = Q1' v and t = v - Q1 d (Gram-Schmidt, repeated once when it cancels);
  * returns |t|^2. In the basis J = L^-T Q these are d = J' n_c, |J2' n_c|^2, and
- * J2 J2' n_c = L^-T t. */
-static rti_real rti_qp_project(const rti_qp_workspace *w, rti_int c, rti_int s,
+ * J2 J2' n_c = L^-T t. Vectors in the internal order; t vanishes outside
+ * [w->tlo, w->thi], and column k of Q1 outside [qlo[k], qhi[k]]. */
+static rti_real rti_qp_project(rti_qp_workspace *w, rti_int c, rti_int s,
                                rti_real *v, rti_real *d, rti_real *t, rti_real *dd)
 {
-    rti_int n = w->n, q = w->nact, i, k, lo, hi, pass;
+    rti_int n = w->n, q = w->nact, i, k, lo, hi, pass, changed, a0, a1;
     const rti_real *Q = w->Q, *col, *a;
+    const rti_int *pinv = w->pinv;
     rti_real x, vv, tt;
     for (i = 0; i < n; ++i) {
         v[i] = 0;
     }
     if (c < n) {
-        v[c] = s;
-        lo = c;
+        lo = pinv[c];
+        v[lo] = s;
     } else {
         a = w->A + (c - n) * n;
         lo = n;
         for (i = 0; i < n; ++i) {
-            v[i] = s * a[i];
-            if (lo == n && a[i] != 0) {
-                lo = i;
+            if (a[i] != 0) {
+                k = pinv[i];
+                v[k] = s * a[i];
+                lo = k < lo ? k : lo;
             }
         }
     }
@@ -180,29 +201,45 @@ static rti_real rti_qp_project(const rti_qp_workspace *w, rti_int c, rti_int s,
     for (k = 0; k < q; ++k) {
         d[k] = 0;
     }
+    tt = vv;
     for (pass = 0; pass < 2; ++pass) {
+        changed = 0;
         for (k = 0; k < q; ++k) {
+            a0 = w->qlo[k] > lo ? w->qlo[k] : lo;
+            a1 = w->qhi[k] < hi ? w->qhi[k] : hi;
+            if (a0 > a1) {
+                continue;
+            }
             col = Q + k * n;
-            x = rti_qp_dot(lo, hi + 1, col, t);
+            x = rti_qp_dot(a0, a1 + 1, col, t);
             if (x != 0) {
                 d[k] += x;
-                for (i = 0; i < n; ++i) {
+                a0 = w->qlo[k];
+                a1 = w->qhi[k];
+                for (i = a0; i <= a1; ++i) {
                     t[i] -= col[i] * x;
                 }
-                lo = 0;
-                hi = n - 1;
+                lo = a0 < lo ? a0 : lo;
+                hi = a1 > hi ? a1 : hi;
+                changed = 1;
             }
+        }
+        if (!changed) {
+            break;
         }
         tt = 0;
         for (i = lo; i <= hi; ++i) {
             tt += t[i] * t[i];
         }
-        /* twice is enough (a first pass that changed nothing is exact) */
-        if (lo > 0 || hi < n - 1 || tt > 0.5 * vv) {
+        /* twice is enough (a first pass that changed nothing is exact), and a pass that
+         * kept more than half of |t|^2 did not cancel (Daniel-Gragg-Kaufman-Stewart) */
+        if (tt > 0.5 * vv) {
             break;
         }
         vv = tt;
     }
+    w->tlo = lo;
+    w->thi = hi;
     return tt;
 }
 
@@ -221,6 +258,8 @@ static void rti_qp_add_factor(rti_qp_workspace *w, rti_int c, rti_int s, rti_rea
         R[k + q * n] = d[k];
     }
     R[q + q * n] = h;
+    w->qlo[q] = w->tlo;
+    w->qhi[q] = w->thi;
     w->act[q] = c;
     w->side[q] = s;
     w->u[q] = mu;
@@ -248,7 +287,7 @@ static rti_real rti_qp_hypot(rti_real a, rti_real b)
  * columns of Q1 alike (the last one leaves the basis) */
 static void rti_qp_drop_factor(rti_qp_workspace *w, rti_int k)
 {
-    rti_int n = w->n, q = w->nact, i, j, l;
+    rti_int n = w->n, q = w->nact, i, j, l, lo, hi;
     rti_real *J = w->Q, *R = w->R;
     rti_real cc, ss, h, xny, t1, t2;
     w->cstate[w->act[k]] = 0;
@@ -289,7 +328,11 @@ static void rti_qp_drop_factor(rti_qp_workspace *w, rti_int k)
             R[j + l * n] = t1 * cc + t2 * ss;
             R[j + 1 + l * n] = xny * (t1 + R[j + l * n]) - t2;
         }
-        for (l = 0; l < n; ++l) {
+        lo = w->qlo[j] < w->qlo[j + 1] ? w->qlo[j] : w->qlo[j + 1];
+        hi = w->qhi[j] > w->qhi[j + 1] ? w->qhi[j] : w->qhi[j + 1];
+        w->qlo[j] = w->qlo[j + 1] = lo;
+        w->qhi[j] = w->qhi[j + 1] = hi;
+        for (l = lo; l <= hi; ++l) {
             t1 = J[l + j * n];
             t2 = J[l + (j + 1) * n];
             J[l + j * n] = t1 * cc + t2 * ss;
@@ -355,11 +398,11 @@ static void rti_qp_active_point(rti_qp_workspace *w, const rti_real *g, const rt
                                 const rti_real *ub, const rti_real *lbA,
                                 const rti_real *ubA)
 {
-    rti_int n = w->n, q = w->nact, i, k, pass;
+    rti_int n = w->n, q = w->nact, i, k, pass, a0, a1;
     const rti_real *Q = w->Q, *R = w->R, *col;
-    rti_real *v = w->y, *yb = w->tmp, *z = w->z, t, lo, hi;
+    rti_real *v = w->y, *yb = w->tmp, *z = w->zdir, t, lo, hi;
     for (i = 0; i < n; ++i) {
-        v[i] = g[i];
+        v[w->pinv[i]] = g[i];
     }
     rti_qp_lsolve(w, 0, v);
     for (i = 0; i < q; ++i) {
@@ -380,13 +423,15 @@ static void rti_qp_active_point(rti_qp_workspace *w, const rti_real *g, const rt
     for (pass = 0; pass < 2; ++pass) {
         for (k = 0; k < q; ++k) {
             col = Q + k * n;
+            a0 = w->qlo[k];
+            a1 = w->qhi[k];
             t = 0;
-            for (i = 0; i < n; ++i) {
+            for (i = a0; i <= a1; ++i) {
                 t -= col[i] * z[i];
             }
             w->d[k] += t;
             if (t != 0) {
-                for (i = 0; i < n; ++i) {
+                for (i = a0; i <= a1; ++i) {
                     z[i] += col[i] * t;
                 }
             }
@@ -397,12 +442,15 @@ static void rti_qp_active_point(rti_qp_workspace *w, const rti_real *g, const rt
         col = Q + k * n;
         t = yb[k];
         if (t != 0) {
-            for (i = 0; i < n; ++i) {
+            for (i = w->qlo[k]; i <= w->qhi[k]; ++i) {
                 z[i] += col[i] * t;
             }
         }
     }
     rti_qp_ltsolve(w, z);
+    for (i = 0; i < n; ++i) {
+        w->z[i] = z[w->pinv[i]];
+    }
     rti_qp_rsolve(w, w->d, w->u);
 }
 
@@ -554,7 +602,7 @@ static rti_int rti_qp_inner(rti_qp_workspace *w, const rti_real *g, const rti_re
                 }
                 rti_qp_ltsolve(w, zdir);
                 for (i = 0; i < n; ++i) {
-                    w->z[i] += t * zdir[i];
+                    w->z[i] += t * zdir[w->pinv[i]];
                 }
             }
             for (k = 0; k < q; ++k) {
@@ -580,23 +628,35 @@ static rti_int rti_qp_inner(rti_qp_workspace *w, const rti_real *g, const rti_re
     }
 }
 
-/* Cholesky H + eps I = L L' (L column-major lower, from the lower triangle of H, its
- * inverse diagonal in dinv), right-looking so the inner loops run down contiguous
- * columns, and zero multipliers skip their update (decoupled variables such as slacks
- * cost nothing); 0 on success, 1 if a pivot is below thr (singular or indefinite) */
-static rti_int rti_qp_cholesky(rti_int n, const rti_real *H, rti_real eps, rti_real thr,
-                               rti_real *L, rti_real *dinv)
+/* Cholesky P (H + eps I) P' = L L' in the internal order (position p holds variable
+ * perm[p]; L column-major lower, from the lower triangle of H, its inverse diagonal
+ * in dinv), right-looking so the inner loops run down contiguous columns, and zero
+ * multipliers skip their update. The decoupled variables (no off-diagonal entry in
+ * H) come last, from position ncpl on: their part of L is diagonal, and the coupled
+ * columns are factored over rows 0..ncpl-1 only. 0 on success, 1 if a pivot is below
+ * thr (singular or indefinite). */
+static rti_int rti_qp_cholesky(rti_qp_workspace *w, const rti_real *H, rti_real eps,
+                               rti_real thr)
 {
-    rti_int i, j, k;
-    rti_real s, *cj, *ck, lkj;
+    rti_int n = w->n, nc = w->ncpl, i, j, k, pi, pj;
+    const rti_int *perm = w->perm;
+    rti_real s, *cj, *c1, *ck, lkj, l1, *L = w->L, *dinv = w->dinv;
     for (j = 0; j < n; ++j) {
         cj = L + j * n;
-        for (i = j; i < n; ++i) {
-            cj[i] = H[i * n + j];
+        pj = perm[j];
+        for (i = j; i < nc; ++i) {
+            pi = perm[i];
+            cj[i] = pi >= pj ? H[pi * n + pj] : H[pj * n + pi];
+        }
+        if (j >= nc) {
+            cj[j] = H[pj * n + pj];
         }
         cj[j] += eps;
     }
-    for (j = 0; j < n; ++j) {
+    /* coupled columns two at a time: column j + 1 takes column j's update, then every
+     * later column both (ck - cj a) - c1 b, the same roundings as one at a time with
+     * half the passes over ck */
+    for (j = 0; j < nc; j += 2) {
         cj = L + j * n;
         s = cj[j];
         if (!(s > thr)) {
@@ -606,21 +666,87 @@ static rti_int rti_qp_cholesky(rti_int n, const rti_real *H, rti_real eps, rti_r
         cj[j] = s;
         s = 1 / s;
         dinv[j] = s;
-        for (i = j + 1; i < n; ++i) {
+        for (i = j + 1; i < nc; ++i) {
             cj[i] *= s;
         }
-        for (k = j + 1; k < n; ++k) {
+        if (j + 1 == nc) {
+            break;
+        }
+        c1 = cj + n;
+        lkj = cj[j + 1];
+        for (i = j + 1; i < nc; ++i) {
+            c1[i] -= cj[i] * lkj;
+        }
+        s = c1[j + 1];
+        if (!(s > thr)) {
+            return 1;
+        }
+        s = sqrt(s);
+        c1[j + 1] = s;
+        s = 1 / s;
+        dinv[j + 1] = s;
+        for (i = j + 2; i < nc; ++i) {
+            c1[i] *= s;
+        }
+        for (k = j + 2; k < nc; ++k) {
             lkj = cj[k];
-            if (lkj == 0) {
+            l1 = c1[k];
+            ck = L + k * n;
+            if (lkj == 0 && l1 == 0) {
                 continue;
             }
-            ck = L + k * n;
-            for (i = k; i < n; ++i) {
-                ck[i] -= cj[i] * lkj;
+            for (i = k; i < nc; ++i) {
+                ck[i] = ck[i] - cj[i] * lkj - c1[i] * l1;
             }
         }
     }
+    for (j = nc; j < n; ++j) {
+        s = L[j + j * n];
+        if (!(s > thr)) {
+            return 1;
+        }
+        s = sqrt(s);
+        L[j + j * n] = s;
+        dinv[j] = 1 / s;
+    }
     return 0;
+}
+
+/* The internal order: coupled variables without an active bound, coupled ones with
+ * an active bound (so L^-1 e_i, nonzero from position pinv[i] to ncpl - 1 only, is
+ * short for them), decoupled ones (H's row holds only the diagonal). */
+static void rti_qp_order(rti_qp_workspace *w, const rti_real *H)
+{
+    rti_int n = w->n, i, j, p, cls, nz, f, *cpl = w->iscr;
+    const rti_real *h;
+    for (i = 0; i < n; ++i) {
+        cpl[i] = 0;
+    }
+    for (i = 1; i < n; ++i) {
+        h = H + i * n;
+        nz = 0;
+        for (j = 0; j < i; ++j) {
+            f = h[j] != 0;
+            nz |= f;
+            cpl[j] |= f;
+        }
+        cpl[i] |= nz;
+    }
+    p = 0;
+    for (cls = 0; cls < 3; ++cls) {
+        for (i = 0; i < n; ++i) {
+            if ((cls == 2) == !cpl[i] && (cls == 2 || (cls == 1) == (w->cstate[i] == 1))) {
+                w->perm[p] = i;
+                w->pinv[i] = p;
+                ++p;
+            }
+        }
+        if (cls == 0) {
+            w->nfree = p;
+        } else if (cls == 1) {
+            w->ncpl = p;
+        }
+    }
 }
 
 /* 1 if all k values are finite (a sum of v - v: NaN on any Inf or NaN) */
@@ -642,9 +768,9 @@ static rti_int rti_qp_finite(rti_int k, const rti_real *v)
 
 rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A)
 {
-    rti_int n = w->n, m = w->m, i, k, q, c, s;
+    rti_int n = w->n, m = w->m, i, k, q, c, s, nb, *bside = w->iscr, *oc = w->iscr + n;
+    rti_int *os = w->iscr + 2 * n;
     rti_real hmax, nrm2, dd;
-    rti_real *L = w->L;
     const rti_real *a;
     const rti_qp_settings *st = &w->settings;
     if (!rti_qp_finite(n * n, H) || (m > 0 && !rti_qp_finite(m * n, A))) {
@@ -656,15 +782,15 @@ rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A)
         hmax = rti_fmax(hmax, rti_fabs(H[i * n + i]));
     }
     w->eps = st->prox == 1 ? st->eps_prox * rti_fmax(1, hmax) : 0;
-    if (rti_qp_cholesky(n, H, w->eps, st->tol_singular * rti_fmax(hmax, 1e-300), L,
-                        w->dinv)) {
+    rti_qp_order(w, H);
+    if (rti_qp_cholesky(w, H, w->eps, st->tol_singular * rti_fmax(hmax, 1e-300))) {
         if (st->prox == 0 || w->eps > 0) {
             return RTI_QP_NOT_POSDEF;
         }
         /* singular (or slightly indefinite by rounding): proximal weight, raised
          * a hundredfold at a time until H + eps I factors */
         w->eps = st->eps_prox * rti_fmax(1, hmax);
-        for (k = 0; rti_qp_cholesky(n, H, w->eps, 0, L, w->dinv); ++k) {
+        for (k = 0; rti_qp_cholesky(w, H, w->eps, 0); ++k) {
             if (k == 3) {
                 w->eps = 0;
                 return RTI_QP_NOT_POSDEF;
@@ -678,13 +804,32 @@ rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A)
         a = A + i * n;
         w->anorm[i] = sqrt(rti_qp_dot(0, n, a, a));
     }
-    /* rebuild Q1, R for the kept active set (drop members now dependent) */
+    /* rebuild Q1, R for the kept active set (drop members now dependent): first the
+     * bounds of coupled variables from the last internal position down (each L^-1 e_i
+     * then overlaps only the columns before it, over positions pinv[i] .. ncpl - 1),
+     * then the other members in their order */
     q = w->nact;
-    w->nact = 0;
+    nb = 0;
     for (i = 0; i < q; ++i) {
         c = w->act[i];
-        s = w->side[i];
+        if (c < n && w->pinv[c] >= w->nfree && w->pinv[c] < w->ncpl) {
+            bside[c] = w->side[i];
+        } else {
+            oc[nb] = c;
+            os[nb] = w->side[i];
+            ++nb;
+        }
         w->cstate[c] = 0;
+    }
+    w->nact = 0;
+    for (i = 0; i < w->ncpl - w->nfree + nb; ++i) {
+        if (i < w->ncpl - w->nfree) {
+            c = w->perm[w->ncpl - 1 - i];
+            s = bside[c];
+        } else {
+            c = oc[i - (w->ncpl - w->nfree)];
+            s = os[i - (w->ncpl - w->nfree)];
+        }
         nrm2 = rti_qp_project(w, c, s, w->tmp, w->d, w->y, &dd);
         if (w->nact < n && nrm2 > st->tol_dep * st->tol_dep * dd) {
             rti_qp_add_factor(w, c, s, 0, w->d, w->y, nrm2);

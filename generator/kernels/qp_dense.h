@@ -38,7 +38,7 @@
 
 /* Workspace sizes (numbers of rti_real and rti_int) for n variables and m rows. */
 #define RTI_QP_WORKSPACE_REALS(n, m) (3 * (n) * (n) + 13 * (n) + 3 * (m) + 4)
-#define RTI_QP_WORKSPACE_INTS(n, m) (3 * (n) + (m) + 4)
+#define RTI_QP_WORKSPACE_INTS(n, m) (10 * (n) + (m) + 4)
 
 /* Settings (set by rti_qp_init; change between calls as needed). */
 typedef struct {
@@ -71,6 +71,11 @@ typedef struct {
     rti_int have_z;        /* z holds a previous solution (proximal start point) */
     rti_real *L, *Q, *R, *zdir, *d, *r, *u, *y, *av, *anorm, *gk, *zk, *tmp, *dinv;
     rti_int *cstate;       /* n + m: 0 inactive, 1 active, 2 dependent (skip) */
+    rti_int *perm, *pinv;  /* n: internal order of the variables (see rti_qp_factor) */
+    rti_int ncpl, nfree;   /* coupled variables first (free ones, then bounded ones) */
+    rti_int *qlo, *qhi;    /* n: column k of Q1 vanishes outside qlo[k] .. qhi[k] */
+    rti_int tlo, thi;      /* the same for the last projection's t */
+    rti_int *iscr;         /* 3 n: scratch */
 } rti_qp_workspace;
 
 /* Lays the workspace out in the caller's buffers (sizes above); default settings. */
