@@ -16,6 +16,7 @@ static rti_int rti_prepare_stage(rti_solver *s, rti_int k)
   rti_real *Q = s->Q + k * RTI_NX * RTI_NX, *S = s->S + k * RTI_NX * RTI_NU;
   rti_real *R = s->R + k * RTI_NU * RTI_NU, *q = s->q + k * RTI_NX, *r = s->r + k * RTI_NU;
   rti_real WJx[RTI_NY * RTI_NX], WJu[RTI_NY * RTI_NU];
+  rti_real JT[RTI_NY * (RTI_NX > RTI_NU ? RTI_NX : RTI_NU)];
 
   rti_stage_res(x, u, p, res, Jx, Ju);
   for (i = 0; i < RTI_NY; ++i) res[i] -= s->yref[k * RTI_NY + i];
@@ -24,9 +25,13 @@ static rti_int rti_prepare_stage(rti_solver *s, rti_int k)
   rti_gemm_nn(RTI_NY, RTI_NX, RTI_NY, s->W, Jx, 0, WJx);
   rti_zero(RTI_NY * RTI_NU, WJu);
   rti_gemm_nn(RTI_NY, RTI_NU, RTI_NY, s->W, Ju, 0, WJu);
-  rti_gemm_tn(RTI_NX, RTI_NX, RTI_NY, Jx, WJx, 0, Q);
-  rti_gemm_tn(RTI_NX, RTI_NU, RTI_NY, WJx, Ju, 0, S);
-  rti_gemm_tn(RTI_NU, RTI_NU, RTI_NY, Ju, WJu, 0, R);
+  /* the products with a transpose as rti_gemm_nn_dense of the transposed factor */
+  rti_transpose(RTI_NY, RTI_NX, Jx, JT);
+  rti_gemm_nn_dense(RTI_NX, RTI_NX, RTI_NY, JT, WJx, 0, Q);
+  rti_transpose(RTI_NY, RTI_NX, WJx, JT);
+  rti_gemm_nn_dense(RTI_NX, RTI_NU, RTI_NY, JT, Ju, 0, S);
+  rti_transpose(RTI_NY, RTI_NU, Ju, JT);
+  rti_gemm_nn_dense(RTI_NU, RTI_NU, RTI_NY, JT, WJu, 0, R);
   rti_zero(RTI_NX, q);
   rti_gemv_t(RTI_NY, RTI_NX, 1, WJx, res, q);
   rti_zero(RTI_NU, r);
@@ -114,6 +119,7 @@ static void rti_condense_hessian(rti_solver *s)
 {
   rti_int j, k, i;
   rti_real blk[RTI_NU * RTI_NU], BP[RTI_NU * RTI_NX], PA[RTI_NX * RTI_NX];
+  rti_real T[RTI_NX * RTI_NX];
   rti_real *P = s->Lam, *Pk = s->Lam2;
   rti_zero(RTI_NZ * RTI_NZ, s->Hc);
   rti_copy(RTI_NX * RTI_NX, s->Q + RTI_N * RTI_NX * RTI_NX, P);
@@ -122,7 +128,8 @@ static void rti_condense_hessian(rti_solver *s)
     const rti_real *Sk = s->S + k * RTI_NX * RTI_NU;
     rti_real *Ek = s->E + k * RTI_NU * RTI_NX, *t;
     /* BP = B_k' P_{k+1}; E_k = S_k' + BP A_k; H(k, k) = R_k + BP B_k */
-    rti_gemm_tn(RTI_NU, RTI_NX, RTI_NX, Bk, P, 0, BP);
+    rti_transpose(RTI_NX, RTI_NU, Bk, T);
+    rti_gemm_nn_dense(RTI_NU, RTI_NX, RTI_NX, T, P, 0, BP);
     for (j = 0; j < RTI_NX; ++j)
       for (i = 0; i < RTI_NU; ++i) Ek[i + RTI_NU * j] = Sk[j + RTI_NX * i];
     rti_gemm_nn_dense(RTI_NU, RTI_NX, RTI_NX, BP, Ak, 1, Ek);
@@ -132,7 +139,8 @@ static void rti_condense_hessian(rti_solver *s)
     /* P_k = Q_k + A_k' (P_{k+1} A_k) */
     rti_gemm_nn_dense(RTI_NX, RTI_NX, RTI_NX, P, Ak, 0, PA);
     rti_copy(RTI_NX * RTI_NX, s->Q + k * RTI_NX * RTI_NX, Pk);
-    rti_gemm_tn(RTI_NX, RTI_NX, RTI_NX, Ak, PA, 1, Pk);
+    rti_transpose(RTI_NX, RTI_NX, Ak, T);
+    rti_gemm_nn_dense(RTI_NX, RTI_NX, RTI_NX, T, PA, 1, Pk);
     t = P;
     P = Pk;
     Pk = t;

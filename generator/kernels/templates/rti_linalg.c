@@ -42,23 +42,37 @@ static void rti_gemm_nn(rti_int m, rti_int n, rti_int k, const rti_real *A, cons
   }
 }
 
-/* The same for dense B (the condensing's sensitivity blocks): no test per entry, and
- * the sizes are constants at every call site, so the loops unroll and vectorise. */
+/* The same for dense B (the condensing's sensitivity blocks): no test per entry; each
+ * column of C is summed over k in blocks of up to 8 rows held in a local array (it
+ * cannot alias A or B, so the compiler keeps it in vector registers; the sizes are
+ * constants at every call site). The roundings are those of the plain loops. k >= 1. */
 static void rti_gemm_nn_dense(rti_int m, rti_int n, rti_int k, const rti_real *A,
                               const rti_real *B, rti_real beta, rti_real *C)
 {
-  rti_int i, j, l;
+  rti_int i, j, l, ii;
   for (j = 0; j < n; ++j) {
-    rti_real *c = C + m * j;
-    const rti_real *b = B + k * j;
-    if (beta == 0)
-      for (i = 0; i < m; ++i) c[i] = A[i] * b[0];
-    else
-      for (i = 0; i < m; ++i) c[i] = beta * c[i] + A[i] * b[0];
-    for (l = 1; l < k; ++l) {
-      const rti_real *a = A + m * l;
-      rti_real bl = b[l];
-      for (i = 0; i < m; ++i) c[i] += a[i] * bl;
+    rti_real *c = C + m * j, acc[8];
+    const rti_real *b = B + k * j, *a;
+    for (i = 0; i + 8 <= m; i += 8) {
+      a = A + i;
+      for (ii = 0; ii < 8; ++ii) acc[ii] = (beta == 0 ? 0 : beta * c[i + ii]) + a[ii] * b[0];
+      for (l = 1; l < k; ++l) {
+        rti_real bl = b[l];
+        a += m;
+        for (ii = 0; ii < 8; ++ii) acc[ii] += a[ii] * bl;
+      }
+      for (ii = 0; ii < 8; ++ii) c[i + ii] = acc[ii];
+    }
+    if (i < m) {
+      rti_int mb = m - i;
+      a = A + i;
+      for (ii = 0; ii < mb; ++ii) acc[ii] = (beta == 0 ? 0 : beta * c[i + ii]) + a[ii] * b[0];
+      for (l = 1; l < k; ++l) {
+        rti_real bl = b[l];
+        a += m;
+        for (ii = 0; ii < mb; ++ii) acc[ii] += a[ii] * bl;
+      }
+      for (ii = 0; ii < mb; ++ii) c[i + ii] = acc[ii];
     }
   }
 }
@@ -74,6 +88,14 @@ static void rti_gemm_tn(rti_int m, rti_int n, rti_int k, const rti_real *A, cons
       for (l = 0; l < k; ++l) acc += A[l + k * i] * B[l + k * j];
       C[i + m * j] = beta == 0 ? acc : beta * C[i + m * j] + acc;
     }
+}
+
+/* B = A' for column-major A (m x n), so products with A' run as rti_gemm_nn_dense. */
+static void rti_transpose(rti_int m, rti_int n, const rti_real *A, rti_real *B)
+{
+  rti_int i, j;
+  for (j = 0; j < n; ++j)
+    for (i = 0; i < m; ++i) B[j + n * i] = A[i + m * j];
 }
 
 static void rti_copy(rti_int n, const rti_real *a, rti_real *b)
