@@ -455,7 +455,7 @@ static rti_int rti_shoot_all(rti_solver *s)
      << with_prefix(interface_text(mhe), p)
      << "static const rtigen_solver_interface descriptor = {\n  \"" << p << "\", \"" << m.name
      << "\", " << (mhe ? "RTIGEN_KIND_MHE" : "RTIGEN_KIND_NMPC") << ",\n  " << nx << ", " << nu << ", " << np << ", " << P.N << ", "
-     << (mhe ? nyn : ny) /* an MHE's ny is its measurement size (rtigen_interface.h) */
+     << ny
      << ", " << nyn << ", " << c_number(P.horizon) << ",\n  (unsigned long)sizeof(" << p
      << "_solver),\n  placement, init, prepare, feedback, shift, set_reference, set_params,\n  "
      << "set_threads, " << p << "_status_string, get_stats, set_state_guess,\n  " << nh << ", " << nhn

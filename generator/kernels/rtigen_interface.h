@@ -28,7 +28,8 @@ typedef struct rtigen_solver_interface {
   const char *model;     /* the model's name */
   int kind;              /* RTIGEN_KIND_* */
   int nx, nu, np, N;     /* states, controls, parameters, intervals */
-  int ny, nyN;           /* stage / terminal residual sizes (NMPC); measurement size (MHE) */
+  int ny, nyN;           /* stage / terminal residual sizes (set_reference's stage k < N / N);
+                            an MHE's measurement (feedback's y) is its terminal residual: nyN */
   double horizon;        /* length of the horizon in the independent variable */
   unsigned long memory_bytes; /* sizeof the solver struct */
   void *(*placement)(void *buffer); /* the solver struct lives in caller memory of memory_bytes */
