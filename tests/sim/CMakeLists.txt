@@ -27,3 +27,17 @@ foreach(scenario pendulum_swingup crane cart_friction)
             --out "${PROJECT_BINARY_DIR}/scenario-runs/${scenario}")
   set_tests_properties(scenario.${scenario} PROPERTIES LABELS scenario TIMEOUT 900)
 endforeach()
+
+# The same closed loops under valgrind's memcheck: an out-of-bounds read or an
+# uninitialised value in the generated solvers or the simulator fails the test (the
+# numbers alone can hide one: it only made the bend scenario fail at random).
+find_program(VALGRIND valgrind)
+if(VALGRIND)
+  foreach(scenario cart_friction crane pendulum_swingup icy_obstacles)
+    add_test(NAME memcheck.${scenario}
+      COMMAND ${VALGRIND} --error-exitcode=3 --errors-for-leak-kinds=none -q
+              $<TARGET_FILE:rtigen-sim> "${PROJECT_SOURCE_DIR}/scenarios/${scenario}.toml"
+              --out "${PROJECT_BINARY_DIR}/scenario-runs/memcheck-${scenario}" -q)
+    set_tests_properties(memcheck.${scenario} PROPERTIES LABELS integration TIMEOUT 900)
+  endforeach()
+endif()
