@@ -766,9 +766,51 @@ static rti_int rti_qp_finite(rti_int k, const rti_real *v)
     return (a0 + a1) + (a2 + a3) == 0;
 }
 
+/* Rebuild step for the bound (c, s) at internal position p = pinv[c] while Q1 holds
+ * the (signed) unit vectors of positions p + 1 .. ncpl - 1 only, column k that of
+ * position p + q - k (the active bounds of the coupled block, from the last position
+ * down): then v = s L^-1 e_p vanishes before position p, Q1' v picks v's entries at
+ * those positions and t = v - Q1 Q1' v = v_p e_p, so no Gram-Schmidt is needed and the
+ * new column of Q1 is again a unit vector.
+ * Returns 0 (nothing done) when the bound is dependent. */
+static rti_int rti_qp_bound_direct(rti_qp_workspace *w, rti_int c, rti_int s)
+{
+    rti_int n = w->n, q = w->nact, p = w->pinv[c], i;
+    const rti_real *Q = w->Q;
+    rti_real *v = w->tmp, *t = w->y, *d = w->d, dd = 0, nrm2;
+    const rti_qp_settings *st = &w->settings;
+    if (q >= n || p + q + 1 != w->ncpl) {
+        return 0;
+    }
+    for (i = p; i < n; ++i) {
+        v[i] = 0;
+    }
+    v[p] = s;
+    rti_qp_lsolve(w, p, v);
+    for (i = p; i < w->ncpl; ++i) {
+        dd += v[i] * v[i];
+    }
+    nrm2 = v[p] * v[p];
+    if (!(nrm2 > st->tol_dep * st->tol_dep * dd)) {
+        return 0;
+    }
+    for (i = 0; i < q; ++i) {
+        d[i] = Q[p + q - i + i * n] * v[p + q - i];
+    }
+    for (i = 0; i < n; ++i) {
+        t[i] = 0;
+    }
+    t[p] = v[p];
+    w->tlo = p;
+    w->thi = p;
+    w->cstate[c] = 0;
+    rti_qp_add_factor(w, c, s, 0, d, t, nrm2);
+    return 1;
+}
+
 rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A)
 {
-    rti_int n = w->n, m = w->m, i, k, q, c, s, nb, *bside = w->iscr, *oc = w->iscr + n;
+    rti_int n = w->n, m = w->m, i, k, q, c, s, nb, direct, *bside = w->iscr, *oc = w->iscr + n;
     rti_int *os = w->iscr + 2 * n;
     rti_real hmax, nrm2, dd;
     const rti_real *a;
@@ -822,6 +864,7 @@ rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A)
         w->cstate[c] = 0;
     }
     w->nact = 0;
+    direct = 1;
     for (i = 0; i < w->ncpl - w->nfree + nb; ++i) {
         if (i < w->ncpl - w->nfree) {
             c = w->perm[w->ncpl - 1 - i];
@@ -829,7 +872,12 @@ rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A)
         } else {
             c = oc[i - (w->ncpl - w->nfree)];
             s = os[i - (w->ncpl - w->nfree)];
+            direct = 0;
         }
+        if (direct && rti_qp_bound_direct(w, c, s)) {
+            continue;
+        }
+        direct = 0;
         nrm2 = rti_qp_project(w, c, s, w->tmp, w->d, w->y, &dd);
         if (w->nact < n && nrm2 > st->tol_dep * st->tol_dep * dd) {
             rti_qp_add_factor(w, c, s, 0, w->d, w->y, nrm2);
