@@ -638,9 +638,10 @@ static rti_int rti_qp_inner(rti_qp_workspace *w, const rti_real *g, const rti_re
 static rti_int rti_qp_cholesky(rti_qp_workspace *w, const rti_real *H, rti_real eps,
                                rti_real thr)
 {
-    rti_int n = w->n, nc = w->ncpl, i, j, k, pi, pj;
+    rti_int n = w->n, nc = w->ncpl, i, j, k, t, u, nb, pi, pj;
     const rti_int *perm = w->perm;
-    rti_real s, *cj, *c1, *ck, lkj, l1, *L = w->L, *dinv = w->dinv;
+    rti_real s, *cj, *c0, *c1, *c2, *c3, *ck, lkj, l0, l1, l2, l3, *L = w->L;
+    rti_real *dinv = w->dinv;
     for (j = 0; j < n; ++j) {
         cj = L + j * n;
         pj = perm[j];
@@ -653,50 +654,51 @@ static rti_int rti_qp_cholesky(rti_qp_workspace *w, const rti_real *H, rti_real 
         }
         cj[j] += eps;
     }
-    /* coupled columns two at a time: column j + 1 takes column j's update, then every
-     * later column both (ck - cj a) - c1 b, the same roundings as one at a time with
-     * half the passes over ck */
-    for (j = 0; j < nc; j += 2) {
-        cj = L + j * n;
-        s = cj[j];
-        if (!(s > thr)) {
-            return 1;
+    /* coupled columns four at a time: the panel's columns take the earlier panel
+     * columns' updates one by one, then every later column all four,
+     * (((ck - c0 l0) - c1 l1) - c2 l2) - c3 l3: the roundings of one column at a
+     * time with a quarter of the passes over ck */
+    for (j = 0; j < nc; j += nb) {
+        nb = nc - j < 4 ? nc - j : 4;
+        for (t = j; t < j + nb; ++t) {
+            cj = L + t * n;
+            for (u = j; u < t; ++u) {
+                ck = L + u * n;
+                lkj = ck[t];
+                for (i = t; i < nc; ++i) {
+                    cj[i] -= ck[i] * lkj;
+                }
+            }
+            s = cj[t];
+            if (!(s > thr)) {
+                return 1;
+            }
+            s = sqrt(s);
+            cj[t] = s;
+            s = 1 / s;
+            dinv[t] = s;
+            for (i = t + 1; i < nc; ++i) {
+                cj[i] *= s;
+            }
         }
-        s = sqrt(s);
-        cj[j] = s;
-        s = 1 / s;
-        dinv[j] = s;
-        for (i = j + 1; i < nc; ++i) {
-            cj[i] *= s;
-        }
-        if (j + 1 == nc) {
+        if (nb < 4) {
             break;
         }
-        c1 = cj + n;
-        lkj = cj[j + 1];
-        for (i = j + 1; i < nc; ++i) {
-            c1[i] -= cj[i] * lkj;
-        }
-        s = c1[j + 1];
-        if (!(s > thr)) {
-            return 1;
-        }
-        s = sqrt(s);
-        c1[j + 1] = s;
-        s = 1 / s;
-        dinv[j + 1] = s;
-        for (i = j + 2; i < nc; ++i) {
-            c1[i] *= s;
-        }
-        for (k = j + 2; k < nc; ++k) {
-            lkj = cj[k];
+        c0 = L + j * n;
+        c1 = c0 + n;
+        c2 = c1 + n;
+        c3 = c2 + n;
+        for (k = j + 4; k < nc; ++k) {
+            l0 = c0[k];
             l1 = c1[k];
-            ck = L + k * n;
-            if (lkj == 0 && l1 == 0) {
+            l2 = c2[k];
+            l3 = c3[k];
+            if (l0 == 0 && l1 == 0 && l2 == 0 && l3 == 0) {
                 continue;
             }
+            ck = L + k * n;
             for (i = k; i < nc; ++i) {
-                ck[i] = ck[i] - cj[i] * lkj - c1[i] * l1;
+                ck[i] = ck[i] - c0[i] * l0 - c1[i] * l1 - c2[i] * l2 - c3[i] * l3;
             }
         }
     }
