@@ -751,21 +751,24 @@ static void rti_qp_order(rti_qp_workspace *w, const rti_real *H)
     }
 }
 
-/* 1 if all k values are finite (a sum of v - v: NaN on any Inf or NaN) */
+/* 1 if all k values are finite (a sum of v - v: NaN on any Inf or NaN), in eight
+ * independent lanes so that the loop vectorises */
 static rti_int rti_qp_finite(rti_int k, const rti_real *v)
 {
-    rti_int i;
-    rti_real a0 = 0, a1 = 0, a2 = 0, a3 = 0;
-    for (i = 0; i + 3 < k; i += 4) {
-        a0 += v[i] - v[i];
-        a1 += v[i + 1] - v[i + 1];
-        a2 += v[i + 2] - v[i + 2];
-        a3 += v[i + 3] - v[i + 3];
+    rti_int i, j;
+    rti_real acc[8] = {0, 0, 0, 0, 0, 0, 0, 0}, a = 0;
+    for (i = 0; i + 8 <= k; i += 8) {
+        for (j = 0; j < 8; ++j) {
+            acc[j] += v[i + j] - v[i + j];
+        }
     }
     for (; i < k; ++i) {
-        a0 += v[i] - v[i];
+        a += v[i] - v[i];
     }
-    return (a0 + a1) + (a2 + a3) == 0;
+    for (j = 0; j < 8; ++j) {
+        a += acc[j];
+    }
+    return a == 0;
 }
 
 /* Rebuild step for the bound (c, s) at internal position p = pinv[c] while Q1 holds
