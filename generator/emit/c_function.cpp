@@ -19,27 +19,12 @@ using sym::Graph;
 using sym::Node;
 using sym::Op;
 
-// Functions whose result is cheap to recompute nowhere: every use of a node with more
-// than one user, and every argument of a product expansion, gets a temporary.
+// Leaves are printed in place (a variable's array entry, a number); every other node
+// with more than one user, and every argument of a product expansion, gets a temporary.
 bool is_leaf(Op op) { return op == Op::Const || op == Op::Var; }
 
-const char* c_function_name(Op op) {
-  switch (op) {
-    case Op::Sin: return "sin";
-    case Op::Cos: return "cos";
-    case Op::Tan: return "tan";
-    case Op::Asin: return "asin";
-    case Op::Acos: return "acos";
-    case Op::Atan: return "atan";
-    case Op::Atan2: return "atan2";
-    case Op::Exp: return "exp";
-    case Op::Log: return "log";
-    case Op::Sqrt: return "sqrt";
-    case Op::Tanh: return "tanh";
-    case Op::Pow: return "pow";
-    default: return nullptr;
-  }
-}
+// The graph's names of its function nodes (sin, atan2, pow, ...) are the <math.h> names.
+const char* c_function_name(Op op) { return sym::op_name(op); }
 
 class Printer {
  public:
