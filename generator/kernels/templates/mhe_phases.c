@@ -65,24 +65,14 @@ static void rti_mhe_scale(rti_solver *s)
 
 rti_int rti_prepare(rti_solver *s)
 {
-  rti_int k, i, j, failed = 0;
+  rti_int k, i, j;
   const rti_int n = RTI_NZQ;
   s->prepared = 0;
   rti_copy(RTI_NX, s->x, s->x0_lin);
   rti_copy(RTI_NV, s->u, s->u0_lin);
   rti_copy(RTI_NYN, s->yrefN, s->yN_prep);
-  if (rti_shoot_all(s) != 0) return s->status = RTI_INTEGRATOR_FAILED;
-#ifdef _OPENMP
-#pragma omp parallel for num_threads(s->threads) schedule(static) reduction(| : failed)
-#endif
-  for (k = 0; k < RTI_N; ++k)
-    if (rti_prepare_stage(s, k) != 0) failed |= 1;
-  if (failed) return s->status = RTI_INTEGRATOR_FAILED;
-  rti_prepare_terminal(s);
-  rti_condense_dynamics(s);
-  rti_condense_hessian(s);
-  rti_condense_gradient(s);  /* leaves lam = lambda_0, Lam = Lambda_0 */
-  rti_condense_constraints(s);
+  /* leaves lam = lambda_0, Lam = Lambda_0, G = d g / d dx_0 */
+  if (rti_linearise_and_condense(s) != 0) return s->status = RTI_INTEGRATOR_FAILED;
 
   /* Hessian [[Lam_0 + Pa'Pa + lm, G'], [G, Hc]] */
   for (j = 0; j < RTI_NX; ++j)

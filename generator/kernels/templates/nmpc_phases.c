@@ -4,20 +4,9 @@
 
 rti_int rti_prepare(rti_solver *s)
 {
-  rti_int k, failed = 0, i;
+  rti_int k, i;
   s->prepared = 0;
-  if (rti_shoot_all(s) != 0) return s->status = RTI_INTEGRATOR_FAILED;
-#ifdef _OPENMP
-#pragma omp parallel for num_threads(s->threads) schedule(static) reduction(| : failed)
-#endif
-  for (k = 0; k < RTI_N; ++k)
-    if (rti_prepare_stage(s, k) != 0) failed |= 1;
-  if (failed) return s->status = RTI_INTEGRATOR_FAILED;
-  rti_prepare_terminal(s);
-  rti_condense_dynamics(s);
-  rti_condense_hessian(s);
-  rti_condense_gradient(s);
-  rti_condense_constraints(s);
+  if (rti_linearise_and_condense(s) != 0) return s->status = RTI_INTEGRATOR_FAILED;
   for (k = 0; k < RTI_N; ++k)
     for (i = 0; i < RTI_NV; ++i) {
       rti_int c = k * RTI_NV + i;

@@ -279,3 +279,24 @@ static void rti_condense_constraints(rti_solver *s)
   (void)row;
 }
 
+
+/* The part of the preparation phase both the NMPC and the MHE run: every interval's
+ * integration and sensitivities, the stage blocks (in parallel), the terminal cost, and
+ * the condensed Hessian, gradient and rows. Nonzero when an interval failed. */
+static rti_int rti_linearise_and_condense(rti_solver *s)
+{
+  rti_int k, failed = 0;
+  if (rti_shoot_all(s) != 0) return 1;
+#ifdef _OPENMP
+#pragma omp parallel for num_threads(s->threads) schedule(static) reduction(| : failed)
+#endif
+  for (k = 0; k < RTI_N; ++k)
+    if (rti_prepare_stage(s, k) != 0) failed |= 1;
+  if (failed) return 1;
+  rti_prepare_terminal(s);
+  rti_condense_dynamics(s);
+  rti_condense_hessian(s);
+  rti_condense_gradient(s);
+  rti_condense_constraints(s);
+  return 0;
+}
