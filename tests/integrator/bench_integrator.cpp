@@ -30,9 +30,9 @@ TEST(Bench, VehicleHorizonWithSensitivities) {
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
   std::printf("\nvehicle N=20, 1 m intervals, sensitivities (model: generated from models/vehicle.rti); "
               "times per call in us, 1T/2T = 1/2 OpenMP threads, interleaved\n");
-  std::printf("%-7s %5s %6s | %8s %8s %8s | %8s %8s %8s | %7s %7s | %3s %5s %3s %9s\n", "method",
+  std::printf("%-7s %5s %6s | %8s %8s %8s | %8s %8s %8s | %7s %7s %8s | %3s %5s %3s %9s\n", "method",
               "steps", "newton", "1T min", "1T med", "1T max", "2T min", "2T med", "2T max",
-              "spd med", "spd min", "LU", "f_jac", "f", "linalg fl");
+              "spd med", "spd min", "spd pair", "LU", "f_jac", "f", "linalg fl");
   for (const char* method : {"gl1", "gl2", "radau3", "rk4"}) {
     const Variant* v = find_variant(std::string("vehms_") + method);
     ASSERT_TRUE(v);
@@ -65,9 +65,15 @@ TEST(Bench, VehicleHorizonWithSensitivities) {
     }
     const Stats s1 = stats(t1), s2 = stats(t2);
     const double speedup = s1.median_us / s2.median_us;
-    std::printf("%-7s %5d %6d | %8.1f %8.1f %8.1f | %8.1f %8.1f %8.1f | %7.2f %7.2f | %3ld %5ld %3ld %9ld\n",
+    // The speedup of each 1-thread call over the 2-thread call right after it: the two
+    // share the machine's state of the moment (this VM's speed comes and goes in
+    // stretches of many calls), so their median ratio is the stable figure.
+    std::vector<double> pair(reps);
+    for (int r = 0; r < reps; ++r) pair[r] = t1[r] / t2[r];
+    const double speedup_paired = stats(pair).median_us;
+    std::printf("%-7s %5d %6d | %8.1f %8.1f %8.1f | %8.1f %8.1f %8.1f | %7.2f %7.2f %8.2f | %3ld %5ld %3ld %9ld\n",
                 method, v->steps, v->newton, s1.min_us, s1.median_us, s1.max_us, s2.min_us,
-                s2.median_us, s2.max_us, speedup, s1.min_us / s2.min_us, v->lu_per_interval,
+                s2.median_us, s2.max_us, speedup, s1.min_us / s2.min_us, speedup_paired, v->lu_per_interval,
                 v->f_jac_per_interval, v->f_per_interval, v->linalg_flops);
     out.push_back({{"method", method}, {"steps", v->steps}, {"newton", v->newton},
                    {"intervals", N}, {"interval_length", v->interval}, {"calls", reps},
@@ -75,6 +81,7 @@ TEST(Bench, VehicleHorizonWithSensitivities) {
                    {"threads1_max_us", s1.max_us}, {"threads2_min_us", s2.min_us},
                    {"threads2_median_us", s2.median_us}, {"threads2_max_us", s2.max_us},
                    {"speedup_median", speedup}, {"speedup_min", s1.min_us / s2.min_us},
+                   {"speedup_paired_median", speedup_paired},
                    {"per_interval", {{"lu_factorizations", v->lu_per_interval},
                                      {"f_jac_calls", v->f_jac_per_interval},
                                      {"f_calls", v->f_per_interval},

@@ -1,13 +1,17 @@
 // Table 3 of the paper on our solvers: the paper's scenario (scenarios/icy_obstacles.toml)
-// run in closed loop at 1 and at 2 solver threads; per run the NMPC's and the MHE's
-// prepare / feedback times (median, p99, max over the 190 samples), the preparation
-// speedup of 2 threads over 1, and the paper's figures beside them (VEHICLE.md's reading
+// run in closed loop at 1, 2, ... solver threads (up to the cores), the runs interleaved
+// and repeated; per thread count the NMPC's and the MHE's prepare / feedback times
+// (median, p99, max over every sample of every repetition), the preparation speedup
+// over 1 thread, and the paper's figures beside them (VEHICLE.md's reading
 // of its garbled Table 3: NMPC prepare 5.8 ms, feedback 15.2 ms; MHE prepare 5.0 ms,
 // feedback 16.6 ms; 2-thread speedup 1.43 both, on a 2.8 GHz Intel i7 mobile CPU).
 // Writes the JSON to argv[1] (default bench_vehicle.json) and prints the table.
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -28,29 +32,64 @@ int main(int argc, char** argv) {
   const int phases[4] = {kCtrlPrepare, kCtrlFeedback, kEstPrepare, kEstFeedback};
   const char* names[4] = {"nmpc_prepare", "nmpc_feedback", "mhe_prepare", "mhe_feedback"};
   const double paper[4] = {5.8, 15.2, 5.0, 16.6};
+  const int max_threads = std::max(2u, std::min(8u, std::thread::hardware_concurrency()));
+  const int reps = 5;
   json j;
   j["scenario"] = sc.name;
   j["paper_ms"] = {{"nmpc_prepare", 5.8}, {"nmpc_feedback", 15.2}, {"mhe_prepare", 5.0},
                    {"mhe_feedback", 16.6}, {"nmpc_prepare_speedup_2_threads", 1.43},
                    {"mhe_prepare_speedup_2_threads", 1.43}, {"cpu", "2.8 GHz Intel i7 mobile"}};
-  double med[2][4] = {};
+  j["repetitions"] = reps;
+  // logs[t - 1][rep]: the runs interleaved (1, 2, ... threads, then again), so a slow
+  // stretch of this shared VM falls on every thread count alike
+  std::vector<std::vector<RunLog>> logs(max_threads);
   bool ok = true;
-  for (int threads = 1; threads <= 2; ++threads) {
-    const RunLog log = run_closed_loop(sc, st, run_options(sc, 1, threads));
-    const Evaluation ev = evaluate(sc, st, run_options(sc, 1, threads), log);
-    ok = ok && ev.success;
+  for (int rep = 0; rep < reps; ++rep)
+    for (int threads = 1; threads <= max_threads; ++threads) {
+      logs[threads - 1].push_back(run_closed_loop(sc, st, run_options(sc, 1, threads)));
+      if (rep == 0) {
+        const Evaluation ev = evaluate(sc, st, run_options(sc, 1, threads), logs[threads - 1].back());
+        ok = ok && ev.success;
+      }
+    }
+  // The speedup at t threads: the median over samples of t1[i] / tt[i], sample i of the
+  // same repetition (the solvers' results are bitwise the same at any thread count, so
+  // the two calls did the same work at nearly the same moment), beside the ratio of the
+  // medians.
+  auto paired = [&](int phase, int threads) {
+    std::vector<double> r;
+    for (int rep = 0; rep < reps; ++rep) {
+      const auto &a = logs[0][rep].ns[phase], &b = logs[threads - 1][rep].ns[phase];
+      for (size_t i = 0; i < a.size() && i < b.size(); ++i)
+        if (b[i] > 0) r.push_back(double(a[i]) / double(b[i]));
+    }
+    if (r.empty()) return 0.0;
+    std::nth_element(r.begin(), r.begin() + r.size() / 2, r.end());
+    return r[r.size() / 2];
+  };
+  std::vector<std::vector<TimingStats>> ts(max_threads);
+  for (int threads = 1; threads <= max_threads; ++threads) {
     json r;
     r["threads"] = threads;
-    r["success"] = ev.success;
     for (int q = 0; q < 4; ++q) {
-      const TimingStats t = timing_stats(log.ns[phases[q]]);
+      std::vector<std::int64_t> all;
+      for (const RunLog& l : logs[threads - 1])
+        all.insert(all.end(), l.ns[phases[q]].begin(), l.ns[phases[q]].end());
+      const TimingStats t = timing_stats(all);
+      ts[threads - 1].push_back(t);
       r[std::string(names[q]) + "_us"] = {{"median", t.median_us}, {"p99", t.p99_us}, {"max", t.max_us}};
-      med[threads - 1][q] = t.median_us;
+    }
+    if (threads > 1) {
+      r["nmpc_prepare_speedup"] = {{"paired_median", paired(kCtrlPrepare, threads)},
+                                   {"ratio_of_medians", ts[0][0].median_us / ts[threads - 1][0].median_us}};
+      r["mhe_prepare_speedup"] = {{"paired_median", paired(kEstPrepare, threads)},
+                                  {"ratio_of_medians", ts[0][2].median_us / ts[threads - 1][2].median_us}};
     }
     j["runs"].push_back(r);
   }
-  j["nmpc_prepare_speedup_2_threads"] = med[1][0] > 0 ? med[0][0] / med[1][0] : 0.0;
-  j["mhe_prepare_speedup_2_threads"] = med[1][2] > 0 ? med[0][2] / med[1][2] : 0.0;
+  j["success"] = ok;
+  j["nmpc_prepare_speedup_2_threads"] = paired(kCtrlPrepare, 2);
+  j["mhe_prepare_speedup_2_threads"] = paired(kEstPrepare, 2);
   {
     std::ifstream la("/proc/loadavg");
     std::string l;
@@ -58,18 +97,20 @@ int main(int argc, char** argv) {
   }
   std::ofstream(out) << j.dump(2) << "\n";
 
-  std::printf("Table 3 (paper's scenario, %s; ms; median / p99 / max over the run)\n", sc.name.c_str());
+  std::printf("Table 3 (paper's scenario, %s; ms; median / p99 / max over %d runs of each)\n",
+              sc.name.c_str(), reps);
   std::printf("  %-14s %-26s %-26s %s\n", "", "1 thread", "2 threads", "paper");
   for (int q = 0; q < 4; ++q) {
-    const auto& a = j["runs"][0][std::string(names[q]) + "_us"];
-    const auto& b = j["runs"][1][std::string(names[q]) + "_us"];
+    const TimingStats &a = ts[0][q], &b = ts[1][q];
     std::printf("  %-14s %7.3f %7.3f %8.3f   %7.3f %7.3f %8.3f   %5.1f\n", names[q],
-                a["median"].get<double>() * 1e-3, a["p99"].get<double>() * 1e-3,
-                a["max"].get<double>() * 1e-3, b["median"].get<double>() * 1e-3,
-                b["p99"].get<double>() * 1e-3, b["max"].get<double>() * 1e-3, paper[q]);
+                a.median_us * 1e-3, a.p99_us * 1e-3, a.max_us * 1e-3, b.median_us * 1e-3,
+                b.p99_us * 1e-3, b.max_us * 1e-3, paper[q]);
   }
-  std::printf("  preparation speedup at 2 threads (medians): NMPC %.2f (paper 1.43), MHE %.2f (paper 1.43)\n",
-              j["nmpc_prepare_speedup_2_threads"].get<double>(), j["mhe_prepare_speedup_2_threads"].get<double>());
+  std::printf("  preparation speedup (median of paired per-sample ratios; ratio of medians):\n");
+  for (int threads = 2; threads <= max_threads; ++threads)
+    std::printf("    %d threads: NMPC %.2f (%.2f), MHE %.2f (%.2f); paper at 2: 1.43\n", threads,
+                paired(kCtrlPrepare, threads), ts[0][0].median_us / ts[threads - 1][0].median_us,
+                paired(kEstPrepare, threads), ts[0][2].median_us / ts[threads - 1][2].median_us);
   if (j.contains("loadavg")) std::printf("  load average: %s\n", j["loadavg"].get<std::string>().c_str());
   std::printf("  JSON: %s\n", out.c_str());
   return ok ? 0 : 1;

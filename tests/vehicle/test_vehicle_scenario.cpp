@@ -109,4 +109,21 @@ TEST(PaperScenarioDeterminism, SameSeedSameTrajectory) {
   for (std::size_t i = 0; i < a.log.x.size(); ++i) ASSERT_EQ(a.log.x[i], b.log.x[i]) << i;
 }
 
+// One and two solver threads give bitwise the same run: the parallel integration and
+// condensing split the work into tasks whose arithmetic does not depend on the schedule
+// (NMPC and MHE both run multi-threaded here).
+TEST(PaperScenarioDeterminism, OneAndTwoThreadsGiveBitwiseTheSameRun) {
+  const Scenario sc = load_scenario(kScenario);
+  const rtigen::sim::Setup st = check_scenario(sc, builtin_registry());
+  const RunLog a = run_closed_loop(sc, st, run_options(sc, 3, 1));
+  const RunLog b = run_closed_loop(sc, st, run_options(sc, 3, 2));
+  ASSERT_EQ(a.x.size(), b.x.size());
+  ASSERT_EQ(a.u.size(), b.u.size());
+  ASSERT_EQ(a.xhat.size(), b.xhat.size());
+  ASSERT_FALSE(a.xhat.empty());
+  for (std::size_t i = 0; i < a.u.size(); ++i) ASSERT_EQ(a.u[i], b.u[i]) << "u " << i;
+  for (std::size_t i = 0; i < a.xhat.size(); ++i) ASSERT_EQ(a.xhat[i], b.xhat[i]) << "xhat " << i;
+  for (std::size_t i = 0; i < a.x.size(); ++i) ASSERT_EQ(a.x[i], b.x[i]) << "x " << i;
+}
+
 }  // namespace

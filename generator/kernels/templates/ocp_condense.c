@@ -75,23 +75,30 @@ static void rti_prepare_terminal(rti_solver *s)
 #endif
 }
 
-/* Gam, M, d from the interval sensitivities. */
-static void rti_condense_dynamics(rti_solver *s)
+/* Column block j of Gam: Gam(j+1, j) = B_j, Gam(k+1, j) = A_k Gam(k, j). The columns
+ * are independent of each other (tasks of the parallel condensing). */
+static void rti_condense_gam_column(rti_solver *s, rti_int j)
 {
-  rti_int k, j, i;
+  rti_int k;
+  rti_copy(RTI_NX * RTI_NU, s->B + j * RTI_NX * RTI_NU, RTI_GAM(s, j + 1, j));
+  for (k = j + 1; k < RTI_N; ++k)
+    rti_gemm_nn_dense(RTI_NX, RTI_NU, RTI_NX, s->A + k * RTI_NX * RTI_NX, RTI_GAM(s, k, j), 0,
+                      RTI_GAM(s, k + 1, j));
+}
+
+/* The response to dx0 and to the shooting gaps: M_0 = I, M_{k+1} = A_k M_k, d_0 = 0,
+ * d_{k+1} = A_k d_k + (xend_k - x_{k+1}). */
+static void rti_condense_free_response(rti_solver *s)
+{
+  rti_int k, i;
   rti_zero(RTI_NX * RTI_NX, s->M);
   for (i = 0; i < RTI_NX; ++i) s->M[i + RTI_NX * i] = 1;
   rti_zero(RTI_NX, s->d);
   for (k = 0; k < RTI_N; ++k) {
     const rti_real *Ak = s->A + k * RTI_NX * RTI_NX;
     rti_real *dk1 = s->d + (k + 1) * RTI_NX;
-    for (j = 0; j < k; ++j) {
-      rti_gemm_nn_dense(RTI_NX, RTI_NU, RTI_NX, Ak, RTI_GAM(s, k, j), 0, RTI_GAM(s, k + 1, j));
-    }
-    rti_copy(RTI_NX * RTI_NU, s->B + k * RTI_NX * RTI_NU, RTI_GAM(s, k + 1, k));
     rti_gemm_nn_dense(RTI_NX, RTI_NX, RTI_NX, Ak, s->M + k * RTI_NX * RTI_NX, 0,
                       s->M + (k + 1) * RTI_NX * RTI_NX);
-    /* d_{k+1} = A_k d_k + (xend_k - x_{k+1}) */
     for (i = 0; i < RTI_NX; ++i)
       dk1[i] = s->xend[k * RTI_NX + i] - s->x[(k + 1) * RTI_NX + i];
     rti_gemv(RTI_NX, RTI_NX, 1, Ak, s->d + k * RTI_NX, dk1);
@@ -114,8 +121,9 @@ static void rti_put_block(rti_solver *s, rti_int kr, rti_int kc, const rti_real 
  * of the column blocks (W = Q_k Gam(k, j) + A_k' W) into W = P_k Gam(k, j), so with
  * E_k = S_k' + B_k' P_{k+1} A_k (NU x NX, kept for the gradient) the blocks are
  * H(k, j) = E_k Gam(k, j) for k > j and H(j, j) = R_j + B_j' P_{j+1} B_j: O(N nx^3) for
- * the P_k and O(N^2 nx nu^2) for the blocks. Leaves Lam = P_0. */
-static void rti_condense_hessian(rti_solver *s)
+ * the P_k (this recursion, serial) and O(N^2 nx nu^2) for the blocks (the columns, in
+ * parallel). Zeroes Hc, writes the diagonal blocks, leaves Lam = P_0. */
+static void rti_condense_cost_to_go(rti_solver *s)
 {
   rti_int j, k, i;
   rti_real blk[RTI_NU * RTI_NU], BP[RTI_NU * RTI_NX], PA[RTI_NX * RTI_NX];
@@ -146,25 +154,44 @@ static void rti_condense_hessian(rti_solver *s)
     Pk = t;
   }
   if (P != s->Lam) rti_copy(RTI_NX * RTI_NX, P, s->Lam);
-  for (j = 0; j < RTI_N; ++j) {
-    for (k = j + 1; k < RTI_N; ++k) {
-      rti_gemm_nn_dense(RTI_NU, RTI_NU, RTI_NX, s->E + k * RTI_NU * RTI_NX, RTI_GAM(s, k, j), 0,
-                        blk);
-      rti_put_block(s, k, j, blk);
-    }
-    /* slacks: diagonal L2 weight */
-    for (i = 0; i < RTI_NH; ++i)
-      if (rti_soft_slack[i] >= 0) {
-        rti_int c = j * RTI_NV + RTI_NU + rti_soft_slack[i];
-        s->Hc[c + RTI_NZ * c] += rti_soft_l2[i];
-      }
-  }
-  for (i = 0; i < RTI_NZ; ++i) s->Hc[i + RTI_NZ * i] += s->levenberg;
 }
 
-/* g0 and G: backward recursion on lam (offset part); the dx0 part is G_k = E_k M_k
- * (E_k from rti_condense_hessian, which runs first). Leaves lam = lambda_0 and, from
- * the Hessian, Lam = P_0 = Lambda_0 (M_0 = I). */
+/* Column block j of Hc below the diagonal, H(k, j) = E_k Gam(k, j), and the column's
+ * slack weights and Levenberg-Marquardt term on the diagonal (after the diagonal
+ * block). */
+static void rti_condense_hessian_column(rti_solver *s, rti_int j)
+{
+  rti_int k, i;
+  rti_real blk[RTI_NU * RTI_NU];
+  for (k = j + 1; k < RTI_N; ++k) {
+    rti_gemm_nn_dense(RTI_NU, RTI_NU, RTI_NX, s->E + k * RTI_NU * RTI_NX, RTI_GAM(s, k, j), 0,
+                      blk);
+    rti_put_block(s, k, j, blk);
+  }
+  /* slacks: diagonal L2 weight */
+  for (i = 0; i < RTI_NH; ++i)
+    if (rti_soft_slack[i] >= 0) {
+      rti_int c = j * RTI_NV + RTI_NU + rti_soft_slack[i];
+      s->Hc[c + RTI_NZ * c] += rti_soft_l2[i];
+    }
+  for (i = j * RTI_NV; i < (j + 1) * RTI_NV; ++i) s->Hc[i + RTI_NZ * i] += s->levenberg;
+}
+
+/* The dx0 part of the gradient of stage k: G_k = E_k M_k (NU x NX), in rows k*NV.. of G
+ * (NZ x NX). Stages independent. */
+static void rti_condense_gradient_x0(rti_solver *s, rti_int k)
+{
+  rti_int i, r2;
+  rti_real Gk[RTI_NU * RTI_NX];
+  rti_gemm_nn_dense(RTI_NU, RTI_NX, RTI_NX, s->E + k * RTI_NU * RTI_NX,
+                    s->M + k * RTI_NX * RTI_NX, 0, Gk);
+  for (i = 0; i < RTI_NX; ++i)
+    for (r2 = 0; r2 < RTI_NV; ++r2)
+      s->G[k * RTI_NV + r2 + RTI_NZ * i] = r2 < RTI_NU ? Gk[r2 + RTI_NU * i] : 0;
+}
+
+/* g0: backward recursion on lam (the offset part). Leaves lam = lambda_0 and, from the
+ * cost-to-go, Lam = P_0 = Lambda_0 (M_0 = I). */
 static void rti_condense_gradient(rti_solver *s)
 {
   rti_int k, i;
@@ -175,9 +202,8 @@ static void rti_condense_gradient(rti_solver *s)
   for (k = RTI_N - 1; k >= 0; --k) {
     const rti_real *Ak = s->A + k * RTI_NX * RTI_NX, *Bk = s->B + k * RTI_NX * RTI_NU;
     const rti_real *Sk = s->S + k * RTI_NX * RTI_NU, *Qk = s->Q + k * RTI_NX * RTI_NX;
-    const rti_real *dk = s->d + k * RTI_NX, *Mk = s->M + k * RTI_NX * RTI_NX;
+    const rti_real *dk = s->d + k * RTI_NX;
     rti_real *gk = s->g0 + k * RTI_NV;
-    rti_real Gk[RTI_NU * RTI_NX];
     /* g_k = r_k + S_k' d_k + B_k' lam */
     rti_copy(RTI_NU, s->r + k * RTI_NU, gk);
     rti_gemv_t(RTI_NX, RTI_NU, 1, Sk, dk, gk);
@@ -188,13 +214,6 @@ static void rti_condense_gradient(rti_solver *s)
         rti_int c = RTI_NU + rti_soft_slack[i];
         gk[c] += rti_soft_l2[i] * s->u[k * RTI_NV + c] + rti_soft_l1[i];
       }
-    /* G_k = E_k M_k (NU x NX), stored in rows k*NV.. of G (NZ x NX) */
-    rti_gemm_nn_dense(RTI_NU, RTI_NX, RTI_NX, s->E + k * RTI_NU * RTI_NX, Mk, 0, Gk);
-    for (i = 0; i < RTI_NX; ++i) {
-      rti_int r2;
-      for (r2 = 0; r2 < RTI_NV; ++r2)
-        s->G[k * RTI_NV + r2 + RTI_NZ * i] = r2 < RTI_NU ? Gk[r2 + RTI_NU * i] : 0;
-    }
     /* lam = Q_k d_k + q_k + A_k' lam */
     rti_copy(RTI_NX, s->q + k * RTI_NX, s->lam2);
     rti_gemv(RTI_NX, RTI_NX, 1, Qk, dk, s->lam2);
@@ -250,53 +269,92 @@ static void rti_condense_row(rti_solver *s, rti_int row, rti_int k, const rti_re
   }
 }
 
-static void rti_condense_constraints(rti_solver *s)
+/* The constraint rows of stage k (k = N: the terminal constraints). Stages
+ * independent: each writes its own rows. */
+static void rti_condense_stage_rows(rti_solver *s, rti_int k)
 {
-  rti_int k, i, row = 0;
-  for (k = 0; k < RTI_N; ++k) {
-    for (i = 0; i < RTI_NH; ++i) {
-      const rti_real *Dx = s->Dx + k * RTI_NHP * RTI_NX + i;
-      const rti_real *Du = s->Du + k * RTI_NHP * RTI_NU + i;
-      rti_real h = s->h[k * RTI_NHP + i];
-      rti_real lo = s->lbh[k * RTI_NHP + i], hi = s->ubh[k * RTI_NHP + i];
-      if (rti_soft_slack[i] >= 0) {
-        rti_real b = rti_backoff[i];
-        rti_condense_row(s, row, k, Dx, RTI_NHP, Du, rti_soft_slack[i], row + 1, h,
-                         lo <= -RTI_INF ? -RTI_INF : lo + b, RTI_INF,
-                         hi >= RTI_INF ? RTI_INF : hi - b);
-        row += 2;
-      } else if (k == 0 && !rti_h_uses_u[i] && !RTI_FREE_X0) {
-        /* a hard constraint on the fixed initial state (NMPC): nothing to decide */
-        rti_condense_row(s, row++, k, Dx, RTI_NHP, Du, -1, -1, h, -RTI_INF, RTI_INF, 0);
-      } else {
-        rti_condense_row(s, row++, k, Dx, RTI_NHP, Du, -1, -1, h, lo, hi, 0);
-      }
+  rti_int i, row = k * RTI_NROW; /* NROW rows per stage: two for a soft constraint */
+  if (k == RTI_N) {
+    for (i = 0; i < RTI_NHN; ++i)
+      rti_condense_row(s, row++, RTI_N, s->DxN + i, RTI_NHNP, 0, -1, -1, s->hN[i],
+                       s->lbhN[i], s->ubhN[i], 0);
+    (void)row;
+    return;
+  }
+  for (i = 0; i < RTI_NH; ++i) {
+    const rti_real *Dx = s->Dx + k * RTI_NHP * RTI_NX + i;
+    const rti_real *Du = s->Du + k * RTI_NHP * RTI_NU + i;
+    rti_real h = s->h[k * RTI_NHP + i];
+    rti_real lo = s->lbh[k * RTI_NHP + i], hi = s->ubh[k * RTI_NHP + i];
+    if (rti_soft_slack[i] >= 0) {
+      rti_real b = rti_backoff[i];
+      rti_condense_row(s, row, k, Dx, RTI_NHP, Du, rti_soft_slack[i], row + 1, h,
+                       lo <= -RTI_INF ? -RTI_INF : lo + b, RTI_INF,
+                       hi >= RTI_INF ? RTI_INF : hi - b);
+      row += 2;
+    } else if (k == 0 && !rti_h_uses_u[i] && !RTI_FREE_X0) {
+      /* a hard constraint on the fixed initial state (NMPC): nothing to decide */
+      rti_condense_row(s, row++, k, Dx, RTI_NHP, Du, -1, -1, h, -RTI_INF, RTI_INF, 0);
+    } else {
+      rti_condense_row(s, row++, k, Dx, RTI_NHP, Du, -1, -1, h, lo, hi, 0);
     }
   }
-  for (i = 0; i < RTI_NHN; ++i)
-    rti_condense_row(s, row++, RTI_N, s->DxN + i, RTI_NHNP, 0, -1, -1, s->hN[i], s->lbhN[i],
-                     s->ubhN[i], 0);
-  (void)row;
 }
 
-
 /* The part of the preparation phase both the NMPC and the MHE run: every interval's
- * integration and sensitivities, the stage blocks (in parallel), the terminal cost, and
- * the condensed Hessian, gradient and rows. Nonzero when an interval failed. */
+ * integration and sensitivities, then in one parallel region three rounds of
+ * independent tasks, each round needing the one before:
+ *   1. the stage blocks (Gauss-Newton, constraint linearisation), the terminal cost;
+ *   2. the cost-to-go recursion (the one long serial task, first in the list so that
+ *      it starts at once), the free response M, d and the columns of Gam;
+ *   3. the columns of the condensed Hessian, the dx0 part of the gradient, and the
+ *      constraint rows of every stage; then, serially, the gradient's offset part.
+ * Every task writes its own outputs and does its arithmetic in a fixed order, so the
+ * result is bitwise the same at any thread count and schedule. Nonzero when an
+ * interval failed. */
 static rti_int rti_linearise_and_condense(rti_solver *s)
 {
-  rti_int k, failed = 0;
+  rti_int t, failed = 0;
   if (rti_shoot_all(s) != 0) return 1;
 #ifdef _OPENMP
-#pragma omp parallel for num_threads(s->threads) schedule(static) reduction(| : failed)
+#pragma omp parallel num_threads(s->threads) private(t)
 #endif
-  for (k = 0; k < RTI_N; ++k)
-    if (rti_prepare_stage(s, k) != 0) failed |= 1;
+  {
+#ifdef _OPENMP
+#pragma omp for schedule(static) reduction(| : failed)
+#endif
+    for (t = 0; t <= RTI_N; ++t) {
+      if (t == RTI_N)
+        rti_prepare_terminal(s);
+      else if (rti_prepare_stage(s, t) != 0)
+        failed |= 1;
+    }
+#ifdef _OPENMP
+#pragma omp for schedule(dynamic, 1)
+#endif
+    for (t = 0; t < RTI_N + 2; ++t) {
+      if (failed) continue;
+      if (t == 0)
+        rti_condense_cost_to_go(s);
+      else if (t == 1)
+        rti_condense_free_response(s);
+      else
+        rti_condense_gam_column(s, t - 2);
+    }
+#ifdef _OPENMP
+#pragma omp for schedule(dynamic, 1)
+#endif
+    for (t = 0; t < 3 * RTI_N + 1; ++t) {
+      if (failed) continue;
+      if (t < RTI_N)
+        rti_condense_hessian_column(s, t);
+      else if (t < 2 * RTI_N)
+        rti_condense_gradient_x0(s, t - RTI_N);
+      else
+        rti_condense_stage_rows(s, t - 2 * RTI_N);
+    }
+  }
   if (failed) return 1;
-  rti_prepare_terminal(s);
-  rti_condense_dynamics(s);
-  rti_condense_hessian(s);
   rti_condense_gradient(s);
-  rti_condense_constraints(s);
   return 0;
 }
