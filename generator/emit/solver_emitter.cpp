@@ -50,6 +50,18 @@ bool depends_on_any(const sym::Graph& g, const std::vector<Expr>& f, const std::
   return sym::dependency_pattern(g, f, vars).nnz() > 0;
 }
 
+// True when the residual is affine in x and u, its Jacobians constants (acados'
+// LINEAR_LS): then Q, S, R = J' W J change only with W, and prepare reuses them.
+bool stage_jacobians_constant(sym::Graph& g, const std::vector<Expr>& r, const std::vector<Expr>& x,
+                              const std::vector<Expr>& u) {
+  for (const std::vector<Expr>* vars : {&x, &u}) {
+    if (vars->empty()) continue;
+    for (Expr e : sym::jacobian(g, r, *vars).dense_column_major(g))
+      if (!g.is_const(e)) return false;
+  }
+  return true;
+}
+
 // Which variable index a Var node is, among a list of Var nodes (-1: none).
 int index_in(const std::vector<Expr>& vars, Expr e) {
   for (size_t k = 0; k < vars.size(); ++k)
@@ -299,6 +311,7 @@ SolverUnit solver_unit(const ocp::Problem& P) {
     << "\n#define " << PU << "_NHN " << nhn << "\n#define " << PU << "_NROW " << nrow << "\n#define "
     << PU << "_NROWN " << nhn << "\n#define " << PU << "_FREE_X0 " << (P.kind == ocp::Kind::Mhe ? 1 : 0)
     << "\n#define " << PU << "_LEVENBERG " << c_number(P.levenberg_marquardt)
+    << "\n#define " << PU << "_LS_CONST " << (stage_jacobians_constant(g, P.stage.residual, x, u) ? 1 : 0)
     << "\n\n";
   h << with_prefix(R"(#ifndef RTI_INF
 #ifdef RTI_SINGLE

@@ -5,22 +5,13 @@
  * keeps it as a variable. See ocp_rti.c for the recursions. Template: pasted after
  * rti_linalg.c. */
 
-/* Everything of one stage that does not need the other stages, after the integration:
- * the Gauss-Newton blocks and the constraint linearisation. Stages run in parallel. */
-static rti_int rti_prepare_stage(rti_solver *s, rti_int k)
+/* The Gauss-Newton blocks from the residual's Jacobians: WJx = W Jx, WJu = W Ju,
+ * Q = Jx' W Jx, S = Jx' W Ju, R = Ju' W Ju. */
+static void rti_gauss_newton_blocks(const rti_solver *s, const rti_real *Jx, const rti_real *Ju,
+                                    rti_real *WJx, rti_real *WJu, rti_real *Q, rti_real *S,
+                                    rti_real *R)
 {
-  rti_int i, j;
-  const rti_real *x = s->x + k * RTI_NX, *u = s->u + k * RTI_NV, *p = s->p + k * RTI_NPP;
-  rti_real *res = s->res + k * (RTI_NY > RTI_NYN ? RTI_NY : RTI_NYN);
-  rti_real *Jx = s->Jx + k * RTI_NY * RTI_NX, *Ju = s->Ju + k * RTI_NY * RTI_NU;
-  rti_real *Q = s->Q + k * RTI_NX * RTI_NX, *S = s->S + k * RTI_NX * RTI_NU;
-  rti_real *R = s->R + k * RTI_NU * RTI_NU, *q = s->q + k * RTI_NX, *r = s->r + k * RTI_NU;
-  rti_real WJx[RTI_NY * RTI_NX], WJu[RTI_NY * RTI_NU];
   rti_real JT[RTI_NY * (RTI_NX > RTI_NU ? RTI_NX : RTI_NU)];
-
-  rti_stage_res(x, u, p, res, Jx, Ju);
-  for (i = 0; i < RTI_NY; ++i) res[i] -= s->yref[k * RTI_NY + i];
-  /* Q = Jx' W Jx, S = Jx' W Ju, R = Ju' W Ju, q = Jx' W res, r = Ju' W res */
   rti_zero(RTI_NY * RTI_NX, WJx);
   rti_gemm_nn(RTI_NY, RTI_NX, RTI_NY, s->W, Jx, 0, WJx);
   rti_zero(RTI_NY * RTI_NU, WJu);
@@ -32,6 +23,49 @@ static rti_int rti_prepare_stage(rti_solver *s, rti_int k)
   rti_gemm_nn_dense(RTI_NX, RTI_NU, RTI_NY, JT, Ju, 0, S);
   rti_transpose(RTI_NY, RTI_NU, Ju, JT);
   rti_gemm_nn_dense(RTI_NU, RTI_NU, RTI_NY, JT, WJu, 0, R);
+}
+
+#if RTI_LS_CONST
+/* An affine stage residual (RTI_LS_CONST): its Jacobians are the same at every point and
+ * stage, so the blocks Q, S, R of every stage and W Jx, W Ju are computed once per
+ * weight (set_weight clears ls_ready) instead of once per stage and sample. */
+static void rti_prepare_linear_ls(rti_solver *s)
+{
+  rti_int k;
+  rti_real res[RTI_NY];
+  rti_stage_res(s->x, s->u, s->p, res, s->Jx, s->Ju);
+  rti_gauss_newton_blocks(s, s->Jx, s->Ju, s->WJx, s->WJu, s->Q, s->S, s->R);
+  for (k = 1; k < RTI_N; ++k) {
+    rti_copy(RTI_NX * RTI_NX, s->Q, s->Q + k * RTI_NX * RTI_NX);
+    rti_copy(RTI_NX * RTI_NU, s->S, s->S + k * RTI_NX * RTI_NU);
+    rti_copy(RTI_NU * RTI_NU, s->R, s->R + k * RTI_NU * RTI_NU);
+  }
+  s->ls_ready = 1;
+}
+#endif
+
+/* Everything of one stage that does not need the other stages, after the integration:
+ * the Gauss-Newton blocks and the constraint linearisation. Stages run in parallel. */
+static rti_int rti_prepare_stage(rti_solver *s, rti_int k)
+{
+  rti_int i, j;
+  const rti_real *x = s->x + k * RTI_NX, *u = s->u + k * RTI_NV, *p = s->p + k * RTI_NPP;
+  rti_real *res = s->res + k * (RTI_NY > RTI_NYN ? RTI_NY : RTI_NYN);
+  rti_real *Jx = s->Jx + k * RTI_NY * RTI_NX, *Ju = s->Ju + k * RTI_NY * RTI_NU;
+  rti_real *q = s->q + k * RTI_NX, *r = s->r + k * RTI_NU;
+#if RTI_LS_CONST
+  const rti_real *WJx = s->WJx, *WJu = s->WJu;
+#else
+  rti_real WJx[RTI_NY * RTI_NX], WJu[RTI_NY * RTI_NU];
+#endif
+
+  rti_stage_res(x, u, p, res, Jx, Ju);
+  for (i = 0; i < RTI_NY; ++i) res[i] -= s->yref[k * RTI_NY + i];
+#if !RTI_LS_CONST
+  rti_gauss_newton_blocks(s, Jx, Ju, WJx, WJu, s->Q + k * RTI_NX * RTI_NX,
+                          s->S + k * RTI_NX * RTI_NU, s->R + k * RTI_NU * RTI_NU);
+#endif
+  /* q = Jx' W res, r = Ju' W res */
   rti_zero(RTI_NX, q);
   rti_gemv_t(RTI_NY, RTI_NX, 1, WJx, res, q);
   rti_zero(RTI_NU, r);
@@ -42,8 +76,12 @@ static rti_int rti_prepare_stage(rti_solver *s, rti_int k)
 #endif
   for (i = 0; i < RTI_NX; ++i)
     if (!rti_is_finite(s->xend[k * RTI_NX + i])) return RTI_INTEGRATOR_FAILED;
+  for (j = 0; j < RTI_NX; ++j) /* a NaN residual or Jacobian shows in q or Q */
+    if (!rti_is_finite(q[j])) return RTI_INTEGRATOR_FAILED;
+#if !RTI_LS_CONST
   for (j = 0; j < RTI_NX * RTI_NX; ++j)
-    if (!rti_is_finite(Q[j])) return RTI_INTEGRATOR_FAILED;
+    if (!rti_is_finite(s->Q[k * RTI_NX * RTI_NX + j])) return RTI_INTEGRATOR_FAILED;
+#endif
   return 0;
 }
 
@@ -316,6 +354,9 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
 {
   rti_int t, failed = 0;
   if (rti_shoot_all(s) != 0) return 1;
+#if RTI_LS_CONST
+  if (!s->ls_ready) rti_prepare_linear_ls(s);
+#endif
 #ifdef _OPENMP
 #pragma omp parallel num_threads(s->threads) private(t)
 #endif

@@ -63,6 +63,7 @@ rti_int rti_init(rti_solver *s)
   for (k = 0; k < RTI_N * RTI_NV; ++k)
     s->u[k] = rti_fmin(rti_fmax(0, s->lbu[k]), s->ubu[k]);
   s->levenberg = RTI_LEVENBERG;
+  s->ls_ready = 0;
   s->threads = 1;
   rti_qp_init(&s->qp, RTI_NZQ, RTI_NC, s->qp_reals, s->qp_ints);
   RTI_INTEGRATOR_INIT
@@ -97,6 +98,7 @@ rti_int rti_set_weight(rti_solver *s, rti_int terminal, const rti_real *W)
   rti_int n = terminal ? RTI_NYN * RTI_NYN : RTI_NY * RTI_NY;
   if (!rti_all_finite(n, W)) return RTI_NAN_INPUT;
   rti_copy(n, W, terminal ? s->WN : s->W);
+  if (!terminal) s->ls_ready = 0;
   return RTI_SOLVED;
 }
 
