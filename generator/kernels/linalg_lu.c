@@ -6,7 +6,7 @@
 
 RTI_LINALG_API rti_int rti_lu_factor(rti_int n, rti_real *a, rti_int *piv)
 {
-    rti_int i, j, k, p;
+    rti_int i, j, k, p, j0, nb;
     rti_real amax = 0, sum = 0, tol, t;
     for (i = 0; i < n * n; ++i) { /* branch-free, so it vectorises */
         t = rti_fabs(a[i]);
@@ -16,36 +16,64 @@ RTI_LINALG_API rti_int rti_lu_factor(rti_int n, rti_real *a, rti_int *piv)
     if (!rti_is_finite(sum)) /* NaN or Inf anywhere: not factorisable */
         return -1;
     tol = (rti_real)n * RTI_LU_EPS * amax;
-    for (k = 0; k < n; ++k) {
-        rti_real *ck = a + n * k;
-        rti_real pmax = rti_fabs(ck[k]);
-        p = k;
-        for (i = k + 1; i < n; ++i) {
-            t = rti_fabs(ck[i]);
-            if (t > pmax) {
-                pmax = t;
-                p = i;
+    /* Panels of four columns. Inside a panel each column first takes the updates of
+     * the panel's earlier columns (in their order), then its pivot is chosen and its
+     * row swap applied to every column; the columns after the panel then take the
+     * panel's four updates in one pass, ((a - l0 u0) - l1 u1) - l2 u2) - l3 u3, the
+     * roundings of the column-at-a-time elimination with a quarter of its passes over
+     * the trailing matrix. */
+    for (j0 = 0; j0 < n; j0 += nb) {
+        nb = n - j0 < 4 ? n - j0 : 4;
+        for (k = j0; k < j0 + nb; ++k) {
+            rti_real *ck = a + n * k;
+            rti_real pmax;
+            for (j = j0; j < k; ++j) { /* updates of the panel's earlier columns */
+                const rti_real *cj = a + n * j;
+                const rti_real s = ck[j];
+                if (s != 0)
+                    for (i = j + 1; i < n; ++i)
+                        ck[i] -= s * cj[i];
             }
-        }
-        piv[k] = p;
-        if (!(pmax > tol) || !rti_is_finite(pmax))
-            return k + 1;
-        if (p != k) { /* swap rows k and p in every column */
-            for (j = 0; j < n; ++j) {
-                t = a[k + n * j];
-                a[k + n * j] = a[p + n * j];
-                a[p + n * j] = t;
+            pmax = rti_fabs(ck[k]);
+            p = k;
+            for (i = k + 1; i < n; ++i) {
+                t = rti_fabs(ck[i]);
+                if (t > pmax) {
+                    pmax = t;
+                    p = i;
+                }
             }
+            piv[k] = p;
+            if (!(pmax > tol) || !rti_is_finite(pmax))
+                return k + 1;
+            if (p != k) { /* swap rows k and p in every column */
+                for (j = 0; j < n; ++j) {
+                    t = a[k + n * j];
+                    a[k + n * j] = a[p + n * j];
+                    a[p + n * j] = t;
+                }
+            }
+            t = 1 / ck[k];
+            for (i = k + 1; i < n; ++i)
+                ck[i] *= t;
         }
-        t = 1 / ck[k];
-        for (i = k + 1; i < n; ++i)
-            ck[i] *= t;
-        for (j = k + 1; j < n; ++j) { /* rank-1 update of the trailing columns */
+        /* the later columns (only after a full panel: a shorter one is the last) */
+        for (j = j0 + nb; j < n; ++j) {
             rti_real *cj = a + n * j;
-            const rti_real s = cj[k];
-            if (s != 0)
-                for (i = k + 1; i < n; ++i)
-                    cj[i] -= s * ck[i];
+            const rti_real *l0 = a + n * j0, *l1 = l0 + n, *l2 = l1 + n, *l3 = l2 + n;
+            rti_real u0, u1, u2, u3;
+            /* the panel's rows of the column: a unit lower triangular solve */
+            u0 = cj[j0];
+            u1 = cj[j0 + 1] -= u0 * l0[j0 + 1];
+            cj[j0 + 2] -= u0 * l0[j0 + 2];
+            u2 = cj[j0 + 2] -= u1 * l1[j0 + 2];
+            cj[j0 + 3] -= u0 * l0[j0 + 3];
+            cj[j0 + 3] -= u1 * l1[j0 + 3];
+            u3 = cj[j0 + 3] -= u2 * l2[j0 + 3];
+            if (u0 == 0 && u1 == 0 && u2 == 0 && u3 == 0)
+                continue;
+            for (i = j0 + 4; i < n; ++i)
+                cj[i] = cj[i] - u0 * l0[i] - u1 * l1[i] - u2 * l2[i] - u3 * l3[i];
         }
     }
     return 0;
@@ -77,10 +105,33 @@ RTI_LINALG_API void rti_lu_solve(rti_int n, const rti_real *lu, const rti_int *p
     }
 }
 
+/* b_i -= m * b_k along a row of nrhs entries */
+static void rti_lu_row_axpy(rti_real *bi, rti_real m, const rti_real *bk, rti_int nrhs)
+{
+    rti_int c;
+    if (m != 0)
+        for (c = 0; c < nrhs; ++c)
+            bi[c] -= m * bk[c];
+}
+
+/* The updates of four rows at once: b_i = (((b_i - m0 b0) - m1 b1) - m2 b2) - m3 b3, the
+ * roundings of the four single updates in that order with one pass over b_i. */
+static void rti_lu_row_axpy4(rti_real *bi, const rti_real *m, const rti_real *b0,
+                             const rti_real *b1, const rti_real *b2, const rti_real *b3,
+                             rti_int nrhs)
+{
+    rti_int c;
+    if (m[0] == 0 && m[1] == 0 && m[2] == 0 && m[3] == 0)
+        return;
+    for (c = 0; c < nrhs; ++c)
+        bi[c] = bi[c] - m[0] * b0[c] - m[1] * b1[c] - m[2] * b2[c] - m[3] * b3[c];
+}
+
 RTI_LINALG_API void rti_lu_solve_rows(rti_int n, const rti_real *lu, const rti_int *piv,
                                       rti_real *b, rti_int nrhs)
 {
-    rti_int i, k, c;
+    rti_int i, k, c, j, n4, k0;
+    rti_real m[4];
     for (k = 0; k < n; ++k) /* the row swaps, in elimination order */
         if (piv[k] != k) {
             rti_real *bk = b + nrhs * k, *bp = b + nrhs * piv[k];
@@ -90,30 +141,54 @@ RTI_LINALG_API void rti_lu_solve_rows(rti_int n, const rti_real *lu, const rti_i
                 bp[c] = t;
             }
         }
-    for (k = 0; k < n; ++k) { /* L (unit diagonal) */
-        const rti_real *bk = b + nrhs * k;
-        for (i = k + 1; i < n; ++i) {
-            const rti_real l = lu[i + n * k];
-            if (l != 0) {
-                rti_real *bi = b + nrhs * i;
-                for (c = 0; c < nrhs; ++c)
-                    bi[c] -= l * bk[c];
-            }
+    /* L (unit diagonal), four columns at a time: the four rows first among themselves,
+     * then every later row takes their four updates in one pass */
+    n4 = n - n % 4;
+    for (k = 0; k < n4; k += 4) {
+        rti_real *b0 = b + nrhs * k, *b1 = b0 + nrhs, *b2 = b1 + nrhs, *b3 = b2 + nrhs;
+        rti_lu_row_axpy(b1, lu[k + 1 + n * k], b0, nrhs);
+        rti_lu_row_axpy(b2, lu[k + 2 + n * k], b0, nrhs);
+        rti_lu_row_axpy(b2, lu[k + 2 + n * (k + 1)], b1, nrhs);
+        rti_lu_row_axpy(b3, lu[k + 3 + n * k], b0, nrhs);
+        rti_lu_row_axpy(b3, lu[k + 3 + n * (k + 1)], b1, nrhs);
+        rti_lu_row_axpy(b3, lu[k + 3 + n * (k + 2)], b2, nrhs);
+        for (i = k + 4; i < n; ++i) {
+            for (j = 0; j < 4; ++j)
+                m[j] = lu[i + n * (k + j)];
+            rti_lu_row_axpy4(b + nrhs * i, m, b0, b1, b2, b3, nrhs);
         }
     }
-    for (k = n - 1; k >= 0; --k) { /* U */
+    for (k = n4; k < n; ++k)
+        for (i = k + 1; i < n; ++i)
+            rti_lu_row_axpy(b + nrhs * i, lu[i + n * k], b + nrhs * k, nrhs);
+    /* U, from the last row up, four at a time in the same way: rows k0 + 3 .. k0 */
+    for (k0 = n - 4; k0 >= 0; k0 -= 4) {
+        rti_real *b0 = b + nrhs * k0, *b1 = b0 + nrhs, *b2 = b1 + nrhs, *b3 = b2 + nrhs;
+        rti_real d;
+        for (j = 3; j >= 0; --j) {
+            rti_real *bj = b + nrhs * (k0 + j);
+            rti_int l;
+            for (l = 3; l > j; --l)
+                rti_lu_row_axpy(bj, lu[k0 + j + n * (k0 + l)], b + nrhs * (k0 + l), nrhs);
+            d = 1 / lu[(k0 + j) + n * (k0 + j)];
+            for (c = 0; c < nrhs; ++c)
+                bj[c] *= d;
+        }
+        for (i = 0; i < k0; ++i) {
+            m[0] = lu[i + n * (k0 + 3)];
+            m[1] = lu[i + n * (k0 + 2)];
+            m[2] = lu[i + n * (k0 + 1)];
+            m[3] = lu[i + n * k0];
+            rti_lu_row_axpy4(b + nrhs * i, m, b3, b2, b1, b0, nrhs);
+        }
+    }
+    for (k = k0 + 3; k >= 0; --k) {
         rti_real *bk = b + nrhs * k;
         const rti_real d = 1 / lu[k + n * k];
         for (c = 0; c < nrhs; ++c)
             bk[c] *= d;
-        for (i = 0; i < k; ++i) {
-            const rti_real u = lu[i + n * k];
-            if (u != 0) {
-                rti_real *bi = b + nrhs * i;
-                for (c = 0; c < nrhs; ++c)
-                    bi[c] -= u * bk[c];
-            }
-        }
+        for (i = 0; i < k; ++i)
+            rti_lu_row_axpy(b + nrhs * i, lu[i + n * k], bk, nrhs);
     }
 }
 

@@ -106,3 +106,11 @@ target_include_directories(bench_integrator PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}
 
 rtigen_add_gtest(test_integrator_emitter LABEL unit
   SOURCES test_integrator_emitter.cpp LIBS rtigen_core)
+
+# The LU kernel itself against Eigen (every size, one and many right-hand sides).
+add_library(linalg_lu_kernel STATIC "${PROJECT_SOURCE_DIR}/generator/kernels/linalg_lu.c")
+target_include_directories(linalg_lu_kernel PUBLIC "${PROJECT_SOURCE_DIR}/generator/kernels")
+set_target_properties(linalg_lu_kernel PROPERTIES C_STANDARD 90 C_EXTENSIONS OFF)
+target_compile_options(linalg_lu_kernel PRIVATE -Wall -Wextra -pedantic -Werror)
+rtigen_add_gtest(test_linalg_lu LABEL unit SOURCES test_linalg_lu.cpp
+  LIBS linalg_lu_kernel Eigen3::Eigen)
