@@ -813,6 +813,36 @@ static rti_int rti_qp_bound_direct(rti_qp_workspace *w, rti_int c, rti_int s)
     return 1;
 }
 
+/* Rebuild step for the bound (c, s) of a decoupled variable (position p >= ncpl) while
+ * no column of Q1 reaches position p: L^-1 e_p = dinv[p] e_p there, so d = Q1' v = 0
+ * and t = v = s dinv[p] e_p, an O(n + q) step instead of a projection (the slacks of
+ * soft constraints, mostly at their bound 0). Returns 0 (nothing done) otherwise. */
+static rti_int rti_qp_decoupled_direct(rti_qp_workspace *w, rti_int c, rti_int s)
+{
+    rti_int n = w->n, q = w->nact, p = w->pinv[c], k;
+    rti_real *t = w->y, *d = w->d;
+    if (q >= n || p < w->ncpl) {
+        return 0;
+    }
+    for (k = 0; k < q; ++k) {
+        if (w->qlo[k] <= p && p <= w->qhi[k]) {
+            return 0;
+        }
+    }
+    for (k = 0; k < n; ++k) {
+        t[k] = 0;
+    }
+    t[p] = s * w->dinv[p];
+    for (k = 0; k < q; ++k) {
+        d[k] = 0;
+    }
+    w->tlo = p;
+    w->thi = p;
+    w->cstate[c] = 0;
+    rti_qp_add_factor(w, c, s, 0, d, t, t[p] * t[p]);
+    return 1;
+}
+
 rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A)
 {
     rti_int n = w->n, m = w->m, i, k, q, c, s, nb, direct, *bside = w->iscr, *oc = w->iscr + n;
@@ -857,11 +887,19 @@ rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A)
      * then the other members in their order */
     q = w->nact;
     nb = 0;
+    for (i = 0; i < q; ++i) { /* the bounds of decoupled variables first among the rest */
+        c = w->act[i];
+        if (c < n && w->pinv[c] >= w->ncpl) {
+            oc[nb] = c;
+            os[nb] = w->side[i];
+            ++nb;
+        }
+    }
     for (i = 0; i < q; ++i) {
         c = w->act[i];
         if (c < n && w->pinv[c] >= w->nfree && w->pinv[c] < w->ncpl) {
             bside[c] = w->side[i];
-        } else {
+        } else if (!(c < n && w->pinv[c] >= w->ncpl)) {
             oc[nb] = c;
             os[nb] = w->side[i];
             ++nb;
@@ -883,6 +921,9 @@ rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A)
             continue;
         }
         direct = 0;
+        if (rti_qp_decoupled_direct(w, c, s)) {
+            continue;
+        }
         nrm2 = rti_qp_project(w, c, s, w->tmp, w->d, w->y, &dd);
         if (w->nact < n && nrm2 > st->tol_dep * st->tol_dep * dd) {
             rti_qp_add_factor(w, c, s, 0, w->d, w->y, nrm2);
