@@ -18,6 +18,22 @@ rti_int rti_prepare(rti_solver *s)
     s->qp_status = k;
     return s->status = RTI_QP_FAILED;
   }
+  /* The active set for the predicted state: the QP at dx0 = 0 (x0 = the shifted plan's
+   * first state, what the previous sample predicted). The measured x0 is close to it,
+   * so feedback starts from this active set and its solve needs few changes even when
+   * many constraints switch at once (an obstacle entering the horizon); the iterations
+   * move from the measurement-to-control delay into the preparation. Its result is
+   * only a warm start: if it fails, the factorisation is rebuilt from scratch. */
+  k = rti_qp_solve(&s->qp, s->g0, s->lbz, s->ubz, s->lbA0, s->ubA0);
+  s->qp_predict_iterations = s->qp.iter;
+  if (k != RTI_QP_SOLVED) {
+    rti_qp_cold_start(&s->qp);
+    k = rti_qp_factor(&s->qp, s->Hc, s->Ac);
+    if (k != RTI_QP_SOLVED) {
+      s->qp_status = k;
+      return s->status = RTI_QP_FAILED;
+    }
+  }
   s->prepared = 1;
   return s->status = RTI_SOLVED;
 }

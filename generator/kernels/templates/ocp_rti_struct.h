@@ -85,4 +85,5 @@ typedef struct {
   /* information on the last calls */
   rti_int prepared;
   rti_int qp_status, qp_iterations, status;
+  rti_int qp_predict_iterations;    /* NMPC: the QP at the predicted state, in prepare */
 } rti_solver;
