@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <set>
+#include <utility>
 
 #include "heap_counter.hpp"
 #include "pendulum_model.h"
@@ -81,4 +83,35 @@ TEST(Robustness, TheHeapCounterSeesAllocations) {
   long n = heap.allocations();
   delete v;
   EXPECT_GE(n, 2);
+}
+
+// shift moves the QP's active set with the plan: a bound of stage k + 1 becomes the same
+// bound of stage k, stage 0's leave, the last stage keeps its own. The swing-up from
+// hanging down saturates the force along most of the horizon, so there is a set to move.
+TEST(Robustness, ShiftMovesTheActiveSetWithThePlan) {
+  ASSERT_EQ(pendulum_swingup_init(&s), 0);
+  std::vector<double> x = {0, 3.14159, 0, 0}, u(1);
+  ASSERT_EQ(pendulum_swingup_set_state_guess(&s, -1, x.data()), 0);
+  ASSERT_EQ(pendulum_swingup_prepare(&s), 0);
+  ASSERT_EQ(pendulum_swingup_feedback(&s, x.data(), u.data()), 0);
+  const int nv = PENDULUM_SWINGUP_NZ / PENDULUM_SWINGUP_N, nz = PENDULUM_SWINGUP_NZ;
+  std::set<std::pair<int, int>> before, expected, after;
+  for (int i = 0; i < s.qp.nact; ++i) before.insert({s.qp.act[i], s.qp.side[i]});
+  int moved = 0;
+  for (auto [c, side] : before) {
+    ASSERT_LT(c, nz + PENDULUM_SWINGUP_NC);
+    if (c >= nz) continue;  // the soft rows are inactive here
+    if (c >= nv) expected.insert({c - nv, side}), ++moved;
+    if (c / nv == PENDULUM_SWINGUP_N - 1) expected.insert({c, side});
+  }
+  ASSERT_GE(moved, 5) << "the swing-up saturates the force over several stages";
+  ASSERT_EQ(pendulum_swingup_shift(&s), 0);
+  for (int i = 0; i < s.qp.nact; ++i) {
+    after.insert({s.qp.act[i], s.qp.side[i]});
+    EXPECT_EQ(s.qp.cstate[s.qp.act[i]], 1);
+  }
+  EXPECT_EQ(after, expected);
+  // and the next sample runs from it
+  EXPECT_EQ(pendulum_swingup_prepare(&s), 0);
+  EXPECT_EQ(pendulum_swingup_feedback(&s, x.data(), u.data()), 0);
 }
