@@ -198,9 +198,15 @@ ocp::Problem elaborate_ocp(const ast::Block& b, const model::Model& m) {
     } else if (st.keyword == "terminal") {
       it.expect_word("lsq");
       P.terminal = read_lsq(it, sc, true, P);
+    } else if (st.keyword == "warmstart") {
+      const SourceLoc at = it.loc();
+      const std::string w = it.bare_name();
+      if (w != "predicted" && w != "previous") throw Error(at, "expected 'predicted' or 'previous'");
+      P.qp_predict = w == "predicted";
+      it.finish();
     } else {
       throw Error(st.loc, "unknown ocp statement '" + st.keyword +
-                              "' (horizon, integrator, minimize, terminal, bound, levenberg)");
+                              "' (horizon, integrator, minimize, terminal, bound, levenberg, warmstart)");
     }
   }
   if (!have_horizon) throw Error(b.loc, "ocp '" + b.name + "' has no 'horizon' statement");

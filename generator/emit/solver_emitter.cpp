@@ -311,6 +311,7 @@ SolverUnit solver_unit(const ocp::Problem& P) {
     << "\n#define " << PU << "_NHN " << nhn << "\n#define " << PU << "_NROW " << nrow << "\n#define "
     << PU << "_NROWN " << nhn << "\n#define " << PU << "_FREE_X0 " << (P.kind == ocp::Kind::Mhe ? 1 : 0)
     << "\n#define " << PU << "_LEVENBERG " << c_number(P.levenberg_marquardt)
+    << "\n#define " << PU << "_QP_PREDICT " << (P.qp_predict && !mhe ? 1 : 0)
     << "\n#define " << PU << "_LS_CONST " << (stage_jacobians_constant(g, P.stage.residual, x, u) ? 1 : 0)
     << "\n\n";
   h << with_prefix(R"(#ifndef RTI_INF

@@ -75,6 +75,10 @@ TEST(DslErrors, OcpUnknownStatement) {
   EXPECT_DSL_ERROR(model(kCtl) + "ocp o of m\n  horizon 5 intervals over 1\n  maximize x\nend\n", 8, 3,
                    "unknown ocp statement");
 }
+TEST(DslErrors, OcpUnknownWarmStart) {
+  EXPECT_DSL_ERROR(model(kCtl) + "ocp o of m\n  horizon 5 intervals over 1\n  warmstart cold\nend\n", 8, 13,
+                   "expected 'predicted' or 'previous'");
+}
 TEST(DslErrors, OcpWithoutStageCost) {
   EXPECT_DSL_ERROR(model(kCtl) + "ocp o of m\n  horizon 5 intervals over 1\nend\n", 6, 1,
                    "has no 'minimize lsq'");

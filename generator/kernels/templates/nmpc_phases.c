@@ -23,7 +23,10 @@ rti_int rti_prepare(rti_solver *s)
    * so feedback starts from this active set and its solve needs few changes even when
    * many constraints switch at once (an obstacle entering the horizon); the iterations
    * move from the measurement-to-control delay into the preparation. Its result is
-   * only a warm start: if it fails, the factorisation is rebuilt from scratch. */
+   * only a warm start: if it fails, the factorisation is rebuilt from scratch. The OCP
+ * statement `warmstart previous` leaves it out (feedback then starts from the previous
+ * sample's active set, shifted). */
+#if RTI_QP_PREDICT
   k = rti_qp_solve(&s->qp, s->g0, s->lbz, s->ubz, s->lbA0, s->ubA0);
   s->qp_predict_iterations = s->qp.iter;
   if (k != RTI_QP_SOLVED) {
@@ -34,6 +37,7 @@ rti_int rti_prepare(rti_solver *s)
       return s->status = RTI_QP_FAILED;
     }
   }
+#endif
   s->prepared = 1;
   return s->status = RTI_SOLVED;
 }
