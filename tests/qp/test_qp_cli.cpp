@@ -17,10 +17,13 @@ void write(const std::string& path, const std::string& text) {
   std::ofstream(path) << text;
 }
 
+// The outputs go beside the input (ctest runs these tests as parallel processes, so a
+// shared output file would be overwritten under a reader).
 int run(const std::string& file, std::string* out, std::string* err) {
-  std::string cmd = std::string(RTIGEN_QP_EXE) + " " + file + " > " + tmp("out.txt") + " 2> " + tmp("err.txt");
+  const std::string o_path = file + ".out", e_path = file + ".err";
+  std::string cmd = std::string(RTIGEN_QP_EXE) + " " + file + " > " + o_path + " 2> " + e_path;
   int rc = std::system(cmd.c_str());
-  std::ifstream o(tmp("out.txt")), e(tmp("err.txt"));
+  std::ifstream o(o_path), e(e_path);
   std::stringstream so, se;
   so << o.rdbuf();
   se << e.rdbuf();
