@@ -107,10 +107,10 @@ struct Problem {
   std::vector<Constraint> constraints;
   std::vector<LinearCost> linear_costs;
   double levenberg_marquardt = 0.0;  // added to the condensed Hessian's diagonal
-  // NMPC: prepare solves the QP at the predicted state, so feedback starts from that
-  // active set (`warmstart predicted`, the default), or feedback starts from the
-  // previous sample's (`warmstart previous`: no solve in prepare)
-  bool qp_predict = true;
+  // NMPC: feedback's QP starts from the previous sample's active set, shifted
+  // (`warmstart previous`, the default), or prepare solves the QP at the predicted
+  // state so that feedback starts from that active set (`warmstart predicted`)
+  bool qp_predict = false;
   // MHE: the state measurements (state-only outputs) are the terminal residual and the
   // first part of each stage residual; the input measurements (model controls) follow;
   // then one Huber residual per `huber`. `model` then points to `augmented`, the model
