@@ -23,7 +23,9 @@ RTI_LINALG_API rti_int rti_lu_factor(rti_int n, rti_real *a, rti_int *piv)
      * roundings of the column-at-a-time elimination with a quarter of its passes over
      * the trailing matrix. */
     for (j0 = 0; j0 < n; j0 += nb) {
-        nb = n - j0 < 4 ? n - j0 : 4;
+        /* below 8 columns the panels' bookkeeping costs more than it saves: one column
+           at a time (the same arithmetic) */
+        nb = n < 8 ? 1 : n - j0 < 4 ? n - j0 : 4;
         for (k = j0; k < j0 + nb; ++k) {
             rti_real *ck = a + n * k;
             rti_real pmax;
@@ -56,6 +58,17 @@ RTI_LINALG_API rti_int rti_lu_factor(rti_int n, rti_real *a, rti_int *piv)
             t = 1 / ck[k];
             for (i = k + 1; i < n; ++i)
                 ck[i] *= t;
+        }
+        if (nb == 1) { /* a rank-1 update of the later columns */
+            const rti_real *ck = a + n * j0;
+            for (j = j0 + 1; j < n; ++j) {
+                rti_real *cj = a + n * j;
+                const rti_real s = cj[j0];
+                if (s != 0)
+                    for (i = j0 + 1; i < n; ++i)
+                        cj[i] -= s * ck[i];
+            }
+            continue;
         }
         /* the later columns (only after a full panel: a shorter one is the last) */
         for (j = j0 + nb; j < n; ++j) {
