@@ -1,5 +1,6 @@
 #include "emit/integrator_emitter.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
@@ -10,6 +11,8 @@
 #include <nlohmann/json.hpp>
 
 #include "kernels/kernel_registry.hpp"
+#include "model/model.hpp"
+#include "symbolic/sparsity.hpp"
 
 namespace rtigen::emit {
 namespace {
@@ -60,10 +63,21 @@ std::string array(const std::string& type, const std::string& name,
   return s + "};\n";
 }
 
+std::string int_table(const std::string& type, const std::string& name, const std::vector<int>& v) {
+  std::string s = "static const " + type + " " + name + "[" + std::to_string(v.size()) + "] = {";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + std::to_string(v[i]);
+  return s + "};\n";
+}
+
 }  // namespace
 
 IntegratorDims integrator_dims(const model::Model& m) {
-  return IntegratorDims{m.name, m.nx(), m.nu(), m.np()};
+  IntegratorDims d{m.name, m.nx(), m.nu(), m.np(), {}};
+  const sym::Sparsity J = sym::dependency_pattern(*m.graph, m.xdot, m.x_vars());
+  for (int c = 0; c < m.nx(); ++c)
+    if (J.colptr[c] == J.colptr[c + 1]) d.quadrature.push_back(c);
+  if (static_cast<int>(d.quadrature.size()) == m.nx()) d.quadrature.clear();  // nothing to solve for
+  return d;
 }
 
 EmittedIntegrator emit_integrator(const IntegratorDims& d, const IntegratorOptions& o,
@@ -89,7 +103,14 @@ EmittedIntegrator emit_integrator(const IntegratorDims& d, const IntegratorOptio
   auto def = [&](const std::string& n, const std::string& v) {
     ty << "#define " << P << "_IRK_" << n << " " << v << "\n";
   };
+  for (size_t i = 0; i < d.quadrature.size(); ++i)
+    if (d.quadrature[i] < 0 || d.quadrature[i] >= d.nx || (i > 0 && d.quadrature[i] <= d.quadrature[i - 1]))
+      throw std::invalid_argument("integrator: quadrature states must be increasing state indices");
+  if (static_cast<int>(d.quadrature.size()) >= d.nx)
+    throw std::invalid_argument("integrator: every state would be a quadrature state");
+  const int nq = t.is_explicit ? 0 : static_cast<int>(d.quadrature.size());
   def("NX", std::to_string(d.nx));
+  def("ND", std::to_string(d.nx - nq) + " /* states in the Newton system */");
   def("NU", std::to_string(d.nu));
   def("NP", std::to_string(d.np));
   def("STAGES", std::to_string(t.stages));
@@ -125,6 +146,14 @@ EmittedIntegrator emit_integrator(const IntegratorDims& d, const IntegratorOptio
      << "_f_jac\n";
   df << "/* Butcher tableau times the step length " << real_literal(hstep) << " */\n";
   df << array(real, p + "_irk_hA", t.A, hstep) << array(real, p + "_irk_hb", t.b, hstep);
+  if (!t.is_explicit) {
+    // the states of the Newton system, then the quadrature states (explicit)
+    std::vector<int> dyn, quad = d.quadrature;
+    for (int i = 0; i < d.nx; ++i)
+      if (std::find(quad.begin(), quad.end(), i) == quad.end()) dyn.push_back(i);
+    if (quad.empty()) quad.push_back(0);  // C89 has no empty arrays; unused then
+    df << int_table(p + "_int", p + "_irk_dyn", dyn) << int_table(p + "_int", p + "_irk_quad", quad);
+  }
   if (!t.is_explicit) {
     df << "#ifndef " << P << "_LINALG_API\n#define " << P << "_LINALG_API static\n#endif\n";
     df << kernel_text("linalg_lu.h", p) << kernel_text("linalg_lu.c", p)

@@ -23,6 +23,10 @@ namespace rtigen::emit {
 struct IntegratorDims {
   std::string name;  // the model's name
   int nx = 0, nu = 0, np = 0;
+  // States no component of f depends on (a time or distance counter, an accumulated
+  // cost): the implicit methods leave them out of the Newton system and integrate them
+  // explicitly from the others' stages. Increasing indices.
+  std::vector<int> quadrature;
 };
 IntegratorDims integrator_dims(const model::Model& m);
 

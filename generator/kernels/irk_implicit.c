@@ -32,26 +32,64 @@ static void rti_irk_stage_state(const rti_real *x, const rti_real *K, rti_int i,
     }
 }
 
-/* M = I - [hA_ij J_i] from the stage Jacobians in ws->jx, then factorised; a NaN/Inf
- * from the model gives RTI_IRK_NOT_FINITE, a singular M RTI_IRK_SINGULAR. */
+/* M = I - [hA_ij J_i] over the Newton system's states (rti_irk_dyn) from the stage
+ * Jacobians in ws->jx, then factorised; a NaN/Inf from the model gives
+ * RTI_IRK_NOT_FINITE, a singular M RTI_IRK_SINGULAR. */
 static rti_int rti_irk_factor_newton_matrix(rti_integrator *ws)
 {
     rti_int i, j, r, c;
     for (j = 0; j < RTI_IRK_STAGES; ++j)
-        for (c = 0; c < RTI_IRK_NX; ++c) {
-            rti_real *col = ws->M + RTI_IRK_NS * (j * RTI_IRK_NX + c);
+        for (c = 0; c < RTI_IRK_ND; ++c) {
+            rti_real *col = ws->M + RTI_IRK_NSD * (j * RTI_IRK_ND + c);
             for (i = 0; i < RTI_IRK_STAGES; ++i) {
                 const rti_real a = rti_irk_hA[i * RTI_IRK_STAGES + j];
-                const rti_real *jic = ws->jx + RTI_IRK_NX * (i * RTI_IRK_NX + c);
-                for (r = 0; r < RTI_IRK_NX; ++r)
-                    col[i * RTI_IRK_NX + r] = -a * jic[r];
+                const rti_real *jic = ws->jx + RTI_IRK_NX * (i * RTI_IRK_NX + rti_irk_dyn[c]);
+                for (r = 0; r < RTI_IRK_ND; ++r)
+                    col[i * RTI_IRK_ND + r] = -a * jic[rti_irk_dyn[r]];
             }
-            col[j * RTI_IRK_NX + c] += 1;
+            col[j * RTI_IRK_ND + c] += 1;
         }
-    i = rti_lu_factor(RTI_IRK_NS, ws->M, ws->piv);
+    i = rti_lu_factor(RTI_IRK_NSD, ws->M, ws->piv);
     ws->lu_valid = i == 0;
     return i == 0 ? RTI_IRK_OK : i < 0 ? RTI_IRK_NOT_FINITE : RTI_IRK_SINGULAR;
 }
+
+#if RTI_IRK_NQ > 0
+/* The quadrature rows of the full Newton system, M_QQ = I and M_QD = -[hA_ij J_i^QD]
+ * (no component of f depends on a quadrature state): dK_i^Q = rhs_i^Q +
+ * sum_j hA_ij J_i^QD dK_j^D, for ncol columns of rows at stride ld (row (i, q) of the
+ * quadrature part at rq + ld * (i * NQ + q), row (j, d) of the Newton system's at
+ * rd + ld * (j * ND + d)). */
+static void rti_irk_quadrature_rows(const rti_integrator *ws, const rti_real *rd,
+                                    rti_real *rq, rti_int ld, rti_int ncol)
+{
+    rti_int i, j, q, d, c;
+    for (i = 0; i < RTI_IRK_STAGES; ++i) {
+        const rti_real *J = ws->jx + i * RTI_IRK_NX * RTI_IRK_NX;
+        for (q = 0; q < RTI_IRK_NQ; ++q) {
+            rti_real *row = rq + ld * (i * RTI_IRK_NQ + q);
+            for (j = 0; j < RTI_IRK_STAGES; ++j)
+                for (d = 0; d < RTI_IRK_ND; ++d) {
+                    const rti_real m = rti_irk_hA[i * RTI_IRK_STAGES + j] *
+                                       J[rti_irk_quad[q] + RTI_IRK_NX * rti_irk_dyn[d]];
+                    const rti_real *src = rd + ld * (j * RTI_IRK_ND + d);
+                    if (m != 0)
+                        for (c = 0; c < ncol; ++c)
+                            row[c] += m * src[c];
+                }
+        }
+    }
+}
+#endif
+
+/* Row rr of a stage's state list in the order of the Newton system, then the
+ * quadrature states: the state index. */
+#define RTI_IRK_STATE_OF(rr) \
+    ((rr) < RTI_IRK_ND ? rti_irk_dyn[rr] : rti_irk_quad[(rr) - RTI_IRK_ND])
+/* Where stage i's row rr sits in ws->R. */
+#define RTI_IRK_ROW_OF(i, rr)                                                     \
+    ((rr) < RTI_IRK_ND ? (i) * RTI_IRK_ND + (rr)                                  \
+                       : RTI_IRK_NSD + (i) * RTI_IRK_NQ + ((rr) - RTI_IRK_ND))
 
 /* f and its Jacobians at every stage: values into ws->g, Jacobians into ws->jx/ju/jp. */
 static void rti_irk_stage_jacobians(rti_integrator *ws, const rti_real *K,
@@ -73,13 +111,14 @@ static void rti_irk_stage_jacobians(rti_integrator *ws, const rti_real *K,
  * skipped) and the solve run along rows of constant length nv. */
 static void rti_irk_sensitivities(rti_integrator *ws, rti_int first_step)
 {
-    rti_int i, r, c, k;
+    rti_int i, rr, r, c, k;
     for (i = 0; i < RTI_IRK_STAGES; ++i) {
         const rti_real *J = ws->jx + i * RTI_IRK_NX * RTI_IRK_NX;
         const rti_real *ju = ws->ju + i * RTI_IRK_NX * RTI_IRK_NUD;
         const rti_real *jp = ws->jp + i * RTI_IRK_NX * RTI_IRK_NPD;
-        for (r = 0; r < RTI_IRK_NX; ++r) {
-            rti_real *row = ws->R + RTI_IRK_NVR * (i * RTI_IRK_NX + r);
+        for (rr = 0; rr < RTI_IRK_NX; ++rr) {
+            rti_real *row = ws->R + RTI_IRK_NVR * RTI_IRK_ROW_OF(i, rr);
+            r = RTI_IRK_STATE_OF(rr);
             if (first_step) { /* S = [I 0 0]: J_i S = [J_i 0 0] */
                 for (c = 0; c < RTI_IRK_NX; ++c)
                     row[c] = J[r + RTI_IRK_NX * c];
@@ -103,12 +142,16 @@ static void rti_irk_sensitivities(rti_integrator *ws, rti_int first_step)
                 row[RTI_IRK_NX + RTI_IRK_NU + c] += jp[r + RTI_IRK_NX * c];
         }
     }
-    rti_lu_solve_rows(RTI_IRK_NS, ws->M, ws->piv, ws->R, RTI_IRK_NVR);
+    rti_lu_solve_rows(RTI_IRK_NSD, ws->M, ws->piv, ws->R, RTI_IRK_NVR);
+#if RTI_IRK_NQ > 0
+    rti_irk_quadrature_rows(ws, ws->R, ws->R + RTI_IRK_NVR * RTI_IRK_NSD, RTI_IRK_NVR,
+                            RTI_IRK_NVR);
+#endif
     for (i = 0; i < RTI_IRK_STAGES; ++i) {
         const rti_real b = rti_irk_hb[i];
-        for (r = 0; r < RTI_IRK_NX; ++r) {
-            rti_real *sr = ws->S + RTI_IRK_NVR * r;
-            const rti_real *dk = ws->R + RTI_IRK_NVR * (i * RTI_IRK_NX + r);
+        for (rr = 0; rr < RTI_IRK_NX; ++rr) {
+            rti_real *sr = ws->S + RTI_IRK_NVR * RTI_IRK_STATE_OF(rr);
+            const rti_real *dk = ws->R + RTI_IRK_NVR * RTI_IRK_ROW_OF(i, rr);
             for (c = 0; c < RTI_IRK_NVR; ++c)
                 sr[c] += b * dk[c];
         }
@@ -146,12 +189,33 @@ static rti_int rti_irk_run(rti_integrator *ws, const rti_real *u, const rti_real
             }
             for (i = 0; i < RTI_IRK_NS; ++i) /* -G = f(X) - K */
                 ws->g[i] -= K[i];
-            rti_lu_solve(RTI_IRK_NS, ws->M, ws->piv, ws->g, 1);
+            for (i = 0; i < RTI_IRK_STAGES; ++i) /* the Newton system's part */
+                for (r = 0; r < RTI_IRK_ND; ++r)
+                    ws->gd[i * RTI_IRK_ND + r] = ws->g[i * RTI_IRK_NX + rti_irk_dyn[r]];
+            rti_lu_solve(RTI_IRK_NSD, ws->M, ws->piv, ws->gd, 1);
             step_max = 0;
-            for (i = 0; i < RTI_IRK_NS; ++i) {
-                K[i] += ws->g[i];
-                step_max = rti_fmax(step_max, rti_fabs(ws->g[i]));
+            for (i = 0; i < RTI_IRK_STAGES; ++i)
+                for (r = 0; r < RTI_IRK_ND; ++r) {
+                    const rti_real d = ws->gd[i * RTI_IRK_ND + r];
+                    K[i * RTI_IRK_NX + rti_irk_dyn[r]] += d;
+                    step_max = rti_fmax(step_max, rti_fabs(d));
+                }
+#if RTI_IRK_NQ > 0
+            { /* the quadrature states' update: -G^Q and the coupling to dK^D */
+                rti_real gq[RTI_IRK_STAGES * (RTI_IRK_NQ > 0 ? RTI_IRK_NQ : 1)];
+                rti_int q;
+                for (i = 0; i < RTI_IRK_STAGES; ++i)
+                    for (q = 0; q < RTI_IRK_NQ; ++q)
+                        gq[i * RTI_IRK_NQ + q] = ws->g[i * RTI_IRK_NX + rti_irk_quad[q]];
+                rti_irk_quadrature_rows(ws, ws->gd, gq, 1, 1);
+                for (i = 0; i < RTI_IRK_STAGES; ++i)
+                    for (q = 0; q < RTI_IRK_NQ; ++q) {
+                        const rti_real d = gq[i * RTI_IRK_NQ + q];
+                        K[i * RTI_IRK_NX + rti_irk_quad[q]] += d;
+                        step_max = rti_fmax(step_max, rti_fabs(d));
+                    }
             }
+#endif
         }
         if (sens) {
             rti_irk_stage_jacobians(ws, K, u, p);

@@ -41,13 +41,21 @@
 
 /* Derived sizes; a zero size becomes 1 in array declarations (C89 has no empty arrays). */
 #define RTI_IRK_NS (RTI_IRK_STAGES * RTI_IRK_NX)              /* stage unknowns */
+/* The Newton system holds the ND states some component of f depends on (the unit
+   lists them in rti_irk_dyn[]); the other NQ (rti_irk_quad[]: time, distance, cost
+   counters) follow explicitly from those stages. */
+#ifndef RTI_IRK_ND
+#define RTI_IRK_ND RTI_IRK_NX
+#endif
+#define RTI_IRK_NQ (RTI_IRK_NX - RTI_IRK_ND)
+#define RTI_IRK_NSD (RTI_IRK_STAGES * RTI_IRK_ND)            /* Newton unknowns */
 #define RTI_IRK_NV (RTI_IRK_NX + RTI_IRK_NU + RTI_IRK_NP)     /* sensitivity columns */
 /* row length of the sensitivity arrays: nv rounded up to a multiple of 4, so row
    updates vectorise without remainder loops (the padding stays zero) */
 #define RTI_IRK_NVR ((RTI_IRK_NV + 3) / 4 * 4)
 #define RTI_IRK_NUD (RTI_IRK_NU > 0 ? RTI_IRK_NU : 1)
 #define RTI_IRK_NPD (RTI_IRK_NP > 0 ? RTI_IRK_NP : 1)
-#define RTI_IRK_NM (RTI_IRK_EXPLICIT ? 1 : RTI_IRK_NS * RTI_IRK_NS)
+#define RTI_IRK_NM (RTI_IRK_EXPLICIT ? 1 : RTI_IRK_NSD * RTI_IRK_NSD)
 
 /* Status of every integrator call. */
 typedef enum {
@@ -70,13 +78,16 @@ typedef struct rti_integrator {
     rti_real x[RTI_IRK_NX];                 /* current state within the interval */
     rti_real S[RTI_IRK_NX * RTI_IRK_NVR];   /* sensitivities [A B P], by rows (nvr each) */
     rti_real xs[RTI_IRK_NX];                /* a stage's state */
-    rti_real g[RTI_IRK_NS];                 /* stage function values / Newton step */
+    rti_real g[RTI_IRK_NS];                 /* stage function values / Newton residual */
+    rti_real gd[RTI_IRK_NSD];               /* the Newton system's part of it / step */
     rti_real M[RTI_IRK_NM];                 /* Newton matrix, then its LU factors */
-    rti_int piv[RTI_IRK_NS];                /* LU row swaps */
+    rti_int piv[RTI_IRK_NSD];               /* LU row swaps */
     rti_real jx[RTI_IRK_STAGES * RTI_IRK_NX * RTI_IRK_NX];  /* df/dx at each stage */
     rti_real ju[RTI_IRK_STAGES * RTI_IRK_NX * RTI_IRK_NUD]; /* df/du at each stage */
     rti_real jp[RTI_IRK_STAGES * RTI_IRK_NX * RTI_IRK_NPD]; /* df/dp at each stage */
-    rti_real R[RTI_IRK_NS * RTI_IRK_NVR];   /* stage sensitivities dK, by rows */
+    rti_real R[RTI_IRK_NS * RTI_IRK_NVR];   /* stage sensitivities dK, by rows: the
+                                               Newton system's (stage-major), then the
+                                               quadrature states' */
     rti_real dX[RTI_IRK_NX * RTI_IRK_NVR];  /* a stage state's sensitivities, by rows */
 } rti_integrator;
 

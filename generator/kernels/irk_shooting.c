@@ -14,8 +14,10 @@ RTI_IRK_API void rti_integrator_init(rti_integrator *ws)
         ws->x[i] = ws->xs[i] = 0;
     for (i = 0; i < RTI_IRK_NX * RTI_IRK_NVR; ++i)
         ws->S[i] = ws->dX[i] = 0;
-    for (i = 0; i < RTI_IRK_NS; ++i) {
+    for (i = 0; i < RTI_IRK_NS; ++i)
         ws->g[i] = 0;
+    for (i = 0; i < RTI_IRK_NSD; ++i) {
+        ws->gd[i] = 0;
         ws->piv[i] = 0;
     }
     for (i = 0; i < RTI_IRK_NM; ++i)
@@ -132,8 +134,14 @@ RTI_IRK_API void rti_integrator_ms_shift(rti_integrator_ms *ws)
             a->K[i] = b->K[i];
         for (i = 0; i < RTI_IRK_NM; ++i)
             a->M[i] = b->M[i];
-        for (i = 0; i < RTI_IRK_NS; ++i)
+        for (i = 0; i < RTI_IRK_NSD; ++i)
             a->piv[i] = b->piv[i];
+#if RTI_IRK_NQ > 0
+        /* the stage Jacobians M was built from: the quadrature states' Newton update
+           takes their rows */
+        for (i = 0; i < RTI_IRK_STAGES * RTI_IRK_NX * RTI_IRK_NX; ++i)
+            a->jx[i] = b->jx[i];
+#endif
         a->warm = b->warm;
         a->lu_valid = b->lu_valid;
     }

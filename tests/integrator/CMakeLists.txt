@@ -23,22 +23,29 @@ foreach(model pendulum vehicle)
     set(dims 15,6,2)
     set(H 1.0)
   endif()
+  # the vehicle's time t (state 14) is a quadrature state: no f depends on it, so the
+  # implicit methods leave it out of the Newton system (as rtigen finds from the model)
+  set(quad "")
+  if(model STREQUAL "vehicle")
+    set(quad ",q14")
+  endif()
   foreach(method gl1 gl2 radau3 rk4)
     set(steplist 1 2 4 8 16 32 64)
     if(method STREQUAL "rk4" AND model STREQUAL "vehicle")
       list(APPEND steplist 128 256)
     endif()
     foreach(steps ${steplist})
-      list(APPEND specs "${model}_${method}_s${steps},${model},${dims},${method},${steps},8,${H},1,0")
+      list(APPEND specs "${model}_${method}_s${steps},${model},${dims},${method},${steps},8,${H},1,0${quad}")
     endforeach()
   endforeach()
 endforeach()
 # The paper's setting: N = 20 intervals of 1 m (at 10 m/s), each method with the steps
 # and Newton iterations we choose for it (README of this folder), OpenMP.
 list(APPEND specs
-  "vehms_gl1,vehicle,15,6,2,gl1,4,2,1.0,20,1"
-  "vehms_gl2,vehicle,15,6,2,gl2,2,2,1.0,20,1"
-  "vehms_radau3,vehicle,15,6,2,radau3,2,2,1.0,20,1"
+  "vehms_gl1,vehicle,15,6,2,gl1,4,2,1.0,20,1,q14"
+  "vehms_gl2,vehicle,15,6,2,gl2,2,2,1.0,20,1,q14"
+  "vehms_gl2_full,vehicle,15,6,2,gl2,2,2,1.0,20,1"
+  "vehms_radau3,vehicle,15,6,2,radau3,2,2,1.0,20,1,q14"
   "vehms_rk4,vehicle,15,6,2,rk4,16,0,1.0,20,1"
   "pendms_gl2,pendulum,4,1,0,gl2,2,3,0.05,20,1"
   "scal_gl1,scal,1,0,2,gl1,1,3,0.125,1,0"

@@ -1,5 +1,6 @@
 // Writes the integrator units the tests compile: one per "spec" on the command line,
-//   prefix,model,nx,nu,np,method,steps,newton,interval,intervals,openmp
+//   prefix,model,nx,nu,np,method,steps,newton,interval,intervals,openmp[,q<i>:<j>...]
+// (the last field: the quadrature states, left out of the Newton system)
 // through the emitter's write_integrator_unit (the model functions are the
 // hand-written stand-ins in models/), plus variants.inc: a C++ table of every variant
 // with wrappers, so one test binary can drive them all.
@@ -28,12 +29,16 @@ int main(int argc, char** argv) {
     std::vector<std::string> f;
     std::stringstream ss(argv[a]);
     for (std::string t; std::getline(ss, t, ',');) f.push_back(t);
-    if (f.size() != 11) {
+    if (f.size() != 11 && !(f.size() == 12 && f[11].rfind("q", 0) == 0)) {
       std::cerr << "bad spec " << argv[a] << "\n";
       return 2;
     }
     const std::string pre = f[0];
-    IntegratorDims d{f[1], std::stoi(f[2]), std::stoi(f[3]), std::stoi(f[4])};
+    IntegratorDims d{f[1], std::stoi(f[2]), std::stoi(f[3]), std::stoi(f[4]), {}};
+    if (f.size() == 12) {  // q<i>:<j>...: the quadrature states
+      std::stringstream qs(f[11].substr(1));
+      for (std::string q; std::getline(qs, q, ':');) d.quadrature.push_back(std::stoi(q));
+    }
     IntegratorOptions o;
     auto m = parse_integrator_method(f[5]);
     if (!m) {

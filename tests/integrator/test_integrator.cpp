@@ -267,6 +267,43 @@ TEST(MultipleShooting, VehicleThreadsBitwiseIdentical) {
   }
 }
 
+// The vehicle's time t is a quadrature state (no f depends on it): vehms_gl2 leaves it
+// out of the Newton system, vehms_gl2_full keeps the whole system. Their Newton steps are
+// the same mathematically (the full system's quadrature rows are solved explicitly), so
+// states and sensitivities agree to rounding, over several warm calls and a shift.
+TEST(Quadrature, ReducedNewtonSystemEqualsTheFullOne) {
+  const Variant* red = find_variant("vehms_gl2");
+  const Variant* full = find_variant("vehms_gl2_full");
+  ASSERT_TRUE(red && full);
+  ASSERT_LT(red->ms_bytes, full->ms_bytes);  // the smaller Newton matrix
+  const TestPoint t = test_point("vehicle");
+  const int N = red->intervals, nx = red->nx, nu = red->nu, np = red->np;
+  Vec X(N * nx), U(N * nu), P(N * np);
+  for (int k = 0; k < N; ++k) {
+    for (int i = 0; i < nx; ++i) X[k * nx + i] = t.x[i] * (1 + 0.01 * k) + 0.001 * k;
+    for (int i = 0; i < nu; ++i) U[k * nu + i] = t.u[i] * (1 - 0.02 * k);
+    for (int i = 0; i < np; ++i) P[k * np + i] = t.p[i];
+  }
+  Workspace wr(red->ms_bytes), wf(full->ms_bytes);
+  red->ms_init(wr.get());
+  full->ms_init(wf.get());
+  for (int call = 0; call < 4; ++call) {
+    Vec xr(N * nx), Ar(N * nx * nx), Br(N * nx * nu), Pr(N * nx * np);
+    Vec xf = xr, Af = Ar, Bf = Br, Pf = Pr;
+    ASSERT_EQ(red->integrate_ms(wr.get(), X.data(), U.data(), P.data(), xr.data(), Ar.data(), Br.data(), Pr.data()), kOk);
+    ASSERT_EQ(full->integrate_ms(wf.get(), X.data(), U.data(), P.data(), xf.data(), Af.data(), Bf.data(), Pf.data()), kOk);
+    EXPECT_LT(max_diff(xr, xf), 1e-12 * max_abs(xf)) << call;
+    EXPECT_LT(max_diff(Ar, Af), 1e-11 * max_abs(Af)) << call;
+    EXPECT_LT(max_diff(Br, Bf), 1e-11 * max_abs(Bf)) << call;
+    EXPECT_LT(max_diff(Pr, Pf), 1e-11 * max_abs(Pf)) << call;
+    for (int k = 0; k < N; ++k) X[k * nx + 2] += 0.01;  // the next call is warm, not converged
+    if (call == 1) {
+      red->ms_shift(wr.get());
+      full->ms_shift(wf.get());
+    }
+  }
+}
+
 // Failures give a status and leave the outputs untouched; the next good call works.
 TEST(Status, SingularNanAndBadInput) {
   for (const char* pre : {"scal_gl1", "scal_rk4"}) {

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "dsl/frontend.hpp"
 #include "emit/integrator_emitter.hpp"
 
 using namespace rtigen::emit;
@@ -92,4 +93,27 @@ TEST(IntegratorEmitter, OperationCounts) {
   const IntegratorCost r = integrator_cost(o, 15, 6, 2, false);
   EXPECT_EQ(r.f_calls, 8);
   EXPECT_EQ(r.lu_factorizations, 0);
+}
+
+// The quadrature states come from the model: those no component of f depends on (here
+// the accumulated z, and in the paper's vehicle its time t); the others stay in the
+// Newton system, and bad lists are refused.
+TEST(IntegratorEmitter, FindsTheQuadratureStatesOfAModel) {
+  using namespace rtigen;
+  const dsl::Program p = dsl::parse_string(
+      "model q\n  state x, v, z\n  control a\n  der x = v\n  der v = a - x\n  der z = x^2 + a^2\nend\n",
+      "q.rti");
+  const emit::IntegratorDims d = emit::integrator_dims(p.models[0]);
+  EXPECT_EQ(d.quadrature, std::vector<int>({2}));
+  const dsl::Program veh = dsl::parse_file(std::string(RTIGEN_SOURCE_DIR) + "/models/vehicle.rti");
+  EXPECT_EQ(emit::integrator_dims(veh.models[0]).quadrature, std::vector<int>({14}));
+  // emitted: the Newton system of 2 states and z explicitly
+  const emit::EmittedIntegrator e = emit::emit_integrator(d, emit::IntegratorOptions{}, {"q", "q"});
+  EXPECT_NE(e.types.find("#define Q_IRK_ND 2"), std::string::npos);
+  EXPECT_NE(e.definitions.find("q_irk_quad[1] = {2}"), std::string::npos);
+  emit::IntegratorDims bad = d;
+  bad.quadrature = {2, 1};
+  EXPECT_THROW(emit::emit_integrator(bad, emit::IntegratorOptions{}, {"q", "q"}), std::invalid_argument);
+  bad.quadrature = {0, 1, 2};
+  EXPECT_THROW(emit::emit_integrator(bad, emit::IntegratorOptions{}, {"q", "q"}), std::invalid_argument);
 }
