@@ -164,8 +164,8 @@ EmittedIntegrator emit_integrator(const IntegratorDims& d, const IntegratorOptio
   df << kernel_text("irk_shooting.c", p);
   e.definitions = df.str();
 
-  e.cost_sens = integrator_cost(o, d.nx, d.nu, d.np, true);
-  e.cost_plain = integrator_cost(o, d.nx, d.nu, d.np, false);
+  e.cost_sens = integrator_cost(o, d.nx, d.nu, d.np, true, 0, 0, nq);
+  e.cost_plain = integrator_cost(o, d.nx, d.nu, d.np, false, 0, 0, nq);
   e.functions = {p + "_integrator_init", p + "_integrator_ms_init",
                  p + "_integrator_ms_set_threads", p + "_integrate_ms"};
   if (nm.shift_api) e.functions.push_back(p + "_integrator_ms_shift");
@@ -230,8 +230,9 @@ IntegratorUnit emit_integrator_unit(const IntegratorDims& d, const IntegratorOpt
   IntegratorUnitReport& r = u.report;
   r.files = {u.files[0].name, u.files[1].name};
   r.options = o;
-  r.cost_sens = integrator_cost(o, d.nx, d.nu, d.np, true, f_ops, f_jac_ops);
-  r.cost_plain = integrator_cost(o, d.nx, d.nu, d.np, false, f_ops, f_jac_ops);
+  const int nq = static_cast<int>(d.quadrature.size());
+  r.cost_sens = integrator_cost(o, d.nx, d.nu, d.np, true, f_ops, f_jac_ops, nq);
+  r.cost_plain = integrator_cost(o, d.nx, d.nu, d.np, false, f_ops, f_jac_ops, nq);
   r.functions = e.functions;
   return u;
 }

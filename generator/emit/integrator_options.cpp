@@ -72,9 +72,9 @@ ButcherTableau butcher_tableau(IntegratorMethod m) {
 }
 
 IntegratorCost integrator_cost(const IntegratorOptions& o, int nx, int nu, int np, bool sens,
-                               long f_ops, long f_jac_ops) {
+                               long f_ops, long f_jac_ops, int nq) {
   const ButcherTableau t = butcher_tableau(o.method);
-  const long s = t.stages, n = s * nx, nv = nx + nu + np, NX = nx;
+  const long s = t.stages, n = s * (nx - (t.is_explicit ? 0 : nq)), nv = nx + nu + np, NX = nx;
   IntegratorCost c;
   const long stage_state = 2 * s * NX;  // one X_i
   auto lu = [&]() {

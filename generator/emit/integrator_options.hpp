@@ -61,7 +61,8 @@ struct IntegratorCost {
 };
 // nx, nu, np: the model's sizes. sens: with sensitivities. f_ops / f_jac_ops: the
 // model functions' operation counts per call (0 when unknown).
+// nq: quadrature states, outside the Newton system of implicit methods
 IntegratorCost integrator_cost(const IntegratorOptions& o, int nx, int nu, int np, bool sens,
-                               long f_ops = 0, long f_jac_ops = 0);
+                               long f_ops = 0, long f_jac_ops = 0, int nq = 0);
 
 }  // namespace rtigen::emit
