@@ -304,6 +304,7 @@ rti_int rti_shift(rti_solver *s)
 {
   rti_int k, i;
   rti_arrival_update(s);
+  rti_shift_active_set(s);
   for (k = 0; k < RTI_N; ++k) rti_copy(RTI_NX, s->x + (k + 1) * RTI_NX, s->x + k * RTI_NX);
   for (k = 0; k + 1 < RTI_N; ++k) {
     rti_copy(RTI_NV, s->u + (k + 1) * RTI_NV, s->u + k * RTI_NV);
