@@ -160,14 +160,13 @@ static void rti_put_block(rti_solver *s, rti_int kr, rti_int kc, const rti_real 
  * E_k = S_k' + B_k' P_{k+1} A_k (NU x NX, kept for the gradient) the blocks are
  * H(k, j) = E_k Gam(k, j) for k > j and H(j, j) = R_j + B_j' P_{j+1} B_j: O(N nx^3) for
  * the P_k (this recursion, serial) and O(N^2 nx nu^2) for the blocks (the columns, in
- * parallel). Zeroes Hc, writes the diagonal blocks, leaves Lam = P_0. */
+ * parallel). Writes the diagonal blocks, leaves Lam = P_0. */
 static void rti_condense_cost_to_go(rti_solver *s)
 {
   rti_int j, k, i;
   rti_real blk[RTI_NU * RTI_NU], BP[RTI_NU * RTI_NX], PA[RTI_NX * RTI_NX];
   rti_real T[RTI_NX * RTI_NX];
   rti_real *P = s->Lam, *Pk = s->Lam2;
-  rti_zero(RTI_NZ * RTI_NZ, s->Hc);
   rti_copy(RTI_NX * RTI_NX, s->Q + RTI_N * RTI_NX * RTI_NX, P);
   for (k = RTI_N - 1; k >= 0; --k) {
     const rti_real *Ak = s->A + k * RTI_NX * RTI_NX, *Bk = s->B + k * RTI_NX * RTI_NU;
@@ -196,11 +195,20 @@ static void rti_condense_cost_to_go(rti_solver *s)
 
 /* Column block j of Hc below the diagonal, H(k, j) = E_k Gam(k, j), and the column's
  * slack weights and Levenberg-Marquardt term on the diagonal (after the diagonal
- * block). */
+ * block). The blocks cover every control-control entry of Hc; the rest, the rows and
+ * columns of the slacks, is zero but for their diagonal: each column task clears its
+ * own slacks' columns and their rows' control entries, so no entry is written twice
+ * and Hc needs no clearing as a whole. */
 static void rti_condense_hessian_column(rti_solver *s, rti_int j)
 {
   rti_int k, i;
   rti_real blk[RTI_NU * RTI_NU];
+  for (i = RTI_NU; i < RTI_NV; ++i) {
+    rti_int c = j * RTI_NV + i, l;
+    for (l = 0; l < RTI_NZ; ++l) s->Hc[l + RTI_NZ * c] = 0;
+    for (k = 0; k < RTI_N; ++k)
+      for (l = 0; l < RTI_NU; ++l) s->Hc[c + RTI_NZ * (k * RTI_NV + l)] = 0;
+  }
   for (k = j + 1; k < RTI_N; ++k) {
     rti_gemm_nn_dense(RTI_NU, RTI_NU, RTI_NX, s->E + k * RTI_NU * RTI_NX, RTI_GAM(s, k, j), 0,
                       blk);
