@@ -196,6 +196,20 @@ TEST(Vehicle, PaperIntervalErrorPerMethod) {
   }
 }
 
+// Inputs of a multiple-shooting call over v's intervals: the test point, varied along
+// the horizon so that no two intervals are alike.
+void horizon_inputs(const TestPoint& t, const Variant& v, Vec& X, Vec& U, Vec& P) {
+  const int N = v.intervals, nx = v.nx, nu = v.nu, np = v.np;
+  X.assign(N * nx, 0);
+  U.assign(N * nu, 0);
+  P.assign(N * np, 0);
+  for (int k = 0; k < N; ++k) {
+    for (int i = 0; i < nx; ++i) X[k * nx + i] = t.x[i] * (1 + 0.01 * k) + 0.001 * k;
+    for (int i = 0; i < nu; ++i) U[k * nu + i] = t.u[i] * (1 - 0.02 * k);
+    for (int i = 0; i < np; ++i) P[k * np + i] = t.p[i];
+  }
+}
+
 // The multiple-shooting call: each interval equals the single-interval call, the
 // result with 2 threads equals the one with 1 thread bit for bit, warm starts work.
 void check_multiple_shooting(const char* prefix, const std::string& model) {
@@ -203,12 +217,8 @@ void check_multiple_shooting(const char* prefix, const std::string& model) {
   ASSERT_TRUE(v);
   const TestPoint t = test_point(model);
   const int N = v->intervals, nx = v->nx, nu = v->nu, np = v->np;
-  Vec X(N * nx), U(N * nu), P(N * np);
-  for (int k = 0; k < N; ++k) {
-    for (int i = 0; i < nx; ++i) X[k * nx + i] = t.x[i] * (1 + 0.01 * k) + 0.001 * k;
-    for (int i = 0; i < nu; ++i) U[k * nu + i] = t.u[i] * (1 - 0.02 * k);
-    for (int i = 0; i < np; ++i) P[k * np + i] = t.p[i];
-  }
+  Vec X, U, P;
+  horizon_inputs(t, *v, X, U, P);
   auto run_ms = [&](int threads, int calls, Vec& xn, Vec& A, Vec& B, Vec& Pd) {
     Workspace w(v->ms_bytes);
     v->ms_init(w.get());
@@ -278,12 +288,8 @@ TEST(Quadrature, ReducedNewtonSystemEqualsTheFullOne) {
   ASSERT_LT(red->ms_bytes, full->ms_bytes);  // the smaller Newton matrix
   const TestPoint t = test_point("vehicle");
   const int N = red->intervals, nx = red->nx, nu = red->nu, np = red->np;
-  Vec X(N * nx), U(N * nu), P(N * np);
-  for (int k = 0; k < N; ++k) {
-    for (int i = 0; i < nx; ++i) X[k * nx + i] = t.x[i] * (1 + 0.01 * k) + 0.001 * k;
-    for (int i = 0; i < nu; ++i) U[k * nu + i] = t.u[i] * (1 - 0.02 * k);
-    for (int i = 0; i < np; ++i) P[k * np + i] = t.p[i];
-  }
+  Vec X, U, P;
+  horizon_inputs(t, *red, X, U, P);
   Workspace wr(red->ms_bytes), wf(full->ms_bytes);
   red->ms_init(wr.get());
   full->ms_init(wf.get());
