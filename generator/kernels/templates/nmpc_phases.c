@@ -24,8 +24,8 @@ rti_int rti_prepare(rti_solver *s)
    * many constraints switch at once (an obstacle entering the horizon); the iterations
    * move from the measurement-to-control delay into the preparation. Its result is
    * only a warm start: if it fails, the factorisation is rebuilt from scratch. Only with
- * the OCP statement `warmstart predicted`; by default feedback starts from the previous
- * sample's active set, shifted. */
+   * the OCP statement `warmstart predicted`; by default feedback starts from the previous
+   * sample's active set, shifted. */
 #if RTI_QP_PREDICT
   k = rti_qp_solve(&s->qp, s->g0, s->lbz, s->ubz, s->lbA0, s->ubA0);
   s->qp_predict_iterations = s->qp.iter;
