@@ -190,3 +190,42 @@ const rti_real *rti_get_control(const rti_solver *s, rti_int stage)
   return s->u + (stage < 0 ? 0 : stage >= RTI_N ? RTI_N - 1 : stage) * RTI_NV;
 }
 
+/* The QP's active set moves with the plan (NMPC) or the window (MHE): a bound or row of
+ * stage k + 1 becomes the same of stage k, stage 0's leave, and the last stage keeps its
+ * own (as it keeps its controls); terminal rows and the MHE's x0 variables (first in its
+ * QP, never bounded) stay. Without this the warm start of every constraint that is
+ * active along the horizon (an obstacle passing through it) is one stage off. prepare's
+ * factorisation rebuilds the factors for this list. */
+static void rti_shift_active_set(rti_solver *s)
+{
+  rti_qp_workspace *w = &s->qp;
+  rti_int i, q = 0, nold = w->nact, *act = w->iscr, *side = w->iscr + RTI_NZQ;
+  for (i = 0; i < nold; ++i) {
+    act[i] = w->act[i];
+    side[i] = w->side[i];
+  }
+  for (i = 0; i < RTI_NZQ + RTI_NC; ++i) w->cstate[i] = 0;
+  for (i = 0; i < nold; ++i) {
+    rti_int c = act[i], k, t, cand[2];
+    if (c < RTI_NZQ - RTI_NZ) { /* MHE: x0 */
+      k = -1;
+      cand[0] = c;
+    } else if (c < RTI_NZQ) {
+      k = (c - (RTI_NZQ - RTI_NZ)) / RTI_NV;
+      cand[0] = k > 0 ? c - RTI_NV : -1;
+    } else {
+      k = RTI_NROW > 0 ? (c - RTI_NZQ) / (RTI_NROW > 0 ? RTI_NROW : 1) : RTI_N;
+      cand[0] = k >= RTI_N ? c : k > 0 ? c - RTI_NROW : -1;
+    }
+    cand[1] = k == RTI_N - 1 ? c : -1;
+    for (t = 0; t < 2; ++t)
+      if (cand[t] >= 0 && w->cstate[cand[t]] == 0 && q < RTI_NZQ) {
+        w->act[q] = cand[t];
+        w->side[q] = side[i];
+        w->cstate[cand[t]] = 1;
+        ++q;
+      }
+  }
+  w->nact = q;
+  w->have_z = 0;
+}
