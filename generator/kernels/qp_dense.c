@@ -13,6 +13,7 @@ void rti_qp_default_settings(rti_qp_settings *s)
     s->tol_dual = 1e-10;
     s->tol_dep = 1e-11;
     s->tol_singular = 1e-12;
+    s->threads = 1;
 }
 
 rti_int rti_qp_init(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
@@ -104,27 +105,48 @@ static rti_real rti_qp_dot(rti_int lo, rti_int hi, const rti_real *a, const rti_
 }
 
 /* v = L^-1 v in place (L column-major lower, internal order), from index lo on
- * (v[0..lo) must be 0); zero entries skip their column, so sparse right-hand sides
- * cost little; the decoupled variables (from ncpl on) only scale */
+ * (v[0..lo) must be 0); the decoupled variables (from ncpl on) only scale. Four
+ * columns of L at a time: their own rows first, then every later entry takes the
+ * four updates in one pass, ((((v_i - l0 t0) - l1 t1) - l2 t2) - l3 t3), the roundings
+ * of column-at-a-time substitution with a quarter of the passes over v; zero entries
+ * skip their columns, so sparse right-hand sides cost little. */
 static void rti_qp_lsolve(const rti_qp_workspace *w, rti_int lo, rti_real *v)
 {
     rti_int n = w->n, nc = w->ncpl, i, j;
-    const rti_real *L = w->L, *col;
-    rti_real t;
-    for (j = lo; j < nc; ++j) {
-        t = v[j];
-        if (t == 0) {
+    const rti_real *L = w->L, *dinv = w->dinv, *c0, *c1, *c2, *c3;
+    rti_real t0, t1, t2, t3;
+    for (j = lo; j + 4 <= nc; j += 4) {
+        c0 = L + j * n;
+        c1 = c0 + n;
+        c2 = c1 + n;
+        c3 = c2 + n;
+        t0 = v[j] * dinv[j];
+        t1 = (v[j + 1] - c0[j + 1] * t0) * dinv[j + 1];
+        t2 = (v[j + 2] - c0[j + 2] * t0 - c1[j + 2] * t1) * dinv[j + 2];
+        t3 = (v[j + 3] - c0[j + 3] * t0 - c1[j + 3] * t1 - c2[j + 3] * t2) * dinv[j + 3];
+        v[j] = t0;
+        v[j + 1] = t1;
+        v[j + 2] = t2;
+        v[j + 3] = t3;
+        if (t0 == 0 && t1 == 0 && t2 == 0 && t3 == 0) {
             continue;
         }
-        col = L + j * n;
-        t *= w->dinv[j];
-        v[j] = t;
-        for (i = j + 1; i < nc; ++i) {
-            v[i] -= col[i] * t;
+        for (i = j + 4; i < nc; ++i) {
+            v[i] = v[i] - c0[i] * t0 - c1[i] * t1 - c2[i] * t2 - c3[i] * t3;
+        }
+    }
+    for (; j < nc; ++j) {
+        t0 = v[j] * dinv[j];
+        v[j] = t0;
+        if (t0 != 0) {
+            c0 = L + j * n;
+            for (i = j + 1; i < nc; ++i) {
+                v[i] -= c0[i] * t0;
+            }
         }
     }
     for (j = lo > nc ? lo : nc; j < n; ++j) {
-        v[j] *= w->dinv[j];
+        v[j] *= dinv[j];
     }
 }
 
@@ -628,37 +650,41 @@ static rti_int rti_qp_inner(rti_qp_workspace *w, const rti_real *g, const rti_re
     }
 }
 
-/* Cholesky P (H + eps I) P' = L L' in the internal order (position p holds variable
- * perm[p]; L column-major lower, from the lower triangle of H, its inverse diagonal
- * in dinv), right-looking so the inner loops run down contiguous columns, and zero
- * multipliers skip their update. The decoupled variables (no off-diagonal entry in
- * H) come last, from position ncpl on: their part of L is diagonal, and the coupled
- * columns are factored over rows 0..ncpl-1 only. 0 on success, 1 if a pivot is below
- * thr (singular or indefinite). */
-static rti_int rti_qp_cholesky(rti_qp_workspace *w, const rti_real *H, rti_real eps,
-                               rti_real thr)
+/* Columns k0 .. k1-1 of L take the updates of the four columns c0..c3 (at j, a group
+ * of the current panel) over rows k..nc-1 of column k:
+ * (((ck - c0 l0) - c1 l1) - c2 l2) - c3 l3, the roundings of one column at a time with
+ * a quarter of the passes over ck; zero multipliers skip the update. */
+static void rti_qp_chol_update4(rti_real *L, rti_int n, rti_int nc, rti_int j, rti_int k0,
+                                rti_int k1)
 {
-    rti_int n = w->n, nc = w->ncpl, i, j, k, t, u, nb, pi, pj;
-    const rti_int *perm = w->perm;
-    rti_real s, *cj, *c0, *c1, *c2, *c3, *ck, lkj, l0, l1, l2, l3, *L = w->L;
-    rti_real *dinv = w->dinv;
-    for (j = 0; j < n; ++j) {
-        cj = L + j * n;
-        pj = perm[j];
-        for (i = j; i < nc; ++i) {
-            pi = perm[i];
-            cj[i] = pi >= pj ? H[pi * n + pj] : H[pj * n + pi];
+    const rti_real *c0 = L + j * n, *c1 = c0 + n, *c2 = c1 + n, *c3 = c2 + n;
+    rti_real l0, l1, l2, l3, *ck;
+    rti_int i, k;
+    for (k = k0; k < k1; ++k) {
+        l0 = c0[k];
+        l1 = c1[k];
+        l2 = c2[k];
+        l3 = c3[k];
+        if (l0 == 0 && l1 == 0 && l2 == 0 && l3 == 0) {
+            continue;
         }
-        if (j >= nc) {
-            cj[j] = H[pj * n + pj];
+        ck = L + k * n;
+        for (i = k; i < nc; ++i) {
+            ck[i] = ck[i] - c0[i] * l0 - c1[i] * l1 - c2[i] * l2 - c3[i] * l3;
         }
-        cj[j] += eps;
     }
-    /* coupled columns four at a time: the panel's columns take the earlier panel
-     * columns' updates one by one, then every later column all four,
-     * (((ck - c0 l0) - c1 l1) - c2 l2) - c3 l3: the roundings of one column at a
-     * time with a quarter of the passes over ck */
-    for (j = 0; j < nc; j += nb) {
+}
+
+/* Factors the coupled columns j0 .. j1-1 of L (a panel; all earlier panels' updates
+ * applied): groups of four columns, each column taking the updates of its group's
+ * earlier columns one by one, then the later columns of the panel the whole group's.
+ * Returns 1 on a pivot below thr, 2 when the panel ends the coupled block with a
+ * group of fewer than four columns (nothing after it to update), 0 otherwise. */
+static rti_int rti_qp_chol_panel(rti_qp_workspace *w, rti_int j0, rti_int j1, rti_real thr)
+{
+    rti_int n = w->n, nc = w->ncpl, i, j, t, u, nb;
+    rti_real s, *cj, *ck, lkj, *L = w->L;
+    for (j = j0; j < j1; j += 4) {
         nb = nc - j < 4 ? nc - j : 4;
         for (t = j; t < j + nb; ++t) {
             cj = L + t * n;
@@ -676,31 +702,81 @@ static rti_int rti_qp_cholesky(rti_qp_workspace *w, const rti_real *H, rti_real 
             s = sqrt(s);
             cj[t] = s;
             s = 1 / s;
-            dinv[t] = s;
+            w->dinv[t] = s;
             for (i = t + 1; i < nc; ++i) {
                 cj[i] *= s;
             }
         }
         if (nb < 4) {
-            break;
+            return 2;
         }
-        c0 = L + j * n;
-        c1 = c0 + n;
-        c2 = c1 + n;
-        c3 = c2 + n;
-        for (k = j + 4; k < nc; ++k) {
-            l0 = c0[k];
-            l1 = c1[k];
-            l2 = c2[k];
-            l3 = c3[k];
-            if (l0 == 0 && l1 == 0 && l2 == 0 && l3 == 0) {
-                continue;
+        rti_qp_chol_update4(L, n, nc, j, j + 4, j1);
+    }
+    return 0;
+}
+
+/* Columns per panel of the Cholesky factorisation: the trailing columns take a whole
+ * panel's updates between two synchronisations of the threads. */
+#define RTI_QP_PANEL 16
+
+/* Cholesky P (H + eps I) P' = L L' in the internal order (position p holds variable
+ * perm[p]; L column-major lower, from the lower triangle of H, its inverse diagonal
+ * in dinv), right-looking by panels so the inner loops run down contiguous columns.
+ * The decoupled variables (no off-diagonal entry in H) come last, from position ncpl
+ * on: their part of L is diagonal, and the coupled columns are factored over rows
+ * 0..ncpl-1 only. With OpenMP and settings.threads > 1 the trailing columns of each
+ * panel step are shared among the threads; every column's arithmetic is the same in
+ * any case, so the factor is bitwise independent of the thread count. 0 on success,
+ * 1 if a pivot is below thr (singular or indefinite). */
+static rti_int rti_qp_cholesky(rti_qp_workspace *w, const rti_real *H, rti_real eps,
+                               rti_real thr)
+{
+    rti_int n = w->n, nc = w->ncpl, i, j, k, jp, pi, pj, status = 0;
+    const rti_int *perm = w->perm;
+    rti_real s, *cj, *L = w->L;
+#ifdef _OPENMP
+#pragma omp parallel num_threads(w->settings.threads) \
+    if (w->settings.threads > 1 && nc >= 3 * RTI_QP_PANEL) private(i, j, k, jp, pi, pj, cj)
+#endif
+    {
+#ifdef _OPENMP
+#pragma omp for schedule(static)
+#endif
+        for (j = 0; j < n; ++j) {
+            cj = L + j * n;
+            pj = perm[j];
+            for (i = j; i < nc; ++i) {
+                pi = perm[i];
+                cj[i] = pi >= pj ? H[pi * n + pj] : H[pj * n + pi];
             }
-            ck = L + k * n;
-            for (i = k; i < nc; ++i) {
-                ck[i] = ck[i] - c0[i] * l0 - c1[i] * l1 - c2[i] * l2 - c3[i] * l3;
+            if (j >= nc) {
+                cj[j] = H[pj * n + pj];
+            }
+            cj[j] += eps;
+        }
+        for (jp = 0; jp < nc; jp += RTI_QP_PANEL) {
+#ifdef _OPENMP
+#pragma omp single
+#endif
+            status = rti_qp_chol_panel(w, jp, jp + RTI_QP_PANEL < nc ? jp + RTI_QP_PANEL : nc,
+                                       thr);
+            if (status != 0) {
+                break; /* every thread sees the same status after the single's barrier */
+            }
+            /* the later columns in chunks of four, each taking the panel's groups in
+               their order */
+#ifdef _OPENMP
+#pragma omp for schedule(static, 1)
+#endif
+            for (k = jp + RTI_QP_PANEL; k < nc; k += 4) {
+                for (j = jp; j < jp + RTI_QP_PANEL; j += 4) {
+                    rti_qp_chol_update4(L, n, nc, j, k, k + 4 < nc ? k + 4 : nc);
+                }
             }
         }
+    }
+    if (status == 1) {
+        return 1;
     }
     for (j = nc; j < n; ++j) {
         s = L[j + j * n];
@@ -709,7 +785,7 @@ static rti_int rti_qp_cholesky(rti_qp_workspace *w, const rti_real *H, rti_real 
         }
         s = sqrt(s);
         L[j + j * n] = s;
-        dinv[j] = 1 / s;
+        w->dinv[j] = 1 / s;
     }
     return 0;
 }
@@ -719,20 +795,20 @@ static rti_int rti_qp_cholesky(rti_qp_workspace *w, const rti_real *H, rti_real 
  * short for them), decoupled ones (H's row holds only the diagonal). */
 static void rti_qp_order(rti_qp_workspace *w, const rti_real *H)
 {
-    rti_int n = w->n, i, j, p, cls, nz, f, *cpl = w->iscr;
+    rti_int n = w->n, i, j, p, cls, *cpl = w->iscr;
     const rti_real *h;
+    /* variable i is coupled when an entry of the lower triangle in its row (H[i][j],
+     * j < i) or its column (H[j][i], j > i) is nonzero; the search stops at the first,
+     * so a coupled variable costs a few reads and a decoupled one 2 n */
     for (i = 0; i < n; ++i) {
-        cpl[i] = 0;
-    }
-    for (i = 1; i < n; ++i) {
         h = H + i * n;
-        nz = 0;
-        for (j = 0; j < i; ++j) {
-            f = h[j] != 0;
-            nz |= f;
-            cpl[j] |= f;
+        for (j = 0; j < i && h[j] == 0; ++j) {
         }
-        cpl[i] |= nz;
+        if (j == i) {
+            for (j = i + 1; j < n && H[j * n + i] == 0; ++j) {
+            }
+        }
+        cpl[i] = j != n;
     }
     p = 0;
     for (cls = 0; cls < 3; ++cls) {
@@ -771,27 +847,35 @@ static rti_int rti_qp_finite(rti_int k, const rti_real *v)
     return a == 0;
 }
 
-/* Rebuild step for the bound (c, s) at internal position p = pinv[c] while Q1 holds
- * the (signed) unit vectors of positions p + 1 .. ncpl - 1 only, column k that of
- * position p + q - k (the active bounds of the coupled block, from the last position
- * down): then v = s L^-1 e_p vanishes before position p, Q1' v picks v's entries at
- * those positions and t = v - Q1 Q1' v = v_p e_p, so no Gram-Schmidt is needed and the
- * new column of Q1 is again a unit vector.
- * Returns 0 (nothing done) when the bound is dependent. */
-static rti_int rti_qp_bound_direct(rti_qp_workspace *w, rti_int c, rti_int s)
+/* v = s L^-1 e_p, from position p on (the entries before p are not written) */
+static void rti_qp_unit_solve(const rti_qp_workspace *w, rti_int p, rti_int s, rti_real *v)
 {
-    rti_int n = w->n, q = w->nact, p = w->pinv[c], i;
-    const rti_real *Q = w->Q;
-    rti_real *v = w->tmp, *t = w->y, *d = w->d, dd = 0, nrm2;
-    const rti_qp_settings *st = &w->settings;
-    if (q >= n || p + q + 1 != w->ncpl) {
-        return 0;
-    }
-    for (i = p; i < n; ++i) {
+    rti_int i;
+    for (i = p; i < w->n; ++i) {
         v[i] = 0;
     }
     v[p] = s;
     rti_qp_lsolve(w, p, v);
+}
+
+/* Rebuild step for the bound (c, s) at internal position p = pinv[c] while Q1 holds
+ * the (signed) unit vectors of positions p + 1 .. ncpl - 1 only, column k that of
+ * position p + q - k (the active bounds of the coupled block, from the last position
+ * down): then v = s L^-1 e_p (given, from rti_qp_unit_solve; it may be the storage of
+ * Q1's next column) vanishes before position p, Q1' v picks v's entries at those
+ * positions and t = v - Q1 Q1' v = v_p e_p, so no Gram-Schmidt is needed and the new
+ * column of Q1 is again a unit vector.
+ * Returns 0 (nothing done) when the bound is dependent or Q1 is not as described. */
+static rti_int rti_qp_bound_direct(rti_qp_workspace *w, rti_int c, rti_int s,
+                                   const rti_real *v)
+{
+    rti_int n = w->n, q = w->nact, p = w->pinv[c], i;
+    const rti_real *Q = w->Q;
+    rti_real *t = w->y, *d = w->d, dd = 0, nrm2;
+    const rti_qp_settings *st = &w->settings;
+    if (q >= n || p + q + 1 != w->ncpl) {
+        return 0;
+    }
     for (i = p; i < w->ncpl; ++i) {
         dd += v[i] * v[i];
     }
@@ -845,7 +929,7 @@ static rti_int rti_qp_decoupled_direct(rti_qp_workspace *w, rti_int c, rti_int s
 
 rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A)
 {
-    rti_int n = w->n, m = w->m, i, k, q, c, s, nb, direct, *bside = w->iscr, *oc = w->iscr + n;
+    rti_int n = w->n, m = w->m, i, k, q, c, s, nb, nchain, direct, *bside = w->iscr, *oc = w->iscr + n;
     rti_int *os = w->iscr + 2 * n;
     rti_real hmax, nrm2, dd;
     const rti_real *a;
@@ -907,17 +991,29 @@ rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A)
         w->cstate[c] = 0;
     }
     w->nact = 0;
+    /* the chain's vectors L^-1 e_p first: independent of each other (shared among the
+     * threads with OpenMP), bound i of the chain into column i of Q1, its place if the
+     * chain holds */
+    nchain = w->ncpl - w->nfree;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic, 4) num_threads(st->threads) \
+    if (st->threads > 1 && nchain >= 32) private(c)
+#endif
+    for (i = 0; i < nchain; ++i) {
+        c = w->perm[w->ncpl - 1 - i];
+        rti_qp_unit_solve(w, w->ncpl - 1 - i, bside[c], w->Q + i * n);
+    }
     direct = 1;
-    for (i = 0; i < w->ncpl - w->nfree + nb; ++i) {
-        if (i < w->ncpl - w->nfree) {
+    for (i = 0; i < nchain + nb; ++i) {
+        if (i < nchain) {
             c = w->perm[w->ncpl - 1 - i];
             s = bside[c];
         } else {
-            c = oc[i - (w->ncpl - w->nfree)];
-            s = os[i - (w->ncpl - w->nfree)];
+            c = oc[i - nchain];
+            s = os[i - nchain];
             direct = 0;
         }
-        if (direct && rti_qp_bound_direct(w, c, s)) {
+        if (direct && rti_qp_bound_direct(w, c, s, w->Q + i * n)) {
             continue;
         }
         direct = 0;

@@ -50,6 +50,8 @@ typedef struct {
     rti_real tol_dual;     /* proximal stop: eps |z_{k+1} - z_k|_inf <= tol_dual */
     rti_real tol_dep;      /* linear dependence test of a new normal (relative) */
     rti_real tol_singular; /* Cholesky pivot below tol_singular * max H_ii: singular */
+    rti_int threads;       /* OpenMP threads for the factorisation (compiled with
+                              OpenMP; the result is the same at any count) */
 } rti_qp_settings;
 
 typedef struct {

@@ -76,6 +76,7 @@ rti_int rti_set_threads(rti_solver *s, rti_int threads)
 {
   if (threads < 1) return RTI_BAD_ARGUMENT;
   s->threads = threads;
+  s->qp.settings.threads = threads;
   return RTI_SOLVED;
 }
 
