@@ -7,12 +7,22 @@
 RTI_LINALG_API rti_int rti_lu_factor(rti_int n, rti_real *a, rti_int *piv)
 {
     rti_int i, j, k, p, j0, nb;
-    rti_real amax = 0, sum = 0, tol, t;
-    for (i = 0; i < n * n; ++i) { /* branch-free, so it vectorises */
+    rti_real amax, sum, tol, t, sl[4] = {0, 0, 0, 0}, ml[4] = {0, 0, 0, 0};
+    /* the sum and the largest of |a_ij| in four independent lanes, branch-free, so
+       that the loop vectorises (one lane would be a chain of dependent additions) */
+    for (i = 0; i + 4 <= n * n; i += 4)
+        for (j = 0; j < 4; ++j) {
+            t = rti_fabs(a[i + j]);
+            sl[j] += t;
+            ml[j] = rti_fmax(ml[j], t);
+        }
+    for (; i < n * n; ++i) {
         t = rti_fabs(a[i]);
-        sum += t;
-        amax = rti_fmax(amax, t);
+        sl[0] += t;
+        ml[0] = rti_fmax(ml[0], t);
     }
+    sum = (sl[0] + sl[1]) + (sl[2] + sl[3]);
+    amax = rti_fmax(rti_fmax(ml[0], ml[1]), rti_fmax(ml[2], ml[3]));
     if (!rti_is_finite(sum)) /* NaN or Inf anywhere: not factorisable */
         return -1;
     tol = (rti_real)n * RTI_LU_EPS * amax;
