@@ -6,21 +6,23 @@
 
 RTI_LINALG_API rti_int rti_lu_factor(rti_int n, rti_real *a, rti_int *piv)
 {
-    rti_int i, j, k, p, j0, nb;
+    rti_int i, j, k, p, j0, nb, nq;
     rti_real amax, sum, tol, t, sl[4] = {0, 0, 0, 0}, ml[4] = {0, 0, 0, 0};
     /* the sum and the largest of |a_ij| in four independent lanes, branch-free, so
-       that the loop vectorises (one lane would be a chain of dependent additions) */
-    for (i = 0; i + 4 <= n * n; i += 4)
-        for (j = 0; j < 4; ++j) {
-            t = rti_fabs(a[i + j]);
-            sl[j] += t;
-            ml[j] = rti_fmax(ml[j], t);
-        }
-    for (; i < n * n; ++i) {
+       that the loop vectorises (one lane would be a chain of dependent additions);
+       the n*n % 4 first entries go to lane 0 */
+    nq = n * n / 4;
+    for (i = 0; i < n * n - 4 * nq; ++i) {
         t = rti_fabs(a[i]);
         sl[0] += t;
         ml[0] = rti_fmax(ml[0], t);
     }
+    for (k = 0; k < nq; ++k)
+        for (j = 0; j < 4; ++j) {
+            t = rti_fabs(a[i + 4 * k + j]);
+            sl[j] += t;
+            ml[j] = rti_fmax(ml[j], t);
+        }
     sum = (sl[0] + sl[1]) + (sl[2] + sl[3]);
     amax = rti_fmax(rti_fmax(ml[0], ml[1]), rti_fmax(ml[2], ml[3]));
     if (!rti_is_finite(sum)) /* NaN or Inf anywhere: not factorisable */
