@@ -8,3 +8,10 @@ rtigen_add_gtest(test_qp_cli LABEL unit
 add_dependencies(test_qp_cli rtigen-qp)
 target_compile_definitions(test_qp_cli PRIVATE RTIGEN_QP_EXE="$<TARGET_FILE:rtigen-qp>")
 rtigen_add_gtest(test_qp_c89 LABEL unit SOURCES test_qp_c89.cpp)
+# The dense QP kernel compiled with OpenMP (its factorisation's parallel parts).
+add_library(rti_qp_openmp STATIC "${PROJECT_SOURCE_DIR}/generator/kernels/qp_dense.c"
+  "${PROJECT_SOURCE_DIR}/generator/kernels/qp_common.c")
+target_include_directories(rti_qp_openmp PUBLIC "${PROJECT_SOURCE_DIR}/generator/kernels")
+target_link_libraries(rti_qp_openmp PUBLIC OpenMP::OpenMP_C m)
+rtigen_add_gtest(test_qp_threads LABEL unit
+  SOURCES test_qp_threads.cpp LIBS rti_qp_openmp Eigen3::Eigen)
