@@ -14,6 +14,7 @@ void rti_qp_default_settings(rti_qp_settings *s)
     s->tol_dep = 1e-11;
     s->tol_singular = 1e-12;
     s->threads = 1;
+    s->reduce = 1;
 }
 
 rti_int rti_qp_init(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
@@ -42,7 +43,16 @@ rti_int rti_qp_init(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
     w->tmp = p; p += n;
     w->dinv = p; p += n;
     w->av = p; p += m;
-    w->anorm = p;
+    w->anorm = p; p += m;
+    w->Ar = p; p += m * n;
+    w->gr = p; p += n;
+    w->lbr = p; p += n;
+    w->ubr = p; p += n;
+    w->lbAr = p; p += m;
+    w->ubAr = p; p += m;
+    w->bf = p; p += n;
+    w->hb = p; p += n;
+    w->ab = p;
     w->act = ibuf;
     w->side = ibuf + n;
     w->cstate = ibuf + 2 * n;
@@ -51,10 +61,19 @@ rti_int rti_qp_init(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
     w->qlo = w->pinv + n;
     w->qhi = w->qlo + n;
     w->iscr = w->qhi + n;
+    w->fix = w->iscr + 3 * n;
     for (i = 0; i < n; ++i) {
         w->perm[i] = i;
         w->pinv[i] = i;
+        w->fix[i] = 0;
     }
+    w->reduced = 0;
+    w->nfix = 0;
+    w->nown = 0;
+    w->need_full = 0;
+    w->hb_valid = 0;
+    w->Hf = 0;
+    w->Af = 0;
     w->ncpl = n;
     w->nfree = n;
     for (i = 0; i < n + m; ++i) {
@@ -83,7 +102,11 @@ void rti_qp_cold_start(rti_qp_workspace *w)
         w->cstate[w->act[i]] = 0;
     }
     w->nact = 0;
+    w->nown = 0;
     w->have_z = 0;
+    if (w->reduced) {
+        w->need_full = 1; /* the fixed bounds go with the rest of the active set */
+    }
 }
 
 /* sum of a[i] b[i] over i in [lo, hi), four independent partial sums (the loop is a
@@ -750,7 +773,7 @@ static rti_int rti_qp_cholesky(rti_qp_workspace *w, const rti_real *H, rti_real 
                 cj[i] = pi >= pj ? H[pi * n + pj] : H[pj * n + pi];
             }
             if (j >= nc) {
-                cj[j] = H[pj * n + pj];
+                cj[j] = w->fix[pj] ? 1 : H[pj * n + pj];
             }
             cj[j] += eps;
         }
@@ -790,16 +813,14 @@ static rti_int rti_qp_cholesky(rti_qp_workspace *w, const rti_real *H, rti_real 
     return 0;
 }
 
-/* The internal order: coupled variables without an active bound, coupled ones with
- * an active bound (so L^-1 e_i, nonzero from position pinv[i] to ncpl - 1 only, is
- * short for them), decoupled ones (H's row holds only the diagonal). */
-static void rti_qp_order(rti_qp_workspace *w, const rti_real *H)
+/* Which variables are coupled (into iscr[0..n)): variable i is when an entry of the
+ * lower triangle in its row (H[i][j], j < i) or its column (H[j][i], j > i) is
+ * nonzero; the search stops at the first, so a coupled variable costs a few reads and
+ * a decoupled one 2 n. */
+static void rti_qp_coupling(rti_qp_workspace *w, const rti_real *H)
 {
-    rti_int n = w->n, i, j, p, cls, *cpl = w->iscr;
+    rti_int n = w->n, i, j, *cpl = w->iscr;
     const rti_real *h;
-    /* variable i is coupled when an entry of the lower triangle in its row (H[i][j],
-     * j < i) or its column (H[j][i], j > i) is nonzero; the search stops at the first,
-     * so a coupled variable costs a few reads and a decoupled one 2 n */
     for (i = 0; i < n; ++i) {
         h = H + i * n;
         for (j = 0; j < i && h[j] == 0; ++j) {
@@ -810,10 +831,20 @@ static void rti_qp_order(rti_qp_workspace *w, const rti_real *H)
         }
         cpl[i] = j != n;
     }
+}
+
+/* The internal order: coupled variables without an active bound, coupled ones with
+ * an active bound (so L^-1 e_i, nonzero from position pinv[i] to ncpl - 1 only, is
+ * short for them), decoupled ones (H's row holds only the diagonal) with the fixed
+ * variables of a reduced factorisation (their block of the factored matrix is I). */
+static void rti_qp_order(rti_qp_workspace *w)
+{
+    rti_int n = w->n, i, p, cls, *cpl = w->iscr, c;
     p = 0;
     for (cls = 0; cls < 3; ++cls) {
         for (i = 0; i < n; ++i) {
-            if ((cls == 2) == !cpl[i] && (cls == 2 || (cls == 1) == (w->cstate[i] == 1))) {
+            c = cpl[i] && !w->fix[i];
+            if ((cls == 2) == !c && (cls == 2 || (cls == 1) == (w->cstate[i] == 1))) {
                 w->perm[p] = i;
                 w->pinv[i] = p;
                 ++p;
@@ -903,9 +934,13 @@ static rti_int rti_qp_bound_direct(rti_qp_workspace *w, rti_int c, rti_int s,
  * soft constraints, mostly at their bound 0). Returns 0 (nothing done) otherwise. */
 static rti_int rti_qp_decoupled_direct(rti_qp_workspace *w, rti_int c, rti_int s)
 {
-    rti_int n = w->n, q = w->nact, p = w->pinv[c], k;
+    rti_int n = w->n, q = w->nact, p, k;
     rti_real *t = w->y, *d = w->d;
-    if (q >= n || p < w->ncpl) {
+    if (c >= n || q >= n) { /* a row (pinv holds the variables only) */
+        return 0;
+    }
+    p = w->pinv[c];
+    if (p < w->ncpl) {
         return 0;
     }
     for (k = 0; k < q; ++k) {
@@ -927,24 +962,83 @@ static rti_int rti_qp_decoupled_direct(rti_qp_workspace *w, rti_int c, rti_int s
     return 1;
 }
 
-rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A)
+/* The fixed bounds of a reduced factorisation back into the active set's view (after
+ * the factor's own members), with multiplier 0 until a solve computes them. */
+static void rti_qp_append_fixed(rti_qp_workspace *w)
 {
-    rti_int n = w->n, m = w->m, i, k, q, c, s, nb, nchain, direct, *bside = w->iscr, *oc = w->iscr + n;
-    rti_int *os = w->iscr + 2 * n;
+    rti_int j;
+    for (j = 0; j < w->n; ++j) {
+        if (w->fix[j] && w->cstate[j] == 0 && w->nact < w->n) {
+            w->act[w->nact] = j;
+            w->side[w->nact] = w->fix[j];
+            w->u[w->nact] = 0;
+            w->cstate[j] = 1;
+            w->nact += 1;
+        }
+    }
+}
+
+/* rti_qp_solve_reduced: fixed bounds were released (their fix[] cleared); the reduced
+ * factorisation without them is next (not a status of the API). */
+#define RTI_QP_RELEASE (RTI_QP_STATUS_COUNT + 1)
+
+/* Rounds of releases before a solve factors H in full. */
+#define RTI_QP_MAX_RELEASE 4
+
+/* Fewest kept active bounds of coupled variables for which the reduced factorisation
+ * (see qp_dense.h) is used. */
+#define RTI_QP_MIN_FIXED 4
+
+/* The factorisation (rti_qp_factor after its input check; rti_qp_solve when it
+ * needs the full one): reduced when allowed and worthwhile, else of the whole of H. */
+static rti_int rti_qp_factor_with(rti_qp_workspace *w, const rti_real *H, const rti_real *A,
+                                  rti_int allow_reduced)
+{
+    rti_int n = w->n, m = w->m, i, j, k, q, c, s, nb, nchain, direct, *bside = w->iscr;
+    rti_int *oc = w->iscr + n, *os = w->iscr + 2 * n, nfix = 0;
     rti_real hmax, nrm2, dd;
     const rti_real *a;
     const rti_qp_settings *st = &w->settings;
-    if (!rti_qp_finite(n * n, H) || (m > 0 && !rti_qp_finite(m * n, A))) {
-        return RTI_QP_BAD_INPUT;
-    }
     w->factored = 0;
+    w->need_full = 0;
+    w->reduced = 0;
+    w->hb_valid = 0;
+    w->Hf = H;
+    w->Af = A;
     hmax = 0;
     for (i = 0; i < n; ++i) {
         hmax = rti_fmax(hmax, rti_fabs(H[i * n + i]));
+        w->fix[i] = 0;
     }
     w->eps = st->prox == 1 ? st->eps_prox * rti_fmax(1, hmax) : 0;
-    rti_qp_order(w, H);
+    rti_qp_coupling(w, H);
+    if (allow_reduced && st->reduce && w->eps == 0) {
+        for (i = 0; i < w->nact; ++i) {
+            c = w->act[i];
+            nfix += c < n && w->iscr[c];
+        }
+        if (nfix >= RTI_QP_MIN_FIXED) {
+            for (i = 0; i < w->nact; ++i) {
+                c = w->act[i];
+                if (c < n && w->iscr[c]) {
+                    w->fix[c] = w->side[i];
+                    w->cstate[c] = 0;
+                }
+            }
+            w->reduced = 1;
+        }
+    }
+    w->nfix = w->reduced ? nfix : 0;
+    rti_qp_order(w);
     if (rti_qp_cholesky(w, H, w->eps, st->tol_singular * rti_fmax(hmax, 1e-300))) {
+        if (w->reduced) { /* the free block is singular: the whole of H decides */
+            for (i = 0; i < n; ++i) {
+                if (w->fix[i]) {
+                    w->cstate[i] = 1;
+                }
+            }
+            return rti_qp_factor_with(w, H, A, 0);
+        }
         if (st->prox == 0 || w->eps > 0) {
             return RTI_QP_NOT_POSDEF;
         }
@@ -961,19 +1055,33 @@ rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A)
     }
     w->H = H;
     w->A = A;
+    if (w->reduced && m > 0) { /* the rows without the fixed variables */
+        for (i = 0; i < m * n; ++i) {
+            w->Ar[i] = A[i];
+        }
+        for (j = 0; j < n; ++j) {
+            if (w->fix[j]) {
+                for (i = 0; i < m; ++i) {
+                    w->Ar[i * n + j] = 0;
+                }
+            }
+        }
+        w->A = w->Ar;
+    }
     for (i = 0; i < m; ++i) {
-        a = A + i * n;
+        a = w->A + i * n;
         w->anorm[i] = sqrt(rti_qp_dot(0, n, a, a));
     }
     /* rebuild Q1, R for the kept active set (drop members now dependent): first the
      * bounds of coupled variables from the last internal position down (each L^-1 e_i
      * then overlaps only the columns before it, over positions pinv[i] .. ncpl - 1),
-     * then the other members in their order */
+     * then the other members in their order; the fixed bounds are not members of the
+     * reduced problem's active set */
     q = w->nact;
     nb = 0;
     for (i = 0; i < q; ++i) { /* the bounds of decoupled variables first among the rest */
         c = w->act[i];
-        if (c < n && w->pinv[c] >= w->ncpl) {
+        if (c < n && w->pinv[c] >= w->ncpl && !w->fix[c]) {
             oc[nb] = c;
             os[nb] = w->side[i];
             ++nb;
@@ -1025,14 +1133,168 @@ rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A)
             rti_qp_add_factor(w, c, s, 0, w->d, w->y, nrm2);
         }
     }
+    w->nown = w->nact;
+    rti_qp_append_fixed(w);
     w->factored = 1;
+    return RTI_QP_SOLVED;
+}
+
+rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A)
+{
+    if (!rti_qp_finite(w->n * w->n, H) || (w->m > 0 && !rti_qp_finite(w->m * w->n, A))) {
+        return RTI_QP_BAD_INPUT;
+    }
+    return rti_qp_factor_with(w, H, A, 1);
+}
+
+/* H_{:,fix} b and A_{:,fix} b for the fixed values b of this solve (lower triangle of
+ * H), kept until b or the factorisation changes; 0 if a fixed bound vanished (that
+ * variable released). */
+static rti_int rti_qp_fixed_products(rti_qp_workspace *w, const rti_real *lb,
+                                     const rti_real *ub)
+{
+    rti_int n = w->n, m = w->m, i, j, same = w->hb_valid;
+    const rti_real *H = w->Hf, *A = w->Af;
+    rti_real b;
+    for (j = 0; j < n; ++j) {
+        if (w->fix[j]) {
+            b = w->fix[j] > 0 ? lb[j] : ub[j];
+            if (!(b > -RTI_INF && b < RTI_INF)) {
+                w->fix[j] = 0; /* the bound vanished: the variable is free */
+                return 0;
+            }
+            same = same && b == w->bf[j];
+            w->bf[j] = b;
+        }
+    }
+    if (same) {
+        return 1;
+    }
+    for (i = 0; i < n; ++i) {
+        w->hb[i] = 0;
+    }
+    for (i = 0; i < m; ++i) {
+        w->ab[i] = 0;
+    }
+    for (j = 0; j < n; ++j) {
+        if (!w->fix[j]) {
+            continue;
+        }
+        b = w->bf[j];
+        for (i = 0; i < j; ++i) {
+            w->hb[i] += H[j * n + i] * b;
+        }
+        for (i = j; i < n; ++i) {
+            w->hb[i] += H[i * n + j] * b;
+        }
+        for (i = 0; i < m; ++i) {
+            w->ab[i] += A[i * n + j] * b;
+        }
+    }
+    w->hb_valid = 1;
+    return 1;
+}
+
+/* The reduced problem of a reduced factorisation: the fixed variables at their
+ * bounds b (from this solve's lb, ub), gr = g + H_{:,fix} b over the others and
+ * -b over the fixed ones (the factored block is I there, so they stay at b), the rows'
+ * bounds less A_{:,fix} b, and no bounds on the fixed variables; solved warm from the
+ * reduced active set. Then the fixed bounds' multipliers,
+ * lam_j = -(H z + g + A' lam_A)_j, must have their sign; with the fixed bounds back in
+ * the active set's view, RTI_QP_SOLVED is the full QP's answer. Any other status
+ * (a vanished bound, a wrong sign, or a failure of the reduced problem) asks for the
+ * full factorisation. */
+static rti_int rti_qp_solve_reduced(rti_qp_workspace *w, const rti_real *g, const rti_real *lb,
+                                    const rti_real *ub, const rti_real *lbA,
+                                    const rti_real *ubA, rti_int *iter)
+{
+    rti_int n = w->n, m = w->m, i, j, k, c, status, released;
+    const rti_real *H = w->Hf, *A = w->Af;
+    rti_real t, ginf = 1, tol;
+    for (k = w->nown; k < w->nact; ++k) {
+        w->cstate[w->act[k]] = 0;
+    }
+    w->nact = w->nown;
+    if (!rti_qp_fixed_products(w, lb, ub)) {
+        return RTI_QP_RELEASE;
+    }
+    for (i = 0; i < n; ++i) {
+        ginf = rti_fmax(ginf, rti_fabs(g[i]));
+        if (w->fix[i]) {
+            w->gr[i] = -w->bf[i];
+            w->lbr[i] = -RTI_INF;
+            w->ubr[i] = RTI_INF;
+        } else {
+            w->gr[i] = g[i] + w->hb[i];
+            w->lbr[i] = lb[i];
+            w->ubr[i] = ub[i];
+        }
+    }
+    for (i = 0; i < m; ++i) {
+        w->lbAr[i] = lbA[i] - w->ab[i];
+        w->ubAr[i] = ubA[i] - w->ab[i];
+    }
+    status = rti_qp_inner(w, w->gr, w->lbr, w->ubr, w->lbAr, w->ubAr, iter);
+    w->nown = w->nact; /* the reduced problem's active set as the solve left it */
+    if (status != RTI_QP_SOLVED) {
+        return status;
+    }
+    tol = w->settings.tol_primal * ginf;
+    released = 0;
+    for (j = 0; j < n; ++j) {
+        if (!w->fix[j]) {
+            continue;
+        }
+        /* t = (H z + g + A' lam_A)_j = lam_j's negative, with H z over the fixed
+         * variables from hb and lam_A over the active rows; kept in gr[j] */
+        t = g[j] + w->hb[j];
+        for (i = 0; i < j; ++i) {
+            if (!w->fix[i]) {
+                t += H[j * n + i] * w->z[i];
+            }
+        }
+        for (i = j + 1; i < n; ++i) {
+            if (!w->fix[i]) {
+                t += H[i * n + j] * w->z[i];
+            }
+        }
+        for (k = 0; k < w->nown; ++k) {
+            c = w->act[k];
+            if (c >= n) {
+                t -= A[(c - n) * n + j] * w->side[k] * w->u[k];
+            }
+        }
+        w->gr[j] = t;
+        /* lam_j = -t: <= 0 at an active lower bound, >= 0 at an upper one; a bound
+         * whose multiplier has the wrong sign is released */
+        if (w->fix[j] > 0 ? t < -tol : t > tol) {
+            released = 1;
+        }
+    }
+    if (released) {
+        for (j = 0; j < n; ++j) {
+            if (w->fix[j] && (w->fix[j] > 0 ? w->gr[j] < -tol : w->gr[j] > tol)) {
+                w->fix[j] = 0;
+            }
+        }
+        return RTI_QP_RELEASE;
+    }
+    for (j = 0; j < n; ++j) {
+        if (w->fix[j]) {
+            w->u[w->nact] = w->fix[j] > 0 ? w->gr[j] : -w->gr[j]; /* u = -side lam */
+            w->act[w->nact] = j;
+            w->side[w->nact] = w->fix[j];
+            w->cstate[j] = 1;
+            w->nact += 1;
+        }
+    }
     return RTI_QP_SOLVED;
 }
 
 rti_int rti_qp_solve(rti_qp_workspace *w, const rti_real *g, const rti_real *lb,
                      const rti_real *ub, const rti_real *lbA, const rti_real *ubA)
 {
-    rti_int n = w->n, m = w->m, i, k, status, iter;
+    rti_int n = w->n, m = w->m, i, k, status, iter, done;
     rti_real ginf, dz, t;
     const rti_qp_settings *st = &w->settings;
     status = rti_qp_check_vectors(n, m, g, lb, ub, lbA, ubA);
@@ -1054,7 +1316,32 @@ rti_int rti_qp_solve(rti_qp_workspace *w, const rti_real *g, const rti_real *lb,
     }
     iter = 0;
     w->prox_iter = 0;
-    if (w->eps == 0) {
+    if (w->need_full) { /* cold started after a reduced factorisation */
+        status = rti_qp_factor_with(w, w->Hf, w->Af, 0);
+        if (status != RTI_QP_SOLVED) {
+            return status;
+        }
+    }
+    done = 0;
+    for (k = 0; w->reduced && !done; ++k) {
+        w->solver = RTI_QP_SOLVER_ACTIVE_SET;
+        status = rti_qp_solve_reduced(w, g, lb, ub, lbA, ubA, &iter);
+        done = status == RTI_QP_SOLVED;
+        if (!done) {
+            /* released bounds: the reduced factorisation without them (the other
+             * members stay, a warm start); after too many rounds, or when the reduced
+             * problem itself failed, the full factorisation from here */
+            rti_qp_append_fixed(w);
+            status = rti_qp_factor_with(w, w->Hf, w->Af,
+                                        status == RTI_QP_RELEASE && k < RTI_QP_MAX_RELEASE);
+            if (status != RTI_QP_SOLVED) {
+                return status;
+            }
+        }
+    }
+    if (done) {
+        /* the reduced problem's answer is the full QP's */
+    } else if (w->eps == 0) {
         w->solver = RTI_QP_SOLVER_ACTIVE_SET;
         status = rti_qp_inner(w, g, lb, ub, lbA, ubA, &iter);
     } else {

@@ -37,8 +37,8 @@
 #include "qp_common.h"
 
 /* Workspace sizes (numbers of rti_real and rti_int) for n variables and m rows. */
-#define RTI_QP_WORKSPACE_REALS(n, m) (3 * (n) * (n) + 13 * (n) + 3 * (m) + 4)
-#define RTI_QP_WORKSPACE_INTS(n, m) (10 * (n) + (m) + 4)
+#define RTI_QP_WORKSPACE_REALS(n, m) (3 * (n) * (n) + (m) * (n) + 18 * (n) + 6 * (m) + 4)
+#define RTI_QP_WORKSPACE_INTS(n, m) (11 * (n) + (m) + 4)
 
 /* Settings (set by rti_qp_init; change between calls as needed). */
 typedef struct {
@@ -52,6 +52,8 @@ typedef struct {
     rti_real tol_singular; /* Cholesky pivot below tol_singular * max H_ii: singular */
     rti_int threads;       /* OpenMP threads for the factorisation (compiled with
                               OpenMP; the result is the same at any count) */
+    rti_int reduce;        /* 1: the reduced factorisation where the kept active set
+                              allows it (see rti_qp_factor); 0: always the whole H */
 } rti_qp_settings;
 
 typedef struct {
@@ -78,6 +80,20 @@ typedef struct {
     rti_int *qlo, *qhi;    /* n: column k of Q1 vanishes outside qlo[k] .. qhi[k] */
     rti_int tlo, thi;      /* the same for the last projection's t */
     rti_int *iscr;         /* 3 n: scratch */
+    /* the reduced factorisation (see rti_qp_factor): the kept active bounds of coupled
+     * variables fixed, the rest of the QP factored and solved without them */
+    rti_int reduced;       /* the factor in place is the reduced one */
+    rti_int nfix;          /* number of fixed variables */
+    rti_int nown;          /* members of the active set the factor holds (the fixed
+                              bounds follow them in act after a reduced solve) */
+    rti_int need_full;     /* the next solve factors H in full first (cold start) */
+    rti_int *fix;          /* n: 0, or the side of the fixed bound */
+    const rti_real *Hf, *Af; /* the data of the last factor */
+    rti_real *Ar;          /* m x n: A with the fixed variables' columns zero */
+    rti_real *gr, *lbr, *ubr, *lbAr, *ubAr; /* the reduced problem's vectors */
+    rti_real *bf, *hb, *ab; /* the fixed values b, H_{:,fix} b and A_{:,fix} b, kept
+                               while b stays the same (hb_valid) */
+    rti_int hb_valid;
 } rti_qp_workspace;
 
 /* Lays the workspace out in the caller's buffers (sizes above); default settings. */
@@ -86,7 +102,15 @@ rti_int rti_qp_init(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
 void rti_qp_default_settings(rti_qp_settings *s);
 
 /* Preparation phase: Cholesky of H (+ eps I), and Q1, R for the kept active set.
- * H (n x n) and A (m x n, row-major) are referenced, not copied, until the next factor. */
+ * H (n x n) and A (m x n, row-major) are referenced, not copied, until the next factor.
+ * Reduced factorisation: when the kept active set holds bounds of coupled variables
+ * (the brakes of a vehicle resting at zero torque), those variables are fixed at their
+ * bounds and only the rest of H is factored, so a warm start with many active bounds
+ * costs the Cholesky of the free block instead of the whole of H plus a triangular
+ * inverse for the bounds. rti_qp_solve then solves the QP over the other variables
+ * and checks the fixed bounds' multipliers; if one has the wrong sign (the bound must
+ * be released) or a fixed bound vanished, it factors H in full and continues from the
+ * active set it reached, so the answer is that of the full QP either way. */
 rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A);
 
 /* Feedback phase: solve with linear term g and bounds, warm started. Inputs are checked

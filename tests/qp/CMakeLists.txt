@@ -15,3 +15,5 @@ target_include_directories(rti_qp_openmp PUBLIC "${PROJECT_SOURCE_DIR}/generator
 target_link_libraries(rti_qp_openmp PUBLIC OpenMP::OpenMP_C m)
 rtigen_add_gtest(test_qp_threads LABEL unit
   SOURCES test_qp_threads.cpp LIBS rti_qp_openmp Eigen3::Eigen)
+rtigen_add_gtest(test_qp_reduced LABEL unit
+  SOURCES test_qp_reduced.cpp LIBS rti_qp_openmp Eigen3::Eigen)
