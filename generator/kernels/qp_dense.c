@@ -1147,6 +1147,32 @@ rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A)
     return rti_qp_factor_with(w, H, A, 1);
 }
 
+/* y = H x from the lower triangle of H (row-major), by rows: each row's part left of
+ * the diagonal gives y_i a dot product (rows with rows[i] != 0 only) and, with x_i, an
+ * axpy into y_0..y_{i-1}; both run along the contiguous row. */
+static void rti_qp_sym_matvec(rti_int n, const rti_real *H, const rti_real *x,
+                              const rti_int *rows, rti_real *y)
+{
+    rti_int i, j;
+    const rti_real *h;
+    rti_real xi;
+    for (i = 0; i < n; ++i) {
+        y[i] = 0;
+    }
+    for (i = 0; i < n; ++i) {
+        h = H + i * n;
+        xi = x[i];
+        if (rows == 0 || rows[i]) {
+            y[i] += rti_qp_dot(0, i, h, x) + h[i] * xi;
+        }
+        if (xi != 0) {
+            for (j = 0; j < i; ++j) {
+                y[j] += h[j] * xi;
+            }
+        }
+    }
+}
+
 /* H_{:,fix} b and A_{:,fix} b for the fixed values b of this solve (lower triangle of
  * H), kept until b or the factorisation changes; 0 if a fixed bound vanished (that
  * variable released). */
@@ -1170,26 +1196,12 @@ static rti_int rti_qp_fixed_products(rti_qp_workspace *w, const rti_real *lb,
     if (same) {
         return 1;
     }
-    for (i = 0; i < n; ++i) {
-        w->hb[i] = 0;
+    for (j = 0; j < n; ++j) { /* b at the fixed variables, 0 elsewhere */
+        w->tmp[j] = w->fix[j] ? w->bf[j] : 0;
     }
+    rti_qp_sym_matvec(n, H, w->tmp, 0, w->hb);
     for (i = 0; i < m; ++i) {
-        w->ab[i] = 0;
-    }
-    for (j = 0; j < n; ++j) {
-        if (!w->fix[j]) {
-            continue;
-        }
-        b = w->bf[j];
-        for (i = 0; i < j; ++i) {
-            w->hb[i] += H[j * n + i] * b;
-        }
-        for (i = j; i < n; ++i) {
-            w->hb[i] += H[i * n + j] * b;
-        }
-        for (i = 0; i < m; ++i) {
-            w->ab[i] += A[i * n + j] * b;
-        }
+        w->ab[i] = rti_qp_dot(0, n, A + i * n, w->tmp);
     }
     w->hb_valid = 1;
     return 1;
@@ -1210,7 +1222,7 @@ static rti_int rti_qp_solve_reduced(rti_qp_workspace *w, const rti_real *g, cons
 {
     rti_int n = w->n, m = w->m, i, j, k, c, status, released;
     const rti_real *H = w->Hf, *A = w->Af;
-    rti_real t, ginf = 1, tol;
+    rti_real ginf = 1, tol;
     for (k = w->nown; k < w->nact; ++k) {
         w->cstate[w->act[k]] = 0;
     }
@@ -1241,33 +1253,32 @@ static rti_int rti_qp_solve_reduced(rti_qp_workspace *w, const rti_real *g, cons
     }
     tol = w->settings.tol_primal * ginf;
     released = 0;
+    /* t = (H z + g + A' lam_A) at the fixed variables = their lam's negative: H z from
+     * hb (the fixed part) and H z_free, lam_A over the active rows; kept in gr */
+    for (i = 0; i < n; ++i) {
+        w->tmp[i] = w->fix[i] ? 0 : w->z[i];
+    }
+    rti_qp_sym_matvec(n, H, w->tmp, w->fix, w->gr);
     for (j = 0; j < n; ++j) {
-        if (!w->fix[j]) {
-            continue;
+        if (w->fix[j]) {
+            w->gr[j] += g[j] + w->hb[j];
         }
-        /* t = (H z + g + A' lam_A)_j = lam_j's negative, with H z over the fixed
-         * variables from hb and lam_A over the active rows; kept in gr[j] */
-        t = g[j] + w->hb[j];
-        for (i = 0; i < j; ++i) {
-            if (!w->fix[i]) {
-                t += H[j * n + i] * w->z[i];
+    }
+    for (k = 0; k < w->nown; ++k) {
+        c = w->act[k];
+        if (c >= n) {
+            const rti_real *a = A + (c - n) * n, lk = w->side[k] * w->u[k];
+            for (j = 0; j < n; ++j) {
+                if (w->fix[j]) {
+                    w->gr[j] -= a[j] * lk;
+                }
             }
         }
-        for (i = j + 1; i < n; ++i) {
-            if (!w->fix[i]) {
-                t += H[i * n + j] * w->z[i];
-            }
-        }
-        for (k = 0; k < w->nown; ++k) {
-            c = w->act[k];
-            if (c >= n) {
-                t -= A[(c - n) * n + j] * w->side[k] * w->u[k];
-            }
-        }
-        w->gr[j] = t;
+    }
+    for (j = 0; j < n; ++j) {
         /* lam_j = -t: <= 0 at an active lower bound, >= 0 at an upper one; a bound
          * whose multiplier has the wrong sign is released */
-        if (w->fix[j] > 0 ? t < -tol : t > tol) {
+        if (w->fix[j] && (w->fix[j] > 0 ? w->gr[j] < -tol : w->gr[j] > tol)) {
             released = 1;
         }
     }
