@@ -44,7 +44,6 @@ rti_int rti_qp_init(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
     w->dinv = p; p += n;
     w->av = p; p += m;
     w->anorm = p; p += m;
-    w->Ar = p; p += m * n;
     w->gr = p; p += n;
     w->lbr = p; p += n;
     w->ubr = p; p += n;
@@ -218,8 +217,8 @@ static rti_real rti_qp_project(rti_qp_workspace *w, rti_int c, rti_int s,
     } else {
         a = w->A + (c - n) * n;
         lo = n;
-        for (i = 0; i < n; ++i) {
-            if (a[i] != 0) {
+        for (i = 0; i < n; ++i) { /* (a reduced factorisation's fixed variables: none) */
+            if (a[i] != 0 && !w->fix[i]) {
                 k = pinv[i];
                 v[k] = s * a[i];
                 lo = k < lo ? k : lo;
@@ -432,7 +431,8 @@ static void rti_qp_row_values(rti_qp_workspace *w)
     const rti_real *a;
     for (i = 0; i < w->m; ++i) {
         a = w->A + i * n;
-        w->av[i] = rti_qp_dot(0, n, a, w->z);
+        /* a reduced factorisation's rows leave out the fixed part (z = b there) */
+        w->av[i] = rti_qp_dot(0, n, a, w->z) - (w->reduced ? w->ab[i] : 0);
     }
 }
 
@@ -1055,22 +1055,17 @@ static rti_int rti_qp_factor_with(rti_qp_workspace *w, const rti_real *H, const 
     }
     w->H = H;
     w->A = A;
-    if (w->reduced && m > 0) { /* the rows without the fixed variables */
-        for (i = 0; i < m * n; ++i) {
-            w->Ar[i] = A[i];
-        }
-        for (j = 0; j < n; ++j) {
-            if (w->fix[j]) {
-                for (i = 0; i < m; ++i) {
-                    w->Ar[i * n + j] = 0;
-                }
-            }
-        }
-        w->A = w->Ar;
-    }
     for (i = 0; i < m; ++i) {
         a = w->A + i * n;
-        w->anorm[i] = sqrt(rti_qp_dot(0, n, a, a));
+        if (w->reduced) { /* the rows' norms over the variables not fixed */
+            dd = 0;
+            for (j = 0; j < n; ++j) {
+                dd += w->fix[j] ? 0 : a[j] * a[j];
+            }
+        } else {
+            dd = rti_qp_dot(0, n, a, a);
+        }
+        w->anorm[i] = sqrt(dd);
     }
     /* rebuild Q1, R for the kept active set (drop members now dependent): first the
      * bounds of coupled variables from the last internal position down (each L^-1 e_i
@@ -1179,8 +1174,8 @@ static void rti_qp_sym_matvec(rti_int n, const rti_real *H, const rti_real *x,
 static rti_int rti_qp_fixed_products(rti_qp_workspace *w, const rti_real *lb,
                                      const rti_real *ub)
 {
-    rti_int n = w->n, m = w->m, i, j, same = w->hb_valid;
-    const rti_real *H = w->Hf, *A = w->Af;
+    rti_int n = w->n, i, j, same = w->hb_valid;
+    const rti_real *H = w->Hf;
     rti_real b;
     for (j = 0; j < n; ++j) {
         if (w->fix[j]) {
@@ -1200,8 +1195,8 @@ static rti_int rti_qp_fixed_products(rti_qp_workspace *w, const rti_real *lb,
         w->tmp[j] = w->fix[j] ? w->bf[j] : 0;
     }
     rti_qp_sym_matvec(n, H, w->tmp, 0, w->hb);
-    for (i = 0; i < m; ++i) {
-        w->ab[i] = rti_qp_dot(0, n, A + i * n, w->tmp);
+    for (i = 0; i < w->m; ++i) {
+        w->ab[i] = rti_qp_dot(0, n, w->Af + i * n, w->tmp);
     }
     w->hb_valid = 1;
     return 1;
@@ -1209,9 +1204,10 @@ static rti_int rti_qp_fixed_products(rti_qp_workspace *w, const rti_real *lb,
 
 /* The reduced problem of a reduced factorisation: the fixed variables at their
  * bounds b (from this solve's lb, ub), gr = g + H_{:,fix} b over the others and
- * -b over the fixed ones (the factored block is I there, so they stay at b), the rows'
- * bounds less A_{:,fix} b, and no bounds on the fixed variables; solved warm from the
- * reduced active set. Then the fixed bounds' multipliers,
+ * -b over the fixed ones (the factored block is I there, so they stay at b), no
+ * bounds on the fixed variables, and the rows over the other variables: bounds less
+ * A_{:,fix} b, normals without the fixed variables (rti_qp_project), values
+ * A z - A_{:,fix} b (rti_qp_row_values); solved warm from the reduced active set. Then the fixed bounds' multipliers,
  * lam_j = -(H z + g + A' lam_A)_j, must have their sign; with the fixed bounds back in
  * the active set's view, RTI_QP_SOLVED is the full QP's answer. Any other status
  * (a vanished bound, a wrong sign, or a failure of the reduced problem) asks for the

@@ -37,7 +37,7 @@
 #include "qp_common.h"
 
 /* Workspace sizes (numbers of rti_real and rti_int) for n variables and m rows. */
-#define RTI_QP_WORKSPACE_REALS(n, m) (3 * (n) * (n) + (m) * (n) + 18 * (n) + 6 * (m) + 4)
+#define RTI_QP_WORKSPACE_REALS(n, m) (3 * (n) * (n) + 18 * (n) + 6 * (m) + 4)
 #define RTI_QP_WORKSPACE_INTS(n, m) (11 * (n) + (m) + 4)
 
 /* Settings (set by rti_qp_init; change between calls as needed). */
@@ -89,7 +89,6 @@ typedef struct {
     rti_int need_full;     /* the next solve factors H in full first (cold start) */
     rti_int *fix;          /* n: 0, or the side of the fixed bound */
     const rti_real *Hf, *Af; /* the data of the last factor */
-    rti_real *Ar;          /* m x n: A with the fixed variables' columns zero */
     rti_real *gr, *lbr, *ubr, *lbAr, *ubAr; /* the reduced problem's vectors */
     rti_real *bf, *hb, *ab; /* the fixed values b, H_{:,fix} b and A_{:,fix} b, kept
                                while b stays the same (hb_valid) */
