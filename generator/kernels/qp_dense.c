@@ -71,8 +71,6 @@ rti_int rti_qp_init(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
     w->nown = 0;
     w->need_full = 0;
     w->hb_valid = 0;
-    w->Hf = 0;
-    w->Af = 0;
     w->ncpl = n;
     w->nfree = n;
     for (i = 0; i < n + m; ++i) {
@@ -1003,8 +1001,8 @@ static rti_int rti_qp_factor_with(rti_qp_workspace *w, const rti_real *H, const 
     w->need_full = 0;
     w->reduced = 0;
     w->hb_valid = 0;
-    w->Hf = H;
-    w->Af = A;
+    w->H = H; /* referenced until the next factor (a solve may refactor them) */
+    w->A = A;
     hmax = 0;
     for (i = 0; i < n; ++i) {
         hmax = rti_fmax(hmax, rti_fabs(H[i * n + i]));
@@ -1053,8 +1051,6 @@ static rti_int rti_qp_factor_with(rti_qp_workspace *w, const rti_real *H, const 
             w->eps *= 100;
         }
     }
-    w->H = H;
-    w->A = A;
     for (i = 0; i < m; ++i) {
         a = w->A + i * n;
         if (w->reduced) { /* the rows' norms over the variables not fixed */
@@ -1175,7 +1171,7 @@ static rti_int rti_qp_fixed_products(rti_qp_workspace *w, const rti_real *lb,
                                      const rti_real *ub)
 {
     rti_int n = w->n, i, j, same = w->hb_valid;
-    const rti_real *H = w->Hf;
+    const rti_real *H = w->H;
     rti_real b;
     for (j = 0; j < n; ++j) {
         if (w->fix[j]) {
@@ -1196,7 +1192,7 @@ static rti_int rti_qp_fixed_products(rti_qp_workspace *w, const rti_real *lb,
     }
     rti_qp_sym_matvec(n, H, w->tmp, 0, w->hb);
     for (i = 0; i < w->m; ++i) {
-        w->ab[i] = rti_qp_dot(0, n, w->Af + i * n, w->tmp);
+        w->ab[i] = rti_qp_dot(0, n, w->A + i * n, w->tmp);
     }
     w->hb_valid = 1;
     return 1;
@@ -1217,7 +1213,7 @@ static rti_int rti_qp_solve_reduced(rti_qp_workspace *w, const rti_real *g, cons
                                     const rti_real *ubA, rti_int *iter)
 {
     rti_int n = w->n, m = w->m, i, j, k, c, status, released;
-    const rti_real *H = w->Hf, *A = w->Af;
+    const rti_real *H = w->H, *A = w->A;
     rti_real ginf = 1, tol;
     for (k = w->nown; k < w->nact; ++k) {
         w->cstate[w->act[k]] = 0;
@@ -1324,7 +1320,7 @@ rti_int rti_qp_solve(rti_qp_workspace *w, const rti_real *g, const rti_real *lb,
     iter = 0;
     w->prox_iter = 0;
     if (w->need_full) { /* cold started after a reduced factorisation */
-        status = rti_qp_factor_with(w, w->Hf, w->Af, 0);
+        status = rti_qp_factor_with(w, w->H, w->A, 0);
         if (status != RTI_QP_SOLVED) {
             return status;
         }
@@ -1339,7 +1335,7 @@ rti_int rti_qp_solve(rti_qp_workspace *w, const rti_real *g, const rti_real *lb,
              * members stay, a warm start); after too many rounds, or when the reduced
              * problem itself failed, the full factorisation from here */
             rti_qp_append_fixed(w);
-            status = rti_qp_factor_with(w, w->Hf, w->Af,
+            status = rti_qp_factor_with(w, w->H, w->A,
                                         status == RTI_QP_RELEASE && k < RTI_QP_MAX_RELEASE);
             if (status != RTI_QP_SOLVED) {
                 return status;

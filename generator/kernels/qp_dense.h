@@ -88,7 +88,6 @@ typedef struct {
                               bounds follow them in act after a reduced solve) */
     rti_int need_full;     /* the next solve factors H in full first (cold start) */
     rti_int *fix;          /* n: 0, or the side of the fixed bound */
-    const rti_real *Hf, *Af; /* the data of the last factor */
     rti_real *gr, *lbr, *ubr, *lbAr, *ubAr; /* the reduced problem's vectors */
     rti_real *bf, *hb, *ab; /* the fixed values b, H_{:,fix} b and A_{:,fix} b, kept
                                while b stays the same (hb_valid) */
