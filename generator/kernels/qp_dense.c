@@ -1271,15 +1271,11 @@ static rti_int rti_qp_solve_reduced(rti_qp_workspace *w, const rti_real *g, cons
         /* lam_j = -t: <= 0 at an active lower bound, >= 0 at an upper one; a bound
          * whose multiplier has the wrong sign is released */
         if (w->fix[j] && (w->fix[j] > 0 ? w->gr[j] < -tol : w->gr[j] > tol)) {
+            w->fix[j] = 0;
             released = 1;
         }
     }
     if (released) {
-        for (j = 0; j < n; ++j) {
-            if (w->fix[j] && (w->fix[j] > 0 ? w->gr[j] < -tol : w->gr[j] > tol)) {
-                w->fix[j] = 0;
-            }
-        }
         return RTI_QP_RELEASE;
     }
     for (j = 0; j < n; ++j) {
