@@ -1203,11 +1203,12 @@ static rti_int rti_qp_fixed_products(rti_qp_workspace *w, const rti_real *lb,
  * -b over the fixed ones (the factored block is I there, so they stay at b), no
  * bounds on the fixed variables, and the rows over the other variables: bounds less
  * A_{:,fix} b, normals without the fixed variables (rti_qp_project), values
- * A z - A_{:,fix} b (rti_qp_row_values); solved warm from the reduced active set. Then the fixed bounds' multipliers,
- * lam_j = -(H z + g + A' lam_A)_j, must have their sign; with the fixed bounds back in
- * the active set's view, RTI_QP_SOLVED is the full QP's answer. Any other status
- * (a vanished bound, a wrong sign, or a failure of the reduced problem) asks for the
- * full factorisation. */
+ * A z - A_{:,fix} b (rti_qp_row_values); solved warm from the reduced active set.
+ * Then the fixed bounds' multipliers, lam_j = -(H z + g + A' lam_A)_j, must have their
+ * sign; with the fixed bounds back in the active set's view, RTI_QP_SOLVED is the
+ * full QP's answer. RTI_QP_RELEASE: a bound vanished or had the wrong sign and was
+ * released (its fix[] cleared), the reduced factorisation without it is next; any
+ * other status is a failure of the reduced problem, the full factorisation is next. */
 static rti_int rti_qp_solve_reduced(rti_qp_workspace *w, const rti_real *g, const rti_real *lb,
                                     const rti_real *ub, const rti_real *lbA,
                                     const rti_real *ubA, rti_int *iter)

@@ -106,9 +106,11 @@ void rti_qp_default_settings(rti_qp_settings *s);
  * bounds and only the rest of H is factored, so a warm start with many active bounds
  * costs the Cholesky of the free block instead of the whole of H plus a triangular
  * inverse for the bounds. rti_qp_solve then solves the QP over the other variables
- * and checks the fixed bounds' multipliers; if one has the wrong sign (the bound must
- * be released) or a fixed bound vanished, it factors H in full and continues from the
- * active set it reached, so the answer is that of the full QP either way. */
+ * and checks the fixed bounds' multipliers; bounds whose multiplier has the wrong sign
+ * (or that vanished) are released and the reduced factorisation is repeated without
+ * them, at most 4 times, after which (or when the reduced problem itself fails) H is
+ * factored in full; each round continues from the active set reached, so the answer
+ * is that of the full QP either way. settings.reduce = 0 turns this off. */
 rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A);
 
 /* Feedback phase: solve with linear term g and bounds, warm started. Inputs are checked
