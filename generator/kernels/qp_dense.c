@@ -1374,6 +1374,17 @@ rti_int rti_qp_solve(rti_qp_workspace *w, const rti_real *g, const rti_real *lb,
         }
     }
     w->iter = iter;
+    if (status == RTI_QP_SOLVED) {
+        /* an active bound holds exactly: the factor's arithmetic leaves the variable
+           within rounding of it, and how close depends on the compiler (contracted
+           multiply-adds, say) */
+        for (i = 0; i < w->nact; ++i) {
+            k = w->act[i];
+            if (k < n) {
+                w->z[k] = w->side[i] > 0 ? lb[k] : ub[k];
+            }
+        }
+    }
     for (i = 0; i < n + m; ++i) {
         w->lam[i] = 0;
     }
