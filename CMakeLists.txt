@@ -21,6 +21,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(SuiteSparseKKT REQUIRED)   # cmake/FindSuiteSparseKKT.cmake: UMFPACK + CHOLMOD
 
+include(RtigenTargetArch)
 include(EmbedKernels)
 include(RtigenAddGenerated)
 
