@@ -1,6 +1,7 @@
 #include "emit/integrator_emitter.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
@@ -120,6 +121,7 @@ EmittedIntegrator emit_integrator(const IntegratorDims& d, const IntegratorOptio
   def("N", std::to_string(o.intervals));
   def("OPENMP", o.openmp ? "1" : "0");
   def("REUSE_LU", o.reuse_lu ? "1" : "0");
+  def("SENS_P", o.param_sens ? "1" : "0");
   def("H", real_literal(o.interval_length) + " /* interval length */");
   def("SINGLE_API", nm.single_interval_api ? "1" : "0");
   def("STATUS_STRING", nm.status_string ? "1" : "0");
@@ -146,6 +148,13 @@ EmittedIntegrator emit_integrator(const IntegratorDims& d, const IntegratorOptio
      << "_f_jac\n";
   df << "/* Butcher tableau times the step length " << real_literal(hstep) << " */\n";
   df << array(real, p + "_irk_hA", t.A, hstep) << array(real, p + "_irk_hb", t.b, hstep);
+  if (!t.is_explicit && t.stages == 2) {
+    // (hA)^-1 for the two-stage block elimination of the Newton system (irk_implicit.c)
+    const double a = t.A[0] * hstep, b = t.A[1] * hstep, c = t.A[2] * hstep, d = t.A[3] * hstep;
+    const double det = a * d - b * c;
+    if (!(std::fabs(det) > 0)) throw std::invalid_argument("integrator: singular Butcher matrix");
+    df << "/* its inverse */\n" << array(real, p + "_irk_hAi", {d / det, -b / det, -c / det, a / det}, 1.0);
+  }
   if (!t.is_explicit) {
     // the states of the Newton system, then the quadrature states (explicit)
     std::vector<int> dyn, quad = d.quadrature;

@@ -74,16 +74,32 @@ ButcherTableau butcher_tableau(IntegratorMethod m) {
 IntegratorCost integrator_cost(const IntegratorOptions& o, int nx, int nu, int np, bool sens,
                                long f_ops, long f_jac_ops, int nq) {
   const ButcherTableau t = butcher_tableau(o.method);
-  const long s = t.stages, n = s * (nx - (t.is_explicit ? 0 : nq)), nv = nx + nu + np, NX = nx;
+  const long nd = nx - (t.is_explicit ? 0 : nq);  // the Newton system's states
+  if (!o.param_sens) np = 0;  // no p columns then (f still depends on p)
+  // sensitivity columns: the Newton system's states, u, p (a quadrature state's is e_q)
+  const long s = t.stages, n = s * nd, nv = nd + nu + np, NX = nx;
   IntegratorCost c;
   const long stage_state = 2 * s * NX;  // one X_i
-  auto lu = [&]() {
-    long fl = n * n;  // max search (abs and compare counted as one)
-    for (long k = 0; k < n; ++k) fl += 1 + (n - k - 1) + 2 * (n - k - 1) * (n - k - 1);
-    c.lu_factorizations++;
-    c.linalg_flops += fl + s * s * NX * NX + n;  // plus forming M
+  auto lu_flops = [](long m) {
+    long fl = m * m;  // max search (abs and compare counted as one)
+    for (long k = 0; k < m; ++k) fl += 1 + (m - k - 1) + 2 * (m - k - 1) * (m - k - 1);
+    return fl;
   };
-  auto solve = [&](long nrhs) { c.linalg_flops += nrhs * (2 * n * n); };
+  // two stages: block elimination (irk_implicit.c), E and the Schur complement C
+  // factorised, E inverted with the sensitivities' row length (nv rounded up to 4)
+  const bool block2 = !t.is_explicit && s == 2;
+  const long nvr = (nv + 3) / 4 * 4;
+  auto lu = [&]() {
+    c.lu_factorizations++;
+    if (block2)
+      c.linalg_flops += 2 * lu_flops(nd) + 2 * nd * nd * nvr + 2 * nd * nd + 2 * nd;
+    else
+      c.linalg_flops += lu_flops(n) + s * s * NX * NX + n;  // plus forming M
+  };
+  // block2: two products with E^-1, one solve with C, the mixing (a x I) Z
+  auto solve = [&](long nrhs) {
+    c.linalg_flops += nrhs * (block2 ? 6 * nd * nd + 8 * nd : 2 * n * n);
+  };
   for (int step = 0; step < o.steps; ++step) {
     if (t.is_explicit) {
       for (long i = 0; i < s; ++i) {

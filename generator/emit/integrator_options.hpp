@@ -27,6 +27,8 @@ struct IntegratorOptions {
   bool openmp = true;            // emit the (#ifdef _OPENMP) parallel loop over intervals
   bool reuse_lu = true;          // warm calls start Newton with the previous call's
                                  // factorisation (one LU fewer per interval)
+  bool param_sens = true;        // sensitivities with respect to the parameters too
+                                 // (an OCP solver, whose parameters are data, needs none)
 };
 
 // "gl1", "gl2", "radau3", "rk4" (and the inverse).

@@ -342,6 +342,7 @@ SolverUnit solver_unit(const ocp::Problem& P) {
   io.interval_length = P.horizon / P.N;
   io.intervals = P.N;
   io.openmp = true;
+  io.param_sens = false;  // the parameters are data of the OCP, not unknowns
   IntegratorNaming naming;
   naming.prefix = naming.model_prefix = p;
   naming.static_linkage = true;

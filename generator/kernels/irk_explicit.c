@@ -56,10 +56,10 @@ static rti_int rti_irk_run(rti_integrator *ws, const rti_real *u, const rti_real
                             dk[c] += jrk * dxk[c];
                     }
                 }
-                for (c = 0; c < RTI_IRK_NU; ++c)
-                    dk[RTI_IRK_NX + c] += ws->ju[r + RTI_IRK_NX * c];
-                for (c = 0; c < RTI_IRK_NP; ++c)
-                    dk[RTI_IRK_NX + RTI_IRK_NU + c] += ws->jp[r + RTI_IRK_NX * c];
+                for (c = 0; c < RTI_IRK_NU; ++c) /* (ND = NX here: no quadrature split) */
+                    dk[RTI_IRK_ND + c] += ws->ju[r + RTI_IRK_NX * c];
+                for (c = 0; c < RTI_IRK_NPS; ++c)
+                    dk[RTI_IRK_ND + RTI_IRK_NU + c] += ws->jp[r + RTI_IRK_NX * c];
             }
         }
         for (i = 0; i < RTI_IRK_STAGES; ++i) {

@@ -32,12 +32,125 @@ static void rti_irk_stage_state(const rti_real *x, const rti_real *K, rti_int i,
     }
 }
 
+#if RTI_IRK_STAGES == 2
+/* Two stages: the Newton system in the stage increments Z = (hA x I) dK,
+ *   W Z = R,  W = [a11 I - J1, a12 I; a21 I, a22 I - J2],  a = (hA)^-1 (rti_irk_hAi),
+ * since M = W (hA x I). The off-diagonal blocks are multiples of I, so block
+ * elimination costs little: E = a11 I - J1 is factorised and inverted, and the Schur
+ * complement C = a22 I - J2 - a12 a21 E^-1 factorised: two n x n factorisations and an
+ * inverse instead of one 2n x 2n factorisation (half the work), and each solve takes
+ * three n x n products or solves instead of the 2n x 2n one's four. Without pivoting
+ * between the blocks this needs E well conditioned; it is where the step is: for
+ * Gauss-Legendre E = (3/h) (I - (h/3) J1), an implicit Euler matrix, which a stiff
+ * stable J1 makes only better. C is singular exactly when M is; a singular E sends the
+ * factorisation back to M as it is. Layout of ws->M: E^-1 (by rows), then the LU of
+ * C, then E's own LU (scratch); ws->piv: E's row swaps, then C's. */
+#define RTI_IRK_ND2 (RTI_IRK_ND * RTI_IRK_ND)
+
+static rti_int rti_irk_factor_block2(rti_integrator *ws)
+{
+    rti_real *Ei = ws->M, *C = ws->M + RTI_IRK_ND2, *E = ws->M + 2 * RTI_IRK_ND2;
+    const rti_real *J1 = ws->jx, *J2 = ws->jx + RTI_IRK_NX * RTI_IRK_NX;
+    const rti_real a12a21 = rti_irk_hAi[1] * rti_irk_hAi[2];
+    rti_int r, c, st;
+    for (c = 0; c < RTI_IRK_ND; ++c) {
+        const rti_int jc = RTI_IRK_NX * RTI_IRK_DYN(c);
+        for (r = 0; r < RTI_IRK_ND; ++r) {
+            E[r + RTI_IRK_ND * c] = -J1[RTI_IRK_DYN(r) + jc];
+            C[r + RTI_IRK_ND * c] = -J2[RTI_IRK_DYN(r) + jc];
+        }
+        E[c + RTI_IRK_ND * c] += rti_irk_hAi[0];
+        C[c + RTI_IRK_ND * c] += rti_irk_hAi[3];
+    }
+    if ((st = rti_lu_factor(RTI_IRK_ND, E, ws->piv)) != 0)
+        return st;
+    /* E X = I by rows, padded to the sensitivities' row length so that this is the
+       same (vectorised) solve as theirs, in the scratch ws->dX */
+    for (r = 0; r < RTI_IRK_ND * RTI_IRK_NVR; ++r)
+        ws->dX[r] = 0;
+    for (r = 0; r < RTI_IRK_ND; ++r)
+        ws->dX[RTI_IRK_NVR * r + r] = 1;
+    rti_lu_solve_rows(RTI_IRK_ND, E, ws->piv, ws->dX, RTI_IRK_NVR);
+    for (r = 0; r < RTI_IRK_ND; ++r)
+        for (c = 0; c < RTI_IRK_ND; ++c) {
+            const rti_real x = ws->dX[RTI_IRK_NVR * r + c];
+            Ei[RTI_IRK_ND * r + c] = x;
+            C[r + RTI_IRK_ND * c] -= a12a21 * x;
+        }
+    return rti_lu_factor(RTI_IRK_ND, C, ws->piv + RTI_IRK_ND);
+}
+
+/* Y = alpha Y + beta E^-1 X for n x ncol blocks stored by rows (row i at + ld * i;
+ * Y and X apart). Four rows of X per pass over a row of Y, as rti_lu_solve_rows. */
+static void rti_irk_einv_rows(const rti_real *Ei, const rti_real *X, rti_real *Y,
+                              rti_real alpha, rti_real beta, rti_int ld, rti_int ncol)
+{
+    rti_int i, k, c;
+    for (i = 0; i < RTI_IRK_ND; ++i) {
+        const rti_real *e = Ei + RTI_IRK_ND * i; /* row i of E^-1 */
+        rti_real *y = Y + ld * i;
+        for (c = 0; c < ncol; ++c)
+            y[c] *= alpha;
+        for (k = 0; k + 4 <= RTI_IRK_ND; k += 4) {
+            const rti_real m0 = beta * e[k], m1 = beta * e[k + 1], m2 = beta * e[k + 2],
+                           m3 = beta * e[k + 3];
+            const rti_real *x0 = X + ld * k, *x1 = x0 + ld, *x2 = x1 + ld, *x3 = x2 + ld;
+            for (c = 0; c < ncol; ++c)
+                y[c] = y[c] + m0 * x0[c] + m1 * x1[c] + m2 * x2[c] + m3 * x3[c];
+        }
+        for (; k < RTI_IRK_ND; ++k) {
+            const rti_real m = beta * e[k], *x = X + ld * k;
+            for (c = 0; c < ncol; ++c)
+                y[c] += m * x[c];
+        }
+    }
+}
+
+/* M dK = R for ncol columns stored by rows (row r at R + ld * r; ncol = ld = 1: a
+ * vector), overwriting R by dK, from the block form (scratch: ws->dX). */
+static void rti_irk_solve_block2(rti_integrator *ws, rti_real *R, rti_int ld, rti_int ncol)
+{
+    const rti_real *Ei = ws->M, *C = ws->M + RTI_IRK_ND2;
+    rti_real *R1 = R, *R2 = R + ld * RTI_IRK_ND, *T = ws->dX;
+    rti_int i, c;
+    for (i = 0; i < ld * RTI_IRK_ND; ++i)
+        T[i] = 0;
+    rti_irk_einv_rows(Ei, R1, T, 0, 1, ld, ncol);                  /* T = E^-1 R1 */
+    for (i = 0; i < RTI_IRK_ND; ++i)                               /* R2 -= a21 T */
+        for (c = 0; c < ncol; ++c)
+            R2[ld * i + c] -= rti_irk_hAi[2] * T[ld * i + c];
+    if (ld == 1) /* Z2 (a vector: the column solve, so that the row solve's only
+                    right-hand side count is the sensitivities') */
+        rti_lu_solve(RTI_IRK_ND, C, ws->piv + RTI_IRK_ND, R2, 1);
+    else
+        rti_lu_solve_rows(RTI_IRK_ND, C, ws->piv + RTI_IRK_ND, R2, ld);
+    for (i = 0; i < ld * RTI_IRK_ND; ++i)
+        R1[i] = T[i];
+    rti_irk_einv_rows(Ei, R2, R1, 1, -rti_irk_hAi[1], ld, ncol);   /* Z1 = T - a12 E^-1 Z2 */
+    for (i = 0; i < RTI_IRK_ND; ++i)                               /* dK = (a x I) Z */
+        for (c = 0; c < ncol; ++c) {
+            const rti_real z1 = R1[ld * i + c], z2 = R2[ld * i + c];
+            R1[ld * i + c] = rti_irk_hAi[0] * z1 + rti_irk_hAi[1] * z2;
+            R2[ld * i + c] = rti_irk_hAi[2] * z1 + rti_irk_hAi[3] * z2;
+        }
+}
+#endif
+
 /* M = I - [hA_ij J_i] over the Newton system's states (rti_irk_dyn) from the stage
  * Jacobians in ws->jx, then factorised; a NaN/Inf from the model gives
  * RTI_IRK_NOT_FINITE, a singular M RTI_IRK_SINGULAR. */
 static rti_int rti_irk_factor_newton_matrix(rti_integrator *ws)
 {
     rti_int i, j, r, c;
+#if RTI_IRK_STAGES == 2
+    i = rti_irk_factor_block2(ws);
+    ws->lu_block = i == 0;
+    if (i <= 0) {
+        ws->lu_valid = i == 0;
+        return i == 0 ? RTI_IRK_OK : RTI_IRK_NOT_FINITE;
+    }
+    /* E or C singular: M itself decides (C singular means M is) */
+#endif
     for (j = 0; j < RTI_IRK_STAGES; ++j)
         for (c = 0; c < RTI_IRK_ND; ++c) {
             rti_real *col = ws->M + RTI_IRK_NSD * (j * RTI_IRK_ND + c);
@@ -119,10 +232,10 @@ static void rti_irk_sensitivities(rti_integrator *ws, rti_int first_step)
         for (rr = 0; rr < RTI_IRK_NX; ++rr) {
             rti_real *row = ws->R + RTI_IRK_NVR * RTI_IRK_ROW_OF(i, rr);
             r = RTI_IRK_STATE_OF(rr);
-            if (first_step) { /* S = [I 0 0]: J_i S = [J_i 0 0] */
-                for (c = 0; c < RTI_IRK_NX; ++c)
-                    row[c] = J[r + RTI_IRK_NX * c];
-                for (c = RTI_IRK_NX; c < RTI_IRK_NVR; ++c)
+            if (first_step) { /* S = [I 0 0]: J_i S = [J_i^D 0 0] */
+                for (c = 0; c < RTI_IRK_ND; ++c)
+                    row[c] = J[r + RTI_IRK_NX * RTI_IRK_DYN(c)];
+                for (c = RTI_IRK_ND; c < RTI_IRK_NVR; ++c)
                     row[c] = 0;
             } else {
                 for (c = 0; c < RTI_IRK_NVR; ++c)
@@ -137,12 +250,17 @@ static void rti_irk_sensitivities(rti_integrator *ws, rti_int first_step)
                 }
             }
             for (c = 0; c < RTI_IRK_NU; ++c)
-                row[RTI_IRK_NX + c] += ju[r + RTI_IRK_NX * c];
-            for (c = 0; c < RTI_IRK_NP; ++c)
-                row[RTI_IRK_NX + RTI_IRK_NU + c] += jp[r + RTI_IRK_NX * c];
+                row[RTI_IRK_ND + c] += ju[r + RTI_IRK_NX * c];
+            for (c = 0; c < RTI_IRK_NPS; ++c)
+                row[RTI_IRK_ND + RTI_IRK_NU + c] += jp[r + RTI_IRK_NX * c];
         }
     }
-    rti_lu_solve_rows(RTI_IRK_NSD, ws->M, ws->piv, ws->R, RTI_IRK_NVR);
+#if RTI_IRK_STAGES == 2
+    if (ws->lu_block)
+        rti_irk_solve_block2(ws, ws->R, RTI_IRK_NVR, RTI_IRK_NVR);
+    else
+#endif
+        rti_lu_solve_rows(RTI_IRK_NSD, ws->M, ws->piv, ws->R, RTI_IRK_NVR);
 #if RTI_IRK_NQ > 0
     rti_irk_quadrature_rows(ws, ws->R, ws->R + RTI_IRK_NVR * RTI_IRK_NSD, RTI_IRK_NVR,
                             RTI_IRK_NVR);
@@ -192,7 +310,12 @@ static rti_int rti_irk_run(rti_integrator *ws, const rti_real *u, const rti_real
             for (i = 0; i < RTI_IRK_STAGES; ++i) /* the Newton system's part */
                 for (r = 0; r < RTI_IRK_ND; ++r)
                     ws->gd[i * RTI_IRK_ND + r] = ws->g[i * RTI_IRK_NX + rti_irk_dyn[r]];
-            rti_lu_solve(RTI_IRK_NSD, ws->M, ws->piv, ws->gd, 1);
+#if RTI_IRK_STAGES == 2
+            if (ws->lu_block)
+                rti_irk_solve_block2(ws, ws->gd, 1, 1);
+            else
+#endif
+                rti_lu_solve(RTI_IRK_NSD, ws->M, ws->piv, ws->gd, 1);
             step_max = 0;
             for (i = 0; i < RTI_IRK_STAGES; ++i)
                 for (r = 0; r < RTI_IRK_ND; ++r) {

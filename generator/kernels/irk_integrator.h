@@ -20,6 +20,8 @@
  *   RTI_IRK_REUSE_LU 1: a warm call's first Newton iterations reuse the factorisation
  *                    the previous call left (else: factorise at the first stage guess)
  *   RTI_IRK_OPENMP   1: parallelise the multiple-shooting call when _OPENMP is defined
+ *   RTI_IRK_SENS_P   1 (default): sensitivities with respect to p as well; 0: none
+ *                    (P is then never touched and may be NULL)
  *   RTI_IRK_API      linkage of the public functions (empty, or static)
  *   RTI_IRK_STATIC   defined: static linkage, no prototypes here (definitions only)
  *   RTI_IRK_SINGLE_API, RTI_IRK_STATUS_STRING, RTI_IRK_SHIFT_API  1: emit
@@ -49,10 +51,23 @@
 #endif
 #define RTI_IRK_NQ (RTI_IRK_NX - RTI_IRK_ND)
 #define RTI_IRK_NSD (RTI_IRK_STAGES * RTI_IRK_ND)            /* Newton unknowns */
-#define RTI_IRK_NV (RTI_IRK_NX + RTI_IRK_NU + RTI_IRK_NP)     /* sensitivity columns */
+#ifndef RTI_IRK_SENS_P
+#define RTI_IRK_SENS_P 1
+#endif
+#define RTI_IRK_NPS (RTI_IRK_SENS_P ? RTI_IRK_NP : 0)          /* p columns */
+/* Sensitivity columns: the ND states of the Newton system (the column of a quadrature
+   state is its unit vector, as nothing depends on it: it is not carried), the controls,
+   the parameters when wanted. */
+#define RTI_IRK_NV (RTI_IRK_ND + RTI_IRK_NU + RTI_IRK_NPS)
 /* row length of the sensitivity arrays: nv rounded up to a multiple of 4, so row
    updates vectorise without remainder loops (the padding stays zero) */
 #define RTI_IRK_NVR ((RTI_IRK_NV + 3) / 4 * 4)
+/* the state of sensitivity column c < ND */
+#if RTI_IRK_ND == RTI_IRK_NX
+#define RTI_IRK_DYN(c) (c)
+#else
+#define RTI_IRK_DYN(c) rti_irk_dyn[c]
+#endif
 #define RTI_IRK_NUD (RTI_IRK_NU > 0 ? RTI_IRK_NU : 1)
 #define RTI_IRK_NPD (RTI_IRK_NP > 0 ? RTI_IRK_NP : 1)
 #define RTI_IRK_NM (RTI_IRK_EXPLICIT ? 1 : RTI_IRK_NSD * RTI_IRK_NSD)
@@ -73,10 +88,13 @@ typedef struct rti_integrator {
     rti_real K[RTI_IRK_STEPS * RTI_IRK_NS]; /* stage slopes of every step (warm start) */
     rti_int warm;                           /* 1: K holds the previous call's stages */
     rti_int lu_valid;                       /* 1: M holds a factorised Newton matrix */
+    rti_int lu_block;                       /* 1: M holds it in two-stage block form
+                                               (irk_implicit.c), 0: as the LU of M */
     rti_int status;                         /* status of the last call */
     rti_real newton_step;                   /* max-norm of the last Newton update */
     rti_real x[RTI_IRK_NX];                 /* current state within the interval */
-    rti_real S[RTI_IRK_NX * RTI_IRK_NVR];   /* sensitivities [A B P], by rows (nvr each) */
+    rti_real S[RTI_IRK_NX * RTI_IRK_NVR];   /* sensitivities [A_D B P], by rows (nvr each;
+                                               A_D: A's columns of the Newton states) */
     rti_real xs[RTI_IRK_NX];                /* a stage's state */
     rti_real g[RTI_IRK_NS];                 /* stage function values / Newton residual */
     rti_real gd[RTI_IRK_NSD];               /* the Newton system's part of it / step */
@@ -88,7 +106,9 @@ typedef struct rti_integrator {
     rti_real R[RTI_IRK_NS * RTI_IRK_NVR];   /* stage sensitivities dK, by rows: the
                                                Newton system's (stage-major), then the
                                                quadrature states' */
-    rti_real dX[RTI_IRK_NX * RTI_IRK_NVR];  /* a stage state's sensitivities, by rows */
+    rti_real dX[RTI_IRK_NX * RTI_IRK_NVR];  /* a stage state's sensitivities, by rows
+                                               (explicit methods); the block solve's
+                                               scratch (two-stage implicit ones) */
 } rti_integrator;
 
 /* Multiple shooting: the memory of RTI_IRK_N intervals, each its own (no data shared
@@ -109,7 +129,8 @@ RTI_IRK_API rti_int rti_integrate(rti_integrator *ws, const rti_real *x, const r
                                   const rti_real *p, rti_real *x_next);
 
 /* The same and the sensitivities A (nx x nx), B (nx x nu), P (nx x np), column-major
- * (A[i + nx*j] = d x_next_i / d x_j). B (P) is not touched when nu (np) is 0. */
+ * (A[i + nx*j] = d x_next_i / d x_j). B (P) is not touched when nu (np) is 0,
+ * P neither when RTI_IRK_SENS_P is 0. */
 RTI_IRK_API rti_int rti_integrate_sens(rti_integrator *ws, const rti_real *x,
                                        const rti_real *u, const rti_real *p,
                                        rti_real *x_next, rti_real *A, rti_real *B,

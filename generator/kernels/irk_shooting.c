@@ -33,6 +33,7 @@ RTI_IRK_API void rti_integrator_init(rti_integrator *ws)
         ws->R[i] = 0;
     ws->warm = 0;
     ws->lu_valid = 0;
+    ws->lu_block = 0;
     ws->status = RTI_IRK_OK;
     ws->newton_step = 0;
 }
@@ -53,7 +54,7 @@ static rti_int rti_irk_interval(rti_integrator *ws, const rti_real *x, const rti
 {
     rti_int i, status, sens = A != 0;
     if (x == 0 || x_next == 0 || (RTI_IRK_NU > 0 && u == 0) || (RTI_IRK_NP > 0 && p == 0) ||
-        (sens && ((RTI_IRK_NU > 0 && B == 0) || (RTI_IRK_NP > 0 && P == 0))))
+        (sens && ((RTI_IRK_NU > 0 && B == 0) || (RTI_IRK_NPS > 0 && P == 0))))
         return ws->status = RTI_IRK_BAD_INPUT;
     if (!rti_irk_all_finite(x, RTI_IRK_NX) || !rti_irk_all_finite(u, RTI_IRK_NU) ||
         !rti_irk_all_finite(p, RTI_IRK_NP))
@@ -63,8 +64,8 @@ static rti_int rti_irk_interval(rti_integrator *ws, const rti_real *x, const rti
     if (sens) {
         for (i = 0; i < RTI_IRK_NX * RTI_IRK_NVR; ++i)
             ws->S[i] = 0;
-        for (i = 0; i < RTI_IRK_NX; ++i) /* [I 0 0], stored by rows */
-            ws->S[RTI_IRK_NVR * i + i] = 1;
+        for (i = 0; i < RTI_IRK_ND; ++i) /* [I 0 0], stored by rows */
+            ws->S[RTI_IRK_NVR * RTI_IRK_DYN(i) + i] = 1;
     }
     status = rti_irk_run(ws, u, p, sens);
     if (status == RTI_IRK_OK &&
@@ -84,12 +85,16 @@ static rti_int rti_irk_interval(rti_integrator *ws, const rti_real *x, const rti
         rti_int j; /* S by rows -> A, B, P column-major */
         for (i = 0; i < RTI_IRK_NX; ++i) {
             const rti_real *si = ws->S + RTI_IRK_NVR * i;
-            for (j = 0; j < RTI_IRK_NX; ++j)
-                A[i + RTI_IRK_NX * j] = si[j];
+            for (j = 0; j < RTI_IRK_ND; ++j)
+                A[i + RTI_IRK_NX * RTI_IRK_DYN(j)] = si[j];
+#if RTI_IRK_NQ > 0
+            for (j = 0; j < RTI_IRK_NQ; ++j) /* a quadrature state's column: e_q */
+                A[i + RTI_IRK_NX * rti_irk_quad[j]] = i == rti_irk_quad[j] ? 1 : 0;
+#endif
             for (j = 0; j < RTI_IRK_NU; ++j)
-                B[i + RTI_IRK_NX * j] = si[RTI_IRK_NX + j];
-            for (j = 0; j < RTI_IRK_NP; ++j)
-                P[i + RTI_IRK_NX * j] = si[RTI_IRK_NX + RTI_IRK_NU + j];
+                B[i + RTI_IRK_NX * j] = si[RTI_IRK_ND + j];
+            for (j = 0; j < RTI_IRK_NPS; ++j)
+                P[i + RTI_IRK_NX * j] = si[RTI_IRK_ND + RTI_IRK_NU + j];
         }
     }
     return ws->status = RTI_IRK_OK;
@@ -144,6 +149,7 @@ RTI_IRK_API void rti_integrator_ms_shift(rti_integrator_ms *ws)
 #endif
         a->warm = b->warm;
         a->lu_valid = b->lu_valid;
+        a->lu_block = b->lu_block;
     }
 }
 #endif

@@ -49,6 +49,7 @@ list(APPEND specs
   "vehms_rk4,vehicle,15,6,2,rk4,16,0,1.0,20,1"
   "pendms_gl2,pendulum,4,1,0,gl2,2,3,0.05,20,1"
   "scal_gl1,scal,1,0,2,gl1,1,3,0.125,1,0"
+  "scal_gl2,scal,1,0,2,gl2,1,3,0.125,1,0"
   "scal_rk4,scal,1,0,2,rk4,1,0,0.125,1,0")
 set(outs "${gen}/variants.inc" "${gen}/variants.json" "${gen}/embed_pemb_integrator.c")
 set(csrcs)
@@ -79,7 +80,7 @@ target_compile_definitions(test_integrator PRIVATE IRK_GENERATED_DIR="${gen}")
 add_test(NAME integrator.c89_cortex_m7_heap_free
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/check_c89.sh" "${gen}"
           "${CMAKE_CURRENT_SOURCE_DIR}/models:${CMAKE_CURRENT_BINARY_DIR}/irk_model_vehicle:${CMAKE_CURRENT_BINARY_DIR}/irk_model_pendulum"
-          vehms_gl1 vehms_gl2 vehms_radau3 vehms_rk4 pendulum_gl2_s4 scal_gl1 scal_rk4 embed_pemb)
+          vehms_gl1 vehms_gl2 vehms_radau3 vehms_rk4 pendulum_gl2_s4 scal_gl1 scal_gl2 scal_rk4 embed_pemb)
 set_tests_properties(integrator.c89_cortex_m7_heap_free PROPERTIES LABELS unit)
 
 # ThreadSanitizer (gcc -fsanitize=thread): the OpenMP multiple-shooting call (libgomp's

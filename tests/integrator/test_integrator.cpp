@@ -346,6 +346,34 @@ TEST(Status, SingularNanAndBadInput) {
   }
 }
 
+// Two stages solve the Newton system by block elimination, which needs the first
+// stage's block E = a11 I - h J (a = (hA)^-1, a11 = 3/h for Gauss-Legendre) regular.
+// x' = 24 x + 1 with h = 0.125 makes E exactly singular while the Newton matrix
+// I - 3 A is not (det 1/4): the step must fall back to M itself and give the exact
+// GL2 step, x1 + 1/24 = R(3) (x0 + 1/24) with R(z) = (1 + z/2 + z^2/12) /
+// (1 - z/2 + z^2/12) = 13.
+TEST(Status, TwoStageBlockEliminationFallsBackWhenItsBlockIsSingular) {
+  const Variant* v = find_variant("scal_gl2");
+  ASSERT_TRUE(v);
+  Workspace w(v->ws_bytes);
+  v->init(w.get());
+  const double x[1] = {1.0}, p[2] = {24.0, 1.0};
+  double xn[1] = {0.0}, A[1] = {0.0}, P[2] = {0.0, 0.0};
+  for (int call = 0; call < 2; ++call) {  // cold, then warm (reusing the factorisation)
+    ASSERT_EQ(v->integrate_sens(w.get(), x, nullptr, p, xn, A, nullptr, P), kOk) << call;
+    EXPECT_NEAR(xn[0], 13.5, 1e-12) << call;
+    EXPECT_NEAR(A[0], 13.0, 1e-12) << call;
+  }
+  // and a regular block: x' = -x/2 + 1, z = -1/16 (cold: a warm call would start
+  // Newton with the factorisation at the other p)
+  v->init(w.get());
+  const double z = -0.0625, R = (1 + z / 2 + z * z / 12) / (1 - z / 2 + z * z / 12);
+  const double q[2] = {-0.5, 1.0};
+  ASSERT_EQ(v->integrate_sens(w.get(), x, nullptr, q, xn, A, nullptr, P), kOk);
+  EXPECT_NEAR(xn[0], 2.0 + R * (1.0 - 2.0), 1e-14);
+  EXPECT_NEAR(A[0], R, 1e-14);
+}
+
 // Warm start: with the previous call's stages, Newton starts converged.
 TEST(WarmStart, SecondCallStartsFromPreviousStages) {
   const Variant* v = find_variant("pendulum_gl2_s4");
