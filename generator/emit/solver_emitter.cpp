@@ -358,8 +358,7 @@ SolverUnit solver_unit(const ocp::Problem& P) {
   };
   replace(st, "RTI_INTEGRATOR_MEMBERS",
           "rti_integrator_ms integ;          /* the N intervals' integrator memory */\n"
-          "  rti_real umod[RTI_N * (RTI_NU > 0 ? RTI_NU : 1)]; /* model controls, packed */\n"
-          "  rti_real Psens[RTI_N * RTI_NX * RTI_NPP];         /* d xend / d p (unused) */");
+          "  rti_real umod[RTI_N * (RTI_NU > 0 ? RTI_NU : 1)]; /* model controls, packed */");
   replace(st, "RTI_MHE_MEMBERS", P.kind == ocp::Kind::Mhe ? mhe_members() : std::string("/* none */"));
   h << with_prefix(st, p) << "\n";
   h << "#ifdef __cplusplus\nextern \"C\" {\n#endif\n";
@@ -450,7 +449,8 @@ static rti_int rti_shoot_all(rti_solver *s)
   for (k = 0; k < RTI_N; ++k)
     for (i = 0; i < RTI_NU; ++i) s->umod[k * RTI_NU + i] = s->u[k * RTI_NV + i];
   rti_integrator_ms_set_threads(&s->integ, s->threads);
-  return rti_integrate_ms(&s->integ, s->x, s->umod, s->p, s->xend, s->A, s->B, s->Psens);
+  /* no P: the integrator is generated without parameter sensitivities */
+  return rti_integrate_ms(&s->integ, s->x, s->umod, s->p, s->xend, s->A, s->B, 0);
 }
 )",
                    p);

@@ -168,7 +168,7 @@ RTI_IRK_API rti_int rti_integrate_ms(rti_integrator_ms *ws, const rti_real *x,
 {
     rti_int k;
     if (x == 0 || x_next == 0 || (RTI_IRK_NU > 0 && u == 0) || (RTI_IRK_NP > 0 && p == 0) ||
-        (A != 0 && ((RTI_IRK_NU > 0 && B == 0) || (RTI_IRK_NP > 0 && P == 0))))
+        (A != 0 && ((RTI_IRK_NU > 0 && B == 0) || (RTI_IRK_NPS > 0 && P == 0))))
         return RTI_IRK_BAD_INPUT;
 #if defined(_OPENMP) && RTI_IRK_OPENMP
 #pragma omp parallel for schedule(static) num_threads(ws->threads)
@@ -180,7 +180,7 @@ RTI_IRK_API rti_int rti_integrate_ms(rti_integrator_ms *ws, const rti_real *x,
             RTI_IRK_NP > 0 ? p + k * RTI_IRK_NP : p, x_next + k * RTI_IRK_NX,
             A != 0 ? A + k * RTI_IRK_NX * RTI_IRK_NX : A,
             A != 0 && RTI_IRK_NU > 0 ? B + k * RTI_IRK_NX * RTI_IRK_NU : B,
-            A != 0 && RTI_IRK_NP > 0 ? P + k * RTI_IRK_NX * RTI_IRK_NP : P);
+            A != 0 && RTI_IRK_NPS > 0 ? P + k * RTI_IRK_NX * RTI_IRK_NP : P);
     }
     for (k = 0; k < RTI_IRK_N; ++k)
         if (ws->status[k] != RTI_IRK_OK)
