@@ -43,7 +43,7 @@ static void rti_gemm_nn(rti_int m, rti_int n, rti_int k, const rti_real *A, cons
 }
 
 /* The same for dense B (the condensing's sensitivity blocks): no test per entry; each
- * column of C is summed over k in blocks of up to 8 rows held in a local array (it
+ * column of C is summed over k in blocks of 8 rows (then 4) held in a local array (it
  * cannot alias A or B, so the compiler keeps it in vector registers; the sizes are
  * constants at every call site). The roundings are those of the plain loops. k >= 1. */
 static void rti_gemm_nn_dense(rti_int m, rti_int n, rti_int k, const rti_real *A,
@@ -62,6 +62,19 @@ static void rti_gemm_nn_dense(rti_int m, rti_int n, rti_int k, const rti_real *A
         for (ii = 0; ii < 8; ++ii) acc[ii] += a[ii] * bl;
       }
       for (ii = 0; ii < 8; ++ii) c[i + ii] = acc[ii];
+    }
+    /* after full blocks, a block of 4 rows before the last 1 to 7 (a remainder loop of
+       4 or more rows vectorised badly there; alone, for m < 8, it does well) */
+    if (i > 0 && i + 4 <= m) {
+      a = A + i;
+      for (ii = 0; ii < 4; ++ii) acc[ii] = (beta == 0 ? 0 : beta * c[i + ii]) + a[ii] * b[0];
+      for (l = 1; l < k; ++l) {
+        rti_real bl = b[l];
+        a += m;
+        for (ii = 0; ii < 4; ++ii) acc[ii] += a[ii] * bl;
+      }
+      for (ii = 0; ii < 4; ++ii) c[i + ii] = acc[ii];
+      i += 4;
     }
     if (i < m) {
       rti_int mb = m - i;
