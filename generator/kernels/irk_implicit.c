@@ -80,17 +80,19 @@ static rti_int rti_irk_factor_block2(rti_integrator *ws)
     return rti_lu_factor(RTI_IRK_ND, C, ws->piv + RTI_IRK_ND);
 }
 
-/* Y = alpha Y + beta E^-1 X for n x ncol blocks stored by rows (row i at + ld * i;
- * Y and X apart). Four rows of X per pass over a row of Y, as rti_lu_solve_rows. */
+/* Y = beta E^-1 X (keep 0), or Y + beta E^-1 X (keep 1), for n x ncol blocks stored
+ * by rows (row i at + ld * i; Y and X apart). Four rows of X per pass over a row of
+ * Y, as rti_lu_solve_rows. */
 static void rti_irk_einv_rows(const rti_real *Ei, const rti_real *X, rti_real *Y,
-                              rti_real alpha, rti_real beta, rti_int ld, rti_int ncol)
+                              rti_int keep, rti_real beta, rti_int ld, rti_int ncol)
 {
     rti_int i, k, c;
     for (i = 0; i < RTI_IRK_ND; ++i) {
         const rti_real *e = Ei + RTI_IRK_ND * i; /* row i of E^-1 */
         rti_real *y = Y + ld * i;
-        for (c = 0; c < ncol; ++c)
-            y[c] *= alpha;
+        if (!keep)
+            for (c = 0; c < ncol; ++c)
+                y[c] = 0;
         for (k = 0; k + 4 <= RTI_IRK_ND; k += 4) {
             const rti_real m0 = beta * e[k], m1 = beta * e[k + 1], m2 = beta * e[k + 2],
                            m3 = beta * e[k + 3];
@@ -113,8 +115,6 @@ static void rti_irk_solve_block2(rti_integrator *ws, rti_real *R, rti_int ld, rt
     const rti_real *Ei = ws->M, *C = ws->M + RTI_IRK_ND2;
     rti_real *R1 = R, *R2 = R + ld * RTI_IRK_ND, *T = ws->dX;
     rti_int i, c;
-    for (i = 0; i < ld * RTI_IRK_ND; ++i)
-        T[i] = 0;
     rti_irk_einv_rows(Ei, R1, T, 0, 1, ld, ncol);                  /* T = E^-1 R1 */
     for (i = 0; i < RTI_IRK_ND; ++i)                               /* R2 -= a21 T */
         for (c = 0; c < ncol; ++c)
