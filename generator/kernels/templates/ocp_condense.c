@@ -270,20 +270,29 @@ static void rti_condense_gradient(rti_solver *s)
 
 /* One constraint row of stage k: coefficients Dx Gam(k, j) for j < k, the stage's own
  * Du and slack, offset Dx d_k + h, x0 part Dx M_k. A soft constraint's second row
- * (twin >= 0: slack sign -1, bounds -inf .. hi2) is a copy with the slack negated. */
+ * (twin >= 0: slack sign -1, bounds -inf .. hi2) is a copy with the slack negated.
+ * A path constraint usually sees a few states (a bound on ey sees one), so the products
+ * run over the nonzeros of Dx only: the same sums in the same order, without the
+ * zero terms (vehicle NMPC: 168k of its 4.3M instructions per step before). */
 static void rti_condense_row(rti_solver *s, rti_int row, rti_int k, const rti_real *Dx,
                              rti_int ldD, const rti_real *Du, rti_int slack_col, rti_int twin,
                              rti_real h, rti_real lo, rti_real hi, rti_real hi2)
 {
-  rti_int j, c, i;
+  rti_int j, c, i, l, nnz = 0, nzi[RTI_NX];
   rti_real *a = s->Ac + row * RTI_NZ, off = h, dx[RTI_NX], sl = 0;
-  for (i = 0; i < RTI_NX; ++i) dx[i] = Dx[ldD * i];
+  for (i = 0; i < RTI_NX; ++i) {
+    rti_real v = Dx[ldD * i];
+    if (v != 0) {
+      dx[nnz] = v;
+      nzi[nnz++] = i;
+    }
+  }
   for (j = 0; j < k; ++j) {
     const rti_real *G = RTI_GAM(s, k, j);
     rti_real *aj = a + j * RTI_NV;
     for (c = 0; c < RTI_NU; ++c) {
       rti_real acc = 0;
-      for (i = 0; i < RTI_NX; ++i) acc += dx[i] * G[i + RTI_NX * c];
+      for (l = 0; l < nnz; ++l) acc += dx[l] * G[nzi[l] + RTI_NX * c];
       aj[c] = acc;
     }
     for (c = RTI_NU; c < RTI_NV; ++c) aj[c] = 0;
@@ -297,11 +306,10 @@ static void rti_condense_row(rti_solver *s, rti_int row, rti_int k, const rti_re
       sl = s->u[k * RTI_NV + RTI_NU + slack_col];
     }
   }
+  for (l = 0; l < nnz; ++l) off += dx[l] * s->d[k * RTI_NX + nzi[l]];
   for (i = 0; i < RTI_NX; ++i) {
     rti_real acc = 0;
-    rti_int l;
-    off += dx[i] * s->d[k * RTI_NX + i];
-    for (l = 0; l < RTI_NX; ++l) acc += dx[l] * s->M[k * RTI_NX * RTI_NX + l + RTI_NX * i];
+    for (l = 0; l < nnz; ++l) acc += dx[l] * s->M[k * RTI_NX * RTI_NX + nzi[l] + RTI_NX * i];
     s->AX0[row * RTI_NX + i] = acc;
   }
   s->lbA0[row] = lo <= -RTI_INF ? -RTI_INF : lo - (off + sl);
