@@ -135,7 +135,7 @@ EmittedIntegrator emit_integrator(const IntegratorDims& d, const IntegratorOptio
        << P << "_SINGLE\n#endif\n";
   }
   // C89 stand-ins the kernels use (rti_types.h), unless the unit's preamble has them.
-  ty << "#ifndef " << p << "_fabs\n#define " << p << "_fabs(a) ((a) < 0 ? -(a) : (a))\n#endif\n"
+  ty << "#include <math.h>\n#ifndef " << p << "_fabs\n#define " << p << "_fabs(a) ((" << real << ")fabs(a))\n#endif\n"
      << "#ifndef " << p << "_fmax\n#define " << p << "_fmax(a, b) ((a) > (b) ? (a) : (b))\n#endif\n"
      << "#ifndef " << p << "_is_finite\n#define " << p << "_is_finite(x) (((x) - (x)) == 0)\n#endif\n"
      << "#ifndef " << P << "_INF\n#ifdef " << P << "_SINGLE\n#define " << P

@@ -325,7 +325,7 @@ SolverUnit solver_unit(const ocp::Problem& P) {
 #endif
 #define rti_fmin(a, b) ((a) < (b) ? (a) : (b))
 #define rti_fmax(a, b) ((a) > (b) ? (a) : (b))
-#define rti_fabs(a) ((a) < 0 ? -(a) : (a))
+#define rti_fabs(a) ((rti_real)fabs(a))
 #define rti_is_finite(x) (((x) - (x)) == 0)
 )", p);
   h << kernel_text("qp_common.h", p) << kernel_text("qp_dense.h", p) << kernel_text("qp_ipm.h", p);
