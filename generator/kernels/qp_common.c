@@ -12,6 +12,17 @@ rti_int rti_qp_check_finite(rti_int k, const rti_real *v)
     return RTI_QP_SOLVED;
 }
 
+rti_int rti_qp_check_finite_lower(rti_int n, const rti_real *H)
+{
+    rti_int i;
+    for (i = 0; i < n; ++i) {
+        if (rti_qp_check_finite(i + 1, H + i * n) != RTI_QP_SOLVED) {
+            return RTI_QP_BAD_INPUT;
+        }
+    }
+    return RTI_QP_SOLVED;
+}
+
 static rti_int rti_qp_check_bounds(rti_int k, const rti_real *lo, const rti_real *hi)
 {
     rti_int i;
@@ -81,8 +92,11 @@ void rti_qp_kkt_residuals(rti_int n, rti_int m, const rti_real *H, const rti_rea
     obj = 0;
     for (i = 0; i < n; ++i) {
         s = 0;
-        for (j = 0; j < n; ++j) {
+        for (j = 0; j <= i; ++j) { /* H's lower triangle only (qp_common.h) */
             s += H[i * n + j] * z[j];
+        }
+        for (; j < n; ++j) {
+            s += H[j * n + i] * z[j];
         }
         obj += z[i] * (0.5 * s + g[i]);
         r[i] = s + g[i] + lam[i];

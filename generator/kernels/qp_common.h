@@ -5,7 +5,9 @@
  *   subject to  lb  <= z   <= ub      (simple bounds; <= -RTI_INF / >= RTI_INF: none)
  *               lbA <= A z <= ubA     (A dense m x n, row-major; lbA = ubA: equality)
  *
- * H is n x n, symmetric, stored full (row-major = column-major). Multipliers follow
+ * H is n x n and symmetric; only its lower triangle, row-major (H[i*n + j] for j <= i,
+ * the upper triangle of a column-major matrix), is read or checked, so the other half
+ * may hold anything (the OCP solvers' condensing writes one half). Multipliers follow
  * H z + g + lam_b + A' lam_A = 0 with lam > 0 where an upper bound is active and
  * lam < 0 where a lower bound is active (lam = [lam_b (n); lam_A (m)]). */
 #ifndef RTI_QP_COMMON_H
@@ -51,6 +53,8 @@ rti_int rti_qp_check_vectors(rti_int n, rti_int m, const rti_real *g,
 
 /* RTI_QP_SOLVED if every entry of the k values is finite. */
 rti_int rti_qp_check_finite(rti_int k, const rti_real *v);
+/* The same for the lower triangle (row-major) of the n x n matrix H, the part read. */
+rti_int rti_qp_check_finite_lower(rti_int n, const rti_real *H);
 
 /* KKT residuals; work has n + m reals. */
 void rti_qp_kkt_residuals(rti_int n, rti_int m, const rti_real *H, const rti_real *g,

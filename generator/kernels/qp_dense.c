@@ -1132,7 +1132,13 @@ static rti_int rti_qp_factor_with(rti_qp_workspace *w, const rti_real *H, const 
 
 rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A)
 {
-    if (!rti_qp_finite(w->n * w->n, H) || (w->m > 0 && !rti_qp_finite(w->m * w->n, A))) {
+    rti_int i;
+    for (i = 0; i < w->n; ++i) { /* the lower triangle, the part that is read */
+        if (!rti_qp_finite(i + 1, H + i * w->n)) {
+            return RTI_QP_BAD_INPUT;
+        }
+    }
+    if (w->m > 0 && !rti_qp_finite(w->m * w->n, A)) {
         return RTI_QP_BAD_INPUT;
     }
     return rti_qp_factor_with(w, H, A, 1);

@@ -237,7 +237,7 @@ rti_int rti_qp_ipm_solve(rti_qp_ipm_workspace *w, const rti_real *H, const rti_r
     rti_real *M = w->M;
     const rti_real delta = 1e-12;
     if (rti_qp_check_vectors(n, m, g, lb, ub, lbA, ubA) != RTI_QP_SOLVED ||
-        rti_qp_check_finite(n * n, H) != RTI_QP_SOLVED ||
+        rti_qp_check_finite_lower(n, H) != RTI_QP_SOLVED ||
         (m > 0 && rti_qp_check_finite(m * n, A) != RTI_QP_SOLVED)) {
         return RTI_QP_BAD_INPUT;
     }
@@ -289,8 +289,11 @@ rti_int rti_qp_ipm_solve(rti_qp_ipm_workspace *w, const rti_real *H, const rti_r
         obj = 0;
         for (i = 0; i < n; ++i) {
             t = 0;
-            for (j = 0; j < n; ++j) {
+            for (j = 0; j <= i; ++j) { /* H's lower triangle (row-major) only */
                 t += H[i * n + j] * w->z[j];
+            }
+            for (; j < n; ++j) {
+                t += H[j * n + i] * w->z[j];
             }
             obj += w->z[i] * (0.5 * t + g[i]);
             w->rd[i] = t + g[i];
@@ -329,8 +332,10 @@ rti_int rti_qp_ipm_solve(rti_qp_ipm_workspace *w, const rti_real *H, const rti_r
         }
         mu = np > 0 ? mu / np : 0;
         /* M = H + rho I + C' D C, then its Cholesky factor */
-        for (i = 0; i < n * n; ++i) {
-            M[i] = H[i];
+        for (i = 0; i < n; ++i) {
+            for (j = 0; j <= i; ++j) {
+                M[i * n + j] = M[j * n + i] = H[i * n + j];
+            }
         }
         for (i = 0; i < n; ++i) {
             M[i * n + i] += rho;

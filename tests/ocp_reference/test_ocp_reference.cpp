@@ -261,8 +261,8 @@ struct Triplets {
 // What the sparse reference needs of one solver after prepare + feedback: its
 // linearisation (A_k, B_k column-major, xend_k), the linearisation point (x_k, and per
 // stage NV values of which the first NU are the controls), the measured x0, the terminal
-// weight WN, the condensed QP (Hc column-major NZ x NZ, g after feedback, qp.z) and the
-// new state plan. The cost is rebuilt from its definition, not read from the solver:
+// weight WN, the condensed QP (Hc column-major NZ x NZ, its upper triangle; g after
+// feedback, qp.z) and the new state plan. The cost is rebuilt from its definition, not read from the solver:
 // stage residual [x; u] - [xref; uref] with diagonal weight diag(wx, wu), terminal
 // residual x - xrefN with weight WN.
 template <int NX, int NU, int NV, int N>
@@ -385,7 +385,8 @@ void sparse_kkt_step(const KktInput<NX, NU, NV, N>& in, KktResult& out) {
     Eigen::VectorXd g(M);
     for (int a = 0; a < M; ++a) {
       g(a) = in.g[iz(a)];
-      for (int b = 0; b < M; ++b) H(a, b) = in.Hc[iz(a) + NZ * iz(b)];
+      for (int b = 0; b < M; ++b)  // Hc holds its upper triangle (column-major)
+        H(a, b) = a <= b ? in.Hc[iz(a) + NZ * iz(b)] : in.Hc[iz(b) + NZ * iz(a)];
     }
     Eigen::VectorXd zd = H.ldlt().solve(-g);
     Eigen::JacobiSVD<Eigen::MatrixXd> svd(H);

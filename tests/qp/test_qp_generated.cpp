@@ -345,4 +345,31 @@ TEST(QpIpm, AgreesWithActiveSet) {
   }
 }
 
+// Only H's lower triangle (row-major) is read: the condensing writes one half of its
+// Hessian and leaves the other as it was. A NaN in every entry above the diagonal must
+// change nothing, in either solver, and no status.
+TEST(QpLowerTriangle, UpperHalfIsNeverRead) {
+  std::mt19937 rng(9);
+  Options o;
+  o.active_bounds = 6;
+  o.active_rows = 5;
+  Qp q = make_qp(rng, o);
+  Qp b = q;
+  for (int i = 0; i < q.n; ++i)
+    for (int j = i + 1; j < q.n; ++j) b.H(i, j) = std::numeric_limits<double>::quiet_NaN();
+  Solver s(q.n, q.m);
+  ASSERT_EQ(rti_qp_factor(&s.w, b.H.data(), b.A.data()), RTI_QP_SOLVED);
+  ASSERT_EQ(s.solve(b), RTI_QP_SOLVED);
+  EXPECT_LE((s.z() - q.zstar).lpNorm<Eigen::Infinity>(), 1e-8);
+  std::vector<rti_real> buf(RTI_QP_IPM_WORKSPACE_REALS(q.n, q.m));
+  rti_qp_ipm_workspace w;
+  ASSERT_EQ(rti_qp_ipm_init(&w, q.n, q.m, buf.data()), RTI_QP_SOLVED);
+  ASSERT_EQ(rti_qp_ipm_solve(&w, b.H.data(), b.g.data(), b.A.data(), b.lb.data(), b.ub.data(),
+                             b.lbA.data(), b.ubA.data()), RTI_QP_SOLVED);
+  EXPECT_LE((Eigen::Map<Vec>(w.z, q.n) - q.zstar).lpNorm<Eigen::Infinity>(), 1e-6);
+  // and the lower triangle is still checked
+  b.H(q.n - 1, 2) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(rti_qp_factor(&s.w, b.H.data(), b.A.data()), RTI_QP_BAD_INPUT);
+}
+
 }  // namespace

@@ -88,7 +88,8 @@ rti_int rti_prepare(rti_solver *s)
       s->Hm[j + n * (RTI_NX + i)] = s->G[i + RTI_NZ * j];
     }
   for (j = 0; j < RTI_NZ; ++j)
-    for (i = 0; i < RTI_NZ; ++i) s->Hm[RTI_NX + i + n * (RTI_NX + j)] = s->Hc[i + RTI_NZ * j];
+    for (i = 0; i < RTI_NZ; ++i) /* Hc holds its upper triangle */
+      s->Hm[RTI_NX + i + n * (RTI_NX + j)] = i <= j ? s->Hc[i + RTI_NZ * j] : s->Hc[j + RTI_NZ * i];
   /* gradient [lambda_0 + Pa'Pa (x_0 - xbar); g0] */
   {
     rti_real e[RTI_NX], pe[RTI_NX];

@@ -143,16 +143,13 @@ static void rti_condense_free_response(rti_solver *s)
   }
 }
 
-/* Hc(row block kr, column block kc) += blk (NU x NU), and its transpose. */
-static void rti_put_block(rti_solver *s, rti_int kr, rti_int kc, const rti_real *blk)
+/* The controls' part of the diagonal block k of Hc (NU x NU, symmetric). */
+static void rti_put_diagonal_block(rti_solver *s, rti_int k, const rti_real *blk)
 {
   rti_int i, j;
   for (j = 0; j < RTI_NU; ++j)
-    for (i = 0; i < RTI_NU; ++i) {
-      rti_int row = kr * RTI_NV + i, col = kc * RTI_NV + j;
-      s->Hc[row + RTI_NZ * col] = blk[i + RTI_NU * j];
-      s->Hc[col + RTI_NZ * row] = blk[i + RTI_NU * j];
-    }
+    for (i = 0; i < RTI_NU; ++i)
+      s->Hc[k * RTI_NV + i + RTI_NZ * (k * RTI_NV + j)] = blk[i + RTI_NU * j];
 }
 
 /* The cost-to-go P_k = Q_k + A_k' P_{k+1} A_k (P_N = Q_N) turns the backward recursion
@@ -180,7 +177,7 @@ static void rti_condense_cost_to_go(rti_solver *s)
     rti_gemm_nn_dense(RTI_NU, RTI_NX, RTI_NX, BP, Ak, 1, Ek);
     rti_copy(RTI_NU * RTI_NU, s->R + k * RTI_NU * RTI_NU, blk);
     rti_gemm_nn_dense(RTI_NU, RTI_NU, RTI_NX, BP, Bk, 1, blk);
-    rti_put_block(s, k, k, blk);
+    rti_put_diagonal_block(s, k, blk);
     /* P_k = Q_k + A_k' (P_{k+1} A_k) */
     rti_gemm_nn_dense(RTI_NX, RTI_NX, RTI_NX, P, Ak, 0, PA);
     rti_copy(RTI_NX * RTI_NX, s->Q + k * RTI_NX * RTI_NX, Pk);
@@ -193,34 +190,40 @@ static void rti_condense_cost_to_go(rti_solver *s)
   if (P != s->Lam) rti_copy(RTI_NX * RTI_NX, P, s->Lam);
 }
 
-/* Column block j of Hc below the diagonal, H(k, j) = E_k Gam(k, j), and the column's
- * slack weights and Levenberg-Marquardt term on the diagonal (after the diagonal
- * block). The blocks cover every control-control entry of Hc; the rest, the rows and
- * columns of the slacks, is zero but for their diagonal: each column task clears its
- * own slacks' columns and their rows' control entries, so no entry is written twice
- * and Hc needs no clearing as a whole. */
-static void rti_condense_hessian_column(rti_solver *s, rti_int j)
+/* Block row k of the condensed Hessian, H(k, j) = E_k Gam(k, j) for j < k, with the
+ * slacks' zeros and weights and the Levenberg-Marquardt term of stage k. Each task
+ * writes only the columns k*NV .. (k+1)*NV - 1 of Hc, a contiguous region of memory,
+ * so no two threads share a cache line there (writing the transposed blocks too made
+ * them: neighbouring column tasks wrote neighbouring rows of every later column). The
+ * blocks go above the diagonal (column-major), the half the QP reads (it reads the
+ * row-major lower triangle, the same entries); the other half of Hc is not written.
+ * The diagonal block's controls come from the cost-to-go. */
+static void rti_condense_hessian_row(rti_solver *s, rti_int k)
 {
-  rti_int k, i;
+  rti_int j, a, b, i;
   rti_real blk[RTI_NU * RTI_NU];
-  for (i = RTI_NU; i < RTI_NV; ++i) {
-    rti_int c = j * RTI_NV + i, l;
-    for (l = 0; l < RTI_NZ; ++l) s->Hc[l + RTI_NZ * c] = 0;
-    for (k = 0; k < RTI_N; ++k)
-      for (l = 0; l < RTI_NU; ++l) s->Hc[c + RTI_NZ * (k * RTI_NV + l)] = 0;
-  }
-  for (k = j + 1; k < RTI_N; ++k) {
+  rti_real *Hk = s->Hc + RTI_NZ * (k * RTI_NV); /* column k*NV of Hc */
+  for (j = 0; j < k; ++j) {
     rti_gemm_nn_dense(RTI_NU, RTI_NU, RTI_NX, s->E + k * RTI_NU * RTI_NX, RTI_GAM(s, k, j), 0,
                       blk);
-    rti_put_block(s, k, j, blk);
+    for (a = 0; a < RTI_NU; ++a) {
+      rti_real *col = Hk + RTI_NZ * a + j * RTI_NV;
+      for (b = 0; b < RTI_NU; ++b) col[b] = blk[a + RTI_NU * b];
+      for (b = RTI_NU; b < RTI_NV; ++b) col[b] = 0;
+    }
   }
+  /* the slacks' part of the diagonal block and the slacks' columns above it */
+  for (a = 0; a < RTI_NV; ++a)
+    for (b = a < RTI_NU ? RTI_NU : 0; b < RTI_NV; ++b) Hk[RTI_NZ * a + k * RTI_NV + b] = 0;
+  for (a = RTI_NU; a < RTI_NV; ++a)
+    for (i = 0; i < k * RTI_NV; ++i) Hk[RTI_NZ * a + i] = 0;
   /* slacks: diagonal L2 weight */
   for (i = 0; i < RTI_NH; ++i)
     if (rti_soft_slack[i] >= 0) {
-      rti_int c = j * RTI_NV + RTI_NU + rti_soft_slack[i];
+      rti_int c = k * RTI_NV + RTI_NU + rti_soft_slack[i];
       s->Hc[c + RTI_NZ * c] += rti_soft_l2[i];
     }
-  for (i = j * RTI_NV; i < (j + 1) * RTI_NV; ++i) s->Hc[i + RTI_NZ * i] += s->levenberg;
+  for (i = k * RTI_NV; i < (k + 1) * RTI_NV; ++i) s->Hc[i + RTI_NZ * i] += s->levenberg;
 }
 
 /* The dx0 part of the gradient of stage k: G_k = E_k M_k (NU x NX), in rows k*NV.. of G
@@ -361,8 +364,9 @@ static void rti_condense_stage_rows(rti_solver *s, rti_int k)
  *   1. the stage blocks (Gauss-Newton, constraint linearisation), the terminal cost;
  *   2. the cost-to-go recursion (the one long serial task, first in the list so that
  *      it starts at once), the free response M, d and the columns of Gam;
- *   3. the columns of the condensed Hessian, the dx0 part of the gradient, and the
- *      constraint rows of every stage; then, serially, the gradient's offset part.
+ *   3. the block rows of the condensed Hessian (its upper triangle), the dx0 part of
+ *      the gradient, and the constraint rows of every stage; then, serially, the
+ *      gradient's offset part.
  * Every task writes its own outputs and does its arithmetic in a fixed order, so the
  * result is bitwise the same at any thread count and schedule. Nonzero when an
  * interval failed. */
@@ -404,7 +408,7 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
     for (t = 0; t < 3 * RTI_N + 1; ++t) {
       if (failed) continue;
       if (t < RTI_N)
-        rti_condense_hessian_column(s, t);
+        rti_condense_hessian_row(s, RTI_N - 1 - t); /* the longest first */
       else if (t < 2 * RTI_N)
         rti_condense_gradient_x0(s, t - RTI_N);
       else

@@ -65,7 +65,7 @@ typedef struct {
   rti_real rowtmp[RTI_NHP * RTI_NU];
 
   /* condensed QP: g = g0 + G dx0, row bounds = bA0 - AX0 dx0 */
-  rti_real Hc[RTI_NZ * RTI_NZ];
+  rti_real Hc[RTI_NZ * RTI_NZ]; /* column-major, upper triangle only (the QP reads that) */
   rti_real g0[RTI_NZ], G[RTI_NZ * RTI_NX], g[RTI_NZ];
   rti_real Ac[RTI_NCP * RTI_NZ];                 /* row-major */
   rti_real AX0[RTI_NCP * RTI_NX];
