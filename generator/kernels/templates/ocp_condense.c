@@ -364,9 +364,9 @@ static void rti_condense_stage_rows(rti_solver *s, rti_int k)
  *   1. the stage blocks (Gauss-Newton, constraint linearisation), the terminal cost;
  *   2. the cost-to-go recursion (the one long serial task, first in the list so that
  *      it starts at once), the free response M, d and the columns of Gam;
- *   3. the block rows of the condensed Hessian (its upper triangle), the dx0 part of
- *      the gradient, and the constraint rows of every stage; then, serially, the
- *      gradient's offset part.
+ *   3. the gradient's offset part (a recursion over the stages, first), the block
+ *      rows of the condensed Hessian (its upper triangle), the dx0 part of the
+ *      gradient, and the constraint rows of every stage.
  * Every task writes its own outputs and does its arithmetic in a fixed order, so the
  * result is bitwise the same at any thread count and schedule. Nonzero when an
  * interval failed. */
@@ -405,17 +405,17 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
 #ifdef _OPENMP
 #pragma omp for schedule(dynamic, 1)
 #endif
-    for (t = 0; t < 3 * RTI_N + 1; ++t) {
+    for (t = 0; t < 3 * RTI_N + 2; ++t) {
       if (failed) continue;
-      if (t < RTI_N)
-        rti_condense_hessian_row(s, RTI_N - 1 - t); /* the longest first */
-      else if (t < 2 * RTI_N)
-        rti_condense_gradient_x0(s, t - RTI_N);
+      if (t == 0)
+        rti_condense_gradient(s); /* serial over the stages: first, so it starts at once */
+      else if (t <= RTI_N)
+        rti_condense_hessian_row(s, RTI_N - t); /* the longest first */
+      else if (t <= 2 * RTI_N)
+        rti_condense_gradient_x0(s, t - 1 - RTI_N);
       else
-        rti_condense_stage_rows(s, t - 2 * RTI_N);
+        rti_condense_stage_rows(s, t - 1 - 2 * RTI_N);
     }
   }
-  if (failed) return 1;
-  rti_condense_gradient(s);
-  return 0;
+  return failed ? 1 : 0;
 }
