@@ -13,12 +13,13 @@
  * rti_lin_cost[] (NV, constant linear cost per stage).
  *
  * Condensing. With dx_k = M_k dx0 + sum_{j<k} Gam(k,j) du_j + d_k, the QP in
- * du = (du_0 .. du_{N-1}) has the Hessian built column block by column block with the
- * backward recursion  W = Q_N Gam(N,j);  H(k,j) = S_k' Gam(k,j) + B_k' W,
- * W = Q_k Gam(k,j) + A_k' W  (k = N-1 .. j+1);  H(j,j) = R_j + B_j' W, which costs
- * O(N^2 nx^2 nu). The gradient and the constraint rows are affine in dx0; their parts
- * that do not depend on dx0 and the matrices that multiply dx0 are all computed in the
- * preparation phase, so feedback is two matrix-vector products and the QP solve. */
+ * du = (du_0 .. du_{N-1}) has the Hessian blocks H(k,j) = E_k Gam(k,j) (k > j) and
+ * H(j,j) = R_j + B_j' P_{j+1} B_j from the cost-to-go P_k = Q_k + A_k' P_{k+1} A_k and
+ * E_k = S_k' + B_k' P_{k+1} A_k (ocp_condense.c): O(N nx^3) for the recursion and
+ * O(N^2 nx nu (nx + nu)) for Gam and the blocks. The gradient and the constraint rows
+ * are affine in dx0; their parts that do not depend on dx0 and the matrices that
+ * multiply dx0 are all computed in the preparation phase, so feedback is two
+ * matrix-vector products and the QP solve. */
 
 #ifdef _OPENMP
 #include <omp.h>
