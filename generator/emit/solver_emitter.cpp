@@ -114,7 +114,7 @@ std::string mhe_members() {
   return R"(rti_real Pa[RTI_NX * RTI_NX];      /* arrival cost: square-root weight, upper triangular */
   rti_real xbar[RTI_NX];             /* arrival cost: prior of x_0 */
   rti_real Wproc[RTI_NX];            /* 1 / process noise standard deviations */
-  rti_real Hm[RTI_NZQ * RTI_NZQ];    /* QP in (dx_0, du): Hessian */
+  rti_real Hm[RTI_NZQ * RTI_NZQ];    /* QP in (dx_0, du): Hessian, upper triangle (column-major) */
   rti_real gbase[RTI_NZQ], gm[RTI_NZQ];
   rti_real Gy[RTI_NZQ * RTI_NYN];    /* d gradient / d newest measurement */
   rti_real Am[RTI_NCP * RTI_NZQ];    /* rows, row-major */

@@ -44,8 +44,8 @@ static void rti_mhe_scale(rti_solver *s)
     rti_real d = s->Hm[i + n * i];
     s->cs[i] = d > 0 ? 1 / sqrt(d) : 1;
   }
-  for (j = 0; j < n; ++j)
-    for (i = 0; i < n; ++i) s->Hm[i + n * j] *= s->cs[i] * s->cs[j];
+  for (j = 0; j < n; ++j) /* the upper triangle, the half that is set */
+    for (i = 0; i <= j; ++i) s->Hm[i + n * j] *= s->cs[i] * s->cs[j];
   for (i = 0; i < n; ++i) {
     if (s->lbzm[i] > -RTI_INF) s->lbzm[i] /= s->cs[i];
     if (s->ubzm[i] < RTI_INF) s->ubzm[i] /= s->cs[i];
@@ -74,22 +74,19 @@ rti_int rti_prepare(rti_solver *s)
   /* leaves lam = lambda_0, Lam = Lambda_0, G = d g / d dx_0 */
   if (rti_linearise_and_condense(s) != 0) return s->status = RTI_INTEGRATOR_FAILED;
 
-  /* Hessian [[Lam_0 + Pa'Pa + lm, G'], [G, Hc]] */
+  /* Hessian [[Lam_0 + Pa'Pa + lm, G'], [G, Hc]], its upper triangle (column-major) only:
+     the half the QP reads, and the half of Hc the condensing writes */
   for (j = 0; j < RTI_NX; ++j)
-    for (i = 0; i < RTI_NX; ++i) {
+    for (i = 0; i <= j; ++i) {
       rti_real acc = s->Lam[i + RTI_NX * j];
       rti_int l;
       for (l = 0; l < RTI_NX; ++l) acc += s->Pa[l + RTI_NX * i] * s->Pa[l + RTI_NX * j];
       s->Hm[i + n * j] = acc + (i == j ? s->levenberg : 0);
     }
   for (j = 0; j < RTI_NX; ++j)
-    for (i = 0; i < RTI_NZ; ++i) {
-      s->Hm[RTI_NX + i + n * j] = s->G[i + RTI_NZ * j];
-      s->Hm[j + n * (RTI_NX + i)] = s->G[i + RTI_NZ * j];
-    }
+    for (i = 0; i < RTI_NZ; ++i) s->Hm[j + n * (RTI_NX + i)] = s->G[i + RTI_NZ * j];
   for (j = 0; j < RTI_NZ; ++j)
-    for (i = 0; i < RTI_NZ; ++i) /* Hc holds its upper triangle */
-      s->Hm[RTI_NX + i + n * (RTI_NX + j)] = i <= j ? s->Hc[i + RTI_NZ * j] : s->Hc[j + RTI_NZ * i];
+    for (i = 0; i <= j; ++i) s->Hm[RTI_NX + i + n * (RTI_NX + j)] = s->Hc[i + RTI_NZ * j];
   /* gradient [lambda_0 + Pa'Pa (x_0 - xbar); g0] */
   {
     rti_real e[RTI_NX], pe[RTI_NX];
