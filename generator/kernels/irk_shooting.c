@@ -40,11 +40,17 @@ RTI_IRK_API void rti_integrator_init(rti_integrator *ws)
 
 static rti_int rti_irk_all_finite(const rti_real *v, rti_int n)
 {
-    rti_int i;
-    for (i = 0; i < n; ++i)
-        if (!rti_is_finite(v[i]))
-            return 0;
-    return 1;
+    /* v - v is 0 for a finite v and NaN otherwise: summed in four independent lanes
+       without a branch per entry, so that the loop vectorises (the outputs are checked
+       on every interval, and they are finite but for a failure) */
+    rti_int i, j;
+    rti_real acc[4] = {0, 0, 0, 0}, a = 0;
+    for (i = 0; i + 4 <= n; i += 4)
+        for (j = 0; j < 4; ++j)
+            acc[j] += v[i + j] - v[i + j];
+    for (; i < n; ++i)
+        a += v[i] - v[i];
+    return ((acc[0] + acc[1]) + (acc[2] + acc[3])) + a == 0;
 }
 
 /* One interval; writes the outputs only on success. */
