@@ -1,15 +1,25 @@
 /* Input checks and KKT residuals shared by the dense QP solvers (see qp_common.h). */
 #include "qp_common.h"
 
+/* A sum of v - v (0 for a finite v, NaN for Inf or NaN) in eight independent lanes
+ * without a branch per entry, so that the loop vectorises: H and A are checked at every
+ * factorisation. */
 rti_int rti_qp_check_finite(rti_int k, const rti_real *v)
 {
-    rti_int i;
-    for (i = 0; i < k; ++i) {
-        if (!rti_is_finite(v[i])) {
-            return RTI_QP_BAD_INPUT;
+    rti_int i, j;
+    rti_real acc[8] = {0, 0, 0, 0, 0, 0, 0, 0}, a = 0;
+    for (i = 0; i + 8 <= k; i += 8) {
+        for (j = 0; j < 8; ++j) {
+            acc[j] += v[i + j] - v[i + j];
         }
     }
-    return RTI_QP_SOLVED;
+    for (; i < k; ++i) {
+        a += v[i] - v[i];
+    }
+    for (j = 0; j < 8; ++j) {
+        a += acc[j];
+    }
+    return a == 0 ? RTI_QP_SOLVED : RTI_QP_BAD_INPUT;
 }
 
 rti_int rti_qp_check_finite_lower(rti_int n, const rti_real *H)

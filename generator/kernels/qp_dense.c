@@ -856,26 +856,6 @@ static void rti_qp_order(rti_qp_workspace *w)
     }
 }
 
-/* 1 if all k values are finite (a sum of v - v: NaN on any Inf or NaN), in eight
- * independent lanes so that the loop vectorises */
-static rti_int rti_qp_finite(rti_int k, const rti_real *v)
-{
-    rti_int i, j;
-    rti_real acc[8] = {0, 0, 0, 0, 0, 0, 0, 0}, a = 0;
-    for (i = 0; i + 8 <= k; i += 8) {
-        for (j = 0; j < 8; ++j) {
-            acc[j] += v[i + j] - v[i + j];
-        }
-    }
-    for (; i < k; ++i) {
-        a += v[i] - v[i];
-    }
-    for (j = 0; j < 8; ++j) {
-        a += acc[j];
-    }
-    return a == 0;
-}
-
 /* v = s L^-1 e_p, from position p on (the entries before p are not written) */
 static void rti_qp_unit_solve(const rti_qp_workspace *w, rti_int p, rti_int s, rti_real *v)
 {
@@ -1132,13 +1112,8 @@ static rti_int rti_qp_factor_with(rti_qp_workspace *w, const rti_real *H, const 
 
 rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A)
 {
-    rti_int i;
-    for (i = 0; i < w->n; ++i) { /* the lower triangle, the part that is read */
-        if (!rti_qp_finite(i + 1, H + i * w->n)) {
-            return RTI_QP_BAD_INPUT;
-        }
-    }
-    if (w->m > 0 && !rti_qp_finite(w->m * w->n, A)) {
+    if (rti_qp_check_finite_lower(w->n, H) != RTI_QP_SOLVED ||
+        (w->m > 0 && rti_qp_check_finite(w->m * w->n, A) != RTI_QP_SOLVED)) {
         return RTI_QP_BAD_INPUT;
     }
     return rti_qp_factor_with(w, H, A, 1);
