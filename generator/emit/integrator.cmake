@@ -6,5 +6,6 @@ if(NOT _rtigen_integrator_done)
   set_property(GLOBAL PROPERTY RTIGEN_INTEGRATOR_EMITTER ON)
   target_sources(rtigen_core PRIVATE
     "${CMAKE_CURRENT_LIST_DIR}/integrator_options.cpp"
-    "${CMAKE_CURRENT_LIST_DIR}/integrator_emitter.cpp")
+    "${CMAKE_CURRENT_LIST_DIR}/integrator_emitter.cpp"
+    "${CMAKE_CURRENT_LIST_DIR}/lu_fixed_size.cpp")
 endif()

@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "emit/lu_fixed_size.hpp"
 #include "kernels/kernel_registry.hpp"
 #include "model/model.hpp"
 #include "symbolic/sparsity.hpp"
@@ -110,8 +111,16 @@ EmittedIntegrator emit_integrator(const IntegratorDims& d, const IntegratorOptio
   if (static_cast<int>(d.quadrature.size()) >= d.nx)
     throw std::invalid_argument("integrator: every state would be a quadrature state");
   const int nq = t.is_explicit ? 0 : static_cast<int>(d.quadrature.size());
+  // The matrix the Newton iterations factorise: the whole system, or for two stages
+  // (block elimination, irk_implicit.c) one n x n block; straight-line code for it up
+  // to kFixedLuMaxSize unknowns, the loops of linalg_lu.c above that and for the
+  // two-stage methods' fallback to the whole system (emit/lu_fixed_size.hpp).
+  const int nd = d.nx - nq, lu_n = t.stages == 2 ? nd : t.stages * nd;
+  const bool lu_solve_fixed = !t.is_explicit && lu_n <= kFixedLuMaxSize;
+  const bool lu_fixed = !t.is_explicit && lu_n <= kFixedLuFactorMaxSize;
+  const int nvr = (nd + d.nu + (o.param_sens ? d.np : 0) + 3) / 4 * 4;  // RTI_IRK_NVR
   def("NX", std::to_string(d.nx));
-  def("ND", std::to_string(d.nx - nq) + " /* states in the Newton system */");
+  def("ND", std::to_string(nd) + " /* states in the Newton system */");
   def("NU", std::to_string(d.nu));
   def("NP", std::to_string(d.np));
   def("STAGES", std::to_string(t.stages));
@@ -121,6 +130,8 @@ EmittedIntegrator emit_integrator(const IntegratorDims& d, const IntegratorOptio
   def("N", std::to_string(o.intervals));
   def("OPENMP", o.openmp ? "1" : "0");
   def("REUSE_LU", o.reuse_lu ? "1" : "0");
+  def("LU_FIXED", lu_fixed ? "1" : "0");
+  def("LU_SOLVE_FIXED", lu_solve_fixed ? "1" : "0");
   def("SENS_P", o.param_sens ? "1" : "0");
   def("H", real_literal(o.interval_length) + " /* interval length */");
   def("SINGLE_API", nm.single_interval_api ? "1" : "0");
@@ -165,8 +176,12 @@ EmittedIntegrator emit_integrator(const IntegratorDims& d, const IntegratorOptio
   }
   if (!t.is_explicit) {
     df << "#ifndef " << P << "_LINALG_API\n#define " << P << "_LINALG_API static\n#endif\n";
-    df << kernel_text("linalg_lu.h", p) << kernel_text("linalg_lu.c", p)
-       << kernel_text("irk_implicit.c", p);
+    if (!lu_fixed || t.stages == 2) {
+      if (lu_solve_fixed && t.stages != 2) df << "#define " << P << "_LU_OMIT_SOLVE\n";
+      df << kernel_text("linalg_lu.h", p) << kernel_text("linalg_lu.c", p);
+    }
+    if (lu_solve_fixed) df << fixed_size_lu(p, lu_n, nvr, !lu_fixed);
+    df << kernel_text("irk_implicit.c", p);
   } else {
     df << kernel_text("irk_explicit.c", p);
   }

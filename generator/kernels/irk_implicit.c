@@ -17,6 +17,35 @@
 
 #if defined(RTI_IRK_NX) && !RTI_IRK_EXPLICIT
 
+/* The LU the Newton iterations use: of one n x n block for two stages (the block
+ * elimination below), of the whole system otherwise; the unit's straight-line code
+ * for its size when it has it (RTI_IRK_LU_FIXED: all three, RTI_IRK_LU_SOLVE_FIXED: the
+ * solve of one vector), else the loops of linalg_lu.c. The
+ * two-stage methods fall back to the whole system (the loops) when a block is
+ * singular. Solves by rows have RTI_IRK_NVR right-hand sides. */
+#define RTI_IRK_LU_N (RTI_IRK_STAGES == 2 ? RTI_IRK_ND : RTI_IRK_NSD)
+#if RTI_IRK_LU_FIXED
+#define rti_irk_lu_factor(a, piv) rti_lu_factor_fixed(a, piv)
+#define rti_irk_lu_solve_rows(lu, piv, b) rti_lu_solve_rows_fixed(lu, piv, b)
+#else
+#define rti_irk_lu_factor(a, piv) rti_lu_factor(RTI_IRK_LU_N, a, piv)
+#define rti_irk_lu_solve_rows(lu, piv, b) rti_lu_solve_rows(RTI_IRK_LU_N, lu, piv, b, RTI_IRK_NVR)
+#endif
+#if RTI_IRK_LU_SOLVE_FIXED
+#define rti_irk_lu_solve(lu, piv, x) rti_lu_solve_fixed(lu, piv, x)
+#else
+#define rti_irk_lu_solve(lu, piv, x) rti_lu_solve(RTI_IRK_LU_N, lu, piv, x, 1)
+#endif
+#if RTI_IRK_STAGES == 2
+#define rti_irk_full_lu_factor(a, piv) rti_lu_factor(RTI_IRK_NSD, a, piv)
+#define rti_irk_full_lu_solve(lu, piv, x) rti_lu_solve(RTI_IRK_NSD, lu, piv, x, 1)
+#define rti_irk_full_lu_solve_rows(lu, piv, b) rti_lu_solve_rows(RTI_IRK_NSD, lu, piv, b, RTI_IRK_NVR)
+#else
+#define rti_irk_full_lu_factor rti_irk_lu_factor
+#define rti_irk_full_lu_solve rti_irk_lu_solve
+#define rti_irk_full_lu_solve_rows rti_irk_lu_solve_rows
+#endif
+
 /* xs = x + sum_j hA_ij K_j */
 static void rti_irk_stage_state(const rti_real *x, const rti_real *K, rti_int i,
                                 rti_real *xs)
@@ -62,7 +91,7 @@ static rti_int rti_irk_factor_block2(rti_integrator *ws)
         E[c + RTI_IRK_ND * c] += rti_irk_hAi[0];
         C[c + RTI_IRK_ND * c] += rti_irk_hAi[3];
     }
-    if ((st = rti_lu_factor(RTI_IRK_ND, E, ws->piv)) != 0)
+    if ((st = rti_irk_lu_factor(E, ws->piv)) != 0)
         return st;
     /* E X = I by rows, padded to the sensitivities' row length so that this is the
        same (vectorised) solve as theirs, in the scratch ws->dX */
@@ -70,14 +99,14 @@ static rti_int rti_irk_factor_block2(rti_integrator *ws)
         ws->dX[r] = 0;
     for (r = 0; r < RTI_IRK_ND; ++r)
         ws->dX[RTI_IRK_NVR * r + r] = 1;
-    rti_lu_solve_rows(RTI_IRK_ND, E, ws->piv, ws->dX, RTI_IRK_NVR);
+    rti_irk_lu_solve_rows(E, ws->piv, ws->dX);
     for (r = 0; r < RTI_IRK_ND; ++r)
         for (c = 0; c < RTI_IRK_ND; ++c) {
             const rti_real x = ws->dX[RTI_IRK_NVR * r + c];
             Ei[RTI_IRK_ND * r + c] = x;
             C[r + RTI_IRK_ND * c] -= a12a21 * x;
         }
-    return rti_lu_factor(RTI_IRK_ND, C, ws->piv + RTI_IRK_ND);
+    return rti_irk_lu_factor(C, ws->piv + RTI_IRK_ND);
 }
 
 /* Y = beta E^-1 X (keep 0), or Y + beta E^-1 X (keep 1), for n x ncol blocks stored
@@ -109,7 +138,8 @@ static void rti_irk_einv_rows(const rti_real *Ei, const rti_real *X, rti_real *Y
 }
 
 /* M dK = R for ncol columns stored by rows (row r at R + ld * r; ncol = ld = 1: a
- * vector), overwriting R by dK, from the block form (scratch: ws->dX). */
+ * vector, else ncol = ld = RTI_IRK_NVR), overwriting R by dK, from the block form
+ * (scratch: ws->dX). */
 static void rti_irk_solve_block2(rti_integrator *ws, rti_real *R, rti_int ld, rti_int ncol)
 {
     const rti_real *Ei = ws->M, *C = ws->M + RTI_IRK_ND2;
@@ -121,9 +151,9 @@ static void rti_irk_solve_block2(rti_integrator *ws, rti_real *R, rti_int ld, rt
             R2[ld * i + c] -= rti_irk_hAi[2] * T[ld * i + c];
     if (ld == 1) /* Z2 (a vector: the column solve, so that the row solve's only
                     right-hand side count is the sensitivities') */
-        rti_lu_solve(RTI_IRK_ND, C, ws->piv + RTI_IRK_ND, R2, 1);
+        rti_irk_lu_solve(C, ws->piv + RTI_IRK_ND, R2);
     else
-        rti_lu_solve_rows(RTI_IRK_ND, C, ws->piv + RTI_IRK_ND, R2, ld);
+        rti_irk_lu_solve_rows(C, ws->piv + RTI_IRK_ND, R2);
     for (i = 0; i < ld * RTI_IRK_ND; ++i)
         R1[i] = T[i];
     rti_irk_einv_rows(Ei, R2, R1, 1, -rti_irk_hAi[1], ld, ncol);   /* Z1 = T - a12 E^-1 Z2 */
@@ -162,7 +192,7 @@ static rti_int rti_irk_factor_newton_matrix(rti_integrator *ws)
             }
             col[j * RTI_IRK_ND + c] += 1;
         }
-    i = rti_lu_factor(RTI_IRK_NSD, ws->M, ws->piv);
+    i = rti_irk_full_lu_factor(ws->M, ws->piv);
     ws->lu_valid = i == 0;
     return i == 0 ? RTI_IRK_OK : i < 0 ? RTI_IRK_NOT_FINITE : RTI_IRK_SINGULAR;
 }
@@ -260,7 +290,7 @@ static void rti_irk_sensitivities(rti_integrator *ws, rti_int first_step)
         rti_irk_solve_block2(ws, ws->R, RTI_IRK_NVR, RTI_IRK_NVR);
     else
 #endif
-        rti_lu_solve_rows(RTI_IRK_NSD, ws->M, ws->piv, ws->R, RTI_IRK_NVR);
+        rti_irk_full_lu_solve_rows(ws->M, ws->piv, ws->R);
 #if RTI_IRK_NQ > 0
     rti_irk_quadrature_rows(ws, ws->R, ws->R + RTI_IRK_NVR * RTI_IRK_NSD, RTI_IRK_NVR,
                             RTI_IRK_NVR);
@@ -315,7 +345,7 @@ static rti_int rti_irk_run(rti_integrator *ws, const rti_real *u, const rti_real
                 rti_irk_solve_block2(ws, ws->gd, 1, 1);
             else
 #endif
-                rti_lu_solve(RTI_IRK_NSD, ws->M, ws->piv, ws->gd, 1);
+                rti_irk_full_lu_solve(ws->M, ws->piv, ws->gd);
             step_max = 0;
             for (i = 0; i < RTI_IRK_STAGES; ++i)
                 for (r = 0; r < RTI_IRK_ND; ++r) {

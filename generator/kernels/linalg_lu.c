@@ -104,6 +104,7 @@ RTI_LINALG_API rti_int rti_lu_factor(rti_int n, rti_real *a, rti_int *piv)
     return 0;
 }
 
+#ifndef RTI_LU_OMIT_SOLVE
 RTI_LINALG_API void rti_lu_solve(rti_int n, const rti_real *lu, const rti_int *piv,
                                  rti_real *b, rti_int nrhs)
 {
@@ -129,6 +130,8 @@ RTI_LINALG_API void rti_lu_solve(rti_int n, const rti_real *lu, const rti_int *p
         }
     }
 }
+
+#endif
 
 /* b_i -= m * b_k along a row of nrhs entries */
 static void rti_lu_row_axpy(rti_real *bi, rti_real m, const rti_real *bk, rti_int nrhs)

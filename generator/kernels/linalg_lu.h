@@ -29,9 +29,12 @@
 RTI_LINALG_API rti_int rti_lu_factor(rti_int n, rti_real *a, rti_int *piv);
 
 /* Solves A X = B for nrhs right-hand sides stored column-major in b (leading
- * dimension n), overwriting B by X. lu and piv come from a successful rti_lu_factor. */
+ * dimension n), overwriting B by X. lu and piv come from a successful rti_lu_factor.
+ * (A unit with straight-line code for its one-vector solves defines RTI_LU_OMIT_SOLVE.) */
+#ifndef RTI_LU_OMIT_SOLVE
 RTI_LINALG_API void rti_lu_solve(rti_int n, const rti_real *lu, const rti_int *piv,
                                  rti_real *b, rti_int nrhs);
+#endif
 
 /* The same with the right-hand sides stored by rows: b is n x nrhs row-major (row i
  * at b + i*nrhs), so every update runs along a row of constant length nrhs, which

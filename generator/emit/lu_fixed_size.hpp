@@ -1,0 +1,34 @@
+#pragma once
+// Straight-line LU factorisation with partial pivoting, and its solves, for one matrix
+// size fixed at generation (ACADO's way with small systems): the integrator's Newton
+// matrix is 1 to 16 unknowns, where the loops of linalg_lu.c spend most of their
+// instructions on loop control, zero tests and triangular bounds the compiler cannot
+// unroll. Every index is a literal here.
+//
+// The arithmetic is that of linalg_lu.c's column-at-a-time elimination (its panels
+// round the same way), entry for entry and in the same order, so factors, pivots,
+// statuses and solutions are the same bits (up to the sign of a zero: the loops skip
+// zero multipliers, this code subtracts their zero products). Emitted C:
+//   static <p>_int <p>_lu_factor_fixed(<p>_real *a, <p>_int *piv);
+//   static void <p>_lu_solve_fixed(const <p>_real *lu, const <p>_int *piv, <p>_real *x);
+//   static void <p>_lu_solve_rows_fixed(const <p>_real *lu, const <p>_int *piv, <p>_real *b);
+// with the semantics of <p>_lu_factor(n, ...), <p>_lu_solve(n, ..., 1) and
+// <p>_lu_solve_rows(n, ..., nrhs) (b by rows, nrhs entries each). The unit provides
+// <p>_real, <p>_int, <p>_fabs, <p>_fmax, <p>_is_finite and <P>_SINGLE if single.
+#include <string>
+
+namespace rtigen::emit {
+
+// Sizes the integrator emitter writes straight-line code for: the one-vector solve up
+// to kFixedLuMaxSize unknowns; the factorisation (its text grows as n^3 / 3 statements)
+// and the solve by rows up to kFixedLuFactorMaxSize. Above that the loops do as well:
+// they skip the zero multipliers of a sparse Newton matrix (the vehicle's, n = 14,
+// measured: callgrind instructions of the factorisation 4 % more straight-line).
+constexpr int kFixedLuMaxSize = 16;
+constexpr int kFixedLuFactorMaxSize = 8;
+
+// All three functions, or with solve_only the one-vector solve alone. Throws
+// std::invalid_argument unless 1 <= n <= kFixedLuMaxSize and nrhs_rows >= 1.
+std::string fixed_size_lu(const std::string& prefix, int n, int nrhs_rows, bool solve_only = false);
+
+}  // namespace rtigen::emit
