@@ -124,6 +124,26 @@ static rti_real rti_qp_dot(rti_int lo, rti_int hi, const rti_real *a, const rti_
     return (s0 + s1) + (s2 + s3);
 }
 
+/* sum of (a[i] mask[i])^2 (mask: 1 for the variables not fixed, 0 for the fixed) in
+ * four partial sums as rti_qp_dot: a product, which vectorises, where a test per entry
+ * did not */
+static rti_real rti_qp_masked_sumsq(rti_int n, const rti_real *a, const rti_real *mask)
+{
+    rti_int i, j;
+    rti_real s[4] = {0, 0, 0, 0}, t;
+    for (i = 0; i + 3 < n; i += 4) {
+        for (j = 0; j < 4; ++j) {
+            t = a[i + j] * mask[i + j];
+            s[j] += t * t;
+        }
+    }
+    for (; i < n; ++i) {
+        t = a[i] * mask[i];
+        s[0] += t * t;
+    }
+    return (s[0] + s[1]) + (s[2] + s[3]);
+}
+
 /* v = L^-1 v in place (L column-major lower, internal order), from index lo on
  * (v[0..lo) must be 0); the decoupled variables (from ncpl on) only scale. Four
  * columns of L at a time: their own rows first, then every later entry takes the
@@ -972,7 +992,7 @@ static void rti_qp_append_fixed(rti_qp_workspace *w)
 static rti_int rti_qp_factor_with(rti_qp_workspace *w, const rti_real *H, const rti_real *A,
                                   rti_int allow_reduced)
 {
-    rti_int n = w->n, m = w->m, i, j, k, q, c, s, nb, nchain, direct, *bside = w->iscr;
+    rti_int n = w->n, m = w->m, i, k, q, c, s, nb, nchain, direct, *bside = w->iscr;
     rti_int *oc = w->iscr + n, *os = w->iscr + 2 * n, nfix = 0;
     rti_real hmax, nrm2, dd;
     const rti_real *a;
@@ -1031,16 +1051,14 @@ static rti_int rti_qp_factor_with(rti_qp_workspace *w, const rti_real *H, const 
             w->eps *= 100;
         }
     }
+    /* the rows' norms, over the variables not fixed in a reduced factorisation (the
+     * mask in the scratch vector tmp: A is finite, so a fixed entry's product is 0) */
+    for (i = 0; w->reduced && i < n; ++i) {
+        w->tmp[i] = w->fix[i] ? 0 : 1;
+    }
     for (i = 0; i < m; ++i) {
         a = w->A + i * n;
-        if (w->reduced) { /* the rows' norms over the variables not fixed */
-            dd = 0;
-            for (j = 0; j < n; ++j) {
-                dd += w->fix[j] ? 0 : a[j] * a[j];
-            }
-        } else {
-            dd = rti_qp_dot(0, n, a, a);
-        }
+        dd = w->reduced ? rti_qp_masked_sumsq(n, a, w->tmp) : rti_qp_dot(0, n, a, a);
         w->anorm[i] = sqrt(dd);
     }
     /* rebuild Q1, R for the kept active set (drop members now dependent): first the
