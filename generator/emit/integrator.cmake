@@ -7,5 +7,6 @@ if(NOT _rtigen_integrator_done)
   target_sources(rtigen_core PRIVATE
     "${CMAKE_CURRENT_LIST_DIR}/integrator_options.cpp"
     "${CMAKE_CURRENT_LIST_DIR}/integrator_emitter.cpp"
-    "${CMAKE_CURRENT_LIST_DIR}/lu_fixed_size.cpp")
+    "${CMAKE_CURRENT_LIST_DIR}/lu_fixed_size.cpp"
+    "${CMAKE_CURRENT_LIST_DIR}/sensitivity_products.cpp")
 endif()

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "emit/lu_fixed_size.hpp"
+#include "emit/sensitivity_products.hpp"
 #include "kernels/kernel_registry.hpp"
 #include "model/model.hpp"
 #include "symbolic/sparsity.hpp"
@@ -74,8 +75,11 @@ std::string int_table(const std::string& type, const std::string& name, const st
 }  // namespace
 
 IntegratorDims integrator_dims(const model::Model& m) {
-  IntegratorDims d{m.name, m.nx(), m.nu(), m.np(), {}};
+  IntegratorDims d{m.name, m.nx(), m.nu(), m.np(), {}, {}, {}, {}};
   const sym::Sparsity J = sym::dependency_pattern(*m.graph, m.xdot, m.x_vars());
+  d.jx = J;
+  d.ju = sym::dependency_pattern(*m.graph, m.xdot, m.u_vars());
+  d.jp = sym::dependency_pattern(*m.graph, m.xdot, m.p_vars());
   for (int c = 0; c < m.nx(); ++c)
     if (J.colptr[c] == J.colptr[c + 1]) d.quadrature.push_back(c);
   if (static_cast<int>(d.quadrature.size()) == m.nx()) d.quadrature.clear();  // nothing to solve for
@@ -166,13 +170,13 @@ EmittedIntegrator emit_integrator(const IntegratorDims& d, const IntegratorOptio
     if (!(std::fabs(det) > 0)) throw std::invalid_argument("integrator: singular Butcher matrix");
     df << "/* its inverse */\n" << array(real, p + "_irk_hAi", {d / det, -b / det, -c / det, a / det}, 1.0);
   }
+  // the states of the Newton system, then the quadrature states (explicit)
+  std::vector<int> dyn;
+  for (int i = 0; i < d.nx; ++i)
+    if (std::find(d.quadrature.begin(), d.quadrature.end(), i) == d.quadrature.end()) dyn.push_back(i);
   if (!t.is_explicit) {
-    // the states of the Newton system, then the quadrature states (explicit)
-    std::vector<int> dyn, quad = d.quadrature;
-    for (int i = 0; i < d.nx; ++i)
-      if (std::find(quad.begin(), quad.end(), i) == quad.end()) dyn.push_back(i);
-    if (quad.empty()) quad.push_back(0);  // C89 has no empty arrays; unused then
-    df << int_table(p + "_int", p + "_irk_dyn", dyn) << int_table(p + "_int", p + "_irk_quad", quad);
+    df << int_table(p + "_int", p + "_irk_dyn", dyn);
+    if (!d.quadrature.empty()) df << int_table(p + "_int", p + "_irk_quad", d.quadrature);
   }
   if (!t.is_explicit) {
     df << "#ifndef " << P << "_LINALG_API\n#define " << P << "_LINALG_API static\n#endif\n";
@@ -181,6 +185,19 @@ EmittedIntegrator emit_integrator(const IntegratorDims& d, const IntegratorOptio
       df << kernel_text("linalg_lu.h", p) << kernel_text("linalg_lu.c", p);
     }
     if (lu_solve_fixed) df << fixed_size_lu(p, lu_n, nvr, !lu_fixed);
+    SensitivityLayout sl;
+    sl.nx = d.nx;
+    sl.nu = d.nu;
+    sl.np = d.np;
+    sl.stages = t.stages;
+    sl.dyn = dyn;
+    sl.quad = d.quadrature;
+    sl.nvr = nvr;
+    sl.param_sens = o.param_sens;
+    sl.jx = d.jx;
+    sl.ju = d.ju;
+    sl.jp = d.jp;
+    df << sensitivity_products(p, sl);
     df << kernel_text("irk_implicit.c", p);
   } else {
     df << kernel_text("irk_explicit.c", p);

@@ -16,6 +16,7 @@
 
 #include "emit/integrator_options.hpp"
 #include "model/model.hpp"
+#include "symbolic/sparsity.hpp"
 
 namespace rtigen::emit {
 
@@ -27,6 +28,9 @@ struct IntegratorDims {
   // cost): the implicit methods leave them out of the Newton system and integrate them
   // explicitly from the others' stages. Increasing indices.
   std::vector<int> quadrature;
+  // Structural patterns of df/dx (nx x nx), df/du, df/dp: the sensitivity products are
+  // emitted for them (emit/sensitivity_products); rows == 0: taken as dense.
+  sym::Sparsity jx, ju, jp;
 };
 IntegratorDims integrator_dims(const model::Model& m);
 

@@ -225,15 +225,6 @@ static void rti_irk_quadrature_rows(const rti_integrator *ws, const rti_real *rd
 }
 #endif
 
-/* Row rr of a stage's state list in the order of the Newton system, then the
- * quadrature states: the state index. */
-#define RTI_IRK_STATE_OF(rr) \
-    ((rr) < RTI_IRK_ND ? rti_irk_dyn[rr] : rti_irk_quad[(rr) - RTI_IRK_ND])
-/* Where stage i's row rr sits in ws->R. */
-#define RTI_IRK_ROW_OF(i, rr)                                                     \
-    ((rr) < RTI_IRK_ND ? (i) * RTI_IRK_ND + (rr)                                  \
-                       : RTI_IRK_NSD + (i) * RTI_IRK_NQ + ((rr) - RTI_IRK_ND))
-
 /* f and its Jacobians at every stage: values into ws->g, Jacobians into ws->jx/ju/jp. */
 static void rti_irk_stage_jacobians(rti_integrator *ws, const rti_real *K,
                                     const rti_real *u, const rti_real *p)
@@ -250,41 +241,12 @@ static void rti_irk_stage_jacobians(rti_integrator *ws, const rti_real *K,
 
 /* The stage sensitivities dK = M^-1 [J_i S + (0 | ju_i | jp_i)] into ws->R, and
  * S += sum_i hb_i dK_i. M holds the factorisation at the converged stages. R and S are
- * stored by rows (row r of S at S + r*nv), so the products with J (zero entries of J
- * skipped) and the solve run along rows of constant length nv. */
+ * stored by rows (row r of S at S + r*nv), so the products with J and the solve run
+ * along rows of constant length nv; the products are emitted for the model's sparsity
+ * (rti_irk_sens_rhs, rti_irk_sens_accumulate: emit/sensitivity_products). */
 static void rti_irk_sensitivities(rti_integrator *ws, rti_int first_step)
 {
-    rti_int i, rr, r, c, k;
-    for (i = 0; i < RTI_IRK_STAGES; ++i) {
-        const rti_real *J = ws->jx + i * RTI_IRK_NX * RTI_IRK_NX;
-        const rti_real *ju = ws->ju + i * RTI_IRK_NX * RTI_IRK_NUD;
-        const rti_real *jp = ws->jp + i * RTI_IRK_NX * RTI_IRK_NPD;
-        for (rr = 0; rr < RTI_IRK_NX; ++rr) {
-            rti_real *row = ws->R + RTI_IRK_NVR * RTI_IRK_ROW_OF(i, rr);
-            r = RTI_IRK_STATE_OF(rr);
-            if (first_step) { /* S = [I 0 0]: J_i S = [J_i^D 0 0] */
-                for (c = 0; c < RTI_IRK_ND; ++c)
-                    row[c] = J[r + RTI_IRK_NX * RTI_IRK_DYN(c)];
-                for (c = RTI_IRK_ND; c < RTI_IRK_NVR; ++c)
-                    row[c] = 0;
-            } else {
-                for (c = 0; c < RTI_IRK_NVR; ++c)
-                    row[c] = 0;
-                for (k = 0; k < RTI_IRK_NX; ++k) {
-                    const rti_real jrk = J[r + RTI_IRK_NX * k];
-                    if (jrk != 0) {
-                        const rti_real *sk = ws->S + RTI_IRK_NVR * k;
-                        for (c = 0; c < RTI_IRK_NVR; ++c)
-                            row[c] += jrk * sk[c];
-                    }
-                }
-            }
-            for (c = 0; c < RTI_IRK_NU; ++c)
-                row[RTI_IRK_ND + c] += ju[r + RTI_IRK_NX * c];
-            for (c = 0; c < RTI_IRK_NPS; ++c)
-                row[RTI_IRK_ND + RTI_IRK_NU + c] += jp[r + RTI_IRK_NX * c];
-        }
-    }
+    rti_irk_sens_rhs(ws, first_step);
 #if RTI_IRK_STAGES == 2
     if (ws->lu_block)
         rti_irk_solve_block2(ws, ws->R, RTI_IRK_NVR, RTI_IRK_NVR);
@@ -295,15 +257,7 @@ static void rti_irk_sensitivities(rti_integrator *ws, rti_int first_step)
     rti_irk_quadrature_rows(ws, ws->R, ws->R + RTI_IRK_NVR * RTI_IRK_NSD, RTI_IRK_NVR,
                             RTI_IRK_NVR);
 #endif
-    for (i = 0; i < RTI_IRK_STAGES; ++i) {
-        const rti_real b = rti_irk_hb[i];
-        for (rr = 0; rr < RTI_IRK_NX; ++rr) {
-            rti_real *sr = ws->S + RTI_IRK_NVR * RTI_IRK_STATE_OF(rr);
-            const rti_real *dk = ws->R + RTI_IRK_NVR * RTI_IRK_ROW_OF(i, rr);
-            for (c = 0; c < RTI_IRK_NVR; ++c)
-                sr[c] += b * dk[c];
-        }
-    }
+    rti_irk_sens_accumulate(ws);
 }
 
 /* Integrates ws->x over the interval (and ws->S with sens != 0; the caller set S to

@@ -61,8 +61,9 @@ foreach(s ${specs})
 endforeach()
 add_custom_command(OUTPUT ${outs}
   COMMAND ${CMAKE_COMMAND} -E make_directory "${gen}"
-  COMMAND irk_testgen "${gen}" ${specs}
-  DEPENDS irk_testgen COMMENT "irk_testgen: integrator variants" VERBATIM)
+  COMMAND irk_testgen "${gen}" --models "${PROJECT_SOURCE_DIR}/models" ${specs}
+  DEPENDS irk_testgen "${PROJECT_SOURCE_DIR}/models/vehicle.rti" "${PROJECT_SOURCE_DIR}/models/pendulum.rti"
+  COMMENT "irk_testgen: integrator variants" VERBATIM)
 
 add_library(irk_generated STATIC ${csrcs} models/scal_model.c)
 target_include_directories(irk_generated PUBLIC "${gen}" "${CMAKE_CURRENT_SOURCE_DIR}/models")

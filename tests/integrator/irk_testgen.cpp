@@ -1,22 +1,33 @@
 // Writes the integrator units the tests compile: one per "spec" on the command line,
 //   prefix,model,nx,nu,np,method,steps,newton,interval,intervals,openmp[,q<i>:<j>...]
 // (the last field: the quadrature states, left out of the Newton system)
-// through the emitter's write_integrator_unit (the model functions are the
-// hand-written stand-ins in models/), plus variants.inc: a C++ table of every variant
-// with wrappers, so one test binary can drive them all.
+// through the emitter's write_integrator_unit, plus variants.inc: a C++ table of every
+// variant with wrappers, so one test binary can drive them all. With --models DIR, a
+// model DIR/<model>.rti gives the Jacobians' sparsity the sensitivity products are
+// emitted for (as rtigen does); the others (the hand-written scalar model) are taken
+// as dense.
 #include <fstream>
 #include <iostream>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include <filesystem>
+
+#include "dsl/frontend.hpp"
 #include "emit/integrator_emitter.hpp"
 
 using namespace rtigen::emit;
 
 int main(int argc, char** argv) {
-  if (argc < 3) {
-    std::cerr << "usage: irk_testgen DIR SPEC...\n";
+  int first = 2;
+  std::string models;
+  if (argc > 3 && std::string(argv[2]) == "--models") {
+    models = argv[3];
+    first = 4;
+  }
+  if (argc <= first) {
+    std::cerr << "usage: irk_testgen DIR [--models DIR] SPEC...\n";
     return 2;
   }
   const std::string dir = argv[1];
@@ -25,7 +36,7 @@ int main(int argc, char** argv) {
   table << "static const Variant kVariants[] = {\n";
   std::ofstream report(dir + "/variants.json");
   report << "[\n";
-  for (int a = 2; a < argc; ++a) {
+  for (int a = first; a < argc; ++a) {
     std::vector<std::string> f;
     std::stringstream ss(argv[a]);
     for (std::string t; std::getline(ss, t, ',');) f.push_back(t);
@@ -34,7 +45,18 @@ int main(int argc, char** argv) {
       return 2;
     }
     const std::string pre = f[0];
-    IntegratorDims d{f[1], std::stoi(f[2]), std::stoi(f[3]), std::stoi(f[4]), {}};
+    IntegratorDims d{f[1], std::stoi(f[2]), std::stoi(f[3]), std::stoi(f[4]), {}, {}, {}, {}};
+    const std::string rti = models + "/" + f[1] + ".rti";
+    if (!models.empty() && std::filesystem::exists(rti)) {
+      const IntegratorDims md = integrator_dims(rtigen::dsl::parse_file(rti).models.at(0));
+      if (md.nx != d.nx || md.nu != d.nu || md.np != d.np) {
+        std::cerr << "spec " << argv[a] << ": sizes differ from " << rti << "\n";
+        return 2;
+      }
+      d.jx = md.jx;
+      d.ju = md.ju;
+      d.jp = md.jp;
+    }
     if (f.size() == 12) {  // q<i>:<j>...: the quadrature states
       std::stringstream qs(f[11].substr(1));
       for (std::string q; std::getline(qs, q, ':');) d.quadrature.push_back(std::stoi(q));
@@ -52,7 +74,7 @@ int main(int argc, char** argv) {
     o.intervals = std::stoi(f[9]);
     o.openmp = f[10] == "1";
     const IntegratorUnitReport r = write_integrator_unit(d, o, dir, pre);
-    report << (a > 2 ? ",\n" : "") << "{\"prefix\": \"" << pre << "\", \"report\": " << r.json() << "}";
+    report << (a > first ? ",\n" : "") << "{\"prefix\": \"" << pre << "\", \"report\": " << r.json() << "}";
     const ButcherTableau t = butcher_tableau(o.method);
     inc << "#include \"" << pre << "_integrator.h\"\n";
     const std::string W = pre + "_integrator", WM = pre + "_integrator_ms";

@@ -1,0 +1,114 @@
+#include "emit/sensitivity_products.hpp"
+
+#include <algorithm>
+#include <sstream>
+#include <stdexcept>
+
+namespace rtigen::emit {
+namespace {
+
+bool has(const sym::Sparsity& s, int r, int c) { return s.rows == 0 || s.has(r, c); }
+
+std::string lit(int v) { return std::to_string(v); }
+
+}  // namespace
+
+std::string sensitivity_products(const std::string& p, const SensitivityLayout& l) {
+  const int nd = static_cast<int>(l.dyn.size()), nq = static_cast<int>(l.quad.size());
+  if (nd + nq != l.nx || nd < 1 || l.stages < 1 || l.nvr < nd + l.nu + (l.param_sens ? l.np : 0))
+    throw std::invalid_argument("sensitivity_products: inconsistent sizes");
+  auto check = [&](const sym::Sparsity& s, int cols) {
+    if (s.rows != 0 && (s.rows != l.nx || s.cols != cols))
+      throw std::invalid_argument("sensitivity_products: a pattern of the wrong size");
+  };
+  check(l.jx, l.nx);
+  check(l.ju, l.nu);
+  check(l.jp, l.np);
+  const int nx = l.nx, nvr = l.nvr, nsd = l.stages * nd;
+  const int nud = l.nu > 0 ? l.nu : 1, npd = l.np > 0 ? l.np : 1, nps = l.param_sens ? l.np : 0;
+  const std::string real = p + "_real", in = p + "_int";
+  // stage i's row rr (the Newton system's states, then the quadrature ones): its state
+  // and its row of R (RTI_IRK_STATE_OF, RTI_IRK_ROW_OF)
+  auto state_of = [&](int rr) { return rr < nd ? l.dyn[rr] : l.quad[rr - nd]; };
+  auto row_of = [&](int i, int rr) { return rr < nd ? i * nd + rr : nsd + i * nq + (rr - nd); };
+  std::ostringstream o;
+  o << "/* ---- the sensitivity products for the model's Jacobian sparsity (rtigen\n"
+       " * emit/sensitivity_products): ";
+  if (l.jx.rows == 0)
+    o << "no pattern given, df/dx taken as dense ---- */\n";
+  else
+    o << l.jx.nnz() << " of " << nx * nx << " entries of df/dx structurally nonzero ---- */\n";
+
+  // R = J_i S + (0 | ju_i | jp_i), by rows
+  o << "/* R = [J_i S + (0 | df_i/du | df_i/dp)]_i by rows (S = [I 0 0] on the first step:\n"
+       " * then J_i S is J_i's columns of the Newton system's states) */\n"
+    << "static void " << p << "_irk_sens_rhs(" << p << "_integrator *ws, " << in
+    << " first_step)\n{\n  " << in << " c;\n  const " << real << " *S = ws->S, *J;\n  " << real
+    << " *R = ws->R;\n  if (first_step) {\n    for (c = 0; c < " << l.stages * nx * nvr
+    << "; ++c)\n      R[c] = 0;\n";
+  for (int i = 0; i < l.stages; ++i) {
+    o << "    J = ws->jx + " << i * nx * nx << ";\n";
+    for (int rr = 0; rr < nx; ++rr) {
+      const int r = state_of(rr), row = nvr * row_of(i, rr);
+      std::string line;
+      for (int c = 0; c < nd; ++c)
+        if (has(l.jx, r, l.dyn[c])) line += " R[" + lit(row + c) + "] = J[" + lit(r + nx * l.dyn[c]) + "];";
+      if (!line.empty()) o << "   " << line << "\n";
+    }
+  }
+  o << "  } else {\n";
+  for (int i = 0; i < l.stages; ++i) {
+    o << "    J = ws->jx + " << i * nx * nx << ";\n";
+    for (int rr = 0; rr < nx; ++rr) {
+      const int r = state_of(rr), row = nvr * row_of(i, rr);
+      std::vector<int> ks;  // the states row r of f depends on, increasing
+      for (int k = 0; k < nx; ++k)
+        if (has(l.jx, r, k)) ks.push_back(k);
+      if (ks.empty()) {
+        o << "    for (c = 0; c < " << nvr << "; ++c)\n      R[" << row << " + c] = 0;\n";
+        continue;
+      }
+      // four products per pass over the row (the multipliers stay in registers)
+      for (std::size_t g = 0; g < ks.size(); g += 4) {
+        o << "    {\n";
+        const std::size_t ge = std::min(ks.size(), g + 4);
+        for (std::size_t t = g; t < ge; ++t)
+          o << "      const " << real << " j" << t - g << " = J[" << r + nx * ks[t] << "];\n";
+        o << "      for (c = 0; c < " << nvr << "; ++c)\n        R[" << row << " + c] = ";
+        std::string e = g == 0 ? "" : "R[" + lit(row) + " + c]";
+        for (std::size_t t = g; t < ge; ++t)
+          e += (e.empty() ? "" : " + ") + std::string("j") + lit(static_cast<int>(t - g)) + " * S[" +
+               lit(nvr * ks[t]) + " + c]";
+        o << e << ";\n    }\n";
+      }
+    }
+  }
+  o << "  }\n";
+  // the controls' and parameters' columns
+  for (int i = 0; i < l.stages; ++i)
+    for (int rr = 0; rr < nx; ++rr) {
+      const int r = state_of(rr), row = nvr * row_of(i, rr);
+      std::string line;
+      for (int c = 0; c < l.nu; ++c)
+        if (has(l.ju, r, c))
+          line += " R[" + lit(row + nd + c) + "] += ws->ju[" + lit(i * nx * nud + r + nx * c) + "];";
+      for (int c = 0; c < nps; ++c)
+        if (has(l.jp, r, c))
+          line += " R[" + lit(row + nd + l.nu + c) + "] += ws->jp[" + lit(i * nx * npd + r + nx * c) + "];";
+      if (!line.empty()) o << " " << line << "\n";
+    }
+  o << "}\n\n";
+
+  // S += sum_i hb_i dK_i
+  o << "/* S += sum_i hb_i dK_i (dK in R, by rows) */\nstatic void " << p << "_irk_sens_accumulate("
+    << p << "_integrator *ws)\n{\n  " << in << " c;\n  " << real << " *S = ws->S;\n  const " << real
+    << " *R = ws->R, *b = " << p << "_irk_hb;\n";
+  for (int i = 0; i < l.stages; ++i)
+    for (int rr = 0; rr < nx; ++rr)
+      o << "  for (c = 0; c < " << nvr << "; ++c)\n    S[" << nvr * state_of(rr) << " + c] += b[" << i
+        << "] * R[" << nvr * row_of(i, rr) << " + c];\n";
+  o << "}\n\n";
+  return o.str();
+}
+
+}  // namespace rtigen::emit
