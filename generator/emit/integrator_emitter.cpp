@@ -116,12 +116,30 @@ EmittedIntegrator emit_integrator(const IntegratorDims& d, const IntegratorOptio
     throw std::invalid_argument("integrator: every state would be a quadrature state");
   const int nq = t.is_explicit ? 0 : static_cast<int>(d.quadrature.size());
   // The matrix the Newton iterations factorise: the whole system, or for two stages
-  // (block elimination, irk_implicit.c) one n x n block; straight-line code for it up
-  // to kFixedLuMaxSize unknowns, the loops of linalg_lu.c above that and for the
-  // two-stage methods' fallback to the whole system (emit/lu_fixed_size.hpp).
+  // (block elimination, irk_implicit.c) one n x n block; straight-line code for its
+  // size (emit/lu_fixed_size.hpp: the limits), the loops of linalg_lu.c above that
+  // and for the two-stage methods' fallback to the whole system.
   const int nd = d.nx - nq, lu_n = t.stages == 2 ? nd : t.stages * nd;
+  // the states of the Newton system, then the quadrature states (explicit)
+  std::vector<int> dyn;
+  for (int i = 0; i < d.nx; ++i)
+    if (std::find(d.quadrature.begin(), d.quadrature.end(), i) == d.quadrature.end()) dyn.push_back(i);
+  // the Newton matrix's pattern, I - hA (x) J over the Newton system's states (a
+  // one- or three-stage method: hA is dense); the two-stage methods' Schur
+  // complement holds E^-1 and is taken as dense
+  std::vector<bool> newton_pattern;
+  if (!t.is_explicit && d.jx.rows != 0 && t.stages != 2 && lu_n <= kFixedLuMaxSize) {
+    newton_pattern.assign(static_cast<std::size_t>(lu_n) * lu_n, false);
+    for (int i = 0; i < t.stages; ++i)
+      for (int j = 0; j < t.stages; ++j)
+        for (int c = 0; c < nd; ++c)
+          for (int r = 0; r < nd; ++r)
+            newton_pattern[(i * nd + r) + lu_n * (j * nd + c)] =
+                (i == j && r == c) || d.jx.has(dyn[r], dyn[c]);
+  }
   const bool lu_solve_fixed = !t.is_explicit && lu_n <= kFixedLuMaxSize;
-  const bool lu_fixed = !t.is_explicit && lu_n <= kFixedLuFactorMaxSize;
+  const bool lu_fixed = !t.is_explicit && (lu_n <= kFixedLuFactorMaxSize ||
+                                           (!newton_pattern.empty() && lu_n <= kFixedLuMaxSize));
   const int nvr = (nd + d.nu + (o.param_sens ? d.np : 0) + 3) / 4 * 4;  // RTI_IRK_NVR
   def("NX", std::to_string(d.nx));
   def("ND", std::to_string(nd) + " /* states in the Newton system */");
@@ -170,10 +188,6 @@ EmittedIntegrator emit_integrator(const IntegratorDims& d, const IntegratorOptio
     if (!(std::fabs(det) > 0)) throw std::invalid_argument("integrator: singular Butcher matrix");
     df << "/* its inverse */\n" << array(real, p + "_irk_hAi", {d / det, -b / det, -c / det, a / det}, 1.0);
   }
-  // the states of the Newton system, then the quadrature states (explicit)
-  std::vector<int> dyn;
-  for (int i = 0; i < d.nx; ++i)
-    if (std::find(d.quadrature.begin(), d.quadrature.end(), i) == d.quadrature.end()) dyn.push_back(i);
   if (!t.is_explicit) {
     df << int_table(p + "_int", p + "_irk_dyn", dyn);
     if (!d.quadrature.empty()) df << int_table(p + "_int", p + "_irk_quad", d.quadrature);
@@ -184,7 +198,7 @@ EmittedIntegrator emit_integrator(const IntegratorDims& d, const IntegratorOptio
       if (lu_solve_fixed && t.stages != 2) df << "#define " << P << "_LU_OMIT_SOLVE\n";
       df << kernel_text("linalg_lu.h", p) << kernel_text("linalg_lu.c", p);
     }
-    if (lu_solve_fixed) df << fixed_size_lu(p, lu_n, nvr, !lu_fixed);
+    if (lu_solve_fixed) df << fixed_size_lu(p, lu_n, nvr, !lu_fixed, newton_pattern);
     SensitivityLayout sl;
     sl.nx = d.nx;
     sl.nu = d.nu;

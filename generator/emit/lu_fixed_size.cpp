@@ -34,30 +34,108 @@ void row_pass(std::ostringstream& o, int r, int row, const std::vector<int>& fro
 
 }  // namespace
 
-std::string fixed_size_lu(const std::string& p, int n, int r, bool solve_only) {
+std::string fixed_size_lu(const std::string& p, int n, int r, bool solve_only,
+                          const std::vector<bool>& pattern) {
   if (n < 1 || n > kFixedLuMaxSize) throw std::invalid_argument("fixed_size_lu: size out of range");
   if (r < 1) throw std::invalid_argument("fixed_size_lu: no right-hand sides");
+  if (!pattern.empty() && pattern.size() != static_cast<std::size_t>(n) * n)
+    throw std::invalid_argument("fixed_size_lu: a pattern of the wrong size");
   const std::string P = upper(p), real = p + "_real", in = p + "_int";
   auto a = [n](int i, int j) { return idx(i + n * j); };  // column-major literal index
+  // The factors' pattern without row swaps: the matrix's (and the diagonal), filled in
+  // by the elimination. Dense when no pattern is given.
+  std::vector<bool> nz(static_cast<std::size_t>(n) * n, true);
+  if (!pattern.empty()) {
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) nz[i + n * j] = i == j || pattern[i + n * j];
+    for (int k = 0; k < n; ++k)
+      for (int i = k + 1; i < n; ++i)
+        if (nz[i + n * k])
+          for (int j = k + 1; j < n; ++j)
+            if (nz[k + n * j]) nz[i + n * j] = true;
+  }
+  std::vector<bool> full(nz.size(), true);
+  // sparse code pays when the factors have structural zeros below the diagonal (a
+  // swap is possible then; a triangular pattern needs none) or above it
+  const bool sparse = nz != full;
+  bool lower = false;  // below-diagonal nonzeros: a swap can happen
+  for (int k = 0; k < n; ++k)
+    for (int i = k + 1; i < n; ++i) lower = lower || nz[i + n * k];
+  auto below = [&](const std::vector<bool>& s, int k) {  // rows i > k of column k in s
+    std::vector<int> v;
+    for (int i = k + 1; i < n; ++i)
+      if (s[i + n * k]) v.push_back(i);
+    return v;
+  };
+  auto right = [&](const std::vector<bool>& s, int k) {  // columns j > k of row k in s
+    std::vector<int> v;
+    for (int j = k + 1; j < n; ++j)
+      if (s[k + n * j]) v.push_back(j);
+    return v;
+  };
   std::ostringstream o;
   o << "/* ---- LU of the " << n << " x " << n
     << " Newton matrix, straight-line for that size (rtigen emit/lu_fixed_size):\n"
-       " * the arithmetic, results and statuses of the loops in linalg_lu.c ---- */\n"
-    << "#ifndef " << P << "_LU_EPS\n#ifdef " << P << "_SINGLE\n#define " << P
+       " * the arithmetic, results and statuses of the loops in linalg_lu.c";
+  if (sparse)
+    o << ". While no row swap\n * is needed only the structural nonzeros of the factors are computed (the matrix's\n"
+         " * sparsity, filled in by the elimination); after a swap the code for a dense\n"
+         " * matrix takes over (the structural zeros are exact zeros there as well)";
+  o << " ---- */\n#ifndef " << P << "_LU_EPS\n#ifdef " << P << "_SINGLE\n#define " << P
     << "_LU_EPS 1.1920929e-07f\n#else\n#define " << P << "_LU_EPS 2.220446049250313e-16\n#endif\n#endif\n\n";
 
-  std::ostringstream f;
+  // one right-hand side, in registers
+  auto solve_body = [&](std::ostream& s, const std::vector<bool>& pat, const std::string& ind) {
+    s << ind << "/* L (unit diagonal), by columns */\n";
+    for (int k = 0; k + 1 < n; ++k) {
+      std::string line;
+      for (int i : below(pat, k)) line += " x" + idx(i) + " -= x" + idx(k) + " * lu[" + a(i, k) + "];";
+      if (!line.empty()) s << ind.substr(1) << line << "\n";
+    }
+    s << ind << "/* U, by columns from the last */\n";
+    for (int k = n - 1; k >= 0; --k) {
+      s << ind << "x" << k << " /= lu[" << a(k, k) << "];";
+      for (int i = 0; i < k; ++i)
+        if (pat[i + n * k]) s << " x" << i << " -= x" << k << " * lu[" << a(i, k) << "];";
+      s << "\n";
+    }
+  };
+  o << "/* A x = b for one b, overwritten by x */\n"
+    << "static void " << p << "_lu_solve_fixed(const " << real << " *lu, const " << in << " *piv, "
+    << real << " *b)\n{\n  " << in << " k" << (sparse ? ", swapped = 0" : "") << ";\n  " << real << " t";
+  for (int i = 0; i < n; ++i) o << ", x" << i;
+  o << ";\n  for (k = 0; k < " << n << "; ++k) { /* the row swaps, in elimination order */\n"
+    << (sparse ? "    swapped |= piv[k] != k;\n" : "")
+    << "    t = b[piv[k]];\n    b[piv[k]] = b[k];\n    b[k] = t;\n  }\n ";
+  for (int i = 0; i < n; ++i) o << " x" << i << " = b[" << i << "];";
+  o << "\n";
+  if (sparse) {
+    o << "  if (swapped) {\n";
+    solve_body(o, full, "    ");
+    o << "  } else { /* the factors' structural nonzeros only */\n";
+    solve_body(o, nz, "    ");
+    o << "  }\n";
+  } else {
+    solve_body(o, full, "  ");
+  }
+  o << " ";
+  for (int i = 0; i < n; ++i) o << " b[" << i << "] = x" << i << ";";
+  o << "\n}\n\n";
+  if (solve_only) return o.str();
+
   // factorisation
-  if (n > 1)
+  std::ostringstream f;
+  if (n > 1 && (!sparse || lower))
     f << "/* rows k and r of every column: the pivot's row swap */\n"
-    << "static void " << p << "_lu_swap_rows_fixed(" << real << " *a, " << in << " k, " << in << " r)\n{\n"
-    << "  " << in << " j;\n  " << real << " t;\n  for (j = 0; j < " << n << "; ++j) {\n"
-    << "    t = a[k + " << n << " * j];\n    a[k + " << n << " * j] = a[r + " << n << " * j];\n"
-    << "    a[r + " << n << " * j] = t;\n  }\n}\n\n";
+      << "static void " << p << "_lu_swap_rows_fixed(" << real << " *a, " << in << " k, " << in << " r)\n{\n"
+      << "  " << in << " j;\n  " << real << " t;\n  for (j = 0; j < " << n << "; ++j) {\n"
+      << "    t = a[k + " << n << " * j];\n    a[k + " << n << " * j] = a[r + " << n << " * j];\n"
+      << "    a[r + " << n << " * j] = t;\n  }\n}\n\n";
   f << "/* P A = L U in place; 0, -1 (a NaN or Inf in A) or k + 1 (no usable pivot at step k) */\n"
     << "static " << in << " " << p << "_lu_factor_fixed(" << real << " *a, " << in << " *piv)\n{\n"
     << "  " << real << " sl[4] = {0, 0, 0, 0}, ml[4] = {0, 0, 0, 0}, t, pmax, tol"
-    << (n > 1 ? ", s" : "") << ";\n  " << in << " i, " << (n * n >= 4 ? "j, " : "") << "q;\n";
+    << (n > 1 ? ", s" : "") << ";\n  " << in << " i, " << (n * n >= 4 ? "j, " : "") << "q"
+    << (sparse && lower ? ", k" : "") << ";\n";
   const int nn = n * n, rem = nn - 4 * (nn / 4);
   f << "  /* |a_ij|: the sum (finite?) and the largest, in four lanes as linalg_lu.c */\n";
   if (rem > 0)
@@ -70,92 +148,110 @@ std::string fixed_size_lu(const std::string& p, int n, int r, bool solve_only) {
   f << "  if (!" << p << "_is_finite((sl[0] + sl[1]) + (sl[2] + sl[3])))\n    return -1;\n"
     << "  tol = (" << real << ")" << n << " * " << P << "_LU_EPS * " << p << "_fmax(" << p
     << "_fmax(ml[0], ml[1]), " << p << "_fmax(ml[2], ml[3]));\n";
-  for (int k = 0; k < n; ++k) {
+  // column k of the elimination over the pattern pat; with swaps (dense) or, sparse,
+  // leaving for the dense code at the first swap
+  auto column = [&](const std::vector<bool>& pat, int k, bool swaps) {
+    const std::vector<int> bl = below(pat, k);
     f << "  /* column " << k << " */\n  pmax = " << p << "_fabs(a[" << a(k, k) << "]);\n  q = " << k << ";\n";
-    if (k + 1 < n)
+    if (swaps && k + 1 < n)
       f << "  for (i = " << k + 1 << "; i < " << n << "; ++i) {\n    t = " << p << "_fabs(a[i + "
         << n * k << "]);\n    if (t > pmax) {\n      pmax = t;\n      q = i;\n    }\n  }\n";
+    if (!swaps)
+      for (int i : bl)
+        f << "  t = " << p << "_fabs(a[" << a(i, k) << "]);\n  if (t > pmax) {\n    pmax = t;\n    q = "
+          << i << ";\n  }\n";
+    if (!swaps && !bl.empty())
+      f << "  if (q != " << k << ") {\n    k = " << k << ";\n    goto swap;\n  }\n";
     f << "  piv[" << k << "] = q;\n  if (!(pmax > tol) || !" << p << "_is_finite(pmax))\n    return "
       << k + 1 << ";\n";
-    if (k + 1 == n) break;
-    f << "  if (q != " << k << ")\n    " << p << "_lu_swap_rows_fixed(a, " << k << ", q);\n";
+    if (k + 1 == n || bl.empty()) return;
+    if (swaps) f << "  if (q != " << k << ")\n    " << p << "_lu_swap_rows_fixed(a, " << k << ", q);\n";
     f << "  t = 1 / a[" << a(k, k) << "];\n ";
-    for (int i = k + 1; i < n; ++i) f << " a[" << a(i, k) << "] *= t;";
+    for (int i : bl) f << " a[" << a(i, k) << "] *= t;";
     f << "\n";
-    for (int j = k + 1; j < n; ++j) {
+    for (int j : right(pat, k)) {
       f << "  s = a[" << a(k, j) << "];\n ";
-      for (int i = k + 1; i < n; ++i) f << " a[" << a(i, j) << "] -= s * a[" << a(i, k) << "];";
+      for (int i : bl) f << " a[" << a(i, j) << "] -= s * a[" << a(i, k) << "];";
       f << "\n";
     }
+  };
+  if (sparse) {
+    f << "  /* no row swap while each pivot is the largest of its column */\n";
+    for (int k = 0; k < n; ++k) column(nz, k, false);
+    if (lower) {
+      f << "  return 0;\nswap: /* from column k on: the dense code */\n  switch (k) {\n";
+      for (int k = 0; k < n; ++k) {
+        if (k > 0) f << "    /* fall through */\n";
+        f << "  case " << k << ":\n";
+        column(full, k, true);
+      }
+      f << "  }\n";
+    }
+  } else {
+    for (int k = 0; k < n; ++k) column(full, k, true);
   }
   f << "  return 0;\n}\n\n";
 
-  // one right-hand side, in registers
-  o << "/* A x = b for one b, overwritten by x */\n"
-    << "static void " << p << "_lu_solve_fixed(const " << real << " *lu, const " << in << " *piv, "
-    << real << " *b)\n{\n  " << in << " k;\n  " << real << " t";
-  for (int i = 0; i < n; ++i) o << ", x" << i;
-  o << ";\n  for (k = 0; k < " << n << "; ++k) { /* the row swaps, in elimination order */\n"
-    << "    t = b[piv[k]];\n    b[piv[k]] = b[k];\n    b[k] = t;\n  }\n ";
-  for (int i = 0; i < n; ++i) o << " x" << i << " = b[" << i << "];";
-  o << "\n  /* L (unit diagonal), by columns */\n";
-  for (int k = 0; k + 1 < n; ++k) {
-    o << " ";
-    for (int i = k + 1; i < n; ++i) o << " x" << i << " -= x" << k << " * lu[" << a(i, k) << "];";
-    o << "\n";
-  }
-  o << "  /* U, by columns from the last */\n";
-  for (int k = n - 1; k >= 0; --k) {
-    o << "  x" << k << " /= lu[" << a(k, k) << "];";
-    for (int i = 0; i < k; ++i) o << " x" << i << " -= x" << k << " * lu[" << a(i, k) << "];";
-    o << "\n";
-  }
-  o << " ";
-  for (int i = 0; i < n; ++i) o << " b[" << i << "] = x" << i << ";";
-  o << "\n}\n\n";
-
   // many right-hand sides, by rows
   std::ostringstream rows;
+  auto rows_body = [&](const std::vector<bool>& pat) {
+    rows << "  /* L (unit diagonal) */\n";
+    for (int i = 1; i < n; ++i) {
+      std::vector<int> ks;
+      for (int k = 0; k < i; ++k)
+        if (pat[i + n * k]) ks.push_back(k);
+      for (std::size_t g = 0; g < ks.size(); g += 4) {
+        std::vector<int> from;
+        std::vector<std::string> mult;
+        for (std::size_t t = g; t < ks.size() && t < g + 4; ++t) {
+          from.push_back(ks[t]);
+          mult.push_back("lu[" + a(i, ks[t]) + "]");
+        }
+        row_pass(rows, r, i, from, mult, "");
+      }
+    }
+    rows << "  /* U, from the last row up, each row scaled by its pivot's reciprocal last */\n";
+    for (int i = n - 1; i >= 0; --i) {
+      const std::string d = "lu[" + a(i, i) + "]";
+      std::vector<int> ls;
+      for (int l = n - 1; l > i; --l)
+        if (pat[i + n * l]) ls.push_back(l);
+      if (ls.empty()) row_pass(rows, r, i, {}, {}, d);
+      for (std::size_t g = 0; g < ls.size(); g += 4) {
+        std::vector<int> from;
+        std::vector<std::string> mult;
+        for (std::size_t t = g; t < ls.size() && t < g + 4; ++t) {
+          from.push_back(ls[t]);
+          mult.push_back("lu[" + a(i, ls[t]) + "]");
+        }
+        row_pass(rows, r, i, from, mult, g + 4 >= ls.size() ? d : "");
+      }
+    }
+  };
   rows << "/* A X = B for B by rows (" << r
        << " right-hand sides: row i at b + " << r << " * i), overwritten by X; each row\n"
           " * takes the rows before (L) or after it (U) four per pass */\n"
        << "static void " << p << "_lu_solve_rows_fixed(const " << real << " *lu, const " << in
-       << " *piv, " << real << " *b)\n{\n  " << in << " k, c;\n"
+       << " *piv, " << real << " *b)\n{\n  " << in << " k, c" << (sparse ? ", swapped = 0" : "") << ";\n"
        << "  for (k = 0; k < " << n << "; ++k) /* the row swaps, in elimination order */\n"
        << "    if (piv[k] != k) {\n      " << real << " *bk = b + " << r << " * k, *bp = b + " << r
-       << " * piv[k];\n      for (c = 0; c < " << r << "; ++c) {\n        const " << real
+       << " * piv[k];\n" << (sparse ? "      swapped = 1;\n" : "") << "      for (c = 0; c < " << r
+       << "; ++c) {\n        const " << real
        << " t = bk[c];\n        bk[c] = bp[c];\n        bp[c] = t;\n      }\n    }\n";
-  rows << "  /* L (unit diagonal) */\n";
-  for (int i = 1; i < n; ++i)
-    for (int k0 = 0; k0 < i; k0 += 4) {
-      std::vector<int> from;
-      std::vector<std::string> mult;
-      for (int k = k0; k < i && k < k0 + 4; ++k) {
-        from.push_back(k);
-        mult.push_back("lu[" + a(i, k) + "]");
-      }
-      row_pass(rows, r, i, from, mult, "");
-    }
-  rows << "  /* U, from the last row up, each row scaled by its pivot's reciprocal last */\n";
-  for (int i = n - 1; i >= 0; --i) {
-    const std::string d = "lu[" + a(i, i) + "]";
-    if (i == n - 1) row_pass(rows, r, i, {}, {}, d);
-    for (int l0 = n - 1; l0 > i; l0 -= 4) {
-      std::vector<int> from;
-      std::vector<std::string> mult;
-      for (int l = l0; l > i && l > l0 - 4; --l) {
-        from.push_back(l);
-        mult.push_back("lu[" + a(i, l) + "]");
-      }
-      const bool last = from.back() == i + 1;
-      row_pass(rows, r, i, from, mult, last ? d : "");
-    }
+  if (sparse) {
+    rows << "  if (swapped) {\n";
+    rows_body(full);
+    rows << "  } else { /* the factors' structural nonzeros only */\n";
+    rows_body(nz);
+    rows << "  }\n";
+  } else {
+    rows_body(full);
   }
   rows << "}\n";
   std::string text = rows.str();
   for (std::size_t k = text.find("REAL"); k != std::string::npos; k = text.find("REAL", k))
     text.replace(k, 4, real);
-  return solve_only ? o.str() : o.str() + f.str() + text;
+  return o.str() + f.str() + text;
 }
 
 }  // namespace rtigen::emit

@@ -16,19 +16,25 @@
 // <p>_lu_solve_rows(n, ..., nrhs) (b by rows, nrhs entries each). The unit provides
 // <p>_real, <p>_int, <p>_fabs, <p>_fmax, <p>_is_finite and <P>_SINGLE if single.
 #include <string>
+#include <vector>
 
 namespace rtigen::emit {
 
 // Sizes the integrator emitter writes straight-line code for: the one-vector solve up
 // to kFixedLuMaxSize unknowns; the factorisation (its text grows as n^3 / 3 statements)
-// and the solve by rows up to kFixedLuFactorMaxSize. Above that the loops do as well:
-// they skip the zero multipliers of a sparse Newton matrix (the vehicle's, n = 14,
-// measured: callgrind instructions of the factorisation 4 % more straight-line).
+// and the solve by rows up to kFixedLuFactorMaxSize, or up to kFixedLuMaxSize when
+// the matrix's sparsity is known. A dense matrix above 8 unknowns does as well with
+// the loops, which skip zero multipliers (measured: the vehicle's GL2 blocks, n = 14,
+// 1 % more callgrind instructions straight-line; its GL1 Newton matrix, n = 14 with
+// 140 of 196 entries structurally nonzero, 3.5 % fewer for the whole NMPC step).
 constexpr int kFixedLuMaxSize = 16;
 constexpr int kFixedLuFactorMaxSize = 8;
 
-// All three functions, or with solve_only the one-vector solve alone. Throws
-// std::invalid_argument unless 1 <= n <= kFixedLuMaxSize and nrhs_rows >= 1.
-std::string fixed_size_lu(const std::string& prefix, int n, int nrhs_rows, bool solve_only = false);
+// All three functions, or with solve_only the one-vector solve alone. pattern: the
+// matrix's structural nonzeros (n x n, column-major; empty: dense): while no row swap
+// is needed only the factors' nonzeros are computed. Throws std::invalid_argument
+// unless 1 <= n <= kFixedLuMaxSize, nrhs_rows >= 1 and pattern is empty or n x n.
+std::string fixed_size_lu(const std::string& prefix, int n, int nrhs_rows, bool solve_only = false,
+                          const std::vector<bool>& pattern = {});
 
 }  // namespace rtigen::emit

@@ -100,18 +100,28 @@ void expect_same(const double* x, const double* y, int count, const char* what, 
 TEST(LinalgLuFixedSize, SameBitsAsTheLoopsForEverySize) {
   std::mt19937 rng(5);
   ASSERT_GE(lu_fixed_count, 8);
+  int sparse_swapped = 0, sparse_unswapped = 0;
   for (int e = 0; e < lu_fixed_count; ++e) {
     const lu_fixed_entry& f = lu_fixed_table[e];
     const int n = f.n, r = f.nrhs;
     // dense (pivoting swaps rows), sparse (zero multipliers), diagonally dominant (none);
     // ten of each, so that a change of rounding anywhere shows
+    // (with a pattern: its structural nonzeros only, as a Newton matrix's)
     for (int rep = 0; rep < 30; ++rep) {
       const double density = rep % 3 == 0 ? 1.0 : rep % 3 == 1 ? 0.3 : -1.0;
       Mat a = random_matrix(n, rng, density < 0 ? 0.5 : density);
+      if (f.pattern)
+        for (int k = 0; k < n * n; ++k)
+          if (f.pattern[k] == '0') a.data()[k] = 0;
       if (density < 0) a.diagonal().array() += n;
       Mat lu = a, luf = a;
       std::vector<int> piv(n), pivf(n, -7);
       ASSERT_EQ(rti_lu_factor(n, lu.data(), piv.data()), 0);
+      if (f.pattern) {  // both ways through the sparse code: without a swap, and with
+        bool swapped = false;
+        for (int k = 0; k < n; ++k) swapped = swapped || piv[k] != k;
+        ++(swapped ? sparse_swapped : sparse_unswapped);
+      }
       if (f.factor) {
         ASSERT_EQ(f.factor(luf.data(), pivf.data()), 0) << n;
         EXPECT_EQ(pivf, piv) << n;
@@ -138,10 +148,16 @@ TEST(LinalgLuFixedSize, SameBitsAsTheLoopsForEverySize) {
     if (!f.factor) continue;
     // the failures: the loops' statuses, and A untouched by a NaN or an Inf
     Mat a = random_matrix(n, rng, 1.0);
+    if (f.pattern)
+      for (int k = 0; k < n * n; ++k)
+        if (f.pattern[k] == '0') a.data()[k] = 0;
     std::vector<int> piv(n), pivf(n);
     if (n > 1) {
       Mat s = a, sf;
-      s.col(n - 1) = s.col(0);
+      if (f.pattern)
+        s.col(n - 1).setZero();  // singular within the pattern
+      else
+        s.col(n - 1) = s.col(0);
       sf = s;
       EXPECT_EQ(f.factor(sf.data(), pivf.data()), rti_lu_factor(n, s.data(), piv.data())) << n;
     }
@@ -156,5 +172,7 @@ TEST(LinalgLuFixedSize, SameBitsAsTheLoopsForEverySize) {
         EXPECT_TRUE(c.data()[k] == before.data()[k] || (c.data()[k] != c.data()[k] && before.data()[k] != before.data()[k]));
     }
   }
+  EXPECT_GT(sparse_swapped, 20);
+  EXPECT_GT(sparse_unswapped, 20);
 }
 }  // namespace
