@@ -1,5 +1,6 @@
 #include "emit/lu_fixed_size.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <sstream>
 #include <stdexcept>
@@ -15,21 +16,27 @@ std::string upper(std::string s) {
 
 std::string idx(int i) { return std::to_string(i); }
 
-// One pass over row `row` of b (by rows, r entries each): b_row = b_row - m_0 b_k0 - ...
-// for the rows `from` (in that order, at most four: the multipliers stay in registers),
-// then times the reciprocal of `scale` when given. The roundings of one update at a time.
-void row_pass(std::ostringstream& o, int r, int row, const std::vector<int>& from,
-              const std::vector<std::string>& mult, const std::string& scale) {
-  o << "  {\n";
-  for (std::size_t t = 0; t < from.size(); ++t)
-    o << "    const REAL m" << t << " = " << mult[t] << ";\n";
-  if (!scale.empty()) o << "    const REAL d = 1 / " << scale << ";\n";
-  o << "    for (c = 0; c < " << r << "; ++c)\n      b[" << r * row << " + c] = ";
-  std::string e = "b[" + idx(r * row) + " + c]";
-  for (std::size_t t = 0; t < from.size(); ++t)
-    e += " - m" + std::to_string(t) + " * b[" + idx(r * from[t]) + " + c]";
-  if (!scale.empty()) e = (from.empty() ? e : "(" + e + ")") + " * d";
-  o << e << ";\n  }\n";
+// Row `row` of b (by rows, r entries each; lu n x n): b_row = b_row - l_0 b_k0 - ...,
+// l_t = lu[row + n k_t], for the rows `from` in that order, four per pass over the row
+// (the multipliers stay in registers), then times 1 / lu[row + n row] when `scale`.
+// The roundings of one update at a time.
+void row_passes(std::ostringstream& o, int n, int r, int row, const std::vector<int>& from,
+                bool scale) {
+  const std::size_t groups = from.empty() ? 1 : (from.size() + 3) / 4;
+  for (std::size_t g = 0; g < groups; ++g) {
+    const std::size_t ge = std::min(from.size(), 4 * g + 4);
+    const bool last = scale && g + 1 == groups;
+    o << "  {\n";
+    for (std::size_t t = 4 * g; t < ge; ++t)
+      o << "    const REAL m" << t - 4 * g << " = lu[" << row + n * from[t] << "];\n";
+    if (last) o << "    const REAL d = 1 / lu[" << row + n * row << "];\n";
+    o << "    for (c = 0; c < " << r << "; ++c)\n      b[" << r * row << " + c] = ";
+    std::string e = "b[" + idx(r * row) + " + c]";
+    for (std::size_t t = 4 * g; t < ge; ++t)
+      e += " - m" + std::to_string(t - 4 * g) + " * b[" + idx(r * from[t]) + " + c]";
+    if (last) e = (ge > 4 * g ? "(" + e + ")" : e) + " * d";
+    o << e << ";\n  }\n";
+  }
 }
 
 }  // namespace
@@ -200,32 +207,14 @@ std::string fixed_size_lu(const std::string& p, int n, int r, bool solve_only,
       std::vector<int> ks;
       for (int k = 0; k < i; ++k)
         if (pat[i + n * k]) ks.push_back(k);
-      for (std::size_t g = 0; g < ks.size(); g += 4) {
-        std::vector<int> from;
-        std::vector<std::string> mult;
-        for (std::size_t t = g; t < ks.size() && t < g + 4; ++t) {
-          from.push_back(ks[t]);
-          mult.push_back("lu[" + a(i, ks[t]) + "]");
-        }
-        row_pass(rows, r, i, from, mult, "");
-      }
+      if (!ks.empty()) row_passes(rows, n, r, i, ks, false);
     }
     rows << "  /* U, from the last row up, each row scaled by its pivot's reciprocal last */\n";
     for (int i = n - 1; i >= 0; --i) {
-      const std::string d = "lu[" + a(i, i) + "]";
       std::vector<int> ls;
       for (int l = n - 1; l > i; --l)
         if (pat[i + n * l]) ls.push_back(l);
-      if (ls.empty()) row_pass(rows, r, i, {}, {}, d);
-      for (std::size_t g = 0; g < ls.size(); g += 4) {
-        std::vector<int> from;
-        std::vector<std::string> mult;
-        for (std::size_t t = g; t < ls.size() && t < g + 4; ++t) {
-          from.push_back(ls[t]);
-          mult.push_back("lu[" + a(i, ls[t]) + "]");
-        }
-        row_pass(rows, r, i, from, mult, g + 4 >= ls.size() ? d : "");
-      }
+      row_passes(rows, n, r, i, ls, true);
     }
   };
   rows << "/* A X = B for B by rows (" << r
