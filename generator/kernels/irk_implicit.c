@@ -18,11 +18,11 @@
 #if defined(RTI_IRK_NX) && !RTI_IRK_EXPLICIT
 
 /* The LU the Newton iterations use: of one n x n block for two stages (the block
- * elimination below), of the whole system otherwise; the unit's straight-line code
- * for its size when it has it (RTI_IRK_LU_FIXED: all three, RTI_IRK_LU_SOLVE_FIXED: the
- * solve of one vector), else the loops of linalg_lu.c. The
- * two-stage methods fall back to the whole system (the loops) when a block is
- * singular. Solves by rows have RTI_IRK_NVR right-hand sides. */
+ * elimination below), of the whole system otherwise; the unit's straight-line code for
+ * its size when it has it (RTI_IRK_LU_FIXED: all three functions, RTI_IRK_LU_SOLVE_FIXED:
+ * the solve of one vector; emit/lu_fixed_size), else the loops of linalg_lu.c. The
+ * two-stage methods fall back to the whole system (the loops) when a block is singular.
+ * Solves by rows have RTI_IRK_NVR right-hand sides. */
 #define RTI_IRK_LU_N (RTI_IRK_STAGES == 2 ? RTI_IRK_ND : RTI_IRK_NSD)
 #if RTI_IRK_LU_FIXED
 #define rti_irk_lu_factor(a, piv) rti_lu_factor_fixed(a, piv)
