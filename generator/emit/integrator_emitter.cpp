@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "emit/kernel_text.hpp"
 #include "emit/lu_fixed_size.hpp"
 #include "emit/sensitivity_products.hpp"
 #include "kernels/kernel_registry.hpp"
@@ -19,11 +20,6 @@
 
 namespace rtigen::emit {
 namespace {
-
-std::string upper(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return s;
-}
 
 // The shortest %.Ng form that reads back to the same double, always with a '.' or an
 // exponent so it is a floating constant.
@@ -36,26 +32,6 @@ std::string real_literal(double v) {
   std::string s = buf;
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
   return s;
-}
-
-// A kernel's text with the unit's prefix, its local #include lines dropped (the unit
-// provides what they declare).
-std::string kernel_text(const char* name, const std::string& prefix) {
-  const std::string lower = prefix + "_", up = upper(prefix) + "_";
-  std::istringstream in{std::string(kernels::source(name))};
-  std::string out = "/* ---- kernel " + std::string(name) + " ---- */\n", line;
-  while (std::getline(in, line)) {
-    if (line.rfind("#include \"", 0) == 0) continue;
-    std::string r;
-    r.reserve(line.size());
-    for (std::size_t i = 0; i < line.size();) {
-      if (line.compare(i, 4, "rti_") == 0) { r += lower; i += 4; }
-      else if (line.compare(i, 4, "RTI_") == 0) { r += up; i += 4; }
-      else r += line[i++];
-    }
-    out += r + "\n";
-  }
-  return out;
 }
 
 std::string array(const std::string& type, const std::string& name,

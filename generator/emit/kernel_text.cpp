@@ -7,10 +7,13 @@
 
 namespace rtigen::emit {
 
+std::string upper(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return s;
+}
+
 std::string with_prefix(std::string_view text, const std::string& prefix) {
-  std::string up = prefix;
-  for (char& c : up) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  const std::string lower_p = prefix + "_", upper_p = up + "_";
+  const std::string lower_p = prefix + "_", upper_p = upper(prefix) + "_";
   std::string out;
   out.reserve(text.size() + text.size() / 8);
   for (size_t i = 0; i < text.size();) {

@@ -9,4 +9,6 @@ namespace rtigen::emit {
 std::string kernel_text(std::string_view name, const std::string& prefix);
 // The same for any text written with the rti_ prefix.
 std::string with_prefix(std::string_view text, const std::string& prefix);
+// A prefix in capitals, as the unit's macros take it.
+std::string upper(std::string s);
 }  // namespace rtigen::emit

@@ -1,18 +1,14 @@
 #include "emit/lu_fixed_size.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
 
+#include "emit/kernel_text.hpp"
+
 namespace rtigen::emit {
 namespace {
-
-std::string upper(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return s;
-}
 
 std::string idx(int i) { return std::to_string(i); }
 

@@ -4,16 +4,12 @@
 #include <cctype>
 #include <sstream>
 
+#include "emit/kernel_text.hpp"
 #include "symbolic/derivative.hpp"
 
 namespace rtigen::emit {
 
 namespace {
-
-std::string upper(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return s;
-}
 
 std::vector<sym::Expr> concat(std::vector<sym::Expr> a, const std::vector<sym::Expr>& b) {
   a.insert(a.end(), b.begin(), b.end());

@@ -18,11 +18,6 @@ namespace {
 
 using sym::Expr;
 
-std::string upper(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return s;
-}
-
 std::string real_array(const std::string& type, const std::string& name,
                        const std::vector<double>& v) {
   std::ostringstream s;
