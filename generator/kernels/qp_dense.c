@@ -2,6 +2,9 @@
 #include <math.h>
 #include "rti_types.h"
 #include "qp_dense.h"
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 void rti_qp_default_settings(rti_qp_settings *s)
 {
@@ -51,7 +54,9 @@ rti_int rti_qp_init(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
     w->ubAr = p; p += m;
     w->bf = p; p += n;
     w->hb = p; p += n;
-    w->ab = p;
+    w->ab = p; p += m;
+    w->zf = p; p += n;
+    w->Ar = p;
     w->act = ibuf;
     w->side = ibuf + n;
     w->cstate = ibuf + 2 * n;
@@ -61,11 +66,14 @@ rti_int rti_qp_init(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
     w->qhi = w->qlo + n;
     w->iscr = w->qhi + n;
     w->fix = w->iscr + 3 * n;
+    w->fidx = w->fix + n;
     for (i = 0; i < n; ++i) {
         w->perm[i] = i;
         w->pinv[i] = i;
         w->fix[i] = 0;
+        w->fidx[i] = i;
     }
+    w->nf = n;
     w->reduced = 0;
     w->nfix = 0;
     w->nown = 0;
@@ -85,6 +93,7 @@ rti_int rti_qp_init(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
     w->eps = 0;
     w->nact = 0;
     w->factored = 0;
+    w->h_factored = 0;
     w->have_z = 0;
     w->iter = 0;
     w->prox_iter = 0;
@@ -122,26 +131,6 @@ static rti_real rti_qp_dot(rti_int lo, rti_int hi, const rti_real *a, const rti_
         s0 += a[i] * b[i];
     }
     return (s0 + s1) + (s2 + s3);
-}
-
-/* sum of (a[i] mask[i])^2 (mask: 1 for the variables not fixed, 0 for the fixed) in
- * four partial sums as rti_qp_dot: a product, which vectorises, where a test per entry
- * did not */
-static rti_real rti_qp_masked_sumsq(rti_int n, const rti_real *a, const rti_real *mask)
-{
-    rti_int i, j;
-    rti_real s[4] = {0, 0, 0, 0}, t;
-    for (i = 0; i + 3 < n; i += 4) {
-        for (j = 0; j < 4; ++j) {
-            t = a[i + j] * mask[i + j];
-            s[j] += t * t;
-        }
-    }
-    for (; i < n; ++i) {
-        t = a[i] * mask[i];
-        s[0] += t * t;
-    }
-    return (s[0] + s[1]) + (s[2] + s[3]);
 }
 
 /* v = L^-1 v in place (L column-major lower, internal order), from index lo on
@@ -232,11 +221,21 @@ static rti_real rti_qp_project(rti_qp_workspace *w, rti_int c, rti_int s,
     if (c < n) {
         lo = pinv[c];
         v[lo] = s;
+    } else if (w->reduced) { /* the row over the variables not fixed */
+        a = w->Ar + (c - n) * w->nf;
+        lo = n;
+        for (i = 0; i < w->nf; ++i) {
+            if (a[i] != 0) {
+                k = pinv[w->fidx[i]];
+                v[k] = s * a[i];
+                lo = k < lo ? k : lo;
+            }
+        }
     } else {
         a = w->A + (c - n) * n;
         lo = n;
-        for (i = 0; i < n; ++i) { /* (a reduced factorisation's fixed variables: none) */
-            if (a[i] != 0 && !w->fix[i]) {
+        for (i = 0; i < n; ++i) {
+            if (a[i] != 0) {
                 k = pinv[i];
                 v[k] = s * a[i];
                 lo = k < lo ? k : lo;
@@ -447,10 +446,18 @@ static void rti_qp_row_values(rti_qp_workspace *w)
 {
     rti_int n = w->n, i;
     const rti_real *a;
+    if (w->reduced) { /* the rows over the variables not fixed (z = b at the others) */
+        for (i = 0; i < w->nf; ++i) {
+            w->zf[i] = w->z[w->fidx[i]];
+        }
+        for (i = 0; i < w->m; ++i) {
+            w->av[i] = rti_qp_dot(0, w->nf, w->Ar + i * w->nf, w->zf);
+        }
+        return;
+    }
     for (i = 0; i < w->m; ++i) {
         a = w->A + i * n;
-        /* a reduced factorisation's rows leave out the fixed part (z = b there) */
-        w->av[i] = rti_qp_dot(0, n, a, w->z) - (w->reduced ? w->ab[i] : 0);
+        w->av[i] = rti_qp_dot(0, n, a, w->z);
     }
 }
 
@@ -767,7 +774,9 @@ static rti_int rti_qp_chol_panel(rti_qp_workspace *w, rti_int j0, rti_int j1, rt
  * on: their part of L is diagonal, and the coupled columns are factored over rows
  * 0..ncpl-1 only. With OpenMP and settings.threads > 1 the trailing columns of each
  * panel step are shared among the threads; every column's arithmetic is the same in
- * any case, so the factor is bitwise independent of the thread count. 0 on success,
+ * any case, so the factor is bitwise independent of the thread count. Called inside a
+ * parallel region (rti_qp_factor_hessian as one task among the condensing's), it runs
+ * on its thread alone. 0 on success,
  * 1 if a pivot is below thr (singular or indefinite). */
 static rti_int rti_qp_cholesky(rti_qp_workspace *w, const rti_real *H, rti_real eps,
                                rti_real thr)
@@ -776,8 +785,8 @@ static rti_int rti_qp_cholesky(rti_qp_workspace *w, const rti_real *H, rti_real 
     const rti_int *perm = w->perm;
     rti_real s, *cj, *L = w->L;
 #ifdef _OPENMP
-#pragma omp parallel num_threads(w->settings.threads) \
-    if (w->settings.threads > 1 && nc >= 3 * RTI_QP_PANEL) private(i, j, k, jp, pi, pj, cj)
+#pragma omp parallel num_threads(w->settings.threads) private(i, j, k, jp, pi, pj, cj) \
+    if (w->settings.threads > 1 && nc >= 3 * RTI_QP_PANEL && !omp_in_parallel())
 #endif
     {
 #ifdef _OPENMP
@@ -987,22 +996,20 @@ static void rti_qp_append_fixed(rti_qp_workspace *w)
  * (see qp_dense.h) is used. */
 #define RTI_QP_MIN_FIXED 4
 
-/* The factorisation (rti_qp_factor after its input check; rti_qp_solve when it
- * needs the full one): reduced when allowed and worthwhile, else of the whole of H. */
-static rti_int rti_qp_factor_with(rti_qp_workspace *w, const rti_real *H, const rti_real *A,
-                                  rti_int allow_reduced)
+/* The factorisation's first part, which reads H only: which variables are coupled,
+ * whether the factorisation is reduced (when allowed and worthwhile) or of the whole
+ * of H, the internal order and the Cholesky factor. */
+static rti_int rti_qp_factor_h(rti_qp_workspace *w, const rti_real *H, rti_int allow_reduced)
 {
-    rti_int n = w->n, m = w->m, i, k, q, c, s, nb, nchain, direct, *bside = w->iscr;
-    rti_int *oc = w->iscr + n, *os = w->iscr + 2 * n, nfix = 0;
-    rti_real hmax, nrm2, dd;
-    const rti_real *a;
+    rti_int n = w->n, i, k, c, nfix = 0;
+    rti_real hmax;
     const rti_qp_settings *st = &w->settings;
     w->factored = 0;
+    w->h_factored = 0;
     w->need_full = 0;
     w->reduced = 0;
     w->hb_valid = 0;
-    w->H = H; /* referenced until the next factor (a solve may refactor them) */
-    w->A = A;
+    w->H = H; /* referenced until the next factor (a solve may refactor it) */
     hmax = 0;
     for (i = 0; i < n; ++i) {
         hmax = rti_fmax(hmax, rti_fabs(H[i * n + i]));
@@ -1035,7 +1042,7 @@ static rti_int rti_qp_factor_with(rti_qp_workspace *w, const rti_real *H, const 
                     w->cstate[i] = 1;
                 }
             }
-            return rti_qp_factor_with(w, H, A, 0);
+            return rti_qp_factor_h(w, H, 0);
         }
         if (st->prox == 0 || w->eps > 0) {
             return RTI_QP_NOT_POSDEF;
@@ -1051,15 +1058,42 @@ static rti_int rti_qp_factor_with(rti_qp_workspace *w, const rti_real *H, const 
             w->eps *= 100;
         }
     }
-    /* the rows' norms, over the variables not fixed in a reduced factorisation (the
-     * mask in the scratch vector tmp: A is finite, so a fixed entry's product is 0) */
-    for (i = 0; w->reduced && i < n; ++i) {
-        w->tmp[i] = w->fix[i] ? 0 : 1;
-    }
-    for (i = 0; i < m; ++i) {
-        a = w->A + i * n;
-        dd = w->reduced ? rti_qp_masked_sumsq(n, a, w->tmp) : rti_qp_dot(0, n, a, a);
-        w->anorm[i] = sqrt(dd);
+    w->h_factored = 1;
+    return RTI_QP_SOLVED;
+}
+
+/* The second part, which needs A: the rows' norms and Q1, R for the kept active set. */
+static void rti_qp_factor_a(rti_qp_workspace *w, const rti_real *A)
+{
+    rti_int n = w->n, m = w->m, i, q, c, s, nb, nchain, direct, *bside = w->iscr;
+    rti_int *oc = w->iscr + n, *os = w->iscr + 2 * n;
+    rti_real nrm2, dd;
+    const rti_real *a;
+    const rti_qp_settings *st = &w->settings;
+    w->A = A; /* referenced until the next factor */
+    w->h_factored = 0; /* one rows part per Hessian part: it rebuilds the active set */
+    /* a reduced factorisation's rows, over the variables not fixed, gathered once
+     * (each solve reads them at least once, in the rows' values), and the rows' norms */
+    if (w->reduced) {
+        w->nf = 0;
+        for (i = 0; i < n; ++i) {
+            if (!w->fix[i]) {
+                w->fidx[w->nf++] = i;
+            }
+        }
+        for (i = 0; i < m; ++i) {
+            rti_real *ar = w->Ar + i * w->nf;
+            a = w->A + i * n;
+            for (c = 0; c < w->nf; ++c) {
+                ar[c] = a[w->fidx[c]];
+            }
+            w->anorm[i] = sqrt(rti_qp_dot(0, w->nf, ar, ar));
+        }
+    } else {
+        for (i = 0; i < m; ++i) {
+            a = w->A + i * n;
+            w->anorm[i] = sqrt(rti_qp_dot(0, n, a, a));
+        }
     }
     /* rebuild Q1, R for the kept active set (drop members now dependent): first the
      * bounds of coupled variables from the last internal position down (each L^-1 e_i
@@ -1125,7 +1159,18 @@ static rti_int rti_qp_factor_with(rti_qp_workspace *w, const rti_real *H, const 
     w->nown = w->nact;
     rti_qp_append_fixed(w);
     w->factored = 1;
-    return RTI_QP_SOLVED;
+}
+
+/* The factorisation (rti_qp_factor after its input check; rti_qp_solve when it
+ * needs the full one). */
+static rti_int rti_qp_factor_with(rti_qp_workspace *w, const rti_real *H, const rti_real *A,
+                                  rti_int allow_reduced)
+{
+    rti_int status = rti_qp_factor_h(w, H, allow_reduced);
+    if (status == RTI_QP_SOLVED) {
+        rti_qp_factor_a(w, A);
+    }
+    return status;
 }
 
 rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A)
@@ -1135,6 +1180,26 @@ rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A)
         return RTI_QP_BAD_INPUT;
     }
     return rti_qp_factor_with(w, H, A, 1);
+}
+
+rti_int rti_qp_factor_hessian(rti_qp_workspace *w, const rti_real *H)
+{
+    if (rti_qp_check_finite_lower(w->n, H) != RTI_QP_SOLVED) {
+        return RTI_QP_BAD_INPUT;
+    }
+    return rti_qp_factor_h(w, H, 1);
+}
+
+rti_int rti_qp_factor_rows(rti_qp_workspace *w, const rti_real *A)
+{
+    if (!w->h_factored) {
+        return RTI_QP_NOT_FACTORED;
+    }
+    if (w->m > 0 && rti_qp_check_finite(w->m * w->n, A) != RTI_QP_SOLVED) {
+        return RTI_QP_BAD_INPUT;
+    }
+    rti_qp_factor_a(w, A);
+    return RTI_QP_SOLVED;
 }
 
 /* y = H x from the lower triangle of H (row-major), by rows: each row's part left of
@@ -1186,12 +1251,28 @@ static rti_int rti_qp_fixed_products(rti_qp_workspace *w, const rti_real *lb,
     if (same) {
         return 1;
     }
-    for (j = 0; j < n; ++j) { /* b at the fixed variables, 0 elsewhere */
-        w->tmp[j] = w->fix[j] ? w->bf[j] : 0;
+    /* column by column over the fixed variables with b != 0 (at zero torque, say, none
+     * are): H's column j is row j's part left of the diagonal, then down column j */
+    for (i = 0; i < n; ++i) {
+        w->hb[i] = 0;
     }
-    rti_qp_sym_matvec(n, H, w->tmp, 0, w->hb);
     for (i = 0; i < w->m; ++i) {
-        w->ab[i] = rti_qp_dot(0, n, w->A + i * n, w->tmp);
+        w->ab[i] = 0;
+    }
+    for (j = 0; j < n; ++j) {
+        b = w->fix[j] ? w->bf[j] : 0;
+        if (b == 0) {
+            continue;
+        }
+        for (i = 0; i < j; ++i) {
+            w->hb[i] += H[j * n + i] * b;
+        }
+        for (i = j; i < n; ++i) {
+            w->hb[i] += H[i * n + j] * b;
+        }
+        for (i = 0; i < w->m; ++i) {
+            w->ab[i] += w->A[i * n + j] * b;
+        }
     }
     w->hb_valid = 1;
     return 1;

@@ -37,8 +37,8 @@
 #include "qp_common.h"
 
 /* Workspace sizes (numbers of rti_real and rti_int) for n variables and m rows. */
-#define RTI_QP_WORKSPACE_REALS(n, m) (3 * (n) * (n) + 18 * (n) + 6 * (m) + 4)
-#define RTI_QP_WORKSPACE_INTS(n, m) (11 * (n) + (m) + 4)
+#define RTI_QP_WORKSPACE_REALS(n, m) (3 * (n) * (n) + (m) * (n) + 19 * (n) + 6 * (m) + 4)
+#define RTI_QP_WORKSPACE_INTS(n, m) (12 * (n) + (m) + 4)
 
 /* Settings (set by rti_qp_init; change between calls as needed). */
 typedef struct {
@@ -72,6 +72,7 @@ typedef struct {
     const rti_real *H, *A; /* data of the last factor */
     rti_real eps;          /* proximal weight in use (0: none) */
     rti_int factored;
+    rti_int h_factored;    /* rti_qp_factor_hessian done, rti_qp_factor_rows next */
     rti_int have_z;        /* z holds a previous solution (proximal start point) */
     rti_real *L, *Q, *R, *zdir, *d, *r, *u, *y, *av, *anorm, *gk, *zk, *tmp, *dinv;
     rti_int *cstate;       /* n + m: 0 inactive, 1 active, 2 dependent (skip) */
@@ -91,6 +92,10 @@ typedef struct {
     rti_real *gr, *lbr, *ubr, *lbAr, *ubAr; /* the reduced problem's vectors */
     rti_real *bf, *hb, *ab; /* the fixed values b, H_{:,fix} b and A_{:,fix} b, kept
                                while b stays the same (hb_valid) */
+    rti_int nf;            /* variables not fixed (n - nfix) */
+    rti_int *fidx;         /* n: their indices, increasing */
+    rti_real *Ar, *zf;     /* m x nf by rows: A over them (the rows the reduced problem
+                              sees, built by the factorisation); nf: z gathered there */
     rti_int hb_valid;
 } rti_qp_workspace;
 
@@ -112,6 +117,17 @@ void rti_qp_default_settings(rti_qp_settings *s);
  * factored in full; each round continues from the active set reached, so the answer
  * is that of the full QP either way. settings.reduce = 0 turns this off. */
 rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A);
+
+/* rti_qp_factor in two parts, for a caller that has H before A (the condensing, which
+ * factors H while its other threads build the constraint rows): the first reads H
+ * only (its check, the coupling, the order, the Cholesky factor), the second A (its
+ * check, the rows' norms, Q1 and R). Together they do what rti_qp_factor does, with
+ * the same bits. Between the two nothing else may use the workspace; until the second
+ * has succeeded a solve returns RTI_QP_NOT_FACTORED. rti_qp_factor_rows returns
+ * RTI_QP_NOT_FACTORED unless a successful rti_qp_factor_hessian came just before it,
+ * and RTI_QP_BAD_INPUT for a non-finite A (the workspace then needs both parts again). */
+rti_int rti_qp_factor_hessian(rti_qp_workspace *w, const rti_real *H);
+rti_int rti_qp_factor_rows(rti_qp_workspace *w, const rti_real *A);
 
 /* Feedback phase: solve with linear term g and bounds, warm started. Inputs are checked
  * first; on RTI_QP_BAD_INPUT the workspace is untouched. */
