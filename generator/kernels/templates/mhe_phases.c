@@ -35,8 +35,9 @@ const rti_real *rti_arrival_prior(const rti_solver *s) { return s->xbar; }
 /* Scales the QP before it is factored: measurement weights span many decades (sigma
  * from 1e-3 to 5e2 in the vehicle), and an active-set method on the raw problem loses
  * its dependence tests. Variables get z = cs .* zs with cs = diag(H)^-1/2 (a unit
- * diagonal), rows are normalised to unit length. feedback scales g and unscales z. */
-static void rti_mhe_scale(rti_solver *s)
+ * diagonal), rows are normalised to unit length. feedback scales g and unscales z.
+ * This part: the scales and the Hessian (which is factored before the rows exist). */
+static void rti_mhe_scale_hessian(rti_solver *s)
 {
   const rti_int n = RTI_NZQ;
   rti_int i, j;
@@ -46,6 +47,13 @@ static void rti_mhe_scale(rti_solver *s)
   }
   for (j = 0; j < n; ++j) /* the upper triangle, the half that is set */
     for (i = 0; i <= j; ++i) s->Hm[i + n * j] *= s->cs[i] * s->cs[j];
+}
+
+/* The second part: the variables' bounds and the rows, with the Hessian's scales. */
+static void rti_mhe_scale_rows(rti_solver *s)
+{
+  const rti_int n = RTI_NZQ;
+  rti_int i, j;
   for (i = 0; i < n; ++i) {
     if (s->lbzm[i] > -RTI_INF) s->lbzm[i] /= s->cs[i];
     if (s->ubzm[i] < RTI_INF) s->ubzm[i] /= s->cs[i];
@@ -63,19 +71,41 @@ static void rti_mhe_scale(rti_solver *s)
   }
 }
 
-rti_int rti_prepare(rti_solver *s)
+/* The newest measurement's gradient matrix Gy = -[M_N'; Gam(N, k)'] T with
+ * T = JxN' WN (NX x NYN), block by block as products of the transposed sensitivities
+ * with -T (a task of round 3 of rti_linearise_and_condense: it needs round 2 only). */
+static void rti_feedback_matrices(rti_solver *s)
 {
-  rti_int k, i, j;
   const rti_int n = RTI_NZQ;
-  s->prepared = 0;
-  rti_copy(RTI_NX, s->x, s->x0_lin);
-  rti_copy(RTI_NV, s->u, s->u0_lin);
-  rti_copy(RTI_NYN, s->yrefN, s->yN_prep);
-  /* leaves lam = lambda_0, Lam = Lambda_0, G = d g / d dx_0 */
-  if (rti_linearise_and_condense(s) != 0) return s->status = RTI_INTEGRATOR_FAILED;
+  rti_int i, j, k;
+  rti_real T[RTI_NX * RTI_NYN], WJ[RTI_NYN * RTI_NX];
+  rti_real XT[RTI_NX * (RTI_NX > RTI_NU ? RTI_NX : RTI_NU)];
+  rti_real C[(RTI_NX > RTI_NU ? RTI_NX : RTI_NU) * RTI_NYN];
+  rti_gemm_nn(RTI_NYN, RTI_NX, RTI_NYN, s->WN, s->JxN, 0, WJ);
+  for (i = 0; i < RTI_NX; ++i)
+    for (j = 0; j < RTI_NYN; ++j) T[i + RTI_NX * j] = -WJ[j + RTI_NYN * i];
+  rti_zero(n * RTI_NYN, s->Gy);
+  rti_transpose(RTI_NX, RTI_NX, s->M + RTI_N * RTI_NX * RTI_NX, XT);
+  rti_gemm_nn_dense(RTI_NX, RTI_NYN, RTI_NX, XT, T, 0, C);
+  for (j = 0; j < RTI_NYN; ++j)
+    for (i = 0; i < RTI_NX; ++i) s->Gy[i + n * j] = C[i + RTI_NX * j];
+  for (k = 0; k < RTI_N; ++k) {
+    rti_transpose(RTI_NX, RTI_NU, RTI_GAM(s, RTI_N, k), XT);
+    rti_gemm_nn_dense(RTI_NU, RTI_NYN, RTI_NX, XT, T, 0, C);
+    for (j = 0; j < RTI_NYN; ++j)
+      for (i = 0; i < RTI_NU; ++i) s->Gy[RTI_NX + k * RTI_NV + i + n * j] = C[i + RTI_NU * j];
+  }
+}
 
-  /* Hessian [[Lam_0 + Pa'Pa + lm, G'], [G, Hc]], its upper triangle (column-major) only:
-     the half the QP reads, and the half of Hc the condensing writes */
+/* The QP Hessian [[Lam_0 + Pa'Pa + lm, G'], [G, Hc]], its upper triangle (column-major)
+ * only: the half the QP reads, and the half of Hc the condensing writes; scaled (a task
+ * of round 3 of rti_linearise_and_condense). It is not factored there, as the NMPC's
+ * is: the MHE's QP is nearly all Hessian (few rows to build beside it), and its
+ * Cholesky factor, larger and dense, is shared among the threads after the region. */
+static void rti_qp_hessian_task(rti_solver *s)
+{
+  const rti_int n = RTI_NZQ;
+  rti_int i, j;
   for (j = 0; j < RTI_NX; ++j)
     for (i = 0; i <= j; ++i) {
       rti_real acc = s->Lam[i + RTI_NX * j];
@@ -87,6 +117,20 @@ rti_int rti_prepare(rti_solver *s)
     for (i = 0; i < RTI_NZ; ++i) s->Hm[j + n * (RTI_NX + i)] = s->G[i + RTI_NZ * j];
   for (j = 0; j < RTI_NZ; ++j)
     for (i = 0; i <= j; ++i) s->Hm[RTI_NX + i + n * (RTI_NX + j)] = s->Hc[i + RTI_NZ * j];
+  rti_mhe_scale_hessian(s);
+}
+
+rti_int rti_prepare(rti_solver *s)
+{
+  rti_int k, i;
+  const rti_int n = RTI_NZQ;
+  s->prepared = 0;
+  rti_copy(RTI_NX, s->x, s->x0_lin);
+  rti_copy(RTI_NV, s->u, s->u0_lin);
+  rti_copy(RTI_NYN, s->yrefN, s->yN_prep);
+  /* leaves lam = lambda_0, Lam = Lambda_0, G = d g / d dx_0, the QP Hessian Hm */
+  if (rti_linearise_and_condense(s) != 0) return s->status = RTI_INTEGRATOR_FAILED;
+
   /* gradient [lambda_0 + Pa'Pa (x_0 - xbar); g0] */
   {
     rti_real e[RTI_NX], pe[RTI_NX];
@@ -112,22 +156,7 @@ rti_int rti_prepare(rti_solver *s)
       s->lbzm[RTI_NX + c] = s->lbu[c] <= -RTI_INF ? -RTI_INF : s->lbu[c] - s->u[c];
       s->ubzm[RTI_NX + c] = s->ubu[c] >= RTI_INF ? RTI_INF : s->ubu[c] - s->u[c];
     }
-  /* Gy = -[M_N'; Gam(N, k)'] T with T = JxN' WN (NX x NYN) */
-  {
-    rti_real T[RTI_NX * RTI_NYN], WJ[RTI_NYN * RTI_NX];
-    rti_gemm_nn(RTI_NYN, RTI_NX, RTI_NYN, s->WN, s->JxN, 0, WJ);
-    for (i = 0; i < RTI_NX; ++i)
-      for (j = 0; j < RTI_NYN; ++j) T[i + RTI_NX * j] = WJ[j + RTI_NYN * i];
-    rti_zero(n * RTI_NYN, s->Gy);
-    for (j = 0; j < RTI_NYN; ++j) {
-      rti_real *col = s->Gy + n * j;
-      rti_gemv_t(RTI_NX, RTI_NX, -1, s->M + RTI_N * RTI_NX * RTI_NX, T + RTI_NX * j, col);
-      for (k = 0; k < RTI_N; ++k)
-        rti_gemv_t(RTI_NX, RTI_NU, -1, RTI_GAM(s, RTI_N, k), T + RTI_NX * j,
-                   col + RTI_NX + k * RTI_NV);
-    }
-  }
-  rti_mhe_scale(s);
+  rti_mhe_scale_rows(s);
   k = rti_qp_factor(&s->qp, s->Hm, s->Am);
   if (k != RTI_QP_SOLVED) {
     s->qp_status = k;

@@ -2,6 +2,16 @@
  * state is measured, feedback (embed x0, solve, step), shift. Template: pasted after
  * ocp_rti.c and ocp_condense.c. */
 
+/* Nothing to add: the feedback's matrices G and AX0 come from the condensing's own
+ * tasks. */
+static void rti_feedback_matrices(rti_solver *s) { (void)s; }
+
+/* The QP Hessian is Hc itself (round 3 of rti_linearise_and_condense). */
+static void rti_qp_hessian_task(rti_solver *s)
+{
+  s->qp_hessian_status = rti_qp_factor_hessian(&s->qp, s->Hc);
+}
+
 rti_int rti_prepare(rti_solver *s)
 {
   rti_int k, i;
@@ -13,7 +23,8 @@ rti_int rti_prepare(rti_solver *s)
       s->lbz[c] = s->lbu[c] <= -RTI_INF ? -RTI_INF : s->lbu[c] - s->u[c];
       s->ubz[c] = s->ubu[c] >= RTI_INF ? RTI_INF : s->ubu[c] - s->u[c];
     }
-  k = rti_qp_factor(&s->qp, s->Hc, s->Ac);
+  k = s->qp_hessian_status;
+  if (k == RTI_QP_SOLVED) k = rti_qp_factor_rows(&s->qp, s->Ac);
   if (k != RTI_QP_SOLVED) {
     s->qp_status = k;
     return s->status = RTI_QP_FAILED;

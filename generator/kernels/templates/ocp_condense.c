@@ -358,21 +358,35 @@ static void rti_condense_stage_rows(rti_solver *s, rti_int k)
   }
 }
 
+/* Defined by the phases template (nmpc_phases.c, mhe_phases.c), tasks of round 3 below:
+ * the matrices of the feedback phase's own beyond the condensing's (from round 2's
+ * results), and the QP Hessian from the condensed one with, for the NMPC, the first
+ * part of its factorisation (rti_qp_factor_hessian; once Hc, G and Lam are complete). */
+static void rti_feedback_matrices(rti_solver *s);
+static void rti_qp_hessian_task(rti_solver *s);
+
 /* The part of the preparation phase both the NMPC and the MHE run: every interval's
  * integration and sensitivities, then in one parallel region three rounds of
  * independent tasks, each round needing the one before:
  *   1. the stage blocks (Gauss-Newton, constraint linearisation), the terminal cost;
  *   2. the cost-to-go recursion (the one long serial task, first in the list so that
  *      it starts at once), the free response M, d and the columns of Gam;
- *   3. the gradient's offset part (a recursion over the stages, first), the block
- *      rows of the condensed Hessian (its upper triangle), the dx0 part of the
- *      gradient, and the constraint rows of every stage.
+ *   3. the gradient's offset part (a recursion over the stages, first), the feedback
+ *      matrices, the block rows of the condensed Hessian (its upper triangle, the
+ *      longest first), the dx0 part of the gradient, then the QP Hessian task, then
+ *      the constraint rows of every stage.
+ * The Hessian task needs the Hessian rows and the dx0 parts before it: it waits
+ * until the Hessian rows and the dx0 parts are done (a counter; they were all handed
+ * out before it, so at most the other threads' current tasks are left), while the
+ * other threads go on to the constraint rows. The NMPC factors H there, and only the
+ * rows' part of the QP's factorisation after the region: most of the factorisation is
+ * off the serial path.
  * Every task writes its own outputs and does its arithmetic in a fixed order, so the
  * result is bitwise the same at any thread count and schedule. Nonzero when an
  * interval failed. */
 static rti_int rti_linearise_and_condense(rti_solver *s)
 {
-  rti_int t, failed = 0;
+  rti_int t, failed = 0, done = 0;
   if (rti_shoot_all(s) != 0) return 1;
 #if RTI_LS_CONST
   if (!s->ls_ready) rti_prepare_linear_ls(s);
@@ -405,16 +419,37 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
 #ifdef _OPENMP
 #pragma omp for schedule(dynamic, 1)
 #endif
-    for (t = 0; t < 3 * RTI_N + 2; ++t) {
+    for (t = 0; t < 3 * RTI_N + 4; ++t) {
       if (failed) continue;
-      if (t == 0)
+      if (t == 0) {
         rti_condense_gradient(s); /* serial over the stages: first, so it starts at once */
-      else if (t <= RTI_N)
-        rti_condense_hessian_row(s, RTI_N - t); /* the longest first */
-      else if (t <= 2 * RTI_N)
-        rti_condense_gradient_x0(s, t - 1 - RTI_N);
-      else
-        rti_condense_stage_rows(s, t - 1 - 2 * RTI_N);
+      } else if (t == 1) {
+        rti_feedback_matrices(s);
+      } else if (t <= 2 * RTI_N + 1) {
+        if (t <= RTI_N + 1)
+          rti_condense_hessian_row(s, RTI_N + 1 - t);
+        else
+          rti_condense_gradient_x0(s, t - 2 - RTI_N);
+#ifdef _OPENMP
+#pragma omp flush
+#pragma omp atomic
+#endif
+        ++done;
+      } else if (t == 2 * RTI_N + 2) {
+        rti_int seen = 0;
+        while (seen < 2 * RTI_N) {
+#ifdef _OPENMP
+#pragma omp atomic read
+#endif
+          seen = done;
+        }
+#ifdef _OPENMP
+#pragma omp flush
+#endif
+        rti_qp_hessian_task(s);
+      } else {
+        rti_condense_stage_rows(s, t - 3 - 2 * RTI_N);
+      }
     }
   }
   return failed ? 1 : 0;
