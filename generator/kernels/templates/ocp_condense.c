@@ -431,21 +431,17 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
         else
           rti_condense_gradient_x0(s, t - 2 - RTI_N);
 #ifdef _OPENMP
-#pragma omp flush
-#pragma omp atomic
+#pragma omp atomic seq_cst
 #endif
-        ++done;
+        ++done; /* after the task's writes (seq_cst: a flush, and an order tsan sees) */
       } else if (t == 2 * RTI_N + 2) {
         rti_int seen = 0;
         while (seen < 2 * RTI_N) {
 #ifdef _OPENMP
-#pragma omp atomic read
+#pragma omp atomic read seq_cst
 #endif
           seen = done;
         }
-#ifdef _OPENMP
-#pragma omp flush
-#endif
         rti_qp_hessian_task(s);
       } else {
         rti_condense_stage_rows(s, t - 3 - 2 * RTI_N);
