@@ -371,19 +371,20 @@ static void rti_qp_hessian_task(rti_solver *s);
  *   1. the stage blocks (Gauss-Newton, constraint linearisation), the terminal cost;
  *   2. the cost-to-go recursion (the one long serial task, first in the list so that
  *      it starts at once), the free response M, d and the columns of Gam;
- *   3. the gradient's offset part (a recursion over the stages, first), the feedback
- *      matrices, the block rows of the condensed Hessian (its upper triangle, the
- *      longest first), the dx0 part of the gradient, then the QP Hessian task, then
- *      the constraint rows of every stage.
- * The Hessian task needs the Hessian rows and the dx0 parts before it: it waits
- * until the Hessian rows and the dx0 parts are done (a counter; they were all handed
- * out before it, so at most the other threads' current tasks are left), while the
- * other threads go on to the constraint rows. The NMPC factors H there, and only the
- * rows' part of the QP's factorisation after the region: most of the factorisation is
- * off the serial path.
+ *   3. the block rows of the condensed Hessian (its upper triangle, the longest
+ *      first) and the dx0 part of the gradient, then the QP Hessian task, then the
+ *      gradient's offset part (a recursion over the stages), the feedback matrices
+ *      and the constraint rows of every stage.
+ * The QP Hessian task needs the Hessian rows and, with a free initial state (MHE), the
+ * dx0 parts, whose G is a block of that Hessian: it waits until they are done (a
+ * counter; they were all handed out before it, so at most the other threads' current
+ * tasks are left), while the other threads go on to the tasks after it. The NMPC
+ * factors H there, and only the rows' part of the QP's factorisation after the region:
+ * most of the factorisation is off the serial path.
  * Every task writes its own outputs and does its arithmetic in a fixed order, so the
  * result is bitwise the same at any thread count and schedule. Nonzero when an
  * interval failed. */
+#define RTI_HESSIAN_TASK (RTI_FREE_X0 ? 2 * RTI_N : RTI_N) /* its place in round 3 */
 static rti_int rti_linearise_and_condense(rti_solver *s)
 {
   rti_int t, failed = 0, done = 0;
@@ -420,31 +421,34 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
 #pragma omp for schedule(dynamic, 1)
 #endif
     for (t = 0; t < 3 * RTI_N + 4; ++t) {
+      rti_int u = t < RTI_HESSIAN_TASK ? t : t - 1; /* the others' numbers */
       if (failed) continue;
-      if (t == 0) {
-        rti_condense_gradient(s); /* serial over the stages: first, so it starts at once */
-      } else if (t == 1) {
-        rti_feedback_matrices(s);
-      } else if (t <= 2 * RTI_N + 1) {
-        if (t <= RTI_N + 1)
-          rti_condense_hessian_row(s, RTI_N + 1 - t);
-        else
-          rti_condense_gradient_x0(s, t - 2 - RTI_N);
-#ifdef _OPENMP
-#pragma omp atomic seq_cst
-#endif
-        ++done; /* after the task's writes (seq_cst: a flush, and an order tsan sees) */
-      } else if (t == 2 * RTI_N + 2) {
+      if (t == RTI_HESSIAN_TASK) {
         rti_int seen = 0;
-        while (seen < 2 * RTI_N) {
+        while (seen < RTI_HESSIAN_TASK) {
 #ifdef _OPENMP
 #pragma omp atomic read seq_cst
 #endif
           seen = done;
         }
         rti_qp_hessian_task(s);
+      } else if (u < 2 * RTI_N) {
+        if (u < RTI_N)
+          rti_condense_hessian_row(s, RTI_N - 1 - u);
+        else
+          rti_condense_gradient_x0(s, u - RTI_N);
+        if (t < RTI_HESSIAN_TASK) {
+#ifdef _OPENMP
+#pragma omp atomic seq_cst
+#endif
+          ++done; /* after the task's writes (seq_cst: a flush, and an order tsan sees) */
+        }
+      } else if (u == 2 * RTI_N) {
+        rti_condense_gradient(s);
+      } else if (u == 2 * RTI_N + 1) {
+        rti_feedback_matrices(s);
       } else {
-        rti_condense_stage_rows(s, t - 3 - 2 * RTI_N);
+        rti_condense_stage_rows(s, u - 2 * RTI_N - 2);
       }
     }
   }
