@@ -399,10 +399,10 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
 #ifdef _OPENMP
 #pragma omp for schedule(static) reduction(| : failed)
 #endif
-    for (t = 0; t <= RTI_N; ++t) {
-      if (t == RTI_N)
+    for (t = 0; t <= RTI_N; ++t) { /* the terminal part first: the first thread's */
+      if (t == 0)                    /* stages are then the intervals it integrated */
         rti_prepare_terminal(s);
-      else if (rti_prepare_stage(s, t) != 0)
+      else if (rti_prepare_stage(s, t - 1) != 0)
         failed |= 1;
     }
 #ifdef _OPENMP
