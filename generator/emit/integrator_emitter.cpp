@@ -113,9 +113,19 @@ EmittedIntegrator emit_integrator(const IntegratorDims& d, const IntegratorOptio
             newton_pattern[(i * nd + r) + lu_n * (j * nd + c)] =
                 (i == j && r == c) || d.jx.has(dyn[r], dyn[c]);
   }
+  // the two-stage methods' block E = a11 I - J1 has J's pattern: its own straight-line
+  // LU (factorisation and the solve by rows that gives E^-1) where the block LU is
+  // the loops'
+  std::vector<bool> e_pattern;
+  if (!t.is_explicit && d.jx.rows != 0 && t.stages == 2 && nd <= kFixedLuMaxSize) {
+    e_pattern.assign(static_cast<std::size_t>(nd) * nd, false);
+    for (int c = 0; c < nd; ++c)
+      for (int r = 0; r < nd; ++r) e_pattern[r + nd * c] = r == c || d.jx.has(dyn[r], dyn[c]);
+  }
   const bool lu_solve_fixed = !t.is_explicit && lu_n <= kFixedLuMaxSize;
   const bool lu_fixed = !t.is_explicit && (lu_n <= kFixedLuFactorMaxSize ||
                                            (!newton_pattern.empty() && lu_n <= kFixedLuMaxSize));
+  const bool e_lu_fixed = !e_pattern.empty() && !lu_fixed;
   const int nvr = (nd + d.nu + (o.param_sens ? d.np : 0) + 3) / 4 * 4;  // RTI_IRK_NVR
   def("NX", std::to_string(d.nx));
   def("ND", std::to_string(nd) + " /* states in the Newton system */");
@@ -130,6 +140,7 @@ EmittedIntegrator emit_integrator(const IntegratorDims& d, const IntegratorOptio
   def("REUSE_LU", o.reuse_lu ? "1" : "0");
   def("LU_FIXED", lu_fixed ? "1" : "0");
   def("LU_SOLVE_FIXED", lu_solve_fixed ? "1" : "0");
+  def("E_LU_FIXED", e_lu_fixed ? "1" : "0");
   def("SENS_P", o.param_sens ? "1" : "0");
   def("H", real_literal(o.interval_length) + " /* interval length */");
   def("SINGLE_API", nm.single_interval_api ? "1" : "0");
@@ -174,7 +185,9 @@ EmittedIntegrator emit_integrator(const IntegratorDims& d, const IntegratorOptio
       if (lu_solve_fixed && t.stages != 2) df << "#define " << P << "_LU_OMIT_SOLVE\n";
       df << kernel_text("linalg_lu.h", p) << kernel_text("linalg_lu.c", p);
     }
-    if (lu_solve_fixed) df << fixed_size_lu(p, lu_n, nvr, !lu_fixed, newton_pattern);
+    if (lu_solve_fixed)
+      df << fixed_size_lu(p, lu_n, nvr, lu_fixed ? LuParts::kAll : LuParts::kSolve, newton_pattern);
+    if (e_lu_fixed) df << fixed_size_lu(p, nd, nd, LuParts::kFactorAndRows, e_pattern, "e");
     SensitivityLayout sl;
     sl.nx = d.nx;
     sl.nu = d.nu;

@@ -37,8 +37,8 @@ void row_passes(std::ostringstream& o, int n, int r, int row, const std::vector<
 
 }  // namespace
 
-std::string fixed_size_lu(const std::string& p, int n, int r, bool solve_only,
-                          const std::vector<bool>& pattern) {
+std::string fixed_size_lu(const std::string& p, int n, int r, LuParts parts,
+                          const std::vector<bool>& pattern, const std::string& tag) {
   if (n < 1 || n > kFixedLuMaxSize) throw std::invalid_argument("fixed_size_lu: size out of range");
   if (r < 1) throw std::invalid_argument("fixed_size_lu: no right-hand sides");
   if (!pattern.empty() && pattern.size() != static_cast<std::size_t>(n) * n)
@@ -77,9 +77,9 @@ std::string fixed_size_lu(const std::string& p, int n, int r, bool solve_only,
     return v;
   };
   std::ostringstream o;
-  o << "/* ---- LU of the " << n << " x " << n
-    << " Newton matrix, straight-line for that size (rtigen emit/lu_fixed_size):\n"
-       " * the arithmetic, results and statuses of the loops in linalg_lu.c";
+  o << "/* ---- LU of an " << n << " x " << n
+    << " matrix (" << p << "_lu_*_" << tag << "), straight-line for that size (rtigen\n"
+       " * emit/lu_fixed_size): the arithmetic, results and statuses of the loops in linalg_lu.c";
   if (sparse)
     o << ". While no row swap\n * is needed only the structural nonzeros of the factors are computed (the matrix's\n"
          " * sparsity, filled in by the elimination); after a swap the code for a dense\n"
@@ -87,6 +87,7 @@ std::string fixed_size_lu(const std::string& p, int n, int r, bool solve_only,
   o << " ---- */\n#ifndef " << P << "_LU_EPS\n#ifdef " << P << "_SINGLE\n#define " << P
     << "_LU_EPS 1.1920929e-07f\n#else\n#define " << P << "_LU_EPS 2.220446049250313e-16\n#endif\n#endif\n\n";
 
+  const bool vector_solve = parts != LuParts::kFactorAndRows;
   // one right-hand side, in registers
   auto solve_body = [&](std::ostream& s, const std::vector<bool>& pat, const std::string& ind) {
     s << ind << "/* L (unit diagonal), by columns */\n";
@@ -103,39 +104,41 @@ std::string fixed_size_lu(const std::string& p, int n, int r, bool solve_only,
       s << "\n";
     }
   };
-  o << "/* A x = b for one b, overwritten by x */\n"
-    << "static void " << p << "_lu_solve_fixed(const " << real << " *lu, const " << in << " *piv, "
-    << real << " *b)\n{\n  " << in << " k" << (sparse ? ", swapped = 0" : "") << ";\n  " << real << " t";
-  for (int i = 0; i < n; ++i) o << ", x" << i;
-  o << ";\n  for (k = 0; k < " << n << "; ++k) { /* the row swaps, in elimination order */\n"
-    << (sparse ? "    swapped |= piv[k] != k;\n" : "")
-    << "    t = b[piv[k]];\n    b[piv[k]] = b[k];\n    b[k] = t;\n  }\n ";
-  for (int i = 0; i < n; ++i) o << " x" << i << " = b[" << i << "];";
-  o << "\n";
-  if (sparse) {
-    o << "  if (swapped) {\n";
-    solve_body(o, full, "    ");
-    o << "  } else { /* the factors' structural nonzeros only */\n";
-    solve_body(o, nz, "    ");
-    o << "  }\n";
-  } else {
-    solve_body(o, full, "  ");
+  if (vector_solve) {
+    o << "/* A x = b for one b, overwritten by x */\n"
+      << "static void " << p << "_lu_solve_" << tag << "(const " << real << " *lu, const " << in << " *piv, "
+      << real << " *b)\n{\n  " << in << " k" << (sparse ? ", swapped = 0" : "") << ";\n  " << real << " t";
+    for (int i = 0; i < n; ++i) o << ", x" << i;
+    o << ";\n  for (k = 0; k < " << n << "; ++k) { /* the row swaps, in elimination order */\n"
+      << (sparse ? "    swapped |= piv[k] != k;\n" : "")
+      << "    t = b[piv[k]];\n    b[piv[k]] = b[k];\n    b[k] = t;\n  }\n ";
+    for (int i = 0; i < n; ++i) o << " x" << i << " = b[" << i << "];";
+    o << "\n";
+    if (sparse) {
+      o << "  if (swapped) {\n";
+      solve_body(o, full, "    ");
+      o << "  } else { /* the factors' structural nonzeros only */\n";
+      solve_body(o, nz, "    ");
+      o << "  }\n";
+    } else {
+      solve_body(o, full, "  ");
+    }
+    o << " ";
+    for (int i = 0; i < n; ++i) o << " b[" << i << "] = x" << i << ";";
+    o << "\n}\n\n";
   }
-  o << " ";
-  for (int i = 0; i < n; ++i) o << " b[" << i << "] = x" << i << ";";
-  o << "\n}\n\n";
-  if (solve_only) return o.str();
+  if (parts == LuParts::kSolve) return o.str();
 
   // factorisation
   std::ostringstream f;
   if (n > 1 && (!sparse || lower))
     f << "/* rows k and r of every column: the pivot's row swap */\n"
-      << "static void " << p << "_lu_swap_rows_fixed(" << real << " *a, " << in << " k, " << in << " r)\n{\n"
+      << "static void " << p << "_lu_swap_rows_" << tag << "(" << real << " *a, " << in << " k, " << in << " r)\n{\n"
       << "  " << in << " j;\n  " << real << " t;\n  for (j = 0; j < " << n << "; ++j) {\n"
       << "    t = a[k + " << n << " * j];\n    a[k + " << n << " * j] = a[r + " << n << " * j];\n"
       << "    a[r + " << n << " * j] = t;\n  }\n}\n\n";
   f << "/* P A = L U in place; 0, -1 (a NaN or Inf in A) or k + 1 (no usable pivot at step k) */\n"
-    << "static " << in << " " << p << "_lu_factor_fixed(" << real << " *a, " << in << " *piv)\n{\n"
+    << "static " << in << " " << p << "_lu_factor_" << tag << "(" << real << " *a, " << in << " *piv)\n{\n"
     << "  " << real << " sl[4] = {0, 0, 0, 0}, ml[4] = {0, 0, 0, 0}, t, pmax, tol"
     << (n > 1 ? ", s" : "") << ";\n  " << in << " i, " << (n * n >= 4 ? "j, " : "") << "q"
     << (sparse && lower ? ", k" : "") << ";\n";
@@ -168,7 +171,7 @@ std::string fixed_size_lu(const std::string& p, int n, int r, bool solve_only,
     f << "  piv[" << k << "] = q;\n  if (!(pmax > tol) || !" << p << "_is_finite(pmax))\n    return "
       << k + 1 << ";\n";
     if (k + 1 == n || bl.empty()) return;
-    if (swaps) f << "  if (q != " << k << ")\n    " << p << "_lu_swap_rows_fixed(a, " << k << ", q);\n";
+    if (swaps) f << "  if (q != " << k << ")\n    " << p << "_lu_swap_rows_" << tag << "(a, " << k << ", q);\n";
     f << "  t = 1 / a[" << a(k, k) << "];\n ";
     for (int i : bl) f << " a[" << a(i, k) << "] *= t;";
     f << "\n";
@@ -216,7 +219,7 @@ std::string fixed_size_lu(const std::string& p, int n, int r, bool solve_only,
   rows << "/* A X = B for B by rows (" << r
        << " right-hand sides: row i at b + " << r << " * i), overwritten by X; each row\n"
           " * takes the rows before (L) or after it (U) four per pass */\n"
-       << "static void " << p << "_lu_solve_rows_fixed(const " << real << " *lu, const " << in
+       << "static void " << p << "_lu_solve_rows_" << tag << "(const " << real << " *lu, const " << in
        << " *piv, " << real << " *b)\n{\n  " << in << " k, c" << (sparse ? ", swapped = 0" : "") << ";\n"
        << "  for (k = 0; k < " << n << "; ++k) /* the row swaps, in elimination order */\n"
        << "    if (piv[k] != k) {\n      " << real << " *bk = b + " << r << " * k, *bp = b + " << r

@@ -8,10 +8,11 @@
 // The arithmetic is that of linalg_lu.c's column-at-a-time elimination (its panels
 // round the same way), entry for entry and in the same order, so factors, pivots,
 // statuses and solutions are the same bits (up to the sign of a zero: the loops skip
-// zero multipliers, this code subtracts their zero products). Emitted C:
-//   static <p>_int <p>_lu_factor_fixed(<p>_real *a, <p>_int *piv);
-//   static void <p>_lu_solve_fixed(const <p>_real *lu, const <p>_int *piv, <p>_real *x);
-//   static void <p>_lu_solve_rows_fixed(const <p>_real *lu, const <p>_int *piv, <p>_real *b);
+// zero multipliers, this code subtracts their zero products). Emitted C (the tag
+// "fixed" by default; another tag for a second matrix in the same unit):
+//   static <p>_int <p>_lu_factor_<tag>(<p>_real *a, <p>_int *piv);
+//   static void <p>_lu_solve_<tag>(const <p>_real *lu, const <p>_int *piv, <p>_real *x);
+//   static void <p>_lu_solve_rows_<tag>(const <p>_real *lu, const <p>_int *piv, <p>_real *b);
 // with the semantics of <p>_lu_factor(n, ...), <p>_lu_solve(n, ..., 1) and
 // <p>_lu_solve_rows(n, ..., nrhs) (b by rows, nrhs entries each). The unit provides
 // <p>_real, <p>_int, <p>_fabs, <p>_fmax, <p>_is_finite and <P>_SINGLE if single.
@@ -30,11 +31,16 @@ namespace rtigen::emit {
 constexpr int kFixedLuMaxSize = 16;
 constexpr int kFixedLuFactorMaxSize = 8;
 
-// All three functions, or with solve_only the one-vector solve alone. pattern: the
-// matrix's structural nonzeros (n x n, column-major; empty: dense): while no row swap
-// is needed only the factors' nonzeros are computed. Throws std::invalid_argument
-// unless 1 <= n <= kFixedLuMaxSize, nrhs_rows >= 1 and pattern is empty or n x n.
-std::string fixed_size_lu(const std::string& prefix, int n, int nrhs_rows, bool solve_only = false,
-                          const std::vector<bool>& pattern = {});
+// Which of the functions: all three, the one-vector solve alone, or the factorisation
+// and the solve by rows (a matrix only ever solved with many right-hand sides).
+enum class LuParts { kAll, kSolve, kFactorAndRows };
+
+// pattern: the matrix's structural nonzeros (n x n, column-major; empty: dense): while
+// no row swap is needed only the factors' nonzeros are computed. Throws
+// std::invalid_argument unless 1 <= n <= kFixedLuMaxSize, nrhs_rows >= 1 and pattern
+// is empty or n x n.
+std::string fixed_size_lu(const std::string& prefix, int n, int nrhs_rows,
+                          LuParts parts = LuParts::kAll, const std::vector<bool>& pattern = {},
+                          const std::string& tag = "fixed");
 
 }  // namespace rtigen::emit

@@ -37,6 +37,18 @@
 #define rti_irk_lu_solve(lu, piv, x) rti_lu_solve(RTI_IRK_LU_N, lu, piv, x, 1)
 #endif
 #if RTI_IRK_STAGES == 2
+/* The block E of the two-stage elimination is only factored to be inverted (E X = I by
+ * rows): with its own straight-line LU for J's pattern (RTI_IRK_E_LU_FIXED) the rows of
+ * X are ND long; else E goes through the block LU above, rows padded to RTI_IRK_NVR. */
+#if RTI_IRK_E_LU_FIXED
+#define RTI_IRK_EROW RTI_IRK_ND
+#define rti_irk_e_lu_factor(a, piv) rti_lu_factor_e(a, piv)
+#define rti_irk_e_lu_solve_rows(lu, piv, b) rti_lu_solve_rows_e(lu, piv, b)
+#else
+#define RTI_IRK_EROW RTI_IRK_NVR
+#define rti_irk_e_lu_factor rti_irk_lu_factor
+#define rti_irk_e_lu_solve_rows rti_irk_lu_solve_rows
+#endif
 #define rti_irk_full_lu_factor(a, piv) rti_lu_factor(RTI_IRK_NSD, a, piv)
 #define rti_irk_full_lu_solve(lu, piv, x) rti_lu_solve(RTI_IRK_NSD, lu, piv, x, 1)
 #define rti_irk_full_lu_solve_rows(lu, piv, b) rti_lu_solve_rows(RTI_IRK_NSD, lu, piv, b, RTI_IRK_NVR)
@@ -91,18 +103,18 @@ static rti_int rti_irk_factor_block2(rti_integrator *ws)
         E[c + RTI_IRK_ND * c] += rti_irk_hAi[0];
         C[c + RTI_IRK_ND * c] += rti_irk_hAi[3];
     }
-    if ((st = rti_irk_lu_factor(E, ws->piv)) != 0)
+    if ((st = rti_irk_e_lu_factor(E, ws->piv)) != 0)
         return st;
-    /* E X = I by rows, padded to the sensitivities' row length so that this is the
-       same (vectorised) solve as theirs, in the scratch ws->dX */
-    for (r = 0; r < RTI_IRK_ND * RTI_IRK_NVR; ++r)
+    /* E X = I by rows (RTI_IRK_EROW long; padded, the same vectorised solve as the
+       sensitivities'), in the scratch ws->dX */
+    for (r = 0; r < RTI_IRK_ND * RTI_IRK_EROW; ++r)
         ws->dX[r] = 0;
     for (r = 0; r < RTI_IRK_ND; ++r)
-        ws->dX[RTI_IRK_NVR * r + r] = 1;
-    rti_irk_lu_solve_rows(E, ws->piv, ws->dX);
+        ws->dX[RTI_IRK_EROW * r + r] = 1;
+    rti_irk_e_lu_solve_rows(E, ws->piv, ws->dX);
     for (r = 0; r < RTI_IRK_ND; ++r)
         for (c = 0; c < RTI_IRK_ND; ++c) {
-            const rti_real x = ws->dX[RTI_IRK_NVR * r + c];
+            const rti_real x = ws->dX[RTI_IRK_EROW * r + c];
             Ei[RTI_IRK_ND * r + c] = x;
             C[r + RTI_IRK_ND * c] -= a12a21 * x;
         }

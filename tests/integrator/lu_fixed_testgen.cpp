@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
       c << "typedef double " << p << "_real;\ntypedef int " << p << "_int;\n#define " << p
         << "_fabs(a) fabs(a)\n#define " << p << "_fmax(a, b) ((a) > (b) ? (a) : (b))\n#define " << p
         << "_is_finite(x) (((x) - (x)) == 0)\n"
-        << fixed_size_lu(p, n, nrhs, !all, pattern) << "\n";
+        << fixed_size_lu(p, n, nrhs, all ? LuParts::kAll : LuParts::kSolve, pattern) << "\n";
       table += "  {" + std::to_string(n) + ", " + std::to_string(nrhs) + ", " +
                (all ? p + "_lu_factor_fixed" : "0") + ", " + p + "_lu_solve_fixed, " +
                (all ? p + "_lu_solve_rows_fixed" : "0") + ", " +
