@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
   const char* names[4] = {"nmpc_prepare", "nmpc_feedback", "mhe_prepare", "mhe_feedback"};
   const double paper[4] = {5.8, 15.2, 5.0, 16.6};
   const int max_threads = std::max(2u, std::min(8u, std::thread::hardware_concurrency()));
-  const int reps = 5;
+  const int reps = 9;
   json j;
   j["scenario"] = sc.name;
   j["paper_ms"] = {{"nmpc_prepare", 5.8}, {"nmpc_feedback", 15.2}, {"mhe_prepare", 5.0},
@@ -67,6 +67,25 @@ int main(int argc, char** argv) {
     std::nth_element(r.begin(), r.begin() + r.size() / 2, r.end());
     return r[r.size() / 2];
   };
+  // The same with each sample's fastest repetition at each thread count: every run does
+  // the same work sample for sample (bitwise the same results), so the minimum over the
+  // repetitions keeps the sample's own time and drops this VM's slow stretches.
+  auto paired_min = [&](int phase, int threads) {
+    std::vector<double> r;
+    const size_t ns = logs[0][0].ns[phase].size();
+    for (size_t i = 0; i < ns; ++i) {
+      std::int64_t a = -1, b = -1;
+      for (int rep = 0; rep < reps; ++rep) {
+        const auto &la = logs[0][rep].ns[phase], &lb = logs[threads - 1][rep].ns[phase];
+        if (i < la.size() && la[i] > 0 && (a < 0 || la[i] < a)) a = la[i];
+        if (i < lb.size() && lb[i] > 0 && (b < 0 || lb[i] < b)) b = lb[i];
+      }
+      if (a > 0 && b > 0) r.push_back(double(a) / double(b));
+    }
+    if (r.empty()) return 0.0;
+    std::nth_element(r.begin(), r.begin() + r.size() / 2, r.end());
+    return r[r.size() / 2];
+  };
   std::vector<std::vector<TimingStats>> ts(max_threads);
   for (int threads = 1; threads <= max_threads; ++threads) {
     json r;
@@ -81,8 +100,10 @@ int main(int argc, char** argv) {
     }
     if (threads > 1) {
       r["nmpc_prepare_speedup"] = {{"paired_median", paired(kCtrlPrepare, threads)},
+                                   {"paired_min_over_reps", paired_min(kCtrlPrepare, threads)},
                                    {"ratio_of_medians", ts[0][0].median_us / ts[threads - 1][0].median_us}};
       r["mhe_prepare_speedup"] = {{"paired_median", paired(kEstPrepare, threads)},
+                                  {"paired_min_over_reps", paired_min(kEstPrepare, threads)},
                                   {"ratio_of_medians", ts[0][2].median_us / ts[threads - 1][2].median_us}};
     }
     j["runs"].push_back(r);
@@ -106,11 +127,13 @@ int main(int argc, char** argv) {
                 a.median_us * 1e-3, a.p99_us * 1e-3, a.max_us * 1e-3, b.median_us * 1e-3,
                 b.p99_us * 1e-3, b.max_us * 1e-3, paper[q]);
   }
-  std::printf("  preparation speedup (median of paired per-sample ratios; ratio of medians):\n");
+  std::printf("  preparation speedup (median of paired per-sample ratios; the same of each sample's\n"
+              "  fastest repetition; ratio of medians):\n");
   for (int threads = 2; threads <= max_threads; ++threads)
-    std::printf("    %d threads: NMPC %.2f (%.2f), MHE %.2f (%.2f); paper at 2: 1.43\n", threads,
-                paired(kCtrlPrepare, threads), ts[0][0].median_us / ts[threads - 1][0].median_us,
-                paired(kEstPrepare, threads), ts[0][2].median_us / ts[threads - 1][2].median_us);
+    std::printf("    %d threads: NMPC %.2f (%.2f; %.2f), MHE %.2f (%.2f; %.2f); paper at 2: 1.43\n",
+                threads, paired(kCtrlPrepare, threads), paired_min(kCtrlPrepare, threads),
+                ts[0][0].median_us / ts[threads - 1][0].median_us, paired(kEstPrepare, threads),
+                paired_min(kEstPrepare, threads), ts[0][2].median_us / ts[threads - 1][2].median_us);
   if (j.contains("loadavg")) std::printf("  load average: %s\n", j["loadavg"].get<std::string>().c_str());
   std::printf("  JSON: %s\n", out.c_str());
   return ok ? 0 : 1;
