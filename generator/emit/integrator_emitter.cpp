@@ -100,28 +100,27 @@ EmittedIntegrator emit_integrator(const IntegratorDims& d, const IntegratorOptio
   std::vector<int> dyn;
   for (int i = 0; i < d.nx; ++i)
     if (std::find(d.quadrature.begin(), d.quadrature.end(), i) == d.quadrature.end()) dyn.push_back(i);
-  // the Newton matrix's pattern, I - hA (x) J over the Newton system's states (a
-  // one- or three-stage method: hA is dense); the two-stage methods' Schur
-  // complement holds E^-1 and is taken as dense
-  std::vector<bool> newton_pattern;
-  if (!t.is_explicit && d.jx.rows != 0 && t.stages != 2 && lu_n <= kFixedLuMaxSize) {
-    newton_pattern.assign(static_cast<std::size_t>(lu_n) * lu_n, false);
-    for (int i = 0; i < t.stages; ++i)
-      for (int j = 0; j < t.stages; ++j)
+  // the pattern of `blocks` x `blocks` blocks of I - (x) J over the Newton system's
+  // states (hA dense), column-major; empty when J's pattern is unknown or the matrix is
+  // above the straight-line sizes
+  auto block_pattern = [&](int blocks) {
+    const int m = blocks * nd;
+    std::vector<bool> pat;
+    if (t.is_explicit || d.jx.rows == 0 || m > kFixedLuMaxSize) return pat;
+    pat.assign(static_cast<std::size_t>(m) * m, false);
+    for (int i = 0; i < blocks; ++i)
+      for (int j = 0; j < blocks; ++j)
         for (int c = 0; c < nd; ++c)
           for (int r = 0; r < nd; ++r)
-            newton_pattern[(i * nd + r) + lu_n * (j * nd + c)] =
-                (i == j && r == c) || d.jx.has(dyn[r], dyn[c]);
-  }
-  // the two-stage methods' block E = a11 I - J1 has J's pattern: its own straight-line
-  // LU (factorisation and the solve by rows that gives E^-1) where the block LU is
-  // the loops'
-  std::vector<bool> e_pattern;
-  if (!t.is_explicit && d.jx.rows != 0 && t.stages == 2 && nd <= kFixedLuMaxSize) {
-    e_pattern.assign(static_cast<std::size_t>(nd) * nd, false);
-    for (int c = 0; c < nd; ++c)
-      for (int r = 0; r < nd; ++r) e_pattern[r + nd * c] = r == c || d.jx.has(dyn[r], dyn[c]);
-  }
+            pat[(i * nd + r) + m * (j * nd + c)] = (i == j && r == c) || d.jx.has(dyn[r], dyn[c]);
+    return pat;
+  };
+  // the Newton matrix's (a one- or three-stage method); the two-stage methods' Schur
+  // complement holds E^-1 and is taken as dense, but their block E = a11 I - J1 has
+  // J's pattern: its own straight-line LU (factorisation and the solve by rows that
+  // gives E^-1) where the block LU is the loops'
+  const std::vector<bool> newton_pattern = t.stages != 2 ? block_pattern(t.stages) : std::vector<bool>{};
+  const std::vector<bool> e_pattern = t.stages == 2 ? block_pattern(1) : std::vector<bool>{};
   const bool lu_solve_fixed = !t.is_explicit && lu_n <= kFixedLuMaxSize;
   const bool lu_fixed = !t.is_explicit && (lu_n <= kFixedLuFactorMaxSize ||
                                            (!newton_pattern.empty() && lu_n <= kFixedLuMaxSize));

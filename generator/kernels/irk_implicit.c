@@ -105,8 +105,8 @@ static rti_int rti_irk_factor_block2(rti_integrator *ws)
     }
     if ((st = rti_irk_e_lu_factor(E, ws->piv)) != 0)
         return st;
-    /* E X = I by rows (RTI_IRK_EROW long; padded, the same vectorised solve as the
-       sensitivities'), in the scratch ws->dX */
+    /* E X = I by rows, RTI_IRK_EROW long (ND with E's own LU; else padded to NVR, the
+       block LU's solve by rows), in the scratch ws->dX */
     for (r = 0; r < RTI_IRK_ND * RTI_IRK_EROW; ++r)
         ws->dX[r] = 0;
     for (r = 0; r < RTI_IRK_ND; ++r)
