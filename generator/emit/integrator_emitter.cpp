@@ -145,6 +145,7 @@ EmittedIntegrator emit_integrator(const IntegratorDims& d, const IntegratorOptio
   def("SINGLE_API", nm.single_interval_api ? "1" : "0");
   def("STATUS_STRING", nm.status_string ? "1" : "0");
   def("SHIFT_API", nm.shift_api ? "1" : "0");
+  def("HORIZON_API", nm.horizon_api ? "1" : "0");
   if (nm.static_linkage) {
     ty << "#define " << P << "_IRK_STATIC\n#define " << P << "_IRK_API static\n";
   }
@@ -209,8 +210,11 @@ EmittedIntegrator emit_integrator(const IntegratorDims& d, const IntegratorOptio
 
   e.cost_sens = integrator_cost(o, d.nx, d.nu, d.np, true, 0, 0, nq);
   e.cost_plain = integrator_cost(o, d.nx, d.nu, d.np, false, 0, 0, nq);
-  e.functions = {p + "_integrator_init", p + "_integrator_ms_init",
-                 p + "_integrator_ms_set_threads", p + "_integrate_ms"};
+  e.functions = {p + "_integrator_init", p + "_integrator_ms_init"};
+  if (nm.horizon_api) {
+    e.functions.push_back(p + "_integrator_ms_set_threads");
+    e.functions.push_back(p + "_integrate_ms");
+  }
   if (nm.shift_api) e.functions.push_back(p + "_integrator_ms_shift");
   if (nm.single_interval_api) {
     e.functions.push_back(p + "_integrate");

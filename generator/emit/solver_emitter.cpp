@@ -342,6 +342,7 @@ SolverUnit solver_unit(const ocp::Problem& P) {
   naming.prefix = naming.model_prefix = p;
   naming.static_linkage = true;
   naming.single_interval_api = false;
+  naming.horizon_api = false;  // the condensing's parallel region runs the intervals
   naming.status_string = false;
   EmittedIntegrator integ = emit_integrator(integrator_dims(m), io, naming);
   h << integ.types << "\n";
@@ -437,15 +438,19 @@ SolverUnit solver_unit(const ocp::Problem& P) {
     << "\n";
   c << kernel_text("qp_common.c", p) << kernel_text("qp_dense.c", p) << kernel_text("qp_ipm.c", p);
   c << integ.definitions << "\n";
-  c << with_prefix(R"(/* All intervals at once (the integrator runs them in parallel under OpenMP). */
-static rti_int rti_shoot_all(rti_solver *s)
+  c << with_prefix(R"(/* Interval k: xend_k, A_k, B_k from x_k and the model's controls of u_k (a task
+ * of the condensing's first round, which runs the intervals in parallel). 0: ok. */
+static rti_int rti_shoot_interval(rti_solver *s, rti_int k)
 {
-  rti_int k, i;
-  for (k = 0; k < RTI_N; ++k)
-    for (i = 0; i < RTI_NU; ++i) s->umod[k * RTI_NU + i] = s->u[k * RTI_NV + i];
-  rti_integrator_ms_set_threads(&s->integ, s->threads);
+  rti_int i;
+  rti_real *um = s->umod + k * RTI_NU; /* one entry when NU = 0: not read then */
+  for (i = 0; i < RTI_NU; ++i) um[i] = s->u[k * RTI_NV + i];
   /* no P: the integrator is generated without parameter sensitivities */
-  return rti_integrate_ms(&s->integ, s->x, s->umod, s->p, s->xend, s->A, s->B, 0);
+  s->integ.status[k] =
+      rti_irk_interval(&s->integ.iv[k], s->x + k * RTI_NX, um, s->p + k * RTI_NPP,
+                       s->xend + k * RTI_NX, s->A + k * RTI_NX * RTI_NX,
+                       s->B + k * RTI_NX * RTI_NU, 0);
+  return s->integ.status[k] != RTI_IRK_OK;
 }
 )",
                    p);

@@ -24,9 +24,12 @@
  *                    (P is then never touched and may be NULL)
  *   RTI_IRK_API      linkage of the public functions (empty, or static)
  *   RTI_IRK_STATIC   defined: static linkage, no prototypes here (definitions only)
- *   RTI_IRK_SINGLE_API, RTI_IRK_STATUS_STRING, RTI_IRK_SHIFT_API  1: emit
- *                    rti_integrate/_sens, rti_integrator_status_string, resp.
- *                    rti_integrator_ms_shift (an embedding unit may leave them out)
+ *   RTI_IRK_SINGLE_API, RTI_IRK_STATUS_STRING, RTI_IRK_SHIFT_API,
+ *   RTI_IRK_HORIZON_API  1: emit rti_integrate/_sens, rti_integrator_status_string,
+ *                    rti_integrator_ms_shift, resp. rti_integrate_ms with
+ *                    rti_integrator_ms_set_threads (an embedding unit may leave them
+ *                    out: one that runs the intervals in its own parallel region calls
+ *                    rti_irk_interval on each ws->iv[k], as rti_integrate_ms does)
  *   RTI_IRK_F, RTI_IRK_F_JAC  the model functions (docs/generated_c.md signatures)
  * Without RTI_IRK_NX this file declares nothing (the host library rti_kernels compiles
  * every kernel as it is). */
@@ -146,6 +149,7 @@ RTI_IRK_API void rti_integrator_ms_init(rti_integrator_ms *ws);
 RTI_IRK_API void rti_integrator_ms_shift(rti_integrator_ms *ws);
 #endif
 
+#if RTI_IRK_HORIZON_API
 /* Threads used by rti_integrate_ms (>= 1; ignored without OpenMP). */
 RTI_IRK_API rti_int rti_integrator_ms_set_threads(rti_integrator_ms *ws, rti_int threads);
 
@@ -157,6 +161,7 @@ RTI_IRK_API rti_int rti_integrator_ms_set_threads(rti_integrator_ms *ws, rti_int
 RTI_IRK_API rti_int rti_integrate_ms(rti_integrator_ms *ws, const rti_real *x,
                                      const rti_real *u, const rti_real *p, rti_real *x_next,
                                      rti_real *A, rti_real *B, rti_real *P);
+#endif
 
 #if RTI_IRK_STATUS_STRING
 /* A short English name of a status (a string constant). */

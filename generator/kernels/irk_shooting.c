@@ -160,6 +160,7 @@ RTI_IRK_API void rti_integrator_ms_shift(rti_integrator_ms *ws)
 }
 #endif
 
+#if RTI_IRK_HORIZON_API
 RTI_IRK_API rti_int rti_integrator_ms_set_threads(rti_integrator_ms *ws, rti_int threads)
 {
     if (threads < 1)
@@ -193,6 +194,7 @@ RTI_IRK_API rti_int rti_integrate_ms(rti_integrator_ms *ws, const rti_real *x,
             return ws->status[k];
     return RTI_IRK_OK;
 }
+#endif
 
 #if RTI_IRK_STATUS_STRING
 RTI_IRK_API const char *rti_integrator_status_string(rti_int status)

@@ -365,10 +365,11 @@ static void rti_condense_stage_rows(rti_solver *s, rti_int k)
 static void rti_feedback_matrices(rti_solver *s);
 static void rti_qp_hessian_task(rti_solver *s);
 
-/* The part of the preparation phase both the NMPC and the MHE run: every interval's
- * integration and sensitivities, then in one parallel region three rounds of
- * independent tasks, each round needing the one before:
- *   1. the stage blocks (Gauss-Newton, constraint linearisation), the terminal cost;
+/* The part of the preparation phase both the NMPC and the MHE run, in one parallel
+ * region: three rounds of independent tasks, each round needing the one before:
+ *   1. every interval's integration with sensitivities followed by its stage blocks
+ *      (Gauss-Newton, constraint linearisation: the Jacobians are still in the
+ *      thread's cache), and the terminal cost;
  *   2. the cost-to-go recursion (the one long serial task, first in the list so that
  *      it starts at once), the free response M, d and the columns of Gam;
  *   3. the block rows of the condensed Hessian (its upper triangle, the longest
@@ -388,7 +389,6 @@ static void rti_qp_hessian_task(rti_solver *s);
 static rti_int rti_linearise_and_condense(rti_solver *s)
 {
   rti_int t, failed = 0, done = 0;
-  if (rti_shoot_all(s) != 0) return 1;
 #if RTI_LS_CONST
   if (!s->ls_ready) rti_prepare_linear_ls(s);
 #endif
@@ -399,10 +399,10 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
 #ifdef _OPENMP
 #pragma omp for schedule(static) reduction(| : failed)
 #endif
-    for (t = 0; t <= RTI_N; ++t) { /* the terminal part first: the first thread's */
-      if (t == 0)                    /* stages are then the intervals it integrated */
+    for (t = 0; t <= RTI_N; ++t) { /* the terminal part first (it is short) */
+      if (t == 0)
         rti_prepare_terminal(s);
-      else if (rti_prepare_stage(s, t - 1) != 0)
+      else if (rti_shoot_interval(s, t - 1) != 0 || rti_prepare_stage(s, t - 1) != 0)
         failed |= 1;
     }
 #ifdef _OPENMP
