@@ -763,36 +763,43 @@ static rti_int rti_qp_chol_panel(rti_qp_workspace *w, rti_int j0, rti_int j1, rt
     return 0;
 }
 
-/* Columns per panel of the Cholesky factorisation: the trailing columns take a whole
- * panel's updates between two synchronisations of the threads. */
-#define RTI_QP_PANEL 16
+/* Columns per block of the Cholesky factorisation (a multiple of four). */
+#define RTI_QP_BLOCK 8
 
 /* Cholesky P (H + eps I) P' = L L' in the internal order (position p holds variable
  * perm[p]; L column-major lower, from the lower triangle of H, its inverse diagonal
- * in dinv), right-looking by panels so the inner loops run down contiguous columns.
- * The decoupled variables (no off-diagonal entry in H) come last, from position ncpl
- * on: their part of L is diagonal, and the coupled columns are factored over rows
- * 0..ncpl-1 only. With OpenMP and settings.threads > 1 the trailing columns of each
- * panel step are shared among the threads; every column's arithmetic is the same in
- * any case, so the factor is bitwise independent of the thread count. Called inside a
- * parallel region (rti_qp_factor_hessian as one task among the condensing's), it runs
- * on its thread alone. 0 on success,
- * 1 if a pivot is below thr (singular or indefinite). */
+ * in dinv), left-looking by blocks of columns so the inner loops run down contiguous
+ * columns: block b takes the updates of blocks 0 .. b-1 in their order, then is
+ * factored (rti_qp_chol_panel). The decoupled variables (no off-diagonal entry in H)
+ * come last, from position ncpl on: their part of L is diagonal, and the coupled
+ * columns are factored over rows 0..ncpl-1 only. With OpenMP and settings.threads > 1
+ * the blocks are dealt out in turn to the threads, which wait for each block they
+ * need on a counter of the blocks done (blocks finish in order: each needs the one
+ * before it) rather than at a barrier per panel, so a thread goes on with the updates
+ * from the blocks that are done while the next is factored. Every column's arithmetic
+ * is the same in any case (the updates in the blocks' order), so the factor is bitwise
+ * independent of the thread count. Called inside a parallel region
+ * (rti_qp_factor_hessian as one task among the condensing's), it runs on its thread
+ * alone. 0 on success, 1 if a pivot is below thr (singular or indefinite). */
 static rti_int rti_qp_cholesky(rti_qp_workspace *w, const rti_real *H, rti_real eps,
                                rti_real thr)
 {
-    rti_int n = w->n, nc = w->ncpl, i, j, k, jp, pi, pj, status = 0;
+    rti_int n = w->n, nc = w->ncpl, i, j, pi, pj, status = 0, done = 0;
+    rti_int nblk = (nc + RTI_QP_BLOCK - 1) / RTI_QP_BLOCK;
     const rti_int *perm = w->perm;
     rti_real s, *cj, *L = w->L;
 #ifdef _OPENMP
-#pragma omp parallel num_threads(w->settings.threads) private(i, j, k, jp, pi, pj, cj) \
-    if (w->settings.threads > 1 && nc >= 3 * RTI_QP_PANEL && !omp_in_parallel())
+#pragma omp parallel num_threads(w->settings.threads) private(i, j, pi, pj, cj) \
+    if (w->settings.threads > 1 && nc >= 32 && !omp_in_parallel())
 #endif
     {
+        rti_int me = 0, team = 1, b, p, q, j0, j1, seen, st;
 #ifdef _OPENMP
-#pragma omp for schedule(static)
+        me = omp_get_thread_num();
+        team = omp_get_num_threads();
+#pragma omp for schedule(static, 1)
 #endif
-        for (j = 0; j < n; ++j) {
+        for (j = 0; j < n; ++j) { /* columns in turn: they shorten down the triangle */
             cj = L + j * n;
             pj = perm[j];
             for (i = j; i < nc; ++i) {
@@ -804,25 +811,35 @@ static rti_int rti_qp_cholesky(rti_qp_workspace *w, const rti_real *H, rti_real 
             }
             cj[j] += eps;
         }
-        for (jp = 0; jp < nc; jp += RTI_QP_PANEL) {
+        for (b = me; b < nblk; b += team) {
+            j0 = b * RTI_QP_BLOCK;
+            j1 = j0 + RTI_QP_BLOCK < nc ? j0 + RTI_QP_BLOCK : nc;
+            st = 0;
+            for (p = 0; p < b && st == 0; ++p) {
+                do {
 #ifdef _OPENMP
-#pragma omp single
+#pragma omp atomic read seq_cst
 #endif
-            status = rti_qp_chol_panel(w, jp, jp + RTI_QP_PANEL < nc ? jp + RTI_QP_PANEL : nc,
-                                       thr);
-            if (status != 0) {
-                break; /* every thread sees the same status after the single's barrier */
-            }
-            /* the later columns in chunks of four, each taking the panel's groups in
-               their order */
+                    seen = done;
+                } while (seen <= p);
 #ifdef _OPENMP
-#pragma omp for schedule(static, 1)
+#pragma omp atomic read seq_cst
 #endif
-            for (k = jp + RTI_QP_PANEL; k < nc; k += 4) {
-                for (j = jp; j < jp + RTI_QP_PANEL; j += 4) {
-                    rti_qp_chol_update4(L, n, nc, j, k, k + 4 < nc ? k + 4 : nc);
+                st = status; /* set before done counted the failed block */
+                for (q = p * RTI_QP_BLOCK; st == 0 && q < (p + 1) * RTI_QP_BLOCK; q += 4) {
+                    rti_qp_chol_update4(L, n, nc, q, j0, j1);
                 }
             }
+            if (st == 0 && rti_qp_chol_panel(w, j0, j1, thr) == 1) {
+#ifdef _OPENMP
+#pragma omp atomic write seq_cst
+#endif
+                status = 1;
+            }
+#ifdef _OPENMP
+#pragma omp atomic seq_cst
+#endif
+            ++done; /* also after a failure: no thread waits for ever */
         }
     }
     if (status == 1) {

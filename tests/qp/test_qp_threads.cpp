@@ -1,5 +1,5 @@
-// The QP factorisation shares its trailing Cholesky columns and the rebuild's unit
-// solves among OpenMP threads (settings.threads). This test compiles the kernel with
+// The QP factorisation shares its Cholesky blocks and the rebuild's unit solves among
+// OpenMP threads (settings.threads). This test compiles the kernel with
 // OpenMP and checks, on a condensed-MPC-sized QP with many active bounds (so that both
 // parallel parts run), that 1 and 2 threads give bitwise the same factor and solution,
 // and that the solution satisfies the KKT conditions.
@@ -47,5 +47,25 @@ void check_threads(int reduce) {
 
 TEST(QpThreads, OneAndTwoThreadsGiveBitwiseTheSameFactorAndSolution) { check_threads(0); }
 TEST(QpThreads, TheSameWithTheReducedFactorisation) { check_threads(1); }
+
+// A pivot that fails in the first, a middle or the last block of the threads' Cholesky:
+// the same status at 1 and 2 threads, no thread left waiting for a block (a hang would
+// time the test out), and the workspace usable again with a good Hessian.
+TEST(QpThreads, AnIndefiniteHessianFailsTheSameWayAtOneAndTwoThreads) {
+  const Problem p = make_problem(5);
+  for (int pos : {0, 61, p.n - 1}) {
+    Mat H = p.H;
+    H(pos, pos) = -1.0;
+    for (int threads : {1, 2}) {
+      Solver s(p.n, p.m, threads);
+      s.w.settings.prox = 0;
+      EXPECT_EQ(rti_qp_factor(&s.w, H.data(), p.A.data()), RTI_QP_NOT_POSDEF)
+          << "pivot " << pos << ", " << threads << " threads";
+      ASSERT_EQ(rti_qp_factor(&s.w, p.H.data(), p.A.data()), RTI_QP_SOLVED);
+      EXPECT_EQ(solve(s, p, p.g), RTI_QP_SOLVED);
+      EXPECT_LE(stationarity(p, p.g, s.w), 1e-8 * (1 + p.g.lpNorm<Eigen::Infinity>()));
+    }
+  }
+}
 
 }  // namespace
