@@ -369,23 +369,25 @@ static void rti_qp_hessian_task(rti_solver *s);
  * region: three rounds of independent tasks, each round needing the one before:
  *   1. every interval's integration with sensitivities followed by its stage blocks
  *      (Gauss-Newton, constraint linearisation: the Jacobians are still in the
- *      thread's cache), and the terminal cost;
- *   2. the cost-to-go recursion (the one long serial task, first in the list so that
- *      it starts at once), the free response M, d and the columns of Gam;
- *   3. the block rows of the condensed Hessian (its upper triangle, the longest
- *      first) and the dx0 part of the gradient, then the QP Hessian task, then the
- *      gradient's offset part (a recursion over the stages), the feedback matrices
- *      and the constraint rows of every stage.
+ *      thread's cache), N equal tasks in a static schedule;
+ *   2. the terminal cost and the cost-to-go recursion (the one long serial task, first
+ *      in the list so that it starts at once), the free response M, d and the columns
+ *      of Gam;
+ *   3. the feedback matrices and the gradient's offset part (a recursion over the
+ *      stages): single tasks that need only round 2, so first; the block rows of the
+ *      condensed Hessian (its upper triangle, the longest first) and the dx0 part of
+ *      the gradient, with the QP Hessian task after the rows (NMPC) or after both
+ *      (MHE); the constraint rows of every stage.
  * The QP Hessian task needs the Hessian rows and, with a free initial state (MHE), the
- * dx0 parts, whose G is a block of that Hessian: it waits until they are done (a
- * counter; they were all handed out before it, so at most the other threads' current
- * tasks are left), while the other threads go on to the tasks after it. The NMPC
+ * dx0 parts, whose G is a block of that Hessian: it waits until every task before it is
+ * done (a counter; they were all handed out before it, so at most the other threads'
+ * current tasks are left), while the other threads go on to the tasks after it. The NMPC
  * factors H there, and only the rows' part of the QP's factorisation after the region:
  * most of the factorisation is off the serial path.
  * Every task writes its own outputs and does its arithmetic in a fixed order, so the
  * result is bitwise the same at any thread count and schedule. Nonzero when an
  * interval failed. */
-#define RTI_HESSIAN_TASK (RTI_FREE_X0 ? 2 * RTI_N : RTI_N) /* its place in round 3 */
+#define RTI_HESSIAN_TASK (RTI_FREE_X0 ? 2 * RTI_N + 2 : RTI_N + 2) /* its place in round 3 */
 static rti_int rti_linearise_and_condense(rti_solver *s)
 {
   rti_int t, failed = 0, done = 0;
@@ -399,20 +401,17 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
 #ifdef _OPENMP
 #pragma omp for schedule(static) reduction(| : failed)
 #endif
-    for (t = 0; t <= RTI_N; ++t) { /* the terminal part first (it is short) */
-      if (t == 0)
-        rti_prepare_terminal(s);
-      else if (rti_shoot_interval(s, t - 1) != 0 || rti_prepare_stage(s, t - 1) != 0)
-        failed |= 1;
-    }
+    for (t = 0; t < RTI_N; ++t) /* equal tasks, the same thread's each sample */
+      if (rti_shoot_interval(s, t) != 0 || rti_prepare_stage(s, t) != 0) failed |= 1;
 #ifdef _OPENMP
 #pragma omp for schedule(dynamic, 1)
 #endif
     for (t = 0; t < RTI_N + 2; ++t) {
       if (failed) continue;
-      if (t == 0)
+      if (t == 0) {
+        rti_prepare_terminal(s); /* P_N = Q_N: the start of the recursion */
         rti_condense_cost_to_go(s);
-      else if (t == 1)
+      } else if (t == 1)
         rti_condense_free_response(s);
       else
         rti_condense_gam_column(s, t - 2);
@@ -432,23 +431,23 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
           seen = done;
         }
         rti_qp_hessian_task(s);
-      } else if (u < 2 * RTI_N) {
-        if (u < RTI_N)
-          rti_condense_hessian_row(s, RTI_N - 1 - u);
-        else
-          rti_condense_gradient_x0(s, u - RTI_N);
-        if (t < RTI_HESSIAN_TASK) {
+        continue;
+      }
+      if (u == 0)
+        rti_feedback_matrices(s);
+      else if (u == 1)
+        rti_condense_gradient(s);
+      else if (u < RTI_N + 2)
+        rti_condense_hessian_row(s, RTI_N + 1 - u);
+      else if (u < 2 * RTI_N + 2)
+        rti_condense_gradient_x0(s, u - RTI_N - 2);
+      else
+        rti_condense_stage_rows(s, u - 2 * RTI_N - 2);
+      if (t < RTI_HESSIAN_TASK) {
 #ifdef _OPENMP
 #pragma omp atomic seq_cst
 #endif
-          ++done; /* after the task's writes (seq_cst: a flush, and an order tsan sees) */
-        }
-      } else if (u == 2 * RTI_N) {
-        rti_condense_gradient(s);
-      } else if (u == 2 * RTI_N + 1) {
-        rti_feedback_matrices(s);
-      } else {
-        rti_condense_stage_rows(s, u - 2 * RTI_N - 2);
+        ++done; /* after the task's writes (seq_cst: a flush, and an order tsan sees) */
       }
     }
   }
