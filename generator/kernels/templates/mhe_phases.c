@@ -32,24 +32,14 @@ static void rti_mhe_init(rti_solver *s)
 const rti_real *rti_arrival_weight(const rti_solver *s) { return s->Pa; }
 const rti_real *rti_arrival_prior(const rti_solver *s) { return s->xbar; }
 
-/* Scales the QP before it is factored: measurement weights span many decades (sigma
+/* The QP is scaled before it is factored: measurement weights span many decades (sigma
  * from 1e-3 to 5e2 in the vehicle), and an active-set method on the raw problem loses
  * its dependence tests. Variables get z = cs .* zs with cs = diag(H)^-1/2 (a unit
  * diagonal), rows are normalised to unit length. feedback scales g and unscales z.
- * This part: the scales and the Hessian (which is factored before the rows exist). */
-static void rti_mhe_scale_hessian(rti_solver *s)
-{
-  const rti_int n = RTI_NZQ;
-  rti_int i, j;
-  for (i = 0; i < n; ++i) {
-    rti_real d = s->Hm[i + n * i];
-    s->cs[i] = d > 0 ? 1 / sqrt(d) : 1;
-  }
-  for (j = 0; j < n; ++j) /* the upper triangle, the half that is set */
-    for (i = 0; i <= j; ++i) s->Hm[i + n * j] *= s->cs[i] * s->cs[j];
-}
+ * The Hessian and the scales: rti_qp_hessian_task below. */
+static rti_real rti_mhe_scale_of(rti_real d) { return d > 0 ? 1 / sqrt(d) : 1; }
 
-/* The second part: the variables' bounds and the rows, with the Hessian's scales. */
+/* The variables' bounds and the rows scaled, with the Hessian task's scales cs. */
 static void rti_mhe_scale_rows(rti_solver *s)
 {
   const rti_int n = RTI_NZQ;
@@ -106,6 +96,7 @@ static void rti_qp_hessian_task(rti_solver *s)
 {
   const rti_int n = RTI_NZQ;
   rti_int i, j;
+  const rti_real *cu = s->cs + RTI_NX; /* the controls' scales */
   for (j = 0; j < RTI_NX; ++j)
     for (i = 0; i <= j; ++i) {
       rti_real acc = s->Lam[i + RTI_NX * j];
@@ -113,11 +104,17 @@ static void rti_qp_hessian_task(rti_solver *s)
       for (l = 0; l < RTI_NX; ++l) acc += s->Pa[l + RTI_NX * i] * s->Pa[l + RTI_NX * j];
       s->Hm[i + n * j] = acc + (i == j ? s->levenberg : 0);
     }
+  for (i = 0; i < RTI_NX; ++i) s->cs[i] = rti_mhe_scale_of(s->Hm[i + n * i]);
+  for (i = 0; i < RTI_NZ; ++i) s->cs[RTI_NX + i] = rti_mhe_scale_of(s->Hc[i + RTI_NZ * i]);
+  /* scaled as they are copied: one pass over each block */
   for (j = 0; j < RTI_NX; ++j)
-    for (i = 0; i < RTI_NZ; ++i) s->Hm[j + n * (RTI_NX + i)] = s->G[i + RTI_NZ * j];
+    for (i = 0; i <= j; ++i) s->Hm[i + n * j] *= s->cs[i] * s->cs[j];
+  for (j = 0; j < RTI_NX; ++j)
+    for (i = 0; i < RTI_NZ; ++i)
+      s->Hm[j + n * (RTI_NX + i)] = s->G[i + RTI_NZ * j] * (s->cs[j] * cu[i]);
   for (j = 0; j < RTI_NZ; ++j)
-    for (i = 0; i <= j; ++i) s->Hm[RTI_NX + i + n * (RTI_NX + j)] = s->Hc[i + RTI_NZ * j];
-  rti_mhe_scale_hessian(s);
+    for (i = 0; i <= j; ++i)
+      s->Hm[RTI_NX + i + n * (RTI_NX + j)] = s->Hc[i + RTI_NZ * j] * (cu[i] * cu[j]);
 }
 
 rti_int rti_prepare(rti_solver *s)
