@@ -775,7 +775,8 @@ static rti_int rti_qp_chol_panel(rti_qp_workspace *w, rti_int j0, rti_int j1, rt
  * columns are factored over rows 0..ncpl-1 only. With OpenMP and settings.threads > 1
  * the blocks are dealt out in turn to the threads, which wait for each block they
  * need on a counter of the blocks done (blocks finish in order: each needs the one
- * before it) rather than at a barrier per panel, so a thread goes on with the updates
+ * before it) rather than at a barrier per panel (each copies its blocks from H
+ * itself, so there is none at all), so a thread goes on with the updates
  * from the blocks that are done while the next is factored. Every column's arithmetic
  * is the same in any case (the updates in the blocks' order), so the factor is bitwise
  * independent of the thread count. Called inside a parallel region
@@ -797,23 +798,23 @@ static rti_int rti_qp_cholesky(rti_qp_workspace *w, const rti_real *H, rti_real 
 #ifdef _OPENMP
         me = omp_get_thread_num();
         team = omp_get_num_threads();
-#pragma omp for schedule(static, 1)
 #endif
-        for (j = 0; j < n; ++j) { /* columns in turn: they shorten down the triangle */
-            cj = L + j * n;
+        for (j = nc + me; j < n; j += team) { /* the decoupled part: a diagonal */
             pj = perm[j];
-            for (i = j; i < nc; ++i) {
-                pi = perm[i];
-                cj[i] = pi >= pj ? H[pi * n + pj] : H[pj * n + pi];
-            }
-            if (j >= nc) {
-                cj[j] = w->fix[pj] ? 1 : H[pj * n + pj];
-            }
-            cj[j] += eps;
+            L[j + j * n] = (w->fix[pj] ? 1 : H[pj * n + pj]) + eps;
         }
         for (b = me; b < nblk; b += team) {
             j0 = b * RTI_QP_BLOCK;
             j1 = j0 + RTI_QP_BLOCK < nc ? j0 + RTI_QP_BLOCK : nc;
+            for (j = j0; j < j1; ++j) { /* the block from H, by the thread that owns it */
+                cj = L + j * n;
+                pj = perm[j];
+                for (i = j; i < nc; ++i) {
+                    pi = perm[i];
+                    cj[i] = pi >= pj ? H[pi * n + pj] : H[pj * n + pi];
+                }
+                cj[j] += eps;
+            }
             st = 0;
             for (p = 0; p < b && st == 0; ++p) {
                 do {
