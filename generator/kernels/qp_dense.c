@@ -1076,43 +1076,51 @@ static rti_int rti_qp_factor_h(rti_qp_workspace *w, const rti_real *H, rti_int a
             w->eps *= 100;
         }
     }
-    w->h_factored = 1;
-    return RTI_QP_SOLVED;
-}
-
-/* The second part, which needs A: the rows' norms and Q1, R for the kept active set. */
-static void rti_qp_factor_a(rti_qp_workspace *w, const rti_real *A)
-{
-    rti_int n = w->n, m = w->m, i, q, c, s, nb, nchain, direct, *bside = w->iscr;
-    rti_int *oc = w->iscr + n, *os = w->iscr + 2 * n;
-    rti_real nrm2, dd;
-    const rti_real *a;
-    const rti_qp_settings *st = &w->settings;
-    w->A = A; /* referenced until the next factor */
-    w->h_factored = 0; /* one rows part per Hessian part: it rebuilds the active set */
-    /* a reduced factorisation's rows, over the variables not fixed, gathered once
-     * (each solve reads them at least once, in the rows' values), and the rows' norms */
-    if (w->reduced) {
+    if (w->reduced) { /* the variables not fixed, in order (the rows' part gathers them) */
         w->nf = 0;
         for (i = 0; i < n; ++i) {
             if (!w->fix[i]) {
                 w->fidx[w->nf++] = i;
             }
         }
-        for (i = 0; i < m; ++i) {
-            rti_real *ar = w->Ar + i * w->nf;
-            a = w->A + i * n;
-            for (c = 0; c < w->nf; ++c) {
+    }
+    w->h_factored = 1;
+    return RTI_QP_SOLVED;
+}
+
+/* Rows r0 .. r1-1 of the rows' part: a reduced factorisation's rows over the variables
+ * not fixed, gathered once (each solve reads them at least once, in the rows' values),
+ * and the rows' norms. Reads only what rti_qp_factor_h left; disjoint row ranges may
+ * run at the same time. */
+static void rti_qp_rows_prepare(rti_qp_workspace *w, const rti_real *A, rti_int r0,
+                                rti_int r1)
+{
+    rti_int n = w->n, nf = w->nf, i, c;
+    const rti_real *a;
+    for (i = r0; i < r1; ++i) {
+        a = A + i * n;
+        if (w->reduced) {
+            rti_real *ar = w->Ar + i * nf;
+            for (c = 0; c < nf; ++c) {
                 ar[c] = a[w->fidx[c]];
             }
-            w->anorm[i] = sqrt(rti_qp_dot(0, w->nf, ar, ar));
-        }
-    } else {
-        for (i = 0; i < m; ++i) {
-            a = w->A + i * n;
+            w->anorm[i] = sqrt(rti_qp_dot(0, nf, ar, ar));
+        } else {
             w->anorm[i] = sqrt(rti_qp_dot(0, n, a, a));
         }
     }
+}
+
+/* The rest of the second part, once every row is prepared: Q1, R for the kept active
+ * set. */
+static void rti_qp_rebuild(rti_qp_workspace *w, const rti_real *A)
+{
+    rti_int n = w->n, i, q, c, s, nb, nchain, direct, *bside = w->iscr;
+    rti_int *oc = w->iscr + n, *os = w->iscr + 2 * n;
+    rti_real nrm2, dd;
+    const rti_qp_settings *st = &w->settings;
+    w->A = A; /* referenced until the next factor */
+    w->h_factored = 0; /* one rows part per Hessian part: it rebuilds the active set */
     /* rebuild Q1, R for the kept active set (drop members now dependent): first the
      * bounds of coupled variables from the last internal position down (each L^-1 e_i
      * then overlaps only the columns before it, over positions pinv[i] .. ncpl - 1),
@@ -1179,6 +1187,13 @@ static void rti_qp_factor_a(rti_qp_workspace *w, const rti_real *A)
     w->factored = 1;
 }
 
+/* The second part, which needs A: the rows' norms and Q1, R for the kept active set. */
+static void rti_qp_factor_a(rti_qp_workspace *w, const rti_real *A)
+{
+    rti_qp_rows_prepare(w, A, 0, w->m);
+    rti_qp_rebuild(w, A);
+}
+
 /* The factorisation (rti_qp_factor after its input check; rti_qp_solve when it
  * needs the full one). */
 static rti_int rti_qp_factor_with(rti_qp_workspace *w, const rti_real *H, const rti_real *A,
@@ -1210,13 +1225,32 @@ rti_int rti_qp_factor_hessian(rti_qp_workspace *w, const rti_real *H)
 
 rti_int rti_qp_factor_rows(rti_qp_workspace *w, const rti_real *A)
 {
+    rti_int status = rti_qp_factor_rows_range(w, A, 0, w->m);
+    return status == RTI_QP_SOLVED ? rti_qp_factor_rows_finish(w, A) : status;
+}
+
+rti_int rti_qp_factor_rows_range(rti_qp_workspace *w, const rti_real *A, rti_int r0,
+                                 rti_int r1)
+{
     if (!w->h_factored) {
         return RTI_QP_NOT_FACTORED;
     }
-    if (w->m > 0 && rti_qp_check_finite(w->m * w->n, A) != RTI_QP_SOLVED) {
+    if (r0 < 0 || r1 > w->m || r0 > r1) {
         return RTI_QP_BAD_INPUT;
     }
-    rti_qp_factor_a(w, A);
+    if (rti_qp_check_finite((r1 - r0) * w->n, A + r0 * w->n) != RTI_QP_SOLVED) {
+        return RTI_QP_BAD_INPUT;
+    }
+    rti_qp_rows_prepare(w, A, r0, r1);
+    return RTI_QP_SOLVED;
+}
+
+rti_int rti_qp_factor_rows_finish(rti_qp_workspace *w, const rti_real *A)
+{
+    if (!w->h_factored) {
+        return RTI_QP_NOT_FACTORED;
+    }
+    rti_qp_rebuild(w, A);
     return RTI_QP_SOLVED;
 }
 

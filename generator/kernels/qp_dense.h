@@ -129,6 +129,18 @@ rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A)
 rti_int rti_qp_factor_hessian(rti_qp_workspace *w, const rti_real *H);
 rti_int rti_qp_factor_rows(rti_qp_workspace *w, const rti_real *A);
 
+/* rti_qp_factor_rows in parts, for a caller that builds A's rows in parallel: the
+ * row-by-row work (the rows' check, their gather over the free variables, their norms)
+ * for rows r0 .. r1-1, then the rest (Q1, R) once every row has been through it.
+ * Disjoint ranges may run at the same time on different threads, between
+ * rti_qp_factor_hessian and rti_qp_factor_rows_finish. A range returns
+ * RTI_QP_BAD_INPUT for a non-finite row (or a bad range): the caller does not finish,
+ * and solves return RTI_QP_NOT_FACTORED until the workspace is factored again.
+ * Together they do what rti_qp_factor_rows does, with the same bits. */
+rti_int rti_qp_factor_rows_range(rti_qp_workspace *w, const rti_real *A, rti_int r0,
+                                 rti_int r1);
+rti_int rti_qp_factor_rows_finish(rti_qp_workspace *w, const rti_real *A);
+
 /* Feedback phase: solve with linear term g and bounds, warm started. Inputs are checked
  * first; on RTI_QP_BAD_INPUT the workspace is untouched. */
 rti_int rti_qp_solve(rti_qp_workspace *w, const rti_real *g, const rti_real *lb,

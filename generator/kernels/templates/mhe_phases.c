@@ -87,6 +87,13 @@ static void rti_feedback_matrices(rti_solver *s)
   }
 }
 
+/* No row tasks (RTI_ROW_TASKS is 0 with a free initial state): the MHE's rows are few. */
+static void rti_qp_rows_task(rti_solver *s, rti_int part)
+{
+  (void)s;
+  (void)part;
+}
+
 /* The QP Hessian [[Lam_0 + Pa'Pa + lm, G'], [G, Hc]], its upper triangle (column-major)
  * only: the half the QP reads, and the half of Hc the condensing writes; scaled (a task
  * of round 3 of rti_linearise_and_condense). It is not factored there, as the NMPC's

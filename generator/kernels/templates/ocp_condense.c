@@ -364,6 +364,7 @@ static void rti_condense_stage_rows(rti_solver *s, rti_int k)
  * part of its factorisation (rti_qp_factor_hessian; once Hc, G and Lam are complete). */
 static void rti_feedback_matrices(rti_solver *s);
 static void rti_qp_hessian_task(rti_solver *s);
+static void rti_qp_rows_task(rti_solver *s, rti_int part);
 
 /* The part of the preparation phase both the NMPC and the MHE run, in one parallel
  * region: three rounds of independent tasks, each round needing the one before:
@@ -377,20 +378,23 @@ static void rti_qp_hessian_task(rti_solver *s);
  *      stages): single tasks that need only round 2, so first; the block rows of the
  *      condensed Hessian (its upper triangle, the longest first) and the dx0 part of
  *      the gradient, with the QP Hessian task after the rows (NMPC) or after both
- *      (MHE); the constraint rows of every stage.
+ *      (MHE); the constraint rows of every stage; for the NMPC, the QP's row-by-row
+ *      part of its factorisation (rti_qp_factor_rows_range) in two tasks, which wait
+ *      until the rows and the Hessian task are done (a second counter).
  * The QP Hessian task needs the Hessian rows and, with a free initial state (MHE), the
  * dx0 parts, whose G is a block of that Hessian: it waits until every task before it is
  * done (a counter; they were all handed out before it, so at most the other threads'
  * current tasks are left), while the other threads go on to the tasks after it. The NMPC
- * factors H there, and only the rows' part of the QP's factorisation after the region:
- * most of the factorisation is off the serial path.
+ * factors H there, and only the rebuild of the QP's active set after the region: most
+ * of the factorisation is off the serial path.
  * Every task writes its own outputs and does its arithmetic in a fixed order, so the
  * result is bitwise the same at any thread count and schedule. Nonzero when an
  * interval failed. */
 #define RTI_HESSIAN_TASK (RTI_FREE_X0 ? 2 * RTI_N + 2 : RTI_N + 2) /* its place in round 3 */
+#define RTI_ROW_TASKS (RTI_FREE_X0 ? 0 : 2) /* the NMPC's QP row parts, last in round 3 */
 static rti_int rti_linearise_and_condense(rti_solver *s)
 {
-  rti_int t, failed = 0, done = 0;
+  rti_int t, failed = 0, done = 0, built = 0;
 #if RTI_LS_CONST
   if (!s->ls_ready) rti_prepare_linear_ls(s);
 #endif
@@ -419,11 +423,11 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
 #ifdef _OPENMP
 #pragma omp for schedule(dynamic, 1)
 #endif
-    for (t = 0; t < 3 * RTI_N + 4; ++t) {
+    for (t = 0; t < 3 * RTI_N + 4 + RTI_ROW_TASKS; ++t) {
       rti_int u = t < RTI_HESSIAN_TASK ? t : t - 1; /* the others' numbers */
+      rti_int seen = 0;
       if (failed) continue;
       if (t == RTI_HESSIAN_TASK) {
-        rti_int seen = 0;
         while (seen < RTI_HESSIAN_TASK) {
 #ifdef _OPENMP
 #pragma omp atomic read seq_cst
@@ -431,6 +435,20 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
           seen = done;
         }
         rti_qp_hessian_task(s);
+#ifdef _OPENMP
+#pragma omp atomic seq_cst
+#endif
+        ++built;
+        continue;
+      }
+      if (u >= 3 * RTI_N + 3) { /* once every row and the Hessian task are done */
+        while (seen < RTI_N + 2) {
+#ifdef _OPENMP
+#pragma omp atomic read seq_cst
+#endif
+          seen = built;
+        }
+        rti_qp_rows_task(s, u - 3 * RTI_N - 3);
         continue;
       }
       if (u == 0)
@@ -441,8 +459,13 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
         rti_condense_hessian_row(s, RTI_N + 1 - u);
       else if (u < 2 * RTI_N + 2)
         rti_condense_gradient_x0(s, u - RTI_N - 2);
-      else
+      else {
         rti_condense_stage_rows(s, u - 2 * RTI_N - 2);
+#ifdef _OPENMP
+#pragma omp atomic seq_cst
+#endif
+        ++built;
+      }
       if (t < RTI_HESSIAN_TASK) {
 #ifdef _OPENMP
 #pragma omp atomic seq_cst

@@ -86,5 +86,6 @@ typedef struct {
   rti_int prepared;
   rti_int qp_status, qp_iterations, status;
   rti_int qp_hessian_status;        /* rti_qp_factor_hessian's, from the condensing */
+  rti_int qp_rows_status[2];        /* rti_qp_factor_rows_range's of its row tasks */
   rti_int qp_predict_iterations;    /* NMPC: the QP at the predicted state, in prepare */
 } rti_solver;
