@@ -1223,6 +1223,11 @@ rti_int rti_qp_factor_hessian(rti_qp_workspace *w, const rti_real *H)
     return rti_qp_factor_h(w, H, 1);
 }
 
+rti_int rti_qp_factor_hessian_prechecked(rti_qp_workspace *w, const rti_real *H)
+{
+    return rti_qp_factor_h(w, H, 1);
+}
+
 rti_int rti_qp_factor_rows(rti_qp_workspace *w, const rti_real *A)
 {
     rti_int status = rti_qp_factor_rows_range(w, A, 0, w->m);

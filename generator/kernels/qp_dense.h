@@ -129,6 +129,13 @@ rti_int rti_qp_factor(rti_qp_workspace *w, const rti_real *H, const rti_real *A)
 rti_int rti_qp_factor_hessian(rti_qp_workspace *w, const rti_real *H);
 rti_int rti_qp_factor_rows(rti_qp_workspace *w, const rti_real *A);
 
+/* rti_qp_factor_hessian without its check of H, for a caller that has checked every
+ * entry of H's lower triangle itself (the condensing, each block row in its own task
+ * as it writes it, so the check is off the factorisation's serial path). A non-finite
+ * H given to it is undefined behaviour of the solver's results (no memory is touched
+ * outside the workspace). */
+rti_int rti_qp_factor_hessian_prechecked(rti_qp_workspace *w, const rti_real *H);
+
 /* rti_qp_factor_rows in parts, for a caller that builds A's rows in parallel: the
  * row-by-row work (the rows' check, their gather over the free variables, their norms)
  * for rows r0 .. r1-1, then the rest (Q1, R) once every row has been through it.

@@ -1,6 +1,7 @@
 // The factorisation in two parts (qp_dense.h: rti_qp_factor_hessian, then
-// rti_qp_factor_rows, or that by row ranges and rti_qp_factor_rows_finish), as the
-// NMPC's condensing calls it: H is factored while the rows are still being built. The two parts must do what rti_qp_factor does, bit for bit,
+// rti_qp_factor_rows, or that by row ranges and rti_qp_factor_rows_finish; the Hessian
+// part also without its check, rti_qp_factor_hessian_prechecked), as the NMPC's
+// condensing calls it: H is factored while the rows are still being built. The two parts must do what rti_qp_factor does, bit for bit,
 // for the full and for the reduced factorisation, and refuse to be used out of order
 // or with a non-finite A without leaving a half-built factor that a solve would use.
 #include <gtest/gtest.h>
@@ -13,7 +14,7 @@ namespace {
 
 using namespace qptest;
 
-enum class Parts { kWhole, kTwo, kRowRanges };
+enum class Parts { kWhole, kTwo, kRowRanges, kPrechecked };
 
 // factor (whole, in two parts, or with the rows' part by row ranges, the later rows
 // first as another thread might) and solve with g, warm from the solver's active set
@@ -22,8 +23,9 @@ int factor_and_solve(Solver& s, const Problem& p, const Vec& g, Parts parts) {
   if (parts == Parts::kWhole) {
     st = rti_qp_factor(&s.w, p.H.data(), p.A.data());
   } else {
-    st = rti_qp_factor_hessian(&s.w, p.H.data());
-    if (parts == Parts::kTwo) {
+    st = parts == Parts::kPrechecked ? rti_qp_factor_hessian_prechecked(&s.w, p.H.data())
+                                     : rti_qp_factor_hessian(&s.w, p.H.data());
+    if (parts == Parts::kTwo || parts == Parts::kPrechecked) {
       if (st == RTI_QP_SOLVED) st = rti_qp_factor_rows(&s.w, p.A.data());
     } else {
       const int cut[] = {p.m, 2 * p.m / 3, p.m / 4, 0};
@@ -38,7 +40,7 @@ int factor_and_solve(Solver& s, const Problem& p, const Vec& g, Parts parts) {
 TEST(QpFactorParts, SameBitsAsTheWholeFactorisation) {
   for (unsigned seed = 1; seed <= 4; ++seed) {
     const Problem p = make_problem(20 + seed);
-    Solver whole(p.n, p.m, 1), parts(p.n, p.m, 1), ranges(p.n, p.m, 1);
+    Solver whole(p.n, p.m, 1), parts(p.n, p.m, 1), ranges(p.n, p.m, 1), pre(p.n, p.m, 1);
     Vec g = p.g;
     bool saw_reduced = false, saw_full = false;
     // a sequence of nearby problems, each factored warm from the last solve's active
@@ -48,8 +50,9 @@ TEST(QpFactorParts, SameBitsAsTheWholeFactorisation) {
       ASSERT_EQ(factor_and_solve(whole, p, g, Parts::kWhole), RTI_QP_SOLVED);
       ASSERT_EQ(factor_and_solve(parts, p, g, Parts::kTwo), RTI_QP_SOLVED);
       ASSERT_EQ(factor_and_solve(ranges, p, g, Parts::kRowRanges), RTI_QP_SOLVED);
+      ASSERT_EQ(factor_and_solve(pre, p, g, Parts::kPrechecked), RTI_QP_SOLVED);
       (whole.w.reduced ? saw_reduced : saw_full) = true;
-      for (const Solver* o : {&parts, &ranges}) {
+      for (const Solver* o : {&parts, &ranges, &pre}) {
         EXPECT_EQ(o->w.reduced, whole.w.reduced);
         EXPECT_EQ(o->w.iter, whole.w.iter);
         EXPECT_EQ(o->w.nact, whole.w.nact);

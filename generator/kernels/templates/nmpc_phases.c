@@ -9,7 +9,13 @@ static void rti_feedback_matrices(rti_solver *s) { (void)s; }
 /* The QP Hessian is Hc itself (round 3 of rti_linearise_and_condense). */
 static void rti_qp_hessian_task(rti_solver *s)
 {
-  s->qp_hessian_status = rti_qp_factor_hessian(&s->qp, s->Hc);
+  rti_int k;
+  for (k = 0; k < RTI_N; ++k) /* the rows' tasks checked them (rti_condense_hessian_row) */
+    if (!s->hrow_finite[k]) {
+      s->qp_hessian_status = RTI_QP_BAD_INPUT;
+      return;
+    }
+  s->qp_hessian_status = rti_qp_factor_hessian_prechecked(&s->qp, s->Hc);
 }
 
 /* Part 0 or 1 of the rows' row-by-row factorisation (round 3, after the Hessian task). */

@@ -224,6 +224,11 @@ static void rti_condense_hessian_row(rti_solver *s, rti_int k)
       s->Hc[c + RTI_NZ * c] += rti_soft_l2[i];
     }
   for (i = k * RTI_NV; i < (k + 1) * RTI_NV; ++i) s->Hc[i + RTI_NZ * i] += s->levenberg;
+  /* the QP's input check of these rows of its lower triangle, here while they are in
+     this thread's cache (the factorisation is then told H is checked) */
+  s->hrow_finite[k] = 1;
+  for (i = k * RTI_NV; i < (k + 1) * RTI_NV; ++i)
+    if (!rti_all_finite(i + 1, s->Hc + RTI_NZ * i)) s->hrow_finite[k] = 0;
 }
 
 /* The dx0 part of the gradient of stage k: G_k = E_k M_k (NU x NX), in rows k*NV.. of G
@@ -375,12 +380,12 @@ static void rti_qp_rows_task(rti_solver *s, rti_int part);
  *      in the list so that it starts at once), the free response M, d and the columns
  *      of Gam;
  *   3. the feedback matrices and the gradient's offset part (a recursion over the
- *      stages): single tasks that need only round 2, so first; the block rows of the
- *      condensed Hessian (its upper triangle, the longest first) and the dx0 part of
- *      the gradient, with the QP Hessian task after the rows (NMPC) or after both
- *      (MHE); the constraint rows of every stage; for the NMPC, the QP's row-by-row
- *      part of its factorisation (rti_qp_factor_rows_range) in two tasks, which wait
- *      until the rows and the Hessian task are done (a second counter).
+ *      stages): single tasks that need only round 2; the block rows of the condensed
+ *      Hessian (its upper triangle, the longest first) and the dx0 part of the
+ *      gradient, with the QP Hessian task after the rows (NMPC: the rows come first)
+ *      or after both (MHE); the constraint rows of every stage; for the NMPC, the QP's
+ *      row-by-row part of its factorisation (rti_qp_factor_rows_range) in two tasks,
+ *      which wait until the rows and the Hessian task are done (a second counter).
  * The QP Hessian task needs the Hessian rows and, with a free initial state (MHE), the
  * dx0 parts, whose G is a block of that Hessian: it waits until every task before it is
  * done (a counter; they were all handed out before it, so at most the other threads'
@@ -390,7 +395,13 @@ static void rti_qp_rows_task(rti_solver *s, rti_int part);
  * Every task writes its own outputs and does its arithmetic in a fixed order, so the
  * result is bitwise the same at any thread count and schedule. Nonzero when an
  * interval failed. */
-#define RTI_HESSIAN_TASK (RTI_FREE_X0 ? 2 * RTI_N + 2 : RTI_N + 2) /* its place in round 3 */
+#define RTI_HESSIAN_TASK (RTI_FREE_X0 ? 2 * RTI_N + 2 : RTI_N) /* its place in round 3 */
+/* The other tasks of round 3 by number c: 0 the feedback matrices, 1 the gradient,
+ * 2 .. N+1 the Hessian rows, N+2 .. 2N+1 the dx0 parts, 2N+2 .. 3N+2 the stage rows,
+ * then the row tasks. The MHE hands them out in that order; the NMPC, whose Hessian
+ * task is long (it factors H), starts with the Hessian rows so that it starts soonest. */
+#define RTI_TASK_OF(u) \
+  (RTI_FREE_X0 ? (u) : (u) < RTI_N ? (u) + 2 : (u) < RTI_N + 2 ? (u) - RTI_N : (u))
 #define RTI_ROW_TASKS (RTI_FREE_X0 ? 0 : 2) /* the NMPC's QP row parts, last in round 3 */
 static rti_int rti_linearise_and_condense(rti_solver *s)
 {
@@ -424,7 +435,7 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
 #pragma omp for schedule(dynamic, 1)
 #endif
     for (t = 0; t < 3 * RTI_N + 4 + RTI_ROW_TASKS; ++t) {
-      rti_int u = t < RTI_HESSIAN_TASK ? t : t - 1; /* the others' numbers */
+      rti_int u = RTI_TASK_OF(t < RTI_HESSIAN_TASK ? t : t - 1); /* the others' numbers */
       rti_int seen = 0;
       if (failed) continue;
       if (t == RTI_HESSIAN_TASK) {
