@@ -227,8 +227,8 @@ static void rti_condense_hessian_row(rti_solver *s, rti_int k)
   /* the QP's input check of these rows of its lower triangle, here while they are in
      this thread's cache (the factorisation is then told H is checked) */
   s->hrow_finite[k] = 1;
-  for (i = k * RTI_NV; i < (k + 1) * RTI_NV; ++i)
-    if (!rti_all_finite(i + 1, s->Hc + RTI_NZ * i)) s->hrow_finite[k] = 0;
+  for (i = k * RTI_NV; i < (k + 1) * RTI_NV; ++i) /* the QP's own (branch-free) check */
+    if (rti_qp_check_finite(i + 1, s->Hc + RTI_NZ * i) != RTI_QP_SOLVED) s->hrow_finite[k] = 0;
 }
 
 /* The dx0 part of the gradient of stage k: G_k = E_k M_k (NU x NX), in rows k*NV.. of G
