@@ -224,10 +224,11 @@ static void rti_condense_hessian_row(rti_solver *s, rti_int k)
       s->Hc[c + RTI_NZ * c] += rti_soft_l2[i];
     }
   for (i = k * RTI_NV; i < (k + 1) * RTI_NV; ++i) s->Hc[i + RTI_NZ * i] += s->levenberg;
-  /* the QP's input check of these rows of its lower triangle, here while they are in
-     this thread's cache (the factorisation is then told H is checked) */
+  /* the NMPC QP's input check of these rows of its lower triangle, here while they are
+     in this thread's cache (the factorisation is then told H is checked; the MHE's QP
+     checks its own Hessian, which holds Hc) */
   s->hrow_finite[k] = 1;
-  for (i = k * RTI_NV; i < (k + 1) * RTI_NV; ++i) /* the QP's own (branch-free) check */
+  for (i = k * RTI_NV; !RTI_FREE_X0 && i < (k + 1) * RTI_NV; ++i) /* branch-free check */
     if (rti_qp_check_finite(i + 1, s->Hc + RTI_NZ * i) != RTI_QP_SOLVED) s->hrow_finite[k] = 0;
 }
 
