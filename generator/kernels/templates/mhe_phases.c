@@ -61,16 +61,25 @@ static void rti_mhe_scale_rows(rti_solver *s)
   }
 }
 
-/* The newest measurement's gradient matrix Gy = -[M_N'; Gam(N, k)'] T with
- * T = JxN' WN (NX x NYN), block by block as products of the transposed sensitivities
- * with -T (a task of round 3 of rti_linearise_and_condense: it needs round 2 only). */
-static void rti_feedback_matrices(rti_solver *s)
+/* A task of round 3 of rti_linearise_and_condense that needs round 2 only: the newest
+ * measurement's gradient matrix Gy = -[M_N'; Gam(N, k)'] T with T = JxN' WN
+ * (NX x NYN), block by block as products of the transposed sensitivities with -T, and
+ * the arrival block of the QP Hessian, Lam_0 + Pa'Pa + lm, unscaled (the Hessian task
+ * scales it with the rest). */
+static void rti_phase_products(rti_solver *s)
 {
   const rti_int n = RTI_NZQ;
   rti_int i, j, k;
   rti_real T[RTI_NX * RTI_NYN], WJ[RTI_NYN * RTI_NX];
   rti_real XT[RTI_NX * (RTI_NX > RTI_NU ? RTI_NX : RTI_NU)];
   rti_real C[(RTI_NX > RTI_NU ? RTI_NX : RTI_NU) * RTI_NYN];
+  for (j = 0; j < RTI_NX; ++j)
+    for (i = 0; i <= j; ++i) {
+      rti_real acc = s->Lam[i + RTI_NX * j];
+      rti_int l;
+      for (l = 0; l < RTI_NX; ++l) acc += s->Pa[l + RTI_NX * i] * s->Pa[l + RTI_NX * j];
+      s->Hm[i + n * j] = acc + (i == j ? s->levenberg : 0);
+    }
   rti_gemm_nn(RTI_NYN, RTI_NX, RTI_NYN, s->WN, s->JxN, 0, WJ);
   for (i = 0; i < RTI_NX; ++i)
     for (j = 0; j < RTI_NYN; ++j) T[i + RTI_NX * j] = -WJ[j + RTI_NYN * i];
@@ -96,7 +105,7 @@ static void rti_qp_rows_task(rti_solver *s, rti_int part)
 
 /* The QP Hessian [[Lam_0 + Pa'Pa + lm, G'], [G, Hc]], its upper triangle (column-major)
  * only: the half the QP reads, and the half of Hc the condensing writes; scaled (a task
- * of round 3 of rti_linearise_and_condense). It is not factored there, as the NMPC's
+ * of round 3 of rti_linearise_and_condense, after rti_phase_products). It is not factored there, as the NMPC's
  * is: the MHE's QP is nearly all Hessian (few rows to build beside it), and its
  * Cholesky factor, larger and dense, is shared among the threads after the region. */
 static void rti_qp_hessian_task(rti_solver *s)
@@ -104,13 +113,7 @@ static void rti_qp_hessian_task(rti_solver *s)
   const rti_int n = RTI_NZQ;
   rti_int i, j;
   const rti_real *cu = s->cs + RTI_NX; /* the controls' scales */
-  for (j = 0; j < RTI_NX; ++j)
-    for (i = 0; i <= j; ++i) {
-      rti_real acc = s->Lam[i + RTI_NX * j];
-      rti_int l;
-      for (l = 0; l < RTI_NX; ++l) acc += s->Pa[l + RTI_NX * i] * s->Pa[l + RTI_NX * j];
-      s->Hm[i + n * j] = acc + (i == j ? s->levenberg : 0);
-    }
+  /* the arrival block is in place (rti_phase_products) */
   for (i = 0; i < RTI_NX; ++i) s->cs[i] = rti_mhe_scale_of(s->Hm[i + n * i]);
   for (i = 0; i < RTI_NZ; ++i) s->cs[RTI_NX + i] = rti_mhe_scale_of(s->Hc[i + RTI_NZ * i]);
   /* scaled as they are copied: one pass over each block */

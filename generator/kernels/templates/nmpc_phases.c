@@ -3,8 +3,8 @@
  * ocp_rti.c and ocp_condense.c. */
 
 /* Nothing to add: the feedback's matrices G and AX0 come from the condensing's own
- * tasks. */
-static void rti_feedback_matrices(rti_solver *s) { (void)s; }
+ * tasks, and the QP Hessian is Hc. */
+static void rti_phase_products(rti_solver *s) { (void)s; }
 
 /* The QP Hessian is Hc itself (round 3 of rti_linearise_and_condense). */
 static void rti_qp_hessian_task(rti_solver *s)

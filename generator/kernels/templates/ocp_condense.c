@@ -365,10 +365,11 @@ static void rti_condense_stage_rows(rti_solver *s, rti_int k)
 }
 
 /* Defined by the phases template (nmpc_phases.c, mhe_phases.c), tasks of round 3 below:
- * the matrices of the feedback phase's own beyond the condensing's (from round 2's
- * results), and the QP Hessian from the condensed one with, for the NMPC, the first
- * part of its factorisation (rti_qp_factor_hessian; once Hc, G and Lam are complete). */
-static void rti_feedback_matrices(rti_solver *s);
+ * its own products of round 2's results beyond the condensing's (the MHE's feedback
+ * matrix Gy and its QP Hessian's arrival block), the QP Hessian from the condensed one
+ * with, for the NMPC, the first part of its factorisation (once Hc, G and Lam are
+ * complete), and the NMPC's row-by-row part of the rows' factorisation. */
+static void rti_phase_products(rti_solver *s);
 static void rti_qp_hessian_task(rti_solver *s);
 static void rti_qp_rows_task(rti_solver *s, rti_int part);
 
@@ -380,8 +381,8 @@ static void rti_qp_rows_task(rti_solver *s, rti_int part);
  *   2. the terminal cost and the cost-to-go recursion (the one long serial task, first
  *      in the list so that it starts at once), the free response M, d and the columns
  *      of Gam;
- *   3. the feedback matrices and the gradient's offset part (a recursion over the
- *      stages): single tasks that need only round 2; the block rows of the condensed
+ *   3. the phases template's products (rti_phase_products) and the gradient's offset
+ *      part (a recursion over the stages): single tasks that need only round 2; the block rows of the condensed
  *      Hessian (its upper triangle, the longest first) and the dx0 part of the
  *      gradient, with the QP Hessian task after the rows (NMPC: the rows come first)
  *      or after both (MHE); the constraint rows of every stage; for the NMPC, the QP's
@@ -397,7 +398,7 @@ static void rti_qp_rows_task(rti_solver *s, rti_int part);
  * result is bitwise the same at any thread count and schedule. Nonzero when an
  * interval failed. */
 #define RTI_HESSIAN_TASK (RTI_FREE_X0 ? 2 * RTI_N + 2 : RTI_N) /* its place in round 3 */
-/* The other tasks of round 3 by number c: 0 the feedback matrices, 1 the gradient,
+/* The other tasks of round 3 by number c: 0 rti_phase_products, 1 the gradient,
  * 2 .. N+1 the Hessian rows, N+2 .. 2N+1 the dx0 parts, 2N+2 .. 3N+2 the stage rows,
  * then the row tasks. The MHE hands them out in that order; the NMPC, whose Hessian
  * task is long (it factors H), starts with the Hessian rows so that it starts soonest. */
@@ -464,7 +465,7 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
         continue;
       }
       if (u == 0)
-        rti_feedback_matrices(s);
+        rti_phase_products(s);
       else if (u == 1)
         rti_condense_gradient(s);
       else if (u < RTI_N + 2)
