@@ -763,6 +763,18 @@ static rti_int rti_qp_chol_panel(rti_qp_workspace *w, rti_int j0, rti_int j1, rt
     return 0;
 }
 
+#ifdef _OPENMP
+/* The threads of a parallel part whose threads wait for each other by spinning (the
+ * Cholesky's blocks, the condensing's rounds): the setting, but no more than there are
+ * processors, where a waiting thread would spin through the time slice of the thread
+ * it waits for. The results do not depend on the count. */
+static int rti_qp_team(rti_int threads)
+{
+    int procs = omp_get_num_procs();
+    return threads < procs ? (int)threads : procs;
+}
+#endif
+
 /* Columns per block of the Cholesky factorisation (a multiple of four). */
 #define RTI_QP_BLOCK 8
 
@@ -790,8 +802,8 @@ static rti_int rti_qp_cholesky(rti_qp_workspace *w, const rti_real *H, rti_real 
     const rti_int *perm = w->perm;
     rti_real s, *cj, *L = w->L;
 #ifdef _OPENMP
-#pragma omp parallel num_threads(w->settings.threads) private(i, j, pi, pj, cj) \
-    if (w->settings.threads > 1 && nc >= 32 && !omp_in_parallel())
+#pragma omp parallel num_threads(rti_qp_team(w->settings.threads)) \
+    private(i, j, pi, pj, cj) if (w->settings.threads > 1 && nc >= 32 && !omp_in_parallel())
 #endif
     {
         rti_int me = 0, team = 1, b, p, q, j0, j1, seen, st;

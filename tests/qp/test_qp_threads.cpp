@@ -15,11 +15,12 @@ using namespace qptest;
 // parts); reduce = 1: the kept active bounds fixed, the free block factored in parallel
 void check_threads(int reduce) {
   const Problem p = make_problem(11);
-  Solver s1(p.n, p.m, 1), s2(p.n, p.m, 2);
-  s1.w.settings.reduce = s2.w.settings.reduce = reduce;
+  // 64: more threads than processors, which the spinning parts cap at the processors
+  Solver s1(p.n, p.m, 1), s2(p.n, p.m, 2), s64(p.n, p.m, 64);
+  s1.w.settings.reduce = s2.w.settings.reduce = s64.w.settings.reduce = reduce;
   Vec g2 = p.g;
   for (int j = 0; j < p.n; ++j) g2(j) += 0.3 * std::sin(1.0 + j);
-  for (Solver* s : {&s1, &s2}) {
+  for (Solver* s : {&s1, &s2, &s64}) {
     ASSERT_EQ(rti_qp_factor(&s->w, p.H.data(), p.A.data()), RTI_QP_SOLVED);
     ASSERT_EQ(solve(*s, p, p.g), RTI_QP_SOLVED);
     // the second factor rebuilds the active set: the chain of active bounds
@@ -33,6 +34,7 @@ void check_threads(int reduce) {
   if (!reduce) ASSERT_GE(s1.w.ncpl - s1.w.nfree, 32) << "too short a chain for the parallel rebuild";
   const int n = p.n;
   EXPECT_TRUE(same_bits(s1.w.L, s2.w.L, n * n));
+  EXPECT_TRUE(same_bits(s1.w.L, s64.w.L, n * n));
   EXPECT_TRUE(same_bits(s1.w.Q, s2.w.Q, n * s1.w.nact));
   EXPECT_TRUE(same_bits(s1.w.R, s2.w.R, n * s1.w.nact));
   ASSERT_EQ(solve(s1, p, g2), RTI_QP_SOLVED);

@@ -412,7 +412,7 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
   if (!s->ls_ready) rti_prepare_linear_ls(s);
 #endif
 #ifdef _OPENMP
-#pragma omp parallel num_threads(s->threads) private(t)
+#pragma omp parallel num_threads(rti_qp_team(s->threads)) private(t)
 #endif
   {
 #ifdef _OPENMP
