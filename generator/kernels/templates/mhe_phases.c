@@ -105,9 +105,10 @@ static void rti_qp_rows_task(rti_solver *s, rti_int part)
 
 /* The QP Hessian [[Lam_0 + Pa'Pa + lm, G'], [G, Hc]], its upper triangle (column-major)
  * only: the half the QP reads, and the half of Hc the condensing writes; scaled (a task
- * of round 3 of rti_linearise_and_condense, after rti_phase_products). It is not factored there, as the NMPC's
- * is: the MHE's QP is nearly all Hessian (few rows to build beside it), and its
- * Cholesky factor, larger and dense, is shared among the threads after the region. */
+ * of round 3 of rti_linearise_and_condense, after rti_phase_products). It is not
+ * factored there, as the NMPC's is: the MHE's QP is nearly all Hessian (few rows to
+ * build beside it), and its Cholesky factor, larger and dense, is shared among the
+ * threads after the region. */
 static void rti_qp_hessian_task(rti_solver *s)
 {
   const rti_int n = RTI_NZQ;

@@ -18,13 +18,15 @@ static void rti_qp_hessian_task(rti_solver *s)
   s->qp_hessian_status = rti_qp_factor_hessian_prechecked(&s->qp, s->Hc);
 }
 
-/* Part 0 or 1 of the rows' row-by-row factorisation (round 3, after the Hessian task). */
+/* Part `part` of RTI_ROW_TASKS of the rows' row-by-row factorisation (round 3, after
+ * the Hessian task). */
 static void rti_qp_rows_task(rti_solver *s, rti_int part)
 {
   s->qp_rows_status[part] =
       s->qp_hessian_status != RTI_QP_SOLVED
           ? s->qp_hessian_status
-          : rti_qp_factor_rows_range(&s->qp, s->Ac, part * RTI_NC / 2, (part + 1) * RTI_NC / 2);
+          : rti_qp_factor_rows_range(&s->qp, s->Ac, part * RTI_NC / RTI_ROW_TASKS,
+                                     (part + 1) * RTI_NC / RTI_ROW_TASKS);
 }
 
 rti_int rti_prepare(rti_solver *s)
@@ -39,7 +41,7 @@ rti_int rti_prepare(rti_solver *s)
       s->ubz[c] = s->ubu[c] >= RTI_INF ? RTI_INF : s->ubu[c] - s->u[c];
     }
   k = s->qp_hessian_status;
-  for (i = 0; i < 2 && k == RTI_QP_SOLVED; ++i) k = s->qp_rows_status[i];
+  for (i = 0; i < RTI_ROW_TASKS && k == RTI_QP_SOLVED; ++i) k = s->qp_rows_status[i];
   if (k == RTI_QP_SOLVED) k = rti_qp_factor_rows_finish(&s->qp, s->Ac);
   if (k != RTI_QP_SOLVED) {
     s->qp_status = k;

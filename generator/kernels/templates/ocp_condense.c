@@ -382,9 +382,9 @@ static void rti_qp_rows_task(rti_solver *s, rti_int part);
  *      in the list so that it starts at once), the free response M, d and the columns
  *      of Gam;
  *   3. the phases template's products (rti_phase_products) and the gradient's offset
- *      part (a recursion over the stages): single tasks that need only round 2; the block rows of the condensed
- *      Hessian (its upper triangle, the longest first) and the dx0 part of the
- *      gradient, with the QP Hessian task after the rows (NMPC: the rows come first)
+ *      part (a recursion over the stages): single tasks that need only round 2; the
+ *      block rows of the condensed Hessian (its upper triangle, the longest first) and
+ *      the dx0 part of the gradient, with the QP Hessian task after the rows (NMPC: the rows come first)
  *      or after both (MHE); the constraint rows of every stage; for the NMPC, the QP's
  *      row-by-row part of its factorisation (rti_qp_factor_rows_range) in two tasks,
  *      which wait until the rows and the Hessian task are done (a second counter).
@@ -397,6 +397,19 @@ static void rti_qp_rows_task(rti_solver *s, rti_int part);
  * Every task writes its own outputs and does its arithmetic in a fixed order, so the
  * result is bitwise the same at any thread count and schedule. Nonzero when an
  * interval failed. */
+/* Waits until a counter of finished tasks reaches n (the tasks it counts were handed
+ * out before the waiting one, so they are running or done). */
+static void rti_wait_for(rti_int *count, rti_int n)
+{
+  rti_int seen = 0;
+  while (seen < n) {
+#ifdef _OPENMP
+#pragma omp atomic read seq_cst
+#endif
+    seen = *count;
+  }
+}
+
 #define RTI_HESSIAN_TASK (RTI_FREE_X0 ? 2 * RTI_N + 2 : RTI_N) /* its place in round 3 */
 /* The other tasks of round 3 by number c: 0 rti_phase_products, 1 the gradient,
  * 2 .. N+1 the Hessian rows, N+2 .. 2N+1 the dx0 parts, 2N+2 .. 3N+2 the stage rows,
@@ -438,15 +451,9 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
 #endif
     for (t = 0; t < 3 * RTI_N + 4 + RTI_ROW_TASKS; ++t) {
       rti_int u = RTI_TASK_OF(t < RTI_HESSIAN_TASK ? t : t - 1); /* the others' numbers */
-      rti_int seen = 0;
       if (failed) continue;
       if (t == RTI_HESSIAN_TASK) {
-        while (seen < RTI_HESSIAN_TASK) {
-#ifdef _OPENMP
-#pragma omp atomic read seq_cst
-#endif
-          seen = done;
-        }
+        rti_wait_for(&done, RTI_HESSIAN_TASK);
         rti_qp_hessian_task(s);
 #ifdef _OPENMP
 #pragma omp atomic seq_cst
@@ -455,12 +462,7 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
         continue;
       }
       if (u >= 3 * RTI_N + 3) { /* once every row and the Hessian task are done */
-        while (seen < RTI_N + 2) {
-#ifdef _OPENMP
-#pragma omp atomic read seq_cst
-#endif
-          seen = built;
-        }
+        rti_wait_for(&built, RTI_N + 2);
         rti_qp_rows_task(s, u - 3 * RTI_N - 3);
         continue;
       }
