@@ -40,8 +40,12 @@ foreach(model pendulum vehicle)
   endforeach()
 endforeach()
 # The paper's setting: N = 20 intervals of 1 m (at 10 m/s), each method with the steps
-# and Newton iterations we choose for it (README of this folder), OpenMP.
+# and Newton iterations we choose for it (README of this folder), OpenMP; vehms_paper is
+# the paper's own discretisation as models/vehicle_nmpc.rti and vehicle_mhe.rti use it
+# (one-stage Gauss-Legendre, order 2 -- ACADO's INT_IRK_GL2 -- 2 steps, 2 Newton
+# iterations).
 list(APPEND specs
+  "vehms_paper,vehicle,15,6,2,gl1,2,2,1.0,20,1,q14"
   "vehms_gl1,vehicle,15,6,2,gl1,4,2,1.0,20,1,q14"
   "vehms_gl2,vehicle,15,6,2,gl2,2,2,1.0,20,1,q14"
   "vehms_gl2_full,vehicle,15,6,2,gl2,2,2,1.0,20,1"
@@ -81,7 +85,7 @@ target_compile_definitions(test_integrator PRIVATE IRK_GENERATED_DIR="${gen}")
 add_test(NAME integrator.c89_cortex_m7_heap_free
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/check_c89.sh" "${gen}"
           "${CMAKE_CURRENT_SOURCE_DIR}/models:${CMAKE_CURRENT_BINARY_DIR}/irk_model_vehicle:${CMAKE_CURRENT_BINARY_DIR}/irk_model_pendulum"
-          vehms_gl1 vehms_gl2 vehms_radau3 vehms_rk4 pendulum_gl2_s4 scal_gl1 scal_gl2 scal_rk4 embed_pemb)
+          vehms_paper vehms_gl1 vehms_gl2 vehms_radau3 vehms_rk4 pendulum_gl2_s4 scal_gl1 scal_gl2 scal_rk4 embed_pemb)
 set_tests_properties(integrator.c89_cortex_m7_heap_free PROPERTIES LABELS unit)
 
 # ThreadSanitizer (gcc -fsanitize=thread): the OpenMP multiple-shooting call (libgomp's

@@ -33,7 +33,9 @@ TEST(Bench, VehicleHorizonWithSensitivities) {
   std::printf("%-7s %5s %6s | %8s %8s %8s | %8s %8s %8s | %7s %7s %8s | %3s %5s %3s %9s\n", "method",
               "steps", "newton", "1T min", "1T med", "1T max", "2T min", "2T med", "2T max",
               "spd med", "spd min", "spd pair", "LU", "f_jac", "f", "linalg fl");
-  for (const char* method : {"gl1", "gl2", "radau3", "rk4"}) {
+  // "paper": the paper's one-stage Gauss-Legendre method (order 2; ACADO's INT_IRK_GL2)
+  // with 2 steps per interval, as models/vehicle_nmpc.rti and vehicle_mhe.rti use it.
+  for (const char* method : {"paper", "gl1", "gl2", "radau3", "rk4"}) {
     const Variant* v = find_variant(std::string("vehms_") + method);
     ASSERT_TRUE(v);
     const int N = v->intervals, nx = v->nx, nu = v->nu, np = v->np;

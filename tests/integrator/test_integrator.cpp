@@ -173,9 +173,10 @@ TEST(Vehicle, PaperIntervalErrorPerMethod) {
     TestPoint tt = t;
     for (int k = 0; k < 20; ++k) { tt.x = ref20; ref20 = reference_end(m, tt, 1.0, 1 << 12); }
   }
+  // "paper": the paper's order-2 method with the 2 steps the vehicle NMPC and MHE use.
   struct Bound { const char* method; double one, twenty; };
-  const Bound bounds[] = {{"gl1", 1e-2, 5e-2}, {"gl2", 1e-3, 1e-2}, {"radau3", 1e-3, 1e-2},
-                          {"rk4", 1e-3, 1e-2}};
+  const Bound bounds[] = {{"paper", 1e-2, 1e-3}, {"gl1", 1e-2, 5e-2}, {"gl2", 1e-3, 1e-2},
+                          {"radau3", 1e-3, 1e-2}, {"rk4", 1e-3, 1e-2}};
   std::printf("vehicle, 1 m intervals: method steps newton | err 1 interval | err 20 m (state max-norm, relative to max|x|)\n");
   for (const Bound& b : bounds) {
     const Variant* v = find_variant(std::string("vehms_") + b.method);
