@@ -114,8 +114,9 @@ int generate(const Options& opt, std::ostream& out, std::ostream& err) {
     for (const auto& js : report["solvers"])
       out << "  solver " << js["name"].get<std::string>() << " (" << js["kind"].get<std::string>()
           << "): N=" << js["N"] << ", QP " << js["qp_variables"] << " variables x " << js["qp_rows"]
-          << " rows, integrator " << js["integrator"].get<std::string>() << " x" << js["integrator_steps"]
-          << "\n";
+          << " rows, integrator " << js["integrator"].get<std::string>() << " ("
+          << js["integrator_stages"] << " stage(s), order " << js["integrator_order"] << ") x"
+          << js["integrator_steps"] << " steps\n";
   }
   return 0;
 }

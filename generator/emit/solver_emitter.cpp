@@ -497,6 +497,10 @@ static rti_int rti_shoot_interval(rti_solver *s, rti_int k)
                 {"qp_variables", P.N * nv + (mhe ? nx : 0)},
                 {"qp_rows", P.N * nrow + nhn},
                 {"integrator", integrator_method_name(io.method)},
+                // the names count stages (acados's num_stages); ACADO's count the order
+                // (its INT_IRK_GL2 is gl1): both stated, so a report is unambiguous
+                {"integrator_stages", butcher_tableau(io.method).stages},
+                {"integrator_order", butcher_tableau(io.method).order},
                 {"integrator_steps", io.steps},
                 {"newton", io.newton},
                 {"function_ops", fn_ops},

@@ -54,6 +54,10 @@ TEST(RtigenCli, GeneratesModelIntegratorAndSolverWithAReport) {
   EXPECT_EQ(r["np"], 0);
   EXPECT_GT(r["models"][0]["functions"][0]["ops"].get<int>(), 0);
   EXPECT_EQ(r["solvers"][0]["name"], "pendulum_swingup");
+  // gl1 (models/pendulum.rti): one stage, order 2, whatever a reader's naming habit
+  EXPECT_EQ(r["solvers"][0]["integrator"], "gl1");
+  EXPECT_EQ(r["solvers"][0]["integrator_stages"], 1);
+  EXPECT_EQ(r["solvers"][0]["integrator_order"], 2);
   // Every C file compiles with the strict flags.
   for (const char* f : {"pendulum_model.c", "pendulum_integrator.c", "pendulum_swingup.c"}) {
     std::string cmd = "gcc -std=c89 -pedantic-errors -Wall -Wextra -Werror -c " + (out / f).string() +
