@@ -41,7 +41,7 @@ foreach(model pendulum vehicle)
 endforeach()
 # The paper's setting: N = 20 intervals of 1 m (at 10 m/s), each method with the steps
 # and Newton iterations we choose for it (README of this folder), OpenMP; vehms_paper is
-# the paper's own discretisation as models/vehicle_nmpc.rti and vehicle_mhe.rti use it
+# the paper's own discretisation as models/vehicle_nmpc.rti and vehicle_estimator.rti use it
 # (one-stage Gauss-Legendre, order 2 -- ACADO's INT_IRK_GL2 -- 2 steps, 2 Newton
 # iterations).
 list(APPEND specs

@@ -34,7 +34,7 @@ TEST(Bench, VehicleHorizonWithSensitivities) {
               "steps", "newton", "1T min", "1T med", "1T max", "2T min", "2T med", "2T max",
               "spd med", "spd min", "spd pair", "LU", "f_jac", "f", "linalg fl");
   // "paper": the paper's one-stage Gauss-Legendre method (order 2; ACADO's INT_IRK_GL2)
-  // with 2 steps per interval, as models/vehicle_nmpc.rti and vehicle_mhe.rti use it.
+  // with 2 steps per interval, as models/vehicle_nmpc.rti and vehicle_estimator.rti use it.
   for (const char* method : {"paper", "gl1", "gl2", "radau3", "rk4"}) {
     const Variant* v = find_variant(std::string("vehms_") + method);
     ASSERT_TRUE(v);
