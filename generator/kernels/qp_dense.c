@@ -791,9 +791,9 @@ static int rti_qp_team(rti_int threads)
  * itself, so there is none at all), so a thread goes on with the updates
  * from the blocks that are done while the next is factored. Every column's arithmetic
  * is the same in any case (the updates in the blocks' order), so the factor is bitwise
- * independent of the thread count. Called inside a parallel region
- * (rti_qp_factor_hessian as one task among the condensing's), it runs on its thread
- * alone. 0 on success, 1 if a pivot is below thr (singular or indefinite). */
+ * independent of the thread count. Called inside a parallel region (the NMPC's
+ * rti_qp_factor_hessian_prechecked, one task among the condensing's), it runs on its
+ * thread alone. 0 on success, 1 if a pivot is below thr (singular or indefinite). */
 static rti_int rti_qp_cholesky(rti_qp_workspace *w, const rti_real *H, rti_real eps,
                                rti_real thr)
 {

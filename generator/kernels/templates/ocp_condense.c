@@ -384,8 +384,8 @@ static void rti_qp_rows_task(rti_solver *s, rti_int part);
  *   3. the phases template's products (rti_phase_products) and the gradient's offset
  *      part (a recursion over the stages): single tasks that need only round 2; the
  *      block rows of the condensed Hessian (its upper triangle, the longest first) and
- *      the dx0 part of the gradient, with the QP Hessian task after the rows (NMPC: the rows come first)
- *      or after both (MHE); the constraint rows of every stage; for the NMPC, the QP's
+ *      the dx0 part of the gradient, with the QP Hessian task after the rows (NMPC: the
+ *      rows come first) or after both (MHE); the constraint rows of every stage; for the NMPC, the QP's
  *      row-by-row part of its factorisation (rti_qp_factor_rows_range) in two tasks,
  *      which wait until the rows and the Hessian task are done (a second counter).
  * The QP Hessian task needs the Hessian rows and, with a free initial state (MHE), the
@@ -397,8 +397,18 @@ static void rti_qp_rows_task(rti_solver *s, rti_int part);
  * Every task writes its own outputs and does its arithmetic in a fixed order, so the
  * result is bitwise the same at any thread count and schedule. Nonzero when an
  * interval failed. */
-/* Waits until a counter of finished tasks reaches n (the tasks it counts were handed
- * out before the waiting one, so they are running or done). */
+/* The round's counters of finished tasks: a task counts itself after its writes
+ * (seq_cst: a flush, and an order tsan sees); a waiting task spins until the count
+ * reaches n (the tasks it counts were handed out before it, so they are running or
+ * done). */
+static void rti_count_one(rti_int *count)
+{
+#ifdef _OPENMP
+#pragma omp atomic seq_cst
+#endif
+  ++*count;
+}
+
 static void rti_wait_for(rti_int *count, rti_int n)
 {
   rti_int seen = 0;
@@ -455,10 +465,7 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
       if (t == RTI_HESSIAN_TASK) {
         rti_wait_for(&done, RTI_HESSIAN_TASK);
         rti_qp_hessian_task(s);
-#ifdef _OPENMP
-#pragma omp atomic seq_cst
-#endif
-        ++built;
+        rti_count_one(&built);
         continue;
       }
       if (u >= 3 * RTI_N + 3) { /* once every row and the Hessian task are done */
@@ -476,17 +483,9 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
         rti_condense_gradient_x0(s, u - RTI_N - 2);
       else {
         rti_condense_stage_rows(s, u - 2 * RTI_N - 2);
-#ifdef _OPENMP
-#pragma omp atomic seq_cst
-#endif
-        ++built;
+        rti_count_one(&built);
       }
-      if (t < RTI_HESSIAN_TASK) {
-#ifdef _OPENMP
-#pragma omp atomic seq_cst
-#endif
-        ++done; /* after the task's writes (seq_cst: a flush, and an order tsan sees) */
-      }
+      if (t < RTI_HESSIAN_TASK) rti_count_one(&done);
     }
   }
   return failed ? 1 : 0;
