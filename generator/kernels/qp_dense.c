@@ -784,83 +784,93 @@ static int rti_qp_team(rti_int threads)
  * columns: block b takes the updates of blocks 0 .. b-1 in their order, then is
  * factored (rti_qp_chol_panel). The decoupled variables (no off-diagonal entry in H)
  * come last, from position ncpl on: their part of L is diagonal, and the coupled
- * columns are factored over rows 0..ncpl-1 only. With OpenMP and settings.threads > 1
- * the blocks are dealt out in turn to the threads, which wait for each block they
- * need on a counter of the blocks done (blocks finish in order: each needs the one
- * before it) rather than at a barrier per panel (each copies its blocks from H
- * itself, so there is none at all), so a thread goes on with the updates
- * from the blocks that are done while the next is factored. Every column's arithmetic
- * is the same in any case (the updates in the blocks' order), so the factor is bitwise
- * independent of the thread count. Called inside a parallel region (the NMPC's
- * rti_qp_factor_hessian_prechecked, one task among the condensing's), it runs on its
- * thread alone. 0 on success, 1 if a pivot is below thr (singular or indefinite). */
-static rti_int rti_qp_cholesky(rti_qp_workspace *w, const rti_real *H, rti_real eps,
-                               rti_real thr)
+ * columns are factored over rows 0..ncpl-1 only. In three parts, so that the threads
+ * of a parallel region can share the blocks: rti_qp_chol_start sets the blocks up,
+ * every thread that takes part calls rti_qp_chol_blocks, which claims blocks one at a
+ * time from a counter until none is left (claimed in order, so each block's thread
+ * waits only for blocks claimed before it, on a counter of the blocks done: they
+ * finish in order, each needing the one before it; each thread copies its blocks from
+ * H itself, so there is no barrier at all, and a thread goes on with the updates from
+ * the blocks that are done while the next is factored), and rti_qp_chol_finish, once
+ * every block is done, the decoupled part. Every column's arithmetic is the same
+ * whichever thread does it (the updates in the blocks' order), so the factor is
+ * bitwise independent of the threads. */
+static void rti_qp_chol_start(rti_qp_workspace *w, rti_real eps, rti_real thr)
 {
-    rti_int n = w->n, nc = w->ncpl, i, j, pi, pj, status = 0, done = 0;
+    w->chol_eps = eps;
+    w->chol_thr = thr;
+    w->chol_next = 0;
+    w->chol_done = 0;
+    w->chol_status = 0;
+}
+
+static void rti_qp_chol_blocks(rti_qp_workspace *w)
+{
+    rti_int n = w->n, nc = w->ncpl, i, j, pi, pj, b, p, q, j0, j1, seen, st;
     rti_int nblk = (nc + RTI_QP_BLOCK - 1) / RTI_QP_BLOCK;
     const rti_int *perm = w->perm;
-    rti_real s, *cj, *L = w->L;
+    const rti_real *H = w->H;
+    rti_real *cj, *L = w->L;
+    for (;;) {
 #ifdef _OPENMP
-#pragma omp parallel num_threads(rti_qp_team(w->settings.threads)) \
-    private(i, j, pi, pj, cj) if (w->settings.threads > 1 && nc >= 32 && !omp_in_parallel())
+#pragma omp atomic capture seq_cst
 #endif
-    {
-        rti_int me = 0, team = 1, b, p, q, j0, j1, seen, st;
-#ifdef _OPENMP
-        me = omp_get_thread_num();
-        team = omp_get_num_threads();
-#endif
-        for (j = nc + me; j < n; j += team) { /* the decoupled part: a diagonal */
-            pj = perm[j];
-            L[j + j * n] = (w->fix[pj] ? 1 : H[pj * n + pj]) + eps;
+        b = w->chol_next++;
+        if (b >= nblk) {
+            return;
         }
-        for (b = me; b < nblk; b += team) {
-            j0 = b * RTI_QP_BLOCK;
-            j1 = j0 + RTI_QP_BLOCK < nc ? j0 + RTI_QP_BLOCK : nc;
-            for (j = j0; j < j1; ++j) { /* the block from H, by the thread that owns it */
-                cj = L + j * n;
-                pj = perm[j];
-                for (i = j; i < nc; ++i) {
-                    pi = perm[i];
-                    cj[i] = pi >= pj ? H[pi * n + pj] : H[pj * n + pi];
-                }
-                cj[j] += eps;
+        j0 = b * RTI_QP_BLOCK;
+        j1 = j0 + RTI_QP_BLOCK < nc ? j0 + RTI_QP_BLOCK : nc;
+        for (j = j0; j < j1; ++j) { /* the block from H, by the thread that owns it */
+            cj = L + j * n;
+            pj = perm[j];
+            for (i = j; i < nc; ++i) {
+                pi = perm[i];
+                cj[i] = pi >= pj ? H[pi * n + pj] : H[pj * n + pi];
             }
-            st = 0;
-            for (p = 0; p < b && st == 0; ++p) {
-                do {
+            cj[j] += w->chol_eps;
+        }
+        st = 0;
+        for (p = 0; p < b && st == 0; ++p) {
+            do {
 #ifdef _OPENMP
 #pragma omp atomic read seq_cst
 #endif
-                    seen = done;
-                } while (seen <= p);
+                seen = w->chol_done;
+            } while (seen <= p);
 #ifdef _OPENMP
 #pragma omp atomic read seq_cst
 #endif
-                st = status; /* set before done counted the failed block */
-                for (q = p * RTI_QP_BLOCK; st == 0 && q < (p + 1) * RTI_QP_BLOCK; q += 4) {
-                    rti_qp_chol_update4(L, n, nc, q, j0, j1);
-                }
+            st = w->chol_status; /* set before done counted the failed block */
+            for (q = p * RTI_QP_BLOCK; st == 0 && q < (p + 1) * RTI_QP_BLOCK; q += 4) {
+                rti_qp_chol_update4(L, n, nc, q, j0, j1);
             }
-            if (st == 0 && rti_qp_chol_panel(w, j0, j1, thr) == 1) {
+        }
+        if (st == 0 && rti_qp_chol_panel(w, j0, j1, w->chol_thr) == 1) {
 #ifdef _OPENMP
 #pragma omp atomic write seq_cst
 #endif
-                status = 1;
-            }
+            w->chol_status = 1;
+        }
 #ifdef _OPENMP
 #pragma omp atomic seq_cst
 #endif
-            ++done; /* also after a failure: no thread waits for ever */
-        }
+        ++w->chol_done; /* also after a failure: no thread waits for ever */
     }
-    if (status == 1) {
+}
+
+/* 0 on success, 1 if a pivot is below thr (singular or indefinite). */
+static rti_int rti_qp_chol_finish(rti_qp_workspace *w)
+{
+    rti_int n = w->n, j, pj;
+    rti_real s, *L = w->L;
+    if (w->chol_status == 1) {
         return 1;
     }
-    for (j = nc; j < n; ++j) {
-        s = L[j + j * n];
-        if (!(s > thr)) {
+    for (j = w->ncpl; j < n; ++j) { /* the decoupled part: a diagonal */
+        pj = w->perm[j];
+        s = (w->fix[pj] ? 1 : w->H[pj * n + pj]) + w->chol_eps;
+        if (!(s > w->chol_thr)) {
             return 1;
         }
         s = sqrt(s);
@@ -868,6 +878,26 @@ static rti_int rti_qp_cholesky(rti_qp_workspace *w, const rti_real *H, rti_real 
         w->dinv[j] = 1 / s;
     }
     return 0;
+}
+
+
+/* The Cholesky's blocks once set up, with OpenMP and settings.threads > 1 in a parallel
+ * region of their own; called inside a parallel region, on its thread alone. */
+static void rti_qp_chol_run(rti_qp_workspace *w)
+{
+#ifdef _OPENMP
+#pragma omp parallel num_threads(rti_qp_team(w->settings.threads)) \
+    if (w->settings.threads > 1 && w->ncpl >= 32 && !omp_in_parallel())
+#endif
+    rti_qp_chol_blocks(w);
+}
+
+/* The whole Cholesky of w->H (+ eps I): 0 on success, 1 on a pivot below thr. */
+static rti_int rti_qp_cholesky(rti_qp_workspace *w, rti_real eps, rti_real thr)
+{
+    rti_qp_chol_start(w, eps, thr);
+    rti_qp_chol_run(w);
+    return rti_qp_chol_finish(w);
 }
 
 /* Which variables are coupled (into iscr[0..n)): variable i is when an entry of the
@@ -1026,12 +1056,17 @@ static void rti_qp_append_fixed(rti_qp_workspace *w)
  * (see qp_dense.h) is used. */
 #define RTI_QP_MIN_FIXED 4
 
-/* The factorisation's first part, which reads H only: which variables are coupled,
- * whether the factorisation is reduced (when allowed and worthwhile) or of the whole
- * of H, the internal order and the Cholesky factor. */
-static rti_int rti_qp_factor_h(rti_qp_workspace *w, const rti_real *H, rti_int allow_reduced)
+/* The factorisation's first part, which reads H only, in two parts around its
+ * Cholesky's blocks (rti_qp_chol_blocks), so that the threads of the caller's parallel
+ * region can share them (rti_qp_factor_hessian_begin): first which variables are
+ * coupled, whether the factorisation is reduced (when allowed and worthwhile) or of the
+ * whole of H, the internal order and the blocks set up; then, once every block is
+ * done, the rest of the Cholesky factor, or on its failure the whole factorisation
+ * again (of all of H, or with a proximal weight). */
+static void rti_qp_factor_h_begin(rti_qp_workspace *w, const rti_real *H,
+                                  rti_int allow_reduced)
 {
-    rti_int n = w->n, i, k, c, nfix = 0;
+    rti_int n = w->n, i, c, nfix = 0;
     rti_real hmax;
     const rti_qp_settings *st = &w->settings;
     w->factored = 0;
@@ -1045,6 +1080,7 @@ static rti_int rti_qp_factor_h(rti_qp_workspace *w, const rti_real *H, rti_int a
         hmax = rti_fmax(hmax, rti_fabs(H[i * n + i]));
         w->fix[i] = 0;
     }
+    w->hmax = hmax;
     w->eps = st->prox == 1 ? st->eps_prox * rti_fmax(1, hmax) : 0;
     rti_qp_coupling(w, H);
     if (allow_reduced && st->reduce && w->eps == 0) {
@@ -1065,22 +1101,31 @@ static rti_int rti_qp_factor_h(rti_qp_workspace *w, const rti_real *H, rti_int a
     }
     w->nfix = w->reduced ? nfix : 0;
     rti_qp_order(w);
-    if (rti_qp_cholesky(w, H, w->eps, st->tol_singular * rti_fmax(hmax, 1e-300))) {
+    rti_qp_chol_start(w, w->eps, st->tol_singular * rti_fmax(hmax, 1e-300));
+}
+
+static rti_int rti_qp_factor_h(rti_qp_workspace *w, const rti_real *H, rti_int allow_reduced);
+
+static rti_int rti_qp_factor_h_end(rti_qp_workspace *w)
+{
+    rti_int n = w->n, i, k;
+    const rti_qp_settings *st = &w->settings;
+    if (rti_qp_chol_finish(w)) {
         if (w->reduced) { /* the free block is singular: the whole of H decides */
             for (i = 0; i < n; ++i) {
                 if (w->fix[i]) {
                     w->cstate[i] = 1;
                 }
             }
-            return rti_qp_factor_h(w, H, 0);
+            return rti_qp_factor_h(w, w->H, 0);
         }
         if (st->prox == 0 || w->eps > 0) {
             return RTI_QP_NOT_POSDEF;
         }
         /* singular (or slightly indefinite by rounding): proximal weight, raised
          * a hundredfold at a time until H + eps I factors */
-        w->eps = st->eps_prox * rti_fmax(1, hmax);
-        for (k = 0; rti_qp_cholesky(w, H, w->eps, 0); ++k) {
+        w->eps = st->eps_prox * rti_fmax(1, w->hmax);
+        for (k = 0; rti_qp_cholesky(w, w->eps, 0); ++k) {
             if (k == 3) {
                 w->eps = 0;
                 return RTI_QP_NOT_POSDEF;
@@ -1098,6 +1143,13 @@ static rti_int rti_qp_factor_h(rti_qp_workspace *w, const rti_real *H, rti_int a
     }
     w->h_factored = 1;
     return RTI_QP_SOLVED;
+}
+
+static rti_int rti_qp_factor_h(rti_qp_workspace *w, const rti_real *H, rti_int allow_reduced)
+{
+    rti_qp_factor_h_begin(w, H, allow_reduced);
+    rti_qp_chol_run(w);
+    return rti_qp_factor_h_end(w);
 }
 
 /* Rows r0 .. r1-1 of the rows' part: a reduced factorisation's rows over the variables
@@ -1166,7 +1218,7 @@ static void rti_qp_rebuild(rti_qp_workspace *w, const rti_real *A)
     nchain = w->ncpl - w->nfree;
 #ifdef _OPENMP
 #pragma omp parallel for schedule(dynamic, 4) num_threads(st->threads) \
-    if (st->threads > 1 && nchain >= 32) private(c)
+    if (st->threads > 1 && nchain >= 32 && !omp_in_parallel()) private(c)
 #endif
     for (i = 0; i < nchain; ++i) {
         c = w->perm[w->ncpl - 1 - i];
@@ -1238,6 +1290,28 @@ rti_int rti_qp_factor_hessian(rti_qp_workspace *w, const rti_real *H)
 rti_int rti_qp_factor_hessian_prechecked(rti_qp_workspace *w, const rti_real *H)
 {
     return rti_qp_factor_h(w, H, 1);
+}
+
+void rti_qp_factor_hessian_begin(rti_qp_workspace *w, const rti_real *H)
+{
+    rti_qp_factor_h_begin(w, H, 1);
+}
+
+void rti_qp_factor_hessian_share(rti_qp_workspace *w)
+{
+    rti_qp_chol_blocks(w);
+}
+
+rti_int rti_qp_factor_hessian_end(rti_qp_workspace *w)
+{
+    rti_int seen, nblk = (w->ncpl + RTI_QP_BLOCK - 1) / RTI_QP_BLOCK;
+    do { /* the blocks still being factored by the threads that share them */
+#ifdef _OPENMP
+#pragma omp atomic read seq_cst
+#endif
+        seen = w->chol_done;
+    } while (seen < nblk);
+    return rti_qp_factor_h_end(w);
 }
 
 rti_int rti_qp_factor_rows(rti_qp_workspace *w, const rti_real *A)

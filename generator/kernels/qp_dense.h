@@ -97,6 +97,12 @@ typedef struct {
     rti_real *Ar, *zf;     /* m x nf by rows: A over them (the rows the reduced problem
                               sees, built by the factorisation); nf: z gathered there */
     rti_int hb_valid;
+    /* the Cholesky's blocks, which several threads may share (rti_qp_chol_blocks) */
+    rti_real hmax;         /* max |H_ii| of the factor in progress */
+    rti_real chol_eps, chol_thr; /* its weight eps and its smallest pivot */
+    rti_int chol_next;     /* the next block to claim */
+    rti_int chol_done;     /* the blocks done (in order) */
+    rti_int chol_status;   /* 1: a pivot below chol_thr */
 } rti_qp_workspace;
 
 /* Lays the workspace out in the caller's buffers (sizes above); default settings. */
@@ -135,6 +141,17 @@ rti_int rti_qp_factor_rows(rti_qp_workspace *w, const rti_real *A);
  * H given to it is undefined behaviour of the solver's results (no memory is touched
  * outside the workspace). */
 rti_int rti_qp_factor_hessian_prechecked(rti_qp_workspace *w, const rti_real *H);
+
+/* rti_qp_factor_hessian_prechecked with its Cholesky's blocks of columns shared among
+ * the threads of the caller's own parallel region: one thread calls
+ * rti_qp_factor_hessian_begin; then any of them (that one too) call
+ * rti_qp_factor_hessian_share, each taking blocks until none is left to take (threads
+ * that come late return at once); then one calls rti_qp_factor_hessian_end, which waits
+ * until every block is done and returns what rti_qp_factor_hessian_prechecked would.
+ * Same bits as that call, with any number of sharing threads. */
+void rti_qp_factor_hessian_begin(rti_qp_workspace *w, const rti_real *H);
+void rti_qp_factor_hessian_share(rti_qp_workspace *w);
+rti_int rti_qp_factor_hessian_end(rti_qp_workspace *w);
 
 /* rti_qp_factor_rows in parts, for a caller that builds A's rows in parallel: the
  * row-by-row work (the rows' check, their gather over the free variables, their norms)

@@ -1,9 +1,14 @@
 // The QP factorisation shares its Cholesky blocks and the rebuild's unit solves among
-// OpenMP threads (settings.threads). This test compiles the kernel with
-// OpenMP and checks, on a condensed-MPC-sized QP with many active bounds (so that both
-// parallel parts run), that 1 and 2 threads give bitwise the same factor and solution,
-// and that the solution satisfies the KKT conditions.
+// OpenMP threads (settings.threads), or the Cholesky blocks among the threads of the
+// caller's own parallel region (rti_qp_factor_hessian_begin / _share / _end, as the
+// condensing does). This test compiles the kernel with OpenMP and checks, on a
+// condensed-MPC-sized QP with many active bounds (so that both parallel parts run),
+// that 1 and 2 threads give bitwise the same factor and solution, and that the
+// solution satisfies the KKT conditions.
 #include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
 
 #include "condensed_like_qp.hpp"
 
@@ -68,6 +73,66 @@ TEST(QpThreads, AnIndefiniteHessianFailsTheSameWayAtOneAndTwoThreads) {
       EXPECT_LE(stationarity(p, p.g, s.w), 1e-8 * (1 + p.g.lpNorm<Eigen::Infinity>()));
     }
   }
+}
+
+// The Hessian part factored by the threads of the caller's region: one begins, all
+// share (the late ones find nothing left), one ends; with 1 to 4 threads sharing, the
+// same status and bits as rti_qp_factor_hessian_prechecked, for a good Hessian (full
+// and reduced factorisation) and for one whose pivot fails in a middle block (no
+// thread left waiting: a hang would time the test out).
+int factor_hessian_shared(Solver& s, const double* H, int threads) {
+  int status = -1;
+#pragma omp parallel num_threads(threads)
+  {
+#pragma omp single
+    rti_qp_factor_hessian_begin(&s.w, H);
+    rti_qp_factor_hessian_share(&s.w);
+#pragma omp single
+    status = rti_qp_factor_hessian_end(&s.w);
+    rti_qp_factor_hessian_share(&s.w);  // too late: nothing left to take
+  }
+  return status;
+}
+
+TEST(QpThreads, TheHessianPartSharedInTheCallersRegionGivesTheSameBits) {
+  const Problem p = make_problem(11);
+  for (int reduce : {0, 1})
+    for (int threads = 1; threads <= 4; ++threads) {
+      // the same history for both: a first factor and solve, so that the later ones
+      // are warm (reduced when allowed), a failing Hessian, a good one again
+      Solver s(p.n, p.m, 1), ref(p.n, p.m, 1);
+      for (Solver* o : {&s, &ref}) {
+        o->w.settings.reduce = reduce;
+        o->w.settings.prox = 0;
+        ASSERT_EQ(rti_qp_factor(&o->w, p.H.data(), p.A.data()), RTI_QP_SOLVED);
+        ASSERT_EQ(solve(*o, p, p.g), RTI_QP_SOLVED);
+      }
+      // the failing pivot at a variable off its bounds (a fixed one is not factored)
+      int free_var = 61;
+      while (std::abs(s.w.z[free_var]) > 0.49) ++free_var;
+      Mat bad = p.H;
+      bad(free_var, free_var) = -1.0;
+      EXPECT_EQ(factor_hessian_shared(s, bad.data(), threads), RTI_QP_NOT_POSDEF) << threads;
+      EXPECT_EQ(rti_qp_factor_hessian_prechecked(&ref.w, bad.data()), RTI_QP_NOT_POSDEF);
+      for (Solver* o : {&s, &ref}) {
+        ASSERT_EQ(rti_qp_factor(&o->w, p.H.data(), p.A.data()), RTI_QP_SOLVED);
+        ASSERT_EQ(solve(*o, p, p.g), RTI_QP_SOLVED);
+      }
+      ASSERT_EQ(factor_hessian_shared(s, p.H.data(), threads), RTI_QP_SOLVED) << threads;
+      ASSERT_EQ(rti_qp_factor_hessian_prechecked(&ref.w, p.H.data()), RTI_QP_SOLVED);
+      EXPECT_EQ(s.w.reduced, reduce);
+      EXPECT_EQ(s.w.ncpl, ref.w.ncpl);
+      ASSERT_GE(s.w.ncpl, 48) << "too small to share";
+      EXPECT_TRUE(same_bits(s.w.L, ref.w.L, p.n * p.n)) << threads << " threads";
+      for (Solver* o : {&s, &ref}) {
+        ASSERT_EQ(rti_qp_factor_rows(&o->w, p.A.data()), RTI_QP_SOLVED);
+        ASSERT_EQ(solve(*o, p, p.g), RTI_QP_SOLVED);
+      }
+      EXPECT_EQ(s.w.iter, ref.w.iter);
+      EXPECT_TRUE(same_bits(s.w.z, ref.w.z, p.n)) << threads << " threads";
+      EXPECT_TRUE(same_bits(s.w.lam, ref.w.lam, p.n + p.m)) << threads << " threads";
+      EXPECT_LE(stationarity(p, p.g, s.w), 1e-8 * (1 + p.g.lpNorm<Eigen::Infinity>()));
+    }
 }
 
 }  // namespace

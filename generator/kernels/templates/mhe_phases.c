@@ -103,13 +103,15 @@ static void rti_qp_rows_task(rti_solver *s, rti_int part)
   (void)part;
 }
 
+/* No final task either (RTI_FINAL_TASKS is 0): the MHE factors its rows after the
+ * region. */
+static void rti_phase_final_task(rti_solver *s) { (void)s; }
+
 /* The QP Hessian [[Lam_0 + Pa'Pa + lm, G'], [G, Hc]], its upper triangle (column-major)
- * only: the half the QP reads, and the half of Hc the condensing writes; scaled (a task
- * of round 3 of rti_linearise_and_condense, after rti_phase_products). It is not
- * factored there, as the NMPC's is: the MHE's QP is nearly all Hessian (few rows to
- * build beside it), and its Cholesky factor, larger and dense, is shared among the
- * threads after the region. */
-static void rti_qp_hessian_task(rti_solver *s)
+ * only: the half the QP reads, and the half of Hc the condensing writes; scaled and
+ * checked (a task of round 3 of rti_linearise_and_condense, after rti_phase_products),
+ * then factored there by the threads that reach it. */
+static const rti_real *rti_qp_hessian_task(rti_solver *s)
 {
   const rti_int n = RTI_NZQ;
   rti_int i, j;
@@ -126,6 +128,8 @@ static void rti_qp_hessian_task(rti_solver *s)
   for (j = 0; j < RTI_NZ; ++j)
     for (i = 0; i <= j; ++i)
       s->Hm[RTI_NX + i + n * (RTI_NX + j)] = s->Hc[i + RTI_NZ * j] * (cu[i] * cu[j]);
+  s->qp_hessian_status = rti_qp_check_finite_lower(n, s->Hm);
+  return s->qp_hessian_status == RTI_QP_SOLVED ? s->Hm : 0;
 }
 
 rti_int rti_prepare(rti_solver *s)
@@ -136,7 +140,8 @@ rti_int rti_prepare(rti_solver *s)
   rti_copy(RTI_NX, s->x, s->x0_lin);
   rti_copy(RTI_NV, s->u, s->u0_lin);
   rti_copy(RTI_NYN, s->yrefN, s->yN_prep);
-  /* leaves lam = lambda_0, Lam = Lambda_0, G = d g / d dx_0, the QP Hessian Hm */
+  /* leaves lam = lambda_0, Lam = Lambda_0, G = d g / d dx_0, the QP Hessian Hm
+     factored */
   if (rti_linearise_and_condense(s) != 0) return s->status = RTI_INTEGRATOR_FAILED;
 
   /* gradient [lambda_0 + Pa'Pa (x_0 - xbar); g0] */
@@ -165,7 +170,8 @@ rti_int rti_prepare(rti_solver *s)
       s->ubzm[RTI_NX + c] = s->ubu[c] >= RTI_INF ? RTI_INF : s->ubu[c] - s->u[c];
     }
   rti_mhe_scale_rows(s);
-  k = rti_qp_factor(&s->qp, s->Hm, s->Am);
+  k = s->qp_hessian_status; /* H factored in the region */
+  if (k == RTI_QP_SOLVED) k = rti_qp_factor_rows(&s->qp, s->Am);
   if (k != RTI_QP_SOLVED) {
     s->qp_status = k;
     return s->status = RTI_QP_FAILED;

@@ -6,16 +6,16 @@
  * tasks, and the QP Hessian is Hc. */
 static void rti_phase_products(rti_solver *s) { (void)s; }
 
-/* The QP Hessian is Hc itself (round 3 of rti_linearise_and_condense). */
-static void rti_qp_hessian_task(rti_solver *s)
+/* The QP Hessian is Hc itself (round 3 of rti_linearise_and_condense), checked. */
+static const rti_real *rti_qp_hessian_task(rti_solver *s)
 {
   rti_int k;
   for (k = 0; k < RTI_N; ++k) /* the rows' tasks checked them (rti_condense_hessian_row) */
     if (!s->hrow_finite[k]) {
       s->qp_hessian_status = RTI_QP_BAD_INPUT;
-      return;
+      return 0;
     }
-  s->qp_hessian_status = rti_qp_factor_hessian_prechecked(&s->qp, s->Hc);
+  return s->Hc;
 }
 
 /* Part `part` of RTI_ROW_TASKS of the rows' row-by-row factorisation (round 3, after
@@ -29,11 +29,13 @@ static void rti_qp_rows_task(rti_solver *s, rti_int part)
                                      (part + 1) * RTI_NC / RTI_ROW_TASKS);
 }
 
-rti_int rti_prepare(rti_solver *s)
+/* The last task of round 3, once the row tasks and the gradient are done: the QP's
+ * bounds, the end of its factorisation (the kept active set rebuilt) and, with the OCP
+ * statement `warmstart predicted`, the QP at the predicted state (see rti_prepare), on
+ * the thread that gets it while the others compute the dx0 parts. */
+static void rti_phase_final_task(rti_solver *s)
 {
   rti_int k, i;
-  s->prepared = 0;
-  if (rti_linearise_and_condense(s) != 0) return s->status = RTI_INTEGRATOR_FAILED;
   for (k = 0; k < RTI_N; ++k)
     for (i = 0; i < RTI_NV; ++i) {
       rti_int c = k * RTI_NV + i;
@@ -43,30 +45,39 @@ rti_int rti_prepare(rti_solver *s)
   k = s->qp_hessian_status;
   for (i = 0; i < RTI_ROW_TASKS && k == RTI_QP_SOLVED; ++i) k = s->qp_rows_status[i];
   if (k == RTI_QP_SOLVED) k = rti_qp_factor_rows_finish(&s->qp, s->Ac);
-  if (k != RTI_QP_SOLVED) {
-    s->qp_status = k;
-    return s->status = RTI_QP_FAILED;
-  }
+  s->qp_factor_status = k;
   /* The active set for the predicted state: the QP at dx0 = 0 (x0 = the shifted plan's
    * first state, what the previous sample predicted). The measured x0 is close to it,
    * so feedback starts from this active set and its solve needs few changes even when
    * many constraints switch at once (an obstacle entering the horizon); the iterations
    * move from the measurement-to-control delay into the preparation. Its result is
-   * only a warm start: if it fails, the factorisation is rebuilt from scratch. Only with
-   * the OCP statement `warmstart predicted`; by default feedback starts from the previous
-   * sample's active set, shifted. */
+   * only a warm start. By default (no `warmstart predicted`) feedback starts from the
+   * previous sample's active set, shifted. */
 #if RTI_QP_PREDICT
-  k = rti_qp_solve(&s->qp, s->g0, s->lbz, s->ubz, s->lbA0, s->ubA0);
-  s->qp_predict_iterations = s->qp.iter;
-  if (k != RTI_QP_SOLVED) {
-    rti_qp_cold_start(&s->qp);
-    k = rti_qp_factor(&s->qp, s->Hc, s->Ac);
-    if (k != RTI_QP_SOLVED) {
-      s->qp_status = k;
-      return s->status = RTI_QP_FAILED;
-    }
+  if (k == RTI_QP_SOLVED) {
+    s->qp_predict_status = rti_qp_solve(&s->qp, s->g0, s->lbz, s->ubz, s->lbA0, s->ubA0);
+    s->qp_predict_iterations = s->qp.iter;
   }
 #endif
+}
+
+rti_int rti_prepare(rti_solver *s)
+{
+  rti_int k;
+  s->prepared = 0;
+  if (rti_linearise_and_condense(s) != 0) return s->status = RTI_INTEGRATOR_FAILED;
+  k = s->qp_factor_status;
+#if RTI_QP_PREDICT
+  if (k == RTI_QP_SOLVED && s->qp_predict_status != RTI_QP_SOLVED) {
+    /* the predicted QP failed: the factorisation rebuilt from scratch */
+    rti_qp_cold_start(&s->qp);
+    k = rti_qp_factor(&s->qp, s->Hc, s->Ac);
+  }
+#endif
+  if (k != RTI_QP_SOLVED) {
+    s->qp_status = k;
+    return s->status = RTI_QP_FAILED;
+  }
   s->prepared = 1;
   return s->status = RTI_SOLVED;
 }

@@ -366,12 +366,14 @@ static void rti_condense_stage_rows(rti_solver *s, rti_int k)
 
 /* Defined by the phases template (nmpc_phases.c, mhe_phases.c), tasks of round 3 below:
  * its own products of round 2's results beyond the condensing's (the MHE's feedback
- * matrix Gy and its QP Hessian's arrival block), the QP Hessian from the condensed one
- * with, for the NMPC, the first part of its factorisation (once Hc, G and Lam are
- * complete), and the NMPC's row-by-row part of the rows' factorisation. */
+ * matrix Gy and its QP Hessian's arrival block); the QP Hessian from the condensed one
+ * (once Hc, G and Lam are complete), checked, which the Hessian task then factors (0 if
+ * it is not to be factored: the status says why); the NMPC's row-by-row part of the
+ * rows' factorisation; the NMPC's final task (rti_phase_final_task). */
 static void rti_phase_products(rti_solver *s);
-static void rti_qp_hessian_task(rti_solver *s);
+static const rti_real *rti_qp_hessian_task(rti_solver *s);
 static void rti_qp_rows_task(rti_solver *s, rti_int part);
+static void rti_phase_final_task(rti_solver *s);
 
 /* The part of the preparation phase both the NMPC and the MHE run, in one parallel
  * region: three rounds of independent tasks, each round needing the one before:
@@ -384,16 +386,19 @@ static void rti_qp_rows_task(rti_solver *s, rti_int part);
  *   3. the phases template's products (rti_phase_products) and the gradient's offset
  *      part (a recursion over the stages): single tasks that need only round 2; the
  *      block rows of the condensed Hessian (its upper triangle, the longest first) and
- *      the dx0 part of the gradient, with the QP Hessian task after the rows (NMPC: the
- *      rows come first) or after both (MHE); the constraint rows of every stage; for the NMPC, the QP's
- *      row-by-row part of its factorisation (rti_qp_factor_rows_range) in two tasks,
- *      which wait until the rows and the Hessian task are done (a second counter).
- * The QP Hessian task needs the Hessian rows and, with a free initial state (MHE), the
+ *      the dx0 part of the gradient; the Hessian task, which builds the QP Hessian and
+ *      factors it (rti_qp_factor_hessian_begin .. _end), after the rows (NMPC: the rows
+ *      come first) or after both (MHE); the constraint rows of every stage; helpers
+ *      that share the Hessian task's Cholesky blocks; for the NMPC, the QP's row-by-row
+ *      part of its factorisation (rti_qp_factor_rows_range) in two tasks, which wait
+ *      until the rows and the Hessian task are done (a second counter), and the final
+ *      task (the QP's active set and the predicted solve).
+ * The Hessian task needs the Hessian rows and, with a free initial state (MHE), the
  * dx0 parts, whose G is a block of that Hessian: it waits until every task before it is
  * done (a counter; they were all handed out before it, so at most the other threads'
- * current tasks are left), while the other threads go on to the tasks after it. The NMPC
- * factors H there, and only the rebuild of the QP's active set after the region: most
- * of the factorisation is off the serial path.
+ * current tasks are left), while the other threads go on to the tasks after it, and
+ * take part in its Cholesky when they reach a helper. Most of the factorisation is
+ * off the serial path.
  * Every task writes its own outputs and does its arithmetic in a fixed order, so the
  * result is bitwise the same at any thread count and schedule. Nonzero when an
  * interval failed. */
@@ -420,17 +425,33 @@ static void rti_wait_for(rti_int *count, rti_int n)
   }
 }
 
+#define RTI_SHARE_TASKS 3                     /* helpers: up to 4 threads factor H */
+#define RTI_ROW_TASKS (RTI_FREE_X0 ? 0 : 2)   /* the NMPC's QP row parts */
+#define RTI_FINAL_TASKS (RTI_FREE_X0 ? 0 : 1) /* the NMPC's rti_phase_final_task */
 #define RTI_HESSIAN_TASK (RTI_FREE_X0 ? 2 * RTI_N + 2 : RTI_N) /* its place in round 3 */
-/* The other tasks of round 3 by number c: 0 rti_phase_products, 1 the gradient,
+#define RTI_SHARE_TASK (3 * RTI_N + 3)        /* the first helper's number */
+#define RTI_ROW_TASK (RTI_SHARE_TASK + RTI_SHARE_TASKS) /* the first row task's */
+#define RTI_FINAL_TASK (RTI_ROW_TASK + RTI_ROW_TASKS)   /* the final task's */
+/* The other tasks of round 3 by number u: 0 rti_phase_products, 1 the gradient,
  * 2 .. N+1 the Hessian rows, N+2 .. 2N+1 the dx0 parts, 2N+2 .. 3N+2 the stage rows,
- * then the row tasks. The MHE hands them out in that order; the NMPC, whose Hessian
- * task is long (it factors H), starts with the Hessian rows so that it starts soonest. */
-#define RTI_TASK_OF(u) \
-  (RTI_FREE_X0 ? (u) : (u) < RTI_N ? (u) + 2 : (u) < RTI_N + 2 ? (u) - RTI_N : (u))
-#define RTI_ROW_TASKS (RTI_FREE_X0 ? 0 : 2) /* the NMPC's QP row parts, last in round 3 */
+ * then the helpers, the row tasks and the final task. The MHE hands them out in that
+ * order. The NMPC, whose Hessian task is long (it factors H), starts with the Hessian
+ * rows so that it starts soonest, then hands out what the final task needs (the
+ * gradient, the stage rows, the helpers, the row tasks), the final task, and the dx0
+ * parts last: they are for the feedback only, the other threads' work while the final
+ * task runs. */
+static rti_int rti_round3_task(rti_int p) /* p: the place in round 3 less the Hessian task */
+{
+  if (RTI_FREE_X0) return p;
+  if (p < RTI_N) return p + 2;                               /* the Hessian rows */
+  if (p < RTI_N + 2) return p - RTI_N;                       /* products, gradient */
+  if (p < RTI_FINAL_TASK + RTI_FINAL_TASKS - RTI_N) return p + RTI_N; /* rows .. final */
+  return p - (RTI_FINAL_TASK + RTI_FINAL_TASKS - 2 * RTI_N - 2); /* the dx0 parts */
+}
+
 static rti_int rti_linearise_and_condense(rti_solver *s)
 {
-  rti_int t, failed = 0, done = 0, built = 0;
+  rti_int t, failed = 0, done = 0, built = 0, opened = 0, ready = 0;
 #if RTI_LS_CONST
   if (!s->ls_ready) rti_prepare_linear_ls(s);
 #endif
@@ -459,25 +480,39 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
 #ifdef _OPENMP
 #pragma omp for schedule(dynamic, 1)
 #endif
-    for (t = 0; t < 3 * RTI_N + 4 + RTI_ROW_TASKS; ++t) {
-      rti_int u = RTI_TASK_OF(t < RTI_HESSIAN_TASK ? t : t - 1); /* the others' numbers */
+    for (t = 0; t < RTI_FINAL_TASK + RTI_FINAL_TASKS + 1; ++t) {
+      rti_int u = rti_round3_task(t < RTI_HESSIAN_TASK ? t : t - 1);
       if (failed) continue;
       if (t == RTI_HESSIAN_TASK) {
+        const rti_real *H;
         rti_wait_for(&done, RTI_HESSIAN_TASK);
-        rti_qp_hessian_task(s);
+        H = rti_qp_hessian_task(s);
+        if (H) rti_qp_factor_hessian_begin(&s->qp, H);
+        s->qp_sharing = H != 0;
+        rti_count_one(&opened);
+        if (H) {
+          rti_qp_factor_hessian_share(&s->qp);
+          s->qp_hessian_status = rti_qp_factor_hessian_end(&s->qp);
+        }
         rti_count_one(&built);
         continue;
       }
-      if (u >= 3 * RTI_N + 3) { /* once every row and the Hessian task are done */
+      if (u >= RTI_FINAL_TASK) { /* once the rows' parts and g0 are done */
+        rti_wait_for(&ready, RTI_ROW_TASKS + 1);
+        rti_phase_final_task(s);
+      } else if (u >= RTI_ROW_TASK) { /* once every row and the Hessian task are done */
         rti_wait_for(&built, RTI_N + 2);
-        rti_qp_rows_task(s, u - 3 * RTI_N - 3);
-        continue;
-      }
-      if (u == 0)
+        rti_qp_rows_task(s, u - RTI_ROW_TASK);
+        rti_count_one(&ready);
+      } else if (u >= RTI_SHARE_TASK) { /* the Hessian task's Cholesky, once it began */
+        rti_wait_for(&opened, 1);
+        if (s->qp_sharing) rti_qp_factor_hessian_share(&s->qp);
+      } else if (u == 0)
         rti_phase_products(s);
-      else if (u == 1)
+      else if (u == 1) {
         rti_condense_gradient(s);
-      else if (u < RTI_N + 2)
+        rti_count_one(&ready);
+      } else if (u < RTI_N + 2)
         rti_condense_hessian_row(s, RTI_N + 1 - u);
       else if (u < 2 * RTI_N + 2)
         rti_condense_gradient_x0(s, u - RTI_N - 2);

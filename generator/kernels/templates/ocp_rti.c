@@ -65,6 +65,8 @@ rti_int rti_init(rti_solver *s)
     s->u[k] = rti_fmin(rti_fmax(0, s->lbu[k]), s->ubu[k]);
   s->levenberg = RTI_LEVENBERG;
   s->ls_ready = 0;
+  s->qp_factor_status = RTI_QP_NOT_FACTORED;
+  s->qp_predict_status = RTI_QP_NOT_FACTORED;
   s->qp_predict_iterations = 0;
   s->threads = 1;
   rti_qp_init(&s->qp, RTI_NZQ, RTI_NC, s->qp_reals, s->qp_ints);
