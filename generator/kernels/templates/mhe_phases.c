@@ -103,8 +103,8 @@ static void rti_qp_rows_task(rti_solver *s, rti_int part)
   (void)part;
 }
 
-/* No final task either (RTI_FINAL_TASKS is 0): the MHE factors its rows after the
- * region. */
+/* No final task either (the MHE's list of tasks has none): the MHE factors its rows
+ * after the region. */
 static void rti_phase_final_task(rti_solver *s) { (void)s; }
 
 /* The QP Hessian [[Lam_0 + Pa'Pa + lm, G'], [G, Hc]], its upper triangle (column-major)

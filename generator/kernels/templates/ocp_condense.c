@@ -157,8 +157,11 @@ static void rti_put_diagonal_block(rti_solver *s, rti_int k, const rti_real *blk
  * E_k = S_k' + B_k' P_{k+1} A_k (NU x NX, kept for the gradient) the blocks are
  * H(k, j) = E_k Gam(k, j) for k > j and H(j, j) = R_j + B_j' P_{j+1} B_j: O(N nx^3) for
  * the P_k (this recursion, serial) and O(N^2 nx nu^2) for the blocks (the columns, in
- * parallel). Writes the diagonal blocks, leaves Lam = P_0. */
-static void rti_condense_cost_to_go(rti_solver *s)
+ * parallel). Writes the diagonal blocks, leaves Lam = P_0; counts progress once per
+ * stage k (E_k and H(k, k) written) and once at the end (Lam). */
+static void rti_count_one(rti_int *count);
+
+static void rti_condense_cost_to_go(rti_solver *s, rti_int *progress)
 {
   rti_int j, k, i;
   rti_real blk[RTI_NU * RTI_NU], BP[RTI_NU * RTI_NX], PA[RTI_NX * RTI_NX];
@@ -178,6 +181,7 @@ static void rti_condense_cost_to_go(rti_solver *s)
     rti_copy(RTI_NU * RTI_NU, s->R + k * RTI_NU * RTI_NU, blk);
     rti_gemm_nn_dense(RTI_NU, RTI_NU, RTI_NX, BP, Bk, 1, blk);
     rti_put_diagonal_block(s, k, blk);
+    rti_count_one(progress); /* E_k and H(k, k) are there */
     /* P_k = Q_k + A_k' (P_{k+1} A_k) */
     rti_gemm_nn_dense(RTI_NX, RTI_NX, RTI_NX, P, Ak, 0, PA);
     rti_copy(RTI_NX * RTI_NX, s->Q + k * RTI_NX * RTI_NX, Pk);
@@ -188,6 +192,7 @@ static void rti_condense_cost_to_go(rti_solver *s)
     Pk = t;
   }
   if (P != s->Lam) rti_copy(RTI_NX * RTI_NX, P, s->Lam);
+  rti_count_one(progress); /* and Lam: N + 1 counts in all */
 }
 
 /* Block row k of the condensed Hessian, H(k, j) = E_k Gam(k, j) for j < k, with the
@@ -376,36 +381,35 @@ static void rti_qp_rows_task(rti_solver *s, rti_int part);
 static void rti_phase_final_task(rti_solver *s);
 
 /* The part of the preparation phase both the NMPC and the MHE run, in one parallel
- * region: three rounds of independent tasks, each round needing the one before:
+ * region: two rounds of tasks, the second needing the first:
  *   1. every interval's integration with sensitivities followed by its stage blocks
  *      (Gauss-Newton, constraint linearisation: the Jacobians are still in the
  *      thread's cache), N equal tasks in a static schedule;
  *   2. the terminal cost and the cost-to-go recursion (the one long serial task, first
- *      in the list so that it starts at once), the free response M, d and the columns
- *      of Gam;
- *   3. the phases template's products (rti_phase_products) and the gradient's offset
- *      part (a recursion over the stages): single tasks that need only round 2; the
- *      block rows of the condensed Hessian (its upper triangle, the longest first) and
- *      the dx0 part of the gradient; the Hessian task, which builds the QP Hessian and
- *      factors it (rti_qp_factor_hessian_begin .. _end), after the rows (NMPC: the rows
- *      come first) or after both (MHE); the constraint rows of every stage; helpers
- *      that share the Hessian task's Cholesky blocks; for the NMPC, the QP's row-by-row
- *      part of its factorisation (rti_qp_factor_rows_range) in two tasks, which wait
- *      until the rows and the Hessian task are done (a second counter), and the final
- *      task (the QP's active set and the predicted solve).
- * The Hessian task needs the Hessian rows and, with a free initial state (MHE), the
- * dx0 parts, whose G is a block of that Hessian: it waits until every task before it is
- * done (a counter; they were all handed out before it, so at most the other threads'
- * current tasks are left), while the other threads go on to the tasks after it, and
- * take part in its Cholesky when they reach a helper. Most of the factorisation is
- * off the serial path.
+ *      in the list so that it starts at once), the free response M, d, the columns of
+ *      Gam; then the tasks that need those: the phases template's products
+ *      (rti_phase_products) and the gradient's offset part (a recursion over the
+ *      stages); the block rows of the condensed Hessian (its upper triangle, the
+ *      longest first) and the dx0 part of the gradient, which need only the stages of
+ *      the cost-to-go done so far, so they follow it while it runs; the Hessian task,
+ *      which builds the QP Hessian and factors it (rti_qp_factor_hessian_begin ..
+ *      _end), after the rows (NMPC) or after the rows and the dx0 parts (MHE); the
+ *      constraint rows of every stage; helpers that share the Hessian task's Cholesky
+ *      blocks; for the NMPC, the QP's row-by-row part of its factorisation
+ *      (rti_qp_factor_rows_range) in two tasks, which wait until the rows and the
+ *      Hessian task are done, and the final task (the QP's active set and the
+ *      predicted solve), and last the dx0 parts, for the feedback only.
+ * A task that needs others waits for them on a counter (rti_wait_for): they were all
+ * handed out before it, so they are running or done, and at most the other threads'
+ * current tasks are left; the other threads go on to the tasks after it. The Hessian
+ * task needs the Hessian rows and, with a free initial state (MHE), the dx0 parts,
+ * whose G is a block of that Hessian; the threads that reach a helper take part in
+ * its Cholesky. Most of the factorisation is off the serial path.
  * Every task writes its own outputs and does its arithmetic in a fixed order, so the
  * result is bitwise the same at any thread count and schedule. Nonzero when an
  * interval failed. */
-/* The round's counters of finished tasks: a task counts itself after its writes
- * (seq_cst: a flush, and an order tsan sees); a waiting task spins until the count
- * reaches n (the tasks it counts were handed out before it, so they are running or
- * done). */
+/* The counters of finished tasks: a task counts itself after its writes (seq_cst: a
+ * flush, and an order tsan sees); a waiting task spins until the count reaches n. */
 static void rti_count_one(rti_int *count)
 {
 #ifdef _OPENMP
@@ -425,33 +429,56 @@ static void rti_wait_for(rti_int *count, rti_int n)
   }
 }
 
-#define RTI_SHARE_TASKS 3                     /* helpers: up to 4 threads factor H */
-#define RTI_ROW_TASKS (RTI_FREE_X0 ? 0 : 2)   /* the NMPC's QP row parts */
-#define RTI_FINAL_TASKS (RTI_FREE_X0 ? 0 : 1) /* the NMPC's rti_phase_final_task */
-#define RTI_HESSIAN_TASK (RTI_FREE_X0 ? 2 * RTI_N + 2 : RTI_N) /* its place in round 3 */
-#define RTI_SHARE_TASK (3 * RTI_N + 3)        /* the first helper's number */
-#define RTI_ROW_TASK (RTI_SHARE_TASK + RTI_SHARE_TASKS) /* the first row task's */
-#define RTI_FINAL_TASK (RTI_ROW_TASK + RTI_ROW_TASKS)   /* the final task's */
-/* The other tasks of round 3 by number u: 0 rti_phase_products, 1 the gradient,
- * 2 .. N+1 the Hessian rows, N+2 .. 2N+1 the dx0 parts, 2N+2 .. 3N+2 the stage rows,
- * then the helpers, the row tasks and the final task. The MHE hands them out in that
- * order. The NMPC, whose Hessian task is long (it factors H), starts with the Hessian
- * rows so that it starts soonest, then hands out what the final task needs (the
- * gradient, the stage rows, the helpers, the row tasks), the final task, and the dx0
- * parts last: they are for the feedback only, the other threads' work while the final
- * task runs. */
-static rti_int rti_round3_task(rti_int p) /* p: the place in round 3 less the Hessian task */
+/* The tasks of round 2 after the cost-to-go, the free response and the Gam columns. */
+enum {
+  RTI_TASK_GRADIENT, RTI_TASK_PRODUCTS, RTI_TASK_HESSIAN_ROW, RTI_TASK_DX0,
+  RTI_TASK_STAGE_ROWS, RTI_TASK_SHARE, RTI_TASK_ROWS, RTI_TASK_FINAL
+};
+#define RTI_SHARE_TASKS 3                   /* helpers: up to 4 threads factor H */
+#define RTI_ROW_TASKS (RTI_FREE_X0 ? 0 : 2) /* the NMPC's QP row parts */
+/* The order they are handed out in, kind and count: the NMPC, whose Hessian task is
+ * long (it factors H), starts with the Hessian rows so that it starts soonest, then
+ * hands out what the final task needs, the final task, and the dx0 parts last, the
+ * other threads' work while the final task runs. The MHE's Hessian task needs the dx0
+ * parts; the gradient first, which does not wait for the cost-to-go. */
+#if RTI_FREE_X0
+#define RTI_LATER_KINDS 6
+static const rti_int rti_later_kind[RTI_LATER_KINDS] = {
+    RTI_TASK_GRADIENT, RTI_TASK_HESSIAN_ROW, RTI_TASK_PRODUCTS, RTI_TASK_DX0,
+    RTI_TASK_STAGE_ROWS, RTI_TASK_SHARE};
+static const rti_int rti_later_count[RTI_LATER_KINDS] = {
+    1, RTI_N, 1, RTI_N, RTI_N + 1, RTI_SHARE_TASKS};
+#define RTI_HESSIAN_TASK (2 * RTI_N + 2) /* its place among them */
+#else
+#define RTI_LATER_KINDS 8
+static const rti_int rti_later_kind[RTI_LATER_KINDS] = {
+    RTI_TASK_HESSIAN_ROW, RTI_TASK_PRODUCTS, RTI_TASK_GRADIENT, RTI_TASK_STAGE_ROWS,
+    RTI_TASK_SHARE, RTI_TASK_ROWS, RTI_TASK_FINAL, RTI_TASK_DX0};
+static const rti_int rti_later_count[RTI_LATER_KINDS] = {
+    RTI_N, 1, 1, RTI_N + 1, RTI_SHARE_TASKS, RTI_ROW_TASKS, 1, RTI_N};
+#define RTI_HESSIAN_TASK RTI_N
+#endif
+#define RTI_LATER_TASKS (3 * RTI_N + 4 + RTI_SHARE_TASKS + RTI_ROW_TASKS + !RTI_FREE_X0)
+#define RTI_EARLY_TASKS (RTI_N + 2) /* the cost-to-go, the free response, Gam */
+
+/* The kind of the later task at place p (the Hessian task's place left out), and its
+ * index among those of its kind. */
+static rti_int rti_later_task(rti_int p, rti_int *index)
 {
-  if (RTI_FREE_X0) return p;
-  if (p < RTI_N) return p + 2;                               /* the Hessian rows */
-  if (p < RTI_N + 2) return p - RTI_N;                       /* products, gradient */
-  if (p < RTI_FINAL_TASK + RTI_FINAL_TASKS - RTI_N) return p + RTI_N; /* rows .. final */
-  return p - (RTI_FINAL_TASK + RTI_FINAL_TASKS - 2 * RTI_N - 2); /* the dx0 parts */
+  rti_int i;
+  for (i = 0; p >= rti_later_count[i]; ++i) p -= rti_later_count[i];
+  *index = p;
+  return rti_later_kind[i];
 }
 
 static rti_int rti_linearise_and_condense(rti_solver *s)
 {
-  rti_int t, failed = 0, done = 0, built = 0, opened = 0, ready = 0;
+  rti_int t, failed = 0;
+  /* the counters: stages of the cost-to-go (N + 1 when done), free response, Gam
+     columns, the tasks before the Hessian task, the stage rows and the Hessian task,
+     the Hessian task's factor begun, the row tasks and the gradient */
+  rti_int progress = 0, response = 0, columns = 0, done = 0, built = 0, opened = 0,
+          ready = 0;
 #if RTI_LS_CONST
   if (!s->ls_ready) rti_prepare_linear_ls(s);
 #endif
@@ -467,23 +494,25 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
 #ifdef _OPENMP
 #pragma omp for schedule(dynamic, 1)
 #endif
-    for (t = 0; t < RTI_N + 2; ++t) {
+    for (t = 0; t < RTI_EARLY_TASKS + RTI_LATER_TASKS; ++t) {
+      rti_int p = t - RTI_EARLY_TASKS, k = 0, kind;
       if (failed) continue;
       if (t == 0) {
         rti_prepare_terminal(s); /* P_N = Q_N: the start of the recursion */
-        rti_condense_cost_to_go(s);
-      } else if (t == 1)
+        rti_condense_cost_to_go(s, &progress);
+        continue;
+      }
+      if (t == 1) {
         rti_condense_free_response(s);
-      else
+        rti_count_one(&response);
+        continue;
+      }
+      if (p < 0) {
         rti_condense_gam_column(s, t - 2);
-    }
-#ifdef _OPENMP
-#pragma omp for schedule(dynamic, 1)
-#endif
-    for (t = 0; t < RTI_FINAL_TASK + RTI_FINAL_TASKS + 1; ++t) {
-      rti_int u = rti_round3_task(t < RTI_HESSIAN_TASK ? t : t - 1);
-      if (failed) continue;
-      if (t == RTI_HESSIAN_TASK) {
+        rti_count_one(&columns);
+        continue;
+      }
+      if (p == RTI_HESSIAN_TASK) {
         const rti_real *H;
         rti_wait_for(&done, RTI_HESSIAN_TASK);
         H = rti_qp_hessian_task(s);
@@ -497,30 +526,51 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
         rti_count_one(&built);
         continue;
       }
-      if (u >= RTI_FINAL_TASK) { /* once the rows' parts and g0 are done */
-        rti_wait_for(&ready, RTI_ROW_TASKS + 1);
-        rti_phase_final_task(s);
-      } else if (u >= RTI_ROW_TASK) { /* once every row and the Hessian task are done */
-        rti_wait_for(&built, RTI_N + 2);
-        rti_qp_rows_task(s, u - RTI_ROW_TASK);
-        rti_count_one(&ready);
-      } else if (u >= RTI_SHARE_TASK) { /* the Hessian task's Cholesky, once it began */
-        rti_wait_for(&opened, 1);
-        if (s->qp_sharing) rti_qp_factor_hessian_share(&s->qp);
-      } else if (u == 0)
-        rti_phase_products(s);
-      else if (u == 1) {
+      kind = rti_later_task(p < RTI_HESSIAN_TASK ? p : p - 1, &k);
+      switch (kind) {
+      case RTI_TASK_GRADIENT: /* needs d */
+        rti_wait_for(&response, 1);
         rti_condense_gradient(s);
         rti_count_one(&ready);
-      } else if (u < RTI_N + 2)
-        rti_condense_hessian_row(s, RTI_N + 1 - u);
-      else if (u < 2 * RTI_N + 2)
-        rti_condense_gradient_x0(s, u - RTI_N - 2);
-      else {
-        rti_condense_stage_rows(s, u - 2 * RTI_N - 2);
+        break;
+      case RTI_TASK_PRODUCTS: /* needs Lam, M and Gam */
+        rti_wait_for(&progress, RTI_N + 1);
+        rti_wait_for(&response, 1);
+        rti_wait_for(&columns, RTI_N);
+        rti_phase_products(s);
+        break;
+      case RTI_TASK_HESSIAN_ROW: /* the longest first: k = N-1, whose E_k comes first */
+        k = RTI_N - 1 - k;
+        rti_wait_for(&progress, RTI_N - k);
+        rti_wait_for(&columns, RTI_N);
+        rti_condense_hessian_row(s, k);
+        break;
+      case RTI_TASK_DX0: /* needs E_k and M_k */
+        rti_wait_for(&progress, RTI_N - k);
+        rti_wait_for(&response, 1);
+        rti_condense_gradient_x0(s, k);
+        break;
+      case RTI_TASK_STAGE_ROWS: /* needs Gam, M and d */
+        rti_wait_for(&response, 1);
+        rti_wait_for(&columns, RTI_N);
+        rti_condense_stage_rows(s, k);
         rti_count_one(&built);
+        break;
+      case RTI_TASK_SHARE: /* the Hessian task's Cholesky, once it began */
+        rti_wait_for(&opened, 1);
+        if (s->qp_sharing) rti_qp_factor_hessian_share(&s->qp);
+        break;
+      case RTI_TASK_ROWS: /* once every row and the Hessian task are done */
+        rti_wait_for(&built, RTI_N + 2);
+        rti_qp_rows_task(s, k);
+        rti_count_one(&ready);
+        break;
+      default: /* RTI_TASK_FINAL, once the rows' parts and g0 are done */
+        rti_wait_for(&ready, RTI_ROW_TASKS + 1);
+        rti_phase_final_task(s);
+        break;
       }
-      if (t < RTI_HESSIAN_TASK) rti_count_one(&done);
+      if (p < RTI_HESSIAN_TASK) rti_count_one(&done);
     }
   }
   return failed ? 1 : 0;
