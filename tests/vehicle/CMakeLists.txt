@@ -11,3 +11,7 @@ target_compile_definitions(bench_vehicle PRIVATE RTIGEN_SOURCE_DIR="${PROJECT_SO
 add_test(NAME bench.vehicle_table3
   COMMAND bench_vehicle "${PROJECT_BINARY_DIR}/bench_vehicle.json")
 set_tests_properties(bench.vehicle_table3 PROPERTIES LABELS bench TIMEOUT 900)
+
+# A failing interval in either solver's preparation: a status, not a hang, at 1-3 threads.
+rtigen_add_gtest(test_vehicle_failure LABEL unit TIMEOUT 120
+  SOURCES test_vehicle_failure.cpp LIBS rtigen_sim_registry)

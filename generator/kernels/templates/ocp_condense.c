@@ -113,6 +113,34 @@ static void rti_prepare_terminal(rti_solver *s)
 #endif
 }
 
+/* The counters and flags the condensing's tasks wait on (rti_linearise_and_condense):
+ * a task counts itself after its writes (seq_cst: a flush, and an order tsan sees); a
+ * waiting task spins until the count reaches n; rti_seen reads a flag another thread
+ * may set. */
+static void rti_count_one(rti_int *count)
+{
+#ifdef _OPENMP
+#pragma omp atomic seq_cst
+#endif
+  ++*count;
+}
+
+static rti_int rti_seen(rti_int *flag)
+{
+  rti_int seen;
+#ifdef _OPENMP
+#pragma omp atomic read seq_cst
+#endif
+  seen = *flag;
+  return seen;
+}
+
+static void rti_wait_for(rti_int *count, rti_int n)
+{
+  while (rti_seen(count) < n) {
+  }
+}
+
 /* Column block j of Gam: Gam(j+1, j) = B_j, Gam(k+1, j) = A_k Gam(k, j). The columns
  * are independent of each other (tasks of the parallel condensing). */
 static void rti_condense_gam_column(rti_solver *s, rti_int j)
@@ -157,11 +185,11 @@ static void rti_put_diagonal_block(rti_solver *s, rti_int k, const rti_real *blk
  * E_k = S_k' + B_k' P_{k+1} A_k (NU x NX, kept for the gradient) the blocks are
  * H(k, j) = E_k Gam(k, j) for k > j and H(j, j) = R_j + B_j' P_{j+1} B_j: O(N nx^3) for
  * the P_k (this recursion, serial) and O(N^2 nx nu^2) for the blocks (the columns, in
- * parallel). Writes the diagonal blocks, leaves Lam = P_0; counts progress once per
- * stage k (E_k and H(k, k) written) and once at the end (Lam). */
-static void rti_count_one(rti_int *count);
-
-static void rti_condense_cost_to_go(rti_solver *s, rti_int *progress)
+ * parallel). Writes the diagonal blocks, leaves Lam = P_0; stage k once interval k is
+ * shot (shot[k]), unless an interval failed; counts progress once per stage k (E_k
+ * and H(k, k) written) and once at the end (Lam). */
+static void rti_condense_cost_to_go(rti_solver *s, rti_int *shot, rti_int *failed,
+                                    rti_int *progress)
 {
   rti_int j, k, i;
   rti_real blk[RTI_NU * RTI_NU], BP[RTI_NU * RTI_NX], PA[RTI_NX * RTI_NX];
@@ -172,6 +200,8 @@ static void rti_condense_cost_to_go(rti_solver *s, rti_int *progress)
     const rti_real *Ak = s->A + k * RTI_NX * RTI_NX, *Bk = s->B + k * RTI_NX * RTI_NU;
     const rti_real *Sk = s->S + k * RTI_NX * RTI_NU;
     rti_real *Ek = s->E + k * RTI_NU * RTI_NX, *t;
+    rti_wait_for(shot + k, 1); /* interval k's blocks */
+    if (rti_seen(failed)) break;
     /* BP = B_k' P_{k+1}; E_k = S_k' + BP A_k; H(k, k) = R_k + BP B_k */
     rti_transpose(RTI_NX, RTI_NU, Bk, T);
     rti_gemm_nn_dense(RTI_NU, RTI_NX, RTI_NX, T, P, 0, BP);
@@ -191,8 +221,9 @@ static void rti_condense_cost_to_go(rti_solver *s, rti_int *progress)
     P = Pk;
     Pk = t;
   }
-  if (P != s->Lam) rti_copy(RTI_NX * RTI_NX, P, s->Lam);
-  rti_count_one(progress); /* and Lam: N + 1 counts in all */
+  if (k < 0 && P != s->Lam) rti_copy(RTI_NX * RTI_NX, P, s->Lam);
+  for (; k >= 0; --k) rti_count_one(progress); /* the stages left after a failure */
+  rti_count_one(progress);                     /* and Lam: N + 1 counts in all */
 }
 
 /* Block row k of the condensed Hessian, H(k, j) = E_k Gam(k, j) for j < k, with the
@@ -408,27 +439,6 @@ static void rti_phase_final_task(rti_solver *s);
  * Every task writes its own outputs and does its arithmetic in a fixed order, so the
  * result is bitwise the same at any thread count and schedule. Nonzero when an
  * interval failed. */
-/* The counters of finished tasks: a task counts itself after its writes (seq_cst: a
- * flush, and an order tsan sees); a waiting task spins until the count reaches n. */
-static void rti_count_one(rti_int *count)
-{
-#ifdef _OPENMP
-#pragma omp atomic seq_cst
-#endif
-  ++*count;
-}
-
-static void rti_wait_for(rti_int *count, rti_int n)
-{
-  rti_int seen = 0;
-  while (seen < n) {
-#ifdef _OPENMP
-#pragma omp atomic read seq_cst
-#endif
-    seen = *count;
-  }
-}
-
 /* The tasks of round 2 after the cost-to-go, the free response and the Gam columns. */
 enum {
   RTI_TASK_GRADIENT, RTI_TASK_PRODUCTS, RTI_TASK_HESSIAN_ROW, RTI_TASK_DX0,
@@ -473,7 +483,7 @@ static rti_int rti_later_task(rti_int p, rti_int *index)
 
 static rti_int rti_linearise_and_condense(rti_solver *s)
 {
-  rti_int t, failed = 0;
+  rti_int t, failed = 0, shot[RTI_N];
   /* the counters: stages of the cost-to-go (N + 1 when done), free response, Gam
      columns, the tasks before the Hessian task, the stage rows and the Hessian task,
      the Hessian task's factor begun, the row tasks and the gradient */
@@ -482,40 +492,52 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
 #if RTI_LS_CONST
   if (!s->ls_ready) rti_prepare_linear_ls(s);
 #endif
+  for (t = 0; t < RTI_N; ++t) shot[t] = 0;
 #ifdef _OPENMP
 #pragma omp parallel num_threads(rti_qp_team(s->threads)) private(t)
 #endif
   {
+    /* no barrier after the intervals: a thread done with its own goes on to the next
+       round's tasks, which wait for the intervals they need (shot) */
 #ifdef _OPENMP
-#pragma omp for schedule(static) reduction(| : failed)
+#pragma omp for schedule(static) nowait
 #endif
-    for (t = 0; t < RTI_N; ++t) /* equal tasks, the same thread's each sample */
-      if (rti_shoot_interval(s, t) != 0 || rti_prepare_stage(s, t) != 0) failed |= 1;
+    for (t = 0; t < RTI_N; ++t) { /* equal tasks, the same thread's each sample */
+      if (rti_shoot_interval(s, t) != 0 || rti_prepare_stage(s, t) != 0) {
+#ifdef _OPENMP
+#pragma omp atomic write seq_cst
+#endif
+        failed = 1; /* before shot[t]: whoever waits for it sees the failure */
+      }
+      rti_count_one(shot + t);
+    }
+    /* From here every task waits for what it needs, then does its work unless an
+       interval failed, then counts itself, so that no task waits for ever. */
 #ifdef _OPENMP
 #pragma omp for schedule(dynamic, 1)
 #endif
     for (t = 0; t < RTI_EARLY_TASKS + RTI_LATER_TASKS; ++t) {
       rti_int p = t - RTI_EARLY_TASKS, k = 0, kind;
-      if (failed) continue;
       if (t == 0) {
-        rti_prepare_terminal(s); /* P_N = Q_N: the start of the recursion */
-        rti_condense_cost_to_go(s, &progress);
+        rti_prepare_terminal(s); /* P_N = Q_N, at the plan's x_N: needs no interval */
+        rti_condense_cost_to_go(s, shot, &failed, &progress);
         continue;
       }
-      if (t == 1) {
-        rti_condense_free_response(s);
-        rti_count_one(&response);
-        continue;
-      }
-      if (p < 0) {
-        rti_condense_gam_column(s, t - 2);
-        rti_count_one(&columns);
+      if (p < 0) { /* the free response (t = 1), the Gam columns (t - 2) */
+        for (k = t < 2 ? 0 : t - 2; k < RTI_N; ++k) rti_wait_for(shot + k, 1);
+        if (!rti_seen(&failed)) {
+          if (t == 1)
+            rti_condense_free_response(s);
+          else
+            rti_condense_gam_column(s, t - 2);
+        }
+        rti_count_one(t == 1 ? &response : &columns);
         continue;
       }
       if (p == RTI_HESSIAN_TASK) {
-        const rti_real *H;
+        const rti_real *H = 0;
         rti_wait_for(&done, RTI_HESSIAN_TASK);
-        H = rti_qp_hessian_task(s);
+        if (!rti_seen(&failed)) H = rti_qp_hessian_task(s);
         if (H) rti_qp_factor_hessian_begin(&s->qp, H);
         s->qp_sharing = H != 0;
         rti_count_one(&opened);
@@ -527,49 +549,46 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
         continue;
       }
       kind = rti_later_task(p < RTI_HESSIAN_TASK ? p : p - 1, &k);
-      switch (kind) {
+      switch (kind) { /* the waits */
       case RTI_TASK_GRADIENT: /* needs d */
+      case RTI_TASK_DX0:      /* E_k and M_k */
+      case RTI_TASK_STAGE_ROWS: /* Gam, M and d */
+      case RTI_TASK_PRODUCTS: /* Lam, M and Gam */
         rti_wait_for(&response, 1);
-        rti_condense_gradient(s);
-        rti_count_one(&ready);
-        break;
-      case RTI_TASK_PRODUCTS: /* needs Lam, M and Gam */
-        rti_wait_for(&progress, RTI_N + 1);
-        rti_wait_for(&response, 1);
-        rti_wait_for(&columns, RTI_N);
-        rti_phase_products(s);
+        if (kind == RTI_TASK_DX0) rti_wait_for(&progress, RTI_N - k);
+        if (kind == RTI_TASK_PRODUCTS) rti_wait_for(&progress, RTI_N + 1);
+        if (kind == RTI_TASK_STAGE_ROWS || kind == RTI_TASK_PRODUCTS)
+          rti_wait_for(&columns, RTI_N);
         break;
       case RTI_TASK_HESSIAN_ROW: /* the longest first: k = N-1, whose E_k comes first */
         k = RTI_N - 1 - k;
         rti_wait_for(&progress, RTI_N - k);
         rti_wait_for(&columns, RTI_N);
-        rti_condense_hessian_row(s, k);
-        break;
-      case RTI_TASK_DX0: /* needs E_k and M_k */
-        rti_wait_for(&progress, RTI_N - k);
-        rti_wait_for(&response, 1);
-        rti_condense_gradient_x0(s, k);
-        break;
-      case RTI_TASK_STAGE_ROWS: /* needs Gam, M and d */
-        rti_wait_for(&response, 1);
-        rti_wait_for(&columns, RTI_N);
-        rti_condense_stage_rows(s, k);
-        rti_count_one(&built);
         break;
       case RTI_TASK_SHARE: /* the Hessian task's Cholesky, once it began */
         rti_wait_for(&opened, 1);
-        if (s->qp_sharing) rti_qp_factor_hessian_share(&s->qp);
         break;
-      case RTI_TASK_ROWS: /* once every row and the Hessian task are done */
+      case RTI_TASK_ROWS: /* every row and the Hessian task */
         rti_wait_for(&built, RTI_N + 2);
-        rti_qp_rows_task(s, k);
-        rti_count_one(&ready);
         break;
-      default: /* RTI_TASK_FINAL, once the rows' parts and g0 are done */
+      default: /* RTI_TASK_FINAL: the rows' parts and g0 */
         rti_wait_for(&ready, RTI_ROW_TASKS + 1);
-        rti_phase_final_task(s);
         break;
       }
+      if (!rti_seen(&failed)) switch (kind) { /* the work */
+        case RTI_TASK_GRADIENT: rti_condense_gradient(s); break;
+        case RTI_TASK_DX0: rti_condense_gradient_x0(s, k); break;
+        case RTI_TASK_STAGE_ROWS: rti_condense_stage_rows(s, k); break;
+        case RTI_TASK_PRODUCTS: rti_phase_products(s); break;
+        case RTI_TASK_HESSIAN_ROW: rti_condense_hessian_row(s, k); break;
+        case RTI_TASK_SHARE:
+          if (s->qp_sharing) rti_qp_factor_hessian_share(&s->qp);
+          break;
+        case RTI_TASK_ROWS: rti_qp_rows_task(s, k); break;
+        default: rti_phase_final_task(s); break;
+        }
+      if (kind == RTI_TASK_GRADIENT || kind == RTI_TASK_ROWS) rti_count_one(&ready);
+      if (kind == RTI_TASK_STAGE_ROWS) rti_count_one(&built);
       if (p < RTI_HESSIAN_TASK) rti_count_one(&done);
     }
   }
