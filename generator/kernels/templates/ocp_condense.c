@@ -184,46 +184,53 @@ static void rti_put_diagonal_block(rti_solver *s, rti_int k, const rti_real *blk
  * of the column blocks (W = Q_k Gam(k, j) + A_k' W) into W = P_k Gam(k, j), so with
  * E_k = S_k' + B_k' P_{k+1} A_k (NU x NX, kept for the gradient) the blocks are
  * H(k, j) = E_k Gam(k, j) for k > j and H(j, j) = R_j + B_j' P_{j+1} B_j: O(N nx^3) for
- * the P_k (this recursion, serial) and O(N^2 nx nu^2) for the blocks (the columns, in
- * parallel). Writes the diagonal blocks, leaves Lam = P_0; stage k once interval k is
- * shot (shot[k]), unless an interval failed; counts progress once per stage k (E_k
- * and H(k, k) written) and once at the end (Lam). */
+ * the P_k (this recursion, serial: only the P_k, into s->P) and O(N nx^2 nu) for E_k
+ * and H(k, k) (rti_condense_stage_cost, a task per stage once P_{k+1} is there) and
+ * O(N^2 nx nu^2) for the blocks (the rows, in parallel). Stage k once interval k is
+ * shot (shot[k]), unless an interval failed; counts progress once for P_N, once per
+ * P_k and once at the end (Lam = P_0): N + 2 counts in all. */
 static void rti_condense_cost_to_go(rti_solver *s, rti_int *shot, rti_int *failed,
                                     rti_int *progress)
 {
-  rti_int j, k, i;
-  rti_real blk[RTI_NU * RTI_NU], BP[RTI_NU * RTI_NX], PA[RTI_NX * RTI_NX];
-  rti_real T[RTI_NX * RTI_NX];
-  rti_real *P = s->Lam, *Pk = s->Lam2;
-  rti_copy(RTI_NX * RTI_NX, s->Q + RTI_N * RTI_NX * RTI_NX, P);
+  rti_int k;
+  rti_real PA[RTI_NX * RTI_NX], T[RTI_NX * RTI_NX];
+  rti_copy(RTI_NX * RTI_NX, s->Q + RTI_N * RTI_NX * RTI_NX, s->P + RTI_N * RTI_NX * RTI_NX);
+  rti_count_one(progress);
   for (k = RTI_N - 1; k >= 0; --k) {
-    const rti_real *Ak = s->A + k * RTI_NX * RTI_NX, *Bk = s->B + k * RTI_NX * RTI_NU;
-    const rti_real *Sk = s->S + k * RTI_NX * RTI_NU;
-    rti_real *Ek = s->E + k * RTI_NU * RTI_NX, *t;
+    const rti_real *Ak = s->A + k * RTI_NX * RTI_NX, *P = s->P + (k + 1) * RTI_NX * RTI_NX;
+    rti_real *Pk = s->P + k * RTI_NX * RTI_NX;
     rti_wait_for(shot + k, 1); /* interval k's blocks */
     if (rti_seen(failed)) break;
-    /* BP = B_k' P_{k+1}; E_k = S_k' + BP A_k; H(k, k) = R_k + BP B_k */
-    rti_transpose(RTI_NX, RTI_NU, Bk, T);
-    rti_gemm_nn_dense(RTI_NU, RTI_NX, RTI_NX, T, P, 0, BP);
-    for (j = 0; j < RTI_NX; ++j)
-      for (i = 0; i < RTI_NU; ++i) Ek[i + RTI_NU * j] = Sk[j + RTI_NX * i];
-    rti_gemm_nn_dense(RTI_NU, RTI_NX, RTI_NX, BP, Ak, 1, Ek);
-    rti_copy(RTI_NU * RTI_NU, s->R + k * RTI_NU * RTI_NU, blk);
-    rti_gemm_nn_dense(RTI_NU, RTI_NU, RTI_NX, BP, Bk, 1, blk);
-    rti_put_diagonal_block(s, k, blk);
-    rti_count_one(progress); /* E_k and H(k, k) are there */
     /* P_k = Q_k + A_k' (P_{k+1} A_k) */
     rti_gemm_nn_dense(RTI_NX, RTI_NX, RTI_NX, P, Ak, 0, PA);
     rti_copy(RTI_NX * RTI_NX, s->Q + k * RTI_NX * RTI_NX, Pk);
     rti_transpose(RTI_NX, RTI_NX, Ak, T);
     rti_gemm_nn_dense(RTI_NX, RTI_NX, RTI_NX, T, PA, 1, Pk);
-    t = P;
-    P = Pk;
-    Pk = t;
+    rti_count_one(progress);
   }
-  if (k < 0 && P != s->Lam) rti_copy(RTI_NX * RTI_NX, P, s->Lam);
+  if (k < 0) rti_copy(RTI_NX * RTI_NX, s->P, s->Lam);
   for (; k >= 0; --k) rti_count_one(progress); /* the stages left after a failure */
-  rti_count_one(progress);                     /* and Lam: N + 1 counts in all */
+  rti_count_one(progress);
+}
+
+/* E_k = S_k' + B_k' P_{k+1} A_k and the controls' part of H(k, k) = R_k + B_k' P_{k+1}
+ * B_k (see rti_condense_cost_to_go), once P_{k+1} is there. Stages independent. */
+static void rti_condense_stage_cost(rti_solver *s, rti_int k)
+{
+  rti_int i, j;
+  rti_real blk[RTI_NU * RTI_NU], BP[RTI_NU * RTI_NX], T[RTI_NX * RTI_NU];
+  const rti_real *Ak = s->A + k * RTI_NX * RTI_NX, *Bk = s->B + k * RTI_NX * RTI_NU;
+  const rti_real *Sk = s->S + k * RTI_NX * RTI_NU, *P = s->P + (k + 1) * RTI_NX * RTI_NX;
+  rti_real *Ek = s->E + k * RTI_NU * RTI_NX;
+  /* BP = B_k' P_{k+1}; E_k = S_k' + BP A_k; H(k, k) = R_k + BP B_k */
+  rti_transpose(RTI_NX, RTI_NU, Bk, T);
+  rti_gemm_nn_dense(RTI_NU, RTI_NX, RTI_NX, T, P, 0, BP);
+  for (j = 0; j < RTI_NX; ++j)
+    for (i = 0; i < RTI_NU; ++i) Ek[i + RTI_NU * j] = Sk[j + RTI_NX * i];
+  rti_gemm_nn_dense(RTI_NU, RTI_NX, RTI_NX, BP, Ak, 1, Ek);
+  rti_copy(RTI_NU * RTI_NU, s->R + k * RTI_NU * RTI_NU, blk);
+  rti_gemm_nn_dense(RTI_NU, RTI_NU, RTI_NX, BP, Bk, 1, blk);
+  rti_put_diagonal_block(s, k, blk);
 }
 
 /* Block row k of the condensed Hessian, H(k, j) = E_k Gam(k, j) for j < k, with the
@@ -469,7 +476,7 @@ static const rti_int rti_later_count[RTI_LATER_KINDS] = {
 #define RTI_HESSIAN_TASK RTI_N
 #endif
 #define RTI_LATER_TASKS (3 * RTI_N + 4 + RTI_SHARE_TASKS + RTI_ROW_TASKS + !RTI_FREE_X0)
-#define RTI_EARLY_TASKS (RTI_N + 2) /* the cost-to-go, the free response, Gam */
+#define RTI_EARLY_TASKS (2 * RTI_N + 2) /* cost-to-go, free response, Gam, stage costs */
 
 /* The kind of the later task at place p (the Hessian task's place left out), and its
  * index among those of its kind. */
@@ -483,16 +490,17 @@ static rti_int rti_later_task(rti_int p, rti_int *index)
 
 static rti_int rti_linearise_and_condense(rti_solver *s)
 {
-  rti_int t, failed = 0, shot[RTI_N];
-  /* the counters: stages of the cost-to-go (N + 1 when done), free response, Gam
-     columns, the tasks before the Hessian task, the stage rows and the Hessian task,
-     the Hessian task's factor begun, the row tasks and the gradient */
+  rti_int t, failed = 0, shot[RTI_N], staged[RTI_N];
+  /* the counters: intervals shot and stage costs done (one per stage), stages of the
+     cost-to-go (N + 2 when done), free response, Gam columns, the tasks before the
+     Hessian task, the stage rows and the Hessian task, the Hessian task's factor
+     begun, the row tasks and the gradient */
   rti_int progress = 0, response = 0, columns = 0, done = 0, built = 0, opened = 0,
           ready = 0;
 #if RTI_LS_CONST
   if (!s->ls_ready) rti_prepare_linear_ls(s);
 #endif
-  for (t = 0; t < RTI_N; ++t) shot[t] = 0;
+  for (t = 0; t < RTI_N; ++t) shot[t] = staged[t] = 0;
 #ifdef _OPENMP
 #pragma omp parallel num_threads(rti_qp_team(s->threads)) private(t)
 #endif
@@ -521,6 +529,14 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
       if (t == 0) {
         rti_prepare_terminal(s); /* P_N = Q_N, at the plan's x_N: needs no interval */
         rti_condense_cost_to_go(s, shot, &failed, &progress);
+        continue;
+      }
+      if (t >= RTI_N + 2 && p < 0) { /* the stage costs, k = N-1 first */
+        k = 2 * RTI_N + 1 - t;
+        rti_wait_for(shot + k, 1);
+        rti_wait_for(&progress, RTI_N - k); /* P_{k+1} */
+        if (!rti_seen(&failed)) rti_condense_stage_cost(s, k);
+        rti_count_one(staged + k);
         continue;
       }
       if (p < 0) { /* the free response (t = 1), the Gam columns (t - 2) */
@@ -555,14 +571,14 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
       case RTI_TASK_STAGE_ROWS: /* Gam, M and d */
       case RTI_TASK_PRODUCTS: /* Lam, M and Gam */
         rti_wait_for(&response, 1);
-        if (kind == RTI_TASK_DX0) rti_wait_for(&progress, RTI_N - k);
-        if (kind == RTI_TASK_PRODUCTS) rti_wait_for(&progress, RTI_N + 1);
+        if (kind == RTI_TASK_DX0) rti_wait_for(staged + k, 1);
+        if (kind == RTI_TASK_PRODUCTS) rti_wait_for(&progress, RTI_N + 2);
         if (kind == RTI_TASK_STAGE_ROWS || kind == RTI_TASK_PRODUCTS)
           rti_wait_for(&columns, RTI_N);
         break;
       case RTI_TASK_HESSIAN_ROW: /* the longest first: k = N-1, whose E_k comes first */
         k = RTI_N - 1 - k;
-        rti_wait_for(&progress, RTI_N - k);
+        rti_wait_for(staged + k, 1);
         rti_wait_for(&columns, RTI_N);
         break;
       case RTI_TASK_SHARE: /* the Hessian task's Cholesky, once it began */
