@@ -61,7 +61,7 @@ static void rti_mhe_scale_rows(rti_solver *s)
   }
 }
 
-/* A task of round 3 of rti_linearise_and_condense that needs round 2 only: the newest
+/* A task of round 2 of rti_linearise_and_condense that needs the cost-to-go: the newest
  * measurement's gradient matrix Gy = -[M_N'; Gam(N, k)'] T with T = JxN' WN
  * (NX x NYN), block by block as products of the transposed sensitivities with -T, and
  * the arrival block of the QP Hessian, Lam_0 + Pa'Pa + lm, unscaled (the Hessian task
@@ -109,7 +109,7 @@ static void rti_phase_final_task(rti_solver *s) { (void)s; }
 
 /* The QP Hessian [[Lam_0 + Pa'Pa + lm, G'], [G, Hc]], its upper triangle (column-major)
  * only: the half the QP reads, and the half of Hc the condensing writes; scaled and
- * checked (a task of round 3 of rti_linearise_and_condense, after rti_phase_products),
+ * checked (a task of round 2 of rti_linearise_and_condense, after rti_phase_products),
  * then factored there by the threads that reach it. */
 static const rti_real *rti_qp_hessian_task(rti_solver *s)
 {

@@ -6,7 +6,7 @@
  * tasks, and the QP Hessian is Hc. */
 static void rti_phase_products(rti_solver *s) { (void)s; }
 
-/* The QP Hessian is Hc itself (round 3 of rti_linearise_and_condense), checked. */
+/* The QP Hessian is Hc itself (round 2 of rti_linearise_and_condense), checked. */
 static const rti_real *rti_qp_hessian_task(rti_solver *s)
 {
   rti_int k;
@@ -18,7 +18,7 @@ static const rti_real *rti_qp_hessian_task(rti_solver *s)
   return s->Hc;
 }
 
-/* Part `part` of RTI_ROW_TASKS of the rows' row-by-row factorisation (round 3, after
+/* Part `part` of RTI_ROW_TASKS of the rows' row-by-row factorisation (round 2, after
  * the Hessian task). */
 static void rti_qp_rows_task(rti_solver *s, rti_int part)
 {
@@ -29,7 +29,7 @@ static void rti_qp_rows_task(rti_solver *s, rti_int part)
                                      (part + 1) * RTI_NC / RTI_ROW_TASKS);
 }
 
-/* The last task of round 3, once the row tasks and the gradient are done: the QP's
+/* The last task of round 2, once the row tasks and the gradient are done: the QP's
  * bounds, the end of its factorisation (the kept active set rebuilt) and, with the OCP
  * statement `warmstart predicted`, the QP at the predicted state (see rti_prepare), on
  * the thread that gets it while the others compute the dx0 parts. */

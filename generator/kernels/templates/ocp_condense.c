@@ -407,8 +407,8 @@ static void rti_condense_stage_rows(rti_solver *s, rti_int k)
   }
 }
 
-/* Defined by the phases template (nmpc_phases.c, mhe_phases.c), tasks of round 3 below:
- * its own products of round 2's results beyond the condensing's (the MHE's feedback
+/* Defined by the phases template (nmpc_phases.c, mhe_phases.c), tasks of round 2 below:
+ * its own products of the recursion's results beyond the condensing's (the MHE's feedback
  * matrix Gy and its QP Hessian's arrival block); the QP Hessian from the condensed one
  * (once Hc, G and Lam are complete), checked, which the Hessian task then factors (0 if
  * it is not to be factored: the status says why); the NMPC's row-by-row part of the
@@ -423,13 +423,14 @@ static void rti_phase_final_task(rti_solver *s);
  *   1. every interval's integration with sensitivities followed by its stage blocks
  *      (Gauss-Newton, constraint linearisation: the Jacobians are still in the
  *      thread's cache), N equal tasks in a static schedule;
- *   2. the terminal cost and the cost-to-go recursion (the one long serial task, first
- *      in the list so that it starts at once), the free response M, d, the columns of
- *      Gam; then the tasks that need those: the phases template's products
- *      (rti_phase_products) and the gradient's offset part (a recursion over the
- *      stages); the block rows of the condensed Hessian (its upper triangle, the
- *      longest first) and the dx0 part of the gradient, which need only the stages of
- *      the cost-to-go done so far, so they follow it while it runs; the Hessian task,
+ *   2. the terminal cost and the cost-to-go recursion (P_k only: the one long serial
+ *      task, first in the list so that it starts at once), the free response M, d, the
+ *      columns of Gam, and per stage E_k and H(k, k) once P_{k+1} is there
+ *      (rti_condense_stage_cost); then the tasks that need those: the phases
+ *      template's products (rti_phase_products) and the gradient's offset part (a
+ *      recursion over the stages); the block rows of the condensed Hessian (its upper
+ *      triangle, the longest first) and the dx0 part of the gradient, which need only
+ *      their stage's E_k, so they follow the recursion while it runs; the Hessian task,
  *      which builds the QP Hessian and factors it (rti_qp_factor_hessian_begin ..
  *      _end), after the rows (NMPC) or after the rows and the dx0 parts (MHE); the
  *      constraint rows of every stage; helpers that share the Hessian task's Cholesky
@@ -437,6 +438,9 @@ static void rti_phase_final_task(rti_solver *s);
  *      (rti_qp_factor_rows_range) in two tasks, which wait until the rows and the
  *      Hessian task are done, and the final task (the QP's active set and the
  *      predicted solve), and last the dx0 parts, for the feedback only.
+ * Round 1 ends without a barrier: each interval counts itself (shot), and round 2's
+ * tasks wait for the intervals they need, so a thread done with its intervals starts
+ * the recursion (interval N-1's stage first) while the other finishes.
  * A task that needs others waits for them on a counter (rti_wait_for): they were all
  * handed out before it, so they are running or done, and at most the other threads'
  * current tasks are left; the other threads go on to the tasks after it. The Hessian
@@ -446,7 +450,8 @@ static void rti_phase_final_task(rti_solver *s);
  * Every task writes its own outputs and does its arithmetic in a fixed order, so the
  * result is bitwise the same at any thread count and schedule. Nonzero when an
  * interval failed. */
-/* The tasks of round 2 after the cost-to-go, the free response and the Gam columns. */
+/* The kinds of round 2's tasks after the cost-to-go, the free response, the Gam columns
+ * and the stage costs. */
 enum {
   RTI_TASK_GRADIENT, RTI_TASK_PRODUCTS, RTI_TASK_HESSIAN_ROW, RTI_TASK_DX0,
   RTI_TASK_STAGE_ROWS, RTI_TASK_SHARE, RTI_TASK_ROWS, RTI_TASK_FINAL

@@ -91,7 +91,7 @@ typedef struct {
   rti_int qp_rows_status[2];        /* rti_qp_factor_rows_range's of the NMPC's
                                        RTI_ROW_TASKS (2) row tasks */
   rti_int hrow_finite[RTI_N];       /* block row k of Hc is finite (its task's check) */
-  rti_int qp_factor_status;         /* NMPC: the whole factorisation's (round 3) */
+  rti_int qp_factor_status;         /* NMPC: the whole factorisation's (round 2) */
   rti_int qp_predict_status;        /* NMPC: the QP at the predicted state, in prepare */
   rti_int qp_predict_iterations;    /* and its iterations */
 } rti_solver;
