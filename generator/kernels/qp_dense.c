@@ -804,9 +804,21 @@ static void rti_qp_chol_start(rti_qp_workspace *w, rti_real eps, rti_real thr)
     w->chol_status = 0;
 }
 
+/* Waits until n blocks of the Cholesky are done (by any thread). */
+static void rti_qp_chol_wait(rti_qp_workspace *w, rti_int n)
+{
+    rti_int seen;
+    do {
+#ifdef _OPENMP
+#pragma omp atomic read seq_cst
+#endif
+        seen = w->chol_done;
+    } while (seen < n);
+}
+
 static void rti_qp_chol_blocks(rti_qp_workspace *w)
 {
-    rti_int n = w->n, nc = w->ncpl, i, j, pi, pj, b, p, q, j0, j1, seen, st;
+    rti_int n = w->n, nc = w->ncpl, i, j, pi, pj, b, p, q, j0, j1, st;
     rti_int nblk = (nc + RTI_QP_BLOCK - 1) / RTI_QP_BLOCK;
     const rti_int *perm = w->perm;
     const rti_real *H = w->H;
@@ -832,12 +844,7 @@ static void rti_qp_chol_blocks(rti_qp_workspace *w)
         }
         st = 0;
         for (p = 0; p < b && st == 0; ++p) {
-            do {
-#ifdef _OPENMP
-#pragma omp atomic read seq_cst
-#endif
-                seen = w->chol_done;
-            } while (seen <= p);
+            rti_qp_chol_wait(w, p + 1);
 #ifdef _OPENMP
 #pragma omp atomic read seq_cst
 #endif
@@ -1304,13 +1311,8 @@ void rti_qp_factor_hessian_share(rti_qp_workspace *w)
 
 rti_int rti_qp_factor_hessian_end(rti_qp_workspace *w)
 {
-    rti_int seen, nblk = (w->ncpl + RTI_QP_BLOCK - 1) / RTI_QP_BLOCK;
-    do { /* the blocks still being factored by the threads that share them */
-#ifdef _OPENMP
-#pragma omp atomic read seq_cst
-#endif
-        seen = w->chol_done;
-    } while (seen < nblk);
+    /* the blocks still being factored by the threads that share them */
+    rti_qp_chol_wait(w, (w->ncpl + RTI_QP_BLOCK - 1) / RTI_QP_BLOCK);
     return rti_qp_factor_h_end(w);
 }
 

@@ -75,7 +75,7 @@ static void rti_phase_products(rti_solver *s)
   rti_real C[(RTI_NX > RTI_NU ? RTI_NX : RTI_NU) * RTI_NYN];
   for (j = 0; j < RTI_NX; ++j)
     for (i = 0; i <= j; ++i) {
-      rti_real acc = s->Lam[i + RTI_NX * j];
+      rti_real acc = s->P[i + RTI_NX * j]; /* Lambda_0 = P_0 */
       rti_int l;
       for (l = 0; l < RTI_NX; ++l) acc += s->Pa[l + RTI_NX * i] * s->Pa[l + RTI_NX * j];
       s->Hm[i + n * j] = acc + (i == j ? s->levenberg : 0);
@@ -140,7 +140,7 @@ rti_int rti_prepare(rti_solver *s)
   rti_copy(RTI_NX, s->x, s->x0_lin);
   rti_copy(RTI_NV, s->u, s->u0_lin);
   rti_copy(RTI_NYN, s->yrefN, s->yN_prep);
-  /* leaves lam = lambda_0, Lam = Lambda_0, G = d g / d dx_0, the QP Hessian Hm
+  /* leaves lam = lambda_0, P_0 = Lambda_0, G = d g / d dx_0, the QP Hessian Hm
      factored */
   if (rti_linearise_and_condense(s) != 0) return s->status = RTI_INTEGRATOR_FAILED;
 

@@ -1,7 +1,7 @@
 /* Linearisation and condensing shared by the NMPC (ocp_rti.c) and MHE (mhe_rti.c)
  * templates: the stage Gauss-Newton blocks, the terminal cost, and the condensed
  * Hessian, gradient and constraint rows in the controls, with the parts that depend on
- * the initial state kept apart (G, Lam, AX0), so NMPC embeds x0 at feedback and MHE
+ * the initial state kept apart (G, P_0, AX0), so NMPC embeds x0 at feedback and MHE
  * keeps it as a variable. See ocp_rti.c for the recursions. Template: pasted after
  * rti_linalg.c. */
 
@@ -187,8 +187,8 @@ static void rti_put_diagonal_block(rti_solver *s, rti_int k, const rti_real *blk
  * the P_k (this recursion, serial: only the P_k, into s->P) and O(N nx^2 nu) for E_k
  * and H(k, k) (rti_condense_stage_cost, a task per stage once P_{k+1} is there) and
  * O(N^2 nx nu^2) for the blocks (the rows, in parallel). Stage k once interval k is
- * shot (shot[k]), unless an interval failed; counts progress once for P_N, once per
- * P_k and once at the end (Lam = P_0): N + 2 counts in all. */
+ * shot (shot[k]), unless an interval failed; counts progress once for P_N and once per
+ * P_k: N + 1 counts in all, P_0 = Lambda_0 (s->P) the last. */
 static void rti_condense_cost_to_go(rti_solver *s, rti_int *shot, rti_int *failed,
                                     rti_int *progress)
 {
@@ -208,9 +208,7 @@ static void rti_condense_cost_to_go(rti_solver *s, rti_int *shot, rti_int *faile
     rti_gemm_nn_dense(RTI_NX, RTI_NX, RTI_NX, T, PA, 1, Pk);
     rti_count_one(progress);
   }
-  if (k < 0) rti_copy(RTI_NX * RTI_NX, s->P, s->Lam);
   for (; k >= 0; --k) rti_count_one(progress); /* the stages left after a failure */
-  rti_count_one(progress);
 }
 
 /* E_k = S_k' + B_k' P_{k+1} A_k and the controls' part of H(k, k) = R_k + B_k' P_{k+1}
@@ -289,7 +287,7 @@ static void rti_condense_gradient_x0(rti_solver *s, rti_int k)
 }
 
 /* g0: backward recursion on lam (the offset part). Leaves lam = lambda_0 and, from the
- * cost-to-go, Lam = P_0 = Lambda_0 (M_0 = I). */
+ * cost-to-go, P_0 = Lambda_0 in s->P (M_0 = I). */
 static void rti_condense_gradient(rti_solver *s)
 {
   rti_int k, i;
@@ -410,7 +408,7 @@ static void rti_condense_stage_rows(rti_solver *s, rti_int k)
 /* Defined by the phases template (nmpc_phases.c, mhe_phases.c), tasks of round 2 below:
  * its own products of the recursion's results beyond the condensing's (the MHE's feedback
  * matrix Gy and its QP Hessian's arrival block); the QP Hessian from the condensed one
- * (once Hc, G and Lam are complete), checked, which the Hessian task then factors (0 if
+ * (once Hc, G and P_0 are complete), checked, which the Hessian task then factors (0 if
  * it is not to be factored: the status says why); the NMPC's row-by-row part of the
  * rows' factorisation; the NMPC's final task (rti_phase_final_task). */
 static void rti_phase_products(rti_solver *s);
@@ -497,7 +495,7 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
 {
   rti_int t, failed = 0, shot[RTI_N], staged[RTI_N];
   /* the counters: intervals shot and stage costs done (one per stage), stages of the
-     cost-to-go (N + 2 when done), free response, Gam columns, the tasks before the
+     cost-to-go (N + 1 when done), free response, Gam columns, the tasks before the
      Hessian task, the stage rows and the Hessian task, the Hessian task's factor
      begun, the row tasks and the gradient */
   rti_int progress = 0, response = 0, columns = 0, done = 0, built = 0, opened = 0,
@@ -574,10 +572,10 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
       case RTI_TASK_GRADIENT: /* needs d */
       case RTI_TASK_DX0:      /* E_k and M_k */
       case RTI_TASK_STAGE_ROWS: /* Gam, M and d */
-      case RTI_TASK_PRODUCTS: /* Lam, M and Gam */
+      case RTI_TASK_PRODUCTS: /* P_0, M and Gam */
         rti_wait_for(&response, 1);
         if (kind == RTI_TASK_DX0) rti_wait_for(staged + k, 1);
-        if (kind == RTI_TASK_PRODUCTS) rti_wait_for(&progress, RTI_N + 2);
+        if (kind == RTI_TASK_PRODUCTS) rti_wait_for(&progress, RTI_N + 1);
         if (kind == RTI_TASK_STAGE_ROWS || kind == RTI_TASK_PRODUCTS)
           rti_wait_for(&columns, RTI_N);
         break;

@@ -61,8 +61,8 @@ typedef struct {
   rti_real d[(RTI_N + 1) * RTI_NX];           /* x_k offsets from the defects */
   rti_real Wk[RTI_NX * RTI_NU], Wk2[RTI_NX * RTI_NU];  /* condensing scratch */
   rti_real E[RTI_N * RTI_NU * RTI_NX];        /* S_k' + B_k' P_{k+1} A_k */
-  rti_real P[(RTI_N + 1) * RTI_NX * RTI_NX]; /* the cost-to-go P_k of every stage */
-  rti_real lam[RTI_NX], lam2[RTI_NX], Lam[RTI_NX * RTI_NX];
+  rti_real P[(RTI_N + 1) * RTI_NX * RTI_NX]; /* the cost-to-go P_k, P_0 = Lambda_0 */
+  rti_real lam[RTI_NX], lam2[RTI_NX];
   rti_real rowtmp[RTI_NHP * RTI_NU];
 
   /* condensed QP: g = g0 + G dx0, row bounds = bA0 - AX0 dx0 */
