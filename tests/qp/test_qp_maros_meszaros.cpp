@@ -21,6 +21,10 @@ struct Entry {
 
 std::string data_dir() { return std::string(RTIGEN_SHARED_DIR) + "/data/maros_meszaros"; }
 
+// The data live in shared/ beside the checkout (RTIGEN_SHARED_DIR), not in the
+// repository: a clone without it skips these tests and says where it looked.
+bool have_data() { return std::ifstream(data_dir() + "/INDEX").good(); }
+
 std::vector<Entry> read_index() {
   std::vector<Entry> out;
   std::ifstream in(data_dir() + "/INDEX");
@@ -66,7 +70,13 @@ std::vector<Entry> entries() {
 
 INSTANTIATE_TEST_SUITE_P(All, MarosMeszaros, ::testing::ValuesIn(entries()),
                          [](const ::testing::TestParamInfo<Entry>& i) { return i.param.name; });
+// without the data there are no cases; the index test below reports why
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(MarosMeszaros);
 
-TEST(MarosMeszarosIndex, Lists45Problems) { EXPECT_EQ(read_index().size(), 45u); }
+TEST(MarosMeszarosIndex, Lists45Problems) {
+  if (!have_data())
+    GTEST_SKIP() << "no " << data_dir() << "/INDEX: configure with -DRTIGEN_SHARED_DIR=<shared/>";
+  EXPECT_EQ(read_index().size(), 45u);
+}
 
 }  // namespace
