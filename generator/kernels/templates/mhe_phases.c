@@ -36,36 +36,14 @@ const rti_real *rti_arrival_prior(const rti_solver *s) { return s->xbar; }
  * from 1e-3 to 5e2 in the vehicle), and an active-set method on the raw problem loses
  * its dependence tests. Variables get z = cs .* zs with cs = diag(H)^-1/2 (a unit
  * diagonal), rows are normalised to unit length. feedback scales g and unscales z.
- * The Hessian and the scales: rti_qp_hessian_task below. */
+ * The Hessian and the scales: rti_qp_hessian_part below; the rows: rti_qp_rows_task. */
 static rti_real rti_mhe_scale_of(rti_real d) { return d > 0 ? 1 / sqrt(d) : 1; }
 
-/* The variables' bounds and the rows scaled, with the Hessian task's scales cs. */
-static void rti_mhe_scale_rows(rti_solver *s)
-{
-  const rti_int n = RTI_NZQ;
-  rti_int i, j;
-  for (i = 0; i < n; ++i) {
-    if (s->lbzm[i] > -RTI_INF) s->lbzm[i] /= s->cs[i];
-    if (s->ubzm[i] < RTI_INF) s->ubzm[i] /= s->cs[i];
-  }
-  for (i = 0; i < RTI_NC; ++i) {
-    rti_real *a = s->Am + i * n, norm = 0;
-    for (j = 0; j < n; ++j) {
-      a[j] *= s->cs[j];
-      norm += a[j] * a[j];
-    }
-    s->rs[i] = norm > 0 ? 1 / sqrt(norm) : 1;
-    for (j = 0; j < n; ++j) a[j] *= s->rs[i];
-    s->lbAm[i] = s->lbA0[i] <= -RTI_INF ? -RTI_INF : s->lbA0[i] * s->rs[i];
-    s->ubAm[i] = s->ubA0[i] >= RTI_INF ? RTI_INF : s->ubA0[i] * s->rs[i];
-  }
-}
-
-/* A task of round 2 of rti_linearise_and_condense that needs the cost-to-go: the newest
- * measurement's gradient matrix Gy = -[M_N'; Gam(N, k)'] T with T = JxN' WN
- * (NX x NYN), block by block as products of the transposed sensitivities with -T, and
- * the arrival block of the QP Hessian, Lam_0 + Pa'Pa + lm, unscaled (the Hessian task
- * scales it with the rest). */
+/* A task of round 2 of rti_linearise_and_condense, once the free response and the Gam
+ * columns are there (it does not need the cost-to-go, so it runs while the recursion
+ * does): the newest measurement's gradient matrix Gy = -[M_N'; Gam(N, k)'] T with
+ * T = JxN' WN (NX x NYN), block by block as products of the transposed sensitivities
+ * with -T. */
 static void rti_phase_products(rti_solver *s)
 {
   const rti_int n = RTI_NZQ;
@@ -73,13 +51,6 @@ static void rti_phase_products(rti_solver *s)
   rti_real T[RTI_NX * RTI_NYN], WJ[RTI_NYN * RTI_NX];
   rti_real XT[RTI_NX * (RTI_NX > RTI_NU ? RTI_NX : RTI_NU)];
   rti_real C[(RTI_NX > RTI_NU ? RTI_NX : RTI_NU) * RTI_NYN];
-  for (j = 0; j < RTI_NX; ++j)
-    for (i = 0; i <= j; ++i) {
-      rti_real acc = s->P[i + RTI_NX * j]; /* Lambda_0 = P_0 */
-      rti_int l;
-      for (l = 0; l < RTI_NX; ++l) acc += s->Pa[l + RTI_NX * i] * s->Pa[l + RTI_NX * j];
-      s->Hm[i + n * j] = acc + (i == j ? s->levenberg : 0);
-    }
   rti_gemm_nn(RTI_NYN, RTI_NX, RTI_NYN, s->WN, s->JxN, 0, WJ);
   for (i = 0; i < RTI_NX; ++i)
     for (j = 0; j < RTI_NYN; ++j) T[i + RTI_NX * j] = -WJ[j + RTI_NYN * i];
@@ -96,84 +67,135 @@ static void rti_phase_products(rti_solver *s)
   }
 }
 
-/* No row tasks (RTI_ROW_TASKS is 0 with a free initial state): the MHE's rows are few. */
-static void rti_qp_rows_task(rti_solver *s, rti_int part)
+/* Entry (i, j), i <= j, of the QP Hessian's arrival block, unscaled:
+ * Lambda_0 + Pa'Pa + lm (Lambda_0 = P_0, the cost-to-go's last). */
+static rti_real rti_mhe_arrival_entry(const rti_solver *s, rti_int i, rti_int j)
 {
-  (void)s;
-  (void)part;
+  rti_real acc = s->P[i + RTI_NX * j];
+  rti_int l;
+  for (l = 0; l < RTI_NX; ++l) acc += s->Pa[l + RTI_NX * i] * s->Pa[l + RTI_NX * j];
+  return acc + (i == j ? s->levenberg : 0);
 }
 
-/* No final task either (the MHE's list of tasks has none): the MHE factors its rows
- * after the region. */
-static void rti_phase_final_task(rti_solver *s) { (void)s; }
+/* The work of column j of the QP Hessian's upper triangle: its j + 1 entries, an entry
+ * of the arrival block (a dot product of length NX) counted as 1 + NX / 2 others. */
+static rti_int rti_mhe_column_work(rti_int j) { return (j + 1) * (j < RTI_NX ? 1 + RTI_NX / 2 : 1); }
 
-/* The QP Hessian [[Lam_0 + Pa'Pa + lm, G'], [G, Hc]], its upper triangle (column-major)
- * only: the half the QP reads, and the half of Hc the condensing writes; scaled and
- * checked (a task of round 2 of rti_linearise_and_condense, after rti_phase_products),
- * then factored there by the threads that reach it. */
+/* The first column of part `part` of the QP Hessian, whose parts are (nearly) equal
+ * work: the first c with the columns before it at least part / PARTS of the whole. */
+static rti_int rti_mhe_part_column(rti_int part)
+{
+  rti_int c, all = 0, before = 0;
+  for (c = 0; c < RTI_NZQ; ++c) all += rti_mhe_column_work(c);
+  for (c = 0; c < RTI_NZQ && before * RTI_HESSIAN_PARTS < part * all; ++c)
+    before += rti_mhe_column_work(c);
+  return c;
+}
+
+/* Part `part` of RTI_HESSIAN_PARTS of the QP Hessian [[Lam_0 + Pa'Pa + lm, G'], [G, Hc]]
+ * (a task of round 2 of rti_linearise_and_condense, once Hc, G and P_0 are complete):
+ * its columns c0..c1-1, upper triangle (column-major) only, the half the QP reads and
+ * the half of Hc the condensing writes, scaled as they are written and checked while
+ * they are in this thread's cache. Each part computes the scales of the rows it needs
+ * (those of the columns before c1), stores its own columns' in cs and scales their
+ * bounds. */
+static void rti_qp_hessian_part(rti_solver *s, rti_int part)
+{
+  const rti_int n = RTI_NZQ, c0 = rti_mhe_part_column(part), c1 = rti_mhe_part_column(part + 1);
+  rti_int i, j, finite = 1;
+  rti_real cs[RTI_NZQ];
+  for (i = 0; i < c1; ++i)
+    cs[i] = rti_mhe_scale_of(i < RTI_NX ? rti_mhe_arrival_entry(s, i, i)
+                                        : s->Hc[(i - RTI_NX) * (RTI_NZ + 1)]);
+  for (j = c0; j < c1; ++j) {
+    rti_real *h = s->Hm + n * j;
+    const rti_int c = j - RTI_NX; /* the control of column j */
+    s->cs[j] = cs[j];
+    if (j < RTI_NX) {
+      for (i = 0; i <= j; ++i) h[i] = rti_mhe_arrival_entry(s, i, j) * (cs[i] * cs[j]);
+      s->lbzm[j] = -RTI_INF;
+      s->ubzm[j] = RTI_INF;
+    } else {
+      for (i = 0; i < RTI_NX; ++i) h[i] = s->G[c + RTI_NZ * i] * (cs[i] * cs[j]);
+      for (i = 0; i <= c; ++i) h[RTI_NX + i] = s->Hc[i + RTI_NZ * c] * (cs[RTI_NX + i] * cs[j]);
+      s->lbzm[j] = s->lbu[c] <= -RTI_INF ? -RTI_INF : (s->lbu[c] - s->u[c]) / cs[j];
+      s->ubzm[j] = s->ubu[c] >= RTI_INF ? RTI_INF : (s->ubu[c] - s->u[c]) / cs[j];
+    }
+    if (rti_qp_check_finite(j + 1, h) != RTI_QP_SOLVED) finite = 0;
+  }
+  s->hpart_finite[part] = finite;
+}
+
+/* The QP Hessian from its parts, which the Hessian task of round 2 then factors (with
+ * the threads that reach it); 0 if a part is not finite. */
 static const rti_real *rti_qp_hessian_task(rti_solver *s)
 {
-  const rti_int n = RTI_NZQ;
-  rti_int i, j;
-  const rti_real *cu = s->cs + RTI_NX; /* the controls' scales */
-  /* the arrival block is in place (rti_phase_products) */
-  for (i = 0; i < RTI_NX; ++i) s->cs[i] = rti_mhe_scale_of(s->Hm[i + n * i]);
-  for (i = 0; i < RTI_NZ; ++i) s->cs[RTI_NX + i] = rti_mhe_scale_of(s->Hc[i + RTI_NZ * i]);
-  /* scaled as they are copied: one pass over each block */
-  for (j = 0; j < RTI_NX; ++j)
-    for (i = 0; i <= j; ++i) s->Hm[i + n * j] *= s->cs[i] * s->cs[j];
-  for (j = 0; j < RTI_NX; ++j)
-    for (i = 0; i < RTI_NZ; ++i)
-      s->Hm[j + n * (RTI_NX + i)] = s->G[i + RTI_NZ * j] * (s->cs[j] * cu[i]);
-  for (j = 0; j < RTI_NZ; ++j)
-    for (i = 0; i <= j; ++i)
-      s->Hm[RTI_NX + i + n * (RTI_NX + j)] = s->Hc[i + RTI_NZ * j] * (cu[i] * cu[j]);
-  s->qp_hessian_status = rti_qp_check_finite_lower(n, s->Hm);
+  rti_int p;
+  s->qp_hessian_status = RTI_QP_SOLVED;
+  for (p = 0; p < RTI_HESSIAN_PARTS; ++p)
+    if (!s->hpart_finite[p]) s->qp_hessian_status = RTI_QP_BAD_INPUT;
   return s->qp_hessian_status == RTI_QP_SOLVED ? s->Hm : 0;
+}
+
+/* Part `part` of RTI_ROW_TASKS of the QP rows [AX0, Ac] (x_0 is a variable, nothing to
+ * embed), a task of round 2 once the stage rows and the Hessian task are done: scaled
+ * with the variables' scales cs and normalised to unit length, then the QP's row-by-row
+ * part of their factorisation. */
+static void rti_qp_rows_task(rti_solver *s, rti_int part)
+{
+  const rti_int n = RTI_NZQ, r0 = part * RTI_NC / RTI_ROW_TASKS,
+                r1 = (part + 1) * RTI_NC / RTI_ROW_TASKS;
+  rti_int i, j;
+  if (s->qp_hessian_status != RTI_QP_SOLVED) {
+    s->qp_rows_status[part] = s->qp_hessian_status;
+    return;
+  }
+  for (i = r0; i < r1; ++i) {
+    rti_real *a = s->Am + i * n, norm = 0;
+    rti_copy(RTI_NX, s->AX0 + i * RTI_NX, a);
+    rti_copy(RTI_NZ, s->Ac + i * RTI_NZ, a + RTI_NX);
+    for (j = 0; j < n; ++j) {
+      a[j] *= s->cs[j];
+      norm += a[j] * a[j];
+    }
+    s->rs[i] = norm > 0 ? 1 / sqrt(norm) : 1;
+    for (j = 0; j < n; ++j) a[j] *= s->rs[i];
+    s->lbAm[i] = s->lbA0[i] <= -RTI_INF ? -RTI_INF : s->lbA0[i] * s->rs[i];
+    s->ubAm[i] = s->ubA0[i] >= RTI_INF ? RTI_INF : s->ubA0[i] * s->rs[i];
+  }
+  s->qp_rows_status[part] = rti_qp_factor_rows_range(&s->qp, s->Am, r0, r1);
+}
+
+/* The last task of round 2, once the row tasks and the gradient are done: the QP's
+ * gradient [lambda_0 + Pa'Pa (x_0 - xbar); g0] and the end of its factorisation (the
+ * kept active set rebuilt). */
+static void rti_phase_final_task(rti_solver *s)
+{
+  rti_int k, i;
+  rti_real e[RTI_NX], pe[RTI_NX];
+  for (i = 0; i < RTI_NX; ++i) e[i] = s->x[i] - s->xbar[i];
+  rti_zero(RTI_NX, pe);
+  rti_gemv(RTI_NX, RTI_NX, 1, s->Pa, e, pe);
+  rti_copy(RTI_NX, s->lam, s->gbase);
+  rti_gemv_t(RTI_NX, RTI_NX, 1, s->Pa, pe, s->gbase);
+  rti_copy(RTI_NZ, s->g0, s->gbase + RTI_NX);
+  k = s->qp_hessian_status;
+  for (i = 0; i < RTI_ROW_TASKS && k == RTI_QP_SOLVED; ++i) k = s->qp_rows_status[i];
+  if (k == RTI_QP_SOLVED) k = rti_qp_factor_rows_finish(&s->qp, s->Am);
+  s->qp_factor_status = k;
 }
 
 rti_int rti_prepare(rti_solver *s)
 {
-  rti_int k, i;
-  const rti_int n = RTI_NZQ;
   s->prepared = 0;
   rti_copy(RTI_NX, s->x, s->x0_lin);
   rti_copy(RTI_NV, s->u, s->u0_lin);
   rti_copy(RTI_NYN, s->yrefN, s->yN_prep);
-  /* leaves lam = lambda_0, P_0 = Lambda_0, G = d g / d dx_0, the QP Hessian Hm
-     factored */
+  /* leaves lam = lambda_0, P_0 = Lambda_0, G = d g / d dx_0, the QP's gradient, bounds
+     and rows, and the QP factored */
   if (rti_linearise_and_condense(s) != 0) return s->status = RTI_INTEGRATOR_FAILED;
-
-  /* gradient [lambda_0 + Pa'Pa (x_0 - xbar); g0] */
-  {
-    rti_real e[RTI_NX], pe[RTI_NX];
-    for (i = 0; i < RTI_NX; ++i) e[i] = s->x[i] - s->xbar[i];
-    rti_zero(RTI_NX, pe);
-    rti_gemv(RTI_NX, RTI_NX, 1, s->Pa, e, pe);
-    rti_copy(RTI_NX, s->lam, s->gbase);
-    rti_gemv_t(RTI_NX, RTI_NX, 1, s->Pa, pe, s->gbase);
-    rti_copy(RTI_NZ, s->g0, s->gbase + RTI_NX);
-  }
-  /* rows [AX0, Ac], bounds as condensed (x_0 is a variable, nothing to embed) */
-  for (i = 0; i < RTI_NC; ++i) {
-    rti_copy(RTI_NX, s->AX0 + i * RTI_NX, s->Am + i * n);
-    rti_copy(RTI_NZ, s->Ac + i * RTI_NZ, s->Am + i * n + RTI_NX);
-  }
-  for (i = 0; i < RTI_NX; ++i) {
-    s->lbzm[i] = -RTI_INF;
-    s->ubzm[i] = RTI_INF;
-  }
-  for (k = 0; k < RTI_N; ++k)
-    for (i = 0; i < RTI_NV; ++i) {
-      rti_int c = k * RTI_NV + i;
-      s->lbzm[RTI_NX + c] = s->lbu[c] <= -RTI_INF ? -RTI_INF : s->lbu[c] - s->u[c];
-      s->ubzm[RTI_NX + c] = s->ubu[c] >= RTI_INF ? RTI_INF : s->ubu[c] - s->u[c];
-    }
-  rti_mhe_scale_rows(s);
-  k = s->qp_hessian_status; /* H factored in the region */
-  if (k == RTI_QP_SOLVED) k = rti_qp_factor_rows(&s->qp, s->Am);
-  if (k != RTI_QP_SOLVED) {
-    s->qp_status = k;
+  if (s->qp_factor_status != RTI_QP_SOLVED) {
+    s->qp_status = s->qp_factor_status;
     return s->status = RTI_QP_FAILED;
   }
   s->prepared = 1;

@@ -6,6 +6,13 @@
  * tasks, and the QP Hessian is Hc. */
 static void rti_phase_products(rti_solver *s) { (void)s; }
 
+/* No parts (RTI_HESSIAN_PARTS is 0 with a fixed initial state): the QP Hessian is Hc. */
+static void rti_qp_hessian_part(rti_solver *s, rti_int part)
+{
+  (void)s;
+  (void)part;
+}
+
 /* The QP Hessian is Hc itself (round 2 of rti_linearise_and_condense), checked. */
 static const rti_real *rti_qp_hessian_task(rti_solver *s)
 {

@@ -406,12 +406,14 @@ static void rti_condense_stage_rows(rti_solver *s, rti_int k)
 }
 
 /* Defined by the phases template (nmpc_phases.c, mhe_phases.c), tasks of round 2 below:
- * its own products of the recursion's results beyond the condensing's (the MHE's feedback
- * matrix Gy and its QP Hessian's arrival block); the QP Hessian from the condensed one
- * (once Hc, G and P_0 are complete), checked, which the Hessian task then factors (0 if
- * it is not to be factored: the status says why); the NMPC's row-by-row part of the
- * rows' factorisation; the NMPC's final task (rti_phase_final_task). */
+ * its own products of the condensing's results (the MHE's feedback matrix Gy, from the
+ * sensitivities); part `part` of RTI_HESSIAN_PARTS of the QP Hessian (the MHE's, built
+ * from Hc, G and P_0 and scaled, once they are complete); the QP Hessian, checked,
+ * which the Hessian task then factors (0 if it is not to be factored: the status says
+ * why); part `part` of RTI_ROW_TASKS of the QP rows' row-by-row factorisation; the
+ * final task (rti_phase_final_task: the end of the factorisation). */
 static void rti_phase_products(rti_solver *s);
+static void rti_qp_hessian_part(rti_solver *s, rti_int part);
 static const rti_real *rti_qp_hessian_task(rti_solver *s);
 static void rti_qp_rows_task(rti_solver *s, rti_int part);
 static void rti_phase_final_task(rti_solver *s);
@@ -425,26 +427,28 @@ static void rti_phase_final_task(rti_solver *s);
  *      task, first in the list so that it starts at once), the free response M, d, the
  *      columns of Gam, and per stage E_k and H(k, k) once P_{k+1} is there
  *      (rti_condense_stage_cost); then the tasks that need those: the phases
- *      template's products (rti_phase_products) and the gradient's offset part (a
- *      recursion over the stages); the block rows of the condensed Hessian (its upper
- *      triangle, the longest first) and the dx0 part of the gradient, which need only
- *      their stage's E_k, so they follow the recursion while it runs; the Hessian task,
- *      which builds the QP Hessian and factors it (rti_qp_factor_hessian_begin ..
- *      _end), after the rows (NMPC) or after the rows and the dx0 parts (MHE); the
- *      constraint rows of every stage; helpers that share the Hessian task's Cholesky
- *      blocks; for the NMPC, the QP's row-by-row part of its factorisation
- *      (rti_qp_factor_rows_range) in two tasks, which wait until the rows and the
- *      Hessian task are done, and the final task (the QP's active set and the
- *      predicted solve), and last the dx0 parts, for the feedback only.
+ *      template's products (rti_phase_products, which need only the sensitivities)
+ *      and the gradient's offset part (a recursion over the stages); the block rows of
+ *      the condensed Hessian (its upper triangle, the longest first) and the dx0 part
+ *      of the gradient, which need only their stage's E_k, so they follow the
+ *      recursion while it runs; for the MHE, the parts of its QP Hessian
+ *      (rti_qp_hessian_part), once the rows, the dx0 parts and P_0 are there; the
+ *      Hessian task, which factors the QP Hessian (rti_qp_factor_hessian_begin ..
+ *      _end), after the rows (NMPC) or after the parts (MHE); the constraint rows of
+ *      every stage; helpers that share the Hessian task's Cholesky blocks; the QP's
+ *      row-by-row part of its factorisation (rti_qp_factor_rows_range) in two tasks,
+ *      which wait until the rows and the Hessian task are done, and the final task
+ *      (the end of the factorisation; the NMPC's predicted solve), and for the NMPC
+ *      last the dx0 parts, for the feedback only.
  * Round 1 ends without a barrier: each interval counts itself (shot), and round 2's
  * tasks wait for the intervals they need, so a thread done with its intervals starts
  * the recursion (interval N-1's stage first) while the other finishes.
  * A task that needs others waits for them on a counter (rti_wait_for): they were all
  * handed out before it, so they are running or done, and at most the other threads'
  * current tasks are left; the other threads go on to the tasks after it. The Hessian
- * task needs the Hessian rows and, with a free initial state (MHE), the dx0 parts,
- * whose G is a block of that Hessian; the threads that reach a helper take part in
- * its Cholesky. Most of the factorisation is off the serial path.
+ * task needs the Hessian rows and, with a free initial state (MHE), its parts, which
+ * need the dx0 parts too (G is a block of that Hessian); the threads that reach a
+ * helper take part in its Cholesky. Most of the factorisation is off the serial path.
  * Every task writes its own outputs and does its arithmetic in a fixed order, so the
  * result is bitwise the same at any thread count and schedule. Nonzero when an
  * interval failed. */
@@ -452,23 +456,27 @@ static void rti_phase_final_task(rti_solver *s);
  * and the stage costs. */
 enum {
   RTI_TASK_GRADIENT, RTI_TASK_PRODUCTS, RTI_TASK_HESSIAN_ROW, RTI_TASK_DX0,
-  RTI_TASK_STAGE_ROWS, RTI_TASK_SHARE, RTI_TASK_ROWS, RTI_TASK_FINAL
+  RTI_TASK_HESSIAN_PART, RTI_TASK_STAGE_ROWS, RTI_TASK_SHARE, RTI_TASK_ROWS,
+  RTI_TASK_FINAL
 };
-#define RTI_SHARE_TASKS 3                   /* helpers: up to 4 threads factor H */
-#define RTI_ROW_TASKS (RTI_FREE_X0 ? 0 : 2) /* the NMPC's QP row parts */
+#define RTI_SHARE_TASKS 3                       /* helpers: up to 4 threads factor H */
+#define RTI_ROW_TASKS 2                         /* the QP rows' parts */
+#define RTI_HESSIAN_PARTS (RTI_FREE_X0 ? 4 : 0) /* the MHE's QP Hessian's parts */
 /* The order they are handed out in, kind and count: the NMPC, whose Hessian task is
  * long (it factors H), starts with the Hessian rows so that it starts soonest, then
  * hands out what the final task needs, the final task, and the dx0 parts last, the
  * other threads' work while the final task runs. The MHE's Hessian task needs the dx0
- * parts; the gradient first, which does not wait for the cost-to-go. */
+ * parts and its Hessian's parts; first the gradient and the products, which do not
+ * wait for the cost-to-go. */
 #if RTI_FREE_X0
-#define RTI_LATER_KINDS 6
+#define RTI_LATER_KINDS 9
 static const rti_int rti_later_kind[RTI_LATER_KINDS] = {
-    RTI_TASK_GRADIENT, RTI_TASK_HESSIAN_ROW, RTI_TASK_PRODUCTS, RTI_TASK_DX0,
-    RTI_TASK_STAGE_ROWS, RTI_TASK_SHARE};
+    RTI_TASK_GRADIENT, RTI_TASK_PRODUCTS, RTI_TASK_HESSIAN_ROW, RTI_TASK_DX0,
+    RTI_TASK_HESSIAN_PART, RTI_TASK_STAGE_ROWS, RTI_TASK_SHARE, RTI_TASK_ROWS,
+    RTI_TASK_FINAL};
 static const rti_int rti_later_count[RTI_LATER_KINDS] = {
-    1, RTI_N, 1, RTI_N, RTI_N + 1, RTI_SHARE_TASKS};
-#define RTI_HESSIAN_TASK (2 * RTI_N + 2) /* its place among them */
+    1, 1, RTI_N, RTI_N, RTI_HESSIAN_PARTS, RTI_N + 1, RTI_SHARE_TASKS, RTI_ROW_TASKS, 1};
+#define RTI_HESSIAN_TASK (2 * RTI_N + 2 + RTI_HESSIAN_PARTS) /* its place among them */
 #else
 #define RTI_LATER_KINDS 8
 static const rti_int rti_later_kind[RTI_LATER_KINDS] = {
@@ -478,7 +486,8 @@ static const rti_int rti_later_count[RTI_LATER_KINDS] = {
     RTI_N, 1, 1, RTI_N + 1, RTI_SHARE_TASKS, RTI_ROW_TASKS, 1, RTI_N};
 #define RTI_HESSIAN_TASK RTI_N
 #endif
-#define RTI_LATER_TASKS (3 * RTI_N + 4 + RTI_SHARE_TASKS + RTI_ROW_TASKS + !RTI_FREE_X0)
+#define RTI_LATER_TASKS \
+  (3 * RTI_N + 5 + RTI_SHARE_TASKS + RTI_ROW_TASKS + RTI_HESSIAN_PARTS)
 #define RTI_EARLY_TASKS (2 * RTI_N + 2) /* cost-to-go, free response, Gam, stage costs */
 
 /* The kind of the later task at place p (the Hessian task's place left out), and its
@@ -495,11 +504,11 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
 {
   rti_int t, failed = 0, shot[RTI_N], staged[RTI_N];
   /* the counters: intervals shot and stage costs done (one per stage), stages of the
-     cost-to-go (N + 1 when done), free response, Gam columns, the tasks before the
-     Hessian task, the stage rows and the Hessian task, the Hessian task's factor
-     begun, the row tasks and the gradient */
-  rti_int progress = 0, response = 0, columns = 0, done = 0, built = 0, opened = 0,
-          ready = 0;
+     cost-to-go (N + 1 when done), free response, Gam columns, the Hessian rows and the
+     dx0 parts, the tasks before the Hessian task, the stage rows and the Hessian task,
+     the Hessian task's factor begun, the row tasks and the gradient */
+  rti_int progress = 0, response = 0, columns = 0, blocks = 0, done = 0, built = 0,
+          opened = 0, ready = 0;
 #if RTI_LS_CONST
   if (!s->ls_ready) rti_prepare_linear_ls(s);
 #endif
@@ -572,12 +581,16 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
       case RTI_TASK_GRADIENT: /* needs d */
       case RTI_TASK_DX0:      /* E_k and M_k */
       case RTI_TASK_STAGE_ROWS: /* Gam, M and d */
-      case RTI_TASK_PRODUCTS: /* P_0, M and Gam */
+      case RTI_TASK_PRODUCTS: /* the terminal cost (counted with P_N), M and Gam */
         rti_wait_for(&response, 1);
         if (kind == RTI_TASK_DX0) rti_wait_for(staged + k, 1);
-        if (kind == RTI_TASK_PRODUCTS) rti_wait_for(&progress, RTI_N + 1);
+        if (kind == RTI_TASK_PRODUCTS) rti_wait_for(&progress, 1);
         if (kind == RTI_TASK_STAGE_ROWS || kind == RTI_TASK_PRODUCTS)
           rti_wait_for(&columns, RTI_N);
+        break;
+      case RTI_TASK_HESSIAN_PART: /* Hc, G and P_0 */
+        rti_wait_for(&blocks, 2 * RTI_N);
+        rti_wait_for(&progress, RTI_N + 1);
         break;
       case RTI_TASK_HESSIAN_ROW: /* the longest first: k = N-1, whose E_k comes first */
         k = RTI_N - 1 - k;
@@ -600,12 +613,14 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
         case RTI_TASK_STAGE_ROWS: rti_condense_stage_rows(s, k); break;
         case RTI_TASK_PRODUCTS: rti_phase_products(s); break;
         case RTI_TASK_HESSIAN_ROW: rti_condense_hessian_row(s, k); break;
+        case RTI_TASK_HESSIAN_PART: rti_qp_hessian_part(s, k); break;
         case RTI_TASK_SHARE:
           if (s->qp_sharing) rti_qp_factor_hessian_share(&s->qp);
           break;
         case RTI_TASK_ROWS: rti_qp_rows_task(s, k); break;
         default: rti_phase_final_task(s); break;
         }
+      if (kind == RTI_TASK_HESSIAN_ROW || kind == RTI_TASK_DX0) rti_count_one(&blocks);
       if (kind == RTI_TASK_GRADIENT || kind == RTI_TASK_ROWS) rti_count_one(&ready);
       if (kind == RTI_TASK_STAGE_ROWS) rti_count_one(&built);
       if (p < RTI_HESSIAN_TASK) rti_count_one(&done);

@@ -88,10 +88,12 @@ typedef struct {
   rti_int qp_status, qp_iterations, status;
   rti_int qp_hessian_status;        /* rti_qp_factor_hessian's, from the condensing */
   rti_int qp_sharing;               /* the condensing's Hessian task factors H */
-  rti_int qp_rows_status[2];        /* rti_qp_factor_rows_range's of the NMPC's
+  rti_int qp_rows_status[2];        /* rti_qp_factor_rows_range's of the
                                        RTI_ROW_TASKS (2) row tasks */
   rti_int hrow_finite[RTI_N];       /* block row k of Hc is finite (its task's check) */
-  rti_int qp_factor_status;         /* NMPC: the whole factorisation's (round 2) */
+  rti_int hpart_finite[4];          /* MHE: part p of RTI_HESSIAN_PARTS (4) of the QP
+                                       Hessian is finite (its task's check) */
+  rti_int qp_factor_status;         /* the whole factorisation's (round 2) */
   rti_int qp_predict_status;        /* NMPC: the QP at the predicted state, in prepare */
   rti_int qp_predict_iterations;    /* and its iterations */
 } rti_solver;
