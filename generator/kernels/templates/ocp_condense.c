@@ -442,7 +442,8 @@ static void rti_phase_final_task(rti_solver *s);
  *      last the dx0 parts, for the feedback only.
  * Round 1 ends without a barrier: each interval counts itself (shot), and round 2's
  * tasks wait for the intervals they need, so a thread done with its intervals starts
- * the recursion (interval N-1's stage first) while the other finishes.
+ * the recursion (interval N-1's stage first) and follows the other's intervals as they
+ * come (each thread shoots its intervals last first).
  * A task that needs others waits for them on a counter (rti_wait_for): they were all
  * handed out before it, so they are running or done, and at most the other threads'
  * current tasks are left; the other threads go on to the tasks after it. The Hessian
@@ -518,18 +519,22 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
 #endif
   {
     /* no barrier after the intervals: a thread done with its own goes on to the next
-       round's tasks, which wait for the intervals they need (shot) */
+       round's tasks, which wait for the intervals they need (shot). Last interval
+       first: each thread's intervals are shot in the order the cost-to-go needs them
+       (N-1 down to 0), so the recursion, started by the first thread done, follows
+       them as they come instead of waiting for the other thread's last. */
 #ifdef _OPENMP
 #pragma omp for schedule(static) nowait
 #endif
     for (t = 0; t < RTI_N; ++t) { /* equal tasks, the same thread's each sample */
-      if (rti_shoot_interval(s, t) != 0 || rti_prepare_stage(s, t) != 0) {
+      const rti_int k = RTI_N - 1 - t;
+      if (rti_shoot_interval(s, k) != 0 || rti_prepare_stage(s, k) != 0) {
 #ifdef _OPENMP
 #pragma omp atomic write seq_cst
 #endif
-        failed = 1; /* before shot[t]: whoever waits for it sees the failure */
+        failed = 1; /* before shot[k]: whoever waits for it sees the failure */
       }
-      rti_count_one(shot + t);
+      rti_count_one(shot + k);
     }
     /* From here every task waits for what it needs, then does its work unless an
        interval failed, then counts itself, so that no task waits for ever. */
