@@ -463,6 +463,12 @@ enum {
 #define RTI_SHARE_TASKS 3                       /* helpers: up to 4 threads factor H */
 #define RTI_ROW_TASKS 2                         /* the QP rows' parts */
 #define RTI_HESSIAN_PARTS (RTI_FREE_X0 ? 4 : 0) /* the MHE's QP Hessian's parts */
+/* The solver's arrays of the parts' statuses (ocp_rti_struct.h) hold every part: a
+ * compile error (an array of size -1) otherwise. */
+typedef char rti_part_statuses_fit
+    [2 * (RTI_ROW_TASKS * sizeof(rti_int) <= sizeof(((rti_solver *)0)->qp_rows_status) &&
+          RTI_HESSIAN_PARTS * sizeof(rti_int) <= sizeof(((rti_solver *)0)->hpart_finite)) -
+     1];
 /* The order they are handed out in, kind and count: the NMPC, whose Hessian task is
  * long (it factors H), starts with the Hessian rows so that it starts soonest, then
  * hands out what the final task needs, the final task, and the dx0 parts last, the
