@@ -12,27 +12,56 @@ namespace {
 
 std::string idx(int i) { return std::to_string(i); }
 
-// Row `row` of b (by rows, r entries each; lu n x n): b_row = b_row - l_0 b_k0 - ...,
-// l_t = lu[row + n k_t], for the rows `from` in that order, four per pass over the row
-// (the multipliers stay in registers), then times 1 / lu[row + n row] when `scale`.
-// The roundings of one update at a time.
-void row_passes(std::ostringstream& o, int n, int r, int row, const std::vector<int>& from,
-                bool scale) {
-  const std::size_t groups = from.empty() ? 1 : (from.size() + 3) / 4;
-  for (std::size_t g = 0; g < groups; ++g) {
-    const std::size_t ge = std::min(from.size(), 4 * g + 4);
-    const bool last = scale && g + 1 == groups;
-    o << "  {\n";
-    for (std::size_t t = 4 * g; t < ge; ++t)
-      o << "    const REAL m" << t - 4 * g << " = lu[" << row + n * from[t] << "];\n";
-    if (last) o << "    const REAL d = 1 / lu[" << row + n * row << "];\n";
-    o << "    for (c = 0; c < " << r << "; ++c)\n      b[" << r * row << " + c] = ";
-    std::string e = "b[" + idx(r * row) + " + c]";
-    for (std::size_t t = 4 * g; t < ge; ++t)
-      e += " - m" + std::to_string(t - 4 * g) + " * b[" + idx(r * from[t]) + " + c]";
-    if (last) e = (ge > 4 * g ? "(" + e + ")" : e) + " * d";
-    o << e << ";\n  }\n";
+// The solve by rows, one column of b at a time: the column's n entries are locals
+// x0 .. x(n-1), the multipliers and the pivots' reciprocals constants set before the
+// loop, so that the loop over the r columns is a single straight-line body the compiler
+// vectorises over the columns. (Unrolled the other way, a pass over all r columns per
+// row update, the same arithmetic took 100 KB of code for the vehicle's n = 14, r = 20,
+// more than the L1 instruction cache, run once per step and interval.) Each entry's
+// updates and roundings are those of linalg_lu.c: L by the earlier rows in increasing
+// order, U by the later rows from the last, then times 1 / lu[i + n i].
+void rows_by_columns(std::ostringstream& o, int n, int r, const std::vector<bool>& pat,
+                     const std::string& ind) {
+  auto lit = [n](int i, int j) { return std::to_string(i + n * j); };
+  std::vector<std::vector<int>> lk(n), ul(n);  // L's rows k < i, U's columns l > i (descending)
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < i; ++k)
+      if (pat[i + n * k]) lk[i].push_back(k);
+    for (int l = n - 1; l > i; --l)
+      if (pat[i + n * l]) ul[i].push_back(l);
   }
+  o << ind << "{\n";
+  for (int i = 0; i < n; ++i) {
+    for (int k : lk[i]) o << ind << "  const REAL m" << lit(i, k) << " = lu[" << lit(i, k) << "];\n";
+    for (int l : ul[i]) o << ind << "  const REAL m" << lit(i, l) << " = lu[" << lit(i, l) << "];\n";
+    o << ind << "  const REAL d" << i << " = 1 / lu[" << lit(i, i) << "];\n";
+  }
+  o << ind << "  for (c = 0; c < " << r << "; ++c) {\n" << ind << "    REAL";
+  for (int i = 0; i < n; ++i) o << (i ? ", " : " ") << "x" << i;
+  o << ";\n" << ind << "   ";
+  for (int i = 0; i < n; ++i) o << " x" << i << " = b[" << r * i << " + c];";
+  o << "\n" << ind << "    /* L (unit diagonal) */\n";
+  for (int i = 1; i < n; ++i) {
+    if (lk[i].empty()) continue;
+    o << ind << "    x" << i << " = x" << i;
+    for (int k : lk[i]) o << " - m" << lit(i, k) << " * x" << k;
+    o << ";\n";
+  }
+  o << ind << "    /* U, from the last row up, each row times its pivot's reciprocal last */\n";
+  for (int i = n - 1; i >= 0; --i) {
+    o << ind << "    x" << i << " = ";
+    if (ul[i].empty()) {
+      o << "x" << i;
+    } else {
+      o << "(x" << i;
+      for (int l : ul[i]) o << " - m" << lit(i, l) << " * x" << l;
+      o << ")";
+    }
+    o << " * d" << i << ";\n";
+  }
+  o << ind << "   ";
+  for (int i = 0; i < n; ++i) o << " b[" << r * i << " + c] = x" << i << ";";
+  o << "\n" << ind << "  }\n" << ind << "}\n";
 }
 
 }  // namespace
@@ -200,25 +229,9 @@ std::string fixed_size_lu(const std::string& p, int n, int r, LuParts parts,
 
   // many right-hand sides, by rows
   std::ostringstream rows;
-  auto rows_body = [&](const std::vector<bool>& pat) {
-    rows << "  /* L (unit diagonal) */\n";
-    for (int i = 1; i < n; ++i) {
-      std::vector<int> ks;
-      for (int k = 0; k < i; ++k)
-        if (pat[i + n * k]) ks.push_back(k);
-      if (!ks.empty()) row_passes(rows, n, r, i, ks, false);
-    }
-    rows << "  /* U, from the last row up, each row scaled by its pivot's reciprocal last */\n";
-    for (int i = n - 1; i >= 0; --i) {
-      std::vector<int> ls;
-      for (int l = n - 1; l > i; --l)
-        if (pat[i + n * l]) ls.push_back(l);
-      row_passes(rows, n, r, i, ls, true);
-    }
-  };
   rows << "/* A X = B for B by rows (" << r
-       << " right-hand sides: row i at b + " << r << " * i), overwritten by X; each row\n"
-          " * takes the rows before (L) or after it (U) four per pass */\n"
+       << " right-hand sides: row i at b + " << r << " * i), overwritten by X, one column\n"
+          " * at a time */\n"
        << "static void " << p << "_lu_solve_rows_" << tag << "(const " << real << " *lu, const " << in
        << " *piv, " << real << " *b)\n{\n  " << in << " k, c" << (sparse ? ", swapped = 0" : "") << ";\n"
        << "  for (k = 0; k < " << n << "; ++k) /* the row swaps, in elimination order */\n"
@@ -227,13 +240,12 @@ std::string fixed_size_lu(const std::string& p, int n, int r, LuParts parts,
        << "; ++c) {\n        const " << real
        << " t = bk[c];\n        bk[c] = bp[c];\n        bp[c] = t;\n      }\n    }\n";
   if (sparse) {
-    rows << "  if (swapped) {\n";
-    rows_body(full);
-    rows << "  } else { /* the factors' structural nonzeros only */\n";
-    rows_body(nz);
-    rows << "  }\n";
+    rows << "  if (swapped)\n";
+    rows_by_columns(rows, n, r, full, "  ");
+    rows << "  else /* the factors' structural nonzeros only */\n";
+    rows_by_columns(rows, n, r, nz, "  ");
   } else {
-    rows_body(full);
+    rows_by_columns(rows, n, r, full, "  ");
   }
   rows << "}\n";
   std::string text = rows.str();
