@@ -56,33 +56,46 @@ std::string sensitivity_products(const std::string& p, const SensitivityLayout& 
       if (!line.empty()) o << "   " << line << "\n";
     }
   }
+  // Later steps: R = J_i S one column of S at a time (the column's entries and J's
+  // nonzeros in locals), so that the loop over the nvr columns is one straight-line
+  // body the compiler vectorises over the columns; unrolled the other way, one pass
+  // over the columns per group of products, the same arithmetic took 30 KB of code
+  // for the vehicle. Each sum in increasing state index, as before.
   o << "  } else {\n";
-  for (int i = 0; i < l.stages; ++i) {
-    o << "    J = ws->jx + " << i * nx * nx << ";\n";
+  std::vector<bool> used(nx, false);  // S's rows some product reads
+  for (int i = 0; i < l.stages; ++i)
+    for (int rr = 0; rr < nx; ++rr)
+      for (int k = 0; k < nx; ++k)
+        if (has(l.jx, state_of(rr), k)) {
+          if (!used[k]) o << "    const " << real << " *s" << k << " = S + " << nvr * k << ";\n";
+          used[k] = true;
+        }
+  for (int i = 0; i < l.stages; ++i)
+    for (int rr = 0; rr < nx; ++rr)
+      for (int k = 0; k < nx; ++k) {
+        const int r = state_of(rr);
+        if (has(l.jx, r, k))
+          o << "    const " << real << " j" << i << "_" << r + nx * k << " = ws->jx["
+            << i * nx * nx + r + nx * k << "];\n";
+      }
+  o << "    for (c = 0; c < " << nvr << "; ++c) {\n";
+  bool any = false;
+  for (int k = 0; k < nx; ++k)
+    if (used[k]) {
+      o << (any ? ", " : ("      const " + real + " ")) << "x" << k << " = s" << k << "[c]";
+      any = true;
+    }
+  if (any) o << ";\n";
+  for (int i = 0; i < l.stages; ++i)
     for (int rr = 0; rr < nx; ++rr) {
       const int r = state_of(rr), row = nvr * row_of(i, rr);
-      std::vector<int> ks;  // the states row r of f depends on, increasing
+      std::string e;
       for (int k = 0; k < nx; ++k)
-        if (has(l.jx, r, k)) ks.push_back(k);
-      if (ks.empty()) {
-        o << "    for (c = 0; c < " << nvr << "; ++c)\n      R[" << row << " + c] = 0;\n";
-        continue;
-      }
-      // four products per pass over the row (the multipliers stay in registers)
-      for (std::size_t g = 0; g < ks.size(); g += 4) {
-        o << "    {\n";
-        const std::size_t ge = std::min(ks.size(), g + 4);
-        for (std::size_t t = g; t < ge; ++t)
-          o << "      const " << real << " j" << t - g << " = J[" << r + nx * ks[t] << "];\n";
-        o << "      for (c = 0; c < " << nvr << "; ++c)\n        R[" << row << " + c] = ";
-        std::string e = g == 0 ? "" : "R[" + lit(row) + " + c]";
-        for (std::size_t t = g; t < ge; ++t)
-          e += (e.empty() ? "" : " + ") + std::string("j") + lit(static_cast<int>(t - g)) + " * S[" +
-               lit(nvr * ks[t]) + " + c]";
-        o << e << ";\n    }\n";
-      }
+        if (has(l.jx, r, k))
+          e += (e.empty() ? "" : " + ") + std::string("j") + lit(i) + "_" + lit(r + nx * k) + " * x" + lit(k);
+      o << "      R[" << row << " + c] = " << (e.empty() ? "0" : e) << ";\n";
     }
-  }
+  o << "    }\n";
   o << "  }\n";
   // the controls' and parameters' columns
   for (int i = 0; i < l.stages; ++i)
