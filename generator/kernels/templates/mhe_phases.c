@@ -258,8 +258,8 @@ rti_int rti_feedback(rti_solver *s, const rti_real *y, const rti_real *u_applied
  * j gets the next free pivot row unless it has (numerically) nothing left below the
  * rows already used, then piv[j] = -1. The last column (the right-hand side) is only
  * transformed. Works for m < n and for zero columns (held or unused variables): no
- * row's information is dropped by a skipped column. */
-static void rti_qr_echelon(rti_int m, rti_int n, rti_real *X, rti_int *piv)
+ * row's information is dropped by a skipped column. dot: n + 1 entries of scratch. */
+static void rti_qr_echelon(rti_int m, rti_int n, rti_real *X, rti_int *piv, rti_real *dot)
 {
   rti_int j, i, c, r = 0;
   for (j = 0; j < n; ++j) {
@@ -273,10 +273,31 @@ static void rti_qr_echelon(rti_int m, rti_int n, rti_real *X, rti_int *piv)
     alpha = X[r + m * j] > 0 ? -norm : norm;
     X[r + m * j] -= alpha; /* v = x - alpha e_r, kept in place during the update */
     for (i = r; i < m; ++i) vnorm2 += X[i + m * j] * X[i + m * j];
+    /* v'X_c four later columns at a time: each column's sum in the order of one column
+       at a time, but four independent sums in flight (one dot after another was a
+       chain of dependent additions, most of the update's time) */
+    for (c = j + 1; c + 3 <= n; c += 4) {
+      const rti_real *x0 = X + m * c, *x1 = x0 + m, *x2 = x1 + m, *x3 = x2 + m;
+      rti_real d0 = 0, d1 = 0, d2 = 0, d3 = 0;
+      for (i = r; i < m; ++i) {
+        const rti_real vi = X[i + m * j];
+        d0 += vi * x0[i];
+        d1 += vi * x1[i];
+        d2 += vi * x2[i];
+        d3 += vi * x3[i];
+      }
+      dot[c] = d0;
+      dot[c + 1] = d1;
+      dot[c + 2] = d2;
+      dot[c + 3] = d3;
+    }
+    for (; c <= n; ++c) {
+      rti_real d = 0;
+      for (i = r; i < m; ++i) d += X[i + m * j] * X[i + m * c];
+      dot[c] = d;
+    }
     for (c = j + 1; c <= n; ++c) {
-      rti_real dot = 0, f;
-      for (i = r; i < m; ++i) dot += X[i + m * j] * X[i + m * c];
-      f = 2 * dot / vnorm2;
+      const rti_real f = 2 * dot[c] / vnorm2;
       for (i = r; i < m; ++i) X[i + m * c] -= f * X[i + m * j];
     }
     X[r + m * j] = alpha;
@@ -292,7 +313,7 @@ static void rti_arrival_update(rti_solver *s)
 {
   enum { m = 2 * RTI_NX + RTI_NY, n = 2 * RTI_NX + RTI_NV };
   rti_real *X = s->qr;
-  rti_real ht[RTI_NY], xt[RTI_NX];
+  rti_real ht[RTI_NY], xt[RTI_NX], dot[n + 1];
   rti_int i, j;
   const rti_real *Jx = s->Jx, *Ju = s->Ju, *A0 = s->A, *B0 = s->B;
   rti_zero(m * (n + 1), X);
@@ -331,7 +352,7 @@ static void rti_arrival_update(rti_solver *s)
     X[r + m * (RTI_NX + RTI_NV + i)] = w;
     X[r + m * n] = -w * xt[i];
   }
-  rti_qr_echelon(m, n, X, s->qrpiv);
+  rti_qr_echelon(m, n, X, s->qrpiv, dot);
   /* The rows below the pivots of (x0, u0) carry everything known about x1: they are the
    * new square-root weight (row-echelon, not necessarily triangular), and the prior
    * solves Pa xbar = -rho there; a direction no row sees keeps the current estimate. */
