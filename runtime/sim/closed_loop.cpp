@@ -351,6 +351,9 @@ RunLog run_closed_loop(const Scenario& sc, const Setup& st, const RunOptions& op
     if (est) {
       t0 = Clock::now();
       ei->shift(est->get());
+      // the solver's shift alone (its arrival-cost update): the guesses below are the
+      // simulator's, on the host
+      ns[kEstShift] = since(t0);
       // The new last interval will be driven by the control just applied: start its
       // linearisation there (the shift copied the previous interval's), so the feedback's
       // single Gauss-Newton step does not have to bridge a step in the inputs.
@@ -381,7 +384,6 @@ RunLog run_closed_loop(const Scenario& sc, const Setup& st, const RunOptions& op
           if (all_finite(xg)) ei->set_state_guess(est->get(), ei->N, xg.data());
         }
       }
-      ns[kEstShift] = since(t0);
     }
     if (ctrl) {
       t0 = Clock::now();

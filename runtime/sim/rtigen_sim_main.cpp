@@ -82,15 +82,18 @@ void print_summary(const Evaluation& ev, const fs::path& out, std::ostream& os) 
   }
   if (j.contains("timing") && !j["timing"].empty()) {
     os << "Table 3 (ours: median / p99 / max in ms; the paper's value, 2.8 GHz i7 mobile):\n";
-    const char* keys[4] = {"nmpc_prepare_us", "nmpc_feedback_us", "mhe_prepare_us", "mhe_feedback_us"};
-    const char* paper[4] = {"nmpc_prepare", "nmpc_feedback", "mhe_prepare", "mhe_feedback"};
-    for (int q = 0; q < 4; ++q) {
+    const char* keys[6] = {"nmpc_prepare_us", "nmpc_feedback_us", "mhe_prepare_us",
+                           "mhe_feedback_us", "nmpc_shift_us",    "mhe_shift_us"};
+    const char* paper[6] = {"nmpc_prepare", "nmpc_feedback", "mhe_prepare",
+                            "mhe_feedback", "nmpc_shift",    "mhe_shift"};
+    for (int q = 0; q < 6; ++q) {
       if (!j["timing"].contains(keys[q])) continue;
       const auto& t = j["timing"][keys[q]];
-      char b[160];
-      std::snprintf(b, sizeof b, "  %-14s %8.3f %8.3f %8.3f    paper %5.1f\n", paper[q],
-                    t["median"].get<double>() * 1e-3, t["p99"].get<double>() * 1e-3,
-                    t["max"].get<double>() * 1e-3, j["timing_paper_ms"][paper[q]].get<double>());
+      const auto& pm = j["timing_paper_ms"];
+      char b[160], pp[32] = "    (not in the paper)";
+      if (pm.contains(paper[q])) std::snprintf(pp, sizeof pp, "    paper %5.1f", pm[paper[q]].get<double>());
+      std::snprintf(b, sizeof b, "  %-14s %8.3f %8.3f %8.3f%s\n", paper[q], t["median"].get<double>() * 1e-3,
+                    t["p99"].get<double>() * 1e-3, t["max"].get<double>() * 1e-3, pp);
       os << b;
     }
   }

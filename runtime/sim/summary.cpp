@@ -326,6 +326,10 @@ Evaluation evaluate(const Scenario& sc, const Setup& st, const RunOptions& opt,
     put("nmpc_feedback_us", kCtrlFeedback);
     put("mhe_prepare_us", kEstPrepare);
     put("mhe_feedback_us", kEstFeedback);
+    // not in the paper's table, but every sample's: the NMPC's shift of its plan, the
+    // MHE's arrival-cost update
+    put("nmpc_shift_us", kCtrlShift);
+    put("mhe_shift_us", kEstShift);
     j["timing"] = t3;
     j["timing_paper_ms"] = {{"nmpc_prepare", 5.8}, {"nmpc_feedback", 15.2},
                             {"mhe_prepare", 5.0}, {"mhe_feedback", 16.6},

@@ -187,6 +187,10 @@ TEST(ClosedLoop, CsvAndSummaryFiles) {
   EXPECT_EQ(j["estimator"], "fake_mhe");
   for (const char* k : {"median", "p99", "max"})
     EXPECT_TRUE(j["timing_us"]["estimator_feedback"].contains(k));
+  // the Table-3 block, with both solvers' shifts beside their prepare and feedback
+  for (const char* k : {"nmpc_prepare_us", "nmpc_feedback_us", "nmpc_shift_us", "mhe_prepare_us",
+                        "mhe_feedback_us", "mhe_shift_us"})
+    EXPECT_TRUE(j["timing"].contains(k) && j["timing"][k].contains("p99")) << k;
   EXPECT_TRUE(j.contains("final_state"));
   EXPECT_TRUE(j.contains("success"));
 }

@@ -29,9 +29,12 @@ int main(int argc, char** argv) {
   const std::string out = argc > 1 ? argv[1] : "bench_vehicle.json";
   const Scenario sc = load_scenario(std::string(RTIGEN_SOURCE_DIR) + "/scenarios/icy_obstacles.toml");
   const Setup st = check_scenario(sc, builtin_registry());
-  const int phases[4] = {kCtrlPrepare, kCtrlFeedback, kEstPrepare, kEstFeedback};
-  const char* names[4] = {"nmpc_prepare", "nmpc_feedback", "mhe_prepare", "mhe_feedback"};
-  const double paper[4] = {5.8, 15.2, 5.0, 16.6};
+  // the paper's four phases, then the shifts it has no figure for (0 here), which run
+  // every sample too: the NMPC's plan, the MHE's arrival-cost update
+  const int phases[6] = {kCtrlPrepare, kCtrlFeedback, kEstPrepare, kEstFeedback, kCtrlShift, kEstShift};
+  const char* names[6] = {"nmpc_prepare", "nmpc_feedback", "mhe_prepare", "mhe_feedback", "nmpc_shift",
+                          "mhe_shift"};
+  const double paper[6] = {5.8, 15.2, 5.0, 16.6, 0, 0};
   const int max_threads = std::max(2u, std::min(8u, std::thread::hardware_concurrency()));
   const int reps = 9;
   json j;
@@ -90,7 +93,7 @@ int main(int argc, char** argv) {
   for (int threads = 1; threads <= max_threads; ++threads) {
     json r;
     r["threads"] = threads;
-    for (int q = 0; q < 4; ++q) {
+    for (int q = 0; q < 6; ++q) {
       std::vector<std::int64_t> all;
       for (const RunLog& l : logs[threads - 1])
         all.insert(all.end(), l.ns[phases[q]].begin(), l.ns[phases[q]].end());
@@ -121,11 +124,12 @@ int main(int argc, char** argv) {
   std::printf("Table 3 (paper's scenario, %s; ms; median / p99 / max over %d runs of each)\n",
               sc.name.c_str(), reps);
   std::printf("  %-14s %-26s %-26s %s\n", "", "1 thread", "2 threads", "paper");
-  for (int q = 0; q < 4; ++q) {
+  for (int q = 0; q < 6; ++q) {
     const TimingStats &a = ts[0][q], &b = ts[1][q];
-    std::printf("  %-14s %7.3f %7.3f %8.3f   %7.3f %7.3f %8.3f   %5.1f\n", names[q],
-                a.median_us * 1e-3, a.p99_us * 1e-3, a.max_us * 1e-3, b.median_us * 1e-3,
-                b.p99_us * 1e-3, b.max_us * 1e-3, paper[q]);
+    char pp[16] = "    -";
+    if (paper[q] > 0) std::snprintf(pp, sizeof pp, "%5.1f", paper[q]);
+    std::printf("  %-14s %7.3f %7.3f %8.3f   %7.3f %7.3f %8.3f   %s\n", names[q], a.median_us * 1e-3,
+                a.p99_us * 1e-3, a.max_us * 1e-3, b.median_us * 1e-3, b.p99_us * 1e-3, b.max_us * 1e-3, pp);
   }
   std::printf("  preparation speedup (median of paired per-sample ratios; the same of each sample's\n"
               "  fastest repetition; ratio of medians):\n");
