@@ -16,6 +16,8 @@ rtigen_add_gtest(test_rti_closed_loop LABEL integration SOURCES test_closed_loop
   LIBS ocp_pendulum_gen ocp_crane_gen)
 rtigen_add_gtest(test_rti_robustness LABEL unit SOURCES test_robustness.cpp
   LIBS ocp_pendulum_gen rtigen_test_heap_counter)
+rtigen_add_gtest(test_gauss_newton_blocks LABEL unit SOURCES test_gauss_newton_blocks.cpp
+  LIBS ocp_pendulum_gen Eigen3::Eigen)
 
 # Every generated solver file through the strict host compiler and the Cortex-M7 one,
 # and no heap / stdio symbol in the objects.

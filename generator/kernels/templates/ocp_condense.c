@@ -12,17 +12,23 @@ static void rti_gauss_newton_blocks(const rti_solver *s, const rti_real *Jx, con
                                     rti_real *R)
 {
   rti_real JT[RTI_NY * (RTI_NX > RTI_NU ? RTI_NX : RTI_NU)];
-  rti_zero(RTI_NY * RTI_NX, WJx);
-  rti_gemm_nn(RTI_NY, RTI_NX, RTI_NY, s->W, Jx, 0, WJx);
-  rti_zero(RTI_NY * RTI_NU, WJu);
-  rti_gemm_nn(RTI_NY, RTI_NU, RTI_NY, s->W, Ju, 0, WJu);
-  /* the products with a transpose as rti_gemm_nn_dense of the transposed factor */
+  if (s->w_diag) { /* a diagonal W scales the rows: 1 product an entry, not NY */
+    rti_scale_rows(RTI_NY, RTI_NX, s->W, Jx, WJx);
+    rti_scale_rows(RTI_NY, RTI_NU, s->W, Ju, WJu);
+  } else {
+    rti_gemm_nn(RTI_NY, RTI_NX, RTI_NY, s->W, Jx, 0, WJx);
+    rti_gemm_nn(RTI_NY, RTI_NU, RTI_NY, s->W, Ju, 0, WJu);
+  }
+  /* the products with a transpose as rti_gemm_nn of the transposed factor, which skips
+     the zeros of the other: W Jx and W Ju have the Jacobians' structural zeros when W
+     is diagonal, as an estimator's weights usually are (the MHE's 24 x 16 and 24 x 9
+     are mostly zeros), and Ju has its own */
   rti_transpose(RTI_NY, RTI_NX, Jx, JT);
-  rti_gemm_nn_dense(RTI_NX, RTI_NX, RTI_NY, JT, WJx, 0, Q);
+  rti_gemm_nn(RTI_NX, RTI_NX, RTI_NY, JT, WJx, 0, Q);
   rti_transpose(RTI_NY, RTI_NX, WJx, JT);
-  rti_gemm_nn_dense(RTI_NX, RTI_NU, RTI_NY, JT, Ju, 0, S);
+  rti_gemm_nn(RTI_NX, RTI_NU, RTI_NY, JT, Ju, 0, S);
   rti_transpose(RTI_NY, RTI_NU, Ju, JT);
-  rti_gemm_nn_dense(RTI_NU, RTI_NU, RTI_NY, JT, WJu, 0, R);
+  rti_gemm_nn(RTI_NU, RTI_NU, RTI_NY, JT, WJu, 0, R);
 }
 
 #if RTI_LS_CONST

@@ -59,6 +59,7 @@ rti_int rti_init(rti_solver *s)
   rti_copy(RTI_NHNP, rti_init_ubhN, s->ubhN);
   rti_copy(RTI_NYN > 0 ? RTI_NYN : 1, rti_init_yrefN, s->yrefN);
   rti_copy(RTI_NY * RTI_NY, rti_init_W, s->W);
+  s->w_diag = rti_is_diagonal(RTI_NY, s->W);
   rti_copy(RTI_NYN > 0 ? RTI_NYN * RTI_NYN : 1, rti_init_WN, s->WN);
   /* the initial guess for the controls: inside their bounds, as close to 0 as allowed */
   for (k = 0; k < RTI_N * RTI_NV; ++k)
@@ -103,7 +104,10 @@ rti_int rti_set_weight(rti_solver *s, rti_int terminal, const rti_real *W)
   rti_int n = terminal ? RTI_NYN * RTI_NYN : RTI_NY * RTI_NY;
   if (!rti_all_finite(n, W)) return RTI_NAN_INPUT;
   rti_copy(n, W, terminal ? s->WN : s->W);
-  if (!terminal) s->ls_ready = 0;
+  if (!terminal) {
+    s->ls_ready = 0;
+    s->w_diag = rti_is_diagonal(RTI_NY, s->W);
+  }
   return RTI_SOLVED;
 }
 

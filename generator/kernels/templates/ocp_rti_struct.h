@@ -42,6 +42,7 @@ typedef struct {
   /* linearisation (preparation phase) */
   rti_real WJx[RTI_NY * RTI_NX], WJu[RTI_NY * RTI_NU]; /* W Jx, W Ju when RTI_LS_CONST */
   rti_int ls_ready;                 /* RTI_LS_CONST: Q, S, R, WJx, WJu hold the current W */
+  rti_int w_diag;                   /* W has no nonzero off its diagonal (set with W) */
   rti_real xend[RTI_N * RTI_NX];          /* end states of the intervals */
   rti_real A[RTI_N * RTI_NX * RTI_NX];    /* d xend / d x_k */
   rti_real B[RTI_N * RTI_NX * RTI_NU];    /* d xend / d u_k */

@@ -103,6 +103,25 @@ static void rti_gemm_tn(rti_int m, rti_int n, rti_int k, const rti_real *A, cons
     }
 }
 
+/* 1 if the n x n column-major W has no nonzero off its diagonal. */
+static rti_int rti_is_diagonal(rti_int n, const rti_real *W)
+{
+  rti_int i, j;
+  for (j = 0; j < n; ++j)
+    for (i = 0; i < n; ++i)
+      if (i != j && W[i + n * j] != 0) return 0;
+  return 1;
+}
+
+/* C = D B for the diagonal of the m x m column-major D and B m x n: the value of
+ * rti_gemm_nn(m, n, m, D, B, 0, C) for a diagonal D (its other terms are zeros). */
+static void rti_scale_rows(rti_int m, rti_int n, const rti_real *D, const rti_real *B, rti_real *C)
+{
+  rti_int i, j;
+  for (j = 0; j < n; ++j)
+    for (i = 0; i < m; ++i) C[i + m * j] = D[i + m * i] * B[i + m * j];
+}
+
 /* B = A' for column-major A (m x n), so products with A' run as rti_gemm_nn_dense. */
 static void rti_transpose(rti_int m, rti_int n, const rti_real *A, rti_real *B)
 {
