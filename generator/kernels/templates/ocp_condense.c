@@ -5,6 +5,33 @@
  * keeps it as a variable. See ocp_rti.c for the recursions. Template: pasted after
  * rti_linalg.c. */
 
+/* Q = Jx' W Jx, S = Jx' W Ju, R = Ju' W Ju for a diagonal W, given WJx = W Jx and
+ * WJu = W Ju: residual row by row, each adding the products of its nonzeros (an
+ * output usually depends on a few states). Every entry sums its terms in increasing
+ * row order, as the products Jx' (W Jx) etc. do, which only add zeros besides. */
+static void rti_gauss_newton_by_rows(const rti_real *Jx, const rti_real *Ju, const rti_real *WJx,
+                                     const rti_real *WJu, rti_real *Q, rti_real *S, rti_real *R)
+{
+  rti_int i, p, q, nx, nu, ix[RTI_NX], iu[RTI_NU];
+  rti_zero(RTI_NX * RTI_NX, Q);
+  rti_zero(RTI_NX * RTI_NU, S);
+  rti_zero(RTI_NU * RTI_NU, R);
+  for (i = 0; i < RTI_NY; ++i) {
+    const rti_real *jx = Jx + i, *ju = Ju + i, *wjx = WJx + i, *wju = WJu + i; /* stride NY */
+    nx = nu = 0;
+    for (p = 0; p < RTI_NX; ++p)
+      if (jx[RTI_NY * p] != 0) ix[nx++] = p;
+    for (p = 0; p < RTI_NU; ++p)
+      if (ju[RTI_NY * p] != 0) iu[nu++] = p;
+    for (q = 0; q < nx; ++q)
+      for (p = 0; p < nx; ++p) Q[ix[p] + RTI_NX * ix[q]] += jx[RTI_NY * ix[p]] * wjx[RTI_NY * ix[q]];
+    for (q = 0; q < nu; ++q)
+      for (p = 0; p < nx; ++p) S[ix[p] + RTI_NX * iu[q]] += wjx[RTI_NY * ix[p]] * ju[RTI_NY * iu[q]];
+    for (q = 0; q < nu; ++q)
+      for (p = 0; p < nu; ++p) R[iu[p] + RTI_NU * iu[q]] += ju[RTI_NY * iu[p]] * wju[RTI_NY * iu[q]];
+  }
+}
+
 /* The Gauss-Newton blocks from the residual's Jacobians: WJx = W Jx, WJu = W Ju,
  * Q = Jx' W Jx, S = Jx' W Ju, R = Ju' W Ju. */
 static void rti_gauss_newton_blocks(const rti_solver *s, const rti_real *Jx, const rti_real *Ju,
@@ -12,17 +39,18 @@ static void rti_gauss_newton_blocks(const rti_solver *s, const rti_real *Jx, con
                                     rti_real *R)
 {
   rti_real JT[RTI_NY * (RTI_NX > RTI_NU ? RTI_NX : RTI_NU)];
-  if (s->w_diag) { /* a diagonal W scales the rows: 1 product an entry, not NY */
+  if (s->w_diag) { /* as an estimator's weights usually are: W scales the rows, and the
+                      Jacobians' zeros are left out (the MHE's 24 x 16 and 24 x 9 have
+                      51 and 11 nonzeros) */
     rti_scale_rows(RTI_NY, RTI_NX, s->W, Jx, WJx);
     rti_scale_rows(RTI_NY, RTI_NU, s->W, Ju, WJu);
-  } else {
-    rti_gemm_nn(RTI_NY, RTI_NX, RTI_NY, s->W, Jx, 0, WJx);
-    rti_gemm_nn(RTI_NY, RTI_NU, RTI_NY, s->W, Ju, 0, WJu);
+    rti_gauss_newton_by_rows(Jx, Ju, WJx, WJu, Q, S, R);
+    return;
   }
+  rti_gemm_nn(RTI_NY, RTI_NX, RTI_NY, s->W, Jx, 0, WJx);
+  rti_gemm_nn(RTI_NY, RTI_NU, RTI_NY, s->W, Ju, 0, WJu);
   /* the products with a transpose as rti_gemm_nn of the transposed factor, which skips
-     the zeros of the other: W Jx and W Ju have the Jacobians' structural zeros when W
-     is diagonal, as an estimator's weights usually are (the MHE's 24 x 16 and 24 x 9
-     are mostly zeros), and Ju has its own */
+     the zeros of the other (Ju's) */
   rti_transpose(RTI_NY, RTI_NX, Jx, JT);
   rti_gemm_nn(RTI_NX, RTI_NX, RTI_NY, JT, WJx, 0, Q);
   rti_transpose(RTI_NY, RTI_NX, WJx, JT);
