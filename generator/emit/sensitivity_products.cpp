@@ -59,7 +59,7 @@ std::string sensitivity_products(const std::string& p, const SensitivityLayout& 
   // Later steps: R = J_i S one column of S at a time (the column's entries and J's
   // nonzeros in locals), so that the loop over the nvr columns is one straight-line
   // body the compiler vectorises over the columns; unrolled the other way, one pass
-  // over the columns per group of products, the same arithmetic took 30 KB of code
+  // over the columns per group of products, the same arithmetic took 33 KB of code
   // for the vehicle. Each sum in increasing state index, as before.
   o << "  } else {\n";
   std::vector<bool> used(nx, false);  // S's rows some product reads
