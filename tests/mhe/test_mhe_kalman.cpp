@@ -6,6 +6,7 @@
 
 #include <Eigen/Dense>
 #include <random>
+#include <vector>
 
 #include "heap_counter.hpp"
 #include "lti_mhe.h"
@@ -79,6 +80,22 @@ TEST(MheKalman, BadMeasurementIsRejectedAndTheEstimatorStaysUsable) {
   EXPECT_EQ(lti_mhe_feedback(&s, &good, winf, est), LTI_MHE_NAN_INPUT);
   EXPECT_EQ(lti_mhe_feedback(&s, &good, w, est), 0);
   EXPECT_TRUE(std::isfinite(est[0]) && std::isfinite(est[1]));
+}
+
+TEST(MheKalman, NonDiagonalStageWeightIsRejected) {
+  // the arrival update uses the square roots of W's diagonal: a full W would be
+  // half ignored there, so set_weight refuses it and keeps the weight it had
+  ASSERT_EQ(lti_mhe_init(&s), 0);
+  const int ny = LTI_MHE_NY;
+  std::vector<double> W(ny * ny, 0.0), before(s.W, s.W + ny * ny);
+  for (int i = 0; i < ny; ++i) W[i + ny * i] = 2.0 + i;
+  W[1] = W[ny] = 0.5;
+  EXPECT_EQ(lti_mhe_set_weight(&s, 0, W.data()), LTI_MHE_BAD_ARGUMENT);
+  EXPECT_EQ(std::vector<double>(s.W, s.W + ny * ny), before);
+  W[1] = W[ny] = 0.0;
+  EXPECT_EQ(lti_mhe_set_weight(&s, 0, W.data()), 0);
+  EXPECT_EQ(s.W[ny + 1], 3.0);
+  EXPECT_EQ(lti_mhe_prepare(&s), 0);
 }
 
 TEST(MheKalman, NoHeapAllocationIn1000Samples) {

@@ -103,6 +103,9 @@ rti_int rti_set_weight(rti_solver *s, rti_int terminal, const rti_real *W)
 {
   rti_int n = terminal ? RTI_NYN * RTI_NYN : RTI_NY * RTI_NY;
   if (!rti_all_finite(n, W)) return RTI_NAN_INPUT;
+  /* the MHE's arrival update weighs node 0's residual by the square roots of W's
+     diagonal (mhe_phases.c), so its stage weight must be diagonal */
+  if (RTI_FREE_X0 && !terminal && !rti_is_diagonal(RTI_NY, W)) return RTI_BAD_ARGUMENT;
   rti_copy(n, W, terminal ? s->WN : s->W);
   if (!terminal) {
     s->ls_ready = 0;
