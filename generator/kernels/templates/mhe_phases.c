@@ -273,10 +273,20 @@ static void rti_qr_echelon(rti_int m, rti_int n, rti_real *X, rti_int *piv, rti_
     alpha = X[r + m * j] > 0 ? -norm : norm;
     X[r + m * j] -= alpha; /* v = x - alpha e_r, kept in place during the update */
     for (i = r; i < m; ++i) vnorm2 += X[i + m * j] * X[i + m * j];
-    /* v'X_c four later columns at a time: each column's sum in the order of one column
-       at a time, but four independent sums in flight (one dot after another was a
-       chain of dependent additions, most of the update's time) */
-    for (c = j + 1; c + 3 <= n; c += 4) {
+    /* v'X_c eight later columns at a time, then four, then one: each column's sum in
+       the order of one column at a time, but independent sums in flight (one dot after
+       another was a chain of dependent additions, most of the update's time) */
+    for (c = j + 1; c + 7 <= n; c += 8) {
+      const rti_real *x0 = X + m * c;
+      rti_real d[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+      rti_int t;
+      for (i = r; i < m; ++i) {
+        const rti_real vi = X[i + m * j];
+        for (t = 0; t < 8; ++t) d[t] += vi * x0[i + m * t];
+      }
+      for (t = 0; t < 8; ++t) dot[c + t] = d[t];
+    }
+    for (; c + 3 <= n; c += 4) {
       const rti_real *x0 = X + m * c, *x1 = x0 + m, *x2 = x1 + m, *x3 = x2 + m;
       rti_real d0 = 0, d1 = 0, d2 = 0, d3 = 0;
       for (i = r; i < m; ++i) {
