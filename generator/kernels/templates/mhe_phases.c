@@ -254,6 +254,21 @@ rti_int rti_feedback(rti_solver *s, const rti_real *y, const rti_real *u_applied
   return s->status = qs == RTI_QP_SOLVED ? RTI_SOLVED : RTI_QP_ITERATION_LIMIT;
 }
 
+/* dot[c + t] = v'X_{c+t} for t < w (w <= 8, a constant at each call), v = X's column j
+ * from row r: each sum in the order of one column at a time, but w independent sums in
+ * flight (one dot after another was a chain of dependent additions, most of the QR's
+ * time). */
+static void rti_qr_dots(rti_int m, const rti_real *X, rti_int r, rti_int j, rti_int c, rti_int w,
+                        rti_real *dot)
+{
+  const rti_real *v = X + m * j, *xc = X + m * c;
+  rti_real d[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  rti_int i, t;
+  for (i = r; i < m; ++i)
+    for (t = 0; t < w; ++t) d[t] += v[i] * xc[i + m * t];
+  for (t = 0; t < w; ++t) dot[c + t] = d[t];
+}
+
 /* Householder QR of the m x (n + 1) column-major matrix X in row-echelon form: column
  * j gets the next free pivot row unless it has (numerically) nothing left below the
  * rows already used, then piv[j] = -1. The last column (the right-hand side) is only
@@ -273,39 +288,10 @@ static void rti_qr_echelon(rti_int m, rti_int n, rti_real *X, rti_int *piv, rti_
     alpha = X[r + m * j] > 0 ? -norm : norm;
     X[r + m * j] -= alpha; /* v = x - alpha e_r, kept in place during the update */
     for (i = r; i < m; ++i) vnorm2 += X[i + m * j] * X[i + m * j];
-    /* v'X_c eight later columns at a time, then four, then one: each column's sum in
-       the order of one column at a time, but independent sums in flight (one dot after
-       another was a chain of dependent additions, most of the update's time) */
-    for (c = j + 1; c + 7 <= n; c += 8) {
-      const rti_real *x0 = X + m * c;
-      rti_real d[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-      rti_int t;
-      for (i = r; i < m; ++i) {
-        const rti_real vi = X[i + m * j];
-        for (t = 0; t < 8; ++t) d[t] += vi * x0[i + m * t];
-      }
-      for (t = 0; t < 8; ++t) dot[c + t] = d[t];
-    }
-    for (; c + 3 <= n; c += 4) {
-      const rti_real *x0 = X + m * c, *x1 = x0 + m, *x2 = x1 + m, *x3 = x2 + m;
-      rti_real d0 = 0, d1 = 0, d2 = 0, d3 = 0;
-      for (i = r; i < m; ++i) {
-        const rti_real vi = X[i + m * j];
-        d0 += vi * x0[i];
-        d1 += vi * x1[i];
-        d2 += vi * x2[i];
-        d3 += vi * x3[i];
-      }
-      dot[c] = d0;
-      dot[c + 1] = d1;
-      dot[c + 2] = d2;
-      dot[c + 3] = d3;
-    }
-    for (; c <= n; ++c) {
-      rti_real d = 0;
-      for (i = r; i < m; ++i) d += X[i + m * j] * X[i + m * c];
-      dot[c] = d;
-    }
+    /* v'X_c eight later columns at a time, then four, then one (rti_qr_dots) */
+    for (c = j + 1; c + 7 <= n; c += 8) rti_qr_dots(m, X, r, j, c, 8, dot);
+    for (; c + 3 <= n; c += 4) rti_qr_dots(m, X, r, j, c, 4, dot);
+    for (; c <= n; ++c) rti_qr_dots(m, X, r, j, c, 1, dot);
     for (c = j + 1; c <= n; ++c) {
       const rti_real f = 2 * dot[c] / vnorm2;
       for (i = r; i < m; ++i) X[i + m * c] -= f * X[i + m * j];
