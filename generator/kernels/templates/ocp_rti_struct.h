@@ -10,6 +10,7 @@
 #define RTI_NCP (RTI_NC > 0 ? RTI_NC : 1)
 #define RTI_NGAMMA (RTI_N * (RTI_N + 1) / 2)  /* blocks Gamma(k, j), 0 <= j < k <= N */
 #define RTI_NZQ (RTI_NZ + (RTI_FREE_X0 ? RTI_NX : 0)) /* QP variables (MHE: x0 too) */
+#define RTI_CLAIM_STRIDE (64 / sizeof(rti_int)) /* a 64-byte cache line of rti_int */
 
 /* Status of every solver call. */
 typedef enum {
@@ -97,4 +98,11 @@ typedef struct {
   rti_int qp_factor_status;         /* the whole factorisation's (round 2) */
   rti_int qp_predict_status;        /* NMPC: the QP at the predicted state, in prepare */
   rti_int qp_predict_iterations;    /* and its iterations */
+
+  /* the preparation's claims on its intervals (rti_linearise_and_condense): interval
+     task t is taken by the thread that first sets claim[(t + 1) * RTI_CLAIM_STRIDE] to
+     this prepare's claim_epoch; a cache line each, so that a thread's claims on its own
+     intervals stay in its cache from one sample to the next */
+  rti_int claim_epoch;
+  rti_int claim[(RTI_N + 2) * RTI_CLAIM_STRIDE];
 } rti_solver;
