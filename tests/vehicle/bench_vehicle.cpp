@@ -5,6 +5,8 @@
 // over 1 thread, and the paper's figures beside them (VEHICLE.md's reading
 // of its garbled Table 3: NMPC prepare 5.8 ms, feedback 15.2 ms; MHE prepare 5.0 ms,
 // feedback 16.6 ms; 2-thread speedup 1.43 both, on a 2.8 GHz Intel i7 mobile CPU).
+// Before each repetition it probes the machine (machine_probe.hpp): a speedup read
+// without the state of this shared VM at that moment says little.
 // Writes the JSON to argv[1] (default bench_vehicle.json) and prints the table.
 #include <algorithm>
 #include <cstdio>
@@ -16,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "closed_loop.hpp"
+#include "machine_probe.hpp"
 #include "registry.hpp"
 #include "scenario.hpp"
 #include "scenario_check.hpp"
@@ -46,9 +49,15 @@ int main(int argc, char** argv) {
   // logs[t - 1][rep]: the runs interleaved (1, 2, ... threads, then again), so a slow
   // stretch of this shared VM falls on every thread count alike
   std::vector<std::vector<RunLog>> logs(max_threads);
+  std::vector<rtigen::bench::MachineProbe> probes;
   bool ok = true;
+  // one run at each thread count first, not counted: the very first run pays the first
+  // touch of the solvers' memory and cold caches, all of it in the 1-thread run
+  for (int threads = 1; threads <= max_threads; ++threads)
+    run_closed_loop(sc, st, run_options(sc, 1, threads));
   for (int rep = 0; rep < reps; ++rep)
     for (int threads = 1; threads <= max_threads; ++threads) {
+      if (threads == 1) probes.push_back(rtigen::bench::probe_machine());
       logs[threads - 1].push_back(run_closed_loop(sc, st, run_options(sc, 1, threads)));
       if (rep == 0) {
         const Evaluation ev = evaluate(sc, st, run_options(sc, 1, threads), logs[threads - 1].back());
@@ -59,9 +68,10 @@ int main(int argc, char** argv) {
   // same repetition (the solvers' results are bitwise the same at any thread count, so
   // the two calls did the same work at nearly the same moment), beside the ratio of the
   // medians.
-  auto paired = [&](int phase, int threads) {
+  auto paired = [&](int phase, int threads, int only_rep = -1) {
     std::vector<double> r;
     for (int rep = 0; rep < reps; ++rep) {
+      if (only_rep >= 0 && rep != only_rep) continue;
       const auto &a = logs[0][rep].ns[phase], &b = logs[threads - 1][rep].ns[phase];
       for (size_t i = 0; i < a.size() && i < b.size(); ++i)
         if (b[i] > 0) r.push_back(double(a[i]) / double(b[i]));
@@ -111,6 +121,18 @@ int main(int argc, char** argv) {
     }
     j["runs"].push_back(r);
   }
+  // what the machine gave two threads before each repetition, beside that
+  // repetition's 2-thread speedups
+  for (int rep = 0; rep < reps; ++rep) {
+    const rtigen::bench::MachineProbe& p = probes[rep];
+    j["machine"].push_back({{"repetition", rep},
+                            {"round_trip_ns", p.round_trip_ns},
+                            {"loop_alone_us", p.alone_us},
+                            {"loop_two_threads_slower_us", p.together_slow_us},
+                            {"loop_two_threads_faster_us", p.together_fast_us},
+                            {"nmpc_prepare_speedup_2_threads", paired(kCtrlPrepare, 2, rep)},
+                            {"mhe_prepare_speedup_2_threads", paired(kEstPrepare, 2, rep)}});
+  }
   j["success"] = ok;
   j["nmpc_prepare_speedup_2_threads"] = paired(kCtrlPrepare, 2);
   j["mhe_prepare_speedup_2_threads"] = paired(kEstPrepare, 2);
@@ -138,6 +160,15 @@ int main(int argc, char** argv) {
                 threads, paired(kCtrlPrepare, threads), paired_min(kCtrlPrepare, threads),
                 ts[0][0].median_us / ts[threads - 1][0].median_us, paired(kEstPrepare, threads),
                 paired_min(kEstPrepare, threads), ts[0][2].median_us / ts[threads - 1][2].median_us);
+  std::printf("  per repetition: 2-thread speedup (NMPC, MHE), and the machine just before it:\n"
+              "  a cache line's round trip between two threads, a fixed loop alone and on two\n"
+              "  threads at once (slower, faster):\n");
+  for (int rep = 0; rep < reps; ++rep) {
+    const rtigen::bench::MachineProbe& p = probes[rep];
+    std::printf("    %d: %.2f %.2f | %4.0f ns | %5.0f us, %5.0f / %5.0f us\n", rep + 1,
+                paired(kCtrlPrepare, 2, rep), paired(kEstPrepare, 2, rep), p.round_trip_ns, p.alone_us,
+                p.together_slow_us, p.together_fast_us);
+  }
   if (j.contains("loadavg")) std::printf("  load average: %s\n", j["loadavg"].get<std::string>().c_str());
   std::printf("  JSON: %s\n", out.c_str());
   return ok ? 0 : 1;
