@@ -20,7 +20,7 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-// Eight independent multiply-add chains, about 0.3 ms on this machine's cores; the
+// Eight independent multiply-add chains, about 0.2 ms on this machine's cores; the
 // result is returned so that the loop is not optimised away.
 double compute_loop() {
   double x[8] = {1, 2, 3, 4, 5, 6, 7, 8};

@@ -10,7 +10,7 @@ struct MachineProbe {
   // A cache line passed back and forth between two spinning threads: the median over
   // batches of the mean round trip, ns.
   double round_trip_ns = 0;
-  // A fixed compute loop (independent floating-point chains in registers, about 0.3 ms):
+  // A fixed compute loop (independent floating-point chains in registers, about 0.2 ms):
   // its time on one thread alone, and the slower and the faster of two threads running
   // it at the same time, us.
   double alone_us = 0, together_slow_us = 0, together_fast_us = 0;
