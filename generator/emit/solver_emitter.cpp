@@ -460,7 +460,8 @@ static rti_int rti_shoot_interval(rti_solver *s, rti_int k)
   std::string phases = kernel_text(mhe ? "mhe_phases.c" : "nmpc_phases.c", p);
   replace(phases, PU + "_INTEGRATOR_SHIFT", p + "_integrator_ms_shift(&s->integ);");
   if (mhe) c << "static void " << p << "_mhe_init(" << p << "_solver *s);\n";
-  c << kernel_text("rti_linalg.c", p) << kern << kernel_text("ocp_condense.c", p) << phases;
+  c << kernel_text("rti_linalg.c", p) << kern << kernel_text("interval_claims.c", p)
+    << kernel_text("ocp_condense.c", p) << phases;
 
   // ---- the host-side descriptor ----
   std::ostringstream ic;

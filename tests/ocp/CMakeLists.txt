@@ -18,6 +18,13 @@ rtigen_add_gtest(test_rti_robustness LABEL unit SOURCES test_robustness.cpp
   LIBS ocp_pendulum_gen rtigen_test_heap_counter)
 rtigen_add_gtest(test_gauss_newton_blocks LABEL unit SOURCES test_gauss_newton_blocks.cpp
   LIBS ocp_pendulum_gen Eigen3::Eigen)
+# The preparation's interval claims (templates/interval_claims.c) in a C harness.
+add_library(interval_claims_harness STATIC interval_claims_harness.c)
+target_include_directories(interval_claims_harness PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}"
+  PRIVATE "${PROJECT_SOURCE_DIR}/generator/kernels")
+target_link_libraries(interval_claims_harness PUBLIC OpenMP::OpenMP_C)
+rtigen_add_gtest(test_interval_claims LABEL unit SOURCES test_interval_claims.cpp
+  LIBS interval_claims_harness)
 
 # Every generated solver file through the strict host compiler and the Cortex-M7 one,
 # and no heap / stdio symbol in the objects.

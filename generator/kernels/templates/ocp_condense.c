@@ -458,7 +458,7 @@ static void rti_phase_final_task(rti_solver *s);
  *      (Gauss-Newton, constraint linearisation: the Jacobians are still in the
  *      thread's cache), N equal tasks, each thread's own block of them the same each
  *      sample, and a thread done with its block takes the others' last ones
- *      (rti_shoot_intervals);
+ *      (rti_claim_intervals, interval_claims.c);
  *   2. the terminal cost and the cost-to-go recursion (P_k only: the one long serial
  *      task, first in the list so that it starts at once), the free response M, d, the
  *      columns of Gam, and per stage E_k and H(k, k) once P_{k+1} is there
@@ -543,61 +543,23 @@ static rti_int rti_later_task(rti_int p, rti_int *index)
   return rti_later_kind[i];
 }
 
-/* Takes interval task t for this thread: 1 if no other thread took it in this
- * prepare (the first to set its flag to the epoch), 0 otherwise. */
-static rti_int rti_claim_interval(rti_solver *s, rti_int t)
-{
-  rti_int *flag = s->claim + (t + 1) * RTI_CLAIM_STRIDE, old;
-#ifdef _OPENMP
-#pragma omp atomic capture seq_cst
-#endif
-  {
-    old = *flag;
-    *flag = s->claim_epoch;
-  }
-  return old != s->claim_epoch;
-}
+/* Interval task t (rti_claim_intervals): the integration of interval N-1-t and its
+ * stage blocks, then counted (shot), a failure flagged before. */
+typedef struct {
+  rti_int *shot, *failed;
+} rti_shoot_counters;
 
-/* Interval task t: the integration of interval N-1-t and its stage blocks, then
- * counted (shot), a failure flagged before. */
-static void rti_shoot_task(rti_solver *s, rti_int t, rti_int *shot, rti_int *failed)
+static void rti_shoot_task(rti_solver *s, rti_int t, void *counters)
 {
+  const rti_shoot_counters *c = (const rti_shoot_counters *)counters;
   const rti_int k = RTI_N - 1 - t;
   if (rti_shoot_interval(s, k) != 0 || rti_prepare_stage(s, k) != 0) {
 #ifdef _OPENMP
 #pragma omp atomic write seq_cst
 #endif
-    *failed = 1; /* before shot[k]: whoever waits for it sees the failure */
+    *c->failed = 1; /* before shot[k]: whoever waits for it sees the failure */
   }
-  rti_count_one(shot + k);
-}
-
-/* Round 1 (rti_linearise_and_condense), called by every thread of the region: each
- * thread has the block of interval tasks a static schedule would give it, the same
- * each sample (their data stay in its cache), and shoots them in order; a thread done
- * with its own takes the other threads' from the end of their blocks (the intervals
- * the cost-to-go needs last) until it meets one its owner took. A virtual CPU of a
- * shared host can run at half the speed of the other for a while, and a static
- * schedule then waits for the slow one's last intervals. Each task is claimed once
- * (rti_claim_interval): the owner goes forward, a thief backward, so each stops at the
- * first task the other took, and every task is shot by exactly one thread. */
-static void rti_shoot_intervals(rti_solver *s, rti_int *shot, rti_int *failed)
-{
-  rti_int me = 0, nth = 1, o, t;
-#ifdef _OPENMP
-  me = omp_get_thread_num();
-  nth = omp_get_num_threads();
-#endif
-  for (o = 0; o < nth; ++o) {
-    const rti_int owner = (me + o) % nth, lo = owner * RTI_N / nth,
-                  hi = (owner + 1) * RTI_N / nth;
-    if (o == 0) {
-      for (t = lo; t < hi && rti_claim_interval(s, t); ++t) rti_shoot_task(s, t, shot, failed);
-    } else {
-      for (t = hi - 1; t >= lo && rti_claim_interval(s, t); --t)
-        rti_shoot_task(s, t, shot, failed);
-    }
-  }
+  rti_count_one(c->shot + k);
 }
 
 static rti_int rti_linearise_and_condense(rti_solver *s)
@@ -613,11 +575,7 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
   if (!s->ls_ready) rti_prepare_linear_ls(s);
 #endif
   for (t = 0; t < RTI_N; ++t) shot[t] = staged[t] = 0;
-  if (s->claim_epoch >= 1000000000) { /* never an old epoch's flag taken for this one's */
-    for (t = 0; t < (RTI_N + 2) * (rti_int)RTI_CLAIM_STRIDE; ++t) s->claim[t] = 0;
-    s->claim_epoch = 0;
-  }
-  ++s->claim_epoch;
+  rti_claims_next_epoch(s);
 #ifdef _OPENMP
 #pragma omp parallel num_threads(rti_qp_team(s->threads)) private(t)
 #endif
@@ -627,7 +585,12 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
        first: each thread's intervals are shot in the order the cost-to-go needs them
        (N-1 down to 0), so the recursion, started by the first thread done, follows
        them as they come instead of waiting for the other thread's last. */
-    rti_shoot_intervals(s, shot, &failed);
+    {
+      rti_shoot_counters counters;
+      counters.shot = shot;
+      counters.failed = &failed;
+      rti_claim_intervals(s, rti_shoot_task, &counters);
+    }
     /* From here every task waits for what it needs, then does its work unless an
        interval failed, then counts itself, so that no task waits for ever. */
 #ifdef _OPENMP
