@@ -101,15 +101,16 @@ rti_int rti_set_reference(rti_solver *s, rti_int stage, const rti_real *yref)
 /* Stage weight (NY x NY column-major) or, for terminal != 0, the terminal weight. */
 rti_int rti_set_weight(rti_solver *s, rti_int terminal, const rti_real *W)
 {
-  rti_int n = terminal ? RTI_NYN * RTI_NYN : RTI_NY * RTI_NY;
+  rti_int n = terminal ? RTI_NYN * RTI_NYN : RTI_NY * RTI_NY, diag;
   if (!rti_all_finite(n, W)) return RTI_NAN_INPUT;
+  diag = terminal || rti_is_diagonal(RTI_NY, W);
   /* the MHE's arrival update weighs node 0's residual by the square roots of W's
      diagonal (mhe_phases.c), so its stage weight must be diagonal */
-  if (RTI_FREE_X0 && !terminal && !rti_is_diagonal(RTI_NY, W)) return RTI_BAD_ARGUMENT;
+  if (RTI_FREE_X0 && !diag) return RTI_BAD_ARGUMENT;
   rti_copy(n, W, terminal ? s->WN : s->W);
   if (!terminal) {
     s->ls_ready = 0;
-    s->w_diag = rti_is_diagonal(RTI_NY, s->W);
+    s->w_diag = diag;
   }
   return RTI_SOLVED;
 }

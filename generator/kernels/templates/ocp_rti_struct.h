@@ -99,10 +99,10 @@ typedef struct {
   rti_int qp_predict_status;        /* NMPC: the QP at the predicted state, in prepare */
   rti_int qp_predict_iterations;    /* and its iterations */
 
-  /* the preparation's claims on its intervals (rti_linearise_and_condense): interval
-     task t is taken by the thread that first sets claim[(t + 1) * RTI_CLAIM_STRIDE] to
-     this prepare's claim_epoch; a cache line each, so that a thread's claims on its own
-     intervals stay in its cache from one sample to the next */
+  /* the preparation's claims on its intervals (rti_claim_intervals, interval_claims.c):
+     interval task t is taken by the thread that first sets claim[(t + 1) *
+     RTI_CLAIM_STRIDE] to this prepare's claim_epoch; a cache line each, so that a
+     thread's claims on its own intervals stay in its cache from one sample to the next */
   rti_int claim_epoch;
   rti_int claim[(RTI_N + 2) * RTI_CLAIM_STRIDE];
 } rti_solver;
