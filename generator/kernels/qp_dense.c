@@ -893,8 +893,12 @@ static rti_int rti_qp_chol_finish(rti_qp_workspace *w)
 static void rti_qp_chol_run(rti_qp_workspace *w)
 {
 #ifdef _OPENMP
-#pragma omp parallel num_threads(rti_qp_team(w->settings.threads)) \
-    if (w->settings.threads > 1 && w->ncpl >= 32 && !omp_in_parallel())
+    /* the team only when it is used: rti_qp_team makes a system call */
+    if (w->settings.threads > 1 && w->ncpl >= 32 && !omp_in_parallel()) {
+#pragma omp parallel num_threads(rti_qp_team(w->settings.threads))
+        rti_qp_chol_blocks(w);
+        return;
+    }
 #endif
     rti_qp_chol_blocks(w);
 }
@@ -1182,6 +1186,14 @@ static void rti_qp_rows_prepare(rti_qp_workspace *w, const rti_real *A, rti_int 
     }
 }
 
+/* Vector i of the chain (the coupled bounds of the kept active set, from the last
+ * internal position down): L^-1 e_p of its variable into column i of Q1. */
+static void rti_qp_chain_vector(rti_qp_workspace *w, rti_int i, const rti_int *bside)
+{
+    rti_int p = w->ncpl - 1 - i;
+    rti_qp_unit_solve(w, p, bside[w->perm[p]], w->Q + i * w->n);
+}
+
 /* The rest of the second part, once every row is prepared: Q1, R for the kept active
  * set. */
 static void rti_qp_rebuild(rti_qp_workspace *w, const rti_real *A)
@@ -1224,12 +1236,17 @@ static void rti_qp_rebuild(rti_qp_workspace *w, const rti_real *A)
      * chain holds */
     nchain = w->ncpl - w->nfree;
 #ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 4) num_threads(st->threads) \
-    if (st->threads > 1 && nchain >= 32 && !omp_in_parallel()) private(c)
+    /* a parallel region only when it is one: an if clause that fails still calls the
+     * runtime, which inside the condensing's region makes a team of one (about 1 us) */
+    if (st->threads > 1 && nchain >= 32 && !omp_in_parallel()) {
+#pragma omp parallel for schedule(dynamic, 4) num_threads(st->threads)
+        for (i = 0; i < nchain; ++i) {
+            rti_qp_chain_vector(w, i, bside);
+        }
+    } else
 #endif
     for (i = 0; i < nchain; ++i) {
-        c = w->perm[w->ncpl - 1 - i];
-        rti_qp_unit_solve(w, w->ncpl - 1 - i, bside[c], w->Q + i * n);
+        rti_qp_chain_vector(w, i, bside);
     }
     direct = 1;
     for (i = 0; i < nchain + nb; ++i) {

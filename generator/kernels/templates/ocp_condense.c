@@ -543,148 +543,159 @@ static rti_int rti_later_task(rti_int p, rti_int *index)
   return rti_later_kind[i];
 }
 
+/* The counters and flags the tasks of rti_linearise_and_condense wait on: an interval
+ * failed; intervals shot and stage costs done (one per stage); stages of the cost-to-go
+ * (N + 1 when done), free response, Gam columns, the Hessian rows and the dx0 parts,
+ * the tasks before the Hessian task, the stage rows and the Hessian task, the Hessian
+ * task's factor begun, the row tasks and the gradient. */
+typedef struct {
+  rti_int failed, shot[RTI_N], staged[RTI_N];
+  rti_int progress, response, columns, blocks, done, built, opened, ready;
+} rti_rounds;
+
 /* Interval task t (rti_claim_intervals): the integration of interval N-1-t and its
  * stage blocks, then counted (shot), a failure flagged before. */
-typedef struct {
-  rti_int *shot, *failed;
-} rti_shoot_counters;
-
-static void rti_shoot_task(rti_solver *s, rti_int t, void *counters)
+static void rti_shoot_task(rti_solver *s, rti_int t, void *rounds)
 {
-  const rti_shoot_counters *c = (const rti_shoot_counters *)counters;
+  rti_rounds *r = (rti_rounds *)rounds;
   const rti_int k = RTI_N - 1 - t;
   if (rti_shoot_interval(s, k) != 0 || rti_prepare_stage(s, k) != 0) {
 #ifdef _OPENMP
 #pragma omp atomic write seq_cst
 #endif
-    *c->failed = 1; /* before shot[k]: whoever waits for it sees the failure */
+    r->failed = 1; /* before shot[k]: whoever waits for it sees the failure */
   }
-  rti_count_one(c->shot + k);
+  rti_count_one(r->shot + k);
+}
+
+/* Both rounds of rti_linearise_and_condense, by every thread of its parallel region
+ * (or by the one thread, without a region). */
+static void rti_condense_rounds(rti_solver *s, rti_rounds *r)
+{
+  rti_int t;
+  /* no barrier after the intervals: a thread done with its own goes on to the next
+     round's tasks, which wait for the intervals they need (shot). Last interval
+     first: each thread's intervals are shot in the order the cost-to-go needs them
+     (N-1 down to 0), so the recursion, started by the first thread done, follows
+     them as they come instead of waiting for the other thread's last. */
+  rti_claim_intervals(s, rti_shoot_task, r);
+  /* From here every task waits for what it needs, then does its work unless an
+     interval failed, then counts itself, so that no task waits for ever. No barrier
+     after the loop: the region's end is one (each barrier costs its last thread a
+     futex system call, about 1 us here, on the preparation's serial path). */
+#ifdef _OPENMP
+#pragma omp for schedule(dynamic, 1) nowait
+#endif
+  for (t = 0; t < RTI_EARLY_TASKS + RTI_LATER_TASKS; ++t) {
+    rti_int p = t - RTI_EARLY_TASKS, k = 0, kind;
+    if (t == 0) {
+      rti_prepare_terminal(s); /* P_N = Q_N, at the plan's x_N: needs no interval */
+      rti_condense_cost_to_go(s, r->shot, &r->failed, &r->progress);
+      continue;
+    }
+    if (t >= RTI_N + 2 && p < 0) { /* the stage costs, k = N-1 first */
+      k = 2 * RTI_N + 1 - t;
+      rti_wait_for(r->shot + k, 1);
+      rti_wait_for(&r->progress, RTI_N - k); /* P_{k+1} */
+      if (!rti_seen(&r->failed)) rti_condense_stage_cost(s, k);
+      rti_count_one(r->staged + k);
+      continue;
+    }
+    if (p < 0) { /* the free response (t = 1), the Gam columns (t - 2) */
+      for (k = t < 2 ? 0 : t - 2; k < RTI_N; ++k) rti_wait_for(r->shot + k, 1);
+      if (!rti_seen(&r->failed)) {
+        if (t == 1)
+          rti_condense_free_response(s);
+        else
+          rti_condense_gam_column(s, t - 2);
+      }
+      rti_count_one(t == 1 ? &r->response : &r->columns);
+      continue;
+    }
+    if (p == RTI_HESSIAN_TASK) {
+      const rti_real *H = 0;
+      rti_wait_for(&r->done, RTI_HESSIAN_TASK);
+      if (!rti_seen(&r->failed)) H = rti_qp_hessian_task(s);
+      if (H) rti_qp_factor_hessian_begin(&s->qp, H);
+      s->qp_sharing = H != 0;
+      rti_count_one(&r->opened);
+      if (H) {
+        rti_qp_factor_hessian_share(&s->qp);
+        s->qp_hessian_status = rti_qp_factor_hessian_end(&s->qp);
+      }
+      rti_count_one(&r->built);
+      continue;
+    }
+    kind = rti_later_task(p < RTI_HESSIAN_TASK ? p : p - 1, &k);
+    switch (kind) { /* the waits */
+    case RTI_TASK_GRADIENT: /* needs d */
+    case RTI_TASK_DX0:      /* E_k and M_k */
+    case RTI_TASK_STAGE_ROWS: /* Gam, M and d */
+    case RTI_TASK_PRODUCTS: /* the terminal cost (counted with P_N), M and Gam */
+      rti_wait_for(&r->response, 1);
+      if (kind == RTI_TASK_DX0) rti_wait_for(r->staged + k, 1);
+      if (kind == RTI_TASK_PRODUCTS) rti_wait_for(&r->progress, 1);
+      if (kind == RTI_TASK_STAGE_ROWS || kind == RTI_TASK_PRODUCTS)
+        rti_wait_for(&r->columns, RTI_N);
+      break;
+    case RTI_TASK_HESSIAN_PART: /* Hc, G and P_0 */
+      rti_wait_for(&r->blocks, 2 * RTI_N);
+      rti_wait_for(&r->progress, RTI_N + 1);
+      break;
+    case RTI_TASK_HESSIAN_ROW: /* the longest first: k = N-1, whose E_k comes first */
+      k = RTI_N - 1 - k;
+      rti_wait_for(r->staged + k, 1);
+      rti_wait_for(&r->columns, RTI_N);
+      break;
+    case RTI_TASK_SHARE: /* the Hessian task's Cholesky, once it began */
+      rti_wait_for(&r->opened, 1);
+      break;
+    case RTI_TASK_ROWS: /* every row and the Hessian task */
+      rti_wait_for(&r->built, RTI_N + 2);
+      break;
+    default: /* RTI_TASK_FINAL: the rows' parts and g0 */
+      rti_wait_for(&r->ready, RTI_ROW_TASKS + 1);
+      break;
+    }
+    if (!rti_seen(&r->failed)) switch (kind) { /* the work */
+      case RTI_TASK_GRADIENT: rti_condense_gradient(s); break;
+      case RTI_TASK_DX0: rti_condense_gradient_x0(s, k); break;
+      case RTI_TASK_STAGE_ROWS: rti_condense_stage_rows(s, k); break;
+      case RTI_TASK_PRODUCTS: rti_phase_products(s); break;
+      case RTI_TASK_HESSIAN_ROW: rti_condense_hessian_row(s, k); break;
+      case RTI_TASK_HESSIAN_PART: rti_qp_hessian_part(s, k); break;
+      case RTI_TASK_SHARE:
+        if (s->qp_sharing) rti_qp_factor_hessian_share(&s->qp);
+        break;
+      case RTI_TASK_ROWS: rti_qp_rows_task(s, k); break;
+      default: rti_phase_final_task(s); break;
+      }
+    if (kind == RTI_TASK_HESSIAN_ROW || kind == RTI_TASK_DX0) rti_count_one(&r->blocks);
+    if (kind == RTI_TASK_GRADIENT || kind == RTI_TASK_ROWS) rti_count_one(&r->ready);
+    if (kind == RTI_TASK_STAGE_ROWS) rti_count_one(&r->built);
+    if (p < RTI_HESSIAN_TASK) rti_count_one(&r->done);
+  }
 }
 
 static rti_int rti_linearise_and_condense(rti_solver *s)
 {
-  rti_int t, failed = 0, shot[RTI_N], staged[RTI_N];
-  /* the counters: intervals shot and stage costs done (one per stage), stages of the
-     cost-to-go (N + 1 when done), free response, Gam columns, the Hessian rows and the
-     dx0 parts, the tasks before the Hessian task, the stage rows and the Hessian task,
-     the Hessian task's factor begun, the row tasks and the gradient */
-  rti_int progress = 0, response = 0, columns = 0, blocks = 0, done = 0, built = 0,
-          opened = 0, ready = 0;
+  rti_int t;
+  rti_rounds r;
 #if RTI_LS_CONST
   if (!s->ls_ready) rti_prepare_linear_ls(s);
 #endif
-  for (t = 0; t < RTI_N; ++t) shot[t] = staged[t] = 0;
+  r.failed = r.progress = r.response = r.columns = r.blocks = r.done = r.built = r.opened =
+      r.ready = 0;
+  for (t = 0; t < RTI_N; ++t) r.shot[t] = r.staged[t] = 0;
   rti_claims_next_epoch(s);
 #ifdef _OPENMP
-#pragma omp parallel num_threads(rti_qp_team(s->threads)) private(t)
-#endif
-  {
-    /* no barrier after the intervals: a thread done with its own goes on to the next
-       round's tasks, which wait for the intervals they need (shot). Last interval
-       first: each thread's intervals are shot in the order the cost-to-go needs them
-       (N-1 down to 0), so the recursion, started by the first thread done, follows
-       them as they come instead of waiting for the other thread's last. */
-    {
-      rti_shoot_counters counters;
-      counters.shot = shot;
-      counters.failed = &failed;
-      rti_claim_intervals(s, rti_shoot_task, &counters);
-    }
-    /* From here every task waits for what it needs, then does its work unless an
-       interval failed, then counts itself, so that no task waits for ever. */
-#ifdef _OPENMP
-#pragma omp for schedule(dynamic, 1)
-#endif
-    for (t = 0; t < RTI_EARLY_TASKS + RTI_LATER_TASKS; ++t) {
-      rti_int p = t - RTI_EARLY_TASKS, k = 0, kind;
-      if (t == 0) {
-        rti_prepare_terminal(s); /* P_N = Q_N, at the plan's x_N: needs no interval */
-        rti_condense_cost_to_go(s, shot, &failed, &progress);
-        continue;
-      }
-      if (t >= RTI_N + 2 && p < 0) { /* the stage costs, k = N-1 first */
-        k = 2 * RTI_N + 1 - t;
-        rti_wait_for(shot + k, 1);
-        rti_wait_for(&progress, RTI_N - k); /* P_{k+1} */
-        if (!rti_seen(&failed)) rti_condense_stage_cost(s, k);
-        rti_count_one(staged + k);
-        continue;
-      }
-      if (p < 0) { /* the free response (t = 1), the Gam columns (t - 2) */
-        for (k = t < 2 ? 0 : t - 2; k < RTI_N; ++k) rti_wait_for(shot + k, 1);
-        if (!rti_seen(&failed)) {
-          if (t == 1)
-            rti_condense_free_response(s);
-          else
-            rti_condense_gam_column(s, t - 2);
-        }
-        rti_count_one(t == 1 ? &response : &columns);
-        continue;
-      }
-      if (p == RTI_HESSIAN_TASK) {
-        const rti_real *H = 0;
-        rti_wait_for(&done, RTI_HESSIAN_TASK);
-        if (!rti_seen(&failed)) H = rti_qp_hessian_task(s);
-        if (H) rti_qp_factor_hessian_begin(&s->qp, H);
-        s->qp_sharing = H != 0;
-        rti_count_one(&opened);
-        if (H) {
-          rti_qp_factor_hessian_share(&s->qp);
-          s->qp_hessian_status = rti_qp_factor_hessian_end(&s->qp);
-        }
-        rti_count_one(&built);
-        continue;
-      }
-      kind = rti_later_task(p < RTI_HESSIAN_TASK ? p : p - 1, &k);
-      switch (kind) { /* the waits */
-      case RTI_TASK_GRADIENT: /* needs d */
-      case RTI_TASK_DX0:      /* E_k and M_k */
-      case RTI_TASK_STAGE_ROWS: /* Gam, M and d */
-      case RTI_TASK_PRODUCTS: /* the terminal cost (counted with P_N), M and Gam */
-        rti_wait_for(&response, 1);
-        if (kind == RTI_TASK_DX0) rti_wait_for(staged + k, 1);
-        if (kind == RTI_TASK_PRODUCTS) rti_wait_for(&progress, 1);
-        if (kind == RTI_TASK_STAGE_ROWS || kind == RTI_TASK_PRODUCTS)
-          rti_wait_for(&columns, RTI_N);
-        break;
-      case RTI_TASK_HESSIAN_PART: /* Hc, G and P_0 */
-        rti_wait_for(&blocks, 2 * RTI_N);
-        rti_wait_for(&progress, RTI_N + 1);
-        break;
-      case RTI_TASK_HESSIAN_ROW: /* the longest first: k = N-1, whose E_k comes first */
-        k = RTI_N - 1 - k;
-        rti_wait_for(staged + k, 1);
-        rti_wait_for(&columns, RTI_N);
-        break;
-      case RTI_TASK_SHARE: /* the Hessian task's Cholesky, once it began */
-        rti_wait_for(&opened, 1);
-        break;
-      case RTI_TASK_ROWS: /* every row and the Hessian task */
-        rti_wait_for(&built, RTI_N + 2);
-        break;
-      default: /* RTI_TASK_FINAL: the rows' parts and g0 */
-        rti_wait_for(&ready, RTI_ROW_TASKS + 1);
-        break;
-      }
-      if (!rti_seen(&failed)) switch (kind) { /* the work */
-        case RTI_TASK_GRADIENT: rti_condense_gradient(s); break;
-        case RTI_TASK_DX0: rti_condense_gradient_x0(s, k); break;
-        case RTI_TASK_STAGE_ROWS: rti_condense_stage_rows(s, k); break;
-        case RTI_TASK_PRODUCTS: rti_phase_products(s); break;
-        case RTI_TASK_HESSIAN_ROW: rti_condense_hessian_row(s, k); break;
-        case RTI_TASK_HESSIAN_PART: rti_qp_hessian_part(s, k); break;
-        case RTI_TASK_SHARE:
-          if (s->qp_sharing) rti_qp_factor_hessian_share(&s->qp);
-          break;
-        case RTI_TASK_ROWS: rti_qp_rows_task(s, k); break;
-        default: rti_phase_final_task(s); break;
-        }
-      if (kind == RTI_TASK_HESSIAN_ROW || kind == RTI_TASK_DX0) rti_count_one(&blocks);
-      if (kind == RTI_TASK_GRADIENT || kind == RTI_TASK_ROWS) rti_count_one(&ready);
-      if (kind == RTI_TASK_STAGE_ROWS) rti_count_one(&built);
-      if (p < RTI_HESSIAN_TASK) rti_count_one(&done);
-    }
+  if (s->team > 1) { /* one thread without a region: with one, the runtime allocates a
+                        team each time (about 1 us here) */
+#pragma omp parallel num_threads(s->team)
+    rti_condense_rounds(s, &r);
+    return r.failed ? 1 : 0;
   }
-  return failed ? 1 : 0;
+#endif
+  rti_condense_rounds(s, &r);
+  return r.failed ? 1 : 0;
 }

@@ -69,7 +69,7 @@ rti_int rti_init(rti_solver *s)
   s->qp_factor_status = RTI_QP_NOT_FACTORED;
   s->qp_predict_status = RTI_QP_NOT_FACTORED;
   s->qp_predict_iterations = 0;
-  s->threads = 1;
+  s->threads = s->team = 1;
   rti_qp_init(&s->qp, RTI_NZQ, RTI_NC, s->qp_reals, s->qp_ints);
   RTI_INTEGRATOR_INIT
   RTI_EXTRA_INIT
@@ -79,7 +79,11 @@ rti_int rti_init(rti_solver *s)
 rti_int rti_set_threads(rti_solver *s, rti_int threads)
 {
   if (threads < 1) return RTI_BAD_ARGUMENT;
-  s->threads = threads;
+  s->threads = s->team = threads;
+#ifdef _OPENMP
+  s->team = rti_qp_team(threads); /* not on every prepare: omp_get_num_procs reads the
+                                     affinity mask by a system call, 1 us here */
+#endif
   s->qp.settings.threads = threads;
   return RTI_SOLVED;
 }

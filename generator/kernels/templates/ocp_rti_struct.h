@@ -39,6 +39,8 @@ typedef struct {
   rti_real lbhN[RTI_NHNP], ubhN[RTI_NHNP];              /* terminal constraint bounds */
   rti_real levenberg;               /* added to the condensed Hessian's diagonal */
   rti_int threads;                  /* OpenMP threads for the preparation phase */
+  rti_int team;                     /* its parallel region's: threads, at most the processors
+                                       (rti_qp_team, read when threads is set: a system call) */
 
   /* linearisation (preparation phase) */
   rti_real WJx[RTI_NY * RTI_NX], WJu[RTI_NY * RTI_NU]; /* W Jx, W Ju when RTI_LS_CONST */
