@@ -169,6 +169,17 @@ static rti_int rti_seen(rti_int *flag)
   return seen;
 }
 
+/* Round 2's next task: its index, counted on. */
+static rti_int rti_take_next(rti_int *next)
+{
+  rti_int t;
+#ifdef _OPENMP
+#pragma omp atomic capture seq_cst
+#endif
+  t = (*next)++;
+  return t;
+}
+
 static void rti_wait_for(rti_int *count, rti_int n)
 {
   while (rti_seen(count) < n) {
@@ -547,10 +558,11 @@ static rti_int rti_later_task(rti_int p, rti_int *index)
  * failed; intervals shot and stage costs done (one per stage); stages of the cost-to-go
  * (N + 1 when done), free response, Gam columns, the Hessian rows and the dx0 parts,
  * the tasks before the Hessian task, the stage rows and the Hessian task, the Hessian
- * task's factor begun, the row tasks and the gradient. */
+ * task's factor begun, the row tasks and the gradient; round 2's next task. */
 typedef struct {
   rti_int failed, shot[RTI_N], staged[RTI_N];
   rti_int progress, response, columns, blocks, done, built, opened, ready;
+  rti_int next; /* round 2's next task to hand out */
 } rti_rounds;
 
 /* Interval task t (rti_claim_intervals): the integration of interval N-1-t and its
@@ -580,13 +592,13 @@ static void rti_condense_rounds(rti_solver *s, rti_rounds *r)
      them as they come instead of waiting for the other thread's last. */
   rti_claim_intervals(s, rti_shoot_task, r);
   /* From here every task waits for what it needs, then does its work unless an
-     interval failed, then counts itself, so that no task waits for ever. No barrier
-     after the loop: the region's end is one (each barrier costs its last thread a
-     futex system call, about 1 us here, on the preparation's serial path). */
-#ifdef _OPENMP
-#pragma omp for schedule(dynamic, 1) nowait
-#endif
-  for (t = 0; t < RTI_EARLY_TASKS + RTI_LATER_TASKS; ++t) {
+     interval failed, then counts itself, so that no task waits for ever. Each thread
+     takes the next task from a counter (what a dynamic schedule does, without the
+     runtime's calls per task), and no barrier after the loop: the region's end is one
+     (each barrier costs its last thread a futex system call, about 1 us here, on the
+     preparation's serial path). */
+  for (t = rti_take_next(&r->next); t < RTI_EARLY_TASKS + RTI_LATER_TASKS;
+       t = rti_take_next(&r->next)) {
     rti_int p = t - RTI_EARLY_TASKS, k = 0, kind;
     if (t == 0) {
       rti_prepare_terminal(s); /* P_N = Q_N, at the plan's x_N: needs no interval */
@@ -685,7 +697,7 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
   if (!s->ls_ready) rti_prepare_linear_ls(s);
 #endif
   r.failed = r.progress = r.response = r.columns = r.blocks = r.done = r.built = r.opened =
-      r.ready = 0;
+      r.ready = r.next = 0;
   for (t = 0; t < RTI_N; ++t) r.shot[t] = r.staged[t] = 0;
   rti_claims_next_epoch(s);
 #ifdef _OPENMP
