@@ -464,7 +464,8 @@ static void rti_qp_rows_task(rti_solver *s, rti_int part);
 static void rti_phase_final_task(rti_solver *s);
 
 /* The part of the preparation phase both the NMPC and the MHE run, in one parallel
- * region: two rounds of tasks, the second needing the first:
+ * region (at one thread without one, rti_condense_rounds): two rounds of tasks, the
+ * second needing the first:
  *   1. every interval's integration with sensitivities followed by its stage blocks
  *      (Gauss-Newton, constraint linearisation: the Jacobians are still in the
  *      thread's cache), N equal tasks, each thread's own block of them the same each
