@@ -147,10 +147,20 @@ static void rti_prepare_terminal(rti_solver *s)
 #endif
 }
 
-/* The counters and flags the condensing's tasks wait on (rti_linearise_and_condense):
- * a task counts itself after its writes (seq_cst: a flush, and an order tsan sees); a
- * waiting task spins until the count reaches n; rti_seen reads a flag another thread
- * may set. */
+/* The counters and flags the tasks of rti_linearise_and_condense wait on: an interval
+ * failed; intervals shot and stage costs done (one per stage); stages of the cost-to-go
+ * (N + 1 when done), free response, Gam columns, the Hessian rows and the dx0 parts,
+ * the tasks before the Hessian task, the stage rows and the Hessian task, the Hessian
+ * task's factor begun, the row tasks and the gradient; round 2's next task. */
+typedef struct {
+  rti_int failed, shot[RTI_N], staged[RTI_N];
+  rti_int progress, response, columns, blocks, done, built, opened, ready;
+  rti_int next; /* round 2's next task to hand out */
+} rti_rounds;
+
+/* How they are counted and read: a task counts itself after its writes (seq_cst: a
+ * flush, and an order tsan sees); a waiting task spins until the count reaches n;
+ * rti_seen reads a flag another thread may set. */
 static void rti_count_one(rti_int *count)
 {
 #ifdef _OPENMP
@@ -234,26 +244,25 @@ static void rti_put_diagonal_block(rti_solver *s, rti_int k, const rti_real *blk
  * O(N^2 nx nu^2) for the blocks (the rows, in parallel). Stage k once interval k is
  * shot (shot[k]), unless an interval failed; counts progress once for P_N and once per
  * P_k: N + 1 counts in all, P_0 = Lambda_0 (s->P) the last. */
-static void rti_condense_cost_to_go(rti_solver *s, rti_int *shot, rti_int *failed,
-                                    rti_int *progress)
+static void rti_condense_cost_to_go(rti_solver *s, rti_rounds *r)
 {
   rti_int k;
   rti_real PA[RTI_NX * RTI_NX], T[RTI_NX * RTI_NX];
   rti_copy(RTI_NX * RTI_NX, s->Q + RTI_N * RTI_NX * RTI_NX, s->P + RTI_N * RTI_NX * RTI_NX);
-  rti_count_one(progress);
+  rti_count_one(&r->progress);
   for (k = RTI_N - 1; k >= 0; --k) {
     const rti_real *Ak = s->A + k * RTI_NX * RTI_NX, *P = s->P + (k + 1) * RTI_NX * RTI_NX;
     rti_real *Pk = s->P + k * RTI_NX * RTI_NX;
-    rti_wait_for(shot + k, 1); /* interval k's blocks */
-    if (rti_seen(failed)) break;
+    rti_wait_for(r->shot + k, 1); /* interval k's blocks */
+    if (rti_seen(&r->failed)) break;
     /* P_k = Q_k + A_k' (P_{k+1} A_k) */
     rti_gemm_nn_dense(RTI_NX, RTI_NX, RTI_NX, P, Ak, 0, PA);
     rti_copy(RTI_NX * RTI_NX, s->Q + k * RTI_NX * RTI_NX, Pk);
     rti_transpose(RTI_NX, RTI_NX, Ak, T);
     rti_gemm_nn_dense(RTI_NX, RTI_NX, RTI_NX, T, PA, 1, Pk);
-    rti_count_one(progress);
+    rti_count_one(&r->progress);
   }
-  for (; k >= 0; --k) rti_count_one(progress); /* the stages left after a failure */
+  for (; k >= 0; --k) rti_count_one(&r->progress); /* the stages left after a failure */
 }
 
 /* E_k = S_k' + B_k' P_{k+1} A_k and the controls' part of H(k, k) = R_k + B_k' P_{k+1}
@@ -555,17 +564,6 @@ static rti_int rti_later_task(rti_int p, rti_int *index)
   return rti_later_kind[i];
 }
 
-/* The counters and flags the tasks of rti_linearise_and_condense wait on: an interval
- * failed; intervals shot and stage costs done (one per stage); stages of the cost-to-go
- * (N + 1 when done), free response, Gam columns, the Hessian rows and the dx0 parts,
- * the tasks before the Hessian task, the stage rows and the Hessian task, the Hessian
- * task's factor begun, the row tasks and the gradient; round 2's next task. */
-typedef struct {
-  rti_int failed, shot[RTI_N], staged[RTI_N];
-  rti_int progress, response, columns, blocks, done, built, opened, ready;
-  rti_int next; /* round 2's next task to hand out */
-} rti_rounds;
-
 /* Interval task t (rti_claim_intervals): the integration of interval N-1-t and its
  * stage blocks, then counted (shot), a failure flagged before. */
 static void rti_shoot_task(rti_solver *s, rti_int t, void *rounds)
@@ -603,7 +601,7 @@ static void rti_condense_rounds(rti_solver *s, rti_rounds *r)
     rti_int p = t - RTI_EARLY_TASKS, k = 0, kind;
     if (t == 0) {
       rti_prepare_terminal(s); /* P_N = Q_N, at the plan's x_N: needs no interval */
-      rti_condense_cost_to_go(s, r->shot, &r->failed, &r->progress);
+      rti_condense_cost_to_go(s, r);
       continue;
     }
     if (t >= RTI_N + 2 && p < 0) { /* the stage costs, k = N-1 first */
