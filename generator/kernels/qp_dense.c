@@ -1075,7 +1075,8 @@ static void rti_qp_append_fixed(rti_qp_workspace *w)
  * done, the rest of the Cholesky factor, or on its failure the whole factorisation
  * again (of all of H, or with a proximal weight). */
 static void rti_qp_factor_h_begin(rti_qp_workspace *w, const rti_real *H,
-                                  rti_int allow_reduced)
+                                  rti_int allow_reduced, const rti_int *coupled,
+                                  rti_real hmax_known)
 {
     rti_int n = w->n, i, c, nfix = 0;
     rti_real hmax;
@@ -1086,14 +1087,22 @@ static void rti_qp_factor_h_begin(rti_qp_workspace *w, const rti_real *H,
     w->reduced = 0;
     w->hb_valid = 0;
     w->H = H; /* referenced until the next factor (a solve may refactor it) */
-    hmax = 0;
+    hmax = coupled ? hmax_known : 0;
     for (i = 0; i < n; ++i) {
-        hmax = rti_fmax(hmax, rti_fabs(H[i * n + i]));
+        if (!coupled) {
+            hmax = rti_fmax(hmax, rti_fabs(H[i * n + i]));
+        }
         w->fix[i] = 0;
     }
     w->hmax = hmax;
     w->eps = st->prox == 1 ? st->eps_prox * rti_fmax(1, hmax) : 0;
-    rti_qp_coupling(w, H);
+    if (coupled) { /* found by the caller as it wrote H (rti_qp_factor_hessian_begin_known) */
+        for (i = 0; i < n; ++i) {
+            w->iscr[i] = coupled[i] != 0;
+        }
+    } else {
+        rti_qp_coupling(w, H);
+    }
     if (allow_reduced && st->reduce && w->eps == 0) {
         for (i = 0; i < w->nact; ++i) {
             c = w->act[i];
@@ -1158,7 +1167,7 @@ static rti_int rti_qp_factor_h_end(rti_qp_workspace *w)
 
 static rti_int rti_qp_factor_h(rti_qp_workspace *w, const rti_real *H, rti_int allow_reduced)
 {
-    rti_qp_factor_h_begin(w, H, allow_reduced);
+    rti_qp_factor_h_begin(w, H, allow_reduced, 0, 0);
     rti_qp_chol_run(w);
     return rti_qp_factor_h_end(w);
 }
@@ -1318,7 +1327,13 @@ rti_int rti_qp_factor_hessian_prechecked(rti_qp_workspace *w, const rti_real *H)
 
 void rti_qp_factor_hessian_begin(rti_qp_workspace *w, const rti_real *H)
 {
-    rti_qp_factor_h_begin(w, H, 1);
+    rti_qp_factor_h_begin(w, H, 1, 0, 0);
+}
+
+void rti_qp_factor_hessian_begin_known(rti_qp_workspace *w, const rti_real *H,
+                                       const rti_int *coupled, rti_real hmax)
+{
+    rti_qp_factor_h_begin(w, H, 1, coupled, hmax);
 }
 
 void rti_qp_factor_hessian_share(rti_qp_workspace *w)

@@ -150,6 +150,12 @@ rti_int rti_qp_factor_hessian_prechecked(rti_qp_workspace *w, const rti_real *H)
  * until every block is done and returns what rti_qp_factor_hessian_prechecked would.
  * Same bits as that call, with any number of sharing threads. */
 void rti_qp_factor_hessian_begin(rti_qp_workspace *w, const rti_real *H);
+/* rti_qp_factor_hessian_begin for a caller that found what the begin's scan of H would,
+ * as it wrote H (the MHE's condensing, in parallel parts): coupled[i] nonzero when row
+ * or column i of H's lower triangle holds a nonzero off the diagonal, hmax the largest
+ * |H_ii|. The same bits as rti_qp_factor_hessian_begin when they are right. */
+void rti_qp_factor_hessian_begin_known(rti_qp_workspace *w, const rti_real *H,
+                                       const rti_int *coupled, rti_real hmax);
 void rti_qp_factor_hessian_share(rti_qp_workspace *w);
 rti_int rti_qp_factor_hessian_end(rti_qp_workspace *w);
 

@@ -9,6 +9,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <vector>
 
 #include "condensed_like_qp.hpp"
 
@@ -133,6 +134,53 @@ TEST(QpThreads, TheHessianPartSharedInTheCallersRegionGivesTheSameBits) {
       EXPECT_TRUE(same_bits(s.w.lam, ref.w.lam, p.n + p.m)) << threads << " threads";
       EXPECT_LE(stationarity(p, p.g, s.w), 1e-8 * (1 + p.g.lpNorm<Eigen::Infinity>()));
     }
+}
+
+// rti_qp_factor_hessian_begin_known: a caller that found the coupling and the largest
+// diagonal entry as it wrote H (the MHE's parts) gets the factor its scan would give:
+// the same order, decoupled block and bits, with variables whose row and column hold
+// only their diagonal among coupled ones; a coupling that is wrong shows in the order.
+TEST(QpThreads, TheCouplingTheCallerFoundGivesTheFactorTheScanGives) {
+  const Problem p = make_problem(7);
+  Mat H = p.H;
+  for (int v : {3, 40, 41, p.n - 1}) {  // decoupled: only the diagonal in row and column
+    const double d = H(v, v);
+    H.row(v).setZero();
+    H.col(v).setZero();
+    H(v, v) = d;
+  }
+  std::vector<rti_int> coupled(p.n, 0);
+  double hmax = 0;
+  for (int i = 0; i < p.n; ++i) {
+    hmax = std::max(hmax, std::abs(H(i, i)));
+    for (int j = 0; j < p.n; ++j) coupled[i] |= j != i && H(i, j) != 0;
+  }
+  for (int threads : {1, 2}) {
+    Solver s(p.n, p.m, threads), ref(p.n, p.m, 1);
+    int status = -1;
+#pragma omp parallel num_threads(threads)
+    {
+#pragma omp single
+      rti_qp_factor_hessian_begin_known(&s.w, H.data(), coupled.data(), hmax);
+      rti_qp_factor_hessian_share(&s.w);
+#pragma omp single
+      status = rti_qp_factor_hessian_end(&s.w);
+    }
+    ASSERT_EQ(status, RTI_QP_SOLVED);
+    ASSERT_EQ(rti_qp_factor_hessian_prechecked(&ref.w, H.data()), RTI_QP_SOLVED);
+    EXPECT_EQ(s.w.ncpl, p.n - 4);
+    EXPECT_EQ(s.w.ncpl, ref.w.ncpl);
+    EXPECT_EQ(s.w.hmax, ref.w.hmax);
+    for (int i = 0; i < p.n; ++i) EXPECT_EQ(s.w.perm[i], ref.w.perm[i]) << i;
+    EXPECT_TRUE(same_bits(s.w.L, ref.w.L, p.n * p.n)) << threads << " threads";
+  }
+  // told that a decoupled variable is coupled, the QP factors it among the coupled ones
+  coupled[40] = 1;
+  Solver s(p.n, p.m, 1);
+  rti_qp_factor_hessian_begin_known(&s.w, H.data(), coupled.data(), hmax);
+  rti_qp_factor_hessian_share(&s.w);
+  ASSERT_EQ(rti_qp_factor_hessian_end(&s.w), RTI_QP_SOLVED);
+  EXPECT_EQ(s.w.ncpl, p.n - 3);
 }
 
 }  // namespace

@@ -26,6 +26,7 @@ static void rti_mhe_init(rti_solver *s)
     s->xest[i] = rti_init_xbar[i];
   }
   for (k = 0; k <= RTI_N; ++k) rti_copy(RTI_NX, rti_init_xbar, s->x + k * RTI_NX);
+  s->ncand = -1; /* no candidates yet: the first factorisation scans H */
 }
 
 /* The current arrival cost (square-root weight, column-major upper triangular; prior). */
@@ -96,14 +97,19 @@ static rti_int rti_mhe_part_column(rti_int part)
  * (a task of round 2 of rti_linearise_and_condense, once Hc, G and P_0 are complete):
  * its columns c0..c1-1, upper triangle (column-major) only, the half the QP reads and
  * the half of Hc the condensing writes, scaled as they are written and checked while
- * they are in this thread's cache. Each part computes the scales of the rows it needs
- * (those of the columns before c1), stores its own columns' in cs and scales their
- * bounds. */
+ * they are in this thread's cache, with what the QP's factorisation would scan H for
+ * (see rti_qp_hessian_task): the columns' largest diagonal entry, whether each holds a
+ * nonzero above the diagonal (its first nonzero ends the search: usually the first
+ * entry), and in which candidates' entries (their columns of H's lower triangle, below
+ * the diagonal). Each part computes the scales of the rows it
+ * needs (those of the columns before c1), stores its own columns' in cs and scales
+ * their bounds. */
 static void rti_qp_hessian_part(rti_solver *s, rti_int part)
 {
   const rti_int n = RTI_NZQ, c0 = rti_mhe_part_column(part), c1 = rti_mhe_part_column(part + 1);
-  rti_int i, j, finite = 1;
-  rti_real cs[RTI_NZQ];
+  rti_int i, j, a, finite = 1, *mark = s->hcmark + part * RTI_NZQ;
+  rti_real cs[RTI_NZQ], hmax = 0;
+  for (a = 0; a < s->ncand; ++a) mark[a] = 0;
   for (i = 0; i < c1; ++i)
     cs[i] = rti_mhe_scale_of(i < RTI_NX ? rti_mhe_arrival_entry(s, i, i)
                                         : s->Hc[(i - RTI_NX) * (RTI_NZ + 1)]);
@@ -122,19 +128,54 @@ static void rti_qp_hessian_part(rti_solver *s, rti_int part)
       s->ubzm[j] = s->ubu[c] >= RTI_INF ? RTI_INF : (s->ubu[c] - s->u[c]) / cs[j];
     }
     if (rti_qp_check_finite(j + 1, h) != RTI_QP_SOLVED) finite = 0;
+    hmax = rti_fmax(hmax, rti_fabs(h[j]));
+    for (i = 0; i < j && h[i] == 0; ++i) {
+    }
+    s->habove[j] = i < j;
+    for (a = 0; a < s->ncand && s->hcand[a] < j; ++a) mark[a] |= h[s->hcand[a]] != 0;
   }
   s->hpart_finite[part] = finite;
+  s->hpart_hmax[part] = hmax;
 }
 
-/* The QP Hessian from its parts, which the Hessian task of round 2 then factors (with
- * the threads that reach it); 0 if a part is not finite. */
+/* The QP Hessian from its parts, its factorisation begun (the Hessian task of round 2
+ * then factors it with the threads that reach it); 0 if a part is not finite.
+ * The factorisation's first step finds the largest diagonal entry and which variables
+ * are coupled (a row or column of H's lower triangle with a nonzero off the diagonal):
+ * in H, by rows of the lower triangle, a cache line for each row's diagonal entry and
+ * one for its first, which the parts wrote (on both threads): 1.6-3.6 us of the
+ * preparation's serial path here. The parts found each row's nonzeros and, for the
+ * variables whose rows had none in the sample before (the candidates: in the vehicle's
+ * MHE only x_0's first state), their columns'. When a variable's row has none now and
+ * it was not a candidate, its column is unknown, and the QP scans H as before (the
+ * first sample); either way this sample's make the next candidates. */
 static const rti_real *rti_qp_hessian_task(rti_solver *s)
 {
-  rti_int p;
+  rti_int p, i, a, known, nn = 0, next[RTI_NZQ];
+  rti_real hmax = 0;
   s->qp_hessian_status = RTI_QP_SOLVED;
-  for (p = 0; p < RTI_HESSIAN_PARTS; ++p)
+  for (p = 0; p < RTI_HESSIAN_PARTS; ++p) {
     if (!s->hpart_finite[p]) s->qp_hessian_status = RTI_QP_BAD_INPUT;
-  return s->qp_hessian_status == RTI_QP_SOLVED ? s->Hm : 0;
+    hmax = rti_fmax(hmax, s->hpart_hmax[p]);
+  }
+  if (s->qp_hessian_status != RTI_QP_SOLVED) return 0;
+  known = s->ncand >= 0;
+  for (i = 0; i < RTI_NZQ; ++i) s->hcoupled[i] = s->habove[i];
+  for (a = 0, i = 0; i < RTI_NZQ; ++i) {
+    while (a < s->ncand && s->hcand[a] < i) ++a;
+    if (a < s->ncand && s->hcand[a] == i) /* a candidate: its row's marks */
+      for (p = 0; p < RTI_HESSIAN_PARTS; ++p) s->hcoupled[i] |= s->hcmark[p * RTI_NZQ + a];
+    else if (!s->habove[i])
+      known = 0;
+    if (!s->habove[i]) next[nn++] = i;
+  }
+  for (a = 0; a < nn; ++a) s->hcand[a] = next[a];
+  s->ncand = nn;
+  if (known)
+    rti_qp_factor_hessian_begin_known(&s->qp, s->Hm, s->hcoupled, hmax);
+  else
+    rti_qp_factor_hessian_begin(&s->qp, s->Hm);
+  return s->Hm;
 }
 
 /* Part `part` of RTI_ROW_TASKS of the QP rows [AX0, Ac] (x_0 is a variable, nothing to

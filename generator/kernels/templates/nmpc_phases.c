@@ -13,7 +13,8 @@ static void rti_qp_hessian_part(rti_solver *s, rti_int part)
   (void)part;
 }
 
-/* The QP Hessian is Hc itself (round 2 of rti_linearise_and_condense), checked. */
+/* The QP Hessian is Hc itself (round 2 of rti_linearise_and_condense), checked, its
+ * factorisation begun. */
 static const rti_real *rti_qp_hessian_task(rti_solver *s)
 {
   rti_int k;
@@ -22,6 +23,7 @@ static const rti_real *rti_qp_hessian_task(rti_solver *s)
       s->qp_hessian_status = RTI_QP_BAD_INPUT;
       return 0;
     }
+  rti_qp_factor_hessian_begin(&s->qp, s->Hc);
   return s->Hc;
 }
 

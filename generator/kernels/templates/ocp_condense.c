@@ -463,9 +463,10 @@ static void rti_condense_stage_rows(rti_solver *s, rti_int k)
  * its own products of the condensing's results (the MHE's feedback matrix Gy, from the
  * sensitivities); part `part` of RTI_HESSIAN_PARTS of the QP Hessian (the MHE's, built
  * from Hc, G and P_0 and scaled, once they are complete); the QP Hessian, checked,
- * which the Hessian task then factors (0 if it is not to be factored: the status says
- * why); part `part` of RTI_ROW_TASKS of the QP rows' row-by-row factorisation; the
- * final task (rti_phase_final_task: the end of the factorisation). */
+ * its factorisation begun, which the Hessian task then shares and ends (0 if it is not
+ * to be factored: the status says why); part `part` of RTI_ROW_TASKS of the QP rows'
+ * row-by-row factorisation; the final task (rti_phase_final_task: the end of the
+ * factorisation). */
 static void rti_phase_products(rti_solver *s);
 static void rti_qp_hessian_part(rti_solver *s, rti_int part);
 static const rti_real *rti_qp_hessian_task(rti_solver *s);
@@ -626,8 +627,7 @@ static void rti_condense_rounds(rti_solver *s, rti_rounds *r)
     if (p == RTI_HESSIAN_TASK) {
       const rti_real *H = 0;
       rti_wait_for(&r->done, RTI_HESSIAN_TASK);
-      if (!rti_seen(&r->failed)) H = rti_qp_hessian_task(s);
-      if (H) rti_qp_factor_hessian_begin(&s->qp, H);
+      if (!rti_seen(&r->failed)) H = rti_qp_hessian_task(s); /* its factor begun */
       s->qp_sharing = H != 0;
       rti_count_one(&r->opened);
       if (H) {

@@ -97,6 +97,18 @@ typedef struct {
   rti_int hrow_finite[RTI_N];       /* block row k of Hc is finite (its task's check) */
   rti_int hpart_finite[4];          /* MHE: part p of RTI_HESSIAN_PARTS (4) of the QP
                                        Hessian is finite (its task's check) */
+  /* MHE: what the QP's factorisation would scan H for on the preparation's serial path,
+     found by the parts of H as they write it (rti_qp_hessian_part): each part's largest
+     |H_ii|; whether row j of H's lower triangle (column j of Hm above its diagonal)
+     holds a nonzero off the diagonal (habove); for the variables whose rows held none
+     in the sample before (hcand, ncand of them, -1 before the first), each part's marks
+     of a nonzero in their columns (hcmark); and the coupling handed to the QP
+     (hcoupled) */
+  rti_real hpart_hmax[4];
+  rti_int habove[RTI_FREE_X0 ? RTI_NZQ : 1];
+  rti_int hcand[RTI_FREE_X0 ? RTI_NZQ : 1], ncand;
+  rti_int hcmark[RTI_FREE_X0 ? 4 * RTI_NZQ : 1];
+  rti_int hcoupled[RTI_FREE_X0 ? RTI_NZQ : 1];
   rti_int qp_factor_status;         /* the whole factorisation's (round 2) */
   rti_int qp_predict_status;        /* NMPC: the QP at the predicted state, in prepare */
   rti_int qp_predict_iterations;    /* and its iterations */
