@@ -1087,22 +1087,23 @@ static void rti_qp_factor_h_begin(rti_qp_workspace *w, const rti_real *H,
     w->reduced = 0;
     w->hb_valid = 0;
     w->H = H; /* referenced until the next factor (a solve may refactor it) */
-    hmax = coupled ? hmax_known : 0;
     for (i = 0; i < n; ++i) {
-        if (!coupled) {
-            hmax = rti_fmax(hmax, rti_fabs(H[i * n + i]));
-        }
         w->fix[i] = 0;
     }
-    w->hmax = hmax;
-    w->eps = st->prox == 1 ? st->eps_prox * rti_fmax(1, hmax) : 0;
     if (coupled) { /* found by the caller as it wrote H (rti_qp_factor_hessian_begin_known) */
+        hmax = hmax_known;
         for (i = 0; i < n; ++i) {
             w->iscr[i] = coupled[i] != 0;
         }
     } else {
+        hmax = 0;
+        for (i = 0; i < n; ++i) {
+            hmax = rti_fmax(hmax, rti_fabs(H[i * n + i]));
+        }
         rti_qp_coupling(w, H);
     }
+    w->hmax = hmax;
+    w->eps = st->prox == 1 ? st->eps_prox * rti_fmax(1, hmax) : 0;
     if (allow_reduced && st->reduce && w->eps == 0) {
         for (i = 0; i < w->nact; ++i) {
             c = w->act[i];

@@ -101,9 +101,8 @@ static rti_int rti_mhe_part_column(rti_int part)
  * (see rti_qp_hessian_task): the columns' largest diagonal entry, whether each holds a
  * nonzero above the diagonal (its first nonzero ends the search: usually the first
  * entry), and in which candidates' entries (their columns of H's lower triangle, below
- * the diagonal). Each part computes the scales of the rows it
- * needs (those of the columns before c1), stores its own columns' in cs and scales
- * their bounds. */
+ * the diagonal). Each part computes the scales of the rows it needs (those of the
+ * columns before c1), stores its own columns' in cs and scales their bounds. */
 static void rti_qp_hessian_part(rti_solver *s, rti_int part)
 {
   const rti_int n = RTI_NZQ, c0 = rti_mhe_part_column(part), c1 = rti_mhe_part_column(part + 1);
