@@ -1344,7 +1344,10 @@ void rti_qp_factor_hessian_share(rti_qp_workspace *w)
 
 rti_int rti_qp_factor_hessian_end(rti_qp_workspace *w)
 {
-    /* the blocks still being factored by the threads that share them */
+    /* the blocks no thread took yet (all of them if no thread shared: a caller that
+     * forgot to share gets its factor, not a wait for ever), then those still being
+     * factored by the threads that share them */
+    rti_qp_chol_blocks(w);
     rti_qp_chol_wait(w, (w->ncpl + RTI_QP_BLOCK - 1) / RTI_QP_BLOCK);
     return rti_qp_factor_h_end(w);
 }

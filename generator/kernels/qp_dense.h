@@ -144,11 +144,12 @@ rti_int rti_qp_factor_hessian_prechecked(rti_qp_workspace *w, const rti_real *H)
 
 /* rti_qp_factor_hessian_prechecked with its Cholesky's blocks of columns shared among
  * the threads of the caller's own parallel region: one thread calls
- * rti_qp_factor_hessian_begin; then any of them (that one too) call
- * rti_qp_factor_hessian_share, each taking blocks until none is left to take (threads
- * that come late return at once); then one calls rti_qp_factor_hessian_end, which waits
- * until every block is done and returns what rti_qp_factor_hessian_prechecked would.
- * Same bits as that call, with any number of sharing threads. */
+ * rti_qp_factor_hessian_begin; then any of them call rti_qp_factor_hessian_share,
+ * each taking blocks until none is left to take (threads that come late return at
+ * once); then one calls rti_qp_factor_hessian_end, which takes the blocks still left,
+ * waits until every block is done and returns what rti_qp_factor_hessian_prechecked
+ * would (with no thread sharing, it factors them all). Same bits as that call, with
+ * any number of sharing threads. */
 void rti_qp_factor_hessian_begin(rti_qp_workspace *w, const rti_real *H);
 /* rti_qp_factor_hessian_begin for a caller that found what the begin's scan of H would,
  * as it wrote H (the MHE's condensing, in parallel parts): coupled[i] nonzero when row

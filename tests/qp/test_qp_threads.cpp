@@ -136,6 +136,36 @@ TEST(QpThreads, TheHessianPartSharedInTheCallersRegionGivesTheSameBits) {
     }
 }
 
+// The end of a shared factor takes the blocks nobody took: a caller that never shares
+// (one thread, or the ending thread of two while only the other shares) gets the
+// factor and status of rti_qp_factor_hessian_prechecked, not a wait for ever (which
+// would time the test out).
+TEST(QpThreads, TheEndOfASharedFactorFactorsWhatNobodyShared) {
+  const Problem p = make_problem(11);
+  Mat bad = p.H;
+  bad(70, 70) = -1.0;
+  for (const Mat* H : {&p.H, static_cast<const Mat*>(&bad)}) {
+    Solver ref(p.n, p.m, 1), alone(p.n, p.m, 1), pair(p.n, p.m, 2);
+    for (Solver* o : {&ref, &alone, &pair}) o->w.settings.prox = 0;  // the pivot fails
+    const int want = rti_qp_factor_hessian_prechecked(&ref.w, H->data());
+    ASSERT_EQ(want, H == &p.H ? RTI_QP_SOLVED : RTI_QP_NOT_POSDEF);
+    rti_qp_factor_hessian_begin(&alone.w, H->data());
+    EXPECT_EQ(rti_qp_factor_hessian_end(&alone.w), want);
+    EXPECT_TRUE(same_bits(alone.w.L, ref.w.L, p.n * p.n));
+    rti_qp_factor_hessian_begin(&pair.w, H->data());
+    int status = -1;
+#pragma omp parallel num_threads(2)
+    {
+      if (omp_get_thread_num() == 0)
+        status = rti_qp_factor_hessian_end(&pair.w);
+      else
+        rti_qp_factor_hessian_share(&pair.w);
+    }
+    EXPECT_EQ(status, want);
+    EXPECT_TRUE(same_bits(pair.w.L, ref.w.L, p.n * p.n));
+  }
+}
+
 // rti_qp_factor_hessian_begin_known: a caller that found the coupling and the largest
 // diagonal entry as it wrote H (the MHE's parts) gets the factor its scan would give:
 // the same order, decoupled block and bits, with variables whose row and column hold

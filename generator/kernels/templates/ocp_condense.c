@@ -630,10 +630,7 @@ static void rti_condense_rounds(rti_solver *s, rti_rounds *r)
       if (!rti_seen(&r->failed)) H = rti_qp_hessian_task(s); /* its factor begun */
       s->qp_sharing = H != 0;
       rti_count_one(&r->opened);
-      if (H) {
-        rti_qp_factor_hessian_share(&s->qp);
-        s->qp_hessian_status = rti_qp_factor_hessian_end(&s->qp);
-      }
+      if (H) s->qp_hessian_status = rti_qp_factor_hessian_end(&s->qp); /* shares too */
       rti_count_one(&r->built);
       continue;
     }
