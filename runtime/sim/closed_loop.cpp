@@ -6,6 +6,7 @@
 #include <limits>
 #include <memory>
 #include <stdexcept>
+#include <thread>
 
 #include "noise.hpp"
 #include "plant.hpp"
@@ -239,9 +240,13 @@ RunLog run_closed_loop(const Scenario& sc, const Setup& st, const RunOptions& op
   std::vector<double> plo(ci ? std::max(ci->np, 1) : 0), clo, chi;
 
   const double Ts = sc.sample_time;
+  const Clock::time_point start = Clock::now();
   for (long k = 0; k < N; ++k) {
     std::array<std::int64_t, kPhaseCount> ns{};
     Clock::time_point t0;
+    if (opt.paced)  // a sample that overran its tick starts at once (no catching up)
+      std::this_thread::sleep_until(start + std::chrono::duration_cast<Clock::duration>(
+                                                std::chrono::duration<double>(k * Ts)));
     int est_prep = 0, ctrl_prep = 0;
     const double s_now = plant.independent();
     // Per-stage data before the preparation phases: parameters (map preview at each

@@ -36,7 +36,10 @@ const char* phase_name(int phase);  // "estimator_prepare", ..., "plant"
 struct RunOptions {
   std::uint64_t seed = 0;
   int threads = 1;
-  long samples = 0;  // the number of samples to run
+  long samples = 0;     // the number of samples to run
+  bool paced = false;   // each sample starts at its tick of the wall clock (k Ts), as an
+                        // ECU's loop does, rather than when the one before ends: the
+                        // solvers' threads idle between samples
 };
 // The scenario's values, with the CLI's overrides (negative: not given).
 RunOptions run_options(const Scenario& sc, long long seed = -1, int threads = -1, long samples = -1);

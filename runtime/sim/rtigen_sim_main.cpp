@@ -1,4 +1,4 @@
-// rtigen-sim SCENARIO.toml --out DIR [--seed N] [--threads N] [--samples N]
+// rtigen-sim SCENARIO.toml --out DIR [--seed N] [--threads N] [--samples N] [--paced]
 //
 // Runs a closed-loop scenario and writes DIR/log.csv and DIR/summary.json.
 // Exit status: 0 the run completed and the success criteria hold; 1 it ran but failed
@@ -8,8 +8,10 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <unistd.h>
 
 #include "closed_loop.hpp"
 #include "registry.hpp"
@@ -102,6 +104,20 @@ void print_summary(const Evaluation& ev, const fs::path& out, std::ostream& os) 
   os << (ev.success ? "SUCCESS" : "FAILED") << " (" << (out / "summary.json").string() << ")\n";
 }
 
+// A paced loop idles between samples, and by default the OpenMP runtime then puts the
+// solvers' other threads to sleep (after about a millisecond of spinning): every prepare
+// waits for them to wake, which took 2 ms on this project's virtual machines (the
+// paper's scenario paced at 2 threads: MHE prepare median 7.7 ms, against 0.41 ms with
+// the threads spinning and 0.72 ms on one thread). An ECU gives them cores of their own
+// and lets them spin. The runtime reads OMP_WAIT_POLICY when the process starts, so
+// rtigen-sim starts itself again with it set to active; a policy the user set is kept.
+void keep_threads_spinning(char** argv) {
+  if (setenv("OMP_WAIT_POLICY", "active", 1) == 0) execv("/proc/self/exe", argv);
+  std::cerr << "rtigen-sim: note: could not restart with OMP_WAIT_POLICY=active: the "
+               "solvers' threads sleep between paced samples, and every prepare waits for "
+               "them to wake\n";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -110,7 +126,7 @@ int main(int argc, char** argv) {
   long long seed = -1;
   int threads = -1;
   long samples = -1;
-  bool quiet = false;
+  bool quiet = false, paced = false;
   app.add_option("scenario", scenario_file, "scenario file (.toml)")->required();
   app.add_option("-o,--out", out_dir, "output folder (created if missing)")->required();
   app.add_option("--seed", seed, "noise seed (overrides [scenario] seed)")
@@ -119,6 +135,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 256));
   app.add_option("--samples", samples, "number of samples (overrides duration/sample_time)")
       ->check(CLI::Range(1L, 100000000L));
+  app.add_flag("--paced", paced,
+               "start each sample at its tick of the wall clock (k * sample_time), as an "
+               "ECU's loop does: the solvers' threads idle between samples");
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
   try {
     app.parse(argc, argv);
@@ -136,7 +155,9 @@ int main(int argc, char** argv) {
     std::cerr << "rtigen-sim: error: " << e.what() << "\n";
     return 2;
   }
-  const RunOptions opt = run_options(sc, seed, threads, samples);
+  RunOptions opt = run_options(sc, seed, threads, samples);
+  opt.paced = paced;
+  if (paced && opt.threads > 1 && !std::getenv("OMP_WAIT_POLICY")) keep_threads_spinning(argv);
   try {
     fs::create_directories(out_dir);
     RunLog log = run_closed_loop(sc, setup, opt);

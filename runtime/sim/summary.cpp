@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -71,6 +72,9 @@ Evaluation evaluate(const Scenario& sc, const Setup& st, const RunOptions& opt,
   j["estimator"] = sc.estimator.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(sc.estimator);
   j["seed"] = opt.seed;
   j["threads"] = opt.threads;
+  j["paced"] = opt.paced;
+  const char* policy = std::getenv("OMP_WAIT_POLICY");  // read by the OpenMP runtime at start
+  j["omp_wait_policy"] = policy ? policy : "";
   j["sample_time"] = sc.sample_time;
   j["substeps"] = sc.substeps;
   j["samples_requested"] = opt.samples;
