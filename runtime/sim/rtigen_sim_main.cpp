@@ -105,11 +105,11 @@ void print_summary(const Evaluation& ev, const fs::path& out, std::ostream& os) 
 }
 
 // A paced loop idles between samples, and by default the OpenMP runtime then puts the
-// solvers' other threads to sleep (after about a millisecond of spinning): every prepare
-// waits for them to wake, which took 2 ms on this project's virtual machines (the
-// paper's scenario paced at 2 threads: MHE prepare median 7.7 ms, against 0.41 ms with
-// the threads spinning and 0.72 ms on one thread). An ECU gives them cores of their own
-// and lets them spin. The runtime reads OMP_WAIT_POLICY when the process starts, so
+// solvers' other threads to sleep (after a few milliseconds of spinning): every prepare
+// waits for them to wake, which took milliseconds on this project's virtual machine
+// (the paper's scenario paced at 2 threads: MHE prepare median 7.7 ms, against
+// 0.32-0.41 ms with the threads spinning and 0.66-0.72 ms on one thread). An ECU gives
+// them cores of their own and lets them spin. The runtime reads OMP_WAIT_POLICY when the process starts, so
 // rtigen-sim starts itself again with it set to active; a policy the user set is kept.
 void keep_threads_spinning(char** argv) {
   if (setenv("OMP_WAIT_POLICY", "active", 1) == 0) execv("/proc/self/exe", argv);

@@ -146,7 +146,7 @@ TEST(QpThreads, TheEndOfASharedFactorFactorsWhatNobodyShared) {
   bad(70, 70) = -1.0;
   for (const Mat* H : {&p.H, static_cast<const Mat*>(&bad)}) {
     Solver ref(p.n, p.m, 1), alone(p.n, p.m, 1), pair(p.n, p.m, 2);
-    for (Solver* o : {&ref, &alone, &pair}) o->w.settings.prox = 0;  // the pivot fails
+    for (Solver* o : {&ref, &alone, &pair}) o->w.settings.prox = 0;  // no proximal retry
     const int want = rti_qp_factor_hessian_prechecked(&ref.w, H->data());
     ASSERT_EQ(want, H == &p.H ? RTI_QP_SOLVED : RTI_QP_NOT_POSDEF);
     rti_qp_factor_hessian_begin(&alone.w, H->data());
