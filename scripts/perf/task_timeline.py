@@ -283,7 +283,11 @@ def main():
         with open(c, "w") as f:
             f.write(out)
         sim = os.path.join(tmp, "rtigen-sim")
-        build_sim(os.path.abspath(a.build), gen_dir, prefix, c, sim, tmp)
+        try:
+            build_sim(os.path.abspath(a.build), gen_dir, prefix, c, sim, tmp)
+        except (Mismatch, StopIteration) as e:
+            sys.exit("task_timeline.py: cannot link rtigen-sim from %s's commands: %s" %
+                     (a.build, e or "the solver's compile or link line is not there"))
         rate = tsc_per_us()
         res = {}
         for t in a.threads:
