@@ -264,6 +264,7 @@ def main():
     ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--skip", type=int, default=10, help="first prepares left out (cold)")
     ap.add_argument("--instrument-only", metavar="OUT_C")
+    ap.add_argument("--keep", metavar="DIR", help="keep the raw event logs there (tN.txt)")
     a = ap.parse_args()
     gen_dir, prefix = SOLVERS[a.solver]
     src_path = os.path.join(a.build, gen_dir, prefix + ".c")
@@ -290,8 +291,10 @@ def main():
                      (a.build, e or "the solver's compile or link line is not there"))
         rate = tsc_per_us()
         res = {}
+        if a.keep:
+            os.makedirs(a.keep, exist_ok=True)
         for t in a.threads:
-            log = os.path.join(tmp, "t%d.txt" % t)
+            log = os.path.join(a.keep or tmp, "t%d.txt" % t)
             env = dict(os.environ, INS_OUT=log)
             subprocess.run([sim, a.scenario, "--out", os.path.join(tmp, "run%d" % t),
                             "--threads", str(t)], check=True, env=env, stdout=subprocess.DEVNULL)

@@ -531,17 +531,19 @@ typedef char rti_part_statuses_fit
  * long (it factors H), starts with the Hessian rows so that it starts soonest, then
  * hands out what the final task needs, the final task, and the dx0 parts last, the
  * other threads' work while the final task runs. The MHE's Hessian task needs the dx0
- * parts and its Hessian's parts; first the gradient and the products, which do not
- * wait for the cost-to-go. */
+ * parts and its Hessian's parts, which come first; the stage rows, the products and
+ * the gradient, which nothing before the final task needs, follow it: the other
+ * threads' work while the Hessian task factors alone, before they join it (helpers).
+ * Before it, they pushed the factorisation's start back by their share of the
+ * products' and the gradient's time, with the same work after it. */
 #if RTI_FREE_X0
 #define RTI_LATER_KINDS 9
 static const rti_int rti_later_kind[RTI_LATER_KINDS] = {
-    RTI_TASK_GRADIENT, RTI_TASK_PRODUCTS, RTI_TASK_HESSIAN_ROW, RTI_TASK_DX0,
-    RTI_TASK_HESSIAN_PART, RTI_TASK_STAGE_ROWS, RTI_TASK_SHARE, RTI_TASK_ROWS,
-    RTI_TASK_FINAL};
+    RTI_TASK_HESSIAN_ROW, RTI_TASK_DX0, RTI_TASK_HESSIAN_PART, RTI_TASK_STAGE_ROWS,
+    RTI_TASK_PRODUCTS, RTI_TASK_GRADIENT, RTI_TASK_SHARE, RTI_TASK_ROWS, RTI_TASK_FINAL};
 static const rti_int rti_later_count[RTI_LATER_KINDS] = {
-    1, 1, RTI_N, RTI_N, RTI_HESSIAN_PARTS, RTI_N + 1, RTI_SHARE_TASKS, RTI_ROW_TASKS, 1};
-#define RTI_HESSIAN_TASK (2 * RTI_N + 2 + RTI_HESSIAN_PARTS) /* its place among them */
+    RTI_N, RTI_N, RTI_HESSIAN_PARTS, RTI_N + 1, 1, 1, RTI_SHARE_TASKS, RTI_ROW_TASKS, 1};
+#define RTI_HESSIAN_TASK (2 * RTI_N + RTI_HESSIAN_PARTS) /* its place among them */
 #else
 #define RTI_LATER_KINDS 8
 static const rti_int rti_later_kind[RTI_LATER_KINDS] = {
