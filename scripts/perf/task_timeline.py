@@ -12,6 +12,8 @@ the waits, and the region's wall time, work, end idle and the worker's arrival.
 
     scripts/perf/task_timeline.py                 # the vehicle MHE, icy_obstacles
     scripts/perf/task_timeline.py --solver nmpc   # the vehicle NMPC
+    scripts/perf/task_timeline.py --gantt         # and each thread's tasks in one prepare
+    scripts/perf/task_timeline.py --keep DIR      # and the raw event logs in DIR
     scripts/perf/task_timeline.py --instrument-only OUT.c   # the copy only (a test)
 
 x86-64 only (rdtsc); needs the build tree (`make build`). The tsc rate is measured.
@@ -155,6 +157,39 @@ def task_kind(code, kinds):
         code, "gam_column" if code < 4200 else "stage_cost")
 
 
+def task_label(code, kinds):
+    """The kind with the task's index (interval k, stage k, column j, part i, ...)."""
+    kind = task_kind(code, kinds)
+    if code == -1 or code in (3000, 4000, 4001):
+        return kind
+    return "%s %d" % (kind, code % 100 if code < 4000 else (code - 4000) % 100)
+
+
+def gantt(path, kinds, rate, skip, threads):
+    """Each thread's tasks in the region of median wall time: start, end, work, wait (us
+    from the region's start), as text."""
+    regions, events = {}, collections.defaultdict(list)
+    with open(path) as f:
+        for line in f:
+            p = line.split()
+            if p[0] == "R":
+                regions[int(p[1])] = (int(p[2]), int(p[3]))
+            else:
+                events[int(p[1])].append(tuple(int(x) for x in p[2:]))
+    keep = sorted(sorted(regions)[skip:], key=lambda r: regions[r][1] - regions[r][0])
+    r = keep[len(keep) // 2]
+    r0, r1 = regions[r]
+    out = ["  %d thread(s), prepare %d (the median's): %.1f us; per thread: task, start, end, "
+           "work, wait" % (threads, r, (r1 - r0) / rate)]
+    for th in sorted({e[0] for e in events[r]}):
+        out.append("    thread %d" % th)
+        for _, code, t0, t1, wt in sorted((e for e in events[r] if e[0] == th), key=lambda e: e[2]):
+            out.append("      %-16s %7.1f %7.1f %6.1f %5.1f" % (
+                task_label(code, kinds), (t0 - r0) / rate, (t1 - r0) / rate,
+                (t1 - t0 - wt) / rate, wt / rate))
+    return "\n".join(out)
+
+
 def ninja_commands(build, target):
     out = subprocess.run(["ninja", "-C", build, "-t", "commands", target], check=True,
                          capture_output=True, text=True).stdout
@@ -265,6 +300,8 @@ def main():
     ap.add_argument("--skip", type=int, default=10, help="first prepares left out (cold)")
     ap.add_argument("--instrument-only", metavar="OUT_C")
     ap.add_argument("--keep", metavar="DIR", help="keep the raw event logs there (tN.txt)")
+    ap.add_argument("--gantt", action="store_true",
+                    help="also print each thread's tasks in one prepare (the median's)")
     a = ap.parse_args()
     gen_dir, prefix = SOLVERS[a.solver]
     src_path = os.path.join(a.build, gen_dir, prefix + ".c")
@@ -290,7 +327,7 @@ def main():
             sys.exit("task_timeline.py: cannot link rtigen-sim from %s's commands: %s" %
                      (a.build, e or "the solver's compile or link line is not there"))
         rate = tsc_per_us()
-        res = {}
+        res, charts = {}, []
         if a.keep:
             os.makedirs(a.keep, exist_ok=True)
         for t in a.threads:
@@ -299,6 +336,8 @@ def main():
             subprocess.run([sim, a.scenario, "--out", os.path.join(tmp, "run%d" % t),
                             "--threads", str(t)], check=True, env=env, stdout=subprocess.DEVNULL)
             res[t] = summarise(log, kinds, rate, a.skip)
+            if a.gantt:
+                charts.append(gantt(log, kinds, rate, a.skip, t))
     print("%s, %s: medians per prepare in us (tsc %.0f per us), %d prepares each" %
           (prefix, os.path.basename(a.scenario), rate, res[a.threads[0]]["regions"]))
     print("  %-13s" % "" + "".join("%11s" % ("%d thr" % t) for t in a.threads))
@@ -316,6 +355,8 @@ def main():
         print("  %-13s" % k + "".join("%11.1f" % res[t]["kinds"].get(k, (0, 0))[0]
                                       for t in a.threads) +
               "   %5.1f" % res[last]["kinds"].get(k, (0, 0))[1])
+    for chart in charts:
+        print(chart)
 
 
 if __name__ == "__main__":
