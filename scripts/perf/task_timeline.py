@@ -168,14 +168,7 @@ def task_label(code, kinds):
 def gantt(path, kinds, rate, skip, threads):
     """Each thread's tasks in the region of median wall time: start, end, work, wait (us
     from the region's start), as text."""
-    regions, events = {}, collections.defaultdict(list)
-    with open(path) as f:
-        for line in f:
-            p = line.split()
-            if p[0] == "R":
-                regions[int(p[1])] = (int(p[2]), int(p[3]))
-            else:
-                events[int(p[1])].append(tuple(int(x) for x in p[2:]))
+    regions, events = load_events(path)
     keep = sorted(sorted(regions)[skip:], key=lambda r: regions[r][1] - regions[r][0])
     r = keep[len(keep) // 2]
     r0, r1 = regions[r]
@@ -249,7 +242,9 @@ def tsc_per_us():
                                     check=True).stdout)
 
 
-def summarise(path, kinds, rate, skip):
+def load_events(path):
+    """The instrumented run's log: regions (index: tsc at start, end) and per region its
+    events (thread, task code, tsc at start, end, tsc spent waiting)."""
     regions, events = {}, collections.defaultdict(list)
     with open(path) as f:
         for line in f:
@@ -258,6 +253,11 @@ def summarise(path, kinds, rate, skip):
                 regions[int(p[1])] = (int(p[2]), int(p[3]))
             else:
                 events[int(p[1])].append(tuple(int(x) for x in p[2:]))
+    return regions, events
+
+
+def summarise(path, kinds, rate, skip):
+    regions, events = load_events(path)
     med = statistics.median
     keep = sorted(regions)[skip:]
     wall, work, waits, idle, arrival = [], [], [], [], []

@@ -534,8 +534,8 @@ typedef char rti_part_statuses_fit
  * parts and its Hessian's parts, which come first; the stage rows, the products and
  * the gradient, which nothing before the final task needs, follow it: the other
  * threads' work while the Hessian task factors alone, before they join it (helpers).
- * Before it, they pushed the factorisation's start back by their share of the
- * products' and the gradient's time, with the same work after it. */
+ * Handed out before the parts, they delayed the factorisation's start by each thread's
+ * share of their time and shortened nothing after it. */
 #if RTI_FREE_X0
 #define RTI_LATER_KINDS 9
 static const rti_int rti_later_kind[RTI_LATER_KINDS] = {
