@@ -138,15 +138,19 @@ int main(int argc, char** argv) {
 
   std::printf("%-18s %4s %3s %4s %4s | %-26s | %-26s | %-9s | %8s | %8s\n", "solver", "N", "nx", "nz", "nc",
               "prepare us median p99 max", "feedback us median p99 max", "QP it", "memory B", "M7 text");
-  for (auto& r : out)
-    std::printf("%-18s %4d %3d %4d %4d | %8.1f %8.1f %8.1f | %8.1f %8.1f %8.1f | %4.0f %4.0f | %8zu | %8ld\n",
+  for (auto& r : out) {
+    // -1: no size asked for (the sources and arm-none-eabi-gcc come from ctest's arguments)
+    const long m7 = r["cortex_m7_text_bytes"].get<long>();
+    const std::string m7s = m7 < 0 ? "-" : std::to_string(m7);
+    std::printf("%-18s %4d %3d %4d %4d | %8.1f %8.1f %8.1f | %8.1f %8.1f %8.1f | %4.0f %4.0f | %8zu | %8s\n",
                 r["solver"].get<std::string>().c_str(), r["N"].get<int>(), r["nx"].get<int>(),
                 r["qp_variables"].get<int>(), r["qp_rows"].get<int>(), r["prepare_us"]["median"].get<double>(),
                 r["prepare_us"]["p99"].get<double>(), r["prepare_us"]["max"].get<double>(),
                 r["feedback_us"]["median"].get<double>(), r["feedback_us"]["p99"].get<double>(),
                 r["feedback_us"]["max"].get<double>(), r["qp_iterations"]["median"].get<double>(),
                 r["qp_iterations"]["max"].get<double>(), r["memory_bytes"].get<size_t>(),
-                r["cortex_m7_text_bytes"].get<long>());
+                m7s.c_str());
+  }
 
   // growth: the step (prepare + feedback medians) against N at n_masses 4, and against
   // nx at N = 20; exponents between neighbouring points (O(N^2) condensing, O(N^3) factor)
