@@ -109,8 +109,9 @@ void print_summary(const Evaluation& ev, const fs::path& out, std::ostream& os) 
 // waits for them to wake, which took milliseconds on this project's virtual machine
 // (the paper's scenario paced at 2 threads: MHE prepare median 7.7 ms, against
 // 0.32-0.41 ms with the threads spinning and 0.66-0.72 ms on one thread). An ECU gives
-// them cores of their own and lets them spin. The runtime reads OMP_WAIT_POLICY when the process starts, so
-// rtigen-sim starts itself again with it set to active; a policy the user set is kept.
+// them cores of their own and lets them spin. The runtime reads OMP_WAIT_POLICY when the
+// process starts, so rtigen-sim starts itself again with it set to active; a policy the
+// user set is kept.
 void keep_threads_spinning(char** argv) {
   if (setenv("OMP_WAIT_POLICY", "active", 1) == 0) execv("/proc/self/exe", argv);
   std::cerr << "rtigen-sim: note: could not restart with OMP_WAIT_POLICY=active: the "
