@@ -5,11 +5,14 @@
 // over 1 thread, and the paper's figures beside them (VEHICLE.md's reading
 // of its garbled Table 3: NMPC prepare 5.8 ms, feedback 15.2 ms; MHE prepare 5.0 ms,
 // feedback 16.6 ms; 2-thread speedup 1.43 both, on a 2.8 GHz Intel i7 mobile CPU).
-// Before each repetition it probes the machine (machine_probe.hpp): a speedup read
-// without the state of this shared VM at that moment says little.
-// Writes the JSON to argv[1] (default bench_vehicle.json) and prints the table.
+// Before and after each repetition it probes the machine (machine_probe.hpp): a speedup
+// read without the state of this shared VM at that moment says little. The speedup is
+// printed over every repetition and over those the probes found two cores for.
+// Writes the JSON to argv[1] (default bench_vehicle.json) and prints the table;
+// argv[2], if given, is the number of repetitions (default 9).
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <string>
 #include <thread>
@@ -39,7 +42,7 @@ int main(int argc, char** argv) {
                           "mhe_shift"};
   const double paper[6] = {5.8, 15.2, 5.0, 16.6, 0, 0};
   const int max_threads = std::max(2u, std::min(8u, std::thread::hardware_concurrency()));
-  const int reps = 9;
+  const int reps = argc > 2 ? std::max(1, std::atoi(argv[2])) : 9;
   json j;
   j["scenario"] = sc.name;
   j["paper_ms"] = {{"nmpc_prepare", 5.8}, {"nmpc_feedback", 15.2}, {"mhe_prepare", 5.0},
@@ -49,7 +52,7 @@ int main(int argc, char** argv) {
   // logs[t - 1][rep]: the runs interleaved (1, 2, ... threads, then again), so a slow
   // stretch of this shared VM falls on every thread count alike
   std::vector<std::vector<RunLog>> logs(max_threads);
-  std::vector<rtigen::bench::MachineProbe> probes;
+  std::vector<rtigen::bench::MachineProbe> probes, probes_after;
   bool ok = true;
   // one run at each thread count first, not counted: the very first run pays the first
   // touch of the solvers' memory and cold caches, all of it in the 1-thread run
@@ -59,19 +62,43 @@ int main(int argc, char** argv) {
     for (int threads = 1; threads <= max_threads; ++threads) {
       if (threads == 1) probes.push_back(rtigen::bench::probe_machine());
       logs[threads - 1].push_back(run_closed_loop(sc, st, run_options(sc, 1, threads)));
+      if (threads == max_threads) probes_after.push_back(rtigen::bench::probe_machine());
       if (rep == 0) {
         const Evaluation ev = evaluate(sc, st, run_options(sc, 1, threads), logs[threads - 1].back());
         ok = ok && ev.success;
       }
     }
+  // The repetitions the machine gave two cores of their own to: the probes before and
+  // after both found that a second thread did not slow the first (the host changes its
+  // placement within seconds). Of those, the ones whose loop ran alone within 25 % of
+  // its fastest in this benchmark had two full-speed cores ("free"); in the others the
+  // host slowed both cores alike (other guests on their hyperthreads), which slows the
+  // arithmetic but not the threads' exchanges and so flatters the speedup.
+  std::vector<bool> two_cores(reps), free_cores(reps);
+  int n_two_cores = 0, n_free = 0;
+  double fastest = 0;
+  for (int rep = 0; rep < reps; ++rep)
+    for (const auto* p : {&probes[rep], &probes_after[rep]})
+      if (p->alone_us > 0 && (fastest == 0 || p->alone_us < fastest)) fastest = p->alone_us;
+  for (int rep = 0; rep < reps; ++rep) {
+    const rtigen::bench::MachineProbe &a = probes[rep], &b = probes_after[rep];
+    two_cores[rep] = a.sharing() > 0 && a.sharing() <= rtigen::bench::kTwoCoresMaxSharing &&
+                     b.sharing() > 0 && b.sharing() <= rtigen::bench::kTwoCoresMaxSharing;
+    free_cores[rep] = two_cores[rep] && a.alone_us <= 1.25 * fastest && b.alone_us <= 1.25 * fastest;
+    n_two_cores += two_cores[rep];
+    n_free += free_cores[rep];
+  }
   // The speedup at t threads: the median over samples of t1[i] / tt[i], sample i of the
   // same repetition (the solvers' results are bitwise the same at any thread count, so
   // the two calls did the same work at nearly the same moment), beside the ratio of the
-  // medians.
+  // medians; over every repetition (-1), one (only_rep), the two-core ones (-2) or the
+  // free ones (-3).
   auto paired = [&](int phase, int threads, int only_rep = -1) {
     std::vector<double> r;
     for (int rep = 0; rep < reps; ++rep) {
       if (only_rep >= 0 && rep != only_rep) continue;
+      if (only_rep == -2 && !two_cores[rep]) continue;
+      if (only_rep == -3 && !free_cores[rep]) continue;
       const auto &a = logs[0][rep].ns[phase], &b = logs[threads - 1][rep].ns[phase];
       for (size_t i = 0; i < a.size() && i < b.size(); ++i)
         if (b[i] > 0) r.push_back(double(a[i]) / double(b[i]));
@@ -121,21 +148,38 @@ int main(int argc, char** argv) {
     }
     j["runs"].push_back(r);
   }
-  // what the machine gave two threads before each repetition, beside that
+  // what the machine gave two threads before and after each repetition, beside that
   // repetition's 2-thread speedups
-  for (int rep = 0; rep < reps; ++rep) {
-    const rtigen::bench::MachineProbe& p = probes[rep];
+  auto probe_json = [](const rtigen::bench::MachineProbe& p) {
+    return json{{"round_trip_ns", p.round_trip_ns},
+                {"loop_alone_us", p.alone_us},
+                {"loop_two_threads_slower_us", p.together_slow_us},
+                {"loop_two_threads_faster_us", p.together_fast_us},
+                {"sharing", p.sharing()}};
+  };
+  for (int rep = 0; rep < reps; ++rep)
     j["machine"].push_back({{"repetition", rep},
-                            {"round_trip_ns", p.round_trip_ns},
-                            {"loop_alone_us", p.alone_us},
-                            {"loop_two_threads_slower_us", p.together_slow_us},
-                            {"loop_two_threads_faster_us", p.together_fast_us},
+                            {"before", probe_json(probes[rep])},
+                            {"after", probe_json(probes_after[rep])},
+                            {"two_cores", bool(two_cores[rep])},
+                            {"two_free_cores", bool(free_cores[rep])},
+                            {"mhe_prepare_1_thread_median_us",
+                             timing_stats(logs[0][rep].ns[kEstPrepare]).median_us},
                             {"nmpc_prepare_speedup_2_threads", paired(kCtrlPrepare, 2, rep)},
                             {"mhe_prepare_speedup_2_threads", paired(kEstPrepare, 2, rep)}});
-  }
   j["success"] = ok;
   j["nmpc_prepare_speedup_2_threads"] = paired(kCtrlPrepare, 2);
   j["mhe_prepare_speedup_2_threads"] = paired(kEstPrepare, 2);
+  j["two_core_repetitions"] = n_two_cores;
+  j["two_free_core_repetitions"] = n_free;
+  if (n_two_cores > 0) {
+    j["nmpc_prepare_speedup_2_threads_two_cores"] = paired(kCtrlPrepare, 2, -2);
+    j["mhe_prepare_speedup_2_threads_two_cores"] = paired(kEstPrepare, 2, -2);
+  }
+  if (n_free > 0) {
+    j["nmpc_prepare_speedup_2_threads_two_free_cores"] = paired(kCtrlPrepare, 2, -3);
+    j["mhe_prepare_speedup_2_threads_two_free_cores"] = paired(kEstPrepare, 2, -3);
+  }
   {
     std::ifstream la("/proc/loadavg");
     std::string l;
@@ -160,14 +204,28 @@ int main(int argc, char** argv) {
                 threads, paired(kCtrlPrepare, threads), paired_min(kCtrlPrepare, threads),
                 ts[0][0].median_us / ts[threads - 1][0].median_us, paired(kEstPrepare, threads),
                 paired_min(kEstPrepare, threads), ts[0][2].median_us / ts[threads - 1][2].median_us);
-  std::printf("  per repetition: 2-thread speedup (NMPC, MHE), and the machine just before it:\n"
-              "  a cache line's round trip between two threads, a fixed loop alone and on two\n"
-              "  threads at once (slower, faster):\n");
+  // the subsets (see two_cores above): two cores, and two full-speed ones
+  for (int set = -2; set >= -3; --set) {
+    const int n = set == -2 ? n_two_cores : n_free;
+    const char* what = set == -2 ? "two cores" : "two full-speed cores";
+    if (n > 0)
+      std::printf("    2 threads on %s (%d of %d repetitions): NMPC %.2f, MHE %.2f\n", what, n, reps,
+                  paired(kCtrlPrepare, 2, set), paired(kEstPrepare, 2, set));
+    else
+      std::printf("    2 threads on %s: no repetition of %d had them\n", what, reps);
+  }
+  std::printf("  per repetition: 2-thread speedup (NMPC, MHE), the MHE's 1-thread prepare median,\n"
+              "  and the machine before and after it: a cache line's round trip between two\n"
+              "  threads, a fixed loop alone and the slower of two threads running it at once,\n"
+              "  their ratio (two cores: <= %.2f), and after it that ratio again:\n",
+              rtigen::bench::kTwoCoresMaxSharing);
   for (int rep = 0; rep < reps; ++rep) {
-    const rtigen::bench::MachineProbe& p = probes[rep];
-    std::printf("    %d: %.2f %.2f | %4.0f ns | %5.0f us, %5.0f / %5.0f us\n", rep + 1,
-                paired(kCtrlPrepare, 2, rep), paired(kEstPrepare, 2, rep), p.round_trip_ns, p.alone_us,
-                p.together_slow_us, p.together_fast_us);
+    const rtigen::bench::MachineProbe &p = probes[rep], &q = probes_after[rep];
+    std::printf("    %d: %.2f %.2f | %.3f ms | %4.0f ns | %4.0f us, %4.0f us, %.2f | after %.2f%s\n",
+                rep + 1, paired(kCtrlPrepare, 2, rep), paired(kEstPrepare, 2, rep),
+                timing_stats(logs[0][rep].ns[kEstPrepare]).median_us * 1e-3, p.round_trip_ns, p.alone_us,
+                p.together_slow_us, p.sharing(), q.sharing(),
+                free_cores[rep] ? "  two full-speed cores" : two_cores[rep] ? "  two cores" : "");
   }
   if (j.contains("loadavg")) std::printf("  load average: %s\n", j["loadavg"].get<std::string>().c_str());
   std::printf("  JSON: %s\n", out.c_str());

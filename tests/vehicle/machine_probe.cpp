@@ -6,6 +6,11 @@
 #include <thread>
 #include <vector>
 
+#ifdef __linux__
+#include <pthread.h>
+#include <sched.h>
+#endif
+
 namespace rtigen::bench {
 namespace {
 
@@ -20,56 +25,102 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-// Eight independent multiply-add chains, about 0.2 ms on this machine's cores; the
-// result is returned so that the loop is not optimised away.
+// A 32 x 32 matrix product accumulated 24 times, its operands in L1: about 0.3 ms here,
+// bound by the floating-point units and the loads and stores, which two hyperthreads of
+// one core share. (An earlier probe, eight multiply-add chains, kept half the units
+// busy and ran as fast on two hyperthreads as alone: it could not see the sharing.)
+// The result is returned so that the loop is not optimised away.
 double compute_loop() {
-  double x[8] = {1, 2, 3, 4, 5, 6, 7, 8};
-  for (int i = 0; i < 100000; ++i)
-    for (double& v : x) v = v * 0.999999 + 1e-6;
-  double s = 0;
-  for (double v : x) s += v;
-  return s;
+  constexpr int n = 32;
+  std::vector<double> a(n * n), b(n * n), c(n * n, 0.0);
+  for (int i = 0; i < n * n; ++i) {
+    a[i] = 1e-3 * (i % 97);
+    b[i] = 1e-4 * (i % 89);
+  }
+  for (int r = 0; r < 24; ++r)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) {
+        const double bkj = b[k + n * j];
+        for (int i = 0; i < n; ++i) c[i + n * j] += a[i + n * k] * bkj;
+      }
+  return c[5] + c[n * n - 1];
 }
 
+// The calling thread may run on every processor while it lives: an OpenMP binding
+// (OMP_PROC_BIND) pins the solvers' master thread to one, and the probe's threads, the
+// master and one it starts, would then share it and pass the line once a time slice.
+class AnyProcessor {
+ public:
+  AnyProcessor() {
+#ifdef __linux__
+    saved_ok_ = pthread_getaffinity_np(pthread_self(), sizeof saved_, &saved_) == 0;
+    cpu_set_t all;
+    CPU_ZERO(&all);
+    const unsigned n = std::thread::hardware_concurrency();
+    for (unsigned c = 0; c < n && c < CPU_SETSIZE; ++c) CPU_SET(c, &all);
+    pthread_setaffinity_np(pthread_self(), sizeof all, &all);
+#endif
+  }
+  ~AnyProcessor() {
+#ifdef __linux__
+    if (saved_ok_) pthread_setaffinity_np(pthread_self(), sizeof saved_, &saved_);
+#endif
+  }
+  AnyProcessor(const AnyProcessor&) = delete;
+  AnyProcessor& operator=(const AnyProcessor&) = delete;
+
+ private:
+#ifdef __linux__
+  cpu_set_t saved_;
+  bool saved_ok_ = false;
+#endif
+};
+
+// Batches of round trips until kBatches or the time cap: with both threads on one
+// processor each trip waits for a time slice, and the probe would take minutes.
 double round_trip_ns() {
   constexpr int kBatches = 20, kTrips = 200;
+  constexpr double kCapUs = 50e3;
   std::atomic<int> ball{0};
+  std::atomic<bool> stop{false};
   std::thread partner([&] {
+    AnyProcessor any;
     for (int i = 0; i < kBatches * kTrips; ++i) {
-      while (ball.load(std::memory_order_acquire) != 2 * i + 1) {
-      }
+      while (ball.load(std::memory_order_acquire) != 2 * i + 1)
+        if (stop.load(std::memory_order_relaxed)) return;
       ball.store(2 * i + 2, std::memory_order_release);
     }
   });
   std::vector<double> batch;
-  for (int b = 0; b < kBatches; ++b) {
+  const auto start = Clock::now();
+  for (int b = 0; b < kBatches && since_us(start) < kCapUs; ++b) {
     const auto t0 = Clock::now();
-    for (int k = 0; k < kTrips; ++k) {
+    bool whole = true;
+    for (int k = 0; k < kTrips && whole; ++k) {
       const int i = b * kTrips + k;
       ball.store(2 * i + 1, std::memory_order_release);
-      while (ball.load(std::memory_order_acquire) != 2 * i + 2) {
-      }
+      while (ball.load(std::memory_order_acquire) != 2 * i + 2)
+        if (since_us(start) >= kCapUs) {
+          whole = false;
+          break;
+        }
     }
-    batch.push_back(since_us(t0) * 1e3 / kTrips);
+    if (whole) batch.push_back(since_us(t0) * 1e3 / kTrips);
   }
+  stop.store(true, std::memory_order_relaxed);
   partner.join();
-  return median(batch);
+  return batch.empty() ? -1.0 : median(batch);
 }
 
-}  // namespace
-
-MachineProbe probe_machine() {
-  MachineProbe p;
-  // two spinning threads on one processor would pass the line once a time slice
-  if (std::thread::hardware_concurrency() < 2) return p;
-  p.round_trip_ns = round_trip_ns();
+// The loop on this thread alone, then on it and another at once (both start on one
+// flag once both are running, so that their loops overlap): alone, slower, faster, us.
+void loop_alone_and_together(double out[3]) {
   volatile double sink = 0;
   {
     const auto t0 = Clock::now();
     sink = sink + compute_loop();
-    p.alone_us = since_us(t0);
+    out[0] = since_us(t0);
   }
-  // both threads start on one flag once both are running, so that their loops overlap
   std::atomic<bool> go{false}, ready{false};
   double t[2] = {0, 0};
   auto timed = [&](int k) {
@@ -82,15 +133,38 @@ MachineProbe probe_machine() {
     return r;
   };
   double r1 = 0;
-  std::thread other([&] { r1 = timed(1); });
+  std::thread other([&] {
+    AnyProcessor any;
+    r1 = timed(1);
+  });
   while (!ready.load(std::memory_order_acquire)) {
   }
   go.store(true, std::memory_order_release);
   const double r0 = timed(0);
   other.join();
   sink = sink + r0 + r1;
-  p.together_slow_us = std::max(t[0], t[1]);
-  p.together_fast_us = std::min(t[0], t[1]);
+  out[1] = std::max(t[0], t[1]);
+  out[2] = std::min(t[0], t[1]);
+}
+
+}  // namespace
+
+MachineProbe probe_machine() {
+  MachineProbe p;
+  if (std::thread::hardware_concurrency() < 2) return p;
+  AnyProcessor any;
+  p.round_trip_ns = round_trip_ns();
+  std::vector<double> alone, slow, fast;
+  for (int i = 0; i < 3; ++i) {
+    double o[3];
+    loop_alone_and_together(o);
+    alone.push_back(o[0]);
+    slow.push_back(o[1]);
+    fast.push_back(o[2]);
+  }
+  p.alone_us = median(alone);
+  p.together_slow_us = median(slow);
+  p.together_fast_us = median(fast);
   return p;
 }
 

@@ -1,22 +1,34 @@
 // What the machine gives two threads at the moment of a benchmark run, so that a
-// speedup can be read against it: this shared VM's second virtual CPU is at times as
-// fast as the first, at times much slower, and a cache line between them takes from
-// a hundred nanoseconds to several hundred. Neither is visible in the load average.
+// speedup can be read against it. This shared VM's two virtual CPUs behave at times as
+// two cores and at times as two hyperthreads of one: then a second thread of
+// floating-point work slows the first by half or more, and no code gets near a speedup
+// of two. As two cores, they run at full speed at times and at times at about half
+// (the host's other loads on their hyperthreads), which slows the arithmetic but not
+// the exchanges between the threads. That changes within seconds and is not visible
+// in the load average. A cache line between them takes from 70 ns to several hundred.
 #pragma once
 
 namespace rtigen::bench {
 
 struct MachineProbe {
   // A cache line passed back and forth between two spinning threads: the median over
-  // batches of the mean round trip, ns.
-  double round_trip_ns = 0;
-  // A fixed compute loop (independent floating-point chains in registers, about 0.2 ms):
-  // its time on one thread alone, and the slower and the faster of two threads running
-  // it at the same time, us.
+  // batches of the mean round trip, ns; -1 if no batch ended within the probe's time
+  // cap (the two threads were given one processor, e.g. by an OpenMP binding).
+  double round_trip_ns = -1;
+  // A fixed compute loop (a small matrix product in L1, as bound by the floating-point
+  // units' throughput as the solvers' kernels are), the median of three: its time on
+  // one thread alone, and the slower and the faster of two threads running it at the
+  // same time, us.
   double alone_us = 0, together_slow_us = 0, together_fast_us = 0;
+  // together_slow_us / alone_us: about 1 when the two threads have a core each.
+  double sharing() const { return alone_us > 0 ? together_slow_us / alone_us : 0; }
 };
 
-// Takes a few milliseconds; all zeros on a machine with one processor.
+// Above this sharing() the two threads were not on two cores of their own.
+constexpr double kTwoCoresMaxSharing = 1.25;
+
+// Takes a few milliseconds; the defaults on a machine with one processor. Its threads run
+// on any of the process's processors, whatever binding the caller's thread has.
 MachineProbe probe_machine();
 
 }  // namespace rtigen::bench
