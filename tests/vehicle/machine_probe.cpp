@@ -99,8 +99,9 @@ double round_trip_ns() {
     for (int k = 0; k < kTrips && whole; ++k) {
       const int i = b * kTrips + k;
       ball.store(2 * i + 1, std::memory_order_release);
-      while (ball.load(std::memory_order_acquire) != 2 * i + 2)
-        if (since_us(start) >= kCapUs) {
+      // the clock read once in 4096 spins, so that it does not lengthen the trips
+      for (unsigned spins = 1; ball.load(std::memory_order_acquire) != 2 * i + 2; ++spins)
+        if (spins % 4096 == 0 && since_us(start) >= kCapUs) {
           whole = false;
           break;
         }
