@@ -76,16 +76,20 @@ class AnyProcessor {
 #endif
 };
 
-// Batches of round trips until kBatches or the time cap: with both threads on one
-// processor each trip waits for a time slice, and the probe would take minutes.
+// Batches of round trips, kTrips each. The first ones are not counted: they end once a
+// batch is quick, or at the cap. Until then the two threads share a processor: the
+// OpenMP runtime's workers spin for some 10-90 ms after a parallel region (the probe
+// runs right after the benchmark's runs), and a pinned caller (see AnyProcessor) would
+// share its processor for good. Then kBatches counted ones. Returns the median of the
+// counted batches' mean trip, ns, -1 if the cap came first.
 double round_trip_ns() {
-  constexpr int kBatches = 20, kTrips = 200;
-  constexpr double kCapUs = 50e3;
+  constexpr int kBatches = 20, kTrips = 200, kMaxBatches = 100000;
+  constexpr double kCapUs = 1e6, kQuickBatchUs = 200;  // 1 us a trip: no time slices
   std::atomic<int> ball{0};
   std::atomic<bool> stop{false};
   std::thread partner([&] {
     AnyProcessor any;
-    for (int i = 0; i < kBatches * kTrips; ++i) {
+    for (int i = 0; i < kMaxBatches * kTrips; ++i) {
       while (ball.load(std::memory_order_acquire) != 2 * i + 1)
         if (stop.load(std::memory_order_relaxed)) return;
       ball.store(2 * i + 2, std::memory_order_release);
@@ -93,20 +97,23 @@ double round_trip_ns() {
   });
   std::vector<double> batch;
   const auto start = Clock::now();
-  for (int b = 0; b < kBatches && since_us(start) < kCapUs; ++b) {
+  bool settled = false, capped = false;
+  for (int b = 0; b < kMaxBatches && int(batch.size()) < kBatches && !capped; ++b) {
     const auto t0 = Clock::now();
-    bool whole = true;
-    for (int k = 0; k < kTrips && whole; ++k) {
+    for (int k = 0; k < kTrips && !capped; ++k) {
       const int i = b * kTrips + k;
       ball.store(2 * i + 1, std::memory_order_release);
       // the clock read once in 4096 spins, so that it does not lengthen the trips
       for (unsigned spins = 1; ball.load(std::memory_order_acquire) != 2 * i + 2; ++spins)
         if (spins % 4096 == 0 && since_us(start) >= kCapUs) {
-          whole = false;
+          capped = true;
           break;
         }
     }
-    if (whole) batch.push_back(since_us(t0) * 1e3 / kTrips);
+    const double us = since_us(t0);
+    if (capped) break;
+    if (settled) batch.push_back(us * 1e3 / kTrips);
+    settled = settled || us < kQuickBatchUs;
   }
   stop.store(true, std::memory_order_relaxed);
   partner.join();

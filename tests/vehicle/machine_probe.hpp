@@ -13,7 +13,8 @@ namespace rtigen::bench {
 struct MachineProbe {
   // A cache line passed back and forth between two spinning threads: the median over
   // batches of the mean round trip, ns; -1 if no batch ended within the probe's time
-  // cap (the two threads were given one processor, e.g. by an OpenMP binding).
+  // cap of 1 s (the two threads were given one processor for good). It runs first, so
+  // the loops below run once the two threads have a processor each.
   double round_trip_ns = -1;
   // A fixed compute loop (a small matrix product in L1, as bound by the floating-point
   // units' throughput as the solvers' kernels are), the median of three: its time on
