@@ -25,7 +25,7 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-// A 32 x 32 matrix product accumulated 24 times, its operands in L1: about 0.3 ms here,
+// A 32 x 32 matrix product accumulated 24 times, its operands in L1: about 0.13 ms here,
 // bound by the floating-point units and the loads and stores, which two hyperthreads of
 // one core share. (An earlier probe, eight multiply-add chains, kept half the units
 // busy and ran as fast on two hyperthreads as alone: it could not see the sharing.)

@@ -1,8 +1,8 @@
 // What the machine gives two threads at the moment of a benchmark run, so that a
 // speedup can be read against it. This shared VM's two virtual CPUs behave at times as
 // two cores and at times as two hyperthreads of one: then a second thread of
-// floating-point work slows the first by half or more, and no code gets near a speedup
-// of two. As two cores, they run at full speed at times and at times at about half
+// floating-point work slows the first by a third to double, and no code gets near a
+// speedup of two. As two cores, they run at full speed at times and at times at about half
 // (the host's other loads on their hyperthreads), which slows the arithmetic but not
 // the exchanges between the threads. That changes within seconds and is not visible
 // in the load average. A cache line between them takes from 70 ns to several hundred.
@@ -28,8 +28,9 @@ struct MachineProbe {
 // Above this sharing() the two threads were not on two cores of their own.
 constexpr double kTwoCoresMaxSharing = 1.25;
 
-// Takes a few milliseconds; the defaults on a machine with one processor. Its threads run
-// on any of the process's processors, whatever binding the caller's thread has.
+// Takes a few milliseconds once the OpenMP workers stop spinning (up to ~0.1 s after a
+// parallel region), 1 s at most; the defaults on a machine with one processor. Its
+// threads run on any of the process's processors, whatever binding the caller has.
 MachineProbe probe_machine();
 
 }  // namespace rtigen::bench
