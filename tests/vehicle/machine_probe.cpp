@@ -27,8 +27,8 @@ double median(std::vector<double> v) {
 
 // A 32 x 32 matrix product accumulated 24 times, its operands in L1: about 0.13 ms here,
 // bound by the floating-point units and the loads and stores, which two hyperthreads of
-// one core share. (An earlier probe, eight multiply-add chains, kept half the units
-// busy and ran as fast on two hyperthreads as alone: it could not see the sharing.)
+// one core share. (An earlier probe, eight multiply-add chains, keeps at most half the
+// units busy, and it did not separate the host's states.)
 // The result is returned so that the loop is not optimised away.
 double compute_loop() {
   constexpr int n = 32;
