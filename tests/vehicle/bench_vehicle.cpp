@@ -91,14 +91,17 @@ int main(int argc, char** argv) {
   // The speedup at t threads: the median over samples of t1[i] / tt[i], sample i of the
   // same repetition (the solvers' results are bitwise the same at any thread count, so
   // the two calls did the same work at nearly the same moment), beside the ratio of the
-  // medians; over every repetition (-1), one (only_rep), the two-core ones (-2) or the
-  // free ones (-3).
-  auto paired = [&](int phase, int threads, int only_rep = -1) {
+  // medians; over the repetitions `use` marks (default: all of them).
+  const std::vector<bool> all_reps(reps, true);
+  auto only = [&](int rep) {
+    std::vector<bool> m(reps, false);
+    m[rep] = true;
+    return m;
+  };
+  auto paired = [&](int phase, int threads, const std::vector<bool>& use) {
     std::vector<double> r;
     for (int rep = 0; rep < reps; ++rep) {
-      if (only_rep >= 0 && rep != only_rep) continue;
-      if (only_rep == -2 && !two_cores[rep]) continue;
-      if (only_rep == -3 && !free_cores[rep]) continue;
+      if (!use[rep]) continue;
       const auto &a = logs[0][rep].ns[phase], &b = logs[threads - 1][rep].ns[phase];
       for (size_t i = 0; i < a.size() && i < b.size(); ++i)
         if (b[i] > 0) r.push_back(double(a[i]) / double(b[i]));
@@ -139,10 +142,10 @@ int main(int argc, char** argv) {
       r[std::string(names[q]) + "_us"] = {{"median", t.median_us}, {"p99", t.p99_us}, {"max", t.max_us}};
     }
     if (threads > 1) {
-      r["nmpc_prepare_speedup"] = {{"paired_median", paired(kCtrlPrepare, threads)},
+      r["nmpc_prepare_speedup"] = {{"paired_median", paired(kCtrlPrepare, threads, all_reps)},
                                    {"paired_min_over_reps", paired_min(kCtrlPrepare, threads)},
                                    {"ratio_of_medians", ts[0][0].median_us / ts[threads - 1][0].median_us}};
-      r["mhe_prepare_speedup"] = {{"paired_median", paired(kEstPrepare, threads)},
+      r["mhe_prepare_speedup"] = {{"paired_median", paired(kEstPrepare, threads, all_reps)},
                                   {"paired_min_over_reps", paired_min(kEstPrepare, threads)},
                                   {"ratio_of_medians", ts[0][2].median_us / ts[threads - 1][2].median_us}};
     }
@@ -165,20 +168,20 @@ int main(int argc, char** argv) {
                             {"two_free_cores", bool(free_cores[rep])},
                             {"mhe_prepare_1_thread_median_us",
                              timing_stats(logs[0][rep].ns[kEstPrepare]).median_us},
-                            {"nmpc_prepare_speedup_2_threads", paired(kCtrlPrepare, 2, rep)},
-                            {"mhe_prepare_speedup_2_threads", paired(kEstPrepare, 2, rep)}});
+                            {"nmpc_prepare_speedup_2_threads", paired(kCtrlPrepare, 2, only(rep))},
+                            {"mhe_prepare_speedup_2_threads", paired(kEstPrepare, 2, only(rep))}});
   j["success"] = ok;
-  j["nmpc_prepare_speedup_2_threads"] = paired(kCtrlPrepare, 2);
-  j["mhe_prepare_speedup_2_threads"] = paired(kEstPrepare, 2);
+  j["nmpc_prepare_speedup_2_threads"] = paired(kCtrlPrepare, 2, all_reps);
+  j["mhe_prepare_speedup_2_threads"] = paired(kEstPrepare, 2, all_reps);
   j["two_core_repetitions"] = n_two_cores;
   j["two_free_core_repetitions"] = n_free;
   if (n_two_cores > 0) {
-    j["nmpc_prepare_speedup_2_threads_two_cores"] = paired(kCtrlPrepare, 2, -2);
-    j["mhe_prepare_speedup_2_threads_two_cores"] = paired(kEstPrepare, 2, -2);
+    j["nmpc_prepare_speedup_2_threads_two_cores"] = paired(kCtrlPrepare, 2, two_cores);
+    j["mhe_prepare_speedup_2_threads_two_cores"] = paired(kEstPrepare, 2, two_cores);
   }
   if (n_free > 0) {
-    j["nmpc_prepare_speedup_2_threads_two_free_cores"] = paired(kCtrlPrepare, 2, -3);
-    j["mhe_prepare_speedup_2_threads_two_free_cores"] = paired(kEstPrepare, 2, -3);
+    j["nmpc_prepare_speedup_2_threads_two_free_cores"] = paired(kCtrlPrepare, 2, free_cores);
+    j["mhe_prepare_speedup_2_threads_two_free_cores"] = paired(kEstPrepare, 2, free_cores);
   }
   {
     std::ifstream la("/proc/loadavg");
@@ -201,16 +204,17 @@ int main(int argc, char** argv) {
               "  fastest repetition; ratio of medians):\n");
   for (int threads = 2; threads <= max_threads; ++threads)
     std::printf("    %d threads: NMPC %.2f (%.2f; %.2f), MHE %.2f (%.2f; %.2f); paper at 2: 1.43\n",
-                threads, paired(kCtrlPrepare, threads), paired_min(kCtrlPrepare, threads),
-                ts[0][0].median_us / ts[threads - 1][0].median_us, paired(kEstPrepare, threads),
+                threads, paired(kCtrlPrepare, threads, all_reps), paired_min(kCtrlPrepare, threads),
+                ts[0][0].median_us / ts[threads - 1][0].median_us, paired(kEstPrepare, threads, all_reps),
                 paired_min(kEstPrepare, threads), ts[0][2].median_us / ts[threads - 1][2].median_us);
   // the subsets (see two_cores above): two cores, and two full-speed ones
-  for (int set = -2; set >= -3; --set) {
-    const int n = set == -2 ? n_two_cores : n_free;
-    const char* what = set == -2 ? "two cores" : "two full-speed cores";
+  for (int set = 0; set < 2; ++set) {
+    const std::vector<bool>& use = set == 0 ? two_cores : free_cores;
+    const int n = set == 0 ? n_two_cores : n_free;
+    const char* what = set == 0 ? "two cores" : "two full-speed cores";
     if (n > 0)
       std::printf("    2 threads on %s (%d of %d repetitions): NMPC %.2f, MHE %.2f\n", what, n, reps,
-                  paired(kCtrlPrepare, 2, set), paired(kEstPrepare, 2, set));
+                  paired(kCtrlPrepare, 2, use), paired(kEstPrepare, 2, use));
     else
       std::printf("    2 threads on %s: no repetition of %d had them\n", what, reps);
   }
@@ -222,7 +226,7 @@ int main(int argc, char** argv) {
   for (int rep = 0; rep < reps; ++rep) {
     const rtigen::bench::MachineProbe &p = probes[rep], &q = probes_after[rep];
     std::printf("    %d: %.2f %.2f | %.3f ms | %4.0f ns | %4.0f us, %4.0f us, %.2f | after %.2f%s\n",
-                rep + 1, paired(kCtrlPrepare, 2, rep), paired(kEstPrepare, 2, rep),
+                rep + 1, paired(kCtrlPrepare, 2, only(rep)), paired(kEstPrepare, 2, only(rep)),
                 timing_stats(logs[0][rep].ns[kEstPrepare]).median_us * 1e-3, p.round_trip_ns, p.alone_us,
                 p.together_slow_us, p.sharing(), q.sharing(),
                 free_cores[rep] ? "  two full-speed cores" : two_cores[rep] ? "  two cores" : "");
