@@ -813,6 +813,9 @@ static void rti_qp_chol_wait(rti_qp_workspace *w, rti_int n)
 #pragma omp atomic read seq_cst
 #endif
         seen = w->chol_done;
+        if (seen < n) {
+            RTI_SPIN_PAUSE();
+        }
     } while (seen < n);
 }
 

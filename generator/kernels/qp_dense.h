@@ -36,6 +36,20 @@
 #include "rti_types.h"
 #include "qp_common.h"
 
+/* The body of a spin-wait's loop (the threads of a shared Cholesky and of the solvers'
+ * parallel preparation wait for each other's counters): the processor's hint that this
+ * is one, pause on x86 and yield on ARM, so that the spinning thread re-reads the line
+ * it waits on less often (the thread that writes it takes it back sooner) and leaves a
+ * sibling hyperthread its share of the core. Only with OpenMP, where the waits are;
+ * nothing without GNU C's inline assembly. */
+#if defined(_OPENMP) && defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+#define RTI_SPIN_PAUSE() __asm__ __volatile__("pause")
+#elif defined(_OPENMP) && defined(__GNUC__) && (defined(__aarch64__) || defined(__arm__))
+#define RTI_SPIN_PAUSE() __asm__ __volatile__("yield")
+#else
+#define RTI_SPIN_PAUSE() ((void)0)
+#endif
+
 /* Workspace sizes (numbers of rti_real and rti_int) for n variables and m rows. */
 #define RTI_QP_WORKSPACE_REALS(n, m) (3 * (n) * (n) + (m) * (n) + 19 * (n) + 6 * (m) + 4)
 #define RTI_QP_WORKSPACE_INTS(n, m) (12 * (n) + (m) + 4)
@@ -97,12 +111,18 @@ typedef struct {
     rti_real *Ar, *zf;     /* m x nf by rows: A over them (the rows the reduced problem
                               sees, built by the factorisation); nf: z gathered there */
     rti_int hb_valid;
-    /* the Cholesky's blocks, which several threads may share (rti_qp_chol_blocks) */
+    /* the Cholesky's blocks, which several threads may share (rti_qp_chol_blocks):
+       the two counters on cache lines of their own (the pads, 64 bytes each), as one
+       thread spins on chol_done while another claims the next block, and each block
+       reads chol_thr and chol_status */
     rti_real hmax;         /* max |H_ii| of the factor in progress */
     rti_real chol_eps, chol_thr; /* its weight eps and its smallest pivot */
-    rti_int chol_next;     /* the next block to claim */
-    rti_int chol_done;     /* the blocks done (in order) */
     rti_int chol_status;   /* 1: a pivot below chol_thr */
+    rti_int chol_pad0[64 / sizeof(rti_int)];
+    rti_int chol_next;     /* the next block to claim */
+    rti_int chol_pad1[64 / sizeof(rti_int)];
+    rti_int chol_done;     /* the blocks done (in order) */
+    rti_int chol_pad2[64 / sizeof(rti_int)];
 } rti_qp_workspace;
 
 /* Lays the workspace out in the caller's buffers (sizes above); default settings. */

@@ -111,9 +111,9 @@ def instrument(src, prefix):
     P, PU = prefix, prefix.upper()
     s = src
     wait_old = ("static void P_wait_for(P_int *count, P_int n)\n{\n"
-                "  while (P_seen(count) < n) {\n  }\n}").replace("P_", P + "_")
+                "  while (P_seen(count) < n) {\n    PU_SPIN_PAUSE();\n  }\n}").replace("P_", P + "_").replace("PU_", PU + "_")
     wait_new = ("static void P_wait_for(P_int *count, P_int n)\n{\n  unsigned long long a = __rdtsc();\n"
-                "  while (P_seen(count) < n) {\n  }\n  ins_wait += __rdtsc() - a;\n}").replace("P_", P + "_")
+                "  while (P_seen(count) < n) {\n    PU_SPIN_PAUSE();\n  }\n  ins_wait += __rdtsc() - a;\n}").replace("P_", P + "_").replace("PU_", PU + "_")
     s = replace_once(s, wait_old, wait_new)
     m = re.search(r"static void %s_qp_chol_wait\(%s_qp_workspace \*w, %s_int n\)\n\{\n    %s_int seen;\n"
                   % (P, P, P, P), s)

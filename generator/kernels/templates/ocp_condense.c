@@ -151,11 +151,31 @@ static void rti_prepare_terminal(rti_solver *s)
  * failed; intervals shot and stage costs done (one per stage); stages of the cost-to-go
  * (N + 1 when done), free response, Gam columns, the Hessian rows and the dx0 parts,
  * the tasks before the Hessian task, the stage rows and the Hessian task, the Hessian
- * task's factor begun, the row tasks and the gradient; round 2's next task. */
+ * task's factor begun, the row tasks and the gradient; round 2's next task.
+ * Each group on cache lines of its own (the pads, RTI_CLAIM_STRIDE ints each): one
+ * thread spins on a counter while the other counts another, takes its next task or
+ * reads `failed` before each task, and on a shared line each of those accesses would
+ * first take the line back from the spinner. */
 typedef struct {
-  rti_int failed, shot[RTI_N], staged[RTI_N];
-  rti_int progress, response, columns, blocks, done, built, opened, ready;
+  rti_int pad0[RTI_CLAIM_STRIDE];
+  rti_int failed; /* read before every task, written only on a failure */
+  rti_int pad1[RTI_CLAIM_STRIDE];
   rti_int next; /* round 2's next task to hand out */
+  rti_int pad2[RTI_CLAIM_STRIDE];
+  rti_int shot[RTI_N];
+  rti_int pad3[RTI_CLAIM_STRIDE];
+  rti_int progress;
+  rti_int pad4[RTI_CLAIM_STRIDE];
+  rti_int staged[RTI_N];
+  rti_int pad5[RTI_CLAIM_STRIDE];
+  rti_int response, columns;
+  rti_int pad6[RTI_CLAIM_STRIDE];
+  rti_int blocks;
+  rti_int pad7[RTI_CLAIM_STRIDE];
+  rti_int done;
+  rti_int pad8[RTI_CLAIM_STRIDE];
+  rti_int built, opened, ready;
+  rti_int pad9[RTI_CLAIM_STRIDE];
 } rti_rounds;
 
 /* How they are counted and read: a task counts itself after its writes (seq_cst: a
@@ -193,6 +213,7 @@ static rti_int rti_take_next(rti_int *next)
 static void rti_wait_for(rti_int *count, rti_int n)
 {
   while (rti_seen(count) < n) {
+    RTI_SPIN_PAUSE();
   }
 }
 
