@@ -7,7 +7,8 @@
 // feedback 16.6 ms; 2-thread speedup 1.43 both, on a 2.8 GHz Intel i7 mobile CPU).
 // Before and after each repetition it probes the machine (machine_probe.hpp): a speedup
 // read without the state of this shared VM at that moment says little. The speedup is
-// printed over every repetition and over those the probes found two cores for.
+// printed over every repetition and over those the probes found two cores for (of full
+// speed, and of those the ones near each other).
 // Writes the JSON to argv[1] (default bench_vehicle.json) and prints the table;
 // argv[2], if given, is the number of repetitions (default 9).
 #include <algorithm>
@@ -74,19 +75,31 @@ int main(int argc, char** argv) {
   // its fastest in this benchmark had two full-speed cores ("free"); in the others the
   // host slowed both cores alike (other guests on their hyperthreads), which slows the
   // arithmetic but not the threads' exchanges and so flatters the speedup.
-  std::vector<bool> two_cores(reps), free_cores(reps);
-  int n_two_cores = 0, n_free = 0;
-  double fastest = 0;
+  // Of those, the ones whose probes' round trips were within kNearMaxRoundTripRatio of
+  // the fastest in this benchmark had their two full-speed cores near each other: the
+  // host also places the two virtual CPUs far apart at times, where the threads'
+  // exchanges cost several times as much at the same speed of arithmetic.
+  std::vector<bool> two_cores(reps), free_cores(reps), near_cores(reps);
+  int n_two_cores = 0, n_free = 0, n_near = 0;
+  double fastest = 0, fastest_trip = 0;
   for (int rep = 0; rep < reps; ++rep)
-    for (const auto* p : {&probes[rep], &probes_after[rep]})
+    for (const auto* p : {&probes[rep], &probes_after[rep]}) {
       if (p->alone_us > 0 && (fastest == 0 || p->alone_us < fastest)) fastest = p->alone_us;
+      if (p->round_trip_ns > 0 && (fastest_trip == 0 || p->round_trip_ns < fastest_trip))
+        fastest_trip = p->round_trip_ns;
+    }
+  auto near = [&](const rtigen::bench::MachineProbe& p) {
+    return p.round_trip_ns > 0 && p.round_trip_ns <= rtigen::bench::kNearMaxRoundTripRatio * fastest_trip;
+  };
   for (int rep = 0; rep < reps; ++rep) {
     const rtigen::bench::MachineProbe &a = probes[rep], &b = probes_after[rep];
     two_cores[rep] = a.sharing() > 0 && a.sharing() <= rtigen::bench::kTwoCoresMaxSharing &&
                      b.sharing() > 0 && b.sharing() <= rtigen::bench::kTwoCoresMaxSharing;
     free_cores[rep] = two_cores[rep] && a.alone_us <= 1.25 * fastest && b.alone_us <= 1.25 * fastest;
+    near_cores[rep] = free_cores[rep] && near(a) && near(b);
     n_two_cores += two_cores[rep];
     n_free += free_cores[rep];
+    n_near += near_cores[rep];
   }
   // The speedup at t threads: the median over samples of t1[i] / tt[i], sample i of the
   // same repetition (the solvers' results are bitwise the same at any thread count, so
@@ -166,6 +179,7 @@ int main(int argc, char** argv) {
                             {"after", probe_json(probes_after[rep])},
                             {"two_cores", bool(two_cores[rep])},
                             {"two_free_cores", bool(free_cores[rep])},
+                            {"two_near_free_cores", bool(near_cores[rep])},
                             {"mhe_prepare_1_thread_median_us",
                              timing_stats(logs[0][rep].ns[kEstPrepare]).median_us},
                             {"nmpc_prepare_speedup_2_threads", paired(kCtrlPrepare, 2, only(rep))},
@@ -175,6 +189,7 @@ int main(int argc, char** argv) {
   j["mhe_prepare_speedup_2_threads"] = paired(kEstPrepare, 2, all_reps);
   j["two_core_repetitions"] = n_two_cores;
   j["two_free_core_repetitions"] = n_free;
+  j["two_near_free_core_repetitions"] = n_near;
   if (n_two_cores > 0) {
     j["nmpc_prepare_speedup_2_threads_two_cores"] = paired(kCtrlPrepare, 2, two_cores);
     j["mhe_prepare_speedup_2_threads_two_cores"] = paired(kEstPrepare, 2, two_cores);
@@ -182,6 +197,10 @@ int main(int argc, char** argv) {
   if (n_free > 0) {
     j["nmpc_prepare_speedup_2_threads_two_free_cores"] = paired(kCtrlPrepare, 2, free_cores);
     j["mhe_prepare_speedup_2_threads_two_free_cores"] = paired(kEstPrepare, 2, free_cores);
+  }
+  if (n_near > 0) {
+    j["nmpc_prepare_speedup_2_threads_two_near_free_cores"] = paired(kCtrlPrepare, 2, near_cores);
+    j["mhe_prepare_speedup_2_threads_two_near_free_cores"] = paired(kEstPrepare, 2, near_cores);
   }
   {
     std::ifstream la("/proc/loadavg");
@@ -207,11 +226,12 @@ int main(int argc, char** argv) {
                 threads, paired(kCtrlPrepare, threads, all_reps), paired_min(kCtrlPrepare, threads),
                 ts[0][0].median_us / ts[threads - 1][0].median_us, paired(kEstPrepare, threads, all_reps),
                 paired_min(kEstPrepare, threads), ts[0][2].median_us / ts[threads - 1][2].median_us);
-  // the subsets (see two_cores above): two cores, and two full-speed ones
-  for (int set = 0; set < 2; ++set) {
-    const std::vector<bool>& use = set == 0 ? two_cores : free_cores;
-    const int n = set == 0 ? n_two_cores : n_free;
-    const char* what = set == 0 ? "two cores" : "two full-speed cores";
+  // the subsets (see two_cores above): two cores, two full-speed ones, and those near
+  // each other
+  for (int set = 0; set < 3; ++set) {
+    const std::vector<bool>& use = set == 0 ? two_cores : set == 1 ? free_cores : near_cores;
+    const int n = set == 0 ? n_two_cores : set == 1 ? n_free : n_near;
+    const char* what = set == 0 ? "two cores" : set == 1 ? "two full-speed cores" : "two full-speed cores near each other";
     if (n > 0)
       std::printf("    2 threads on %s (%d of %d repetitions): NMPC %.2f, MHE %.2f\n", what, n, reps,
                   paired(kCtrlPrepare, 2, use), paired(kEstPrepare, 2, use));
@@ -221,15 +241,19 @@ int main(int argc, char** argv) {
   std::printf("  per repetition: 2-thread speedup (NMPC, MHE), the MHE's 1-thread prepare median,\n"
               "  and the machine before and after it: a cache line's round trip between two\n"
               "  threads, a fixed loop alone and the slower of two threads running it at once,\n"
-              "  their ratio (two cores: <= %.2f), and after it that ratio again:\n",
-              rtigen::bench::kTwoCoresMaxSharing);
+              "  their ratio (two cores: <= %.2f), and after it that ratio again (\"far\": a round\n"
+              "  trip over %.0fx the fastest, %.0f ns):\n",
+              rtigen::bench::kTwoCoresMaxSharing, rtigen::bench::kNearMaxRoundTripRatio, fastest_trip);
   for (int rep = 0; rep < reps; ++rep) {
     const rtigen::bench::MachineProbe &p = probes[rep], &q = probes_after[rep];
     std::printf("    %d: %.2f %.2f | %.3f ms | %4.0f ns | %4.0f us, %4.0f us, %.2f | after %.2f%s\n",
                 rep + 1, paired(kCtrlPrepare, 2, only(rep)), paired(kEstPrepare, 2, only(rep)),
                 timing_stats(logs[0][rep].ns[kEstPrepare]).median_us * 1e-3, p.round_trip_ns, p.alone_us,
                 p.together_slow_us, p.sharing(), q.sharing(),
-                free_cores[rep] ? "  two full-speed cores" : two_cores[rep] ? "  two cores" : "");
+                near_cores[rep]   ? "  two full-speed cores"
+                : free_cores[rep] ? "  two full-speed cores, far"
+                : two_cores[rep]  ? "  two cores"
+                                  : "");
   }
   if (j.contains("loadavg")) std::printf("  load average: %s\n", j["loadavg"].get<std::string>().c_str());
   std::printf("  JSON: %s\n", out.c_str());

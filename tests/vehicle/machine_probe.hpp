@@ -28,6 +28,11 @@ struct MachineProbe {
 // Above this sharing() the two threads were not on two cores of their own.
 constexpr double kTwoCoresMaxSharing = 1.25;
 
+// Above this multiple of a benchmark's fastest round trip the two cores were far apart
+// (here: 72-120 ns near, 320-400 ns far, e.g. on two dies of the host), and every line
+// the solvers' threads pass each other costs three to five times as much.
+constexpr double kNearMaxRoundTripRatio = 2.0;
+
 // Takes a few milliseconds once the OpenMP workers stop spinning (up to ~0.1 s after a
 // parallel region), 1 s at most; the defaults on a machine with one processor. Its
 // threads run on any of the process's processors, whatever binding the caller has.
