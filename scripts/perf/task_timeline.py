@@ -39,6 +39,7 @@ HEADER = r'''#include <omp.h>
 #include <x86intrin.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 /* task timeline (scripts/perf/task_timeline.py): one event per task and thread */
 typedef struct { int region, thread, task; unsigned long long t0, t1, wait; } ins_ev;
 #define INS_MAX 400000
@@ -62,6 +63,9 @@ static void ins_close(void)
   ins_cur = -99;
 }
 static void ins_open(int task) { ins_close(); ins_cur = task; ins_t0 = __rdtsc(); ins_wait = 0; }
+/* the log's pages touched before the first event: a first touch inside a task is a page
+   fault, microseconds in a VM, once every 85 events */
+__attribute__((constructor)) static void ins_touch(void) { memset(ins_evs, 0, sizeof ins_evs); }
 __attribute__((destructor)) static void ins_dump(void)
 {
   int i;
