@@ -152,30 +152,36 @@ static void rti_prepare_terminal(rti_solver *s)
  * (N + 1 when done), free response, Gam columns, the Hessian rows and the dx0 parts,
  * the tasks before the Hessian task, the stage rows and the Hessian task, the Hessian
  * task's factor begun, the row tasks and the gradient; round 2's next task.
- * Each group on cache lines of its own (the pads, RTI_CLAIM_STRIDE ints each): one
- * thread spins on a counter while the other counts another, takes its next task or
- * reads `failed` before each task, and on a shared line each of those accesses would
- * first take the line back from the spinner. */
+ * Each group on cache lines of its own (the pads, RTI_CLAIM_STRIDE ints each, with
+ * OpenMP only: the struct is on the stack): one thread spins on a counter while the
+ * other counts another, takes its next task or reads `failed` before each task, and on
+ * a shared line each of those accesses would first take the line back from the
+ * spinner. */
+#ifdef _OPENMP
+#define RTI_LINE_PAD(name) rti_int name[RTI_CLAIM_STRIDE];
+#else
+#define RTI_LINE_PAD(name)
+#endif
 typedef struct {
-  rti_int pad0[RTI_CLAIM_STRIDE];
+  RTI_LINE_PAD(pad0)
   rti_int failed; /* read before every task, written only on a failure */
-  rti_int pad1[RTI_CLAIM_STRIDE];
+  RTI_LINE_PAD(pad1)
   rti_int next; /* round 2's next task to hand out */
-  rti_int pad2[RTI_CLAIM_STRIDE];
+  RTI_LINE_PAD(pad2)
   rti_int shot[RTI_N];
-  rti_int pad3[RTI_CLAIM_STRIDE];
+  RTI_LINE_PAD(pad3)
   rti_int progress;
-  rti_int pad4[RTI_CLAIM_STRIDE];
+  RTI_LINE_PAD(pad4)
   rti_int staged[RTI_N];
-  rti_int pad5[RTI_CLAIM_STRIDE];
+  RTI_LINE_PAD(pad5)
   rti_int response, columns;
-  rti_int pad6[RTI_CLAIM_STRIDE];
+  RTI_LINE_PAD(pad6)
   rti_int blocks;
-  rti_int pad7[RTI_CLAIM_STRIDE];
+  RTI_LINE_PAD(pad7)
   rti_int done;
-  rti_int pad8[RTI_CLAIM_STRIDE];
+  RTI_LINE_PAD(pad8)
   rti_int built, opened, ready;
-  rti_int pad9[RTI_CLAIM_STRIDE];
+  RTI_LINE_PAD(pad9)
 } rti_rounds;
 
 /* How they are counted and read: a task counts itself after its writes (seq_cst: a
