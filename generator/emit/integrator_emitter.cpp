@@ -145,6 +145,7 @@ EmittedIntegrator emit_integrator(const IntegratorDims& d, const IntegratorOptio
   def("SINGLE_API", nm.single_interval_api ? "1" : "0");
   def("STATUS_STRING", nm.status_string ? "1" : "0");
   def("SHIFT_API", nm.shift_api ? "1" : "0");
+  def("WARM_COPY", nm.warm_copy ? "1" : "0");
   def("HORIZON_API", nm.horizon_api ? "1" : "0");
   if (nm.static_linkage) {
     ty << "#define " << P << "_IRK_STATIC\n#define " << P << "_IRK_API static\n";

@@ -41,6 +41,7 @@ struct IntegratorNaming {
   bool single_interval_api = true; // emit <prefix>_integrate / _integrate_sens
   bool status_string = true;       // emit <prefix>_integrator_status_string
   bool shift_api = true;           // emit <prefix>_integrator_ms_shift
+  bool warm_copy = false;          // emit the static <prefix>_integrator_copy_warm
   // emit <prefix>_integrate_ms and _integrator_ms_set_threads; an embedding unit that
   // runs the intervals inside its own parallel region calls <prefix>_irk_interval
   // on each ws->iv[k] instead

@@ -343,6 +343,8 @@ SolverUnit solver_unit(const ocp::Problem& P) {
   naming.static_linkage = true;
   naming.single_interval_api = false;
   naming.horizon_api = false;  // the condensing's parallel region runs the intervals
+  naming.shift_api = false;    // the solver's memories are a ring (integ_first)
+  naming.warm_copy = true;
   naming.status_string = false;
   EmittedIntegrator integ = emit_integrator(integrator_dims(m), io, naming);
   h << integ.types << "\n";
@@ -354,6 +356,9 @@ SolverUnit solver_unit(const ocp::Problem& P) {
   };
   replace(st, "RTI_INTEGRATOR_MEMBERS",
           "rti_integrator_ms integ;          /* the N intervals' integrator memory */\n"
+          "  rti_int integ_first; /* integ.iv[(integ_first + k) % N] is interval k's: a ring, so\n"
+          "                          that a shift moves one warm start (rti_shift_integrators),\n"
+          "                          and each memory stays with the thread that shoots it */\n"
           "  rti_real umod[RTI_N * (RTI_NU > 0 ? RTI_NU : 1)]; /* model controls, packed */");
   replace(st, "RTI_MHE_MEMBERS", P.kind == ocp::Kind::Mhe ? mhe_members() : std::string("/* none */"));
   h << with_prefix(st, p) << "\n";
@@ -447,18 +452,31 @@ static rti_int rti_shoot_interval(rti_solver *s, rti_int k)
   for (i = 0; i < RTI_NU; ++i) um[i] = s->u[k * RTI_NV + i];
   /* no P: the integrator is generated without parameter sensitivities */
   s->integ.status[k] =
-      rti_irk_interval(&s->integ.iv[k], s->x + k * RTI_NX, um, s->p + k * RTI_NPP,
+      rti_irk_interval(&s->integ.iv[(s->integ_first + k) % RTI_N], s->x + k * RTI_NX, um,
+                       s->p + k * RTI_NPP,
                        s->xend + k * RTI_NX, s->A + k * RTI_NX * RTI_NX,
                        s->B + k * RTI_NX * RTI_NU, 0);
   return s->integ.status[k] != RTI_IRK_OK;
 }
+
+/* The warm starts shifted by one interval with the trajectory: interval k's memory is
+ * interval k+1's, and the last interval's goes to the memory interval 0 leaves, which
+ * becomes the last's (as rti_integrator_ms_shift, which copies N - 1 of them). Each
+ * memory then stays with the thread that owns its interval's block but for one per
+ * block boundary, instead of coming from the thread that ran the shift. */
+static void rti_shift_integrators(rti_solver *s)
+{
+  rti_integrator_copy_warm(&s->integ.iv[s->integ_first],
+                           &s->integ.iv[(s->integ_first + RTI_N - 1) % RTI_N]);
+  s->integ_first = (s->integ_first + 1) % RTI_N;
+}
 )",
                    p);
   std::string kern = kernel_text("ocp_rti.c", p);
-  replace(kern, PU + "_INTEGRATOR_INIT", p + "_integrator_ms_init(&s->integ);");
+  replace(kern, PU + "_INTEGRATOR_INIT", p + "_integrator_ms_init(&s->integ);\n  s->integ_first = 0;");
   replace(kern, PU + "_EXTRA_INIT", mhe ? p + "_mhe_init(s);" : std::string());
   std::string phases = kernel_text(mhe ? "mhe_phases.c" : "nmpc_phases.c", p);
-  replace(phases, PU + "_INTEGRATOR_SHIFT", p + "_integrator_ms_shift(&s->integ);");
+  replace(phases, PU + "_INTEGRATOR_SHIFT", p + "_shift_integrators(s);");
   if (mhe) c << "static void " << p << "_mhe_init(" << p << "_solver *s);\n";
   c << kernel_text("rti_linalg.c", p) << kern << kernel_text("interval_claims.c", p)
     << kernel_text("ocp_condense.c", p) << phases;

@@ -24,6 +24,8 @@
  *                    (P is then never touched and may be NULL)
  *   RTI_IRK_API      linkage of the public functions (empty, or static)
  *   RTI_IRK_STATIC   defined: static linkage, no prototypes here (definitions only)
+ *   RTI_IRK_WARM_COPY 1: define the static rti_integrator_copy_warm (an embedding unit
+ *                    that keeps its intervals' memories in a ring shifts with it)
  *   RTI_IRK_SINGLE_API, RTI_IRK_STATUS_STRING, RTI_IRK_SHIFT_API,
  *   RTI_IRK_HORIZON_API  1: emit rti_integrate/_sens, rti_integrator_status_string,
  *                    rti_integrator_ms_shift, resp. rti_integrate_ms with

@@ -134,29 +134,38 @@ RTI_IRK_API void rti_integrator_ms_init(rti_integrator_ms *ws)
     ws->threads = 1;
 }
 
+#if RTI_IRK_SHIFT_API || RTI_IRK_WARM_COPY
+/* What a call leaves for the next one to start from, copied from b to a: the stages,
+ * the factorisation and whether they are valid. The rest of an interval's memory is
+ * rewritten by every call before it is read (the Jacobians' structural zeros are the
+ * same in every interval's). */
+static void rti_integrator_copy_warm(rti_integrator *a, const rti_integrator *b)
+{
+    rti_int i;
+    for (i = 0; i < RTI_IRK_STEPS * RTI_IRK_NS; ++i)
+        a->K[i] = b->K[i];
+    for (i = 0; i < RTI_IRK_NM; ++i)
+        a->M[i] = b->M[i];
+    for (i = 0; i < RTI_IRK_NSD; ++i)
+        a->piv[i] = b->piv[i];
+#if RTI_IRK_NQ > 0
+    /* the stage Jacobians M was built from: the quadrature states' Newton update takes
+       their rows */
+    for (i = 0; i < RTI_IRK_STAGES * RTI_IRK_NX * RTI_IRK_NX; ++i)
+        a->jx[i] = b->jx[i];
+#endif
+    a->warm = b->warm;
+    a->lu_valid = b->lu_valid;
+    a->lu_block = b->lu_block;
+}
+#endif
+
 #if RTI_IRK_SHIFT_API
 RTI_IRK_API void rti_integrator_ms_shift(rti_integrator_ms *ws)
 {
-    rti_int k, i;
-    for (k = 0; k + 1 < RTI_IRK_N; ++k) {
-        rti_integrator *a = &ws->iv[k];
-        const rti_integrator *b = &ws->iv[k + 1];
-        for (i = 0; i < RTI_IRK_STEPS * RTI_IRK_NS; ++i)
-            a->K[i] = b->K[i];
-        for (i = 0; i < RTI_IRK_NM; ++i)
-            a->M[i] = b->M[i];
-        for (i = 0; i < RTI_IRK_NSD; ++i)
-            a->piv[i] = b->piv[i];
-#if RTI_IRK_NQ > 0
-        /* the stage Jacobians M was built from: the quadrature states' Newton update
-           takes their rows */
-        for (i = 0; i < RTI_IRK_STAGES * RTI_IRK_NX * RTI_IRK_NX; ++i)
-            a->jx[i] = b->jx[i];
-#endif
-        a->warm = b->warm;
-        a->lu_valid = b->lu_valid;
-        a->lu_block = b->lu_block;
-    }
+    rti_int k;
+    for (k = 0; k + 1 < RTI_IRK_N; ++k)
+        rti_integrator_copy_warm(&ws->iv[k], &ws->iv[k + 1]);
 }
 #endif
 

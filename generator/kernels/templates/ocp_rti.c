@@ -10,7 +10,9 @@
  * rti_soft_l1[], rti_soft_l2[], rti_backoff[], rti_h_uses_u[] (size RTI_NHP),
  * rti_init_W[], rti_init_WN[], rti_init_lbu[], rti_init_ubu[], rti_init_lbh[],
  * rti_init_ubh[], rti_init_lbhN[], rti_init_ubhN[], rti_init_yref[], rti_init_yrefN[],
- * rti_lin_cost[] (NV, constant linear cost per stage).
+ * rti_lin_cost[] (NV, constant linear cost per stage), and the solver's members integ
+ * (rti_integrator_ms) and integ_first: interval k's integrator memory is
+ * integ.iv[(integ_first + k) % N] (a ring the shift turns, rti_shift_integrators).
  *
  * Condensing. With dx_k = M_k dx0 + sum_{j<k} Gam(k,j) du_j + d_k, the QP in
  * du = (du_0 .. du_{N-1}) has the Hessian blocks H(k,j) = E_k Gam(k,j) (k > j) and
