@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <type_traits>
 #include <cstdlib>
 #include <limits>
 #include <set>
@@ -114,4 +116,39 @@ TEST(Robustness, ShiftMovesTheActiveSetWithThePlan) {
   // and the next sample runs from it
   EXPECT_EQ(pendulum_swingup_prepare(&s), 0);
   EXPECT_EQ(pendulum_swingup_feedback(&s, x.data(), u.data()), 0);
+}
+
+// shift moves the integrator's warm starts with the plan, as rti_integrator_ms_shift
+// does: interval k starts from what interval k + 1 left (its stages, its Newton
+// matrix's LU and whether they are valid), the last interval from its own. The solver
+// keeps the memories in a ring (integ.iv[(integ_first + k) % N]) and turns it.
+TEST(Robustness, ShiftMovesTheWarmStartsWithThePlan) {
+  using Memory = decltype(s.integ.iv[0]);
+  const int n = PENDULUM_SWINGUP_N;
+  auto memory = [&](int k) -> const Memory& { return s.integ.iv[(s.integ_first + k) % n]; };
+  auto same_warm_start = [](const Memory& a, const Memory& b) {
+    return std::memcmp(a.K, b.K, sizeof a.K) == 0 && std::memcmp(a.M, b.M, sizeof a.M) == 0 &&
+           std::memcmp(a.piv, b.piv, sizeof a.piv) == 0 && a.warm == b.warm &&
+           a.lu_valid == b.lu_valid && a.lu_block == b.lu_block;
+  };
+  ASSERT_EQ(pendulum_swingup_init(&s), 0);
+  std::vector<double> x = {0, 3.14159, 0, 0}, u(1);
+  ASSERT_EQ(pendulum_swingup_set_state_guess(&s, -1, x.data()), 0);
+  for (int sample = 0; sample < 5; ++sample) {  // the ring turns past its start
+    ASSERT_EQ(pendulum_swingup_prepare(&s), 0);
+    ASSERT_EQ(pendulum_swingup_feedback(&s, x.data(), u.data()), 0);
+    std::vector<std::remove_cv_t<std::remove_reference_t<Memory>>> before;
+    for (int k = 0; k < n; ++k) before.push_back(memory(k));
+    if (sample < 2) {  // the first linearisation is the same on every interval
+      ASSERT_EQ(pendulum_swingup_shift(&s), 0);
+      continue;
+    }
+    ASSERT_NE(std::memcmp(before[0].K, before[1].K, sizeof before[0].K), 0)
+        << "the intervals' stages differ, so a memory left in place would show";
+    ASSERT_EQ(pendulum_swingup_shift(&s), 0);
+    for (int k = 0; k + 1 < n; ++k)
+      EXPECT_TRUE(same_warm_start(memory(k), before[k + 1])) << "sample " << sample << ", interval " << k;
+    EXPECT_TRUE(same_warm_start(memory(n - 1), before[n - 1])) << "sample " << sample;
+    EXPECT_TRUE(memory(n - 1).warm) << "the last interval starts warm";
+  }
 }
