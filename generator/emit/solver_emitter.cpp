@@ -445,6 +445,12 @@ SolverUnit solver_unit(const ocp::Problem& P) {
   c << integ.definitions << "\n";
   c << with_prefix(R"(/* Interval k: xend_k, A_k, B_k from x_k and the model's controls of u_k (a task
  * of the condensing's first round, which runs the intervals in parallel). 0: ok. */
+/* Interval k's integrator memory: the solver keeps them in a ring the shift turns. */
+static rti_integrator *rti_interval_memory(rti_solver *s, rti_int k)
+{
+  return &s->integ.iv[(s->integ_first + k) % RTI_N];
+}
+
 static rti_int rti_shoot_interval(rti_solver *s, rti_int k)
 {
   rti_int i;
@@ -452,8 +458,7 @@ static rti_int rti_shoot_interval(rti_solver *s, rti_int k)
   for (i = 0; i < RTI_NU; ++i) um[i] = s->u[k * RTI_NV + i];
   /* no P: the integrator is generated without parameter sensitivities */
   s->integ.status[k] =
-      rti_irk_interval(&s->integ.iv[(s->integ_first + k) % RTI_N], s->x + k * RTI_NX, um,
-                       s->p + k * RTI_NPP,
+      rti_irk_interval(rti_interval_memory(s, k), s->x + k * RTI_NX, um, s->p + k * RTI_NPP,
                        s->xend + k * RTI_NX, s->A + k * RTI_NX * RTI_NX,
                        s->B + k * RTI_NX * RTI_NU, 0);
   return s->integ.status[k] != RTI_IRK_OK;

@@ -643,10 +643,10 @@ static void rti_shoot_task(rti_solver *s, rti_int t, void *rounds)
   rti_rounds *r = (rti_rounds *)rounds;
   const rti_int k = RTI_N - 1 - t;
   rti_prefetch_interval_outputs(s, k);
-  /* and its integrator memory (the solver's ring, integ_first): the shift no longer
-     brings it into this core's cache (rti_shift_integrators) */
-  rti_prefetch_for_write((const rti_real *)&s->integ.iv[(s->integ_first + k) % RTI_N],
-                         (rti_int)(sizeof s->integ.iv[0] / sizeof(rti_real)));
+  /* and its integrator memory: the shift no longer brings it into this core's cache
+     (rti_shift_integrators) */
+  rti_prefetch_for_write((const rti_real *)rti_interval_memory(s, k),
+                         (rti_int)(sizeof(rti_integrator) / sizeof(rti_real)));
   if (rti_shoot_interval(s, k) != 0 || rti_prepare_stage(s, k) != 0) {
 #ifdef _OPENMP
 #pragma omp atomic write seq_cst

@@ -2,6 +2,7 @@
  * condensing in O(N^2), a dense warm-started QP. Template: the generated unit defines
  * the sizes and these functions before this text:
  *   rti_int rti_shoot_interval(rti_solver *s, k)    interval k: xend, A, B (0: ok)
+ *   rti_integrator *rti_interval_memory(s, k)        interval k's integrator memory
  *   void rti_stage_res(x, u, p, r, drdx, drdu)       stage residual (NY) and Jacobians
  *   void rti_term_res(x, p, r, drdx)                 terminal residual (NYN)
  *   void rti_path(x, u, p, h, dhdx, dhdu)            path constraints (NH), if any
@@ -10,9 +11,7 @@
  * rti_soft_l1[], rti_soft_l2[], rti_backoff[], rti_h_uses_u[] (size RTI_NHP),
  * rti_init_W[], rti_init_WN[], rti_init_lbu[], rti_init_ubu[], rti_init_lbh[],
  * rti_init_ubh[], rti_init_lbhN[], rti_init_ubhN[], rti_init_yref[], rti_init_yrefN[],
- * rti_lin_cost[] (NV, constant linear cost per stage), and the solver's members integ
- * (rti_integrator_ms) and integ_first: interval k's integrator memory is
- * integ.iv[(integ_first + k) % N] (a ring the shift turns, rti_shift_integrators).
+ * rti_lin_cost[] (NV, constant linear cost per stage).
  *
  * Condensing. With dx_k = M_k dx0 + sum_{j<k} Gam(k,j) du_j + d_k, the QP in
  * du = (du_0 .. du_{N-1}) has the Hessian blocks H(k,j) = E_k Gam(k,j) (k > j) and
