@@ -443,14 +443,14 @@ SolverUnit solver_unit(const ocp::Problem& P) {
     << "\n";
   c << kernel_text("qp_common.c", p) << kernel_text("qp_dense.c", p) << kernel_text("qp_ipm.c", p);
   c << integ.definitions << "\n";
-  c << with_prefix(R"(/* Interval k: xend_k, A_k, B_k from x_k and the model's controls of u_k (a task
- * of the condensing's first round, which runs the intervals in parallel). 0: ok. */
-/* Interval k's integrator memory: the solver keeps them in a ring the shift turns. */
+  c << with_prefix(R"(/* Interval k's integrator memory: the solver keeps them in a ring the shift turns. */
 static rti_integrator *rti_interval_memory(rti_solver *s, rti_int k)
 {
   return &s->integ.iv[(s->integ_first + k) % RTI_N];
 }
 
+/* Interval k: xend_k, A_k, B_k from x_k and the model's controls of u_k (a task
+ * of the condensing's first round, which runs the intervals in parallel). 0: ok. */
 static rti_int rti_shoot_interval(rti_solver *s, rti_int k)
 {
   rti_int i;
