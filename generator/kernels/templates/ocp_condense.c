@@ -594,59 +594,12 @@ static rti_int rti_later_task(rti_int p, rti_int *index)
   return rti_later_kind[i];
 }
 
-/* Asks for the cache lines of n reals at v for writing (x86's prefetchw, ARM's pldw),
- * so that the misses of the writes to come run while the integration computes: lines
- * another thread read in the sample before are still in its cache, and a write waits
- * for that copy to be invalidated (at 2 threads 4 % of the MHE's prepare when this VM's
- * two vCPUs are far apart), others wait for the L3 or memory. With GNU C only. */
-static void rti_prefetch_for_write(const rti_real *v, rti_int n)
-{
-#if defined(__GNUC__)
-  const char *c = (const char *)v;
-  rti_int i, bytes = n * (rti_int)sizeof(rti_real);
-  for (i = 0; i < bytes; i += 64) {
-#if defined(__x86_64__) || defined(__i386__)
-    __asm__ __volatile__("prefetchw %0" : : "m"(c[i]));
-#else
-    __builtin_prefetch(c + i, 1, 3);
-#endif
-  }
-#else
-  (void)v;
-  (void)n;
-#endif
-}
-
-/* What interval k and its stage write that round 2 reads, on any thread. */
-static void rti_prefetch_interval_outputs(rti_solver *s, rti_int k)
-{
-  rti_prefetch_for_write(s->A + k * RTI_NX * RTI_NX, RTI_NX * RTI_NX);
-  rti_prefetch_for_write(s->B + k * RTI_NX * RTI_NU, RTI_NX * RTI_NU);
-  rti_prefetch_for_write(s->xend + k * RTI_NX, RTI_NX);
-#if !RTI_LS_CONST
-  rti_prefetch_for_write(s->Q + k * RTI_NX * RTI_NX, RTI_NX * RTI_NX);
-  rti_prefetch_for_write(s->S + k * RTI_NX * RTI_NU, RTI_NX * RTI_NU);
-  rti_prefetch_for_write(s->R + k * RTI_NU * RTI_NU, RTI_NU * RTI_NU);
-#endif
-  rti_prefetch_for_write(s->q + k * RTI_NX, RTI_NX);
-  rti_prefetch_for_write(s->r + k * RTI_NU, RTI_NU);
-#if RTI_NH > 0
-  rti_prefetch_for_write(s->Dx + k * RTI_NHP * RTI_NX, RTI_NHP * RTI_NX);
-  rti_prefetch_for_write(s->Du + k * RTI_NHP * RTI_NU, RTI_NHP * RTI_NU);
-#endif
-}
-
 /* Interval task t (rti_claim_intervals): the integration of interval N-1-t and its
  * stage blocks, then counted (shot), a failure flagged before. */
 static void rti_shoot_task(rti_solver *s, rti_int t, void *rounds)
 {
   rti_rounds *r = (rti_rounds *)rounds;
   const rti_int k = RTI_N - 1 - t;
-  rti_prefetch_interval_outputs(s, k);
-  /* and its integrator memory: the shift no longer brings it into this core's cache
-     (rti_shift_integrators) */
-  rti_prefetch_for_write((const rti_real *)rti_interval_memory(s, k),
-                         (rti_int)(sizeof(rti_integrator) / sizeof(rti_real)));
   if (rti_shoot_interval(s, k) != 0 || rti_prepare_stage(s, k) != 0) {
 #ifdef _OPENMP
 #pragma omp atomic write seq_cst

@@ -2,7 +2,6 @@
  * condensing in O(N^2), a dense warm-started QP. Template: the generated unit defines
  * the sizes and these functions before this text:
  *   rti_int rti_shoot_interval(rti_solver *s, k)    interval k: xend, A, B (0: ok)
- *   rti_integrator *rti_interval_memory(s, k)        interval k's integrator memory
  *   void rti_stage_res(x, u, p, r, drdx, drdu)       stage residual (NY) and Jacobians
  *   void rti_term_res(x, p, r, drdx)                 terminal residual (NYN)
  *   void rti_path(x, u, p, h, dhdx, dhdu)            path constraints (NH), if any
