@@ -381,8 +381,10 @@ static void rti_condense_gradient(rti_solver *s)
     const rti_real *Sk = s->S + k * RTI_NX * RTI_NU, *Qk = s->Q + k * RTI_NX * RTI_NX;
     const rti_real *dk = s->d + k * RTI_NX;
     rti_real *gk = s->g0 + k * RTI_NV;
-    /* g_k = r_k + S_k' d_k + B_k' lam */
+    /* g_k = r_k + S_k' d_k + B_k' lam; the slacks' entries are written whole below
+       (nothing of the previous sample's g0 may survive: they were once accumulated) */
     rti_copy(RTI_NU, s->r + k * RTI_NU, gk);
+    for (i = RTI_NU; i < RTI_NV; ++i) gk[i] = 0;
     rti_gemv_t(RTI_NX, RTI_NU, 1, Sk, dk, gk);
     rti_gemv_t(RTI_NX, RTI_NU, 1, Bk, s->lam, gk);
     for (i = 0; i < RTI_NV; ++i) gk[i] += rti_lin_cost[i];
