@@ -77,7 +77,8 @@ std::vector<double> full_weight(const ocp::LeastSquares& ls) {
 struct Classified {
   std::vector<double> lbu, ubu;          // per model control
   std::vector<const ocp::Constraint*> path;      // stage rows
-  std::vector<const ocp::Constraint*> terminal;  // hard, state-only: also at N
+  std::vector<const ocp::Constraint*> terminal;  // state-only: also at N (a soft one
+                                                 // with a slack of its own there)
 };
 
 Classified classify(const ocp::Problem& P) {
@@ -99,7 +100,7 @@ Classified classify(const ocp::Problem& P) {
     if (!g.depends_on_variables(k.expr))
       throw dsl::Error(k.loc, "this constraint does not depend on any state or control");
     c.path.push_back(&k);
-    if (!k.soft && !depends_on_any(g, {k.expr}, u)) c.terminal.push_back(&k);
+    if (!depends_on_any(g, {k.expr}, u)) c.terminal.push_back(&k);
   }
   return c;
 }
@@ -138,7 +139,8 @@ std::string constraint_list(const ocp::Problem& P, const Classified& cl) {
   if (!cl.terminal.empty()) {
     s << " * Terminal constraints (set_constraint_bounds with stage N), in this order:\n";
     for (size_t i = 0; i < cl.terminal.size(); ++i)
-      s << " *   " << i << ": from " << where(cl.terminal[i]->loc) << "\n";
+      s << " *   " << i << ": " << (cl.terminal[i]->soft ? "soft (a slack of its own)" : "hard")
+        << ", from " << where(cl.terminal[i]->loc) << "\n";
   }
   (void)P;
   return s.str();
@@ -242,9 +244,23 @@ SolverUnit solver_unit(const ocp::Problem& P) {
     lbh.push_back(k.lo);
     ubh.push_back(k.hi);
   }
-  for (const ocp::Constraint* k : cl.terminal) {
-    lbhN.push_back(k->lo);
-    ubhN.push_back(k->hi);
+  // The terminal constraints: a soft one has a slack of its own at node N (the last
+  // NSN QP variables) and two rows, as on the stages.
+  int nsn = 0, nrown = 0;
+  std::vector<int> slackN(std::max(nhn, 1), -1);
+  std::vector<double> l1N(std::max(nhn, 1), 0.0), l2N(std::max(nhn, 1), 0.0),
+      backoffN(std::max(nhn, 1), 0.0);
+  for (int i = 0; i < nhn; ++i) {
+    const ocp::Constraint& k = *cl.terminal[i];
+    if (k.soft) {
+      slackN[i] = nsn++;
+      l1N[i] = k.l1;
+      l2N[i] = k.l2;
+      backoffN[i] = k.backoff;
+    }
+    nrown += k.soft ? 2 : 1;
+    lbhN.push_back(k.lo);
+    ubhN.push_back(k.hi);
   }
   const int nv = nu + ns;
 
@@ -291,11 +307,14 @@ SolverUnit solver_unit(const ocp::Problem& P) {
     << " * minimise over x_0..x_N, u_0..u_{N-1} (N = " << P.N << ", horizon " << c_number(P.horizon)
     << " in " << (m.independent ? m.independent->name : std::string("t")) << "):\n"
     << " *   sum_k 1/2 |r(x_k, u_k) - yref_k|^2_W + 1/2 |rN(x_N) - yrefN|^2_WN\n"
-    << " *   + sum_k (l1' s_k + 1/2 s_k' diag(l2) s_k) + linear cost\n"
+    << " *   + sum_k (l1' s_k + 1/2 s_k' diag(l2) s_k) + l1N' s_N + 1/2 s_N' diag(l2N) s_N\n"
+    << " *   + linear cost\n"
     << " * subject to x_0 = x0 (the measured state), x_{k+1} = F(x_k, u_k, p_k) (integrator),\n"
-    << " *   lbu <= u_k <= ubu, lbh - s_k <= h(x_k, u_k) <= ubh + s_k (soft rows), s_k >= 0.\n"
+    << " *   lbu <= u_k <= ubu, lbh - s_k <= h(x_k, u_k) <= ubh + s_k (soft rows), s_k >= 0,\n"
+    << " *   lbhN - s_N <= hN(x_N) <= ubhN + s_N (the state-only path constraints at node N,\n"
+    << " *   soft ones with slacks s_N >= 0 of their own; soft bounds tightened by their backoff).\n"
     << " * One Gauss-Newton step per sample: prepare() before the measurement, feedback(x0).\n"
-    << " * Sizes: nx " << nx << ", nu " << nu << ", np " << np << ", slacks " << ns << ", ny " << ny
+    << " * Sizes: nx " << nx << ", nu " << nu << ", np " << np << ", slacks " << ns << " per stage and " << nsn << " at N, ny " << ny
     << ", nyN " << nyn << ", path constraints " << nh << ", terminal constraints " << nhn << ".\n"
     << constraint_list(P, cl)
     << " */\n"
@@ -304,7 +323,7 @@ SolverUnit solver_unit(const ocp::Problem& P) {
   h << "#define " << PU << "_N " << P.N << "\n#define " << PU << "_NS " << ns << "\n#define " << PU
     << "_NY " << ny << "\n#define " << PU << "_NYN " << nyn << "\n#define " << PU << "_NH " << nh
     << "\n#define " << PU << "_NHN " << nhn << "\n#define " << PU << "_NROW " << nrow << "\n#define "
-    << PU << "_NROWN " << nhn << "\n#define " << PU << "_FREE_X0 " << (P.kind == ocp::Kind::Mhe ? 1 : 0)
+    << PU << "_NROWN " << nrown << "\n#define " << PU << "_NSN " << nsn << "\n#define " << PU << "_FREE_X0 " << (P.kind == ocp::Kind::Mhe ? 1 : 0)
     << "\n#define " << PU << "_LEVENBERG " << c_number(P.levenberg_marquardt)
     << "\n#define " << PU << "_QP_PREDICT " << (P.qp_predict && !mhe ? 1 : 0)
     << "\n#define " << PU << "_LS_CONST " << (stage_jacobians_constant(g, P.stage.residual, x, u) ? 1 : 0)
@@ -436,6 +455,10 @@ SolverUnit solver_unit(const ocp::Problem& P) {
                        real_array("rti_real", "rti_soft_l1", l1) +
                        real_array("rti_real", "rti_soft_l2", l2) +
                        real_array("rti_real", "rti_backoff", backoff) +
+                       real_array("rti_real", "rti_soft_l1N", l1N) +
+                       real_array("rti_real", "rti_soft_l2N", l2N) +
+                       real_array("rti_real", "rti_backoffN", backoffN) +
+                       int_array("rti_int", "rti_soft_slackN", slackN) +
                        real_array("rti_real", "rti_lin_cost", lin) + mhe_tables(P) +
                        int_array("rti_int", "rti_soft_slack", slack) +
                        int_array("rti_int", "rti_h_uses_u", uses_u),

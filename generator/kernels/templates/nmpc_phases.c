@@ -45,12 +45,10 @@ static void rti_qp_rows_task(rti_solver *s, rti_int part)
 static void rti_phase_final_task(rti_solver *s)
 {
   rti_int k, i;
-  for (k = 0; k < RTI_N; ++k)
-    for (i = 0; i < RTI_NV; ++i) {
-      rti_int c = k * RTI_NV + i;
-      s->lbz[c] = s->lbu[c] <= -RTI_INF ? -RTI_INF : s->lbu[c] - s->u[c];
-      s->ubz[c] = s->ubu[c] >= RTI_INF ? RTI_INF : s->ubu[c] - s->u[c];
-    }
+  for (i = 0; i < RTI_NZ; ++i) { /* every stage's controls and slacks, the terminal slacks */
+    s->lbz[i] = s->lbu[i] <= -RTI_INF ? -RTI_INF : s->lbu[i] - s->u[i];
+    s->ubz[i] = s->ubu[i] >= RTI_INF ? RTI_INF : s->ubu[i] - s->u[i];
+  }
   k = s->qp_hessian_status;
   for (i = 0; i < RTI_ROW_TASKS && k == RTI_QP_SOLVED; ++i) k = s->qp_rows_status[i];
   if (k == RTI_QP_SOLVED) k = rti_qp_factor_rows_finish(&s->qp, s->Ac);

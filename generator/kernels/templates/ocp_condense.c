@@ -312,6 +312,20 @@ static void rti_condense_stage_cost(rti_solver *s, rti_int k)
   rti_put_diagonal_block(s, k, blk);
 }
 
+/* The terminal slacks' columns of Hc (the last NSN): zero above the diagonal, which
+ * holds their L2 weight and the Levenberg-Marquardt term. */
+static void rti_condense_terminal_slack_columns(rti_solver *s)
+{
+  rti_int i, c;
+  for (c = RTI_N * RTI_NV; c < RTI_NZ; ++c)
+    for (i = 0; i <= c; ++i) s->Hc[i + RTI_NZ * c] = 0;
+  for (i = 0; i < RTI_NHN; ++i)
+    if (rti_soft_slackN[i] >= 0) {
+      c = RTI_N * RTI_NV + rti_soft_slackN[i];
+      s->Hc[c + RTI_NZ * c] = rti_soft_l2N[i] + s->levenberg;
+    }
+}
+
 /* Block row k of the condensed Hessian, H(k, j) = E_k Gam(k, j) for j < k, with the
  * slacks' zeros and weights and the Levenberg-Marquardt term of stage k. Each task
  * writes only the columns k*NV .. (k+1)*NV - 1 of Hc, a contiguous region of memory,
@@ -346,11 +360,13 @@ static void rti_condense_hessian_row(rti_solver *s, rti_int k)
       s->Hc[c + RTI_NZ * c] += rti_soft_l2[i];
     }
   for (i = k * RTI_NV; i < (k + 1) * RTI_NV; ++i) s->Hc[i + RTI_NZ * i] += s->levenberg;
+  if (k == RTI_N - 1) rti_condense_terminal_slack_columns(s);
   /* the NMPC QP's input check of these rows of its lower triangle, here while they are
      in this thread's cache (the factorisation is then told H is checked; the MHE's QP
-     checks its own Hessian, which holds Hc) */
+     checks its own Hessian, which holds Hc); the last stage's task checks the terminal
+     slacks' rows too */
   s->hrow_finite[k] = 1;
-  for (i = k * RTI_NV; !RTI_FREE_X0 && i < (k + 1) * RTI_NV; ++i) /* branch-free check */
+  for (i = k * RTI_NV; !RTI_FREE_X0 && i < (k == RTI_N - 1 ? RTI_NZ : (k + 1) * RTI_NV); ++i)
     if (rti_qp_check_finite(i + 1, s->Hc + RTI_NZ * i) != RTI_QP_SOLVED) s->hrow_finite[k] = 0;
 }
 
@@ -365,6 +381,8 @@ static void rti_condense_gradient_x0(rti_solver *s, rti_int k)
   for (i = 0; i < RTI_NX; ++i)
     for (r2 = 0; r2 < RTI_NV; ++r2)
       s->G[k * RTI_NV + r2 + RTI_NZ * i] = r2 < RTI_NU ? Gk[r2 + RTI_NU * i] : 0;
+  for (i = 0; k == RTI_N - 1 && i < RTI_NX; ++i) /* the terminal slacks' rows: no dx0 */
+    for (r2 = RTI_N * RTI_NV; r2 < RTI_NZ; ++r2) s->G[r2 + RTI_NZ * i] = 0;
 }
 
 /* g0: backward recursion on lam (the offset part). Leaves lam = lambda_0 and, from the
@@ -399,11 +417,19 @@ static void rti_condense_gradient(rti_solver *s)
     rti_gemv_t(RTI_NX, RTI_NX, 1, Ak, s->lam, s->lam2);
     rti_copy(RTI_NX, s->lam2, s->lam);
   }
+  /* the terminal slacks: l2 s + l1 at the current point, written whole */
+  for (i = RTI_N * RTI_NV; i < RTI_NZ; ++i) s->g0[i] = 0;
+  for (i = 0; i < RTI_NHN; ++i)
+    if (rti_soft_slackN[i] >= 0) {
+      rti_int c = RTI_N * RTI_NV + rti_soft_slackN[i];
+      s->g0[c] = rti_soft_l2N[i] * s->u[c] + rti_soft_l1N[i];
+    }
 }
 
 /* One constraint row of stage k: coefficients Dx Gam(k, j) for j < k, the stage's own
- * Du and slack, offset Dx d_k + h, x0 part Dx M_k. A soft constraint's second row
- * (twin >= 0: slack sign -1, bounds -inf .. hi2) is a copy with the slack negated.
+ * Du and slack (slack_col: its column of the QP, -1: hard), offset Dx d_k + h, x0 part
+ * Dx M_k. A soft constraint's second row (twin >= 0: slack sign -1, bounds -inf .. hi2)
+ * is a copy with the slack negated.
  * A path constraint usually sees a few states (a bound on ey sees one), so the products
  * run over the nonzeros of Dx only: the same sums in the same order, without the
  * zero terms (vehicle NMPC: 168k of its 4.3M instructions per step before). */
@@ -431,13 +457,11 @@ static void rti_condense_row(rti_solver *s, rti_int row, rti_int k, const rti_re
     for (c = RTI_NU; c < RTI_NV; ++c) aj[c] = 0;
   }
   for (c = (k < RTI_N ? k : RTI_N) * RTI_NV; c < RTI_NZ; ++c) a[c] = 0;
-  if (k < RTI_N) {
-    if (Du)
-      for (c = 0; c < RTI_NU; ++c) a[k * RTI_NV + c] = Du[ldD * c];
-    if (slack_col >= 0) {
-      a[k * RTI_NV + RTI_NU + slack_col] = 1;
-      sl = s->u[k * RTI_NV + RTI_NU + slack_col];
-    }
+  if (k < RTI_N && Du)
+    for (c = 0; c < RTI_NU; ++c) a[k * RTI_NV + c] = Du[ldD * c];
+  if (slack_col >= 0) {
+    a[slack_col] = 1;
+    sl = s->u[slack_col];
   }
   for (l = 0; l < nnz; ++l) off += dx[l] * s->d[k * RTI_NX + nzi[l]];
   for (i = 0; i < RTI_NX; ++i) {
@@ -450,7 +474,7 @@ static void rti_condense_row(rti_solver *s, rti_int row, rti_int k, const rti_re
   if (twin >= 0) {
     rti_copy(RTI_NZ, a, s->Ac + twin * RTI_NZ);
     rti_copy(RTI_NX, s->AX0 + row * RTI_NX, s->AX0 + twin * RTI_NX);
-    s->Ac[twin * RTI_NZ + k * RTI_NV + RTI_NU + slack_col] = -1;
+    s->Ac[twin * RTI_NZ + slack_col] = -1;
     s->lbA0[twin] = -RTI_INF;
     s->ubA0[twin] = hi2 >= RTI_INF ? RTI_INF : hi2 - (off - sl);
   }
@@ -461,11 +485,19 @@ static void rti_condense_row(rti_solver *s, rti_int row, rti_int k, const rti_re
 static void rti_condense_stage_rows(rti_solver *s, rti_int k)
 {
   rti_int i, row = k * RTI_NROW; /* NROW rows per stage: two for a soft constraint */
-  if (k == RTI_N) {
-    for (i = 0; i < RTI_NHN; ++i)
-      rti_condense_row(s, row++, RTI_N, s->DxN + i, RTI_NHNP, 0, -1, -1, s->hN[i],
-                       s->lbhN[i], s->ubhN[i], 0);
-    (void)row;
+  if (k == RTI_N) { /* a soft one with its own slack, after the stages' (see RTI_NZ) */
+    for (i = 0; i < RTI_NHN; ++i) {
+      rti_real lo = s->lbhN[i], hi = s->ubhN[i], b = rti_backoffN[i];
+      if (rti_soft_slackN[i] >= 0) {
+        rti_condense_row(s, row, RTI_N, s->DxN + i, RTI_NHNP, 0,
+                         RTI_N * RTI_NV + rti_soft_slackN[i], row + 1, s->hN[i],
+                         lo <= -RTI_INF ? -RTI_INF : lo + b, RTI_INF,
+                         hi >= RTI_INF ? RTI_INF : hi - b);
+        row += 2;
+      } else {
+        rti_condense_row(s, row++, RTI_N, s->DxN + i, RTI_NHNP, 0, -1, -1, s->hN[i], lo, hi, 0);
+      }
+    }
     return;
   }
   for (i = 0; i < RTI_NH; ++i) {
@@ -475,7 +507,8 @@ static void rti_condense_stage_rows(rti_solver *s, rti_int k)
     rti_real lo = s->lbh[k * RTI_NHP + i], hi = s->ubh[k * RTI_NHP + i];
     if (rti_soft_slack[i] >= 0) {
       rti_real b = rti_backoff[i];
-      rti_condense_row(s, row, k, Dx, RTI_NHP, Du, rti_soft_slack[i], row + 1, h,
+      rti_condense_row(s, row, k, Dx, RTI_NHP, Du, k * RTI_NV + RTI_NU + rti_soft_slack[i],
+                       row + 1, h,
                        lo <= -RTI_INF ? -RTI_INF : lo + b, RTI_INF,
                        hi >= RTI_INF ? RTI_INF : hi - b);
       row += 2;

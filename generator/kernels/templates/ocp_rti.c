@@ -55,6 +55,10 @@ rti_int rti_init(rti_solver *s)
     rti_copy(RTI_NHP, rti_init_ubh, s->ubh + k * RTI_NHP);
     rti_copy(RTI_NY, rti_init_yref, s->yref + k * RTI_NY);
   }
+  for (k = RTI_N * RTI_NV; k < RTI_NZ; ++k) { /* the terminal slacks */
+    s->lbu[k] = 0;
+    s->ubu[k] = RTI_INF;
+  }
   rti_copy(RTI_NHNP, rti_init_lbhN, s->lbhN);
   rti_copy(RTI_NHNP, rti_init_ubhN, s->ubhN);
   rti_copy(RTI_NYN > 0 ? RTI_NYN : 1, rti_init_yrefN, s->yrefN);
@@ -62,7 +66,7 @@ rti_int rti_init(rti_solver *s)
   s->w_diag = rti_is_diagonal(RTI_NY, s->W);
   rti_copy(RTI_NYN > 0 ? RTI_NYN * RTI_NYN : 1, rti_init_WN, s->WN);
   /* the initial guess for the controls: inside their bounds, as close to 0 as allowed */
-  for (k = 0; k < RTI_N * RTI_NV; ++k)
+  for (k = 0; k < RTI_NZ; ++k)
     s->u[k] = rti_fmin(rti_fmax(0, s->lbu[k]), s->ubu[k]);
   s->levenberg = RTI_LEVENBERG;
   s->ls_ready = 0;
@@ -225,6 +229,9 @@ static void rti_shift_active_set(rti_solver *s)
     rti_int c = act[i], k, t, cand[2];
     if (c < RTI_NZQ - RTI_NZ) { /* MHE: x0 */
       k = -1;
+      cand[0] = c;
+    } else if (c >= RTI_NZQ - RTI_NSN && c < RTI_NZQ) { /* a terminal slack's bound */
+      k = RTI_N;
       cand[0] = c;
     } else if (c < RTI_NZQ) {
       k = (c - (RTI_NZQ - RTI_NZ)) / RTI_NV;

@@ -1,8 +1,9 @@
 /* The RTI solver's struct. All sizes are fixed by the macros the generated header
  * defines before this text (RTI_NX, RTI_NU, RTI_NS, RTI_NP, RTI_N, RTI_NY, RTI_NYN,
- * RTI_NH, RTI_NHN, RTI_NROW, RTI_NROWN and the derived sizes below). */
+ * RTI_NH, RTI_NHN, RTI_NSN, RTI_NROW, RTI_NROWN and the derived sizes below). */
 #define RTI_NV (RTI_NU + RTI_NS)              /* decision variables per stage */
-#define RTI_NZ (RTI_N * RTI_NV)               /* condensed QP variables */
+#define RTI_NZ (RTI_N * RTI_NV + RTI_NSN)     /* condensed QP variables: the stages', then
+                                                 the terminal constraints' slacks */
 #define RTI_NC (RTI_N * RTI_NROW + RTI_NROWN) /* condensed QP rows */
 #define RTI_NPP (RTI_NP > 0 ? RTI_NP : 1)
 #define RTI_NHP (RTI_NH > 0 ? RTI_NH : 1)
@@ -28,13 +29,14 @@ typedef enum {
 typedef struct {
   /* settable data (through the rti_set_* calls) */
   rti_real x[(RTI_N + 1) * RTI_NX]; /* state trajectory: the linearisation point */
-  rti_real u[RTI_N * RTI_NV];       /* controls and slacks per stage */
+  rti_real u[RTI_NZ];               /* controls and slacks per stage, then the terminal
+                                       slacks (NSN) */
   rti_real p[(RTI_N + 1) * RTI_NPP];/* online parameters per stage */
   rti_real yref[RTI_N * RTI_NY];    /* stage references */
   rti_real yrefN[RTI_NYN > 0 ? RTI_NYN : 1]; /* terminal reference */
   rti_real W[RTI_NY * RTI_NY];      /* stage weight (column-major) */
   rti_real WN[RTI_NYN > 0 ? RTI_NYN * RTI_NYN : 1]; /* terminal weight */
-  rti_real lbu[RTI_N * RTI_NV], ubu[RTI_N * RTI_NV]; /* bounds of controls (slacks: >= 0) */
+  rti_real lbu[RTI_NZ], ubu[RTI_NZ]; /* bounds of the entries of u (slacks: >= 0) */
   rti_real lbh[RTI_N * RTI_NHP], ubh[RTI_N * RTI_NHP]; /* path constraint bounds */
   rti_real lbhN[RTI_NHNP], ubhN[RTI_NHNP];              /* terminal constraint bounds */
   rti_real levenberg;               /* added to the condensed Hessian's diagonal */
