@@ -26,14 +26,8 @@ target_link_libraries(interval_claims_harness PUBLIC OpenMP::OpenMP_C)
 rtigen_add_gtest(test_interval_claims LABEL unit SOURCES test_interval_claims.cpp
   LIBS interval_claims_harness)
 
-# Every generated solver file through the strict host compiler and the Cortex-M7 one,
-# and no heap / stdio symbol in the objects.
-foreach(gen ocp_pendulum_gen ocp_crane_gen ocp_vehicle_gen)
-  get_property(dir TARGET ${gen} PROPERTY RTIGEN_OUTPUT_DIR)
-  add_test(NAME ${gen}_c89_and_cortex_m7
-    COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/check_embedded.sh" "${dir}")
-  set_tests_properties(${gen}_c89_and_cortex_m7 PROPERTIES LABELS unit)
-endforeach()
+# The strict C89 / Cortex-M7 builds of every generated file of every models/*.rti:
+# tests/every_model (check_embedded.sh).
 add_custom_target(ocp_generated_all ALL DEPENDS ocp_pendulum_gen ocp_crane_gen ocp_vehicle_gen)
 
 # Chain of masses for the benchmark: one generated unit per n_masses (models/chain.rti,

@@ -1,0 +1,71 @@
+# Checks over every model file of the project, found by globbing models/ and tests/ (a new
+# file is covered without being listed here):
+#  - every generated file of every models/*.rti through the strict C89 host compiler and
+#    the Cortex-M7 one, no heap or stdio symbol (tests/ocp/check_embedded.sh);
+#  - every solver (each `ocp` and `mhe` block of every file) against the property that no
+#    state survives from one sample into the next but the plan and its warm starts
+#    (plan_property.hpp).
+set(every_dir "${CMAKE_CURRENT_BINARY_DIR}")
+file(GLOB model_files CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/models/*.rti")
+file(GLOB_RECURSE test_model_files CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/tests/*.rti")
+list(SORT model_files)
+list(SORT test_model_files)
+
+# The generator over one file into its own folder; sets <out_dir> and adds the target.
+function(every_generate file out_var)
+  get_filename_component(name "${file}" NAME_WE)
+  get_filename_component(parent "${file}" DIRECTORY)
+  get_filename_component(parent "${parent}" NAME)
+  set(dir "${every_dir}/gen_${parent}_${name}")
+  file(GLOB siblings "${parent}/*.rti")
+  add_custom_command(OUTPUT "${dir}/report.json"
+    COMMAND rtigen "${file}" -o "${dir}" -q
+    DEPENDS rtigen "${file}" ${siblings}
+    COMMENT "rtigen ${parent}/${name}.rti (every_model)" VERBATIM)
+  add_custom_target(every_gen_${parent}_${name} ALL DEPENDS "${dir}/report.json")
+  set(${out_var} "${dir}" PARENT_SCOPE)
+endfunction()
+
+foreach(file ${model_files})
+  get_filename_component(name "${file}" NAME_WE)
+  every_generate("${file}" dir)
+  add_test(NAME every_model_${name}_c89_and_cortex_m7
+    COMMAND sh "${PROJECT_SOURCE_DIR}/tests/ocp/check_embedded.sh" "${dir}")
+  set_tests_properties(every_model_${name}_c89_and_cortex_m7 PROPERTIES LABELS unit)
+endforeach()
+
+# The solvers of a file: its `ocp NAME of` and `mhe NAME of` lines.
+set(plan_sources)
+set(plan_libs)
+foreach(file ${model_files} ${test_model_files})
+  file(STRINGS "${file}" blocks REGEX "^[ \t]*(ocp|mhe)[ \t]+[A-Za-z_][A-Za-z_0-9]*[ \t]+of[ \t]")
+  if(NOT blocks)
+    continue()
+  endif()
+  get_filename_component(name "${file}" NAME_WE)
+  get_filename_component(parent "${file}" DIRECTORY)
+  get_filename_component(parent "${parent}" NAME)
+  set(lib every_lib_${parent}_${name})
+  set(dir "${every_dir}/lib_${parent}_${name}")
+  set(srcs)
+  foreach(line ${blocks})
+    string(REGEX MATCH "^[ \t]*(ocp|mhe)[ \t]+([A-Za-z_][A-Za-z_0-9]*)" m "${line}")
+    set(kind "${CMAKE_MATCH_1}")
+    set(P "${CMAKE_MATCH_2}")
+    string(TOUPPER "${P}" PU)
+    list(APPEND srcs ${P}.c ${P}.h)
+    if(kind STREQUAL "mhe")
+      set(MHE 1)
+    else()
+      set(MHE 0)
+    endif()
+    configure_file(plan_property_solver.cpp.in "${every_dir}/plan_${P}.cpp" @ONLY)
+    list(APPEND plan_sources "${every_dir}/plan_${P}.cpp")
+  endforeach()
+  rtigen_add_generated(${lib} MODEL "${file}" SOURCES ${srcs} ARGS -q)
+  list(APPEND plan_libs ${lib})
+endforeach()
+
+rtigen_add_gtest(test_plan_property LABEL unit
+  SOURCES ${plan_sources} LIBS ${plan_libs})
+target_include_directories(test_plan_property PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
