@@ -11,10 +11,19 @@ missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
-[ ${#missing[@]} -eq 0 ] && exit 0
-echo "install-deps: installing ${missing[*]}"
-sudo=""
-[ "$(id -u)" -ne 0 ] && sudo="sudo"
-export DEBIAN_FRONTEND=noninteractive
-$sudo apt-get update -qq
-$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "install-deps: installing ${missing[*]}"
+  sudo=""
+  [ "$(id -u)" -ne 0 ] && sudo="sudo"
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get update -qq
+  $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# Test-only Python: CasADi (with IPOPT) for the independent cross-checks of the whole OCP
+# (tests/ocp_casadi), for the python3 that CMake finds first on PATH.
+if ! python3 -c "import casadi" 2>/dev/null; then
+  echo "install-deps: installing casadi (pip) for $(command -v python3)"
+  python3 -m pip install --quiet casadi 2>/dev/null ||
+    python3 -m pip install --quiet --break-system-packages casadi
+fi

@@ -1,0 +1,42 @@
+# The whole OCP against an independent optimiser: each feature's converged real-time
+# iteration (converge.c, one executable per solver of features.rti) against IPOPT through
+# CasADi on the same discretised problem, written independently in crosscheck.py.
+# CasADi is a test-only Python dependency (scripts/install-deps.sh installs it).
+find_package(Python3 COMPONENTS Interpreter)
+set(solvers pend_l1 pend_l2 pend_soft pend_predicted pend_path pend_terminal)
+set(srcs)
+foreach(p ${solvers})
+  list(APPEND srcs ${p}.c ${p}.h)
+endforeach()
+rtigen_add_generated(ocp_casadi_gen MODEL "${CMAKE_CURRENT_SOURCE_DIR}/features.rti"
+  SOURCES ${srcs} ARGS -q)
+find_package(OpenMP COMPONENTS C)
+foreach(p ${solvers})
+  string(TOUPPER ${p} PU)
+  add_executable(converge_${p} converge.c)
+  target_compile_definitions(converge_${p} PRIVATE SOLVER=${p} SOLVER_UC=${PU})
+  target_link_libraries(converge_${p} PRIVATE ocp_casadi_gen)
+  if(OpenMP_C_FOUND)
+    target_link_libraries(converge_${p} PRIVATE OpenMP::OpenMP_C)
+  endif()
+endforeach()
+# the generated solvers compiled with OpenMP, so 2 threads run 2 threads
+if(OpenMP_C_FOUND)
+  target_link_libraries(ocp_casadi_gen PUBLIC OpenMP::OpenMP_C)
+endif()
+
+execute_process(COMMAND "${Python3_EXECUTABLE}" -c "import casadi"
+  RESULT_VARIABLE casadi_missing OUTPUT_QUIET ERROR_QUIET)
+execute_process(COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/crosscheck.py" --list
+  OUTPUT_VARIABLE cases OUTPUT_STRIP_TRAILING_WHITESPACE)
+string(REPLACE "\n" ";" cases "${cases}")
+foreach(c ${cases})
+  add_test(NAME ocp_casadi.${c}
+    COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/crosscheck.py"
+            --drivers "${CMAKE_CURRENT_BINARY_DIR}" --case ${c})
+  set_tests_properties(ocp_casadi.${c} PROPERTIES LABELS integration TIMEOUT 300)
+endforeach()
+if(casadi_missing)  # configure says so; the tests then fail, never pass silently
+  message(WARNING "ocp_casadi: Python3 (${Python3_EXECUTABLE}) has no casadi: "
+                  "run scripts/install-deps.sh")
+endif()

@@ -1,0 +1,301 @@
+#!/usr/bin/env python3
+"""The converged real-time iteration of rtigen's generated NMPC against IPOPT (CasADi).
+
+Each case runs one generated solver of features.rti to convergence at a fixed x0
+(converge.c: prepare + feedback without a shift until the QP step is below 1e-10) and
+solves the same discretised OCP with IPOPT. The OCP is written here from the documented
+semantics (docs/dsl.md), not from the generated code: the pendulum's equations, the
+Gauss-Legendre 1 integrator (implicit midpoint, its stage equations as NLP constraints),
+the least-squares costs, the soft bounds (lo + c - s <= h <= hi - c + s, s >= 0, cost
+l1 s + l2 s^2 / 2, on every stage and, for a bound on the states only, at node N with its
+own slack), the hard bounds (a state-only one also at node N, not at the fixed node 0),
+the linear cost. Each case asserts:
+  - the RTI converged (step < 1e-10, every call SOLVED);
+  - its trajectory satisfies this file's dynamics and constraints;
+  - its controls equal IPOPT's to 1e-6 relative and its objective IPOPT's to 1e-8;
+  - the feature is active (a slack used, a bound reached) or, where meant, inactive.
+"""
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+
+X0 = [0.0, 0.35, 0.0, 0.0]
+M, MB, L, G = 1.0, 0.1, 0.8, 9.81  # cart mass, bob mass, rod length, gravity
+INF = math.inf
+
+
+def pend_rhs(ca, x, u):
+    p, th, v, om = x[0], x[1], x[2], x[3]
+    F = u[0]
+    s, c = ca.sin(th), ca.cos(th)
+    den = M + MB - MB * c**2
+    return ca.vertcat(v, om, (-MB * L * s * om**2 + MB * G * c * s + F) / den,
+                      (-MB * L * c * s * om**2 + F * c + (M + MB) * G * s) / (L * den))
+
+
+# The constraint expressions of features.rti: (function of x, u; uses the control).
+EXPRS = {
+    "p": (lambda ca, x, u: x[0], False),
+    "v": (lambda ca, x, u: x[2], False),
+    "theta": (lambda ca, x, u: x[1], False),
+    "omega": (lambda ca, x, u: x[3], False),
+    "Fv": (lambda ca, x, u: u[0] * x[2], True),
+    "bob": (lambda ca, x, u: x[0] - L * ca.sin(x[1]), False),
+}
+
+
+def bound(expr, lo, hi, soft=False, l1=0.0, l2=0.0, backoff=0.0):
+    return dict(expr=expr, lo=lo, hi=hi, soft=soft, l1=l1, l2=l2, backoff=backoff)
+
+
+STAGE_W = [10, 10, 0.1, 0.1, 0.01]
+SOFT_SET = [bound("p", -0.25, 0.25, True, 1, 20, 0.02), bound("Fv", -1.5, 1.5, True, 0.5, 5),
+            bound("omega", -20, 20, True, 3, 30)]
+PROBLEMS = {
+    "pend_l1": dict(N=20, T=1.0, W=STAGE_W, WN=[20, 20, 1, 1], F=30,
+                    bounds=[bound("p", -0.25, 0.25, True, l1=2)]),
+    "pend_l2": dict(N=20, T=1.0, W=STAGE_W, WN=[20, 20, 1, 1], F=30,
+                    bounds=[bound("p", -0.25, 0.25, True, l2=50)]),
+    "pend_soft": dict(N=20, T=1.0, W=STAGE_W, WN=[20, 20, 1, 1], F=30, bounds=SOFT_SET),
+    "pend_predicted": dict(N=20, T=1.0, W=STAGE_W, WN=[20, 20, 1, 1], F=30, bounds=SOFT_SET),
+    "pend_path": dict(N=20, T=1.0, W=STAGE_W, WN=[20, 20, 1, 1], F=30, linear=0.4,
+                      bounds=[bound("bob", -0.45, 0.45), bound("v", -0.9, 0.9, True, l1=4)]),
+    "pend_terminal": dict(N=10, T=0.5, W=[10, 1, 0.1, 0.1, 0.01], WN=[1, 1, 1, 1], F=10,
+                          bounds=[bound("theta", -0.5, 0.12, True, l1=1, l2=200)]),
+}
+
+# case: (solver, threads, per-stage bounds {stage: (lo list, hi list)}, what must be active)
+# "active" entries: ("slack", bound index, "path"|"N", True = used / False = zero),
+# ("reach", bound index) a hard bound reached on some stage.
+STAGE_BOUNDS = {**{k: ([-0.12, -1.5, -20], [0.12, 1.5, 20]) for k in range(5, 10)},
+                20: ([-0.1, -20], [0.1, 20])}
+CASES = {
+    "soft_l1_only": ("pend_l1", 1, {}, [("slack", 0, "path", True)]),
+    "soft_l2_only": ("pend_l2", 1, {}, [("slack", 0, "path", True)]),
+    "soft_both_backoff": ("pend_soft", 1, {}, [("slack", 0, "path", True),
+                                               ("slack", 1, "path", True),
+                                               ("slack", 2, "path", False)]),
+    "soft_both_backoff_2threads": ("pend_soft", 2, {}, [("slack", 0, "path", True)]),
+    "stage_bounds_at_run_time": ("pend_soft", 1, STAGE_BOUNDS, [("slack", 0, "path", True)]),
+    "warmstart_predicted": ("pend_predicted", 1, {}, [("slack", 0, "path", True)]),
+    "warmstart_predicted_2threads": ("pend_predicted", 2, {}, [("slack", 1, "path", True)]),
+    "linear_cost_and_path": ("pend_path", 1, {}, [("reach", 0), ("slack", 1, "path", True)]),
+    "terminal_soft": ("pend_terminal", 1, {}, [("slack", 0, "N", True)]),
+    "terminal_soft_2threads": ("pend_terminal", 2, {}, [("slack", 0, "N", True)]),
+}
+
+
+class Ocp:
+    """The discretised OCP of one solver, in CasADi."""
+
+    def __init__(self, ca, prob, stage_bounds):
+        self.ca, self.prob = ca, prob
+        self.N, self.nx, self.nu = prob["N"], 4, 1
+        self.h = prob["T"] / prob["N"] / 2  # gl1, 2 steps per interval
+        self.bounds = prob["bounds"]
+        self.path = list(range(len(self.bounds)))
+        self.term = [i for i, b in enumerate(self.bounds) if not EXPRS[b["expr"]][1]]
+        self.ns = sum(1 for b in self.bounds if b["soft"])
+        self.nsn = sum(1 for i in self.term if self.bounds[i]["soft"])
+        self.stage_bounds = stage_bounds
+
+    def limits(self, k, i):
+        """Bounds of path constraint i at stage k (k = N: of the terminal ones)."""
+        b = self.bounds[i]
+        if k in self.stage_bounds:
+            lo, hi = self.stage_bounds[k]
+            j = self.term.index(i) if k == self.N else i
+            return lo[j], hi[j]
+        return b["lo"], b["hi"]
+
+    def build(self, X, U, K, S, SN):
+        """Objective and constraints (g, lbg, ubg) over the symbols or values given."""
+        ca, N, prob = self.ca, self.N, self.prob
+        W, WN = prob["W"], prob["WN"]
+        J = 0
+        g, lbg, ubg = [], [], []
+
+        def add(expr, lo, hi):
+            g.append(expr)
+            lbg.append(lo)
+            ubg.append(hi)
+
+        add(X[0] - ca.DM(X0), [0] * 4, [0] * 4)
+        for k in range(N):
+            x, u = X[k], U[k]
+            y = ca.vertcat(x, u)
+            J += 0.5 * sum(W[i] * y[i]**2 for i in range(5))
+            J += prob.get("linear", 0.0) * u[0]
+            xs = x
+            for j in range(2):
+                Kj = K[2 * k + j]
+                add(Kj - pend_rhs(ca, xs + 0.5 * self.h * Kj, u), [0] * 4, [0] * 4)
+                xs = xs + self.h * Kj
+            add(X[k + 1] - xs, [0] * 4, [0] * 4)
+            si = 0
+            for i, b in enumerate(self.bounds):
+                f, uses_u = EXPRS[b["expr"]]
+                e = f(ca, x, u)
+                lo, hi = self.limits(k, i)
+                if b["soft"]:
+                    s = S[k][si]
+                    si += 1
+                    J += b["l1"] * s + 0.5 * b["l2"] * s**2
+                    add(e + s, lo + b["backoff"], INF)
+                    add(e - s, -INF, hi - b["backoff"])
+                elif k > 0 or uses_u:  # a hard state-only bound at the fixed x_0: none
+                    add(e, lo, hi)
+        x = X[N]
+        J += 0.5 * sum(WN[i] * x[i]**2 for i in range(4))
+        sn = 0
+        for i in self.term:
+            b = self.bounds[i]
+            e = EXPRS[b["expr"]][0](ca, x, None)
+            lo, hi = self.limits(N, i)
+            if b["soft"]:
+                s = SN[sn]
+                sn += 1
+                J += b["l1"] * s + 0.5 * b["l2"] * s**2
+                add(e + s, lo + b["backoff"], INF)
+                add(e - s, -INF, hi - b["backoff"])
+            else:
+                add(e, lo, hi)
+        return J, ca.vertcat(*g), lbg, ubg
+
+    def solve(self):
+        ca, N = self.ca, self.N
+        X = [ca.SX.sym(f"x{k}", 4) for k in range(N + 1)]
+        U = [ca.SX.sym(f"u{k}", 1) for k in range(N)]
+        K = [ca.SX.sym(f"k{k}", 4) for k in range(2 * N)]
+        S = [ca.SX.sym(f"s{k}", self.ns) for k in range(N)]
+        SN = ca.SX.sym("sN", self.nsn)
+        J, g, lbg, ubg = self.build(X, U, K, S, SN)
+        lbg, ubg = flatten(lbg), flatten(ubg)
+        w = ca.vertcat(*X, *U, *K, *S, SN)
+        lbw = [-INF] * (4 * (N + 1)) + [-self.prob["F"]] * N + [-INF] * (8 * N) \
+            + [0.0] * (self.ns * N + self.nsn)
+        ubw = [INF] * (4 * (N + 1)) + [self.prob["F"]] * N + [INF] * (8 * N) \
+            + [INF] * (self.ns * N + self.nsn)
+        w0 = X0 * (N + 1) + [0.0] * N + [0.0] * (8 * N) + [0.0] * (self.ns * N + self.nsn)
+        nlp = ca.nlpsol("nlp", "ipopt", {"x": w, "f": J, "g": g},
+                        {"print_time": False, "ipopt": {
+                            "print_level": 0, "tol": 1e-13, "constr_viol_tol": 1e-13,
+                            "acceptable_iter": 0, "bound_relax_factor": 0.0,
+                            "max_iter": 1000, "mu_strategy": "adaptive"}})
+        r = nlp(x0=w0, lbx=lbw, ubx=ubw, lbg=lbg, ubg=ubg)
+        stats = nlp.stats()
+        wv = [float(v) for v in r["x"].full().ravel()]
+        U_opt = wv[4 * (N + 1):4 * (N + 1) + N]
+        return dict(ok=stats["success"], status=stats["return_status"], J=float(r["f"]),
+                    u=U_opt, iterations=stats["iter_count"])
+
+    def evaluate(self, rti):
+        """Objective and largest constraint violation of the RTI's plan, with the stage
+        values K solved from its trajectory (the integrator's own equations)."""
+        ca, N = self.ca, self.N
+        nv = rti["nv"]
+        X = [ca.DM(rti["x"][4 * k:4 * k + 4]) for k in range(N + 1)]
+        U = [ca.DM([rti["u"][nv * k]]) for k in range(N)]
+        S = [ca.DM(rti["u"][nv * k + 1:nv * k + nv]) for k in range(N)]
+        SN = ca.DM(rti["u"][nv * N:nv * N + rti["nsn"]])
+        K = []
+        kv = ca.SX.sym("k", 4)
+        for k in range(N):
+            xs = X[k]
+            for j in range(2):
+                res = ca.Function("res", [kv], [kv - pend_rhs(ca, xs + 0.5 * self.h * kv, U[k])])
+                Kj = ca.rootfinder("rf", "newton", res, {"abstol": 1e-15, "max_iter": 100})(
+                    pend_rhs(ca, xs, U[k]))
+                K.append(Kj)
+                xs = xs + self.h * Kj
+        J, g, lbg, ubg = self.build(X, U, K, S, SN)
+        gv = [float(v) for v in ca.DM(g).full().ravel()]
+        lbg, ubg = flatten(lbg), flatten(ubg)
+        viol = max(max(l - v, v - u, 0.0) for v, l, u in zip(gv, lbg, ubg))
+        return float(J), viol, [float(u[0]) for u in U], S, SN
+
+
+def flatten(v):
+    out = []
+    for e in v:
+        out.extend(e if isinstance(e, list) else [e])
+    return out
+
+
+def run_case(name, drivers):
+    import casadi as ca
+
+    solver, threads, stage_bounds, active = CASES[name]
+    prob = PROBLEMS[solver]
+    ocp = Ocp(ca, prob, stage_bounds)
+    cmd = [os.path.join(drivers, "converge_" + solver), str(threads)] + [repr(v) for v in X0]
+    for k, (lo, hi) in sorted(stage_bounds.items()):
+        cmd += [str(k)] + [repr(v) for v in lo] + [repr(v) for v in hi]
+    rti = json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
+    fails = []
+
+    def check(ok, what):
+        print(("  ok    " if ok else "  FAIL  ") + what)
+        if not ok:
+            fails.append(what)
+
+    print(f"case {name}: solver {solver}, {threads} thread(s)")
+    check(rti["status"] == 0 and rti["prepare_status"] == 0 and rti["step"] < 1e-10,
+          f"RTI converged: {rti['iterations']} iterations, last step {rti['step']:.2e}, "
+          f"status {rti['status']}")
+    check(rti["nsn"] == ocp.nsn and rti["nv"] == 1 + ocp.ns,
+          f"slacks: {rti['nv'] - 1} per stage, {rti['nsn']} at N (expected {ocp.ns}, {ocp.nsn})")
+    J_rti, viol, u_rti, S, SN = ocp.evaluate(rti)
+    check(viol <= 1e-8, f"RTI plan feasible in the independent model: violation {viol:.2e}")
+    ip = ocp.solve()
+    check(ip["ok"], f"IPOPT: {ip['status']} after {ip['iterations']} iterations")
+    du = max(abs(a - b) for a, b in zip(u_rti, ip["u"]))
+    scale = max(1.0, max(abs(b) for b in ip["u"]))
+    check(du <= 1e-6 * scale, f"controls: max |u_rti - u_ipopt| = {du:.2e} (scale {scale:.3g})")
+    dJ = abs(J_rti - ip["J"])
+    check(dJ <= 1e-8 * max(1.0, abs(ip["J"])),
+          f"objective: {J_rti:.15g} against {ip['J']:.15g} (difference {dJ:.2e})")
+    soft_path = [i for i, b in enumerate(prob["bounds"]) if b["soft"]]
+    soft_term = [i for i in ocp.term if prob["bounds"][i]["soft"]]
+    for a in active:
+        if a[0] == "slack":
+            _, i, where, used = a
+            if where == "path":
+                j = soft_path.index(i)
+                smax = max(float(s[j]) for s in S)
+            else:
+                smax = float(SN[soft_term.index(i)])
+            ok = smax > 1e-4 if used else smax <= 1e-9
+            check(ok, f"slack of bound {i} ({prob['bounds'][i]['expr']}) at "
+                      f"{'the stages' if where == 'path' else 'node N'}: max {smax:.3e}, "
+                      f"{'used' if used else 'unused'} as meant")
+        else:
+            i = a[1]
+            f = EXPRS[prob["bounds"][i]["expr"]][0]
+            gap = min(min(abs(float(f(ca, ca.DM(rti["x"][4 * k:4 * k + 4]), None)) - b)
+                          for b in ocp.limits(k, i)) for k in range(1, ocp.N + 1))
+            check(gap <= 1e-8, f"hard bound {i} ({prob['bounds'][i]['expr']}) reached: "
+                               f"closest {gap:.2e}")
+    return not fails
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--list", action="store_true", help="print the case names")
+    ap.add_argument("--drivers", help="folder of the converge_<solver> executables")
+    ap.add_argument("--case", action="append", help="case to run (default: all)")
+    args = ap.parse_args()
+    if args.list:
+        print("\n".join(CASES))
+        return 0
+    cases = args.case or list(CASES)
+    passed = sum(run_case(c, args.drivers) for c in cases)
+    print(f"{passed} passed, {len(cases) - passed} failed")
+    return 0 if passed == len(cases) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
