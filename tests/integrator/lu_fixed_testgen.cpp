@@ -24,19 +24,35 @@ int main(int argc, char** argv) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(0, 1);
   int count = 0;
-  // every size dense, as the integrator emits it without a pattern; then with a
-  // random sparsity pattern (the structural zeros: the sparse code and its dense
-  // fallback after a row swap), as for a model's Newton matrix
+  // every size dense, as the integrator emits it without a pattern; then with random
+  // sparsity patterns (the structural zeros: the sparse code and its dense fallback after
+  // a row swap), as for a model's Newton matrix: density 0.3 at every size, and up to
+  // size 10 also the shapes that leave whole parts of the code out (a diagonal, a
+  // triangle, a sparse or nearly full pattern), each of which must compile without a
+  // warning (an unused local was one)
+  struct Shape {
+    const char* tag;
+    double density;
+    int triangle;  // 0: both, 1: upper only, -1: lower only
+    int max_n;
+  };
+  const Shape shapes[] = {{"", 0.3, 0, kFixedLuMaxSize}, {"d", 0.0, 0, 10},
+                          {"u", 0.4, 1, 10},  {"l", 0.4, -1, 10},
+                          {"t", 0.1, 0, 10},  {"f", 0.7, 0, 10}};
   for (int sparse = 0; sparse < 2; ++sparse)
-    for (int n = sparse ? 2 : 1; n <= kFixedLuMaxSize; ++n) {
-      const std::string p = (sparse ? "lufixs" : "lufix") + std::to_string(n);
+    for (const Shape& sh : shapes)
+    for (int n = sparse ? 2 : 1; n <= (sparse ? sh.max_n : kFixedLuMaxSize); ++n) {
+      if (!sparse && sh.tag[0]) break;  // dense: once
+      const std::string p = (sparse ? "lufixs" : "lufix") + std::string(sh.tag) + std::to_string(n);
       const bool all = sparse || n <= kFixedLuFactorMaxSize;
       std::vector<bool> pattern;
       std::string mask;
       if (sparse) {
         pattern.resize(static_cast<std::size_t>(n) * n);
         for (int k = 0; k < n * n; ++k) {
-          pattern[k] = k % (n + 1) == 0 || u(rng) < 0.3;
+          const int i = k % n, j = k / n;
+          const bool side = sh.triangle == 0 || (sh.triangle > 0 ? i < j : i > j);
+          pattern[k] = i == j || (side && u(rng) < sh.density);
           mask += pattern[k] ? '1' : '0';
         }
       }

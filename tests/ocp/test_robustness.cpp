@@ -96,13 +96,18 @@ TEST(Robustness, ShiftMovesTheActiveSetWithThePlan) {
   ASSERT_EQ(pendulum_swingup_set_state_guess(&s, -1, x.data()), 0);
   ASSERT_EQ(pendulum_swingup_prepare(&s), 0);
   ASSERT_EQ(pendulum_swingup_feedback(&s, x.data(), u.data()), 0);
-  const int nv = PENDULUM_SWINGUP_NZ / PENDULUM_SWINGUP_N, nz = PENDULUM_SWINGUP_NZ;
+  const int nv = PENDULUM_SWINGUP_NV, nz = PENDULUM_SWINGUP_NZ;
+  const int nstages = PENDULUM_SWINGUP_N * nv;  // then the terminal slacks, which stay
   std::set<std::pair<int, int>> before, expected, after;
   for (int i = 0; i < s.qp.nact; ++i) before.insert({s.qp.act[i], s.qp.side[i]});
   int moved = 0;
   for (auto [c, side] : before) {
     ASSERT_LT(c, nz + PENDULUM_SWINGUP_NC);
     if (c >= nz) continue;  // the soft rows are inactive here
+    if (c >= nstages) {
+      expected.insert({c, side});
+      continue;
+    }
     if (c >= nv) expected.insert({c - nv, side}), ++moved;
     if (c / nv == PENDULUM_SWINGUP_N - 1) expected.insert({c, side});
   }
