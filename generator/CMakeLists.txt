@@ -6,7 +6,7 @@ target_link_libraries(rtigen_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_j
 target_compile_options(rtigen_core PRIVATE -Wall -Wextra)
 
 # Each stage's folder adds its sources to rtigen_core with target_sources().
-foreach(stage symbolic dsl ocp emit kernels)
+foreach(stage diagnostics symbolic model dsl ocp emit kernels)
   add_subdirectory(${stage})
 endforeach()
 add_subdirectory(cli)

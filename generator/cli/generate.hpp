@@ -25,7 +25,7 @@ struct Options {
   bool quiet = false;
 };
 
-// Returns the exit status (0). Throws dsl::Error for errors in the model file and
+// Returns the exit status (0). Throws diag::Error for errors in the model file and
 // std::exception for anything else; in both cases no file has been written.
 int generate(const Options& opt, std::ostream& out, std::ostream& err);
 

@@ -13,7 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/generate.hpp"
-#include "dsl/error.hpp"
+#include "diagnostics/error.hpp"
 
 namespace fs = std::filesystem;
 
@@ -81,8 +81,8 @@ int main(int argc, char** argv) {
   }
   try {
     return rtigen::cli::generate(opt, std::cout, std::cerr);
-  } catch (const rtigen::dsl::Error& e) {
-    std::cerr << rtigen::dsl::format_diagnostic(e);
+  } catch (const rtigen::diag::Error& e) {
+    std::cerr << rtigen::diag::format_diagnostic(e);
     return 2;
   } catch (const std::exception& e) {
     std::cerr << opt.model_file << ": error: " << e.what() << "\n";

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "dsl/source_location.hpp"
+#include "dsl/diagnostics.hpp"
 
 namespace rtigen::dsl::ast {
 

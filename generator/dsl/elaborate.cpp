@@ -7,7 +7,7 @@
 #include <set>
 
 #include "dsl/builtins.hpp"
-#include "dsl/error.hpp"
+#include "dsl/diagnostics.hpp"
 #include "dsl/limits.hpp"
 #include "symbolic/interpreter.hpp"
 

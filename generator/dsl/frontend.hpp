@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "dsl/error.hpp"
+#include "dsl/diagnostics.hpp"
 #include "model/model.hpp"
 #include "ocp/ocp.hpp"
 

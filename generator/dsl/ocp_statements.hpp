@@ -8,7 +8,7 @@
 
 #include "dsl/ast.hpp"
 #include "dsl/builtins.hpp"
-#include "dsl/error.hpp"
+#include "dsl/diagnostics.hpp"
 #include "ocp/ocp.hpp"
 
 namespace rtigen::dsl::ocp_detail {

@@ -6,7 +6,7 @@
 #include <memory>
 #include <string>
 
-#include "dsl/error.hpp"
+#include "dsl/diagnostics.hpp"
 
 namespace rtigen::dsl {
 

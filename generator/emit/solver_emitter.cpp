@@ -4,7 +4,7 @@
 #include <cctype>
 #include <sstream>
 
-#include "dsl/error.hpp"
+#include "dsl/diagnostics.hpp"
 #include "emit/c_number.hpp"
 #include "emit/integrator_emitter.hpp"
 #include "emit/kernel_text.hpp"

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "dsl/source_location.hpp"
+#include "diagnostics/source_location.hpp"
 #include "symbolic/graph.hpp"
 
 namespace rtigen::model {
@@ -16,13 +16,13 @@ namespace rtigen::model {
 struct Symbol {
   std::string name;      // "om[2]" for element 2 of a vector declaration
   sym::Expr var;         // the Var node
-  dsl::SourceLoc loc;    // where it was declared
+  diag::SourceLoc loc;    // where it was declared
 };
 
 struct Output {
   std::string name;
   std::vector<sym::Expr> values;
-  dsl::SourceLoc loc;
+  diag::SourceLoc loc;
 };
 
 // The independent variable of a spatial (or otherwise reparametrised) model: every
@@ -30,12 +30,12 @@ struct Output {
 struct Independent {
   std::string name;  // e.g. "s"
   sym::Expr rate;    // e.g. sdot, in terms of states, controls and parameters
-  dsl::SourceLoc loc;
+  diag::SourceLoc loc;
 };
 
 struct Model {
   std::string name;
-  dsl::SourceLoc loc;
+  diag::SourceLoc loc;
   std::shared_ptr<sym::Graph> graph = std::make_shared<sym::Graph>();
   std::vector<Symbol> states, controls, params;
   std::vector<sym::Expr> xdot;       // one per state, same order; already divided by rate

@@ -19,7 +19,7 @@ struct IntegratorSpec {
   IntegratorMethod method = IntegratorMethod::GL1;
   int steps = 1;   // integrator steps per shooting interval
   int newton = 2;  // Newton iterations per step (implicit methods)
-  dsl::SourceLoc loc;
+  diag::SourceLoc loc;
 };
 
 enum class WeightKind {
@@ -35,14 +35,14 @@ struct LeastSquares {
   WeightKind kind = WeightKind::Diagonal;
   std::vector<double> weight;
   std::vector<double> yref;  // initial reference (zeros when the file gives none)
-  dsl::SourceLoc loc;
+  diag::SourceLoc loc;
 };
 
 // Where the Riccati terminal weight is computed: the DARE of the discretised model
 // linearised at (x, u) with the stage weight mapped through the residual's Jacobian.
 struct RiccatiPoint {
   std::vector<double> x, u, p;  // p: parameter values for the linearisation
-  dsl::SourceLoc loc;
+  diag::SourceLoc loc;
 };
 
 // lo <= expr(x, u) <= hi on every stage (±inf for a missing side). A bound on a single
@@ -55,14 +55,14 @@ struct Constraint {
   bool soft = false;
   double l1 = 0.0, l2 = 0.0, backoff = 0.0;
   bool terminal = false;  // also imposed on the terminal state (state-only, hard)
-  dsl::SourceLoc loc;
+  diag::SourceLoc loc;
 };
 
 // Σ_k cᵀ z_k for z = a control: e.g. the L1 part of a Huber penalty written as
 // `minimize linear rho*(wp + wm)`. Stored as a linear expression in the controls.
 struct LinearCost {
   sym::Expr expr;  // must be linear in the controls and independent of the states
-  dsl::SourceLoc loc;
+  diag::SourceLoc loc;
 };
 
 // MHE only: a measured output with its standard deviation (weight σ⁻²).
@@ -70,7 +70,7 @@ struct Measurement {
   std::string name;
   std::vector<sym::Expr> values;
   std::vector<double> sigma;
-  dsl::SourceLoc loc;
+  diag::SourceLoc loc;
 };
 
 // MHE: a Huber penalty on a control c in its smooth slack form: two non-negative
@@ -81,14 +81,14 @@ struct Measurement {
 struct Huber {
   int control = -1;  // index among the model's controls
   double rho = 0.0, sigma = 1.0;
-  dsl::SourceLoc loc;
+  diag::SourceLoc loc;
 };
 
 struct ArrivalCost {
   std::vector<double> x_prior;        // initial prior (nx)
   std::vector<double> sigma_prior;    // initial prior standard deviation (nx)
   std::vector<double> sigma_process;  // state-noise standard deviation (nx), keeps it bounded
-  dsl::SourceLoc loc;
+  diag::SourceLoc loc;
 };
 
 enum class Kind { Nmpc, Mhe };
@@ -97,7 +97,7 @@ struct Problem {
   Kind kind = Kind::Nmpc;
   std::string name;
   const model::Model* model = nullptr;  // owned by the Program
-  dsl::SourceLoc loc;
+  diag::SourceLoc loc;
   int N = 10;             // shooting intervals
   double horizon = 1.0;   // length in the model's independent variable
   IntegratorSpec integrator;

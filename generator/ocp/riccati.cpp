@@ -3,7 +3,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 
-#include "dsl/error.hpp"
+#include "diagnostics/error.hpp"
 #include "symbolic/derivative.hpp"
 #include "symbolic/interpreter.hpp"
 
@@ -74,7 +74,7 @@ void discretise(const model::Model& m, const std::vector<double>& x0, const std:
 RiccatiResult terminal_weight_from_riccati(const Problem& P) {
   const model::Model& m = *P.model;
   const int nx = m.nx(), nu = m.nu();
-  const dsl::SourceLoc loc = P.terminal ? P.terminal->loc : P.loc;
+  const diag::SourceLoc loc = P.terminal ? P.terminal->loc : P.loc;
   std::vector<double> xs(nx, 0.0), us(nu, 0.0), ps(m.np(), 0.0);
   if (P.riccati_at) {
     xs = P.riccati_at->x;
@@ -83,7 +83,7 @@ RiccatiResult terminal_weight_from_riccati(const Problem& P) {
   }
   if (static_cast<int>(xs.size()) != nx || static_cast<int>(us.size()) != nu ||
       static_cast<int>(ps.size()) != m.np())
-    throw dsl::Error(P.riccati_at ? P.riccati_at->loc : loc,
+    throw diag::Error(P.riccati_at ? P.riccati_at->loc : loc,
                      "the Riccati linearisation point needs " + std::to_string(nx) + " states, " +
                          std::to_string(nu) + " controls and " + std::to_string(m.np()) +
                          " parameters");
@@ -123,7 +123,7 @@ RiccatiResult terminal_weight_from_riccati(const Problem& P) {
     if (change <= 1e-11 * (1.0 + Pm.cwiseAbs().maxCoeff())) break;
   }
   if (!std::isfinite(change) || it == kMaxIter)
-    throw dsl::Error(loc, "the discrete algebraic Riccati equation did not converge at the stated "
+    throw diag::Error(loc, "the discrete algebraic Riccati equation did not converge at the stated "
                           "point (is the linearisation stabilisable and its unstable modes weighted?)");
   r.iterations = it + 1;
   r.P = to_vec(Pm);

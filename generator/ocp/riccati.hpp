@@ -19,7 +19,7 @@ struct RiccatiResult {
   double residual = 0.0;  // |rN_x' WN rN_x - P|_max
 };
 
-// Throws dsl::Error at the terminal statement when the iteration does not converge
+// Throws diag::Error at the terminal statement when the iteration does not converge
 // (e.g. an unstabilisable pair that the weights cannot see past).
 RiccatiResult terminal_weight_from_riccati(const Problem& problem);
 

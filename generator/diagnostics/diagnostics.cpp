@@ -2,9 +2,9 @@
 #include <string>
 #include <vector>
 
-#include "dsl/error.hpp"
+#include "diagnostics/error.hpp"
 
-namespace rtigen::dsl {
+namespace rtigen::diag {
 
 std::string to_string(const SourceLoc& loc) {
   if (loc.line <= 0) return loc.file;
@@ -63,4 +63,4 @@ std::string format_diagnostic(const Error& e) {
   return out;
 }
 
-}  // namespace rtigen::dsl
+}  // namespace rtigen::diag

@@ -1,13 +1,15 @@
 #pragma once
-// The one error type of the front end. Everything that is wrong with an input file,
-// from a stray NUL byte to a state without `der`, is thrown as dsl::Error and printed
-// with format_diagnostic, so every message has the same shape.
+// The one error type of the generator. Everything that is wrong with an input file,
+// from a stray NUL byte to a state without `der` or a horizon the emitter cannot
+// build, is thrown as diag::Error and printed with format_diagnostic, so every message
+// has the same shape. The front end (dsl/), the model, the problem layer (ocp/) and
+// the emitters all report through it; it depends on none of them.
 #include <stdexcept>
 #include <string>
 
-#include "dsl/source_location.hpp"
+#include "diagnostics/source_location.hpp"
 
-namespace rtigen::dsl {
+namespace rtigen::diag {
 
 class Error : public std::runtime_error {
  public:
@@ -28,4 +30,4 @@ std::string format_diagnostic(const Error& e);
 // second place ("first defined at ...").
 std::string to_string(const SourceLoc& loc);
 
-}  // namespace rtigen::dsl
+}  // namespace rtigen::diag

@@ -1,7 +1,7 @@
 #pragma once
 #include <string>
 
-namespace rtigen::dsl {
+namespace rtigen::diag {
 
 // A position in a DSL source file: 1-based line and column (columns count UTF-8
 // code points). `file` is the path as given to the generator or to `include`.
@@ -11,4 +11,4 @@ struct SourceLoc {
   int col = 0;
 };
 
-}  // namespace rtigen::dsl
+}  // namespace rtigen::diag
