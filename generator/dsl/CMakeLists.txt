@@ -3,6 +3,9 @@
 target_sources(rtigen_core PRIVATE
   builtins.cpp
   elaborate.cpp
+  elaborate_declarations.cpp
+  elaborate_equations.cpp
+  elaborate_expressions.cpp
   frontend.cpp
   lexer.cpp
   ocp_elaborate.cpp

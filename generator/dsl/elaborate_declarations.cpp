@@ -1,0 +1,115 @@
+// Elaboration of the statements that declare names: the statement dispatch, const,
+// state/control/param, def and independent (see model_elaborator.hpp).
+#include "dsl/model_elaborator.hpp"
+
+#include <cmath>
+
+namespace rtigen::dsl::elab {
+
+void ModelElaborator::not_in_loop(const Stmt& s, int loop_depth, const char* what) {
+  if (loop_depth > 0)
+    throw Error(s.loc, std::string(what) + " is not allowed inside a for loop");
+}
+
+void ModelElaborator::stmt(const Stmt& s, int loop_depth) {
+  switch (s.kind) {
+    case Kind::Const: for (const auto& b : s.bindings) const_def(b, loop_depth); break;
+    case Kind::State:
+    case Kind::Control:
+    case Kind::Param:
+      not_in_loop(s, loop_depth, s.kind == Kind::State ? "a state declaration"
+                                 : s.kind == Kind::Control ? "a control declaration"
+                                                           : "a param declaration");
+      for (const auto& b : s.bindings) declare(s.kind, b.target);
+      break;
+    case Kind::Let: for (const auto& b : s.bindings) let_def(b, loop_depth, Entry::What::Let); break;
+    case Kind::Output: let_def(s.bindings[0], loop_depth, Entry::What::Output); break;
+    case Kind::Der: der(s.bindings[0]); break;
+    case Kind::Independent: not_in_loop(s, loop_depth, "'independent'"); independent(s); break;
+    case Kind::Def: {
+      not_in_loop(s, loop_depth, "a def");
+      const ast::Target& n = s.bindings[0].target;
+      Scope params;
+      for (const ast::Target& p : s.params) {
+        if (params.count(p.name))
+          throw Error(p.loc, "parameter '" + p.name + "' appears twice in " + n.name + "()");
+        params[p.name].loc = p.loc;
+      }
+      check_new_name(n.name, n.loc);
+      check_body(*s.bindings[0].value, params);
+      define(n.name, n.loc, Entry::What::Def, {}).def = &s;
+      break;
+    }
+    case Kind::For: loop(s, loop_depth); break;
+  }
+}
+
+void ModelElaborator::const_def(const ast::Binding& b, int loop_depth) {
+  const ast::Target& t = b.target;
+  if (t.index)
+    throw Error(t.loc, "a const vector is written whole: const " + t.name + " = [a, b, ...]");
+  Value v = value(*b.value, Frame{});
+  for (Expr& e : v.elems) {
+    if (!fold(e))
+      throw Error(start_loc(*b.value), "the value of const '" + t.name + "' is not constant (it "
+                                "depends on a state, control, param or let)");
+    check_finite(e, b.value->loc, "the value of const '" + t.name + "'");
+  }
+  auto ov = overrides_.find(t.name);
+  if (loop_depth == 0 && ov != overrides_.end()) {
+    if (v.vec) throw Error(t.loc, "const '" + t.name + "' is a vector and cannot be overridden");
+    if (!std::isfinite(ov->second))
+      throw Error(t.loc, "the override of const '" + t.name + "' is not a finite number");
+    v.elems[0] = g_->constant(ov->second);
+    used_overrides_.insert(t.name);
+  }
+  define(t.name, t.loc, Entry::What::Const, v);
+  if (loop_depth == 0) {
+    if (!v.vec) m_.constants[t.name] = g_->value(v.elems[0]);
+    else
+      for (std::size_t i = 0; i < v.elems.size(); ++i)
+        m_.constants[elem_name(t.name, static_cast<long>(i))] = g_->value(v.elems[i]);
+  }
+}
+
+void ModelElaborator::declare(Kind k, const ast::Target& t) {
+  check_new_name(t.name, t.loc);
+  long n = 1;
+  if (t.index) {
+    n = integer(*t.index, Frame{}, "a vector size");
+    if (n < 1 || n > limits::kMaxVectorSize)
+      throw Error(start_loc(*t.index), "vector size " + std::to_string(n) + " of '" + t.name +
+                                    "' is out of range (1 .. 1000000)");
+  }
+  std::vector<model::Symbol>& list = k == Kind::State ? m_.states : k == Kind::Control ? m_.controls : m_.params;
+  Value v;
+  v.vec = t.index != nullptr;
+  int first = static_cast<int>(list.size());
+  for (long i = 0; i < n; ++i) {
+    std::string name = t.index ? elem_name(t.name, i) : t.name;
+    Expr var = g_->variable(name);
+    list.push_back({name, var, t.loc});
+    v.elems.push_back(var);
+    if (k == Kind::State) der_loc_.emplace_back();
+  }
+  Entry& e = define(t.name, t.loc, k == Kind::State ? Entry::What::State
+                                   : k == Kind::Control ? Entry::What::Control : Entry::What::Param, v);
+  e.first = first;
+}
+
+void ModelElaborator::independent(const Stmt& s) {
+  const ast::Target& t = s.bindings[0].target;
+  if (m_.independent)
+    throw Error(s.loc, "the independent variable is already declared (at " +
+                           to_string(m_.independent->loc) + ")");
+  check_new_name(t.name, t.loc);
+  const ast::Expr& rx = *s.bindings[0].value;
+  Expr rate = scalar(rx, Frame{});
+  if (g_->is_zero(rate))
+    throw Error(start_loc(rx), "the rate of '" + t.name + "' is identically zero");
+  check_finite(rate, rx.loc, "the rate");
+  define(t.name, t.loc, Entry::What::Independent, one(rate));
+  m_.independent = model::Independent{t.name, rate, s.loc};
+}
+
+}  // namespace rtigen::dsl::elab
