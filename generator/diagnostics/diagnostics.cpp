@@ -38,9 +38,7 @@ std::vector<std::string> code_points(const std::string& s) {
   return out;
 }
 
-}  // namespace
-
-std::string format_diagnostic(const Error& e) {
+std::string format_one(const Error& e) {
   std::string out = to_string(e.loc) + ": error: " + e.message + "\n";
   if (e.loc.line <= 0 || e.source_line.empty()) return out;
   std::vector<std::string> cps = code_points(e.source_line);
@@ -60,6 +58,17 @@ std::string format_diagnostic(const Error& e) {
   for (int i = first; i < col - 1 && i < n; ++i) caret += cps[i] == "\t" ? "\t" : " ";
   for (int i = n; i < col - 1; ++i) caret += " ";  // column just past the end
   out += text + "\n" + caret + "^\n";
+  return out;
+}
+
+}  // namespace
+
+std::string format_diagnostic(const Error& e) {
+  std::string out = format_one(e);
+  for (const Error& m : e.more) out += format_one(m);
+  if (e.too_many)
+    out += (e.loc.file.empty() ? std::string("rtigen") : e.loc.file) +
+           ": error: too many errors; stopped after the first " + std::to_string(kMaxErrors) + "\n";
   return out;
 }
 

@@ -78,4 +78,11 @@ bool is_builtin_name(const std::string& name) {
   return name == "pi" || find_builtin(name) || find_nonsmooth(name);
 }
 
+std::vector<std::string> builtin_function_names() {
+  std::vector<std::string> out;
+  for (const Builtin& b : kBuiltins) out.push_back(b.name);
+  for (const NonSmooth& n : kNonSmooth) out.push_back(n.name);
+  return out;
+}
+
 }  // namespace rtigen::dsl

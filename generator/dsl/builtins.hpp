@@ -31,5 +31,7 @@ sym::Expr apply_builtin(sym::Graph& g, const Builtin& b, const std::vector<sym::
 const NonSmooth* find_nonsmooth(const std::string& name);
 // A built-in function or constant name (cannot be redefined).
 bool is_builtin_name(const std::string& name);
+// Every built-in function name, the smooth ones first (for "did you mean").
+std::vector<std::string> builtin_function_names();
 
 }  // namespace rtigen::dsl

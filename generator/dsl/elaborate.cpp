@@ -2,8 +2,7 @@
 // and scopes; the statements and expressions are in the elaborate_*.cpp files.
 #include "dsl/elaborate.hpp"
 
-#include <algorithm>
-
+#include "diagnostics/suggest.hpp"
 #include "dsl/model_elaborator.hpp"
 
 namespace rtigen::dsl {
@@ -20,6 +19,7 @@ const char* what_name(Entry::What w) {
     case Entry::What::Output: return "an output";
     case Entry::What::Def: return "a function";
     case Entry::What::Independent: return "the independent variable";
+    case Entry::What::Failed: return "a name whose definition failed";
   }
   return "?";
 }
@@ -33,34 +33,58 @@ const SourceLoc& start_loc(const ast::Expr& x) {
 
 std::string elem_name(const std::string& n, long i) { return n + "[" + std::to_string(i) + "]"; }
 
-namespace {
-
-int edit_distance(const std::string& a, const std::string& b) {
-  std::vector<int> d(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) d[j] = static_cast<int>(j);
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    int prev = d[0];
-    d[0] = static_cast<int>(i);
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      int cur = d[j];
-      d[j] = std::min({d[j] + 1, d[j - 1] + 1, prev + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      prev = cur;
-    }
-  }
-  return d[b.size()];
-}
-
-}  // namespace
-
 model::Model ModelElaborator::run() {
   m_.name = block_.name;
   m_.loc = block_.loc;
   g_ = m_.graph.get();
   scopes_.emplace_back();
   prescan(block_.stmts, false);
-  for (const Stmt& s : block_.stmts) stmt(s, 0);
-  finish();
+  for (const Stmt& s : block_.stmts) {
+    if (give_up_) break;
+    try {
+      stmt(s, 0);
+    } catch (const Cascade&) {
+      recover(s);
+    } catch (Error& e) {
+      errors_.add(std::move(e));
+      recover(s);
+    }
+  }
+  try {
+    if (!give_up_) finish();
+  } catch (Error& e) {
+    errors_.add(std::move(e));
+  }
   return std::move(m_);
+}
+
+// After a statement with an error: the loop scopes it was in are gone, and the names
+// it (or its loop body) would have defined become Failed, so that their uses later on
+// are not reported as unknown.
+void ModelElaborator::recover(const Stmt& s) {
+  failed_ = true;
+  scopes_.resize(1);
+  for (const std::string& n : open_) scopes_.front()[n].what = Entry::What::Failed;
+  open_.clear();
+  mark_failed(s, false);
+}
+
+void ModelElaborator::mark_failed(const Stmt& s, bool in_loop) {
+  if (s.kind == Kind::For) {  // (its loop variable is local to it)
+    for (const Stmt& b : s.body) mark_failed(b, true);
+    return;
+  }
+  for (const ast::Binding& b : s.bindings) {
+    const ast::Target& t = b.target;
+    if (s.kind == Kind::Der) {
+      der_failed_.insert(t.name);
+    } else if (!scopes_.front().count(t.name) && !(in_loop && !t.index && s.kind != Kind::State &&
+                                                   s.kind != Kind::Control && s.kind != Kind::Param)) {
+      Entry& e = scopes_.front()[t.name];
+      e.what = Entry::What::Failed;
+      e.loc = t.loc;
+    }
+  }
 }
 
 // Every name the block defines anywhere, so that a miss can say "used before it is
@@ -82,29 +106,29 @@ Entry* ModelElaborator::find(const std::string& n, const Frame& f) {
     auto it = f.params->find(n);
     if (it != f.params->end()) return const_cast<Entry*>(&it->second);
     auto jt = scopes_.front().find(n);
+    if (jt != scopes_.front().end() && jt->second.what == Entry::What::Failed) throw Cascade{};
     return jt == scopes_.front().end() ? nullptr : &jt->second;
   }
   for (auto s = scopes_.rbegin(); s != scopes_.rend(); ++s) {
     auto it = s->find(n);
-    if (it != s->end()) return &it->second;
+    if (it != s->end()) {
+      if (it->second.what == Entry::What::Failed) throw Cascade{};
+      return &it->second;
+    }
   }
   return nullptr;
 }
 
-std::string ModelElaborator::suggestion(const std::string& n, const Frame& f) const {
-  // Short names are too close to everything to suggest anything useful.
-  if (n.size() <= 2) return "";
-  std::string best;
-  int best_d = n.size() <= 4 ? 1 : 2;
-  auto consider = [&](const Scope& s) {
-    for (const auto& kv : s) {
-      int d = edit_distance(n, kv.first);
-      if (d <= best_d && (best.empty() || d < best_d)) { best = kv.first; best_d = d; }
-    }
+std::string ModelElaborator::suggestion(const std::string& n, const Frame& f, bool call) const {
+  std::vector<std::string> names;
+  if (call) names = builtin_function_names();
+  auto add = [&](const Scope& s) {
+    for (const auto& kv : s)
+      if (!call || kv.second.what == Entry::What::Def) names.push_back(kv.first);
   };
-  if (f.params) consider(*f.params);
-  for (const Scope& s : scopes_) consider(s);
-  return best.empty() ? "" : "; did you mean '" + best + "'?";
+  if (f.params) add(*f.params);
+  for (const Scope& s : scopes_) add(s);
+  return diag::did_you_mean(n, names);
 }
 
 Entry& ModelElaborator::lookup(const std::string& n, const SourceLoc& loc, const Frame& f) {
@@ -144,7 +168,8 @@ Entry& ModelElaborator::define(const std::string& n, const SourceLoc& loc, Entry
 }  // namespace elab
 
 std::vector<model::Model> elaborate(const ast::File& file, const std::string& file_name,
-                                    const std::map<std::string, double>& overrides) {
+                                    const std::map<std::string, double>& overrides,
+                                    diag::ErrorList& errors) {
   std::vector<model::Model> out;
   std::set<std::string> used;
   std::map<std::string, SourceLoc> names;
@@ -153,11 +178,12 @@ std::vector<model::Model> elaborate(const ast::File& file, const std::string& fi
     if (b.kind != ast::Block::Kind::Model) continue;
     auto it = names.find(b.name);
     if (it != names.end())
-      throw Error(b.name_loc, "model '" + b.name + "' is already defined (at " +
-                                  to_string(it->second) + ")");
+      errors.add(Error(b.name_loc, "model '" + b.name + "' is already defined (at " +
+                                       to_string(it->second) + ")"));
     names[b.name] = b.name_loc;
-    out.push_back(elab::ModelElaborator(b, overrides, used, iterations).run());
+    out.push_back(elab::ModelElaborator(b, overrides, used, iterations, errors).run());
   }
+  if (!errors.empty()) return out;  // (an override may name a const of a failed statement)
   if (out.empty()) throw Error({file_name, 1, 1}, "no model in this file (expected 'model NAME ... end')");
   for (const auto& kv : overrides)
     if (!used.count(kv.first))

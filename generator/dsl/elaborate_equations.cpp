@@ -94,7 +94,7 @@ void ModelElaborator::loop(const Stmt& s, int loop_depth) {
                                " runs backwards (ranges are inclusive and count upwards)");
   check_new_name(v.name, v.loc);
   iterations_ += hi - lo + 1;
-  if (iterations_ > limits::kMaxLoopIterations)
+  if (iterations_ > limits::kMaxLoopIterations && (give_up_ = true))
     throw Error(s.loc, "too many loop iterations (more than 1,000,000 in total)");
   for (long i = lo; i <= hi; ++i) {
     scopes_.emplace_back();
@@ -124,13 +124,17 @@ void ModelElaborator::close_vectors() {
   open_.clear();
 }
 
+// The checks at the end of the block; every state without a der is reported, except
+// those whose der statement had an error of its own.
 void ModelElaborator::finish() {
-  if (m_.states.empty())
+  if (m_.states.empty() && !failed_)
     throw Error(block_.name_loc, "model '" + m_.name + "' declares no states");
   der_.resize(m_.states.size());
-  for (std::size_t k = 0; k < m_.states.size(); ++k)
-    if (der_loc_[k].line == 0)
-      throw Error(m_.states[k].loc, "state " + m_.states[k].name + " has no der equation");
+  for (std::size_t k = 0; k < m_.states.size(); ++k) {
+    const std::string& name = m_.states[k].name;
+    if (der_loc_[k].line == 0 && !der_failed_.count(name.substr(0, name.find('['))))
+      errors_.add(Error(m_.states[k].loc, "state " + name + " has no der equation"));
+  }
   m_.xdot = der_;
   if (m_.independent)
     for (Expr& e : m_.xdot) e = g_->div(e, m_.independent->rate);

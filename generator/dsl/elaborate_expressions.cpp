@@ -137,7 +137,7 @@ Value ModelElaborator::call(const ast::Expr& x, const Frame& f) {
     if (it != later_.end())
       throw Error(x.loc, "'" + x.name + "' is used before it is defined (at " +
                              to_string(it->second.first) + ")");
-    throw Error(x.loc, "unknown function '" + x.name + "'" + suggestion(x.name, f));
+    throw Error(x.loc, "unknown function '" + x.name + "'" + suggestion(x.name, f, true));
   }
   if (e->what != Entry::What::Def)
     throw Error(x.loc, "'" + x.name + "' is " + what_name(e->what) + ", not a function");
@@ -220,7 +220,8 @@ void ModelElaborator::check_body(const ast::Expr& x, const Scope& params) {
   } else if (x.kind == EK::Call && !find(x.name, f)) {
     if (const Builtin* b = find_builtin(x.name)) arity(x, b->arity);
     else if (const NonSmooth* n = find_nonsmooth(x.name)) arity(x, n->arity);
-    else lookup(x.name, x.loc, f);
+    else if (later_.count(x.name)) lookup(x.name, x.loc, f);  // used before it is defined
+    else throw Error(x.loc, "unknown function '" + x.name + "'" + suggestion(x.name, f, true));
   } else if (x.kind == EK::Call) {
     const Entry* e = find(x.name, f);
     if (e->what != Entry::What::Def)

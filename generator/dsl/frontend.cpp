@@ -14,20 +14,43 @@
 namespace rtigen::dsl {
 namespace {
 
+// Thrown between stages when the list of errors is not empty.
+struct Stop {};
+
 template <class Load>
 Program run(Load load, const std::string& name, const std::map<std::string, double>& overrides) {
   SourceSet sources;
+  diag::ErrorList errors;
+  // Each stage reports every error it finds; the next stage runs only on a clean
+  // result (a broken tree or model would give errors that are consequences).
+  auto check = [&] {
+    if (!errors.empty()) throw Stop{};
+  };
   try {
     const SourceFile& f = load(sources);
-    ast::File file = parse_source(sources, f);
+    ast::File file = parse_source(sources, f, errors);
+    check();
     Program p;
-    p.models = elaborate(file, name, overrides);
+    p.models = elaborate(file, name, overrides, errors);
+    check();
     p.problems = elaborate_problems(file, p.models);
     return p;
+  } catch (const Stop&) {
+  } catch (const diag::TooManyErrors&) {
   } catch (Error& e) {
-    sources.attach_line(e);
-    throw;
+    if (errors.empty()) {
+      sources.attach_line(e);
+      throw;
+    }
+    try {
+      errors.add(std::move(e));
+    } catch (const diag::TooManyErrors&) {
+    }
   }
+  Error e = errors.combined();
+  sources.attach_line(e);
+  for (Error& m : e.more) sources.attach_line(m);
+  throw e;
 }
 
 }  // namespace

@@ -33,7 +33,9 @@ struct Program {
 
 // `overrides` replace the values of named model-level consts (`rtigen m.rti -D nm=5`);
 // an override that names no const is an error. Throws dsl::Error, with source_line
-// filled in, for every problem with the input.
+// filled in, for every problem with the input: the first error found, carrying the
+// others of the same run in `more` (up to diag::kMaxErrors in all; format_diagnostic
+// prints them all).
 Program parse_file(const std::string& path, const std::map<std::string, double>& overrides = {});
 // As parse_file, for text in memory; `filename` is used in diagnostics and includes
 // are resolved relative to its directory.

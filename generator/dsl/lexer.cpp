@@ -14,10 +14,18 @@ bool is_digit(char c) { return c >= '0' && c <= '9'; }
 
 class Lexer {
  public:
-  explicit Lexer(const SourceFile& f) : f_(f), s_(f.text) {}
+  Lexer(const SourceFile& f, std::vector<Error>& errors) : f_(f), s_(f.text), errors_(errors) {}
 
   std::vector<Token> run() {
-    while (i_ < s_.size()) step();
+    while (i_ < s_.size()) {
+      try {
+        step();
+      } catch (Error& e) {
+        errors_.push_back(std::move(e));
+        depth_ = 0;  // the line's brackets are dropped with it
+        while (i_ < s_.size() && peek() != '\n') bump();
+      }
+    }
     newline();
     push(Tok::Eof, "", loc());
     return std::move(out_);
@@ -157,6 +165,7 @@ class Lexer {
 
   const SourceFile& f_;
   const std::string& s_;
+  std::vector<Error>& errors_;
   std::size_t i_ = 0;
   int line_ = 1, col_ = 1;
   int depth_ = 0;  // open ( and [
@@ -165,7 +174,9 @@ class Lexer {
 
 }  // namespace
 
-std::vector<Token> lex(const SourceFile& file) { return Lexer(file).run(); }
+std::vector<Token> lex(const SourceFile& file, std::vector<Error>& errors) {
+  return Lexer(file, errors).run();
+}
 
 const char* tok_spelling(Tok k) {
   switch (k) {

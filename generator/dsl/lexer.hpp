@@ -23,9 +23,11 @@ struct Token {
   SourceLoc loc;
 };
 
-// The whole file as tokens, ending in Newline, Eof. Throws dsl::Error on a malformed
-// number (or one that overflows a double), an unterminated string or a stray character.
-std::vector<Token> lex(const SourceFile& file);
+// The whole file as tokens, ending in Newline, Eof. A malformed number (or one that
+// overflows a double), an unterminated string or a stray character goes to `errors`
+// (in the order of the text), and the rest of its line is dropped (the tokens before
+// it stay, so the statement ends there).
+std::vector<Token> lex(const SourceFile& file, std::vector<Error>& errors);
 
 // "identifier", "')'", "end of line", ... for "expected X, found Y" messages.
 std::string describe(const Token& t);

@@ -17,6 +17,7 @@
 #include "dsl/ast.hpp"
 #include "dsl/builtins.hpp"
 #include "dsl/diagnostics.hpp"
+#include "diagnostics/error_list.hpp"
 #include "dsl/limits.hpp"
 #include "model/model.hpp"
 
@@ -34,7 +35,9 @@ struct Value {
 
 // What a name stands for.
 struct Entry {
-  enum class What { Const, State, Control, Param, Let, LoopVar, Output, Def, Independent };
+  // Failed: a name whose defining statement had an error; its uses are not reported
+  // again (they would only repeat that error).
+  enum class What { Const, State, Control, Param, Let, LoopVar, Output, Def, Independent, Failed };
   What what = What::Let;
   Value value;
   SourceLoc loc;
@@ -47,6 +50,10 @@ struct Entry {
 };
 
 using Scope = std::map<std::string, Entry>;
+
+// Thrown where a statement uses a Failed name: the statement is given up without a
+// message of its own.
+struct Cascade {};
 
 // "a const", "a state", ... for messages.
 const char* what_name(Entry::What w);
@@ -63,18 +70,24 @@ struct Frame {
 
 class ModelElaborator {
  public:
+  // Errors go to `errors`: after one, elaboration goes on with the next statement of
+  // the block (the model is then incomplete and only good for finding more errors).
   ModelElaborator(const ast::Block& b, const std::map<std::string, double>& overrides,
-                  std::set<std::string>& used_overrides, long& loop_iterations)
+                  std::set<std::string>& used_overrides, long& loop_iterations,
+                  diag::ErrorList& errors)
       : block_(b), overrides_(overrides), used_overrides_(used_overrides),
-        iterations_(loop_iterations) {}
+        iterations_(loop_iterations), errors_(errors) {}
 
   model::Model run();
 
  private:
   // names and scopes (elaborate.cpp)
+  void recover(const Stmt& s);
+  void mark_failed(const Stmt& s, bool in_loop);
   void prescan(const std::vector<Stmt>& stmts, bool in_loop);
   Entry* find(const std::string& n, const Frame& f);
-  std::string suggestion(const std::string& n, const Frame& f) const;
+  // "; did you mean ...?" for an unknown name (`call`: an unknown function).
+  std::string suggestion(const std::string& n, const Frame& f, bool call = false) const;
   Entry& lookup(const std::string& n, const SourceLoc& loc, const Frame& f);
   void check_new_name(const std::string& n, const SourceLoc& loc);
   Entry& define(const std::string& n, const SourceLoc& loc, Entry::What w, Value v,
@@ -99,7 +112,7 @@ class ModelElaborator {
     Guard(ModelElaborator& m, const SourceLoc& loc) : m_(m) {
       if (++m_.depth_ > limits::kMaxExpansionDepth)
         throw Error(loc, "expression is nested too deeply after expanding user functions");
-      if (++m_.steps_ > limits::kMaxElaborationSteps)
+      if (++m_.steps_ > limits::kMaxElaborationSteps && (m_.give_up_ = true))
         throw Error(loc, "model is too large: expanding loops and functions takes more than "
                          "4,000,000 operations");
     }
@@ -131,6 +144,7 @@ class ModelElaborator {
   const std::map<std::string, double>& overrides_;
   std::set<std::string>& used_overrides_;
   long& iterations_;
+  diag::ErrorList& errors_;
   model::Model m_;
   sym::Graph* g_ = nullptr;
   std::deque<Scope> scopes_;  // front: the model; then one per loop iteration
@@ -141,6 +155,9 @@ class ModelElaborator {
   std::map<std::pair<const Stmt*, std::vector<std::uint32_t>>, Value> memo_;
   int depth_ = 0;
   long steps_ = 0;
+  bool failed_ = false;               // a statement of this block had an error
+  bool give_up_ = false;              // a size limit was hit: no further statement
+  std::set<std::string> der_failed_;  // states whose der statement had an error
 };
 
 }  // namespace rtigen::dsl::elab

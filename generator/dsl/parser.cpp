@@ -6,6 +6,7 @@
 #include <set>
 #include <vector>
 
+#include "diagnostics/suggest.hpp"
 #include "dsl/lexer.hpp"
 #include "dsl/limits.hpp"
 
@@ -20,6 +21,17 @@ bool is_keyword(const std::string& n) {
 
 namespace {
 
+// What may start a statement in a block, and a block at the top level (for "did you
+// mean").
+const std::vector<std::string> kStatementWords = {"const", "state", "control", "param",
+                                                  "let", "der", "output", "independent",
+                                                  "def", "for", "include", "end"};
+const std::vector<std::string> kTopLevelWords = {"model", "ocp", "mhe", "include"};
+
+}  // namespace
+
+namespace {
+
 using ast::Expr;
 using ast::ExprPtr;
 using ast::Stmt;
@@ -27,6 +39,8 @@ using ast::Stmt;
 // State shared by the parsers of a file and of the files it includes.
 struct Context {
   SourceSet& sources;
+  diag::ErrorList& errors;
+  bool unterminated = false;             // a block without 'end' was reported
   int depth = 0;                         // current nesting (all kinds together)
   std::vector<std::string> include_stack;  // canonical paths, outermost first
 };
@@ -56,22 +70,32 @@ class DepthGuard {
 
 class Parser {
  public:
-  Parser(Context& ctx, const SourceFile& f) : ctx_(ctx), toks_(lex(f)), file_(f) {}
+  Parser(Context& ctx, const SourceFile& f) : ctx_(ctx), toks_(lex(f, lex_errors_)), file_(f) {}
 
   void top_level(ast::File& out) {
     for (;;) {
       skip_newlines();
       if (at(Tok::Eof)) return;
       const Token& t = cur();
-      if (is_kw("model")) out.blocks.push_back(model_block());
-      else if (is_kw("include")) include([&](Parser& p) { p.top_level(out); });
-      else if (is_kw("ocp") || is_kw("mhe"))
-        out.blocks.push_back(ocp_block());
-      else if (t.kind == Tok::Ident && !is_keyword(t.text))
-        throw Error(t.loc, "expected 'model' at the top level, found '" + t.text +
-                               "' (statements belong inside a model ... end block)");
-      else
-        throw Error(t.loc, "expected 'model' at the top level, found " + describe(t));
+      const std::size_t start = pos_;
+      try {
+        if (is_kw("model")) out.blocks.push_back(model_block());
+        else if (is_kw("include")) include([&](Parser& p) { p.top_level(out); });
+        else if (is_kw("ocp") || is_kw("mhe"))
+          out.blocks.push_back(ocp_block());
+        else if (t.kind == Tok::Ident && !is_keyword(t.text))
+          throw Error(t.loc, "expected 'model' at the top level, found '" + t.text + "'" +
+                                 (diag::nearest(t.text, kTopLevelWords).empty()
+                                      ? " (statements belong inside a model ... end block)"
+                                      : diag::did_you_mean(t.text, kTopLevelWords)));
+        else
+          throw Error(t.loc, "expected 'model' at the top level, found " + describe(t));
+      } catch (Error& e) {
+        // Lines up to the next block are the rest of the broken one (or more strays).
+        report(std::move(e));
+        resync(start);
+        while (!at(Tok::Eof) && !(at(Tok::Ident) && is_top_level_word(cur().text))) skip_line();
+      }
     }
   }
 
@@ -85,6 +109,52 @@ class Parser {
   bool is_kw(const char* k) const { return at(Tok::Ident) && cur().text == k; }
   const Token& next() { const Token& t = toks_[pos_]; if (pos_ + 1 < toks_.size()) ++pos_; return t; }
   void skip_newlines() { while (at(Tok::Newline)) next(); }
+  // Past the next end of line: where parsing resumes after an error.
+  void skip_line() {
+    while (!at(Tok::Newline) && !at(Tok::Eof)) next();
+    if (at(Tok::Newline)) next();
+  }
+  static bool is_top_level_word(const std::string& w) {
+    for (const std::string& k : kTopLevelWords)
+      if (w == k) return true;
+    return false;
+  }
+
+  // After an error in what began at token `start`: on to the next line, unless the
+  // error came after that line's end was read (a missing include file, say).
+  void resync(std::size_t start) {
+    if (pos_ > start && toks_[pos_ - 1].kind == Tok::Newline) return;
+    skip_line();
+  }
+
+  // Keeps an error, after the lexer's errors that come before it in the file (so that
+  // the report follows the text), unless its line has one already (the second is then
+  // most likely a consequence of the first, e.g. of the characters the lexer dropped).
+  void report(Error e) {
+    flush_lex_errors(&e.loc);
+    if (!ctx_.errors.on_line(e.loc)) ctx_.errors.add(std::move(e));
+  }
+  // The lexer's errors before `loc` (all of them if null).
+  void flush_lex_errors(const SourceLoc* loc) {
+    auto before = [&](const SourceLoc& a) {
+      return !loc || (a.file == loc->file && (a.line < loc->line || (a.line == loc->line && a.col < loc->col)));
+    };
+    for (; lex_next_ < lex_errors_.size() && before(lex_errors_[lex_next_].loc); ++lex_next_)
+      if (!ctx_.errors.on_line(lex_errors_[lex_next_].loc)) ctx_.errors.add(lex_errors_[lex_next_]);
+  }
+  // A block that reaches the end of the file (after the file's other errors): reported
+  // once, since the blocks around it have lost their 'end' to it.
+  void unterminated(const SourceLoc& loc, const std::string& message) {
+    flush_lex_errors(nullptr);
+    if (!ctx_.unterminated) report(Error(loc, message));
+    ctx_.unterminated = true;
+  }
+
+ public:
+  // At the end of the file: the lexer's errors that no parser error came after.
+  void finish() { flush_lex_errors(nullptr); }
+
+ private:
 
   const Token& expect(Tok k, const std::string& what) {
     if (!at(k)) throw Error(cur().loc, "expected " + what + ", found " + describe(cur()));
@@ -109,12 +179,17 @@ class Parser {
     ast::Block b;
     b.kind = ast::Block::Kind::Model;
     b.loc = next().loc;
-    const Token& n = name("a model name");
-    b.name = n.text;
-    b.name_loc = n.loc;
-    expect_eol("the model name");
-    if (!stmts(b.stmts, &b.loc))
-      throw Error(b.loc, "model '" + b.name + "' has no matching 'end'");
+    const std::size_t start = pos_;
+    try {
+      const Token& n = name("a model name");
+      b.name = n.text;
+      b.name_loc = n.loc;
+      expect_eol("the model name");
+    } catch (Error& e) {
+      report(std::move(e));
+      resync(start);
+    }
+    if (!stmts(b.stmts, &b.loc)) unterminated(b.loc, "model '" + b.name + "' has no matching 'end'");
     return b;
   }
 
@@ -125,41 +200,71 @@ class Parser {
     const Token& kw = next();
     b.kind = kw.text == "ocp" ? ast::Block::Kind::Ocp : ast::Block::Kind::Mhe;
     b.loc = kw.loc;
-    const Token& n = name("a problem name");
-    b.name = n.text;
-    b.name_loc = n.loc;
-    if (!(at(Tok::Ident) && cur().text == "of"))
-      throw Error(cur().loc, "expected 'of MODEL' after the " + kw.text + " name, found " +
-                                 describe(cur()));
-    next();
-    const Token& m = expect(Tok::Ident, "the name of a model");
-    b.of = m.text;
-    b.of_loc = m.loc;
-    expect_eol("the model name");
+    const std::string kind = kw.text;
+    const std::size_t start = pos_;
+    try {
+      const Token& n = name("a problem name");
+      b.name = n.text;
+      b.name_loc = n.loc;
+      if (!(at(Tok::Ident) && cur().text == "of"))
+        throw Error(cur().loc, "expected 'of MODEL' after the " + kind + " name, found " +
+                                   describe(cur()));
+      next();
+      const Token& m = expect(Tok::Ident, "the name of a model");
+      b.of = m.text;
+      b.of_loc = m.loc;
+      expect_eol("the model name");
+    } catch (Error& e) {
+      report(std::move(e));
+      resync(start);
+    }
     for (;;) {
       skip_newlines();
-      if (at(Tok::Eof))
-        throw Error(b.loc, kw.text + " '" + b.name + "' has no matching 'end'");
-      if (is_kw("end")) {
-        next();
-        expect_eol("'end'");
+      if (at(Tok::Eof)) {
+        unterminated(b.loc, kind + " '" + b.name + "' has no matching 'end'");
         return b;
       }
-      const Token& k = expect(Tok::Ident, "an " + kw.text + " statement");
-      ast::OcpStmt st;
-      st.keyword = k.text;
-      st.loc = k.loc;
-      while (!at(Tok::Newline) && !at(Tok::Eof)) {
-        ast::OcpItem item;
-        item.loc = cur().loc;
-        if (at(Tok::Ident) && is_ocp_word(cur().text)) {
-          item.word = next().text;
-        } else {
-          item.expr = expr();
-        }
-        st.items.push_back(std::move(item));
+      if (is_kw("end")) {
+        next();
+        end_of_line("'end'");
+        return b;
       }
-      b.ocp_stmts.push_back(std::move(st));
+      const std::size_t at_stmt = pos_;
+      try {
+        b.ocp_stmts.push_back(ocp_stmt(kind));
+      } catch (Error& e) {
+        report(std::move(e));
+        resync(at_stmt);
+      }
+    }
+  }
+
+  // One statement of an ocp or mhe block: its keyword, then words and expressions.
+  ast::OcpStmt ocp_stmt(const std::string& kind) {
+    const Token& k = expect(Tok::Ident, "an " + kind + " statement");
+    ast::OcpStmt st;
+    st.keyword = k.text;
+    st.loc = k.loc;
+    while (!at(Tok::Newline) && !at(Tok::Eof)) {
+      ast::OcpItem item;
+      item.loc = cur().loc;
+      if (at(Tok::Ident) && is_ocp_word(cur().text)) {
+        item.word = next().text;
+      } else {
+        item.expr = expr();
+      }
+      st.items.push_back(std::move(item));
+    }
+    return st;
+  }
+
+  // expect_eol, reporting instead of throwing (after 'end', which is taken either way).
+  void end_of_line(const char* after) {
+    try {
+      expect_eol(after);
+    } catch (Error& e) {
+      report(std::move(e));
+      skip_line();
     }
   }
 
@@ -175,23 +280,35 @@ class Parser {
 
   // Statements until `end` (returns true, `end` consumed) or end of file (returns
   // false). `opener` null: no `end` may appear (a whole included file).
+  // After an error in a statement, parsing resumes on the next line; a `for` whose
+  // header is broken still has its body and `end` parsed (and dropped), so that `end`
+  // does not close the block around it.
   bool stmts(std::vector<Stmt>& out, const SourceLoc* opener) {
     for (;;) {
       skip_newlines();
       if (at(Tok::Eof)) return false;
       if (is_kw("end")) {
-        if (!opener)
-          throw Error(cur().loc, "'end' without a matching 'model' or 'for' in this file "
-                                 "(a block must begin and end in the same file)");
+        if (!opener) {
+          report(Error(cur().loc, "'end' without a matching 'model' or 'for' in this file "
+                                  "(a block must begin and end in the same file)"));
+          skip_line();
+          continue;
+        }
         next();
-        expect_eol("'end'");
+        end_of_line("'end'");
         return true;
       }
-      if (is_kw("include")) {
-        include([&](Parser& p) { p.stmts_to_eof(out); });
-        continue;
+      const Token first = cur();
+      const std::size_t start = pos_;
+      try {
+        if (is_kw("include")) include([&](Parser& p) { p.stmts_to_eof(out); });
+        else out.push_back(stmt());
+      } catch (Error& e) {
+        report(std::move(e));
+        resync(start);
+        std::vector<Stmt> body;
+        if (first.kind == Tok::Ident && first.text == "for" && !at(Tok::Eof)) stmts(body, &first.loc);
       }
-      out.push_back(stmt());
     }
   }
 
@@ -215,6 +332,7 @@ class Parser {
     ctx_.include_stack.push_back(canon);
     Parser sub(ctx_, f);
     body(sub);
+    sub.finish();
     if (!sub.at(Tok::Eof)) throw Error(sub.cur().loc, "unexpected " + describe(sub.cur()));
     ctx_.include_stack.pop_back();
   }
@@ -282,14 +400,15 @@ class Parser {
       s.hi = expr();
       expect_eol("the loop range");
       DepthGuard guard(ctx_, s.loc);
-      if (!stmts(s.body, &s.loc)) throw Error(s.loc, "'for' loop has no matching 'end'");
+      if (!stmts(s.body, &s.loc)) unterminated(s.loc, "'for' loop has no matching 'end'");
     } else if (kw == "model") {
       throw Error(t.loc, "'model' inside a block: is an 'end' missing?");
     } else if (kw == "ocp" || kw == "mhe") {
       throw Error(t.loc, "'" + kw + "' inside a block: is an 'end' missing?");
     } else {
       throw Error(t.loc, "expected a statement (const, state, control, param, let, der, output, "
-                         "independent, def, for or include), found '" + kw + "'");
+                         "independent, def, for or include), found '" + kw + "'" +
+                         diag::did_you_mean(kw, kStatementWords));
     }
     return s;
   }
@@ -426,6 +545,8 @@ class Parser {
   }
 
   Context& ctx_;
+  std::vector<Error> lex_errors_;  // (before toks_: the lexer fills it)
+  std::size_t lex_next_ = 0;       // the first not yet reported
   std::vector<Token> toks_;
   const SourceFile& file_;
   std::size_t pos_ = 0;
@@ -433,10 +554,12 @@ class Parser {
 
 }  // namespace
 
-ast::File parse_source(SourceSet& sources, const SourceFile& file) {
-  Context ctx{sources, 0, {canonical(file.path)}};
+ast::File parse_source(SourceSet& sources, const SourceFile& file, diag::ErrorList& errors) {
+  Context ctx{sources, errors, false, 0, {canonical(file.path)}};
   ast::File out;
-  Parser(ctx, file).top_level(out);
+  Parser parser(ctx, file);
+  parser.top_level(out);
+  parser.finish();
   return out;
 }
 

@@ -89,6 +89,19 @@ TEST(RtigenCli, ModelErrorGivesLocatedDiagnosticExit2AndNoOutput) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+TEST(RtigenCli, EveryErrorOfAFileInOneRunStillExit2AndNoOutput) {
+  fs::path bad = scratch("bad2.rti");
+  std::ofstream(bad) << "model m\n  state theta\n  der theta = sinn(theta)\n  let a = thetaa\nend\n";
+  fs::path out = scratch("bad2_out");
+  CommandResult r = rtigen(bad.string() + " -o " + out.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("bad2.rti:3:15: error: unknown function 'sinn'; did you mean 'sin'?"),
+            std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("bad2.rti:4:11: error: unknown name 'thetaa'; did you mean 'theta'?"),
+            std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST(RtigenCli, UsageErrorsExit2AndHelpExits0) {
   EXPECT_EQ(rtigen("").status, 2);
   EXPECT_EQ(rtigen(kModels + "pendulum.rti").status, 2);  // no -o
