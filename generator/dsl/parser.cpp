@@ -77,8 +77,7 @@ class Parser {
       skip_newlines();
       if (at(Tok::Eof)) return;
       const Token& t = cur();
-      const std::size_t start = pos_;
-      try {
+      bool ok = recover([&] {
         if (is_kw("model")) out.blocks.push_back(model_block());
         else if (is_kw("include")) include([&](Parser& p) { p.top_level(out); });
         else if (is_kw("ocp") || is_kw("mhe"))
@@ -90,12 +89,10 @@ class Parser {
                                       : diag::did_you_mean(t.text, kTopLevelWords)));
         else
           throw Error(t.loc, "expected 'model' at the top level, found " + describe(t));
-      } catch (Error& e) {
-        // Lines up to the next block are the rest of the broken one (or more strays).
-        report(std::move(e));
-        resync(start);
+      });
+      // Lines up to the next block are the rest of the broken one (or more strays).
+      if (!ok)
         while (!at(Tok::Eof) && !(at(Tok::Ident) && is_top_level_word(cur().text))) skip_line();
-      }
     }
   }
 
@@ -120,11 +117,20 @@ class Parser {
     return false;
   }
 
-  // After an error in what began at token `start`: on to the next line, unless the
-  // error came after that line's end was read (a missing include file, say).
-  void resync(std::size_t start) {
-    if (pos_ > start && toks_[pos_ - 1].kind == Tok::Newline) return;
-    skip_line();
+  // Runs `parse`; after an error in it, the error is reported and parsing resumes on
+  // the next line (the line after the one `parse` started on, unless the error came
+  // after that line's end was read: a missing include file, say). False after an error.
+  template <class Parse>
+  bool recover(Parse parse) {
+    const std::size_t start = pos_;
+    try {
+      parse();
+      return true;
+    } catch (Error& e) {
+      report(std::move(e));
+      if (!(pos_ > start && toks_[pos_ - 1].kind == Tok::Newline)) skip_line();
+      return false;
+    }
   }
 
   // Keeps an error, after the lexer's errors that come before it in the file (so that
@@ -179,16 +185,12 @@ class Parser {
     ast::Block b;
     b.kind = ast::Block::Kind::Model;
     b.loc = next().loc;
-    const std::size_t start = pos_;
-    try {
+    recover([&] {
       const Token& n = name("a model name");
       b.name = n.text;
       b.name_loc = n.loc;
       expect_eol("the model name");
-    } catch (Error& e) {
-      report(std::move(e));
-      resync(start);
-    }
+    });
     if (!stmts(b.stmts, &b.loc)) unterminated(b.loc, "model '" + b.name + "' has no matching 'end'");
     return b;
   }
@@ -201,8 +203,7 @@ class Parser {
     b.kind = kw.text == "ocp" ? ast::Block::Kind::Ocp : ast::Block::Kind::Mhe;
     b.loc = kw.loc;
     const std::string kind = kw.text;
-    const std::size_t start = pos_;
-    try {
+    recover([&] {
       const Token& n = name("a problem name");
       b.name = n.text;
       b.name_loc = n.loc;
@@ -214,10 +215,7 @@ class Parser {
       b.of = m.text;
       b.of_loc = m.loc;
       expect_eol("the model name");
-    } catch (Error& e) {
-      report(std::move(e));
-      resync(start);
-    }
+    });
     for (;;) {
       skip_newlines();
       if (at(Tok::Eof)) {
@@ -226,16 +224,10 @@ class Parser {
       }
       if (is_kw("end")) {
         next();
-        end_of_line("'end'");
+        recover([&] { expect_eol("'end'"); });
         return b;
       }
-      const std::size_t at_stmt = pos_;
-      try {
-        b.ocp_stmts.push_back(ocp_stmt(kind));
-      } catch (Error& e) {
-        report(std::move(e));
-        resync(at_stmt);
-      }
+      recover([&] { b.ocp_stmts.push_back(ocp_stmt(kind)); });
     }
   }
 
@@ -258,15 +250,6 @@ class Parser {
     return st;
   }
 
-  // expect_eol, reporting instead of throwing (after 'end', which is taken either way).
-  void end_of_line(const char* after) {
-    try {
-      expect_eol(after);
-    } catch (Error& e) {
-      report(std::move(e));
-      skip_line();
-    }
-  }
 
   // Words of ocp/mhe statements; anything else is parsed as an expression.
   static bool is_ocp_word(const std::string& w) {
@@ -295,20 +278,16 @@ class Parser {
           continue;
         }
         next();
-        end_of_line("'end'");
+        recover([&] { expect_eol("'end'"); });  // (the 'end' is taken either way)
         return true;
       }
       const Token first = cur();
-      const std::size_t start = pos_;
-      try {
+      bool ok = recover([&] {
         if (is_kw("include")) include([&](Parser& p) { p.stmts_to_eof(out); });
         else out.push_back(stmt());
-      } catch (Error& e) {
-        report(std::move(e));
-        resync(start);
-        std::vector<Stmt> body;
-        if (first.kind == Tok::Ident && first.text == "for" && !at(Tok::Eof)) stmts(body, &first.loc);
-      }
+      });
+      std::vector<Stmt> body;
+      if (!ok && first.kind == Tok::Ident && first.text == "for" && !at(Tok::Eof)) stmts(body, &first.loc);
     }
   }
 
