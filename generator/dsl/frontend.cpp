@@ -33,7 +33,8 @@ Program run(Load load, const std::string& name, const std::map<std::string, doub
     Program p;
     p.models = elaborate(file, name, overrides, errors);
     check();
-    p.problems = elaborate_problems(file, p.models);
+    p.problems = elaborate_problems(file, p.models, errors);
+    check();
     return p;
   } catch (const Stop&) {
   } catch (const diag::TooManyErrors&) {

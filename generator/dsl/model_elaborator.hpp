@@ -1,7 +1,7 @@
 #pragma once
 // The elaboration of one model block, shared by the files that implement it:
-//   elaborate.cpp               the driver, names and scopes (lookup, suggestions,
-//                               definitions), and elaborate() over all blocks;
+//   elaborate.cpp               the driver with its error recovery, names and scopes
+//                               (lookup, suggestions, definitions), elaborate();
 //   elaborate_expressions.cpp   expressions: constants, calls, user functions;
 //   elaborate_declarations.cpp  const, state/control/param, def and independent;
 //   elaborate_equations.cpp     let, output, der and the for loops that build them.

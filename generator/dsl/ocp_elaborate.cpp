@@ -218,20 +218,25 @@ ocp::Problem elaborate_ocp(const ast::Block& b, const model::Model& m) {
 }  // namespace ocp_detail
 
 std::vector<ocp::Problem> elaborate_problems(const ast::File& file,
-                                             const std::vector<model::Model>& models) {
+                                             const std::vector<model::Model>& models,
+                                             diag::ErrorList& errors) {
   std::vector<ocp::Problem> out;
   for (const ast::Block& b : file.blocks) {
     if (b.kind == ast::Block::Kind::Model) continue;
-    const model::Model* m = nullptr;
-    for (const model::Model& x : models)
-      if (x.name == b.of) m = &x;
-    if (!m) throw Error(b.of_loc, "unknown model '" + b.of + "'");
-    for (const model::Model& x : models)
-      if (x.name == b.name) throw Error(b.name_loc, "'" + b.name + "' already names a model");
-    for (const ocp::Problem& p : out)
-      if (p.name == b.name) throw Error(b.name_loc, "a problem named '" + b.name + "' is defined twice");
-    out.push_back(b.kind == ast::Block::Kind::Mhe ? ocp_detail::elaborate_mhe(b, *m)
-                                                  : ocp_detail::elaborate_ocp(b, *m));
+    try {
+      const model::Model* m = nullptr;
+      for (const model::Model& x : models)
+        if (x.name == b.of) m = &x;
+      if (!m) throw Error(b.of_loc, "unknown model '" + b.of + "'");
+      for (const model::Model& x : models)
+        if (x.name == b.name) throw Error(b.name_loc, "'" + b.name + "' already names a model");
+      for (const ocp::Problem& p : out)
+        if (p.name == b.name) throw Error(b.name_loc, "a problem named '" + b.name + "' is defined twice");
+      out.push_back(b.kind == ast::Block::Kind::Mhe ? ocp_detail::elaborate_mhe(b, *m)
+                                                    : ocp_detail::elaborate_ocp(b, *m));
+    } catch (Error& e) {
+      errors.add(std::move(e));
+    }
   }
   return out;
 }

@@ -145,6 +145,15 @@ TEST(DslRecovery, ErrorsInSeveralModels) {
                 {{3, 11, "unknown name 'y'"}, {7, 11, "unknown name 'w'"}});
 }
 
+TEST(DslRecovery, FirstErrorOfEachOcpBlock) {
+  expect_errors("model m\n  state x\n  control u\n  der x = u\nend\n"
+                "ocp a of m\n  horizon 10 intervals over 1.0\n  minimize lsq [x, u] weight diag(1, 1)\n"
+                "  bound u in [-1, 1] sofft\nend\n"                       // 9: unknown word
+                "ocp b of mm\n  horizon 10 intervals over 1.0\nend\n"      // 11: unknown model
+                "ocp c of m\n  horizon 10 intervals over 1.0\n  minimize lsq [x, u] weight diag(1, 1)\nend\n",
+                {{9, 22, "expected 'soft'"}, {11, 10, "unknown model 'mm'"}});
+}
+
 // ---- the cap ---------------------------------------------------------------------------
 std::string with_unknown_functions(int n) {
   std::string src = "model m\n  state x\n  der x = -x\n";
