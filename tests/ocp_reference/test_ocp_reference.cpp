@@ -265,7 +265,7 @@ struct Triplets {
 // feedback, qp.z) and the new state plan. The cost is rebuilt from its definition, not read from the solver:
 // stage residual [x; u] - [xref; uref] with diagonal weight diag(wx, wu), terminal
 // residual x - xrefN with weight WN.
-template <int NX, int NU, int NV, int N>
+template <int NX, int NU, int NV, int N, int NZ>  // NZ: the QP's variables (terminal slacks last)
 struct KktInput {
   const double *A, *B, *xend, *WN;
   const double *xlin, *ulin, *x0;
@@ -293,9 +293,8 @@ struct KktResult {
 // q = wx (x_k - xref), r = wu (u_k - uref), qN = WN (x_N - xrefN); S = 0.
 // Only the N NU control variables of the condensed QP are compared (slack variables, if
 // any, are the caller's business).
-template <int NX, int NU, int NV, int N>
-void sparse_kkt_step(const KktInput<NX, NU, NV, N>& in, KktResult& out) {
-  constexpr int NZ = N * NV;
+template <int NX, int NU, int NV, int N, int NZ>
+void sparse_kkt_step(const KktInput<NX, NU, NV, N, NZ>& in, KktResult& out) {
   const int nw = (N + 1) * NX + N * NU, ne = (N + 1) * NX, n = nw + ne;
   auto ix = [](int k, int i) { return k * NX + i; };
   auto iu = [](int k, int i) { return (N + 1) * NX + k * NU + i; };
@@ -470,13 +469,14 @@ TEST(OcpReference, CondensedStepMatchesSparseKkt) {
 
   // Active set. The QP variable of each stage's slack (soft bound on p) has gradient
   // l2*s + l1 = 100 > 0 at s = 0 and no coupling while the p rows are inactive, so its
-  // bound s >= 0 is necessarily active: the expected active set is exactly those N
-  // slack lower bounds (the "empty" active set of the hard part), none of the force
+  // bound s >= 0 is necessarily active: the expected active set is exactly those N + 1
+  // slack lower bounds (the stages' and node N's) (the "empty" active set of the hard part), none of the force
   // bounds and none of the p rows.
   int n_other = 0, n_slack = 0;
   for (int a = 0; a < s->qp.nact; ++a) {
     const int c = s->qp.act[a];
-    if (c < PENDULUM_SWINGUP_NZ && c % NV == NU && s->qp.side[a] == 1)
+    const bool terminal_slack = c >= N * NV && c < PENDULUM_SWINGUP_NZ;  // node N's (p)
+    if (c < PENDULUM_SWINGUP_NZ && (terminal_slack || c % NV == NU) && s->qp.side[a] == 1)
       ++n_slack;
     else
       ++n_other;
@@ -489,7 +489,7 @@ TEST(OcpReference, CondensedStepMatchesSparseKkt) {
   // the cost: stage residual [x; u] with yref = 0, terminal x with yrefN = 0
   const double zero[NX] = {0.0, 0.0, 0.0, 0.0};
   const double wu[NU] = {WU};
-  const KktInput<NX, NU, NV, N> in{s->A,  s->B,    s->xend, s->WN,   xlin.data(), ulin.data(),
+  const KktInput<NX, NU, NV, N, PENDULUM_SWINGUP_NZ> in{s->A,  s->B,    s->xend, s->WN,   xlin.data(), ulin.data(),
                                    x0,    WX,      wu,      zero,    zero,        zero,
                                    s->Hc, s->g,    s->qp.z, s->x};
   KktResult r;
@@ -580,7 +580,7 @@ TEST(OcpReference, CondensedStepMatchesSparseKktCrane) {
               max_xl);
   ASSERT_EQ(s->qp.nact, 0) << "a control bound or xL row is active; move the guess";
 
-  const KktInput<CX, CU, CV, CN> in{s->A,  s->B, s->xend, s->WN,   xlin.data(), ulin.data(),
+  const KktInput<CX, CU, CV, CN, CRANE_NMPC_NZ> in{s->A,  s->B, s->xend, s->WN,   xlin.data(), ulin.data(),
                                     x0,    wx,   wu,      xref,    uref,        xref,
                                     s->Hc, s->g, s->qp.z, s->x};
   KktResult r;
