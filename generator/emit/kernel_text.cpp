@@ -32,14 +32,37 @@ std::string with_prefix(std::string_view text, const std::string& prefix) {
   return out;
 }
 
-std::string kernel_text(std::string_view name, const std::string& prefix) {
+namespace {
+
+// The text of a kernel file without its #include "..." lines, where an include of a
+// .c file (a part of a kernel kept in files of one job, as qp_dense.c's qp_dense/*.c)
+// is replaced by that part's text after its opening comment (the comment introduces
+// the file in the source tree; the unit reads as the one file it is compiled as).
+std::string kernel_body(std::string_view name, bool part) {
   std::istringstream in{std::string(kernels::source(name))};
   std::string body, line;
-  while (std::getline(in, line)) {
-    if (line.rfind("#include \"", 0) == 0) continue;
-    body += line + "\n";
+  bool skip = false;  // in a part's opening comment
+  for (bool first = true; std::getline(in, line); first = false) {
+    if (part && first) skip = line.rfind("/*", 0) == 0;
+    if (skip) {
+      skip = line.find("*/") == std::string::npos;
+      continue;
+    }
+    if (line.rfind("#include \"", 0) != 0) {
+      body += line + "\n";
+      continue;
+    }
+    const std::string file = line.substr(10, line.find('"', 10) - 10);
+    if (file.size() > 2 && file.compare(file.size() - 2, 2, ".c") == 0)
+      body += kernel_body(file.substr(file.rfind('/') + 1), true);
   }
-  return "/* ---- kernel " + std::string(name) + " ---- */\n" + with_prefix(body, prefix);
+  return body;
+}
+
+}  // namespace
+
+std::string kernel_text(std::string_view name, const std::string& prefix) {
+  return "/* ---- kernel " + std::string(name) + " ---- */\n" + with_prefix(kernel_body(name, false), prefix);
 }
 
 }  // namespace rtigen::emit

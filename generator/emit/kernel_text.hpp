@@ -1,7 +1,8 @@
 #pragma once
 // A kernel's text (generator/kernels/) ready to paste into a generated unit: the
 // prefix rti_/RTI_ replaced by the unit's, and its local #include "..." lines dropped
-// (the unit provides what they declare, in the right order).
+// (the unit provides what they declare, in the right order), but for those of .c
+// files, the kernel's parts, which are replaced by the parts' text.
 #include <string>
 #include <string_view>
 

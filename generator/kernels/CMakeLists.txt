@@ -8,6 +8,10 @@ file(GLOB kernel_c CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.c")
 # embedded only (the solver tests compile them inside generated units).
 file(GLOB kernel_templates CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/templates/*")
 list(APPEND RTIGEN_KERNEL_FILES ${kernel_templates})
+# qp_dense/: the parts of qp_dense.c, which includes them (one translation unit); not
+# compiled on their own, embedded so that the generator copies them in at their include.
+file(GLOB kernel_parts CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/qp_dense/*.c")
+list(APPEND RTIGEN_KERNEL_FILES ${kernel_parts})
 if(kernel_c)
   add_library(rti_kernels STATIC ${kernel_c})
 else()

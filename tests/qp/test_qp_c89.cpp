@@ -32,7 +32,11 @@ TEST(QpKernelsC89, ArmNoneEabi) {
 }
 
 TEST(QpKernelsC89, NoHeapNoStdio) {
-  const char* all[] = {"qp_common.c", "qp_dense.c", "qp_ipm.c", "qp_common.h", "qp_dense.h", "qp_ipm.h"};
+  const char* all[] = {"qp_common.c",  "qp_dense.c",  "qp_ipm.c",
+                       "qp_common.h",  "qp_dense.h",  "qp_ipm.h",
+                       "qp_dense/qp_factor_update.c", "qp_dense/qp_active_set.c",
+                       "qp_dense/qp_cholesky.c",      "qp_dense/qp_factor.c",
+                       "qp_dense/qp_reduced.c"};
   for (const char* f : all) {
     std::ifstream in(kdir() + "/" + f);
     ASSERT_TRUE(in) << f;

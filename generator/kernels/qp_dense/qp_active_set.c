@@ -1,0 +1,286 @@
+/* Part of qp_dense.c (included there: one translation unit, so these helpers stay
+ * static): the dual active-set iteration. The primal-dual point of an active set,
+ * and rti_qp_inner, one warm-started dual active-set solve: drop the members whose
+ * bound vanished or whose multiplier has the wrong sign, then add the most violated
+ * constraint with its step loop until none is violated. */
+
+/* bounds of constraint c: lo, hi */
+static void rti_qp_bounds_of(const rti_qp_workspace *w, rti_int c, const rti_real *lb,
+                             const rti_real *ub, const rti_real *lbA,
+                             const rti_real *ubA, rti_real *lo, rti_real *hi)
+{
+    if (c < w->n) {
+        *lo = lb[c];
+        *hi = ub[c];
+    } else {
+        *lo = lbA[c - w->n];
+        *hi = ubA[c - w->n];
+    }
+}
+
+static rti_int rti_qp_is_eq(rti_real lo, rti_real hi)
+{
+    return lo == hi && lo > -RTI_INF && hi < RTI_INF;
+}
+
+/* value of constraint c at z (row values from w->av) */
+static rti_real rti_qp_value(const rti_qp_workspace *w, rti_int c)
+{
+    return c < w->n ? w->z[c] : w->av[c - w->n];
+}
+
+static void rti_qp_row_values(rti_qp_workspace *w)
+{
+    rti_int n = w->n, i;
+    const rti_real *a;
+    if (w->reduced) { /* the rows over the variables not fixed (z = b at the others) */
+        for (i = 0; i < w->nf; ++i) {
+            w->zf[i] = w->z[w->fidx[i]];
+        }
+        for (i = 0; i < w->m; ++i) {
+            w->av[i] = rti_qp_dot(0, w->nf, w->Ar + i * w->nf, w->zf);
+        }
+        return;
+    }
+    for (i = 0; i < w->m; ++i) {
+        a = w->A + i * n;
+        w->av[i] = rti_qp_dot(0, n, a, w->z);
+    }
+}
+
+/* primal-dual point of the active set: with v = L^-1 g, y1 = Q1' v and yb = R^-T b,
+ * z = L^-T (Q1 (yb + y1) - v) and u = R^-1 (yb + y1) (in the basis J = L^-T Q:
+ * z = J [R^-T b; -J2' g], u = R^-1 (R^-T b + J1' g)) */
+static void rti_qp_active_point(rti_qp_workspace *w, const rti_real *g, const rti_real *lb,
+                                const rti_real *ub, const rti_real *lbA,
+                                const rti_real *ubA)
+{
+    rti_int n = w->n, q = w->nact, i, k, pass, a0, a1;
+    const rti_real *Q = w->Q, *R = w->R, *col;
+    rti_real *v = w->y, *yb = w->tmp, *z = w->zdir, t, lo, hi;
+    for (i = 0; i < n; ++i) {
+        v[w->pinv[i]] = g[i];
+    }
+    rti_qp_lsolve(w, 0, v);
+    for (i = 0; i < q; ++i) {
+        rti_qp_bounds_of(w, w->act[i], lb, ub, lbA, ubA, &lo, &hi);
+        t = w->side[i] > 0 ? lo : -hi;
+        for (k = 0; k < i; ++k) {
+            t -= R[k + i * n] * yb[k];
+        }
+        yb[i] = t / R[i + i * n];
+    }
+    /* z = -(v - Q1 y1), twice (the active rows see only its part in range Q1) */
+    for (i = 0; i < n; ++i) {
+        z[i] = -v[i];
+    }
+    for (k = 0; k < q; ++k) {
+        w->d[k] = yb[k];
+    }
+    for (pass = 0; pass < 2; ++pass) {
+        for (k = 0; k < q; ++k) {
+            col = Q + k * n;
+            a0 = w->qlo[k];
+            a1 = w->qhi[k];
+            t = 0;
+            for (i = a0; i <= a1; ++i) {
+                t -= col[i] * z[i];
+            }
+            w->d[k] += t;
+            if (t != 0) {
+                for (i = a0; i <= a1; ++i) {
+                    z[i] += col[i] * t;
+                }
+            }
+        }
+    }
+    /* z = Q1 yb - (v - Q1 y1) */
+    for (k = 0; k < q; ++k) {
+        col = Q + k * n;
+        t = yb[k];
+        if (t != 0) {
+            for (i = w->qlo[k]; i <= w->qhi[k]; ++i) {
+                z[i] += col[i] * t;
+            }
+        }
+    }
+    rti_qp_ltsolve(w, z);
+    for (i = 0; i < n; ++i) {
+        w->z[i] = z[w->pinv[i]];
+    }
+    rti_qp_rsolve(w, w->d, w->u);
+}
+
+/* one dual active-set solve with linear term g, warm started from the active set;
+ * *iter counts active-set changes against the cap */
+static rti_int rti_qp_inner(rti_qp_workspace *w, const rti_real *g, const rti_real *lb,
+                            const rti_real *ub, const rti_real *lbA, const rti_real *ubA,
+                            rti_int *iter)
+{
+    rti_int n = w->n, m = w->m, nc = n + m;
+    rti_int i, k, c, p, sp, q, kb, dep;
+    rti_real lo, hi, v, viol, best, bp, sv, t, t1, t2, nrm2, dd, up, umin, tol;
+    const rti_qp_settings *st = &w->settings;
+    rti_real *d = w->d, *r = w->r, *zdir = w->zdir;
+
+    /* warm start: drop members whose active side vanished, then wrong-signed ones */
+    for (i = w->nact - 1; i >= 0; --i) {
+        rti_qp_bounds_of(w, w->act[i], lb, ub, lbA, ubA, &lo, &hi);
+        if ((w->side[i] > 0 && lo <= -RTI_INF) || (w->side[i] < 0 && hi >= RTI_INF)) {
+            rti_qp_drop_factor(w, i);
+            *iter += 1;
+        }
+    }
+    for (;;) {
+        rti_qp_active_point(w, g, lb, ub, lbA, ubA);
+        kb = -1;
+        umin = 0;
+        for (i = 0; i < w->nact; ++i) {
+            rti_qp_bounds_of(w, w->act[i], lb, ub, lbA, ubA, &lo, &hi);
+            if (!rti_qp_is_eq(lo, hi) && w->u[i] < umin) {
+                umin = w->u[i];
+                kb = i;
+            }
+        }
+        if (kb < 0) {
+            break;
+        }
+        rti_qp_drop_factor(w, kb);
+        *iter += 1;
+    }
+    for (c = 0; c < nc; ++c) {
+        if (w->cstate[c] == 2) {
+            w->cstate[c] = 0;
+        }
+    }
+
+    for (;;) {
+        rti_qp_row_values(w);
+        /* choose: an equality not yet active, else the most violated constraint */
+        p = -1;
+        sp = 0;
+        best = 0;
+        for (c = 0; c < nc && p < 0; ++c) {
+            if (w->cstate[c] == 0) {
+                rti_qp_bounds_of(w, c, lb, ub, lbA, ubA, &lo, &hi);
+                if (rti_qp_is_eq(lo, hi)) {
+                    p = c;
+                    sp = rti_qp_value(w, c) < lo ? 1 : -1;
+                }
+            }
+        }
+        for (c = 0; c < nc && p < 0; ++c) {
+            if (w->cstate[c] == 1) {
+                continue;
+            }
+            rti_qp_bounds_of(w, c, lb, ub, lbA, ubA, &lo, &hi);
+            v = rti_qp_value(w, c);
+            if (lo > -RTI_INF) {
+                viol = lo - v;
+                if (viol > st->tol_primal * rti_fmax(1, rti_fabs(lo))) {
+                    if (c >= n && w->anorm[c - n] == 0) {
+                        return RTI_QP_PRIMAL_INFEASIBLE;
+                    }
+                    viol = c < n ? viol : viol / w->anorm[c - n];
+                    if (viol > best) {
+                        best = viol;
+                        kb = c;
+                        sp = 1;
+                    }
+                }
+            }
+            if (hi < RTI_INF) {
+                viol = v - hi;
+                if (viol > st->tol_primal * rti_fmax(1, rti_fabs(hi))) {
+                    if (c >= n && w->anorm[c - n] == 0) {
+                        return RTI_QP_PRIMAL_INFEASIBLE;
+                    }
+                    viol = c < n ? viol : viol / w->anorm[c - n];
+                    if (viol > best) {
+                        best = viol;
+                        kb = c;
+                        sp = -1;
+                    }
+                }
+            }
+        }
+        if (p < 0 && best > 0) {
+            p = kb;
+        }
+        if (p < 0) {
+            return RTI_QP_SOLVED;
+        }
+        rti_qp_bounds_of(w, p, lb, ub, lbA, ubA, &lo, &hi);
+        bp = sp > 0 ? lo : -hi;
+        tol = st->tol_primal * rti_fmax(1, rti_fabs(bp));
+        up = 0;
+        /* step loop: move z and the multipliers until p becomes active */
+        for (;;) {
+            if (*iter >= st->max_iter) {
+                return RTI_QP_MAX_ITER;
+            }
+            q = w->nact;
+            nrm2 = rti_qp_project(w, p, sp, w->tmp, d, w->y, &dd);
+            dep = q >= n || nrm2 <= st->tol_dep * st->tol_dep * dd;
+            rti_qp_rsolve(w, d, r);
+            t1 = RTI_INF;
+            kb = -1;
+            for (k = 0; k < q; ++k) {
+                rti_qp_bounds_of(w, w->act[k], lb, ub, lbA, ubA, &lo, &hi);
+                if (r[k] > 0 && !rti_qp_is_eq(lo, hi)) {
+                    t = w->u[k] / r[k];
+                    if (t < t1) {
+                        t1 = t;
+                        kb = k;
+                    }
+                }
+            }
+            sv = (p < n ? w->z[p] : w->av[p - n]) * sp - bp;
+            if (dep && sv > -tol) {
+                /* dependent and (numerically) satisfied: skip it this solve */
+                w->cstate[p] = 2;
+                break;
+            }
+            t2 = dep ? RTI_INF : -sv / nrm2;
+            if (t2 < 0) {
+                t2 = 0;
+            }
+            if (!(t2 < RTI_INF)) {
+                dep = 1; /* step overflows: numerically dependent */
+                t2 = RTI_INF;
+            }
+            if (kb < 0 && dep) {
+                return RTI_QP_PRIMAL_INFEASIBLE;
+            }
+            t = t2 < t1 ? t2 : t1;
+            if (!dep) {
+                for (i = 0; i < n; ++i) {
+                    zdir[i] = w->y[i];
+                }
+                rti_qp_ltsolve(w, zdir);
+                for (i = 0; i < n; ++i) {
+                    w->z[i] += t * zdir[w->pinv[i]];
+                }
+            }
+            for (k = 0; k < q; ++k) {
+                w->u[k] -= t * r[k];
+            }
+            up += t;
+            *iter += 1;
+            if (!dep && t2 <= t1) {
+                rti_qp_add_factor(w, p, sp, up, d, w->y, nrm2);
+                break;
+            }
+            if (kb < 0) {
+                return RTI_QP_NUMERICAL; /* NaN step: lost accuracy */
+            }
+            rti_qp_drop_factor(w, kb);
+            if (!dep && p >= n) {
+                rti_qp_row_values(w);
+            }
+        }
+        if (!rti_is_finite(w->z[0])) {
+            return RTI_QP_NUMERICAL;
+        }
+    }
+}

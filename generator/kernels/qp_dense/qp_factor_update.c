@@ -1,0 +1,307 @@
+/* Part of qp_dense.c (included there: one translation unit, so these helpers stay
+ * static): the factor updates. The triangular solves with L, the projection of a new
+ * normal on the basis of the active set (Gram-Schmidt against Q1), appending a
+ * constraint to Q1 and R, dropping one (Givens rotations of R and Q1), and the solve
+ * with R. */
+
+/* sum of a[i] b[i] over i in [lo, hi), four independent partial sums (the loop is a
+ * chain of dependent additions otherwise) */
+static rti_real rti_qp_dot(rti_int lo, rti_int hi, const rti_real *a, const rti_real *b)
+{
+    rti_int i;
+    rti_real s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+    for (i = lo; i + 3 < hi; i += 4) {
+        s0 += a[i] * b[i];
+        s1 += a[i + 1] * b[i + 1];
+        s2 += a[i + 2] * b[i + 2];
+        s3 += a[i + 3] * b[i + 3];
+    }
+    for (; i < hi; ++i) {
+        s0 += a[i] * b[i];
+    }
+    return (s0 + s1) + (s2 + s3);
+}
+
+/* v = L^-1 v in place (L column-major lower, internal order), from index lo on
+ * (v[0..lo) must be 0); the decoupled variables (from ncpl on) only scale. Four
+ * columns of L at a time: their own rows first, then every later entry takes the
+ * four updates in one pass, ((((v_i - l0 t0) - l1 t1) - l2 t2) - l3 t3), the roundings
+ * of column-at-a-time substitution with a quarter of the passes over v; zero entries
+ * skip their columns, so sparse right-hand sides cost little. */
+static void rti_qp_lsolve(const rti_qp_workspace *w, rti_int lo, rti_real *v)
+{
+    rti_int n = w->n, nc = w->ncpl, i, j;
+    const rti_real *L = w->L, *dinv = w->dinv, *c0, *c1, *c2, *c3;
+    rti_real t0, t1, t2, t3;
+    for (j = lo; j + 4 <= nc; j += 4) {
+        c0 = L + j * n;
+        c1 = c0 + n;
+        c2 = c1 + n;
+        c3 = c2 + n;
+        t0 = v[j] * dinv[j];
+        t1 = (v[j + 1] - c0[j + 1] * t0) * dinv[j + 1];
+        t2 = (v[j + 2] - c0[j + 2] * t0 - c1[j + 2] * t1) * dinv[j + 2];
+        t3 = (v[j + 3] - c0[j + 3] * t0 - c1[j + 3] * t1 - c2[j + 3] * t2) * dinv[j + 3];
+        v[j] = t0;
+        v[j + 1] = t1;
+        v[j + 2] = t2;
+        v[j + 3] = t3;
+        if (t0 == 0 && t1 == 0 && t2 == 0 && t3 == 0) {
+            continue;
+        }
+        for (i = j + 4; i < nc; ++i) {
+            v[i] = v[i] - c0[i] * t0 - c1[i] * t1 - c2[i] * t2 - c3[i] * t3;
+        }
+    }
+    for (; j < nc; ++j) {
+        t0 = v[j] * dinv[j];
+        v[j] = t0;
+        if (t0 != 0) {
+            c0 = L + j * n;
+            for (i = j + 1; i < nc; ++i) {
+                v[i] -= c0[i] * t0;
+            }
+        }
+    }
+    for (j = lo > nc ? lo : nc; j < n; ++j) {
+        v[j] *= dinv[j];
+    }
+}
+
+/* v = L^-T v in place */
+static void rti_qp_ltsolve(const rti_qp_workspace *w, rti_real *v)
+{
+    rti_int n = w->n, nc = w->ncpl, i, k;
+    const rti_real *L = w->L, *col;
+    rti_real t0, t1;
+    for (i = nc; i < n; ++i) {
+        v[i] *= w->dinv[i];
+    }
+    for (i = nc - 1; i >= 0; --i) {
+        col = L + i * n;
+        t0 = v[i];
+        t1 = 0;
+        for (k = i + 1; k + 1 < nc; k += 2) {
+            t0 -= col[k] * v[k];
+            t1 -= col[k + 1] * v[k + 1];
+        }
+        if (k < nc) {
+            t0 -= col[k] * v[k];
+        }
+        v[i] = (t0 + t1) * w->dinv[i];
+    }
+}
+
+/* Projection of the normal of constraint c on side s: v = L^-1 n_c (|v|^2 in *dd),
+ * d[0..q) = Q1' v and t = v - Q1 d (Gram-Schmidt, repeated once when it cancels);
+ * returns |t|^2. In the basis J = L^-T Q these are d = J' n_c, |J2' n_c|^2, and
+ * J2 J2' n_c = L^-T t. Vectors in the internal order; t vanishes outside
+ * [w->tlo, w->thi], and column k of Q1 outside [qlo[k], qhi[k]]. */
+static rti_real rti_qp_project(rti_qp_workspace *w, rti_int c, rti_int s,
+                               rti_real *v, rti_real *d, rti_real *t, rti_real *dd)
+{
+    rti_int n = w->n, q = w->nact, i, k, lo, hi, pass, changed, a0, a1;
+    const rti_real *Q = w->Q, *col, *a;
+    const rti_int *pinv = w->pinv;
+    rti_real x, vv, tt;
+    for (i = 0; i < n; ++i) {
+        v[i] = 0;
+    }
+    if (c < n) {
+        lo = pinv[c];
+        v[lo] = s;
+    } else if (w->reduced) { /* the row over the variables not fixed */
+        a = w->Ar + (c - n) * w->nf;
+        lo = n;
+        for (i = 0; i < w->nf; ++i) {
+            if (a[i] != 0) {
+                k = pinv[w->fidx[i]];
+                v[k] = s * a[i];
+                lo = k < lo ? k : lo;
+            }
+        }
+    } else {
+        a = w->A + (c - n) * n;
+        lo = n;
+        for (i = 0; i < n; ++i) {
+            if (a[i] != 0) {
+                k = pinv[i];
+                v[k] = s * a[i];
+                lo = k < lo ? k : lo;
+            }
+        }
+    }
+    rti_qp_lsolve(w, lo, v);
+    hi = n - 1;
+    while (hi >= lo && v[hi] == 0) {
+        --hi;
+    }
+    vv = 0;
+    for (i = lo; i <= hi; ++i) {
+        vv += v[i] * v[i];
+        t[i] = v[i];
+    }
+    for (i = 0; i < lo; ++i) {
+        t[i] = 0;
+    }
+    for (i = hi + 1; i < n; ++i) {
+        t[i] = 0;
+    }
+    *dd = vv;
+    for (k = 0; k < q; ++k) {
+        d[k] = 0;
+    }
+    tt = vv;
+    for (pass = 0; pass < 2; ++pass) {
+        changed = 0;
+        for (k = 0; k < q; ++k) {
+            a0 = w->qlo[k] > lo ? w->qlo[k] : lo;
+            a1 = w->qhi[k] < hi ? w->qhi[k] : hi;
+            if (a0 > a1) {
+                continue;
+            }
+            col = Q + k * n;
+            x = rti_qp_dot(a0, a1 + 1, col, t);
+            if (x != 0) {
+                d[k] += x;
+                a0 = w->qlo[k];
+                a1 = w->qhi[k];
+                for (i = a0; i <= a1; ++i) {
+                    t[i] -= col[i] * x;
+                }
+                lo = a0 < lo ? a0 : lo;
+                hi = a1 > hi ? a1 : hi;
+                changed = 1;
+            }
+        }
+        if (!changed) {
+            break;
+        }
+        tt = 0;
+        for (i = lo; i <= hi; ++i) {
+            tt += t[i] * t[i];
+        }
+        /* twice is enough (a first pass that changed nothing is exact), and a pass that
+         * kept more than half of |t|^2 did not cancel (Daniel-Gragg-Kaufman-Stewart) */
+        if (tt > 0.5 * vv) {
+            break;
+        }
+        vv = tt;
+    }
+    w->tlo = lo;
+    w->thi = hi;
+    return tt;
+}
+
+/* append constraint (c, s) with multiplier mu; d = Q1' v and t = v - Q1 d from
+ * rti_qp_project, nrm2 = |t|^2 > 0: Q1 gains t / |t|, R gains column [d; |t|] */
+static void rti_qp_add_factor(rti_qp_workspace *w, rti_int c, rti_int s, rti_real mu,
+                              const rti_real *d, const rti_real *t, rti_real nrm2)
+{
+    rti_int n = w->n, q = w->nact, k;
+    rti_real *Qc = w->Q + q * n, *R = w->R;
+    rti_real h = sqrt(nrm2), hinv = 1 / h;
+    for (k = 0; k < n; ++k) {
+        Qc[k] = t[k] * hinv;
+    }
+    for (k = 0; k < q; ++k) {
+        R[k + q * n] = d[k];
+    }
+    R[q + q * n] = h;
+    w->qlo[q] = w->tlo;
+    w->qhi[q] = w->thi;
+    w->act[q] = c;
+    w->side[q] = s;
+    w->u[q] = mu;
+    w->cstate[c] = 1;
+    w->nact = q + 1;
+}
+
+/* sqrt(a^2 + b^2) without underflow or overflow */
+static rti_real rti_qp_hypot(rti_real a, rti_real b)
+{
+    rti_real s = sqrt(a * a + b * b);
+    if (s > 1e-150 || s == 0) {
+        return s; /* no underflow */
+    }
+    s = rti_fmax(rti_fabs(a), rti_fabs(b));
+    if (s == 0) {
+        return 0;
+    }
+    a /= s;
+    b /= s;
+    return s * sqrt(a * a + b * b);
+}
+
+/* remove the active constraint at position k; restore R upper triangular, rotating the
+ * columns of Q1 alike (the last one leaves the basis) */
+static void rti_qp_drop_factor(rti_qp_workspace *w, rti_int k)
+{
+    rti_int n = w->n, q = w->nact, i, j, l, lo, hi;
+    rti_real *J = w->Q, *R = w->R;
+    rti_real cc, ss, h, xny, t1, t2;
+    w->cstate[w->act[k]] = 0;
+    for (i = k; i < q - 1; ++i) {
+        w->act[i] = w->act[i + 1];
+        w->side[i] = w->side[i + 1];
+        w->u[i] = w->u[i + 1];
+        for (j = 0; j <= i + 1; ++j) {
+            R[j + i * n] = R[j + (i + 1) * n];
+        }
+    }
+    for (j = 0; j < q; ++j) {
+        R[j + (q - 1) * n] = 0;
+    }
+    q -= 1;
+    w->nact = q;
+    for (j = k; j < q; ++j) {
+        cc = R[j + j * n];
+        ss = R[j + 1 + j * n];
+        if (ss == 0) {
+            continue;
+        }
+        h = rti_qp_hypot(cc, ss);
+        cc /= h;
+        ss /= h;
+        R[j + 1 + j * n] = 0;
+        if (cc < 0) {
+            R[j + j * n] = -h;
+            cc = -cc;
+            ss = -ss;
+        } else {
+            R[j + j * n] = h;
+        }
+        xny = ss / (1 + cc);
+        for (l = j + 1; l < q; ++l) {
+            t1 = R[j + l * n];
+            t2 = R[j + 1 + l * n];
+            R[j + l * n] = t1 * cc + t2 * ss;
+            R[j + 1 + l * n] = xny * (t1 + R[j + l * n]) - t2;
+        }
+        lo = w->qlo[j] < w->qlo[j + 1] ? w->qlo[j] : w->qlo[j + 1];
+        hi = w->qhi[j] > w->qhi[j + 1] ? w->qhi[j] : w->qhi[j + 1];
+        w->qlo[j] = w->qlo[j + 1] = lo;
+        w->qhi[j] = w->qhi[j + 1] = hi;
+        for (l = lo; l <= hi; ++l) {
+            t1 = J[l + j * n];
+            t2 = J[l + (j + 1) * n];
+            J[l + j * n] = t1 * cc + t2 * ss;
+            J[l + (j + 1) * n] = xny * (J[l + j * n] + t1) - t2;
+        }
+    }
+}
+
+/* r = R^-1 d (q x q upper triangular, column-major with leading dimension n) */
+static void rti_qp_rsolve(const rti_qp_workspace *w, const rti_real *d, rti_real *r)
+{
+    rti_int n = w->n, q = w->nact, i, k;
+    const rti_real *R = w->R;
+    rti_real t;
+    for (i = q - 1; i >= 0; --i) {
+        t = d[i];
+        for (k = i + 1; k < q; ++k) {
+            t -= R[i + k * n] * r[k];
+        }
+        r[i] = t / R[i + i * n];
+    }
+}
