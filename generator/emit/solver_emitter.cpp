@@ -8,6 +8,7 @@
 #include "emit/c_number.hpp"
 #include "emit/integrator_emitter.hpp"
 #include "emit/kernel_text.hpp"
+#include "emit/solver_memory.hpp"
 #include "kernels/kernel_registry.hpp"
 #include "ocp/riccati.hpp"
 #include "symbolic/derivative.hpp"
@@ -386,7 +387,9 @@ SolverUnit solver_unit(const ocp::Problem& P) {
                      "const rti_real *rti_arrival_prior(const rti_solver *s);\n", p);
   h << "struct rtigen_solver_interface;\n"
     << "const struct rtigen_solver_interface *" << p << "_interface(void);\n";
-  h << "#ifdef __cplusplus\n}\n#endif\n\n#endif\n";
+  h << "#ifdef __cplusplus\n}\n#endif\n\n";
+  const SolverMemory memory = solver_memory(h.str(), p);
+  h << memory.define << "\n#endif\n";
 
   // ---- the C file ----
   std::ostringstream c;
@@ -530,6 +533,7 @@ static void rti_shift_integrators(rti_solver *s)
                 {"function_ops", fn_ops},
                 {"integrator_ops_per_interval", integ.cost_sens.total_ops()}};
   if (!riccati_report.is_null()) out.report["riccati"] = riccati_report;
+  out.report["memory"] = memory.report;
   return out;
 }
 
