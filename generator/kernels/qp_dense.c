@@ -33,7 +33,9 @@ rti_int rti_qp_init(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
     rti_qp_default_settings(&w->settings);
     w->L = p; p += n * n;
     w->Q = p; p += n * n;
-    w->R = p; p += n * n;
+    w->R = w->L; /* R's strict upper triangle in L's, which the factor leaves alone */
+    w->rdiag = p; p += n;
+    w->rsub = p; p += n;
     w->z = p; p += n;
     w->lam = p; p += n + m;
     w->zdir = p; p += n;

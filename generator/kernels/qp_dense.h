@@ -9,6 +9,8 @@
  * an orthonormal basis of L^-1 N, by Gram-Schmidt with one re-orthogonalisation when
  * it cancels) and the upper triangular R are stored: every product with J or J2 J2' is
  * a triangular solve with L and products with Q1, since J2 J2' = L^-T (I - Q1 Q1') L^-1.
+ * L (lower) and R (strict upper part; its diagonal in a vector) share one n x n array,
+ * Q1 has another: the workspace holds 2 n^2 + m n reals and O(n + m) more.
  * Adding a constraint costs O(n^2) (one solve, O(n q) for Q1); dropping one re-
  * triangularises R with Givens rotations applied to Q1. A simple bound has normal e_i
  * and L^-1 e_i is as sparse as column i of L, so bounds on decoupled variables (slacks)
@@ -51,7 +53,7 @@
 #endif
 
 /* Workspace sizes (numbers of rti_real and rti_int) for n variables and m rows. */
-#define RTI_QP_WORKSPACE_REALS(n, m) (3 * (n) * (n) + (m) * (n) + 19 * (n) + 6 * (m) + 4)
+#define RTI_QP_WORKSPACE_REALS(n, m) (2 * (n) * (n) + (m) * (n) + 21 * (n) + 6 * (m) + 4)
 #define RTI_QP_WORKSPACE_INTS(n, m) (12 * (n) + (m) + 4)
 
 /* Settings (set by rti_qp_init; change between calls as needed). */
@@ -89,6 +91,9 @@ typedef struct {
     rti_int h_factored;    /* rti_qp_factor_hessian done, rti_qp_factor_rows next */
     rti_int have_z;        /* z holds a previous solution (proximal start point) */
     rti_real *L, *Q, *R, *zdir, *d, *r, *u, *y, *av, *anorm, *gk, *zk, *tmp, *dinv;
+    rti_real *rdiag, *rsub; /* n each: R's diagonal; the subdiagonal a drop leaves until
+                               its rotations clear it (R's strict upper triangle is in
+                               L's, R = L: one n x n array holds both factors) */
     rti_int *cstate;       /* n + m: 0 inactive, 1 active, 2 dependent (skip) */
     rti_int *perm, *pinv;  /* n: internal order of the variables (see rti_qp_factor) */
     rti_int ncpl, nfree;   /* coupled variables first (free ones, then bounded ones) */

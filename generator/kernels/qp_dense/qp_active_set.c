@@ -68,7 +68,7 @@ static void rti_qp_active_point(rti_qp_workspace *w, const rti_real *g, const rt
         for (k = 0; k < i; ++k) {
             t -= R[k + i * n] * yb[k];
         }
-        yb[i] = t / R[i + i * n];
+        yb[i] = t / w->rdiag[i];
     }
     /* z = -(v - Q1 y1), twice (the active rows see only its part in range Q1) */
     for (i = 0; i < n; ++i) {

@@ -207,7 +207,7 @@ static void rti_qp_add_factor(rti_qp_workspace *w, rti_int c, rti_int s, rti_rea
     for (k = 0; k < q; ++k) {
         R[k + q * n] = d[k];
     }
-    R[q + q * n] = h;
+    w->rdiag[q] = h;
     w->qlo[q] = w->tlo;
     w->qhi[q] = w->thi;
     w->act[q] = c;
@@ -245,34 +245,43 @@ static void rti_qp_drop_factor(rti_qp_workspace *w, rti_int k)
         w->act[i] = w->act[i + 1];
         w->side[i] = w->side[i + 1];
         w->u[i] = w->u[i + 1];
-        for (j = 0; j <= i + 1; ++j) {
+        for (j = 0; j < i; ++j) {
             R[j + i * n] = R[j + (i + 1) * n];
         }
+        w->rdiag[i] = R[i + (i + 1) * n];
+        w->rsub[i] = w->rdiag[i + 1]; /* below the diagonal: R is Hessenberg from k on */
     }
-    for (j = 0; j < q; ++j) {
+    for (j = 0; j < q - 1; ++j) {
         R[j + (q - 1) * n] = 0;
     }
+    w->rdiag[q - 1] = 0;
     q -= 1;
     w->nact = q;
     for (j = k; j < q; ++j) {
-        cc = R[j + j * n];
-        ss = R[j + 1 + j * n];
+        cc = w->rdiag[j];
+        ss = w->rsub[j];
         if (ss == 0) {
             continue;
         }
         h = rti_qp_hypot(cc, ss);
         cc /= h;
         ss /= h;
-        R[j + 1 + j * n] = 0;
+        w->rsub[j] = 0;
         if (cc < 0) {
-            R[j + j * n] = -h;
+            w->rdiag[j] = -h;
             cc = -cc;
             ss = -ss;
         } else {
-            R[j + j * n] = h;
+            w->rdiag[j] = h;
         }
         xny = ss / (1 + cc);
-        for (l = j + 1; l < q; ++l) {
+        if (j + 1 < q) { /* row j + 1 of column j + 1: its diagonal; later, above it */
+            t1 = R[j + (j + 1) * n];
+            t2 = w->rdiag[j + 1];
+            R[j + (j + 1) * n] = t1 * cc + t2 * ss;
+            w->rdiag[j + 1] = xny * (t1 + R[j + (j + 1) * n]) - t2;
+        }
+        for (l = j + 2; l < q; ++l) {
             t1 = R[j + l * n];
             t2 = R[j + 1 + l * n];
             R[j + l * n] = t1 * cc + t2 * ss;
@@ -302,6 +311,6 @@ static void rti_qp_rsolve(const rti_qp_workspace *w, const rti_real *d, rti_real
         for (k = i + 1; k < q; ++k) {
             t -= R[i + k * n] * r[k];
         }
-        r[i] = t / R[i + i * n];
+        r[i] = t / w->rdiag[i];
     }
 }
