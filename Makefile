@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS  ?= $(shell nproc)
 OUT   ?= out
 
-.PHONY: all deps configure build demo test bench clean
+.PHONY: all deps configure build demo test bench embedded clean
 
 all: build
 
@@ -20,10 +20,14 @@ demo: build
 	@scripts/demo.sh $(BUILD) $(OUT)
 
 test: build
-	@cd $(BUILD) && ctest --output-on-failure -LE bench -j $(JOBS)
+	@cd $(BUILD) && ctest --output-on-failure -LE "bench|embedded" -j $(JOBS)
 
 bench: build
 	@cd $(BUILD) && ctest -L bench -V
+
+# the Cortex-M tests: footprint, closed loops on QEMU (tests/embedded)
+embedded: build
+	@cd $(BUILD) && ctest --output-on-failure -L embedded
 
 clean:
 	rm -rf $(BUILD) $(OUT)

@@ -6,7 +6,7 @@ pkgs=(cmake ninja-build g++ gcc make pkg-config
       libeigen3-dev libsuitesparse-dev libceres-dev libgtest-dev
       libcli11-dev nlohmann-json3-dev libtomlplusplus-dev
       gcc-arm-none-eabi libnewlib-arm-none-eabi
-      python3-matplotlib valgrind)
+      python3-matplotlib valgrind qemu-system-arm)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

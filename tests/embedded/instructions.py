@@ -1,0 +1,101 @@
+#!/usr/bin/env python3
+"""Instructions per prepare and feedback: x86-64 at -O2 and -O3 (callgrind) beside the
+Cortex-M7's (QEMU -icount), for the closed loops of run_loop.py.
+
+instructions.py --rtigen RTIGEN --work DIR [--json OUT] [--qemu-json-dir DIR]
+                [--loop L]... [--samples K]
+
+The host counts: the loop's harness built at each level (gcc, no -march) and run under
+callgrind with K samples and with 1; a function's inclusive count of the first run
+less that of the second, over K - 1, is its mean per call after the first (the first
+prepare builds everything from a cold start). The ARM counts (the same mean) come
+from run_loop.py's JSON (bench_qemu_<loop>_m7_double.json in --qemu-json-dir, as the
+embedded tests write it), or from a run of it when that is missing.
+"""
+import argparse
+import json
+import os
+import re
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import run_loop  # noqa: E402  (the loops' tables and generation)
+
+
+def inclusive(outfile, functions):
+    text = subprocess.run(["callgrind_annotate", "--inclusive=yes", "--threshold=100", outfile],
+                          stdout=subprocess.PIPE, text=True, check=True).stdout
+    got = {}
+    for line in text.splitlines():
+        m = re.match(r"\s*([\d,]+)\s+(?:\([^)]*\)\s+)?\S*?:?(\w+)\s*(?:\[|$)", line)
+        if m and m.group(2) in functions:
+            got[m.group(2)] = int(m.group(1).replace(",", ""))
+    return got
+
+
+def host_counts(args, loop, level, gen, defs):
+    models, files, prefixes, solvers = run_loop.LOOPS[loop]
+    functions = ["%s_%s" % (s, e) for s in solvers for e in ("prepare", "feedback")]
+    srcs = [os.path.join(gen, f) for f in files] + [os.path.join(HERE, "loop_%s.c" % loop),
+                                                     os.path.join(HERE, "platform_host.c")]
+    counts = {}
+    for samples in (args.samples, 1):
+        exe = os.path.join(args.work, "%s_%s_%d" % (loop, level, samples))
+        run_loop.run(["gcc", "-std=c89", "-" + level, "-g", "-DSAMPLES=%d" % samples, "-I" + gen, "-I" + HERE] +
+                     defs + srcs + ["-o", exe, "-lm"])
+        out = exe + ".callgrind"
+        subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=" + out, exe],
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True)
+        counts[samples] = inclusive(out, functions)
+    return {f: round((counts[args.samples].get(f, 0) - counts[1].get(f, 0)) / (args.samples - 1))
+            for f in functions}
+
+
+def arm_counts(args, loop):
+    path = os.path.join(args.qemu_json_dir or args.work, "bench_qemu_%s_m7_double.json" % loop)
+    if not os.path.exists(path):
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+        subprocess.run([sys.executable, os.path.join(HERE, "run_loop.py"), "--rtigen", args.rtigen, "--loop", loop,
+                        "--cpu", "m7", "--work", os.path.join(args.work, "qemu_" + loop), "--json", path],
+                       stdout=subprocess.DEVNULL, check=True)
+    return json.load(open(path))["instructions"]
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--rtigen", required=True)
+    ap.add_argument("--work", required=True)
+    ap.add_argument("--json")
+    ap.add_argument("--qemu-json-dir")
+    ap.add_argument("--loop", action="append")
+    ap.add_argument("--samples", type=int, default=11)
+    args = ap.parse_args()
+    os.makedirs(args.work, exist_ok=True)
+    rows = []
+    for loop in args.loop or ["pendulum", "crane", "vehicle"]:
+        ns = argparse.Namespace(rtigen=args.rtigen, work=os.path.join(args.work, loop), precision="double")
+        os.makedirs(ns.work, exist_ok=True)
+        gen, _ = run_loop.generate(ns, run_loop.LOOPS[loop][0])
+        o2 = host_counts(args, loop, "O2", gen, [])
+        o3 = host_counts(args, loop, "O3", gen, [])
+        arm = arm_counts(args, loop)
+        for s in run_loop.LOOPS[loop][3]:
+            for e in ("prepare", "feedback"):
+                f = "%s_%s" % (s, e)
+                rows.append({"solver": s, "call": e, "x86_O2": o2[f], "x86_O3": o3[f],
+                             "O2_over_O3": round(o2[f] / o3[f], 2) if o3[f] else None,
+                             "cortex_m7": arm.get(s, {}).get(e + "_mean")})
+    print("instructions per call (mean after the first): x86-64 gcc -O2 / -O3 (callgrind), Cortex-M7 (QEMU)")
+    print("%-18s %-9s %12s %12s %7s %12s" % ("solver", "call", "x86 -O2", "x86 -O3", "O2/O3", "Cortex-M7"))
+    for r in rows:
+        print("%-18s %-9s %12d %12d %7s %12s" % (r["solver"], r["call"], r["x86_O2"], r["x86_O3"], r["O2_over_O3"],
+                                                r["cortex_m7"]))
+    if args.json:
+        with open(args.json, "w") as fh:
+            json.dump({"instructions": rows}, fh, indent=2)
+
+
+if __name__ == "__main__":
+    main()
