@@ -1,13 +1,15 @@
 #!/usr/bin/python3
-"""Plots of a vehicle scenario run (rtigen-sim ... --out DIR), after the paper's figures.
+"""Plots of a scenario run (rtigen-sim ... --out DIR; `rtigen-sim --plot` runs it).
 
   scripts/plot_scenario.py DIR [SCENARIO.toml]
 
-Writes DIR/figure2_trajectory.png (the lateral offset ey over s with the obstacles, the
-road edges and the MHE's estimate; below it the estimated and the true friction mu) and
-DIR/figure3_errors.png (the estimation errors over s, per state group). Reads
-DIR/log.csv and, for the obstacles and road edges, the scenario file (default: the
-`file` in DIR/summary.json). Needs Debian's python3-matplotlib: run it with /usr/bin/python3.
+A vehicle run (a state ey): DIR/figure2_trajectory.png (the lateral offset ey over s with
+the obstacles, the road edges and the MHE's estimate; below it the estimated and the true
+friction mu) and DIR/figure3_errors.png (the estimation errors over s, per state group),
+after the paper's figures. Any other run: DIR/states.png (states and controls over time).
+Reads DIR/log.csv and, for the obstacles and road edges, the scenario as run (default:
+DIR/scenario.toml, with the run's --set overrides, else the `file` in DIR/summary.json).
+Needs Debian's python3-matplotlib: run it with /usr/bin/python3.
 """
 import csv
 import json
@@ -40,13 +42,33 @@ def read_toml(path):
         return tomllib.load(f)
 
 
+def plot_states(out, log, summary):
+    """Every state and control over time, one panel each (a run of any model)."""
+    names = [h for h in log if h.startswith("x_") or h.startswith("u_")]
+    fig, axes = plt.subplots(len(names), 1, figsize=(9, 1.6 * len(names) + 0.8),
+                             sharex=True, squeeze=False)
+    for ax, name in zip(axes[:, 0], names):
+        ax.plot(log["t"], log[name], lw=1.2)
+        ax.set_ylabel(name, fontsize=8)
+        ax.grid(alpha=0.3)
+    axes[-1, 0].set_xlabel("t [s]")
+    fig.suptitle("%s (seed %s)" % (summary.get("scenario"), summary.get("seed")))
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "states.png"), dpi=100)
+    print("plots: %s" % os.path.join(out, "states.png"))
+
+
 def main():
     if len(sys.argv) < 2:
         sys.exit(__doc__)
     out = sys.argv[1]
     log = read_log(os.path.join(out, "log.csv"))
     summary = json.load(open(os.path.join(out, "summary.json")))
-    scen = read_toml(sys.argv[2] if len(sys.argv) > 2 else summary.get("file"))
+    as_run = os.path.join(out, "scenario.toml")
+    scen = read_toml(sys.argv[2] if len(sys.argv) > 2 else
+                     as_run if os.path.exists(as_run) else summary.get("file"))
+    if "x_ey" not in log or "independent" not in log:
+        return plot_states(out, log, summary)
     s = log["independent"]
 
     # ---- Figure 2: trajectory with obstacles, MHE estimates; friction ----
@@ -56,7 +78,13 @@ def main():
     lo, hi = lims.get("constraint_lower"), lims.get("constraint_upper")
     # the car's half width: the gap between an obstacle's CoG bound and its extent
     half = 0.9
-    for ob in scen.get("obstacle", []):
+    # the obstacles as the run had them (summary.json: extent and bounds, also of an
+    # obstacle given by center, width and side), else as the scenario file writes them
+    obstacles = [{k: v for k, v in ob.items() if v is not None}
+                 for ob in summary.get("metrics", {}).get("obstacles", [])]
+    if not obstacles or "lower" not in obstacles[0] and "upper" not in obstacles[0]:
+        obstacles = scen.get("obstacle", [])
+    for ob in obstacles:
         if "extent" in ob and "lower" in ob:
             half = ob["lower"] - ob["extent"][1]
         elif "extent" in ob and "upper" in ob:
@@ -64,7 +92,7 @@ def main():
     if lo and hi and len(lo) > 1:
         for y in (lo[1] - half, hi[1] + half):
             ax1.axhline(y, color="k", lw=1.5)
-    for ob in scen.get("obstacle", []):
+    for ob in obstacles:
         # the obstacle's own extent when given, else a sliver at its bound
         bound = ob.get("lower", ob.get("upper"))
         y0, y1 = ob.get("extent", [bound - 0.05, bound + 0.05])

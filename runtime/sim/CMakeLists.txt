@@ -10,7 +10,7 @@ target_compile_options(rtigen_timing PRIVATE -Wall -Wextra)
 # The simulator core: knows generated code only through rtigen_interface.h tables.
 add_library(rtigen_sim STATIC
   scenario_loader.cpp scenario_check.cpp registry_lookup.cpp plant.cpp noise.cpp
-  closed_loop.cpp summary.cpp)
+  closed_loop.cpp summary.cpp scenario_overrides.cpp run_folder.cpp)
 target_include_directories(rtigen_sim PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}"
   "${PROJECT_SOURCE_DIR}/generator/kernels")   # rtigen_interface.h
 target_link_libraries(rtigen_sim PUBLIC rtigen_timing tomlplusplus::tomlplusplus
@@ -84,3 +84,6 @@ file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/sim_registry_extras.inc" CONT
 add_executable(rtigen-sim rtigen_sim_main.cpp)
 target_link_libraries(rtigen-sim PRIVATE rtigen_sim_registry CLI11::CLI11)
 target_compile_options(rtigen-sim PRIVATE -Wall -Wextra)
+# --plot runs the plotting script beside the executable.
+configure_file("${PROJECT_SOURCE_DIR}/scripts/plot_scenario.py"
+  "${CMAKE_CURRENT_BINARY_DIR}/plot_scenario.py" COPYONLY USE_SOURCE_PERMISSIONS)

@@ -122,6 +122,7 @@ RunLog run_closed_loop(const Scenario& sc, const Setup& st, const RunOptions& op
 
   GaussianNoise act_noise(opt.seed, NoiseStream::actuator, sc.actuator_sigma);
   GaussianNoise sens_noise(opt.seed, NoiseStream::sensor, sc.sensor_sigma);
+  Dropout dropout(opt.seed, sc.dropout);
 
   RunLog log;
   log.nx = nx;
@@ -147,6 +148,7 @@ RunLog run_closed_loop(const Scenario& sc, const Setup& st, const RunOptions& op
   std::vector<double> u(nu), ua(nu), estimate(st.estimate_size), y(std::max(st.measurement_size, 1));
   std::vector<double> x0c(ci ? ci->nx : 0), uc(ci ? std::max(ci->nu, 1) : 0);
   std::vector<double> ue(ei ? std::max(ei->nu, 1) : 0, 0.0);
+  std::vector<double> y_held, estimate_held;  // the last measurement that arrived
   if (est && !sc.xhat0.empty()) estimate = sc.xhat0;
 
   // The true value of a plant parameter now (its profile at the current t / s).
@@ -297,10 +299,15 @@ RunLog run_closed_loop(const Scenario& sc, const Setup& st, const RunOptions& op
       ns[kCtrlPrepare] = since(t0);
       log.ctrl_prepare_names.push_back(ctrl->status(ctrl_prep));
     }
-    // The measurement arrives.
+    // The measurement arrives (or, dropped, the input buffer holds the last one; the
+    // noise is drawn either way, so a dropout does not shift the noise sequences).
     const double* x = plant.x();
+    const bool lost = dropout.next() && k > 0;
+    if (sc.dropout > 0) log.dropped.push_back(lost ? 1 : 0);
     if (est) {
       measure(x, u_prev);
+      if (lost) y = y_held;
+      y_held = y;
       for (std::size_t j = 0; j < st.est_u_from.size(); ++j)
         ue[j] = st.est_u_from[j] >= 0 ? u_prev[st.est_u_from[j]] : 0.0;
       t0 = Clock::now();
@@ -313,6 +320,8 @@ RunLog run_closed_loop(const Scenario& sc, const Setup& st, const RunOptions& op
     } else {
       for (int i = 0; i < nx; ++i) estimate[i] = x[i];
       sens_noise.add_to(estimate.data());
+      if (lost) estimate = estimate_held;
+      estimate_held = estimate;
     }
     if (ctrl) {
       for (std::size_t i = 0; i < x0c.size(); ++i) x0c[i] = estimate[st.ctrl_x_from[i]];
@@ -402,6 +411,10 @@ RunLog run_closed_loop(const Scenario& sc, const Setup& st, const RunOptions& op
     if (!plant.finite()) {
       log.aborted = true;
       log.abort_reason = "the plant state is not finite after sample " + std::to_string(k);
+      break;
+    }
+    if (opt.progress && !opt.progress(k + 1, N, log.spatial ? plant.independent() : plant.time())) {
+      log.stopped = true;
       break;
     }
   }

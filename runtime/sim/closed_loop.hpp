@@ -13,6 +13,7 @@
 // state that is no longer finite ends the run early (RunLog::aborted).
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,11 @@ struct RunOptions {
   std::uint64_t seed = 0;
   int threads = 1;
   long samples = 0;     // the number of samples to run
+  bool timing = true;   // false: the log and summary leave out every wall-clock figure
+                        // (--no-timing), so a run is a function of its inputs alone
+  // Called after every sample with the samples done and the total, and the plant's
+  // independent variable (or time); returns false to stop the run (a signal arrived).
+  std::function<bool(long done, long total, double where)> progress;
   bool paced = false;   // each sample starts at its tick of the wall clock (k Ts), as an
                         // ECU's loop does, rather than when the one before ends: the
                         // solvers' threads idle between samples
@@ -73,6 +79,9 @@ struct RunLog {
   double final_t = 0.0, final_independent = 0.0;
   long samples = 0;                    // completed samples
   long held = 0;                       // samples where a non-finite u was not applied
+  std::vector<int> dropped;            // per sample, with [noise] dropout: 1 if the
+                                       // measurement was lost (the last one held)
+  bool stopped = false;                // the progress callback stopped the run
   bool aborted = false;
   std::string abort_reason;
   std::string ctrl_init_error, est_init_error;

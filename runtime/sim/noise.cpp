@@ -21,4 +21,8 @@ void GaussianNoise::add_to(double* v) {
   for (std::size_t i = 0; i < sigma_.size(); ++i) v[i] += sigma_[i] * normal_(gen_);
 }
 
+Dropout::Dropout(std::uint64_t seed, double p) : p_(p), gen_(seeded(seed, NoiseStream::dropout)) {}
+
+bool Dropout::next() { return uniform_(gen_) < p_; }
+
 }  // namespace rtigen::sim

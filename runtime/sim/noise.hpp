@@ -13,7 +13,7 @@
 
 namespace rtigen::sim {
 
-enum class NoiseStream : std::uint32_t { actuator = 1, sensor = 2 };
+enum class NoiseStream : std::uint32_t { actuator = 1, sensor = 2, dropout = 3 };
 
 class GaussianNoise {
  public:
@@ -28,6 +28,19 @@ class GaussianNoise {
   std::vector<double> sigma_;
   std::mt19937_64 gen_;
   std::normal_distribution<double> normal_{0.0, 1.0};
+};
+
+// Sensor dropout: whether a sample's measurement is lost, with probability p, from a
+// stream of its own (one draw per call, also when p is 0 or 1).
+class Dropout {
+ public:
+  Dropout(std::uint64_t seed, double p);
+  bool next();
+
+ private:
+  double p_;
+  std::mt19937_64 gen_;
+  std::uniform_real_distribution<double> uniform_{0.0, 1.0};
 };
 
 }  // namespace rtigen::sim

@@ -1,6 +1,9 @@
 // rtigen-sim SCENARIO.toml --out DIR [--seed N] [--threads N] [--samples N] [--paced]
+//            [--set KEY=VALUE]... [--no-timing] [--progress N] [--plot]
 //
-// Runs a closed-loop scenario and writes DIR/log.csv and DIR/summary.json.
+// Runs a closed-loop scenario and writes DIR/log.csv, DIR/summary.json and DIR/scenario.toml
+// (the scenario as run), in a temporary folder renamed to DIR when complete (run_folder.hpp).
+// A run stopped by SIGINT/SIGTERM/SIGHUP writes nothing and exits 128 + the signal.
 // Exit status: 0 the run completed and the success criteria hold; 1 it ran but failed
 // them (including a run cut short by a non-finite plant state); 2 a bad scenario file or
 // bad arguments; 3 the run could not be carried out (a solver's init failed, the output
@@ -15,6 +18,7 @@
 
 #include "closed_loop.hpp"
 #include "registry.hpp"
+#include "run_folder.hpp"
 #include "scenario.hpp"
 #include "scenario_check.hpp"
 #include "summary.hpp"
@@ -37,7 +41,8 @@ void print_summary(const Evaluation& ev, const fs::path& out, std::ostream& os) 
     os << buf;
   }
   os << "\n";
-  for (const auto& [phase, t] : j["timing_us"].items()) {
+  const nlohmann::ordered_json timing = j.value("timing_us", nlohmann::ordered_json::object());
+  for (const auto& [phase, t] : timing.items()) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "  %-20s median %9.1f us  p99 %9.1f us  max %9.1f us\n",
                   phase.c_str(), t["median"].get<double>(), t["p99"].get<double>(),
@@ -127,7 +132,9 @@ int main(int argc, char** argv) {
   long long seed = -1;
   int threads = -1;
   long samples = -1;
-  bool quiet = false, paced = false;
+  bool quiet = false, paced = false, no_timing = false, plot = false;
+  std::vector<std::string> sets;
+  long progress = 0;
   app.add_option("scenario", scenario_file, "scenario file (.toml)")->required();
   app.add_option("-o,--out", out_dir, "output folder (created if missing)")->required();
   app.add_option("--seed", seed, "noise seed (overrides [scenario] seed)")
@@ -140,6 +147,16 @@ int main(int argc, char** argv) {
                "start each sample at its tick of the wall clock (k * sample_time), as an "
                "ECU's loop does: the solvers' threads idle between samples");
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
+  app.add_option("--set", sets, "KEY=VALUE: override a scenario value (repeatable), e.g. "
+                 "noise.dropout=0.1, obstacle[1].width=0.9, param_profile[0].value[1]=0.6")
+      ->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  app.add_flag("--no-timing", no_timing,
+               "leave every wall-clock figure out of log.csv and summary.json (and the thread "
+               "count): the files are a function of scenario, seed and options alone");
+  app.add_option("--progress", progress, "a progress line on stderr every N samples "
+                 "(default: one line kept up to date when stderr is a terminal)")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--plot", plot, "draw the figures into DIR (scripts/plot_scenario.py)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -150,7 +167,7 @@ int main(int argc, char** argv) {
   Scenario sc;
   Setup setup;
   try {
-    sc = load_scenario(scenario_file);
+    sc = load_scenario(scenario_file, sets);
     setup = check_scenario(sc, builtin_registry());
   } catch (const ScenarioError& e) {
     std::cerr << "rtigen-sim: error: " << e.what() << "\n";
@@ -158,14 +175,29 @@ int main(int argc, char** argv) {
   }
   RunOptions opt = run_options(sc, seed, threads, samples);
   opt.paced = paced;
+  opt.timing = !no_timing;
+  opt.progress = progress_reporter(progress, !quiet && isatty(STDERR_FILENO), sc.name);
+  catch_stop_signals();
   if (paced && opt.threads > 1 && !std::getenv("OMP_WAIT_POLICY")) keep_threads_spinning(argv);
   try {
-    fs::create_directories(out_dir);
+    RunFolder folder(out_dir);
     RunLog log = run_closed_loop(sc, setup, opt);
+    if (log.stopped) {
+      std::cerr << "rtigen-sim: stopped by signal " << stop_signal() << " after " << log.samples
+                << " samples: nothing written\n";
+      return 128 + stop_signal();
+    }
     Evaluation ev = evaluate(sc, setup, opt, log);
-    write_csv(log, (fs::path(out_dir) / "log.csv").string());
-    write_json(ev.summary, (fs::path(out_dir) / "summary.json").string());
+    write_csv(log, (folder.path() / "log.csv").string(), opt.timing);
+    write_json(ev.summary, (folder.path() / "summary.json").string());
+    write_text(sc.as_run, (folder.path() / "scenario.toml").string());
+    const int plotted = plot ? plot_run(folder.path()) : 0;
+    folder.commit();
     if (!quiet) print_summary(ev, out_dir, std::cout);
+    if (plotted != 0) {
+      std::cerr << "rtigen-sim: error: --plot: the plotting script failed (status " << plotted << ")\n";
+      return 3;
+    }
     return ev.success ? 0 : 1;
   } catch (const std::exception& e) {
     std::cerr << "rtigen-sim: error: " << e.what() << "\n";

@@ -90,6 +90,10 @@ struct Scenario {
   // [noise]
   std::vector<double> actuator_sigma;  // nu, empty: none
   std::vector<double> sensor_sigma;    // nx (no estimator) or the measured states (estimator)
+  // the probability that a sample's measurement does not arrive: the estimator (or the
+  // controller, without one) then gets the last one that did again (its input buffer);
+  // drawn every sample from its own stream of the seed
+  double dropout = 0.0;
   // [measurement]: which states the estimator measures (empty: all)
   std::vector<std::string> measured_states;
   // ... or the named output functions of a model (registry outputs, e.g. "imu"), in this
@@ -112,16 +116,24 @@ struct Scenario {
   // [success]
   SuccessCriteria success;
 
-  // "table.key" -> line in the file, for messages of later checks.
+  // "table.key" -> line in the file, for messages of later checks; or the --set that
+  // gave the value ("--set KEY=VALUE").
   std::map<std::string, int> lines;
+  std::map<std::string, std::string> set_by;
+  // The command line's --set KEY=VALUE, in order (scenario_overrides.hpp), and the
+  // scenario as run: the file's text, or with overrides the changed table as TOML.
+  std::vector<std::string> overrides;
+  std::string as_run;
   // "FILE:LINE: [table] key: " for a key ("table.key").
   std::string where(const std::string& key) const;
   long samples() const;  // round(duration / sample_time)
 };
 
-// Reads and checks a scenario file. Throws ScenarioError (never anything else).
-Scenario load_scenario(const std::string& path);
+// Reads and checks a scenario file, after the overrides ("KEY=VALUE", as --set) are
+// applied to its table. Throws ScenarioError (never anything else).
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
 // The same from text (file is used for messages only).
-Scenario parse_scenario(const std::string& text, const std::string& file);
+Scenario parse_scenario(const std::string& text, const std::string& file,
+                        const std::vector<std::string>& overrides = {});
 
 }  // namespace rtigen::sim

@@ -127,20 +127,24 @@ Setup check_scenario(const Scenario& sc, const Registry& reg) {
     int i = index_of(ps, name);
     if (i >= 0) st.plant_params[i] = value;
   }
-  for (const ParamProfile& p : sc.param_profiles) {
+  for (std::size_t q = 0; q < sc.param_profiles.size(); ++q) {  // keys as the loader's: "param_profile 0.name"
+    const ParamProfile& p = sc.param_profiles[q];
+    const std::string key = "param_profile " + std::to_string(q) + ".";
     int i = index_of(ps, p.name);
     if (i < 0)
-      fail(sc, "param_profile.name", "'" + p.name + "' is not a parameter of '" + sc.model +
+      fail(sc, key + "name", "'" + p.name + "' is not a parameter of '" + sc.model +
                                          "' (parameters: " + (ps.empty() ? "none" : join(ps)) + ")");
     if (p.over != "t" && p.over != indep)
-      fail(sc, "param_profile.over", "'" + p.over + "': expected \"t\" or \"" + indep + "\"");
+      fail(sc, key + "over", "'" + p.over + "': expected \"t\" or \"" + indep + "\"");
     st.profile_param.push_back(i);
   }
-  for (const Obstacle& o : sc.obstacles) {
+  for (std::size_t q = 0; q < sc.obstacles.size(); ++q) {
+    const Obstacle& o = sc.obstacles[q];
+    const std::string key = "obstacle " + std::to_string(q) + ".";
     int i = index_of(xs, o.state);
-    if (i < 0) fail(sc, "obstacle.state", "'" + o.state + "' is not a state of '" + sc.model + "'");
+    if (i < 0) fail(sc, key + "state", "'" + o.state + "' is not a state of '" + sc.model + "'");
     if (o.over != "t" && o.over != indep)
-      fail(sc, "obstacle.over", "'" + o.over + "': expected \"t\" or \"" + indep + "\"");
+      fail(sc, key + "over", "'" + o.over + "': expected \"t\" or \"" + indep + "\"");
     st.obstacle_state.push_back(i);
   }
   for (const std::string& w : sc.success.wrap) {

@@ -9,6 +9,7 @@
 #include <toml++/toml.h>
 
 #include "scenario.hpp"
+#include "scenario_overrides.hpp"
 
 namespace rtigen::sim {
 
@@ -29,6 +30,21 @@ std::string type_name(const toml::node& n) {
   }
 }
 
+int line_of(const toml::node* n) {
+  return n && n->source().begin.line > 0 ? static_cast<int>(n->source().begin.line) : 0;
+}
+
+// Where a node comes from, for messages: "FILE:LINE" (or "FILE" if the line is unknown,
+// `fallback` when given), or "--set KEY=VALUE" for a value from the command line.
+bool overridden(const Scenario& sc, const toml::node* n) {
+  return n && n->source().path && *n->source().path != sc.file;
+}
+std::string origin(const Scenario& sc, const toml::node* n, int fallback = 0) {
+  if (overridden(sc, n)) return *n->source().path;
+  int line = line_of(n) ? line_of(n) : fallback;
+  return line > 0 ? sc.file + ":" + std::to_string(line) : sc.file;
+}
+
 class TableReader {
  public:
   TableReader(Scenario& sc, const toml::table* t, std::string section, int line)
@@ -39,14 +55,8 @@ class TableReader {
 
   [[noreturn]] void fail(const std::string& key, const std::string& what) const {
     std::ostringstream os;
-    os << sc_.file;
-    int line = line_;
-    if (t_ && !key.empty()) {
-      if (const toml::node* n = t_->get(key); n && n->source().begin.line > 0)
-        line = static_cast<int>(n->source().begin.line);
-    }
-    if (line > 0) os << ":" << line;
-    os << ": [" << section_ << "]";
+    const toml::node* n = t_ && !key.empty() ? t_->get(key) : nullptr;
+    os << (n ? origin(sc_, n, line_) : origin(sc_, t_, line_)) << ": [" << section_ << "]";
     if (!key.empty()) os << " " << key;
     os << ": " << what;
     throw ScenarioError(os.str());
@@ -56,7 +66,9 @@ class TableReader {
     used_.insert(key);
     const toml::node* n = t_ ? t_->get(key) : nullptr;
     if (!n && required) fail(key, "missing (required)");
-    if (n && n->source().begin.line > 0)
+    if (overridden(sc_, n))
+      sc_.set_by[section_ + "." + key] = origin(sc_, n);
+    else if (n && n->source().begin.line > 0)
       sc_.lines[section_ + "." + key] = static_cast<int>(n->source().begin.line);
     return n;
   }
@@ -153,17 +165,11 @@ class TableReader {
   std::set<std::string> used_;
 };
 
-int line_of(const toml::node* n) {
-  return n && n->source().begin.line > 0 ? static_cast<int>(n->source().begin.line) : 0;
-}
-
 TableReader table(Scenario& sc, const toml::table& root, const std::string& name, bool required) {
   const toml::node* n = root.get(name);
   if (n && !n->is_table()) {
     std::ostringstream os;
-    os << sc.file;
-    if (line_of(n)) os << ":" << line_of(n);
-    os << ": [" << name << "]: expected a table, got " << type_name(*n)
+    os << origin(sc, n) << ": [" << name << "]: expected a table, got " << type_name(*n)
        << (n->is_array() ? " (write [" + name + "], not [[" + name + "]])" : std::string());
     throw ScenarioError(os.str());
   }
@@ -182,9 +188,7 @@ std::vector<const toml::table*> table_array(Scenario& sc, const toml::table& roo
   if (!n) return out;
   auto bad = [&](const std::string& what) {
     std::ostringstream os;
-    os << sc.file;
-    if (line_of(n)) os << ":" << line_of(n);
-    os << ": [[" << name << "]]: " << what;
+    os << origin(sc, n) << ": [[" << name << "]]: " << what;
     throw ScenarioError(os.str());
   };
   if (!n->is_array_of_tables()) bad("expected an array of tables (write [[" + name + "]])");
@@ -240,6 +244,36 @@ void read_profiles(Scenario& sc, const toml::table& root) {
   }
 }
 
+// The obstacle's extent ([lo, hi], or center and width) and, from it, the bound the state
+// keeps: side "above" (lower = hi + margin) or "below" (upper = lo - margin), where the
+// margin is e.g. the car's half width; or explicit lower / upper.
+void read_obstacle_extent(TableReader& t, Obstacle& o) {
+  o.extent = t.numbers("extent", false);
+  if (!o.extent.empty() && (o.extent.size() != 2 || !(o.extent[1] >= o.extent[0])))
+    t.fail("extent", "expected [lo, hi] with lo <= hi");
+  std::optional<double> center = t.num("center", false), width = t.num("width", false);
+  if (center || width) {
+    if (!o.extent.empty()) t.fail(width ? "width" : "center", "either `extent` or `center` and `width`, not both");
+    if (!center || !width) t.fail(center ? "center" : "width", "`center` and `width` go together");
+    if (!(*width >= 0)) t.fail("width", "must be >= 0");
+    o.extent = {*center - *width / 2, *center + *width / 2};
+  }
+  std::optional<std::string> side = t.str("side", false);
+  std::optional<double> margin = t.num("margin", false);
+  if (side) {
+    if (o.lower || o.upper) t.fail("side", "either `side` (and `margin`) or `lower` / `upper`, not both");
+    if (o.extent.empty()) t.fail("side", "needs the obstacle's `extent` (or `center` and `width`)");
+    if (margin && *margin < 0) t.fail("margin", "must be >= 0");
+    if (*side == "above") o.lower = o.extent[1] + margin.value_or(0.0);
+    else if (*side == "below") o.upper = o.extent[0] - margin.value_or(0.0);
+    else t.fail("side", "expected \"above\" or \"below\", got \"" + *side + "\"");
+  } else if (margin) {
+    t.fail("margin", "goes with `side`");
+  }
+  if (!o.lower && !o.upper)
+    t.fail("", "needs `lower` or `upper`, or `side` (the side to pass on)");
+}
+
 void read_obstacles(Scenario& sc, const toml::table& root) {
   int k = 0;
   for (const toml::table* ot : table_array(sc, root, "obstacle")) {
@@ -253,14 +287,11 @@ void read_obstacles(Scenario& sc, const toml::table& root) {
     if (!(o.to >= o.from)) t.fail("to", "must be >= from");
     o.lower = t.num("lower", false);
     o.upper = t.num("upper", false);
-    if (!o.lower && !o.upper) t.fail("", "needs `lower` or `upper` (the side to pass on)");
     if (auto c = t.integer("constraint", false)) {
       if (*c < 0) t.fail("constraint", "must be >= 0");
       o.constraint = static_cast<int>(*c);
     }
-    o.extent = t.numbers("extent", false);
-    if (!o.extent.empty() && (o.extent.size() != 2 || !(o.extent[1] >= o.extent[0])))
-      t.fail("extent", "expected [lo, hi] with lo <= hi");
+    read_obstacle_extent(t, o);
     t.finish();
     sc.obstacles.push_back(std::move(o));
     ++k;
@@ -277,7 +308,8 @@ double ParamProfile::value_at(double where) const {
 
 std::string Scenario::where(const std::string& key) const {
   std::string out = file;
-  if (auto it = lines.find(key); it != lines.end()) out += ":" + std::to_string(it->second);
+  if (auto it = set_by.find(key); it != set_by.end()) out = it->second;
+  else if (auto it = lines.find(key); it != lines.end()) out += ":" + std::to_string(it->second);
   std::size_t dot = key.find('.');
   out += ": [" + key.substr(0, dot) + "]";
   if (dot != std::string::npos) out += " " + key.substr(dot + 1);
@@ -288,7 +320,8 @@ long Scenario::samples() const {
   return static_cast<long>(std::llround(duration / sample_time));
 }
 
-Scenario parse_scenario(const std::string& text, const std::string& file) {
+Scenario parse_scenario(const std::string& text, const std::string& file,
+                        const std::vector<std::string>& overrides) {
   Scenario sc;
   sc.file = file;
   toml::table root;
@@ -300,6 +333,17 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
        << ": TOML syntax error: " << e.description();
     throw ScenarioError(os.str());
   }
+  apply_overrides(root, overrides);
+  sc.overrides = overrides;
+  if (overrides.empty()) {
+    sc.as_run = text;
+  } else {
+    std::ostringstream os;
+    os << "# " << file << " as run, with";
+    for (const std::string& o : overrides) os << " " << toml::value<std::string>(override_origin(o));
+    os << "\n" << root << "\n";
+    sc.as_run = os.str();
+  }
   static const std::set<std::string> known = {"scenario", "initial", "reference", "params",
                                               "param_profile", "noise", "measurement",
                                               "limits", "obstacle", "success",
@@ -307,9 +351,7 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
   for (const auto& [k, v] : root) {
     if (!known.count(std::string(k.str()))) {
       std::ostringstream os;
-      os << file;
-      if (line_of(&v)) os << ":" << line_of(&v);
-      os << ": [" << k.str() << "]: unknown table (known: scenario, initial, reference, params, "
+      os << origin(sc, &v) << ": [" << k.str() << "]: unknown table (known: scenario, initial, reference, params, "
          << "param_profile, noise, measurement, limits, obstacle, success, estimate_group)";
       throw ScenarioError(os.str());
     }
@@ -343,6 +385,8 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
       if (s < 0) t.fail("actuator_sigma", "standard deviations must be >= 0");
     for (double s : sc.sensor_sigma)
       if (s < 0) t.fail("sensor_sigma", "standard deviations must be >= 0");
+    sc.dropout = t.num("dropout", false).value_or(0.0);
+    if (!(sc.dropout >= 0 && sc.dropout <= 1)) t.fail("dropout", "a probability: must be in [0, 1]");
     t.finish();
   }
   {
@@ -403,7 +447,7 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
   return sc;
 }
 
-Scenario load_scenario(const std::string& path) {
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw ScenarioError(path + ": no such file");
   if (!std::filesystem::is_regular_file(path, ec))
@@ -413,7 +457,7 @@ Scenario load_scenario(const std::string& path) {
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) throw ScenarioError(path + ": cannot read the scenario file");
-  return parse_scenario(ss.str(), path);
+  return parse_scenario(ss.str(), path, overrides);
 }
 
 }  // namespace rtigen::sim

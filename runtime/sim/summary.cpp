@@ -71,10 +71,14 @@ Evaluation evaluate(const Scenario& sc, const Setup& st, const RunOptions& opt,
   j["controller"] = sc.controller;
   j["estimator"] = sc.estimator.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(sc.estimator);
   j["seed"] = opt.seed;
-  j["threads"] = opt.threads;
+  j["overrides"] = sc.overrides;
+  j["timing_recorded"] = opt.timing;
+  if (opt.timing) {  // how it ran, not what: left out with the timing (--no-timing)
+    j["threads"] = opt.threads;
+    const char* policy = std::getenv("OMP_WAIT_POLICY");  // read by the OpenMP runtime at start
+    j["omp_wait_policy"] = policy ? policy : "";
+  }
   j["paced"] = opt.paced;
-  const char* policy = std::getenv("OMP_WAIT_POLICY");  // read by the OpenMP runtime at start
-  j["omp_wait_policy"] = policy ? policy : "";
   j["sample_time"] = sc.sample_time;
   j["substeps"] = sc.substeps;
   j["samples_requested"] = opt.samples;
@@ -85,6 +89,12 @@ Evaluation evaluate(const Scenario& sc, const Setup& st, const RunOptions& opt,
   if (log.spatial) j["final_independent"] = log.final_independent;
   j["final_state"] = named(log.state_names, log.final_x.data());
   j["held_controls"] = log.held;
+  if (sc.dropout > 0) {
+    long lost = 0;
+    for (int d : log.dropped) lost += d;
+    j["dropout"] = sc.dropout;
+    j["dropped_measurements"] = lost;
+  }
 
   // Bounds (of the commanded controls, and of the true states).
   const double uviol = max_violation(log.u, nu, sc.u_lower, sc.u_upper);
@@ -104,7 +114,7 @@ Evaluation evaluate(const Scenario& sc, const Setup& st, const RunOptions& opt,
     timing[phase_name(p)] = {{"median", t.median_us}, {"p99", t.p99_us}, {"max", t.max_us},
                              {"mean", t.mean_us}, {"count", t.count}};
   }
-  j["timing_us"] = timing;
+  if (opt.timing) j["timing_us"] = timing;
 
   // Status counts (by the solver's own status strings, and the QP's status codes).
   auto counts = [](const std::vector<std::string>& prep, const std::vector<std::string>& names,
@@ -213,6 +223,8 @@ Evaluation evaluate(const Scenario& sc, const Setup& st, const RunOptions& opt,
     bool ok = reached && margin >= 0.0;
     obstacles.push_back({{"name", ob.name}, {"from", ob.from}, {"to", ob.to},
                          {"extent", ob.extent.empty() ? json() : json(ob.extent)},
+                         {"lower", ob.lower ? json(*ob.lower) : json()},
+                         {"upper", ob.upper ? json(*ob.upper) : json()},
                          {"samples_inside", inside},
                          {"margin", reached ? nlohmann::ordered_json(margin) : nlohmann::ordered_json()},
                          {"ok", ok}});
@@ -316,7 +328,7 @@ Evaluation evaluate(const Scenario& sc, const Setup& st, const RunOptions& opt,
     j["estimation"] = est;
     j["mu_settle_distance_m"] = settle_first;
   }
-  {
+  if (opt.timing) {
     // Table 3 of the paper (ms), beside ours (us).
     json t3 = json::object();
     auto put = [&](const char* key, int phase) {
@@ -352,7 +364,7 @@ Evaluation evaluate(const Scenario& sc, const Setup& st, const RunOptions& opt,
   return ev;
 }
 
-void write_csv(const RunLog& log, const std::string& path) {
+void write_csv(const RunLog& log, const std::string& path, bool timing) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path + ": cannot write");
   out.precision(12);
@@ -374,10 +386,12 @@ void write_csv(const RunLog& log, const std::string& path) {
   }
   const bool has_slack = !log.slack.empty() && !std::isnan(log.slack[0]);
   if (has_slack) out << ",ctrl_slack";
+  const bool has_dropped = !log.dropped.empty();
+  if (has_dropped) out << ",dropped";
   const bool has_c = !log.ctrl.empty(), has_e = !log.est.empty();
   if (has_c) out << ",ctrl_prepare_status,ctrl_status,ctrl_qp_status,ctrl_qp_iter,ctrl_kkt";
   if (has_e) out << ",est_prepare_status,est_status,est_qp_status,est_qp_iter,est_kkt";
-  for (int p = 0; p < kPhaseCount; ++p) {
+  for (int p = 0; p < kPhaseCount && timing; ++p) {
     bool est_phase = p == kEstPrepare || p == kEstFeedback || p == kEstShift;
     bool ctrl_phase = p == kCtrlPrepare || p == kCtrlFeedback || p == kCtrlShift;
     if ((est_phase && !has_e) || (ctrl_phase && !has_c)) continue;
@@ -393,12 +407,13 @@ void write_csv(const RunLog& log, const std::string& path) {
     for (int i = 0; i < log.nxhat; ++i) out << "," << log.xhat[k * log.nxhat + i];
     for (std::size_t i : truth_cols) out << "," << log.truth[k * log.nxhat + i];
     if (has_slack) out << "," << log.slack[k];
+    if (has_dropped) out << "," << log.dropped[k];
     auto call = [&](const SolverCall& c) {
       out << "," << c.prepare_status << "," << c.status << "," << c.qp_status << "," << c.qp_iterations << "," << c.kkt;
     };
     if (has_c) call(log.ctrl[k]);
     if (has_e) call(log.est[k]);
-    for (int p = 0; p < kPhaseCount; ++p) {
+    for (int p = 0; p < kPhaseCount && timing; ++p) {
       bool est_phase = p == kEstPrepare || p == kEstFeedback || p == kEstShift;
       bool ctrl_phase = p == kCtrlPrepare || p == kCtrlFeedback || p == kCtrlShift;
       if ((est_phase && !has_e) || (ctrl_phase && !has_c)) continue;
@@ -414,6 +429,12 @@ void write_json(const nlohmann::ordered_json& j, const std::string& path) {
   if (!out) throw std::runtime_error(path + ": cannot write");
   out << j.dump(2) << "\n";
   if (!out) throw std::runtime_error(path + ": write failed");
+}
+
+void write_text(const std::string& text, const std::string& path) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  if (!out) throw std::runtime_error(path + ": cannot write");
 }
 
 }  // namespace rtigen::sim

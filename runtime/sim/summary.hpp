@@ -30,8 +30,9 @@ Evaluation evaluate(const Scenario& sc, const Setup& setup, const RunOptions& op
                     const RunLog& log);
 
 // log.csv: time, [independent,] states, controls (commanded, applied), estimates, solver
-// status / QP status / QP iterations / KKT, and every phase's time in microseconds.
-void write_csv(const RunLog& log, const std::string& path);
+// status / QP status / QP iterations / KKT, and (timing) every phase's time in microseconds.
+void write_csv(const RunLog& log, const std::string& path, bool timing = true);
 void write_json(const nlohmann::ordered_json& j, const std::string& path);
+void write_text(const std::string& text, const std::string& path);
 
 }  // namespace rtigen::sim

@@ -10,12 +10,13 @@ endforeach()
 
 rtigen_add_gtest(test_sim_unit LABEL unit
   SOURCES test_timing_stats.cpp test_noise.cpp test_scenario_loader.cpp test_rk4_plant.cpp
+          test_scenario_overrides.cpp
           test_closed_loop.cpp fake_solvers.cpp
   LIBS rtigen_sim_registry sim_test_oscillator sim_test_spatial)
 target_include_directories(test_sim_unit PRIVATE "${PROJECT_SOURCE_DIR}/tests")
 
 # The command line: exit codes and output files, on open-loop scenarios.
-rtigen_add_gtest(test_sim_cli LABEL unit SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
+rtigen_add_gtest(test_sim_cli LABEL unit SOURCES test_cli.cpp test_cli_batch.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_sim_cli PRIVATE RTIGEN_SIM_EXE="$<TARGET_FILE:rtigen-sim>"
   SIM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 add_dependencies(test_sim_cli rtigen-sim)

@@ -202,3 +202,58 @@ TEST(Metrics, WrappedAngleError) {
   auto raw = state_error(x, {0.0, 0.0}, {});
   EXPECT_NEAR(raw[0], 2 * M_PI + 0.01, 1e-12);
 }
+
+// [noise] dropout: a lost measurement is not new; the estimator gets the last one that
+// arrived again, about p of the samples are lost, and the noise sequences stay the same.
+TEST(ClosedLoop, DroppedMeasurementsHoldTheLastOne) {
+  const std::string noisy = with_estimator(kLoop) + "[noise]\nsensor_sigma = [1e-3, 1e-3]\n";
+  LoopRun r = run(noisy + "dropout = 0.3\n", -1, 400);
+  std::vector<std::vector<double>> y;
+  for (const auto& c : fake_calls())
+    if (c.what == "est.feedback") y.push_back(c.y);
+  ASSERT_EQ(y.size(), 400u);
+  ASSERT_EQ(r.log.dropped.size(), 400u);
+  EXPECT_EQ(r.log.dropped[0], 0);  // the first always arrives
+  long lost = 0;
+  for (std::size_t k = 1; k < y.size(); ++k) {
+    lost += r.log.dropped[k];
+    if (r.log.dropped[k]) EXPECT_EQ(y[k], y[k - 1]) << k;
+    else EXPECT_NE(y[k], y[k - 1]) << k;
+  }
+  EXPECT_GT(lost, 80);   // binomial(399, 0.3): mean 120, sd 9
+  EXPECT_LT(lost, 160);
+  Evaluation ev = evaluate(r.sc, r.st, r.opt, r.log);
+  EXPECT_EQ(ev.summary["dropped_measurements"], lost);
+  // the noise is drawn on lost samples too: the sensor noise of a sample that arrives
+  // is the one a run without dropout has (the fake MHE returns y: y - x is the noise)
+  LoopRun none = run(noisy, -1, 400);
+  EXPECT_TRUE(none.log.dropped.empty());
+  for (std::size_t k = 1; k < 400; ++k)
+    if (!r.log.dropped[k])
+      EXPECT_NEAR(r.log.xhat[2 * k] - r.log.x[2 * k], none.log.xhat[2 * k] - none.log.x[2 * k], 1e-15) << k;
+  // p = 1: nothing after the first sample arrives
+  LoopRun all = run(noisy + "dropout = 1.0\n", -1, 20);
+  for (int k2 = 1; k2 < 20; ++k2) EXPECT_EQ(all.log.xhat[2 * k2], all.log.xhat[0]);
+}
+
+// --no-timing: neither the summary nor the log has a wall-clock figure (nor the thread
+// count), so two runs are equal byte for byte; with timing, both have them.
+TEST(ClosedLoop, NoTimingLeavesEveryClockFigureOut) {
+  LoopRun r = run(with_estimator(kLoop), -1, 10);
+  r.opt.timing = false;
+  Evaluation ev = evaluate(r.sc, r.st, r.opt, r.log);
+  for (const char* k : {"timing_us", "timing", "timing_paper_ms", "threads", "omp_wait_policy"})
+    EXPECT_FALSE(ev.summary.contains(k)) << k;
+  EXPECT_EQ(ev.summary["timing_recorded"], false);
+  const std::string dir = RTIGEN_BINARY_DIR;
+  write_csv(r.log, dir + "/sim_test_log_nt.csv", false);
+  std::ifstream in(dir + "/sim_test_log_nt.csv");
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header.find("_us"), std::string::npos) << header;
+  EXPECT_NE(header.find("est_kkt"), std::string::npos) << header;
+  LoopRun again = run(with_estimator(kLoop), -1, 10);
+  again.opt.timing = false;
+  again.opt.threads = 4;
+  EXPECT_EQ(evaluate(again.sc, again.st, again.opt, again.log).summary.dump(), ev.summary.dump());
+}

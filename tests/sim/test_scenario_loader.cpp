@@ -139,7 +139,7 @@ TEST(ScenarioLoader, SizesAreCheckedAgainstTheModelAndSolvers) {
   EXPECT_ERROR(kGood + std::string("[params]\nmu = 0.3\n"), "[params] mu",
                "not a parameter", "it has none");
   EXPECT_ERROR(kGood + std::string("[[param_profile]]\nname = \"mu\"\nat = [0]\nvalue = [1]\n"),
-               "[param_profile] name", "'mu' is not a parameter");
+               "t.toml:26: [param_profile 0] name", "'mu' is not a parameter");
   EXPECT_ERROR(kGood + std::string("[success.x]\n"), "[success] x", "unknown key");
 }
 
