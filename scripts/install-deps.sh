@@ -6,7 +6,8 @@ pkgs=(cmake ninja-build g++ gcc make pkg-config
       libeigen3-dev libsuitesparse-dev libceres-dev libgtest-dev
       libcli11-dev nlohmann-json3-dev libtomlplusplus-dev
       gcc-arm-none-eabi libnewlib-arm-none-eabi
-      python3-matplotlib valgrind)
+      python3-matplotlib valgrind
+      parallel slurm-wlm munge)   # rtigen-campaign: GNU parallel, a local Slurm cluster
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
