@@ -92,6 +92,8 @@ def main():
     if lo and hi and len(lo) > 1:
         for y in (lo[1] - half, hi[1] + half):
             ax1.axhline(y, color="k", lw=1.5)
+        # the road, whatever a diverged estimate does
+        ax1.set_ylim(lo[1] - half - 0.75, hi[1] + half + 0.75)
     for ob in obstacles:
         # the obstacle's own extent when given, else a sliver at its bound
         bound = ob.get("lower", ob.get("upper"))
