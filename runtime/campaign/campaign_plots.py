@@ -11,14 +11,32 @@ import matplotlib.pyplot as plt  # noqa: E402
 OK, BAD = "tab:green", "tab:red"
 
 
+def _save(fig, out, name, title):
+    fig.suptitle(title)
+    fig.tight_layout()
+    path = os.path.join(out, name)
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return path
+
+
 def _hist(ax, title, runs, value):
     """Stacked histogram of value(run) for succeeded and failed runs."""
     good = [value(r) for r in runs if r["summary"]["success"]]
     bad = [value(r) for r in runs if not r["summary"]["success"]]
     good = [v for v in good if v is not None and math.isfinite(v)]
     bad = [v for v in bad if v is not None and math.isfinite(v)]
+    bins = 30
+    pos = [v for v in good + bad if v > 0]
+    if pos and min(good + bad) >= 0 and max(pos) > 1e3 * min(pos):  # outliers: log scale
+        zeros = sum(v <= 0 for v in good + bad)
+        good, bad = [v for v in good if v > 0], [v for v in bad if v > 0]
+        lo, hi = math.log10(min(pos)), math.log10(max(pos))
+        bins = [10 ** (lo + (hi - lo) * i / 30) for i in range(31)]
+        ax.set_xscale("log")
+        title += " (log%s)" % (", %d at 0 left out" % zeros if zeros else "")
     if good or bad:
-        ax.hist([good, bad], bins=30, stacked=True, color=[OK, BAD],
+        ax.hist([good, bad], bins=bins, stacked=True, color=[OK, BAD],
                 label=["succeeded (%d)" % len(good), "failed (%d)" % len(bad)])
     ax.set_title(title, fontsize=9)
     ax.grid(alpha=0.3)
@@ -43,12 +61,7 @@ def histograms(out, runs):
         _hist(ax, title, runs, f)
     for ax in list(axes.flat)[len(panels):]:
         ax.axis("off")
-    fig.suptitle("distributions over %d runs" % len(runs))
-    fig.tight_layout()
-    path = os.path.join(out, "histograms.png")
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
-    return path
+    return _save(fig, out, "histograms.png", "distributions over %d runs" % len(runs))
 
 
 def success_by_parameter(out, rep):
@@ -73,12 +86,8 @@ def success_by_parameter(out, rep):
         ax.grid(alpha=0.3)
     for ax in list(axes.flat)[n:]:
         ax.axis("off")
-    fig.suptitle("success rate over each parameter (bins of equal counts, Wilson 95 %)")
-    fig.tight_layout()
-    path = os.path.join(out, "success_by_parameter.png")
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
-    return path
+    return _save(fig, out, "success_by_parameter.png",
+                 "success rate over each parameter (bins of equal counts, Wilson 95 %)")
 
 
 def parameter_grid(out, rep, runs):
@@ -105,13 +114,8 @@ def parameter_grid(out, rep, runs):
             if j == 0:
                 ax.set_ylabel(py, fontsize=8)
             ax.tick_params(labelsize=7)
-    fig.suptitle("success (green) and failure (red x) over the parameters (%d succeeded, %d failed)"
-                 % (len(good), len(bad)))
-    fig.tight_layout()
-    path = os.path.join(out, "parameter_grid.png")
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
-    return path
+    return _save(fig, out, "parameter_grid.png", "success (green) and failure (red x) over the "
+                 "parameters (%d succeeded, %d failed)" % (len(good), len(bad)))
 
 
 def timing(out, rep, runs):
@@ -126,12 +130,7 @@ def timing(out, rep, runs):
         ax.set_title(k.replace("_us", "") + " [ms]", fontsize=9)
         ax.legend(fontsize=7)
         ax.grid(alpha=0.3)
-    fig.suptitle("per-run median / p99 / max of each solver phase")
-    fig.tight_layout()
-    path = os.path.join(out, "timing.png")
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
-    return path
+    return _save(fig, out, "timing.png", "per-run median / p99 / max of each solver phase")
 
 
 def plot_all(out, rep, runs):

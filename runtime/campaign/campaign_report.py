@@ -162,6 +162,10 @@ def write_report(d, plan, plots=True):
         "failed_criteria": dict(sorted(kinds.items(), key=lambda kv: (-kv[1], kv[0]))),
         "metrics": metric_table(done),
         "success_by_parameter": by_parameter(done, plan["parameters"]),
+        # an estimate more than 1 (m, m/s, rad, rad/s) off in RMS: the estimator diverged,
+        # whether or not the run met its criteria
+        "diverged_estimates": [r["id"] for r in done if any(
+            (g.get("rms") or 0) > 1.0 for g in r["summary"].get("rms_estimation_error", {}).values())],
         "timing_us": timing_table(done),
         "cost": cost(d, runs),
         "failing": [{"id": r["id"], "draw": r["draw"], "failed_criteria": r["summary"]["failed_criteria"],

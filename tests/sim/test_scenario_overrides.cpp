@@ -57,6 +57,13 @@ std::string error_of(const std::vector<std::string>& sets, const std::string& te
   return "no error";
 }
 
+// The error of `sets` on `text` names `part`.
+void expect_error(const std::vector<std::string>& sets, const std::string& part,
+                  const std::string& text = kSpatial) {
+  const std::string msg = error_of(sets, text);
+  EXPECT_NE(msg.find(part), std::string::npos) << "expected '" << part << "' in: " << msg;
+}
+
 }  // namespace
 
 TEST(ScenarioOverrides, ReplaceValuesElementsAndTableArrayEntries) {
@@ -86,38 +93,33 @@ TEST(ScenarioOverrides, ReplaceValuesElementsAndTableArrayEntries) {
 }
 
 TEST(ScenarioOverrides, ErrorsNameTheOverride) {
-  auto has = [](const std::string& msg, const std::string& part) {
-    EXPECT_NE(msg.find(part), std::string::npos) << "expected '" << part << "' in: " << msg;
-  };
   // the file's checks, with the override in place of FILE:LINE
-  std::string m = error_of({"scenario.duration=-2"});
-  has(m, "--set scenario.duration=-2: [scenario] duration");
-  has(m, "must be > 0");
-  has(error_of({"initial.x=[1, \"a\"]"}), "--set initial.x=[1, \"a\"]: [initial] x");
-  has(error_of({"scenario.sede=3"}), "[scenario] sede: unknown key");
-  has(error_of({"noise.dropout=1.5"}), "[noise] dropout: a probability");
-  has(error_of({"obstacle[1].width=-1"}), "[obstacle 1] width: must be >= 0");
+  expect_error({"scenario.duration=-2"}, "--set scenario.duration=-2: [scenario] duration: must be > 0");
+  expect_error({"initial.x=[1, \"a\"]"}, "--set initial.x=[1, \"a\"]: [initial] x");
+  expect_error({"scenario.sede=3"}, "[scenario] sede: unknown key");
+  expect_error({"noise.dropout=1.5"}, "[noise] dropout: a probability");
+  expect_error({"obstacle[1].width=-1"}, "[obstacle 1] width: must be >= 0");
   // the check against the model (scenario_check), also after an override
-  has(error_of({"obstacle[0].state=ey"}), "--set obstacle[0].state=ey: [obstacle 0] state");
+  expect_error({"obstacle[0].state=ey"}, "--set obstacle[0].state=ey: [obstacle 0] state");
   // the path itself
-  has(error_of({"obstacle[2].width=1"}), "--set obstacle[2].width=1: obstacle has 2 entries (index 2)");
-  has(error_of({"initial.x[7]=1"}), "initial.x has 2 entries");
-  has(error_of({"scenario.name[0]=1"}), "scenario.name is not an array");
-  has(error_of({"initial.x.y=1"}), "initial.x is not a table");
-  has(error_of({"noise"}), "expected KEY=VALUE");
-  has(error_of({"a..b=1"}), "expected a key name");
-  has(error_of({"obstacle[x].width=1"}), "expected [INDEX]");
-  has(error_of({"scenario.name=[1,"}), "not a TOML value");
+  expect_error({"obstacle[2].width=1"}, "--set obstacle[2].width=1: obstacle has 2 entries (index 2)");
+  expect_error({"initial.x[7]=1"}, "initial.x has 2 entries");
+  expect_error({"scenario.name[0]=1"}, "scenario.name is not an array");
+  expect_error({"initial.x.y=1"}, "initial.x is not a table");
+  expect_error({"noise"}, "expected KEY=VALUE");
+  expect_error({"a..b=1"}, "expected a key name");
+  expect_error({"obstacle[x].width=1"}, "expected [INDEX]");
+  expect_error({"scenario.name=[1,"}, "not a TOML value");
 }
 
 TEST(ScenarioOverrides, ObstacleExtentForms) {
   std::string both = kSpatial;
   both.replace(both.find("margin = 0.25"), 13, "margin = 0.25\nextent = [0, 1]");
-  EXPECT_NE(error_of({}, both).find("either `extent` or `center` and `width`"), std::string::npos);
-  EXPECT_NE(error_of({"obstacle[1].side=left"}).find("expected \"above\" or \"below\""), std::string::npos);
-  EXPECT_NE(error_of({"obstacle[0].side=above"}).find("either `side`"), std::string::npos);
-  EXPECT_NE(error_of({"obstacle[0].margin=1"}).find("goes with `side`"), std::string::npos);
-  EXPECT_NE(error_of({"obstacle[1].margin=-1"}).find("[obstacle 1] margin: must be >= 0"), std::string::npos);
+  expect_error({}, "either `extent` or `center` and `width`", both);
+  expect_error({"obstacle[1].side=left"}, "expected \"above\" or \"below\"");
+  expect_error({"obstacle[0].side=above"}, "either `side`");
+  expect_error({"obstacle[0].margin=1"}, "goes with `side`");
+  expect_error({"obstacle[1].margin=-1"}, "[obstacle 1] margin: must be >= 0");
   Scenario sc = load({"obstacle[1].side=above"});
   EXPECT_DOUBLE_EQ(*sc.obstacles[1].lower, 0.7 + 0.25);
   EXPECT_FALSE(sc.obstacles[1].upper);
