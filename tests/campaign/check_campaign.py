@@ -17,8 +17,10 @@ import json
 import os
 import shutil
 import signal
+import socket
 import subprocess
 import sys
+import tempfile
 import time
 
 CAMPAIGN = os.environ.get("RTIGEN_CAMPAIGN", "rtigen-campaign")
@@ -155,23 +157,49 @@ def resume(args):
     same_as_serial(args, d)
 
 
+def free_port_pair():
+    """A port p with p and p + 1 free (slurmctld, slurmd)."""
+    for _ in range(100):
+        with socket.socket() as a:
+            a.bind(("", 0))
+            p = a.getsockname()[1]
+            if p >= 65535:
+                continue
+            try:
+                with socket.socket() as b:
+                    b.bind(("", p + 1))
+                return p
+            except OSError:
+                continue
+    fail("no two free consecutive ports")
+
+
 def slurm(args):
     if os.geteuid() != 0 or not shutil.which("slurmctld") or not shutil.which("munged"):
         print("check_campaign: SKIP: needs root and slurm-wlm, munge (scripts/install-deps.sh)")
         return SKIP
     d = plan(args, "slurm")
-    state = os.path.join(args.work, "slurm-state")
+    # a short state path (munge's socket path must fit 108 bytes) and free ports (another
+    # checkout's test may run a cluster at the same time)
+    state = tempfile.mkdtemp(prefix="rtigen-slurm-")
     cluster = os.path.join(SOURCE, "scripts", "slurm", "local-cluster.sh")
-    env = dict(os.environ, SLURM_CONF=os.path.join(state, "slurm.conf"))
+    env = dict(os.environ, SLURM_CONF=os.path.join(state, "slurm.conf"),
+               RTIGEN_SLURM_PORT=str(free_port_pair()))
+    ok = False
     try:
-        if subprocess.run([cluster, "start", state]).returncode != 0:
+        if subprocess.run([cluster, "start", state], env=env).returncode != 0:
             fail("the local Slurm cluster did not start (logs in %s/log)" % state)
         p = subprocess.run([CAMPAIGN, "slurm", d, "--runs-per-task", "8", "--max-running", "2",
                             "--submit", "--wait"], env=env)
         if p.returncode != 0:
             fail("rtigen-campaign slurm: exit status %d (task output in %s/slurm)" % (p.returncode, d))
+        ok = True
     finally:
-        subprocess.run([cluster, "stop", state])
+        subprocess.run([cluster, "stop", state], env=env)
+        if ok:
+            shutil.rmtree(state, ignore_errors=True)
+        else:
+            print("check_campaign: the cluster's logs: %s/log" % state)
     script = open(os.path.join(d, "slurm.sbatch")).read()
     if "#SBATCH --array=0-7%2" not in script:
         fail("slurm.sbatch: expected --array=0-7%2 (64 runs, 8 per task, 2 at once)")
