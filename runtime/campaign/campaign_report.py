@@ -114,6 +114,21 @@ def timing_table(done):
                 for stat in ("median", "p99", "max")} for k in keys}
 
 
+def solver_statuses(done):
+    """Per solver and phase, each status: in how many runs it occurred (and how many of
+    those failed their criteria): where a run's trouble started."""
+    out = {}
+    for r in done:
+        for who, c in r["summary"].get("status_counts", {}).items():
+            for key, phase in (("prepare_status", "prepare"), ("status", "feedback")):
+                for st in c.get(key, {}):
+                    e = out.setdefault(who, {}).setdefault(phase, {}).setdefault(st, [0, 0])
+                    e[0] += 1
+                    e[1] += 0 if r["summary"]["success"] else 1
+    return {who: {ph: {st: {"runs": n, "failed": f} for st, (n, f) in sorted(sts.items())}
+                  for ph, sts in phases.items()} for who, phases in out.items()}
+
+
 def by_parameter(done, names, bins=6):
     """Per varied parameter: the success rate in bins of its values (equal counts)."""
     out = {}
@@ -166,6 +181,7 @@ def write_report(d, plan, plots=True):
         # whether or not the run met its criteria
         "diverged_estimates": [r["id"] for r in done if any(
             (g.get("rms") or 0) > 1.0 for g in r["summary"].get("rms_estimation_error", {}).values())],
+        "solver_statuses": solver_statuses(done),
         "timing_us": timing_table(done),
         "cost": cost(d, runs),
         "failing": [{"id": r["id"], "draw": r["draw"], "failed_criteria": r["summary"]["failed_criteria"],
