@@ -2,7 +2,7 @@
 """rtigen-campaign: many rtigen-sim runs over varied scenario parameters.
 
   rtigen-campaign plan FILE.toml --out DIR     one exact rtigen-sim command per run
-  rtigen-campaign run DIR [-j N] [--resume] [--sshlogin S]... [-- PARALLEL_ARGS]
+  rtigen-campaign run DIR [-j N] [--resume] [--sshlogin S]... [-- PARALLEL_OPTIONS]
                                                the runs on GNU parallel (joblog: DIR/joblog)
   rtigen-campaign exec DIR [--lines A-B]       the runs (or lines A..B) one after another
   rtigen-campaign slurm DIR [--runs-per-task N] [--max-running K] [--submit [--wait]]
@@ -181,7 +181,6 @@ def main(argv=None):
     p.add_argument("--sshlogin", "-S", action="append",
                    help="hosts for parallel (e.g. ':' this one, '8/user@host'); repeatable; "
                         "DIR and rtigen-sim must be at the same paths there (a shared file system)")
-    p.add_argument("parallel_args", nargs="*", help="after --: more options for parallel")
     p = sub.add_parser("exec", help="run the plan (or lines A-B) one run after another")
     p.add_argument("dir")
     p.add_argument("--lines", help="A-B: lines of commands.txt (1-based, inclusive)")
@@ -198,7 +197,10 @@ def main(argv=None):
     p = sub.add_parser("report", help="gather the summaries into DIR/report/")
     p.add_argument("dir")
     p.add_argument("--no-plots", action="store_true")
-    a = ap.parse_args(argv)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    rest = argv[argv.index("--") + 1:] if "--" in argv else []  # run: more options for parallel
+    a = ap.parse_args(argv[:len(argv) - len(rest) - (1 if "--" in argv else 0)])
+    a.parallel_args = rest
     if a.cmd == "slurm" and (a.runs_per_task < 1 or a.max_running < 1):
         ap.error("--runs-per-task and --max-running must be >= 1")
     try:
