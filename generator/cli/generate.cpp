@@ -44,6 +44,10 @@ int generate(const Options& opt, std::ostream& out, std::ostream& err) {
   dsl::Program program = dsl::parse_file(opt.model_file, opt.overrides);
   if (program.models.empty())
     throw std::runtime_error("the file defines no model");
+  if (opt.precision) {
+    for (model::Model& m : program.models) m.precision = *opt.precision;
+    for (ocp::Problem& P : program.problems) P.precision = *opt.precision;
+  }
 
   std::vector<emit::GeneratedFile> files;
   nlohmann::json report;
@@ -65,6 +69,7 @@ int generate(const Options& opt, std::ostream& out, std::ostream& err) {
     io.interval_length = opt.integrator.interval;
     io.intervals = opt.integrator.intervals;
     io.openmp = opt.integrator.openmp;
+    io.precision = m.precision;
     emit::IntegratorUnit iu = emit::emit_integrator_unit(m, io, f_ops, f_jac_ops);
     for (const auto& f : iu.files) files.push_back({f.name, f.text});
     nlohmann::json jm;
@@ -75,6 +80,7 @@ int generate(const Options& opt, std::ostream& out, std::ostream& err) {
     jm["outputs"] = nlohmann::json::object();
     for (const model::Output& o : m.outputs) jm["outputs"][o.name] = o.values.size();
     jm["independent"] = m.independent ? m.independent->name : "t";
+    jm["precision"] = model::precision_name(m.precision);
     jm["graph_nodes"] = m.graph->size();
     jm["functions"] = functions_json(unit.functions);
     jm["integrator"] = nlohmann::json::parse(iu.report.json());

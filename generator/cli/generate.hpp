@@ -2,8 +2,11 @@
 // The generator's pipeline behind the `rtigen` command: parse, emit every unit in
 // memory, then write the files and report.json.
 #include <map>
+#include <optional>
 #include <ostream>
 #include <string>
+
+#include "model/precision.hpp"
 
 namespace rtigen::cli {
 
@@ -22,6 +25,9 @@ struct Options {
   std::string out_dir;
   std::map<std::string, double> overrides;  // -D NAME=VALUE
   IntegratorChoice integrator;
+  // --precision: the real type of every model and solver of the file; unset, each block's
+  // own `precision` statement (default double)
+  std::optional<model::Precision> precision;
   bool quiet = false;
 };
 

@@ -62,6 +62,12 @@ int main(int argc, char** argv) {
   app.add_option("--intervals", opt.integrator.intervals,
                  "intervals of the standalone multiple-shooting call")
       ->check(CLI::Range(1, 100000));
+  std::string precision;
+  app.add_option("--precision", precision,
+                 "real type of the generated code, for every model and solver of the file: "
+                 "double or single (float arithmetic only); default: each block's "
+                 "`precision` statement, else double")
+      ->check(CLI::IsMember({"double", "single"}));
   bool no_openmp = false;
   app.add_flag("--no-openmp", no_openmp, "no OpenMP pragmas over the shooting intervals");
   app.add_flag("-q,--quiet", opt.quiet, "print no report");
@@ -72,6 +78,7 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : 2;
   }
   opt.integrator.openmp = !no_openmp;
+  if (!precision.empty()) opt.precision = rtigen::model::parse_precision(precision);
   for (const std::string& d : defines) {
     std::string err;
     if (!parse_define(d, opt.overrides, err)) {

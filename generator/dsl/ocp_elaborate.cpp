@@ -92,7 +92,8 @@ ocp::LeastSquares read_lsq(Items& it, const Scope& sc, bool terminal, ocp::Probl
 
 }  // namespace
 
-// Statements that ocp and mhe blocks share: horizon, integrator, bound, levenberg.
+// Statements that ocp and mhe blocks share: horizon, integrator, bound, levenberg,
+// precision.
 // Returns false for any other keyword.
 bool common_statement(const ast::OcpStmt& st, Items& it, const Scope& sc, ocp::Problem& P,
                       bool& have_horizon) {
@@ -162,6 +163,12 @@ bool common_statement(const ast::OcpStmt& st, Items& it, const Scope& sc, ocp::P
       c.expr = e;
       P.constraints.push_back(c);
     }
+  } else if (st.keyword == "precision") {
+    const SourceLoc at = it.loc();
+    const auto prec = model::parse_precision(it.bare_name());
+    if (!prec) throw Error(at, "expected 'single' or 'double'");
+    it.finish();
+    P.precision = *prec;
   } else if (st.keyword == "levenberg") {
     const ast::Expr& e = it.expr("the Levenberg-Marquardt term");
     P.levenberg_marquardt = sc.number(e);
@@ -206,7 +213,7 @@ ocp::Problem elaborate_ocp(const ast::Block& b, const model::Model& m) {
       it.finish();
     } else {
       throw Error(st.loc, "unknown ocp statement '" + st.keyword +
-                              "' (horizon, integrator, minimize, terminal, bound, levenberg, warmstart)");
+                              "' (horizon, integrator, minimize, terminal, bound, levenberg, warmstart, precision)");
     }
   }
   if (!have_horizon) throw Error(b.loc, "ocp '" + b.name + "' has no 'horizon' statement");

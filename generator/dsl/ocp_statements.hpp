@@ -177,7 +177,7 @@ class Items {
   size_t k_ = 0;
 };
 
-// horizon, integrator, bound, levenberg: true when `st` was one of them.
+// horizon, integrator, bound, levenberg, precision: true when `st` was one of them.
 bool common_statement(const ast::OcpStmt& st, Items& it, const Scope& sc, ocp::Problem& P,
                       bool& have_horizon);
 

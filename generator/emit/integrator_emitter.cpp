@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "emit/c_number.hpp"
 #include "emit/kernel_text.hpp"
 #include "emit/lu_fixed_size.hpp"
 #include "emit/sensitivity_products.hpp"
@@ -152,17 +153,15 @@ EmittedIntegrator emit_integrator(const IntegratorDims& d, const IntegratorOptio
   }
   if (p != mp) {
     ty << "typedef " << mp << "_real " << real << ";\ntypedef " << mp << "_int " << p
-       << "_int;\n#if defined(" << upper(mp) << "_SINGLE) && !defined(" << P << "_SINGLE)\n#define "
-       << P << "_SINGLE\n#endif\n";
+       << "_int;\n";
   }
   // C89 stand-ins the kernels use (rti_types.h), unless the unit's preamble has them.
-  ty << "#include <math.h>\n#ifndef " << p << "_fabs\n#define " << p << "_fabs(a) ((" << real << ")fabs(a))\n#endif\n"
+  ty << c_math_include(o.precision) << "#ifndef " << p << "_fabs\n#define " << p << "_fabs(a) ((" << real << ")fabs(a))\n#endif\n"
      << "#ifndef " << p << "_fmax\n#define " << p << "_fmax(a, b) ((a) > (b) ? (a) : (b))\n#endif\n"
      << "#ifndef " << p << "_is_finite\n#define " << p << "_is_finite(x) (((x) - (x)) == 0)\n#endif\n"
-     << "#ifndef " << P << "_INF\n#ifdef " << P << "_SINGLE\n#define " << P
-     << "_INF 3.0e38f\n#else\n#define " << P << "_INF 1.0e300\n#endif\n#endif\n";
+     << c_numeric_constants(p, o.precision);
   ty << kernel_text("irk_integrator.h", p);
-  e.types = ty.str();
+  e.types = c_dialect(ty.str(), o.precision);
 
   std::ostringstream df;
   df << "#define " << P << "_IRK_F " << mp << "_f\n#define " << P << "_IRK_F_JAC " << mp
@@ -207,7 +206,7 @@ EmittedIntegrator emit_integrator(const IntegratorDims& d, const IntegratorOptio
     df << kernel_text("irk_explicit.c", p);
   }
   df << kernel_text("irk_shooting.c", p);
-  e.definitions = df.str();
+  e.definitions = c_dialect(df.str(), o.precision);
 
   e.cost_sens = integrator_cost(o, d.nx, d.nu, d.np, true, 0, 0, nq);
   e.cost_plain = integrator_cost(o, d.nx, d.nu, d.np, false, 0, 0, nq);

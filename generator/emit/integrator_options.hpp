@@ -9,6 +9,8 @@
 #include <string_view>
 #include <vector>
 
+#include "model/precision.hpp"
+
 namespace rtigen::emit {
 
 enum class IntegratorMethod {
@@ -29,6 +31,7 @@ struct IntegratorOptions {
                                  // factorisation (one LU fewer per interval)
   bool param_sens = true;        // sensitivities with respect to the parameters too
                                  // (an OCP solver, whose parameters are data, needs none)
+  model::Precision precision = model::Precision::Double;  // the model's real type
 };
 
 // "gl1", "gl2", "radau3", "rk4" (and the inverse).

@@ -113,8 +113,7 @@ std::string fixed_size_lu(const std::string& p, int n, int r, LuParts parts,
     o << ". While no row swap\n * is needed only the structural nonzeros of the factors are computed (the matrix's\n"
          " * sparsity, filled in by the elimination); after a swap the code for a dense\n"
          " * matrix takes over (the structural zeros are exact zeros there as well)";
-  o << " ---- */\n#ifndef " << P << "_LU_EPS\n#ifdef " << P << "_SINGLE\n#define " << P
-    << "_LU_EPS 1.1920929e-07f\n#else\n#define " << P << "_LU_EPS 2.220446049250313e-16\n#endif\n#endif\n\n";
+  o << " ---- */\n\n";
 
   const bool vector_solve = parts != LuParts::kFactorAndRows;
   // one right-hand side, in registers
@@ -158,19 +157,17 @@ std::string fixed_size_lu(const std::string& p, int n, int r, LuParts parts,
   }
   if (parts == LuParts::kSolve) return o.str();
 
-  // factorisation
-  std::ostringstream f;
+  // factorisation: its body first, so that the declarations name only the locals it uses
+  // (a sparse pattern may need no column update, and C89 with -Wall rejects an unused s)
+  std::ostringstream head, f;
   if (n > 1 && (!sparse || lower))
-    f << "/* rows k and r of every column: the pivot's row swap */\n"
+    head << "/* rows k and r of every column: the pivot's row swap */\n"
       << "static void " << p << "_lu_swap_rows_" << tag << "(" << real << " *a, " << in << " k, " << in << " r)\n{\n"
       << "  " << in << " j;\n  " << real << " t;\n  for (j = 0; j < " << n << "; ++j) {\n"
       << "    t = a[k + " << n << " * j];\n    a[k + " << n << " * j] = a[r + " << n << " * j];\n"
       << "    a[r + " << n << " * j] = t;\n  }\n}\n\n";
-  f << "/* P A = L U in place; 0, -1 (a NaN or Inf in A) or k + 1 (no usable pivot at step k) */\n"
-    << "static " << in << " " << p << "_lu_factor_" << tag << "(" << real << " *a, " << in << " *piv)\n{\n"
-    << "  " << real << " sl[4] = {0, 0, 0, 0}, ml[4] = {0, 0, 0, 0}, t, pmax, tol"
-    << (n > 1 ? ", s" : "") << ";\n  " << in << " i, " << (n * n >= 4 ? "j, " : "") << "q"
-    << (sparse && lower ? ", k" : "") << ";\n";
+  head << "/* P A = L U in place; 0, -1 (a NaN or Inf in A) or k + 1 (no usable pivot at step k) */\n"
+       << "static " << in << " " << p << "_lu_factor_" << tag << "(" << real << " *a, " << in << " *piv)\n{\n";
   const int nn = n * n, rem = nn - 4 * (nn / 4);
   f << "  /* |a_ij|: the sum (finite?) and the largest, in four lanes as linalg_lu.c */\n";
   if (rem > 0)
@@ -226,6 +223,10 @@ std::string fixed_size_lu(const std::string& p, int n, int r, LuParts parts,
     for (int k = 0; k < n; ++k) column(full, k, true);
   }
   f << "  return 0;\n}\n\n";
+  const bool uses_s = f.str().find("  s = a[") != std::string::npos;
+  head << "  " << real << " sl[4] = {0, 0, 0, 0}, ml[4] = {0, 0, 0, 0}, t, pmax, tol"
+       << (uses_s ? ", s" : "") << ";\n  " << in << " i, " << (n * n >= 4 ? "j, " : "") << "q"
+       << (sparse && lower ? ", k" : "") << ";\n";
 
   // many right-hand sides, by rows
   std::ostringstream rows;
@@ -251,7 +252,7 @@ std::string fixed_size_lu(const std::string& p, int n, int r, LuParts parts,
   std::string text = rows.str();
   for (std::size_t k = text.find("REAL"); k != std::string::npos; k = text.find("REAL", k))
     text.replace(k, 4, real);
-  return o.str() + f.str() + text;
+  return o.str() + head.str() + f.str() + text;
 }
 
 }  // namespace rtigen::emit

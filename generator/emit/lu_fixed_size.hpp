@@ -15,7 +15,8 @@
 //   static void <p>_lu_solve_rows_<tag>(const <p>_real *lu, const <p>_int *piv, <p>_real *b);
 // with the semantics of <p>_lu_factor(n, ...), <p>_lu_solve(n, ..., 1) and
 // <p>_lu_solve_rows(n, ..., nrhs) (b by rows, nrhs entries each). The unit provides
-// <p>_real, <p>_int, <p>_fabs, <p>_fmax, <p>_is_finite and <P>_SINGLE if single.
+// <p>_real, <p>_int, <p>_fabs, <p>_fmax, <p>_is_finite and <P>_LU_EPS (the
+// type's epsilon: emit/c_number.hpp's constants).
 #include <string>
 #include <vector>
 

@@ -37,12 +37,14 @@ struct UnitReport {
   std::vector<GeneratedFile> files;
 };
 
-// <m>_model.h and <m>_model.c.
+// <m>_model.h, <m>_model.c and <m>_model_interface.c, in the model's precision (the
+// host-side descriptor takes doubles in either).
 UnitReport model_unit(const model::Model& m);
 
 // The preamble every generated unit starts with: typedefs <prefix>_real / <prefix>_int
-// (double / int; float when <PREFIX>_SINGLE is defined), the C89 math mapping, and the
-// dimension macros <PREFIX>_NX, _NU, _NP, _NY_<OUT>.
-std::string unit_preamble(const model::Model& m, const std::string& prefix);
+// (double or float, as `precision` says, and int) and the dimension macros <PREFIX>_NX,
+// _NU, _NP, _NY_<OUT>.
+std::string unit_preamble(const model::Model& m, const std::string& prefix,
+                          model::Precision precision);
 
 }  // namespace rtigen::emit

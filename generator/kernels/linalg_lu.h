@@ -17,10 +17,8 @@
 
 /* Relative pivot threshold: a pivot of magnitude <= n * RTI_LU_EPS * max|A_ij| counts
  * as singular (so does a non-finite one, e.g. from a NaN in A). */
-#ifdef RTI_SINGLE
-#define RTI_LU_EPS 1.1920929e-07f
-#else
-#define RTI_LU_EPS 2.220446049250313e-16
+#ifndef RTI_LU_EPS
+#define RTI_LU_EPS RTI_EPS
 #endif
 
 /* Factorises A in place. Returns 0; -1 when A holds a NaN or Inf (A untouched); or

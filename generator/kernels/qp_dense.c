@@ -11,11 +11,11 @@ void rti_qp_default_settings(rti_qp_settings *s)
     s->max_iter = 10000;
     s->max_prox_iter = 2000;
     s->prox = 2;
-    s->eps_prox = 1e-6;
-    s->tol_primal = 1e-9;
-    s->tol_dual = 1e-10;
-    s->tol_dep = 1e-11;
-    s->tol_singular = 1e-12;
+    s->eps_prox = RTI_QP_EPS_PROX;
+    s->tol_primal = RTI_QP_TOL_PRIMAL;
+    s->tol_dual = RTI_QP_TOL_DUAL;
+    s->tol_dep = RTI_QP_TOL_DEP;
+    s->tol_singular = RTI_QP_TOL_SINGULAR;
     s->threads = 1;
     s->reduce = 1;
 }
@@ -332,7 +332,7 @@ static void rti_qp_add_factor(rti_qp_workspace *w, rti_int c, rti_int s, rti_rea
 static rti_real rti_qp_hypot(rti_real a, rti_real b)
 {
     rti_real s = sqrt(a * a + b * b);
-    if (s > 1e-150 || s == 0) {
+    if (s > RTI_QP_HYPOT_SMALL || s == 0) {
         return s; /* no underflow */
     }
     s = rti_fmax(rti_fabs(a), rti_fabs(b));
@@ -1125,7 +1125,7 @@ static void rti_qp_factor_h_begin(rti_qp_workspace *w, const rti_real *H,
     }
     w->nfix = w->reduced ? nfix : 0;
     rti_qp_order(w);
-    rti_qp_chol_start(w, w->eps, st->tol_singular * rti_fmax(hmax, 1e-300));
+    rti_qp_chol_start(w, w->eps, st->tol_singular * rti_fmax(hmax, RTI_QP_TINY));
 }
 
 static rti_int rti_qp_factor_h(rti_qp_workspace *w, const rti_real *H, rti_int allow_reduced);

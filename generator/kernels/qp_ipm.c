@@ -13,8 +13,8 @@ rti_int rti_qp_ipm_init(rti_qp_ipm_workspace *w, rti_int n, rti_int m, rti_real 
     w->n = n;
     w->m = m;
     w->settings.max_iter = 200;
-    w->settings.tol = 1e-10;
-    w->settings.reg = 1e-11;
+    w->settings.tol = RTI_QP_IPM_TOL;
+    w->settings.reg = RTI_QP_IPM_REG;
     w->iter = 0;
     w->M = p; p += n * n;
     w->W = p; p += n * n;
@@ -235,7 +235,7 @@ rti_int rti_qp_ipm_solve(rti_qp_ipm_workspace *w, const rti_real *H, const rti_r
     rti_int n = w->n, m = w->m, nc = n + m, c, i, j, k, l, kind, me, np, it;
     rti_real lo, hi, hmax, rho, gnorm, bnorm, mu, muaff, sigma, alpha, t, d, rdn, rpn, obj;
     rti_real *M = w->M;
-    const rti_real delta = 1e-12;
+    const rti_real delta = RTI_QP_IPM_DELTA;
     if (rti_qp_check_vectors(n, m, g, lb, ub, lbA, ubA) != RTI_QP_SOLVED ||
         rti_qp_check_finite_lower(n, H) != RTI_QP_SOLVED ||
         (m > 0 && rti_qp_check_finite(m * n, A) != RTI_QP_SOLVED)) {

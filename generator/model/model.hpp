@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "dsl/source_location.hpp"
+#include "model/precision.hpp"
 #include "symbolic/graph.hpp"
 
 namespace rtigen::model {
@@ -42,6 +43,7 @@ struct Model {
   std::vector<Output> outputs;       // in declaration order
   std::optional<Independent> independent;
   std::map<std::string, double> constants;  // named scalar constants (for reports, OCPs)
+  Precision precision = Precision::Double;  // of the generated model functions
 
   int nx() const { return static_cast<int>(states.size()); }
   int nu() const { return static_cast<int>(controls.size()); }

@@ -111,6 +111,7 @@ struct Problem {
   // (`warmstart previous`, the default), or prepare solves the QP at the predicted
   // state so that feedback starts from that active set (`warmstart predicted`)
   bool qp_predict = false;
+  model::Precision precision = model::Precision::Double;  // of the generated solver
   // MHE: the state measurements (state-only outputs) are the terminal residual and the
   // first part of each stage residual; the input measurements (model controls) follow;
   // then one Huber residual per `huber`. `model` then points to `augmented`, the model

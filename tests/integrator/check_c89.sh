@@ -14,10 +14,6 @@ for p in "$@"; do
   src="$gen/${p}_integrator.c"
   gcc $strict -O2 -I"$gen" $incs -c "$src" -o "$out/$p.o"
   gcc $strict -O2 -fopenmp -I"$gen" $incs -c "$src" -o "$out/$p.omp.o"
-  case $p in vehms_*) # single precision (the model header maps vehicle_real to float)
-    gcc $strict -O2 -DVEHICLE_SINGLE -I"$gen" $incs -c "$src" -o "$out/$p.single.o"
-    echo "gcc c89 single precision: $p ok";;
-  esac
   echo "gcc c89 (and -fopenmp): $p ok"
   if command -v arm-none-eabi-gcc >/dev/null 2>&1; then
     arm-none-eabi-gcc -mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard -mthumb $strict -O2 \

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "emit/kernel_text.hpp"
 #include "emit/lu_fixed_size.hpp"
 
 int main(int argc, char** argv) {
@@ -42,7 +43,7 @@ int main(int argc, char** argv) {
       }
       c << "typedef double " << p << "_real;\ntypedef int " << p << "_int;\n#define " << p
         << "_fabs(a) fabs(a)\n#define " << p << "_fmax(a, b) ((a) > (b) ? (a) : (b))\n#define " << p
-        << "_is_finite(x) (((x) - (x)) == 0)\n"
+        << "_is_finite(x) (((x) - (x)) == 0)\n#define " << upper(p) << "_LU_EPS 2.220446049250313e-16\n"
         << fixed_size_lu(p, n, nrhs, all ? LuParts::kAll : LuParts::kSolve, pattern) << "\n";
       table += "  {" + std::to_string(n) + ", " + std::to_string(nrhs) + ", " +
                (all ? p + "_lu_factor_fixed" : "0") + ", " + p + "_lu_solve_fixed, " +

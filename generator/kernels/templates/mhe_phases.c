@@ -324,7 +324,7 @@ static void rti_qr_echelon(rti_int m, rti_int n, rti_real *X, rti_int *piv, rti_
     for (i = 0; i < m; ++i) big = rti_fmax(big, rti_fabs(X[i + m * j]));
     for (i = r; i < m; ++i) norm += X[i + m * j] * X[i + m * j];
     norm = sqrt(norm);
-    if (norm <= 1e-13 * big || norm == 0) continue;
+    if (norm <= RTI_QR_TOL_DEP * big || norm == 0) continue;
     alpha = X[r + m * j] > 0 ? -norm : norm;
     X[r + m * j] -= alpha; /* v = x - alpha e_r, kept in place during the update */
     for (i = r; i < m; ++i) vnorm2 += X[i + m * j] * X[i + m * j];
