@@ -147,11 +147,18 @@ struct Constant {
   double value;  // in double precision
   bool range;    // an underflow guard (scaled with the exponent range, not the digits)
   const char* what;
+  double single = 0;  // in single precision when not the scaled double value (0: scaled)
 };
 
 // The kernels' tolerances (qp_common.h says where each is read).
 const Constant kConstants[] = {
-    {"QP_EPS_PROX", 1e-6, false, "proximal weight of the dual active set on a semidefinite H"},
+    // single: 100 FLT_EPSILON, the smallest shift whose factor the pivot test passes (a
+    // few times QP_TOL_SINGULAR); the proximal rounds, iterative refinement of the shifted
+    // solve, remove it. The double value's share of float's digits (2.2e-3) biased the
+    // step in the directions of small curvature more than the rounds could correct before
+    // their stop test (the pendulum's swing-up took seconds longer).
+    {"QP_EPS_PROX", 1e-6, false, "proximal weight of the dual active set on a semidefinite H",
+     100 * FLT_EPSILON},
     {"QP_TOL_PRIMAL", 1e-9, false, "QP: primal feasibility, relative to the bound"},
     {"QP_TOL_DUAL", 1e-10, false, "QP: dual feasibility of the proximal outer loop"},
     {"QP_TOL_DEP", 1e-11, false, "QP: a constraint linearly dependent on the active ones"},
@@ -165,11 +172,11 @@ const Constant kConstants[] = {
 };
 
 // The single-precision value of a double tolerance: the same fraction of float's digits
-// (or of its exponent range), rounded to two significant digits.
+// (or of its exponent range) unless the table says otherwise, rounded to two digits.
 float single_value(const Constant& c) {
   const double a = c.range ? std::log(FLT_MIN) / std::log(DBL_MIN)
                            : std::log(FLT_EPSILON) / std::log(DBL_EPSILON);
-  const double v = std::pow(c.value, a);
+  const double v = c.single != 0 ? c.single : std::pow(c.value, a);
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.1e", v);
   return std::strtof(buf, nullptr);
@@ -195,7 +202,8 @@ std::string c_numeric_constants(const std::string& prefix, Precision p) {
     s << "#define " << P << "_" << c.name << " "
       << (single ? float_literal(single_value(c)) : c_number(c.value)) << " /* " << c.what
       << " */\n";
-  s << "#endif\n";
+  s << "#define " << P << "_QP_SCALING " << (single ? 1 : 0)
+    << " /* 1: the NMPC's QP in unit-diagonal variables (nmpc_phases.c) */\n#endif\n";
   return s.str();
 }
 

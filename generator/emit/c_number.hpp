@@ -37,7 +37,8 @@ std::string c_math_include(Precision p);
 // underflow guards (qp_common.h lists them), guarded by #ifndef <P>_INF so that units
 // that share a prefix define them once. The double values are the kernels' own; the single
 // ones keep the same fraction of the type's digits: tol_f = tol_d^(ln FLT_EPSILON / ln
-// DBL_EPSILON) (1e-9 -> 1.0e-4), and the underflow guards the same fraction of the range.
+// DBL_EPSILON) (1e-9 -> 1.0e-4), and the underflow guards the same fraction of the range;
+// the proximal weight is the exception (c_number.cpp says why).
 std::string c_numeric_constants(const std::string& prefix, Precision p);
 
 }  // namespace rtigen::emit

@@ -159,7 +159,7 @@ EmittedIntegrator emit_integrator(const IntegratorDims& d, const IntegratorOptio
   ty << c_math_include(o.precision) << "#ifndef " << p << "_fabs\n#define " << p << "_fabs(a) ((" << real << ")fabs(a))\n#endif\n"
      << "#ifndef " << p << "_fmax\n#define " << p << "_fmax(a, b) ((a) > (b) ? (a) : (b))\n#endif\n"
      << "#ifndef " << p << "_is_finite\n#define " << p << "_is_finite(x) (((x) - (x)) == 0)\n#endif\n"
-     << c_numeric_constants(p, o.precision);
+     << (nm.numeric_constants ? c_numeric_constants(p, o.precision) : std::string());
   ty << kernel_text("irk_integrator.h", p);
   e.types = c_dialect(ty.str(), o.precision);
 

@@ -339,6 +339,7 @@ SolverUnit solver_unit(const ocp::Problem& P) {
   naming.horizon_api = false;  // the condensing's parallel region runs the intervals
   naming.shift_api = false;    // the solver's memories are a ring (integ_first)
   naming.warm_copy = true;
+  naming.numeric_constants = false;  // the header's own, above
   naming.status_string = false;
   EmittedIntegrator integ = emit_integrator(integrator_dims(m), io, naming);
   h << integ.types << "\n";
@@ -354,7 +355,11 @@ SolverUnit solver_unit(const ocp::Problem& P) {
           "                          that a shift moves one warm start (rti_shift_integrators),\n"
           "                          and each memory stays with the thread that shoots it */\n"
           "  rti_real umod[RTI_N * (RTI_NU > 0 ? RTI_NU : 1)]; /* model controls, packed */");
-  replace(st, "RTI_MHE_MEMBERS", P.kind == ocp::Kind::Mhe ? mhe_members() : std::string("/* none */"));
+  replace(st, "RTI_MHE_MEMBERS",
+          mhe ? mhe_members()
+              : prec == Precision::Single
+                    ? "rti_real qscale[RTI_NZ]; /* QP scaling: z = qscale .* zs (single precision) */"
+                    : std::string("/* none */"));
   h << with_prefix(st, p) << "\n";
   h << "#ifdef __cplusplus\nextern \"C\" {\n#endif\n";
   const char* api[] = {

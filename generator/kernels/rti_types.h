@@ -13,7 +13,7 @@ typedef float rti_real;
 #define RTI_INF 3.0e38f /* larger: no bound */
 #define RTI_EPS 1.1920929e-07f /* FLT_EPSILON */
 #define RTI_LU_EPS RTI_EPS
-#define RTI_QP_EPS_PROX 0.0022f /* proximal weight of the dual active set on a semidefinite H */
+#define RTI_QP_EPS_PROX 1.2e-05f /* proximal weight of the dual active set on a semidefinite H */
 #define RTI_QP_TOL_PRIMAL 0.0001f /* QP: primal feasibility, relative to the bound */
 #define RTI_QP_TOL_DUAL 3.8e-05f /* QP: dual feasibility of the proximal outer loop */
 #define RTI_QP_TOL_DEP 1.4e-05f /* QP: a constraint linearly dependent on the active ones */
@@ -24,6 +24,7 @@ typedef float rti_real;
 #define RTI_QR_TOL_DEP 1.8e-06f /* Householder QR: a column dependent on the earlier ones */
 #define RTI_QP_HYPOT_SMALL 3.2e-19f /* hypot: below this a^2 + b^2 may underflow */
 #define RTI_QP_TINY 1e-37f /* a positive lower bound of a scale */
+#define RTI_QP_SCALING 1 /* 1: the NMPC's QP in unit-diagonal variables (nmpc_phases.c) */
 #else
 typedef double rti_real;
 #define RTI_INF 1.0e300 /* larger: no bound */
@@ -40,6 +41,7 @@ typedef double rti_real;
 #define RTI_QR_TOL_DEP 1e-13 /* Householder QR: a column dependent on the earlier ones */
 #define RTI_QP_HYPOT_SMALL 1e-150 /* hypot: below this a^2 + b^2 may underflow */
 #define RTI_QP_TINY 1e-300 /* a positive lower bound of a scale */
+#define RTI_QP_SCALING 0 /* 1: the NMPC's QP in unit-diagonal variables (nmpc_phases.c) */
 #endif
 typedef int rti_int;
 

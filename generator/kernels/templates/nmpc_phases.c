@@ -6,6 +6,54 @@
  * tasks, and the QP Hessian is Hc. */
 static void rti_phase_products(rti_solver *s) { (void)s; }
 
+#if RTI_QP_SCALING
+/* Single precision: the QP in the variables zs = z ./ qscale, qscale_i = 1 / sqrt(Hc_ii),
+ * so that its Hessian has a unit diagonal. The Cholesky's pivot test is relative to the
+ * largest diagonal entry, and the condensed Hessian's diagonal spans more decades than
+ * float's digits (the first controls move the whole horizon, the last ones little):
+ * unscaled, the factor finds H singular and the proximal fallback's weight distorts the
+ * step. Hc, the rows (their columns) and the bounds are scaled in prepare, the gradient
+ * in feedback, the solution back after the solve. */
+static void rti_qp_scale_hessian(rti_solver *s)
+{
+  rti_int i, j;
+  for (j = 0; j < RTI_NZ; ++j) {
+    rti_real d = s->Hc[j + RTI_NZ * j];
+    s->qscale[j] = d > 0 ? 1 / sqrt(d) : 1;
+  }
+  for (j = 0; j < RTI_NZ; ++j)
+    for (i = 0; i <= j; ++i) s->Hc[i + RTI_NZ * j] *= s->qscale[i] * s->qscale[j];
+}
+
+static void rti_qp_scale_rows(rti_solver *s, rti_int r0, rti_int r1)
+{
+  rti_int r, j;
+  for (r = r0; r < r1; ++r)
+    for (j = 0; j < RTI_NZ; ++j) s->Ac[r * RTI_NZ + j] *= s->qscale[j];
+}
+
+static void rti_qp_scale_bounds(rti_solver *s)
+{
+  rti_int i;
+  for (i = 0; i < RTI_NZ; ++i) {
+    if (s->lbz[i] > -RTI_INF) s->lbz[i] /= s->qscale[i];
+    if (s->ubz[i] < RTI_INF) s->ubz[i] /= s->qscale[i];
+  }
+}
+
+/* v .* qscale in place: the gradient into the scaled variables, or the solution back */
+static void rti_qp_scale_vector(const rti_solver *s, rti_real *v)
+{
+  rti_int i;
+  for (i = 0; i < RTI_NZ; ++i) v[i] *= s->qscale[i];
+}
+#else
+#define rti_qp_scale_hessian(s) ((void)0)
+#define rti_qp_scale_rows(s, r0, r1) ((void)0)
+#define rti_qp_scale_bounds(s) ((void)0)
+#define rti_qp_scale_vector(s, v) ((void)0)
+#endif
+
 /* No parts (RTI_HESSIAN_PARTS is 0 with a fixed initial state): the QP Hessian is Hc. */
 static void rti_qp_hessian_part(rti_solver *s, rti_int part)
 {
@@ -23,6 +71,7 @@ static const rti_real *rti_qp_hessian_task(rti_solver *s)
       s->qp_hessian_status = RTI_QP_BAD_INPUT;
       return 0;
     }
+  rti_qp_scale_hessian(s);
   rti_qp_factor_hessian_begin(&s->qp, s->Hc);
   return s->Hc;
 }
@@ -31,6 +80,7 @@ static const rti_real *rti_qp_hessian_task(rti_solver *s)
  * the Hessian task). */
 static void rti_qp_rows_task(rti_solver *s, rti_int part)
 {
+  rti_qp_scale_rows(s, part * RTI_NC / RTI_ROW_TASKS, (part + 1) * RTI_NC / RTI_ROW_TASKS);
   s->qp_rows_status[part] =
       s->qp_hessian_status != RTI_QP_SOLVED
           ? s->qp_hessian_status
@@ -51,6 +101,7 @@ static void rti_phase_final_task(rti_solver *s)
       s->lbz[c] = s->lbu[c] <= -RTI_INF ? -RTI_INF : s->lbu[c] - s->u[c];
       s->ubz[c] = s->ubu[c] >= RTI_INF ? RTI_INF : s->ubu[c] - s->u[c];
     }
+  rti_qp_scale_bounds(s);
   k = s->qp_hessian_status;
   for (i = 0; i < RTI_ROW_TASKS && k == RTI_QP_SOLVED; ++i) k = s->qp_rows_status[i];
   if (k == RTI_QP_SOLVED) k = rti_qp_factor_rows_finish(&s->qp, s->Ac);
@@ -64,7 +115,13 @@ static void rti_phase_final_task(rti_solver *s)
    * previous sample's active set, shifted. */
 #if RTI_QP_PREDICT
   if (k == RTI_QP_SOLVED) {
+#if RTI_QP_SCALING
+    rti_copy(RTI_NZ, s->g0, s->g); /* feedback overwrites g */
+    rti_qp_scale_vector(s, s->g);
+    s->qp_predict_status = rti_qp_solve(&s->qp, s->g, s->lbz, s->ubz, s->lbA0, s->ubA0);
+#else
     s->qp_predict_status = rti_qp_solve(&s->qp, s->g0, s->lbz, s->ubz, s->lbA0, s->ubA0);
+#endif
     s->qp_predict_iterations = s->qp.iter;
   }
 #endif
@@ -107,7 +164,9 @@ rti_int rti_feedback(rti_solver *s, const rti_real *x0, rti_real *u0)
     s->lbA[i] = s->lbA0[i] <= -RTI_INF ? -RTI_INF : s->lbA0[i] - acc;
     s->ubA[i] = s->ubA0[i] >= RTI_INF ? RTI_INF : s->ubA0[i] - acc;
   }
+  rti_qp_scale_vector(s, s->g);
   qs = rti_qp_solve(&s->qp, s->g, s->lbz, s->ubz, s->lbA, s->ubA);
+  rti_qp_scale_vector(s, s->qp.z);
   s->qp_status = qs;
   s->qp_iterations = s->qp.iter;
   s->prepared = 0;
