@@ -44,10 +44,11 @@ struct Binding {
 };
 
 struct Stmt {
-  enum class Kind { Const, State, Control, Param, Let, Der, Output, Independent, Def, For };
+  enum class Kind { Const, State, Control, Param, Let, Der, Output, Independent, Def, For, Precision };
   Kind kind = Kind::Let;
   SourceLoc loc;                  // the keyword
-  std::vector<Binding> bindings;  // Independent: {name, rate}; Def: {name, body}; For: {var}
+  std::vector<Binding> bindings;  // Independent: {name, rate}; Def: {name, body}; For: {var};
+                                  // Precision: {the type's name}
   std::vector<Target> params;     // Def
   ExprPtr lo, hi;                 // For: inclusive range
   std::vector<Stmt> body;         // For

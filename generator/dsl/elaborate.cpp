@@ -445,6 +445,14 @@ class ModelElaborator {
       case Kind::Output: let_def(s.bindings[0], loop_depth, Entry::What::Output); break;
       case Kind::Der: der(s.bindings[0]); break;
       case Kind::Independent: not_in_loop(s, loop_depth, "'independent'"); independent(s); break;
+      case Kind::Precision: {
+        not_in_loop(s, loop_depth, "'precision'");
+        const ast::Target& t = s.bindings[0].target;
+        const auto p = model::parse_precision(t.name);
+        if (!p) throw Error(t.loc, "expected 'single' or 'double'");
+        m_.precision = *p;
+        break;
+      }
       case Kind::Def: {
         not_in_loop(s, loop_depth, "a def");
         const ast::Target& n = s.bindings[0].target;

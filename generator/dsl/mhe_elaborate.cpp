@@ -41,6 +41,7 @@ ocp::Problem elaborate_mhe(const ast::Block& b, const model::Model& m) {
   P.kind = ocp::Kind::Mhe;
   P.name = b.name;
   P.loc = b.loc;
+  P.precision = m.precision;  // the model's, unless a `precision` statement says otherwise
   // The Huber split variables become controls of an augmented copy of the model (the
   // copy shares the graph; the dynamics do not depend on the new controls).
   P.augmented = std::make_shared<model::Model>(m);

@@ -185,6 +185,7 @@ ocp::Problem elaborate_ocp(const ast::Block& b, const model::Model& m) {
   P.kind = ocp::Kind::Nmpc;
   P.name = b.name;
   P.model = &m;
+  P.precision = m.precision;  // the model's, unless a `precision` statement says otherwise
   P.loc = b.loc;
   Scope sc(m);
   bool have_horizon = false;

@@ -242,6 +242,12 @@ class Parser {
       s.kind = kw == "der" ? Stmt::Kind::Der : Stmt::Kind::Output;
       s.bindings.push_back(binding());
       expect_eol(kw == "der" ? "a der equation" : "an output");
+    } else if (kw == "precision") {  // not reserved: only a statement's first word
+      next();
+      s.kind = Stmt::Kind::Precision;
+      const Token& n = name("'single' or 'double'");
+      s.bindings.push_back({ast::Target{n.text, nullptr, n.loc}, nullptr});
+      expect_eol("the precision");
     } else if (kw == "independent") {
       next();
       s.kind = Stmt::Kind::Independent;

@@ -10,6 +10,7 @@
 #include "dsl/error.hpp"
 #include "dsl/frontend.hpp"
 #include "emit/c_number.hpp"
+#include "emit/model_emitter.hpp"
 #include "emit/solver_emitter.hpp"
 
 namespace {
@@ -143,6 +144,41 @@ TEST(PrecisionStatement, AnUnknownTypeIsAnErrorAtItsPosition) {
     EXPECT_EQ(e.loc.col, 13);
     EXPECT_NE(e.message.find("'single' or 'double'"), std::string::npos) << e.message;
   }
+}
+
+}  // namespace
+
+namespace {
+
+TEST(PrecisionStatement, AModelsPrecisionIsItsSolversDefault) {
+  std::string t = with_precision("");
+  t.replace(t.find("  state x"), 0, "  precision single\n");
+  auto prog = rtigen::dsl::parse_string(t, "t.rti");
+  EXPECT_EQ(prog.models[0].precision, Precision::Single);
+  EXPECT_EQ(prog.problems[0].precision, Precision::Single);
+  const auto unit = rtigen::emit::model_unit(prog.models[0]);
+  EXPECT_NE(unit.files[0].content.find("typedef float m_real;"), std::string::npos);
+  EXPECT_NE(unit.files[1].content.find("sinf("), std::string::npos);
+  // the host-side descriptor keeps the double signature
+  EXPECT_NE(unit.files[2].content.find("static void f_double(const double *x"), std::string::npos);
+  std::string d = with_precision("precision double");
+  d.replace(d.find("  state x"), 0, "  precision single\n");
+  EXPECT_EQ(rtigen::dsl::parse_string(d, "t.rti").problems[0].precision, Precision::Double);
+}
+
+TEST(PrecisionStatement, InsideALoopOrWithAnUnknownTypeIsAnError) {
+  std::string t = with_precision("");
+  t.replace(t.find("  state x"), 0, "  precision quad\n");
+  try {
+    rtigen::dsl::parse_string(t, "t.rti");
+    FAIL() << "no error";
+  } catch (const rtigen::dsl::Error& e) {
+    EXPECT_EQ(e.loc.line, 2);
+    EXPECT_EQ(e.loc.col, 13);
+  }
+  std::string l = with_precision("");
+  l.replace(l.find("  state x"), 0, "  for i in 0..1\n  precision single\n  end\n");
+  EXPECT_THROW(rtigen::dsl::parse_string(l, "t.rti"), rtigen::dsl::Error);
 }
 
 }  // namespace
