@@ -113,8 +113,7 @@ std::string fixed_size_lu(const std::string& p, int n, int r, LuParts parts,
     o << ". While no row swap\n * is needed only the structural nonzeros of the factors are computed (the matrix's\n"
          " * sparsity, filled in by the elimination); after a swap the code for a dense\n"
          " * matrix takes over (the structural zeros are exact zeros there as well)";
-  o << " ---- */\n#ifndef " << P << "_LU_EPS\n#ifdef " << P << "_SINGLE\n#define " << P
-    << "_LU_EPS 1.1920929e-07f\n#else\n#define " << P << "_LU_EPS 2.220446049250313e-16\n#endif\n#endif\n\n";
+  o << " ---- */\n\n";
 
   const bool vector_solve = parts != LuParts::kFactorAndRows;
   // one right-hand side, in registers

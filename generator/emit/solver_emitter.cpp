@@ -6,6 +6,7 @@
 
 #include "dsl/diagnostics.hpp"
 #include "emit/c_number.hpp"
+#include "emit/host_adapters.hpp"
 #include "emit/integrator_emitter.hpp"
 #include "emit/kernel_text.hpp"
 #include "emit/solver_memory.hpp"
@@ -147,51 +148,6 @@ std::string constraint_list(const ocp::Problem& P, const Classified& cl) {
   return s.str();
 }
 
-// The static adapters of the host-side descriptor (rtigen_interface.h).
-std::string interface_text(bool mhe) {
-  std::string t = R"(static void *placement(void *buffer) { return buffer; }
-static int init(void *s) { return rti_init((rti_solver *)s); }
-static int prepare(void *s) { return rti_prepare((rti_solver *)s); }
-static int feedback(void *s, const double *y, const double *u_applied, double *out)
-{
-  RTI_FEEDBACK_CALL
-}
-static int shift(void *s) { return rti_shift((rti_solver *)s); }
-static int set_reference(void *s, int stage, const double *yref)
-{
-  return rti_set_reference((rti_solver *)s, stage, yref);
-}
-static int set_params(void *s, int stage, const double *p)
-{
-  return rti_set_params((rti_solver *)s, stage, p);
-}
-static int set_threads(void *s, int threads) { return rti_set_threads((rti_solver *)s, threads); }
-static int set_state_guess(void *s, int stage, const double *x)
-{
-  return rti_set_state_guess((rti_solver *)s, stage, x);
-}
-static int set_constraint_bounds(void *s, int stage, const double *lo, const double *hi)
-{
-  return rti_set_constraint_bounds((rti_solver *)s, stage, lo, hi);
-}
-static const double *get_state(const void *s, int stage)
-{
-  return rti_get_state((const rti_solver *)s, stage);
-}
-static void get_stats(const void *s, int *qp_iterations, double *kkt, int *qp_status)
-{
-  const rti_solver *r = (const rti_solver *)s;
-  if (qp_iterations) *qp_iterations = r->qp_iterations;
-  if (kkt) *kkt = 0;
-  if (qp_status) *qp_status = r->qp_status;
-}
-)";
-  const std::string call = mhe ? "return rti_feedback((rti_solver *)s, y, u_applied, out);"
-                               : "(void)u_applied;\n  return rti_feedback((rti_solver *)s, y, out);";
-  t.replace(t.find("RTI_FEEDBACK_CALL"), 17, call);
-  return t;
-}
-
 // The MHE's constant tables (see mhe_phases.c); nothing for an NMPC.
 std::string mhe_tables(const ocp::Problem& P) {
   if (P.kind != ocp::Kind::Mhe) return "";
@@ -320,7 +276,8 @@ SolverUnit solver_unit(const ocp::Problem& P) {
     << constraint_list(P, cl)
     << " */\n"
     << "#ifndef " << PU << "_H\n#define " << PU << "_H\n\n";
-  h << unit_preamble(m, p) << "\n";
+  const Precision prec = P.precision;
+  h << unit_preamble(m, p, prec) << "\n";
   h << "#define " << PU << "_N " << P.N << "\n#define " << PU << "_NS " << ns << "\n#define " << PU
     << "_NY " << ny << "\n#define " << PU << "_NYN " << nyn << "\n#define " << PU << "_NH " << nh
     << "\n#define " << PU << "_NHN " << nhn << "\n#define " << PU << "_NROW " << nrow << "\n#define "
@@ -329,16 +286,7 @@ SolverUnit solver_unit(const ocp::Problem& P) {
     << "\n#define " << PU << "_QP_PREDICT " << (P.qp_predict && !mhe ? 1 : 0)
     << "\n#define " << PU << "_LS_CONST " << (stage_jacobians_constant(g, P.stage.residual, x, u) ? 1 : 0)
     << "\n\n";
-  h << with_prefix(R"(#ifndef RTI_INF
-#ifdef RTI_SINGLE
-#define RTI_INF 3.0e38f
-#define RTI_EPS 1.1920929e-07f
-#else
-#define RTI_INF 1.0e300
-#define RTI_EPS 2.220446049250313e-16
-#endif
-#endif
-#define rti_fmin(a, b) ((a) < (b) ? (a) : (b))
+  h << c_numeric_constants(p, prec) << with_prefix(R"(#define rti_fmin(a, b) ((a) < (b) ? (a) : (b))
 #define rti_fmax(a, b) ((a) > (b) ? (a) : (b))
 #define rti_fabs(a) ((rti_real)fabs(a))
 #define rti_is_finite(x) (((x) - (x)) == 0)
@@ -358,6 +306,7 @@ SolverUnit solver_unit(const ocp::Problem& P) {
   io.intervals = P.N;
   io.openmp = true;
   io.param_sens = false;  // the parameters are data of the OCP, not unknowns
+  io.precision = prec;
   IntegratorNaming naming;
   naming.prefix = naming.model_prefix = p;
   naming.static_linkage = true;
@@ -365,6 +314,7 @@ SolverUnit solver_unit(const ocp::Problem& P) {
   naming.horizon_api = false;  // the condensing's parallel region runs the intervals
   naming.shift_api = false;    // the solver's memories are a ring (integ_first)
   naming.warm_copy = true;
+  naming.numeric_constants = false;  // the header's own, above
   naming.status_string = false;
   EmittedIntegrator integ = emit_integrator(integrator_dims(m), io, naming);
   h << integ.types << "\n";
@@ -380,7 +330,11 @@ SolverUnit solver_unit(const ocp::Problem& P) {
           "                          that a shift moves one warm start (rti_shift_integrators),\n"
           "                          and each memory stays with the thread that shoots it */\n"
           "  rti_real umod[RTI_N * (RTI_NU > 0 ? RTI_NU : 1)]; /* model controls, packed */");
-  replace(st, "RTI_MHE_MEMBERS", P.kind == ocp::Kind::Mhe ? mhe_members() : std::string("/* none */"));
+  replace(st, "RTI_MHE_MEMBERS",
+          mhe ? mhe_members()
+              : prec == Precision::Single
+                    ? "rti_real qscale[RTI_NZ]; /* QP scaling: z = qscale .* zs (single precision) */"
+                    : std::string("/* none */"));
   h << with_prefix(st, p) << "\n";
   h << "#ifdef __cplusplus\nextern \"C\" {\n#endif\n";
   const char* api[] = {
@@ -412,8 +366,8 @@ SolverUnit solver_unit(const ocp::Problem& P) {
 
   // ---- the C file ----
   std::ostringstream c;
-  c << "/* " << p << ".c: generated by rtigen; do not edit. */\n#include <math.h>\n#include \"" << p
-    << ".h\"\n\n";
+  c << "/* " << p << ".c: generated by rtigen; do not edit. */\n" << c_math_include(prec)
+    << "#include \"" << p << ".h\"\n\n";
   EmittedModelFunctions mf = emit_model_functions(m, p, true, false);
   c << mf.definitions;
 
@@ -517,23 +471,24 @@ static void rti_shift_integrators(rti_solver *s)
   ic << "/* " << p << "_interface.c: host-side descriptor of the solver '" << p
      << "' (rtigen_interface.h); generated by rtigen. */\n"
      << "#include \"rtigen_interface.h\"\n#include \"" << p << ".h\"\n\n"
-     << with_prefix(interface_text(mhe), p)
+     << with_prefix(interface_text(mhe, prec, m.nu() - 2 * static_cast<int>(P.hubers.size())), p)
      << "static const rtigen_solver_interface descriptor = {\n  \"" << p << "\", \"" << m.name
      << "\", " << (mhe ? "RTIGEN_KIND_MHE" : "RTIGEN_KIND_NMPC") << ",\n  " << nx << ", " << nu << ", " << np << ", " << P.N << ", "
      << ny
      << ", " << nyn << ", " << c_number(P.horizon) << ",\n  (unsigned long)sizeof(" << p
-     << "_solver),\n  placement, init, prepare, feedback, shift, set_reference, set_params,\n  "
+     << (prec == Precision::Single ? "_host" : "_solver") << "),\n  placement, init, prepare, feedback, shift, set_reference, set_params,\n  "
      << "set_threads, " << p << "_status_string, get_stats, set_state_guess,\n  " << nh << ", " << nhn
      << ", set_constraint_bounds, get_state\n};\n\n"
      << "const rtigen_solver_interface *" << p << "_interface(void)\n{\n  return &descriptor;\n}\n";
 
   SolverUnit out;
-  out.files.push_back({p + ".h", h.str()});
-  out.files.push_back({p + ".c", c.str()});
+  out.files.push_back({p + ".h", c_dialect(h.str(), prec)});
+  out.files.push_back({p + ".c", c_dialect(c.str(), prec)});
   out.files.push_back({p + "_interface.c", ic.str()});
   out.report = {{"name", p},
                 {"model", m.name},
                 {"kind", mhe ? "mhe" : "nmpc"},
+                {"precision", model::precision_name(prec)},
                 {"N", P.N},
                 {"horizon", P.horizon},
                 {"nx", nx},

@@ -11,11 +11,11 @@ void rti_qp_default_settings(rti_qp_settings *s)
     s->max_iter = 10000;
     s->max_prox_iter = 2000;
     s->prox = 2;
-    s->eps_prox = 1e-6;
-    s->tol_primal = 1e-9;
-    s->tol_dual = 1e-10;
-    s->tol_dep = 1e-11;
-    s->tol_singular = 1e-12;
+    s->eps_prox = RTI_QP_EPS_PROX;
+    s->tol_primal = RTI_QP_TOL_PRIMAL;
+    s->tol_dual = RTI_QP_TOL_DUAL;
+    s->tol_dep = RTI_QP_TOL_DEP;
+    s->tol_singular = RTI_QP_TOL_SINGULAR;
     s->threads = 1;
     s->reduce = 1;
 }

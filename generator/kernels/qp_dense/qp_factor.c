@@ -215,7 +215,7 @@ static void rti_qp_factor_h_begin(rti_qp_workspace *w, const rti_real *H,
     }
     w->nfix = w->reduced ? nfix : 0;
     rti_qp_order(w);
-    rti_qp_chol_start(w, w->eps, st->tol_singular * rti_fmax(hmax, 1e-300));
+    rti_qp_chol_start(w, w->eps, st->tol_singular * rti_fmax(hmax, RTI_QP_TINY));
 }
 
 static rti_int rti_qp_factor_h(rti_qp_workspace *w, const rti_real *H, rti_int allow_reduced);

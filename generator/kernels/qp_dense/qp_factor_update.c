@@ -221,7 +221,7 @@ static void rti_qp_add_factor(rti_qp_workspace *w, rti_int c, rti_int s, rti_rea
 static rti_real rti_qp_hypot(rti_real a, rti_real b)
 {
     rti_real s = sqrt(a * a + b * b);
-    if (s > 1e-150 || s == 0) {
+    if (s > RTI_QP_HYPOT_SMALL || s == 0) {
         return s; /* no underflow */
     }
     s = rti_fmax(rti_fabs(a), rti_fabs(b));
