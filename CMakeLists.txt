@@ -24,6 +24,7 @@ find_package(SuiteSparseKKT REQUIRED)   # cmake/FindSuiteSparseKKT.cmake: UMFPAC
 include(RtigenTargetArch)
 include(EmbedKernels)
 include(RtigenAddGenerated)
+include(RtigenVersion)
 
 enable_testing()
 set(RTIGEN_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH

@@ -1,16 +1,20 @@
 #include "cli/generate.hpp"
 
+#include <charconv>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "cli/provenance.hpp"
 #include "dsl/frontend.hpp"
 #include "emit/integrator_emitter.hpp"
+#include "emit/kit_emitter.hpp"
 #include "emit/model_emitter.hpp"
 #include "emit/solver_emitter.hpp"
 #include "kernels/kernel_registry.hpp"
+#include "version/version.hpp"
 
 namespace rtigen::cli {
 
@@ -31,9 +35,42 @@ nlohmann::json functions_json(const std::vector<emit::EmittedModelFunctions::Ent
 }
 
 void write_file(const fs::path& path, const std::string& content) {
+  fs::create_directories(path.parent_path());
   std::ofstream f(path, std::ios::binary);
   f << content;
   if (!f) throw std::runtime_error("cannot write " + path.string());
+}
+
+// The shortest text that reads back as the same double.
+std::string shortest(double v) {
+  char buf[32];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+// The options that shape the output, as the command line would give them (defaults
+// included), in a fixed order: the stamp and report.json say exactly how to redo a run.
+std::string options_text(const Options& opt) {
+  const IntegratorChoice& i = opt.integrator;
+  std::string s = "--integrator " + i.method + " --steps " + std::to_string(i.steps) + " --newton " +
+                  std::to_string(i.newton) + " --interval " + shortest(i.interval) +
+                  " --intervals " + std::to_string(i.intervals) + (i.openmp ? "" : " --no-openmp");
+  for (const auto& [name, value] : opt.overrides) s += " -D " + name + "=" + shortest(value);
+  return s;
+}
+
+// The model sources with paths relative to the model file's folder (an include from
+// outside it keeps only its file name), for the hash and the kit's copy under model/.
+std::vector<NamedText> relative_sources(const dsl::Program& program) {
+  std::vector<NamedText> out;
+  if (program.sources.empty()) return out;
+  const fs::path top = fs::path(program.sources.front().path).parent_path();
+  for (const dsl::Program::Source& s : program.sources) {
+    fs::path rel = fs::path(s.path).lexically_relative(top);
+    if (rel.empty() || *rel.begin() == "..") rel = fs::path(s.path).filename();
+    out.push_back({rel.generic_string(), s.text});
+  }
+  return out;
 }
 
 }  // namespace
@@ -92,6 +129,26 @@ int generate(const Options& opt, std::ostream& out, std::ostream& err) {
   report["nu"] = first.nu();
   report["np"] = first.np();
   files.push_back({"rtigen_interface.h", std::string(kernels::source("rtigen_interface.h"))});
+  for (emit::GeneratedFile& f : emit::kit_files(report)) files.push_back(std::move(f));
+
+  const std::vector<NamedText> sources = relative_sources(program);
+  Provenance prov;
+  prov.version = version_string();
+  prov.source = report["source"];
+  prov.source_hash = hex64(sources_hash(sources));
+  prov.options = options_text(opt);
+  stamp_files(files, prov);
+  nlohmann::json src = nlohmann::json::array();
+  for (const NamedText& s : sources) {
+    files.push_back({"model/" + s.path, s.text});  // the model as read, byte for byte
+    src.push_back({{"path", s.path}, {"fnv1a64", hex64(fnv1a64(s.text))}});
+  }
+  report["rtigen"] = {{"version", version_number()},
+                      {"git_commit", git_commit()},
+                      {"options", prov.options},
+                      {"sources_fnv1a64", prov.source_hash},
+                      {"sources", src},
+                      {"stamp", stamp_text(prov)}};
 
   fs::create_directories(opt.out_dir);
   nlohmann::json names = nlohmann::json::array();

@@ -14,6 +14,7 @@
 
 #include "cli/generate.hpp"
 #include "dsl/error.hpp"
+#include "version/version.hpp"
 
 namespace fs = std::filesystem;
 
@@ -43,6 +44,7 @@ int main(int argc, char** argv) {
   CLI::App app{
       "rtigen: generates allocation-free C89 model functions, integrators and real-time\n"
       "iteration NMPC/MHE solvers from a model file (.rti)."};
+  app.set_version_flag("--version", "rtigen " + rtigen::version_string());
   rtigen::cli::Options opt;
   std::vector<std::string> defines;
   app.add_option("model", opt.model_file, "model file (.rti)")->required();

@@ -63,6 +63,7 @@ struct OcpItem {
 };
 struct OcpStmt {
   std::string keyword;
+  std::string label;  // `bound NAME: ...`: the constraint's name ("" if none)
   SourceLoc loc;
   std::vector<OcpItem> items;
 };

@@ -23,6 +23,7 @@ Program run(Load load, const std::string& name, const std::map<std::string, doub
     Program p;
     p.models = elaborate(file, name, overrides);
     p.problems = elaborate_problems(file, p.models);
+    for (const SourceFile& sf : sources.files()) p.sources.push_back({sf.path, sf.text});
     return p;
   } catch (Error& e) {
     sources.attach_line(e);

@@ -28,6 +28,12 @@ struct Program {
   Program& operator=(Program&&) = default;
   std::vector<model::Model> models;  // in file order, names unique
   std::vector<ocp::Problem> problems;  // ocp (and mhe) blocks, in file order
+  // The files read (path as resolved, text), the top-level file first, then each
+  // included file in the order first read: for provenance hashes and the kit's copy.
+  struct Source {
+    std::string path, text;
+  };
+  std::vector<Source> sources;
   const model::Model* find_model(const std::string& name) const;
 };
 

@@ -66,6 +66,7 @@ class Lexer {
       case ')': k = Tok::RParen; if (depth_ > 0) --depth_; break;
       case ']': k = Tok::RBracket; if (depth_ > 0) --depth_; break;
       case ',': k = Tok::Comma; break;
+      case ':': k = Tok::Colon; break;
       case '=': k = Tok::Assign; break;
       case '+': k = Tok::Plus; break;
       case '-': k = Tok::Minus; break;
@@ -178,6 +179,7 @@ const char* tok_spelling(Tok k) {
     case Tok::LBracket: return "'['";
     case Tok::RBracket: return "']'";
     case Tok::Comma: return "','";
+    case Tok::Colon: return "':'";
     case Tok::Assign: return "'='";
     case Tok::Plus: return "'+'";
     case Tok::Minus: return "'-'";

@@ -11,7 +11,7 @@ namespace rtigen::dsl {
 
 enum class Tok {
   Ident, Number, String, Newline,
-  LParen, RParen, LBracket, RBracket, Comma, Assign,
+  LParen, RParen, LBracket, RBracket, Comma, Colon, Assign,
   Plus, Minus, Star, Slash, Caret, DotDot,
   Eof,
 };

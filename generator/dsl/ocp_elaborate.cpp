@@ -130,7 +130,11 @@ bool common_statement(const ast::OcpStmt& st, Items& it, const Scope& sc, ocp::P
   } else if (st.keyword == "bound") {
     ocp::Constraint c;
     c.loc = it.loc();
-    Values ex = sc.eval(it.expr("the bounded expression"));
+    const ast::Expr& be = it.expr("the bounded expression");
+    Values ex = sc.eval(be);
+    // the name: the label, else a bounded variable's own name (vectors get [k])
+    const std::string base = !st.label.empty() ? st.label
+                             : be.kind == ast::Expr::Kind::Name ? be.name : std::string();
     it.expect_word("in");
     const ast::Expr& re = it.expr("[lower, upper]");
     std::vector<double> lh = sc.numbers(re);
@@ -158,8 +162,9 @@ bool common_statement(const ast::OcpStmt& st, Items& it, const Scope& sc, ocp::P
       throw Error(c.loc, "a soft constraint needs a positive l1 or l2 weight");
     if (c.l1 < 0 || c.l2 < 0 || c.backoff < 0)
       throw Error(c.loc, "l1, l2 and backoff must be non-negative");
-    for (Expr e : ex) {
-      c.expr = e;
+    for (size_t k = 0; k < ex.size(); ++k) {
+      c.expr = ex[k];
+      c.name = base.empty() || ex.size() == 1 ? base : base + "[" + std::to_string(k) + "]";
       P.constraints.push_back(c);
     }
   } else if (st.keyword == "levenberg") {

@@ -149,6 +149,11 @@ class Parser {
       ast::OcpStmt st;
       st.keyword = k.text;
       st.loc = k.loc;
+      if (st.keyword == "bound" && at(Tok::Ident) && pos_ + 1 < toks_.size() &&
+          toks_[pos_ + 1].kind == Tok::Colon) {
+        st.label = next().text;  // `bound obstacle: ey in [...]`
+        next();
+      }
       while (!at(Tok::Newline) && !at(Tok::Eof)) {
         ast::OcpItem item;
         item.loc = cur().loc;

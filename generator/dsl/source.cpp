@@ -65,6 +65,7 @@ const SourceFile& SourceSet::add(const std::string& path, std::string text) {
   f->text = std::move(text);
   // Stored before validating, so that a validation error can show its line.
   auto& slot = files_[path];
+  if (!slot) order_.push_back(path);
   slot = std::move(f);
   validate(path, slot->text);
   return *slot;
@@ -89,6 +90,12 @@ const SourceFile& SourceSet::load(const std::string& path, const SourceLoc& from
     throw Error(where.line > 0 ? where : SourceLoc{path, 1, 1},
                 "file '" + path + "' is too large (more than 1 MiB)");
   return add(path, std::move(text));
+}
+
+std::vector<SourceFile> SourceSet::files() const {
+  std::vector<SourceFile> out;
+  for (const std::string& p : order_) out.push_back(*files_.at(p));
+  return out;
 }
 
 std::string SourceSet::line_text(const SourceLoc& loc) const {

@@ -5,6 +5,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "dsl/error.hpp"
 
@@ -26,9 +27,12 @@ class SourceSet {
   std::string line_text(const SourceLoc& loc) const;
   // Fills e.source_line from the stored files; every error leaves through here.
   void attach_line(Error& e) const { e.source_line = line_text(e.loc); }
+  // Every file read, in the order first read (the top-level file first).
+  std::vector<SourceFile> files() const;
 
  private:
   std::map<std::string, std::unique_ptr<SourceFile>> files_;
+  std::vector<std::string> order_;  // paths in the order first read
 };
 
 }  // namespace rtigen::dsl

@@ -1,6 +1,7 @@
 # C emitters: one function from a DAG, a model's functions, and (included files) the
 # integrator and solver units.
-target_sources(rtigen_core PRIVATE c_function.cpp c_number.cpp model_emitter.cpp kernel_text.cpp solver_emitter.cpp)
+target_sources(rtigen_core PRIVATE c_function.cpp c_number.cpp model_emitter.cpp kernel_text.cpp
+  solver_layout.cpp solver_header.cpp solver_emitter.cpp kit_example.cpp kit_emitter.cpp)
 foreach(part integrator solver)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake")
     include("${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake")

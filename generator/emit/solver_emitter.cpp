@@ -1,15 +1,18 @@
+// solver_unit in named steps: lay out the problem (solver_layout.cpp), emit the
+// integrator, the two headers (solver_header.cpp), the C file, the host-side
+// descriptor, the example (kit_emitter.cpp) and the report.
 #include "emit/solver_emitter.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <sstream>
 
-#include "dsl/error.hpp"
 #include "emit/c_number.hpp"
 #include "emit/integrator_emitter.hpp"
 #include "emit/kernel_text.hpp"
+#include "emit/kit_emitter.hpp"
+#include "emit/solver_header.hpp"
+#include "emit/solver_layout.hpp"
 #include "kernels/kernel_registry.hpp"
-#include "ocp/riccati.hpp"
 #include "symbolic/derivative.hpp"
 
 namespace rtigen::emit {
@@ -40,108 +43,9 @@ std::string int_array(const std::string& type, const std::string& name, const st
   return s.str();
 }
 
-bool depends_on_any(const sym::Graph& g, const std::vector<Expr>& f, const std::vector<Expr>& vars) {
-  if (vars.empty() || f.empty()) return false;
-  return sym::dependency_pattern(g, f, vars).nnz() > 0;
-}
-
-// True when the residual is affine in x and u, its Jacobians constants (acados'
-// LINEAR_LS): then Q, S, R = J' W J change only with W, and prepare reuses them.
-bool stage_jacobians_constant(sym::Graph& g, const std::vector<Expr>& r, const std::vector<Expr>& x,
-                              const std::vector<Expr>& u) {
-  for (const std::vector<Expr>* vars : {&x, &u}) {
-    if (vars->empty()) continue;
-    for (Expr e : sym::jacobian(g, r, *vars).dense_column_major(g))
-      if (!g.is_const(e)) return false;
-  }
-  return true;
-}
-
-// Which variable index a Var node is, among a list of Var nodes (-1: none).
-int index_in(const std::vector<Expr>& vars, Expr e) {
-  for (size_t k = 0; k < vars.size(); ++k)
-    if (vars[k] == e) return static_cast<int>(k);
-  return -1;
-}
-
-std::vector<double> full_weight(const ocp::LeastSquares& ls) {
-  const size_t n = ls.residual.size();
-  std::vector<double> W(n * n, 0.0);
-  if (ls.kind == ocp::WeightKind::Diagonal)
-    for (size_t i = 0; i < n; ++i) W[i + n * i] = ls.weight.at(i);
-  else
-    W = ls.weight;
-  return W;
-}
-
-struct Classified {
-  std::vector<double> lbu, ubu;          // per model control
-  std::vector<const ocp::Constraint*> path;      // stage rows
-  std::vector<const ocp::Constraint*> terminal;  // hard, state-only: also at N
-};
-
-Classified classify(const ocp::Problem& P) {
-  const model::Model& m = *P.model;
-  const sym::Graph& g = *m.graph;
-  const auto u = m.u_vars(), x = m.x_vars();
-  Classified c;
-  c.lbu.assign(m.nu(), -1e300);
-  c.ubu.assign(m.nu(), 1e300);
-  for (const ocp::Constraint& k : P.constraints) {
-    int iu = index_in(u, k.expr);
-    if (iu >= 0 && !k.soft) {
-      c.lbu[iu] = std::max(c.lbu[iu], k.lo);
-      c.ubu[iu] = std::min(c.ubu[iu], k.hi);
-      if (c.lbu[iu] > c.ubu[iu])
-        throw dsl::Error(k.loc, "the bounds of control " + m.controls[iu].name + " admit no value");
-      continue;
-    }
-    if (!g.depends_on_variables(k.expr))
-      throw dsl::Error(k.loc, "this constraint does not depend on any state or control");
-    c.path.push_back(&k);
-    if (!k.soft && !depends_on_any(g, {k.expr}, u)) c.terminal.push_back(&k);
-  }
-  return c;
-}
-
-// Fields of the MHE's solver struct beyond the NMPC's (sizes in rti_ macros).
-std::string mhe_members() {
-  return R"(rti_real Pa[RTI_NX * RTI_NX];      /* arrival cost: square-root weight, upper triangular */
-  rti_real xbar[RTI_NX];             /* arrival cost: prior of x_0 */
-  rti_real Wproc[RTI_NX];            /* 1 / process noise standard deviations */
-  rti_real Hm[RTI_NZQ * RTI_NZQ];    /* QP in (dx_0, du): Hessian, upper triangle (column-major) */
-  rti_real gbase[RTI_NZQ], gm[RTI_NZQ];
-  rti_real Gy[RTI_NZQ * RTI_NYN];    /* d gradient / d newest measurement */
-  rti_real Am[RTI_NCP * RTI_NZQ];    /* rows, row-major */
-  rti_real lbzm[RTI_NZQ], ubzm[RTI_NZQ];
-  rti_real yN_prep[RTI_NYN];         /* the terminal reference at preparation */
-  rti_real x0_lin[RTI_NX], u0_lin[RTI_NV]; /* node 0 at preparation (arrival update) */
-  rti_real qr[(2 * RTI_NX + RTI_NY) * (2 * RTI_NX + RTI_NV + 1)]; /* arrival update scratch */
-  rti_int qrpiv[2 * RTI_NX + RTI_NV];  /* its pivot rows */
-  rti_real xest[RTI_NX];             /* the newest estimate */
-  rti_real cs[RTI_NZQ], rs[RTI_NCP]; /* QP scaling: variables z = cs .* zs, rows times rs */
-  rti_real lbAm[RTI_NCP], ubAm[RTI_NCP]; /* scaled row bounds */)";
-}
-
-}  // namespace
-
-// The order of the constraints that set_constraint_bounds takes, for the header.
-std::string constraint_list(const ocp::Problem& P, const Classified& cl) {
-  std::ostringstream s;
-  auto where = [](const dsl::SourceLoc& l) { return "line " + std::to_string(l.line); };
-  if (!cl.path.empty()) {
-    s << " *\n * Path constraints (set_constraint_bounds, stages 0..N-1), in this order:\n";
-    for (size_t i = 0; i < cl.path.size(); ++i)
-      s << " *   " << i << ": " << (cl.path[i]->soft ? "soft" : "hard") << ", from "
-        << where(cl.path[i]->loc) << " of the model file\n";
-  }
-  if (!cl.terminal.empty()) {
-    s << " * Terminal constraints (set_constraint_bounds with stage N), in this order:\n";
-    for (size_t i = 0; i < cl.terminal.size(); ++i)
-      s << " *   " << i << ": from " << where(cl.terminal[i]->loc) << "\n";
-  }
-  (void)P;
-  return s.str();
+void replace_all(std::string& s, const std::string& what, const std::string& by) {
+  for (size_t k = s.find(what); k != std::string::npos; k = s.find(what, k + by.size()))
+    s.replace(k, what.size(), by);
 }
 
 // The static adapters of the host-side descriptor (rtigen_interface.h).
@@ -204,127 +108,9 @@ std::string mhe_tables(const ocp::Problem& P) {
   return s.str();
 }
 
-SolverUnit solver_unit(const ocp::Problem& P) {
-  const model::Model& m = *P.model;
-  sym::Graph& g = *m.graph;
-  const std::string p = P.name, PU = upper(p), real = p + "_real", ity = p + "_int";
-  const auto x = m.x_vars(), u = m.u_vars(), pv = m.p_vars();
-  const int nx = m.nx(), nu = m.nu(), np = m.np();
-
-  const bool mhe = P.kind == ocp::Kind::Mhe;
-  if (P.N < 1) throw dsl::Error(P.loc, "the horizon needs at least one interval");
-  if (mhe && P.N < 2) throw dsl::Error(P.loc, "an estimation window needs at least two intervals");
-  if (P.stage.residual.empty()) throw dsl::Error(P.loc, "the problem has no stage residual");
-  const int ny = static_cast<int>(P.stage.residual.size());
-  const int nyn = P.terminal ? static_cast<int>(P.terminal->residual.size()) : 0;
-  if (P.terminal && depends_on_any(g, P.terminal->residual, u))
-    throw dsl::Error(P.terminal->loc, "the terminal residual must not depend on the controls");
-
-  Classified cl = classify(P);
-  const int nh = static_cast<int>(cl.path.size()), nhn = static_cast<int>(cl.terminal.size());
-  int ns = 0;
-  std::vector<int> slack(std::max(nh, 1), -1), uses_u(std::max(nh, 1), 0);
-  std::vector<double> l1(std::max(nh, 1), 0.0), l2(std::max(nh, 1), 0.0), backoff(std::max(nh, 1), 0.0);
-  std::vector<double> lbh, ubh, lbhN, ubhN;
-  int nrow = 0;
-  for (int i = 0; i < nh; ++i) {
-    const ocp::Constraint& k = *cl.path[i];
-    if (k.soft) {
-      slack[i] = ns++;
-      l1[i] = k.l1;
-      l2[i] = k.l2;
-      backoff[i] = k.backoff;
-      nrow += 2;
-    } else {
-      ++nrow;
-    }
-    uses_u[i] = depends_on_any(g, {k.expr}, u) ? 1 : 0;
-    lbh.push_back(k.lo);
-    ubh.push_back(k.hi);
-  }
-  for (const ocp::Constraint* k : cl.terminal) {
-    lbhN.push_back(k->lo);
-    ubhN.push_back(k->hi);
-  }
-  const int nv = nu + ns;
-
-  // Linear cost: constant gradient over the controls.
-  std::vector<double> lin(std::max(nv, 1), 0.0);
-  for (const ocp::LinearCost& lc : P.linear_costs) {
-    if (depends_on_any(g, {lc.expr}, x))
-      throw dsl::Error(lc.loc, "a linear cost term must not depend on the states");
-    sym::SparseExprMatrix J = sym::jacobian(g, {lc.expr}, u);
-    for (int j = 0; j < nu; ++j) {
-      Expr d = J.at(0, j, g);
-      if (g.depends_on_variables(d))
-        throw dsl::Error(lc.loc, "this cost term is not linear in the controls");
-      lin[j] += g.value(d);
-    }
-  }
-
-  // Weights; the terminal one may come from the Riccati equation.
-  std::vector<double> W = full_weight(P.stage), WN;
-  nlohmann::json riccati_report;
-  if (P.terminal) {
-    if (P.terminal->kind == ocp::WeightKind::Riccati) {
-      ocp::RiccatiResult rr = ocp::terminal_weight_from_riccati(P);
-      WN = rr.WN;
-      riccati_report = {{"iterations", rr.iterations}, {"residual", rr.residual}};
-    } else {
-      WN = full_weight(*P.terminal);
-    }
-  }
-  std::vector<double> yref = P.stage.yref, yrefN = P.terminal ? P.terminal->yref : std::vector<double>{};
-  yref.resize(ny, 0.0);
-  yrefN.resize(nyn, 0.0);
-  std::vector<double> lbu = cl.lbu, ubu = cl.ubu;
-  for (int i = 0; i < ns; ++i) {
-    lbu.push_back(0.0);
-    ubu.push_back(1e300);
-  }
-
-  // ---- the header ----
-  std::ostringstream h;
-  h << "/* " << p << ".h: real-time iteration NMPC solver '" << p << "' for the model '" << m.name
-    << "', generated by rtigen.\n"
-    << " *\n"
-    << " * minimise over x_0..x_N, u_0..u_{N-1} (N = " << P.N << ", horizon " << c_number(P.horizon)
-    << " in " << (m.independent ? m.independent->name : std::string("t")) << "):\n"
-    << " *   sum_k 1/2 |r(x_k, u_k) - yref_k|^2_W + 1/2 |rN(x_N) - yrefN|^2_WN\n"
-    << " *   + sum_k (l1' s_k + 1/2 s_k' diag(l2) s_k) + linear cost\n"
-    << " * subject to x_0 = x0 (the measured state), x_{k+1} = F(x_k, u_k, p_k) (integrator),\n"
-    << " *   lbu <= u_k <= ubu, lbh - s_k <= h(x_k, u_k) <= ubh + s_k (soft rows), s_k >= 0.\n"
-    << " * One Gauss-Newton step per sample: prepare() before the measurement, feedback(x0).\n"
-    << " * Sizes: nx " << nx << ", nu " << nu << ", np " << np << ", slacks " << ns << ", ny " << ny
-    << ", nyN " << nyn << ", path constraints " << nh << ", terminal constraints " << nhn << ".\n"
-    << constraint_list(P, cl)
-    << " */\n"
-    << "#ifndef " << PU << "_H\n#define " << PU << "_H\n\n";
-  h << unit_preamble(m, p) << "\n";
-  h << "#define " << PU << "_N " << P.N << "\n#define " << PU << "_NS " << ns << "\n#define " << PU
-    << "_NY " << ny << "\n#define " << PU << "_NYN " << nyn << "\n#define " << PU << "_NH " << nh
-    << "\n#define " << PU << "_NHN " << nhn << "\n#define " << PU << "_NROW " << nrow << "\n#define "
-    << PU << "_NROWN " << nhn << "\n#define " << PU << "_FREE_X0 " << (P.kind == ocp::Kind::Mhe ? 1 : 0)
-    << "\n#define " << PU << "_LEVENBERG " << c_number(P.levenberg_marquardt)
-    << "\n#define " << PU << "_QP_PREDICT " << (P.qp_predict && !mhe ? 1 : 0)
-    << "\n#define " << PU << "_LS_CONST " << (stage_jacobians_constant(g, P.stage.residual, x, u) ? 1 : 0)
-    << "\n\n";
-  h << with_prefix(R"(#ifndef RTI_INF
-#ifdef RTI_SINGLE
-#define RTI_INF 3.0e38f
-#define RTI_EPS 1.1920929e-07f
-#else
-#define RTI_INF 1.0e300
-#define RTI_EPS 2.220446049250313e-16
-#endif
-#endif
-#define rti_fmin(a, b) ((a) < (b) ? (a) : (b))
-#define rti_fmax(a, b) ((a) > (b) ? (a) : (b))
-#define rti_fabs(a) ((rti_real)fabs(a))
-#define rti_is_finite(x) (((x) - (x)) == 0)
-)", p);
-  h << kernel_text("qp_common.h", p) << kernel_text("qp_dense.h", p) << kernel_text("qp_ipm.h", p);
-
+// The integrator of the solver's intervals: the block's method, no API of its own
+// (the condensing's parallel region runs the intervals), a ring of memories.
+IntegratorOptions integrator_options(const ocp::Problem& P) {
   IntegratorOptions io;
   switch (P.integrator.method) {
     case ocp::IntegratorMethod::GL1: io.method = IntegratorMethod::GaussLegendre1; break;
@@ -338,70 +124,34 @@ SolverUnit solver_unit(const ocp::Problem& P) {
   io.intervals = P.N;
   io.openmp = true;
   io.param_sens = false;  // the parameters are data of the OCP, not unknowns
+  return io;
+}
+
+EmittedIntegrator solver_integrator(const SolverLayout& L, const IntegratorOptions& io) {
   IntegratorNaming naming;
-  naming.prefix = naming.model_prefix = p;
+  naming.prefix = naming.model_prefix = L.p;
   naming.static_linkage = true;
   naming.single_interval_api = false;
   naming.horizon_api = false;  // the condensing's parallel region runs the intervals
   naming.shift_api = false;    // the solver's memories are a ring (integ_first)
   naming.warm_copy = true;
   naming.status_string = false;
-  EmittedIntegrator integ = emit_integrator(integrator_dims(m), io, naming);
-  h << integ.types << "\n";
+  return emit_integrator(integrator_dims(*L.model), io, naming);
+}
 
-  std::string st(kernels::source("ocp_rti_struct.h"));
-  auto replace = [](std::string& s, const std::string& what, const std::string& by) {
-    for (size_t k = s.find(what); k != std::string::npos; k = s.find(what, k + by.size()))
-      s.replace(k, what.size(), by);
-  };
-  replace(st, "RTI_INTEGRATOR_MEMBERS",
-          "rti_integrator_ms integ;          /* the N intervals' integrator memory */\n"
-          "  rti_int integ_first; /* integ.iv[(integ_first + k) % N] is interval k's: a ring, so\n"
-          "                          that a shift moves one warm start (rti_shift_integrators),\n"
-          "                          and each memory stays with the thread that shoots it */\n"
-          "  rti_real umod[RTI_N * (RTI_NU > 0 ? RTI_NU : 1)]; /* model controls, packed */");
-  replace(st, "RTI_MHE_MEMBERS", P.kind == ocp::Kind::Mhe ? mhe_members() : std::string("/* none */"));
-  h << with_prefix(st, p) << "\n";
-  h << "#ifdef __cplusplus\nextern \"C\" {\n#endif\n";
-  const char* api[] = {
-      "rti_int rti_init(rti_solver *s)",
-      "rti_int rti_prepare(rti_solver *s)",
-      mhe ? "rti_int rti_feedback(rti_solver *s, const rti_real *y, const rti_real *u_applied, rti_real *x_est)"
-          : "rti_int rti_feedback(rti_solver *s, const rti_real *x0, rti_real *u0)",
-      "rti_int rti_shift(rti_solver *s)",
-      "rti_int rti_set_reference(rti_solver *s, rti_int stage, const rti_real *yref)",
-      "rti_int rti_set_weight(rti_solver *s, rti_int terminal, const rti_real *W)",
-      "rti_int rti_set_params(rti_solver *s, rti_int stage, const rti_real *p)",
-      "rti_int rti_set_constraint_bounds(rti_solver *s, rti_int stage, const rti_real *lo, const rti_real *hi)",
-      "rti_int rti_set_control_bounds(rti_solver *s, rti_int stage, const rti_real *lo, const rti_real *hi)",
-      "rti_int rti_set_state_guess(rti_solver *s, rti_int stage, const rti_real *x)",
-      "rti_int rti_set_control_guess(rti_solver *s, rti_int stage, const rti_real *u)",
-      "rti_int rti_set_threads(rti_solver *s, rti_int threads)",
-      "const rti_real *rti_get_state(const rti_solver *s, rti_int stage)",
-      "const rti_real *rti_get_control(const rti_solver *s, rti_int stage)",
-      "const char *rti_status_string(rti_int status)"};
-  for (const char* a : api) h << with_prefix(a, p) << ";\n";
-  if (mhe)
-    h << with_prefix("const rti_real *rti_arrival_weight(const rti_solver *s);\n"
-                     "const rti_real *rti_arrival_prior(const rti_solver *s);\n", p);
-  h << "struct rtigen_solver_interface;\n"
-    << "const struct rtigen_solver_interface *" << p << "_interface(void);\n";
-  h << "#ifdef __cplusplus\n}\n#endif\n\n#endif\n";
-
-  // ---- the C file ----
+// Residuals and constraints with their Jacobians (dense column-major, zeros skipped);
+// their operation counts into `ops`.
+std::string residual_functions(const SolverLayout& L, nlohmann::json& ops) {
+  const model::Model& m = *L.model;
+  sym::Graph& g = *m.graph;
+  const auto x = m.x_vars(), u = m.u_vars(), pv = m.p_vars();
+  const ocp::Problem& P = *L.problem;
   std::ostringstream c;
-  c << "/* " << p << ".c: generated by rtigen; do not edit. */\n#include <math.h>\n#include \"" << p
-    << ".h\"\n\n";
-  EmittedModelFunctions mf = emit_model_functions(m, p, true, false);
-  c << mf.definitions;
-
-  // Residuals and constraints with their Jacobians (dense column-major, zeros skipped).
-  nlohmann::json fn_ops = nlohmann::json::object();
   auto emit_fn = [&](const std::string& name, const std::string& comment, bool with_u,
                      const std::vector<Expr>& values) {
     sym::SparseExprMatrix Jx = sym::jacobian(g, values, x);
     CFunction f;
-    f.name = p + "_" + name;
+    f.name = L.p + "_" + name;
     f.comment = comment;
     f.is_static = true;
     f.inputs = {{"x", x}};
@@ -412,38 +162,43 @@ SolverUnit solver_unit(const ocp::Problem& P) {
       sym::SparseExprMatrix Ju = sym::jacobian(g, values, u);
       f.outputs.push_back({"drdu", Ju.dense_column_major(g), true});
     }
-    EmittedFunction e = emit_c_function(g, f, real);
+    EmittedFunction e = emit_c_function(g, f, L.p + "_real");
     c << e.code << "\n";
-    fn_ops[f.name] = e.ops.total();
+    ops[f.name] = e.ops.total();
   };
   emit_fn("stage_res", "stage residual and its Jacobians", true, P.stage.residual);
-  if (nyn > 0) emit_fn("term_res", "terminal residual and its Jacobian", false, P.terminal->residual);
+  if (L.nyn > 0) emit_fn("term_res", "terminal residual and its Jacobian", false, P.terminal->residual);
   std::vector<Expr> hx, hnx;
-  for (const ocp::Constraint* k : cl.path) hx.push_back(k->expr);
-  for (const ocp::Constraint* k : cl.terminal) hnx.push_back(k->expr);
-  if (nh > 0) emit_fn("path", "path constraints and their Jacobians", true, hx);
-  if (nhn > 0) emit_fn("term_path", "terminal constraints and their Jacobian", false, hnx);
+  for (const ocp::Constraint* k : L.path) hx.push_back(k->expr);
+  for (const ocp::Constraint* k : L.terminal) hnx.push_back(k->expr);
+  if (L.nh > 0) emit_fn("path", "path constraints and their Jacobians", true, hx);
+  if (L.nhn > 0) emit_fn("term_path", "terminal constraints and their Jacobian", false, hnx);
+  return c.str();
+}
 
-  c << with_prefix(real_array("rti_real", "rti_init_W", W) + real_array("rti_real", "rti_init_WN", WN) +
-                       real_array("rti_real", "rti_init_yref", yref) +
-                       real_array("rti_real", "rti_init_yrefN", yrefN) +
-                       real_array("rti_real", "rti_init_lbu", lbu) +
-                       real_array("rti_real", "rti_init_ubu", ubu) +
-                       real_array("rti_real", "rti_init_lbh", lbh) +
-                       real_array("rti_real", "rti_init_ubh", ubh) +
-                       real_array("rti_real", "rti_init_lbhN", lbhN) +
-                       real_array("rti_real", "rti_init_ubhN", ubhN) +
-                       real_array("rti_real", "rti_soft_l1", l1) +
-                       real_array("rti_real", "rti_soft_l2", l2) +
-                       real_array("rti_real", "rti_backoff", backoff) +
-                       real_array("rti_real", "rti_lin_cost", lin) + mhe_tables(P) +
-                       int_array("rti_int", "rti_soft_slack", slack) +
-                       int_array("rti_int", "rti_h_uses_u", uses_u),
-                   p)
-    << "\n";
-  c << kernel_text("qp_common.c", p) << kernel_text("qp_dense.c", p) << kernel_text("qp_ipm.c", p);
-  c << integ.definitions << "\n";
-  c << with_prefix(R"(/* Interval k's integrator memory: the solver keeps them in a ring the shift turns. */
+// The constant tables the kernels read (ocp_rti.c's list).
+std::string constant_tables(const SolverLayout& L) {
+  return with_prefix(real_array("rti_real", "rti_init_W", L.W) + real_array("rti_real", "rti_init_WN", L.WN) +
+                         real_array("rti_real", "rti_init_yref", L.yref) +
+                         real_array("rti_real", "rti_init_yrefN", L.yrefN) +
+                         real_array("rti_real", "rti_init_lbu", L.lbu) +
+                         real_array("rti_real", "rti_init_ubu", L.ubu) +
+                         real_array("rti_real", "rti_init_lbh", L.lbh) +
+                         real_array("rti_real", "rti_init_ubh", L.ubh) +
+                         real_array("rti_real", "rti_init_lbhN", L.lbhN) +
+                         real_array("rti_real", "rti_init_ubhN", L.ubhN) +
+                         real_array("rti_real", "rti_soft_l1", L.l1) +
+                         real_array("rti_real", "rti_soft_l2", L.l2) +
+                         real_array("rti_real", "rti_backoff", L.backoff) +
+                         real_array("rti_real", "rti_lin_cost", L.lin) + mhe_tables(*L.problem) +
+                         int_array("rti_int", "rti_soft_slack", L.slack) +
+                         int_array("rti_int", "rti_h_uses_u", L.uses_u),
+                     L.p) +
+         "\n";
+}
+
+// The solver's glue around its integrator: the ring of memories and one interval's shot.
+const char* const kIntervalGlue = R"(/* Interval k's integrator memory: the solver keeps them in a ring the shift turns. */
 static rti_integrator *rti_interval_memory(rti_solver *s, rti_int k)
 {
   return &s->integ.iv[(s->integ_first + k) % RTI_N];
@@ -475,61 +230,94 @@ static void rti_shift_integrators(rti_solver *s)
                            &s->integ.iv[(s->integ_first + RTI_N - 1) % RTI_N]);
   s->integ_first = (s->integ_first + 1) % RTI_N;
 }
-)",
-                   p);
+)";
+
+// <p>.c: model functions, residuals, tables, QP kernels, integrator, RTI kernels.
+std::string solver_source(const SolverLayout& L, const EmittedIntegrator& integ, nlohmann::json& ops) {
+  const std::string& p = L.p;
+  std::ostringstream c;
+  c << "/* " << p << ".c: generated by rtigen; do not edit. */\n#include <math.h>\n#include \"" << p
+    << ".h\"\n\n";
+  c << emit_model_functions(*L.model, p, true, false).definitions;
+  c << residual_functions(L, ops) << constant_tables(L);
+  c << kernel_text("qp_common.c", p) << kernel_text("qp_dense.c", p) << kernel_text("qp_ipm.c", p);
+  c << integ.definitions << "\n" << with_prefix(kIntervalGlue, p);
   std::string kern = kernel_text("ocp_rti.c", p);
-  replace(kern, PU + "_INTEGRATOR_INIT", p + "_integrator_ms_init(&s->integ);\n  s->integ_first = 0;");
-  replace(kern, PU + "_EXTRA_INIT", mhe ? p + "_mhe_init(s);" : std::string());
-  std::string phases = kernel_text(mhe ? "mhe_phases.c" : "nmpc_phases.c", p);
-  replace(phases, PU + "_INTEGRATOR_SHIFT", p + "_shift_integrators(s);");
-  if (mhe) c << "static void " << p << "_mhe_init(" << p << "_solver *s);\n";
+  replace_all(kern, L.PU + "_INTEGRATOR_INIT", p + "_integrator_ms_init(&s->integ);\n  s->integ_first = 0;");
+  replace_all(kern, L.PU + "_EXTRA_INIT", L.mhe ? p + "_mhe_init(s);" : std::string());
+  std::string phases = kernel_text(L.mhe ? "mhe_phases.c" : "nmpc_phases.c", p);
+  replace_all(phases, L.PU + "_INTEGRATOR_SHIFT", p + "_shift_integrators(s);");
+  if (L.mhe) c << "static void " << p << "_mhe_init(" << p << "_solver *s);\n";
   c << kernel_text("rti_linalg.c", p) << kern << kernel_text("interval_claims.c", p)
     << kernel_text("ocp_condense.c", p) << phases;
+  return c.str();
+}
 
-  // ---- the host-side descriptor ----
+// <p>_interface.c: the host-side descriptor (rtigen_interface.h) for rtigen-sim.
+std::string interface_source(const SolverLayout& L) {
+  const ocp::Problem& P = *L.problem;
+  const std::string& p = L.p;
   std::ostringstream ic;
   ic << "/* " << p << "_interface.c: host-side descriptor of the solver '" << p
      << "' (rtigen_interface.h); generated by rtigen. */\n"
      << "#include \"rtigen_interface.h\"\n#include \"" << p << ".h\"\n\n"
-     << with_prefix(interface_text(mhe), p)
-     << "static const rtigen_solver_interface descriptor = {\n  \"" << p << "\", \"" << m.name
-     << "\", " << (mhe ? "RTIGEN_KIND_MHE" : "RTIGEN_KIND_NMPC") << ",\n  " << nx << ", " << nu << ", " << np << ", " << P.N << ", "
-     << ny
-     << ", " << nyn << ", " << c_number(P.horizon) << ",\n  (unsigned long)sizeof(" << p
+     << with_prefix(interface_text(L.mhe), p)
+     << "static const rtigen_solver_interface descriptor = {\n  \"" << p << "\", \"" << L.model->name
+     << "\", " << (L.mhe ? "RTIGEN_KIND_MHE" : "RTIGEN_KIND_NMPC") << ",\n  " << L.nx << ", " << L.nu
+     << ", " << L.np << ", " << P.N << ", " << L.ny << ", " << L.nyn << ", " << c_number(P.horizon)
+     << ",\n  (unsigned long)sizeof(" << p
      << "_solver),\n  placement, init, prepare, feedback, shift, set_reference, set_params,\n  "
-     << "set_threads, " << p << "_status_string, get_stats, set_state_guess,\n  " << nh << ", " << nhn
-     << ", set_constraint_bounds, get_state\n};\n\n"
+     << "set_threads, " << p << "_status_string, get_stats, set_state_guess,\n  " << L.nh << ", "
+     << L.nhn << ", set_constraint_bounds, get_state\n};\n\n"
      << "const rtigen_solver_interface *" << p << "_interface(void)\n{\n  return &descriptor;\n}\n";
+  return ic.str();
+}
 
+nlohmann::json solver_report(const SolverLayout& L, const IntegratorOptions& io,
+                             const EmittedIntegrator& integ, const nlohmann::json& fn_ops) {
+  const ocp::Problem& P = *L.problem;
+  nlohmann::json r = {{"name", L.p},
+                      {"model", L.model->name},
+                      {"kind", L.mhe ? "mhe" : "nmpc"},
+                      {"N", P.N},
+                      {"horizon", P.horizon},
+                      {"nx", L.nx},
+                      {"nu", L.nu},
+                      {"np", L.np},
+                      {"slacks", L.ns},
+                      {"ny", L.ny},
+                      {"nyN", L.nyn},
+                      {"path_constraints", L.nh},
+                      {"terminal_constraints", L.nhn},
+                      {"qp_variables", P.N * L.nv + (L.mhe ? L.nx : 0)},
+                      {"qp_rows", P.N * L.nrow + L.nhn},
+                      {"integrator", integrator_method_name(io.method)},
+                      // the names count stages (acados's num_stages); ACADO's count the order
+                      // (its INT_IRK_GL2 is gl1): both stated, so a report is unambiguous
+                      {"integrator_stages", butcher_tableau(io.method).stages},
+                      {"integrator_order", butcher_tableau(io.method).order},
+                      {"integrator_steps", io.steps},
+                      {"newton", io.newton},
+                      {"function_ops", fn_ops},
+                      {"integrator_ops_per_interval", integ.cost_sens.total_ops()}};
+  if (!L.riccati.is_null()) r["riccati"] = L.riccati;
+  return r;
+}
+
+}  // namespace
+
+SolverUnit solver_unit(const ocp::Problem& P) {
+  const SolverLayout L = lay_out_solver(P);
+  const IntegratorOptions io = integrator_options(P);
+  const EmittedIntegrator integ = solver_integrator(L, io);
+  nlohmann::json fn_ops = nlohmann::json::object();
   SolverUnit out;
-  out.files.push_back({p + ".h", h.str()});
-  out.files.push_back({p + ".c", c.str()});
-  out.files.push_back({p + "_interface.c", ic.str()});
-  out.report = {{"name", p},
-                {"model", m.name},
-                {"kind", mhe ? "mhe" : "nmpc"},
-                {"N", P.N},
-                {"horizon", P.horizon},
-                {"nx", nx},
-                {"nu", nu},
-                {"np", np},
-                {"slacks", ns},
-                {"ny", ny},
-                {"nyN", nyn},
-                {"path_constraints", nh},
-                {"terminal_constraints", nhn},
-                {"qp_variables", P.N * nv + (mhe ? nx : 0)},
-                {"qp_rows", P.N * nrow + nhn},
-                {"integrator", integrator_method_name(io.method)},
-                // the names count stages (acados's num_stages); ACADO's count the order
-                // (its INT_IRK_GL2 is gl1): both stated, so a report is unambiguous
-                {"integrator_stages", butcher_tableau(io.method).stages},
-                {"integrator_order", butcher_tableau(io.method).order},
-                {"integrator_steps", io.steps},
-                {"newton", io.newton},
-                {"function_ops", fn_ops},
-                {"integrator_ops_per_interval", integ.cost_sens.total_ops()}};
-  if (!riccati_report.is_null()) out.report["riccati"] = riccati_report;
+  out.files.push_back({L.p + ".h", public_header(L)});
+  out.files.push_back({L.p + "_internal.h", internal_header(L, integ.types)});
+  out.files.push_back({L.p + ".c", solver_source(L, integ, fn_ops)});
+  out.files.push_back({L.p + "_interface.c", interface_source(L)});
+  out.files.push_back({"example_" + L.p + ".c", example_source(L)});
+  out.report = solver_report(L, io, integ, fn_ops);
   return out;
 }
 

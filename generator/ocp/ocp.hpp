@@ -50,6 +50,7 @@ struct RiccatiPoint {
 // Soft: a non-negative slack per stage and constraint, penalised by l1*s + ½ l2*s², and
 // the constraint becomes lo + backoff − s <= expr <= hi − backoff + s.
 struct Constraint {
+  std::string name;  // `bound NAME:`, or the bounded variable's name; "" for others
   sym::Expr expr;
   double lo = -1e300, hi = 1e300;
   bool soft = false;

@@ -5,4 +5,4 @@ target_include_directories(rtigen_qp_driver PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}"
 target_link_libraries(rtigen_qp_driver PUBLIC rti_kernels)
 
 add_executable(rtigen-qp rtigen_qp_main.cpp)
-target_link_libraries(rtigen-qp PRIVATE rtigen_qp_driver CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(rtigen-qp PRIVATE rtigen_qp_driver rtigen_version CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -8,6 +8,7 @@
 
 #include "mm_reader.hpp"
 #include "qp_driver.hpp"
+#include "version/version.hpp"
 
 namespace {
 nlohmann::json number(double v) {
@@ -18,6 +19,7 @@ nlohmann::json number(double v) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Solve a dense QP (Maros-Meszaros text format) with rtigen's dual active-set solver"};
+  app.set_version_flag("--version", "rtigen-qp " + rtigen::version_string());
   std::string file;
   bool ipm = false, no_fallback = false;
   int max_iter = 0;

@@ -82,5 +82,5 @@ file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/sim_registry_entries.inc" CON
 file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/sim_registry_extras.inc" CONTENT "${extras}${extras_body}")
 
 add_executable(rtigen-sim rtigen_sim_main.cpp)
-target_link_libraries(rtigen-sim PRIVATE rtigen_sim_registry CLI11::CLI11)
+target_link_libraries(rtigen-sim PRIVATE rtigen_sim_registry rtigen_version CLI11::CLI11)
 target_compile_options(rtigen-sim PRIVATE -Wall -Wextra)

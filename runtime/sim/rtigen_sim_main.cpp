@@ -18,6 +18,7 @@
 #include "scenario.hpp"
 #include "scenario_check.hpp"
 #include "summary.hpp"
+#include "version/version.hpp"
 
 namespace fs = std::filesystem;
 using namespace rtigen::sim;
@@ -123,6 +124,7 @@ void keep_threads_spinning(char** argv) {
 
 int main(int argc, char** argv) {
   CLI::App app{"rtigen-sim: runs a closed-loop NMPC/MHE scenario (TOML) on the true plant"};
+  app.set_version_flag("--version", "rtigen-sim " + rtigen::version_string());
   std::string scenario_file, out_dir;
   long long seed = -1;
   int threads = -1;

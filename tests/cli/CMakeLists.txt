@@ -4,3 +4,11 @@ rtigen_add_gtest(test_rtigen_cli LABEL unit SOURCES test_rtigen_cli.cpp
   LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_rtigen_cli rtigen)
 target_compile_definitions(test_rtigen_cli PRIVATE RTIGEN_EXE="$<TARGET_FILE:rtigen>")
+
+# --version on the three executables and the provenance stamp of generated files.
+rtigen_add_gtest(test_version LABEL unit SOURCES test_version.cpp
+  LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_version rtigen rtigen-sim rtigen-qp)
+target_compile_definitions(test_version PRIVATE RTIGEN_EXE="$<TARGET_FILE:rtigen>"
+  RTIGEN_SIM_EXE="$<TARGET_FILE:rtigen-sim>" RTIGEN_QP_EXE="$<TARGET_FILE:rtigen-qp>"
+  RTIGEN_PROJECT_VERSION="${PROJECT_VERSION}")

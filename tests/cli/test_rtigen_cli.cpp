@@ -71,8 +71,10 @@ TEST(RtigenCli, OutputIsDeterministic) {
   ASSERT_EQ(rtigen(kModels + "vehicle_nmpc.rti -q -o " + a.string()).status, 0);
   ASSERT_EQ(rtigen(kModels + "vehicle_nmpc.rti -q -o " + b.string()).status, 0);
   int files = 0;
-  for (const auto& e : fs::directory_iterator(a)) {
-    EXPECT_EQ(slurp(e.path()), slurp(b / e.path().filename())) << e.path().filename();
+  for (const auto& e : fs::recursive_directory_iterator(a)) {
+    if (!e.is_regular_file()) continue;
+    const fs::path rel = e.path().lexically_relative(a);
+    EXPECT_EQ(slurp(e.path()), slurp(b / rel)) << rel;
     ++files;
   }
   EXPECT_GT(files, 5);

@@ -8,7 +8,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cd "$dir"
 for f in *.c; do
-  case "$f" in *_interface.c) continue ;; esac
+  case "$f" in *_interface.c|example_*.c) continue ;; esac
   gcc -std=c89 -pedantic-errors -Wall -Wextra -Werror -O2 -c "$f" -o "$tmp/host.o"
   gcc -std=c89 -pedantic-errors -Wall -Wextra -Werror -O2 -fopenmp -c "$f" -o "$tmp/omp.o"
   arm-none-eabi-gcc -mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard -mthumb -std=c89 \

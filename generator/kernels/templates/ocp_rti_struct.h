@@ -25,7 +25,9 @@ typedef enum {
   RTI_STATUS_COUNT
 } rti_status;
 
-typedef struct {
+/* The struct's tag: the generated public header declares the typedef (rti_solver),
+ * so that its prototypes come before this definition (in the internal header). */
+struct rti_solver {
   /* settable data (through the rti_set_* calls) */
   rti_real x[(RTI_N + 1) * RTI_NX]; /* state trajectory: the linearisation point */
   rti_real u[RTI_N * RTI_NV];       /* controls and slacks per stage */
@@ -119,4 +121,4 @@ typedef struct {
      thread's claims on its own intervals stay in its cache from one sample to the next */
   rti_int claim_epoch;
   rti_int claim[(RTI_N + 2) * RTI_CLAIM_STRIDE];
-} rti_solver;
+};

@@ -1,0 +1,360 @@
+// public_header and internal_header (see solver_header.hpp). The API's text follows
+// OSQP's manner: each call says what it reads and writes, the array sizes and layouts,
+// when to call it, and what every status it returns leaves behind.
+#include "emit/solver_header.hpp"
+
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "emit/c_number.hpp"
+#include "emit/kernel_text.hpp"
+#include "emit/model_emitter.hpp"
+#include "kernels/kernel_registry.hpp"
+
+namespace rtigen::emit {
+
+namespace {
+
+std::string file_of(const dsl::SourceLoc& l) {
+  const size_t k = l.file.find_last_of('/');
+  return "model/" + (k == std::string::npos ? l.file : l.file.substr(k + 1));
+}
+
+std::string where(const dsl::SourceLoc& l) {
+  return file_of(l) + ":" + std::to_string(l.line);
+}
+
+// The problem solved, in the notation the calls below use.
+std::string problem_text(const SolverLayout& L) {
+  const ocp::Problem& P = *L.problem;
+  const model::Model& m = *L.model;
+  const std::string t = m.independent ? m.independent->name : std::string("t");
+  std::ostringstream s;
+  if (!L.mhe) {
+    s << " * The problem, solved approximately once per sample by one Gauss-Newton step (RTI):\n"
+      << " *   minimise over x_0..x_N, u_0..u_{N-1}   (N = " << P.N << " intervals over "
+      << c_number(P.horizon) << " in " << t << ")\n"
+      << " *     sum_k 1/2 |r(x_k, u_k) - yref_k|^2_W + 1/2 |rN(x_N) - yrefN|^2_WN\n"
+      << " *     + sum_k (l1' s_k + 1/2 s_k' diag(l2) s_k) + linear cost\n"
+      << " *   subject to x_0 = x0 (the state measured at the sample: feedback's argument),\n"
+      << " *     x_{k+1} = F(x_k, u_k, p_k) (the model integrated over one interval),\n"
+      << " *     lbu <= u_k <= ubu, lbh - s_k <= h(x_k, u_k) <= ubh + s_k (s_k only on soft\n"
+      << " *     rows), s_k >= 0, and lbhN <= hN(x_N) <= ubhN.\n";
+  } else {
+    s << " * The estimation problem, solved approximately once per sample by one Gauss-Newton\n"
+      << " * step (RTI) over a moving window of N = " << P.N << " intervals (" << c_number(P.horizon)
+      << " in " << t << "); node N is the newest:\n"
+      << " *   minimise over x_0..x_N, w_0..w_{N-1}\n"
+      << " *     |Pa (x_0 - xbar)|^2 (arrival cost: what the window has forgotten)\n"
+      << " *     + sum_k 1/2 |r(x_k, w_k) - y_k|^2_W + 1/2 |h(x_N) - y_N|^2_WN + linear cost\n"
+      << " *   subject to x_{k+1} = F(x_k, w_k, p_k) (the model integrated over one interval).\n"
+      << " * x_0 is free (no measured state); w_k are the model's controls: the applied ones,\n"
+      << " * measured (their residual is w_k - u_applied_k), and the Huber split variables.\n"
+      << " * r stacks the state measurements h(x_k), the applied controls, the Huber\n"
+      << " * residuals; the terminal residual is h(x_N) alone, compared with the newest y.\n";
+  }
+  return s.str();
+}
+
+// The measurements' layout in y (MHE): one line per `measure` of state functions.
+std::string measurement_layout(const SolverLayout& L) {
+  const ocp::Problem& P = *L.problem;
+  std::ostringstream s;
+  s << " * Layout of y (feedback's measurement, " << L.nyn << " values), in the model's units:\n";
+  int at = 0;
+  for (const ocp::Measurement& ms : P.measurements) {
+    int n = 0;
+    for (sym::Expr e : ms.values) {
+      bool control = false;
+      for (sym::Expr u : L.model->u_vars()) control = control || u == e;
+      n += control ? 0 : 1;
+    }
+    if (n == 0) continue;
+    s << " *   y[" << at << (n > 1 ? ".." + std::to_string(at + n - 1) : std::string()) << "]: the `measure` of "
+      << where(ms.loc) << " (" << n << " value" << (n > 1 ? "s" : "") << ")\n";
+    at += n;
+  }
+  s << " * u_applied holds the plant's " << (L.nu - 2 * static_cast<int>(P.hubers.size()))
+    << " controls (the model's first), in the model's order.\n";
+  return s.str();
+}
+
+// The path and terminal rows, named, with the model line they come from.
+std::string constraint_text(const SolverLayout& L) {
+  std::ostringstream s;
+  if (L.nh > 0) {
+    s << " *\n * Path constraints (set_constraint_bounds, stages 0..N-1: lo/hi[" << L.PU << "_NH]):\n";
+    for (int i = 0; i < L.nh; ++i)
+      s << " *   " << i << " " << row_name(L, false, i) << ": " << (L.path[i]->soft ? "soft" : "hard")
+        << "  (" << where(L.path[i]->loc) << ")\n";
+  }
+  if (L.nhn > 0) {
+    s << " * Terminal constraints (set_constraint_bounds, stage N: lo/hi[" << L.PU << "_NHN]):\n";
+    for (int i = 0; i < L.nhn; ++i)
+      s << " *   " << i << " " << row_name(L, true, i) << "  (" << where(L.terminal[i]->loc) << ")\n";
+  }
+  return s.str();
+}
+
+// #define <PU>_H_<NAME> i: the rows' indices by name (a repeated name gets its index).
+std::string row_macros(const SolverLayout& L) {
+  std::ostringstream s;
+  for (int term = 0; term < 2; ++term) {
+    std::map<std::string, int> seen;
+    const int n = term ? L.nhn : L.nh;
+    for (int i = 0; i < n; ++i) {
+      std::string name = upper(row_name(L, term, i));
+      if (seen[name]++) name += "_" + std::to_string(i);
+      s << "#define " << L.PU << (term ? "_HN_" : "_H_") << name << " " << i << " /* "
+        << where((term ? L.terminal : L.path)[i]->loc) << " */\n";
+    }
+  }
+  return s.str();
+}
+
+std::string overview(const SolverLayout& L) {
+  const ocp::Problem& P = *L.problem;
+  const model::Model& m = *L.model;
+  const std::string p = L.p;
+  std::ostringstream s;
+  s << "/* " << p << ".h: the API of '" << p << "', a real-time iteration "
+    << (L.mhe ? "moving horizon estimator (MHE)" : "NMPC solver") << " for the model '" << m.name
+    << "'\n * (" << where(P.loc) << "), generated by rtigen. Internals: " << p << "_internal.h.\n *\n"
+    << problem_text(L) << " *\n"
+    << " * Sizes: nx " << L.nx << ", nu " << L.nu << ", np " << L.np << ", ny " << L.ny << ", nyN "
+    << L.nyn << ", slacks " << L.ns << ", path rows " << L.nh << ", terminal rows " << L.nhn << ".\n"
+    << " * Arrays: reals are " << p << "_real (double; float when " << L.PU << "_SINGLE is defined),\n"
+    << " * matrices column-major, vectors in the order of the model's declarations (see\n"
+    << " * " << m.name << "_model.h), values in the model's units; sizes below (NX, NU, NY, ...)\n"
+    << " * are the " << L.PU << "_NX, ... macros. Infinite bounds: +-1e300 (float: +-3e38).\n"
+    << " * No call allocates, blocks on I/O or keeps global state: everything is in the\n"
+    << " * struct (static or stack storage, sizeof(" << p << "_solver) bytes). Threads: with\n"
+    << " * OpenMP (-fopenmp) prepare runs the intervals in parallel; one thread by default.\n"
+    << " *\n * Use:\n"
+    << " *   static " << p << "_solver s;                 (storage of your choice)\n"
+    << " *   " << p << "_init(&s);                        once\n"
+    << " *   every sample:\n"
+    << " *     " << p << "_prepare(&s);                   before the measurement\n";
+  if (L.mhe)
+    s << " *     " << p << "_feedback(&s, y, u_applied, x_est); with the measurement\n";
+  else
+    s << " *     " << p << "_feedback(&s, x0, u0);         at the measurement: apply u0 now\n";
+  s << " *     " << p << "_shift(&s);                     for the next sample\n";
+  if (L.mhe) s << " *\n" << measurement_layout(L);
+  s << constraint_text(L) << " */\n";
+  return s.str();
+}
+
+struct Call {
+  std::string proto;  // with the rti_ prefix
+  std::string doc;    // lines without comment markers
+};
+
+std::vector<Call> api_calls(const SolverLayout& L) {
+  const bool mhe = L.mhe;
+  std::vector<Call> c;
+  c.push_back({"rti_int rti_init(rti_solver *s)",
+               "Sets every member from the model file: weights, references, bounds, parameters 0,\n"
+               "the guess (states 0, controls inside their bounds as close to 0 as allowed" +
+                   std::string(mhe ? ", the\narrival prior and weight" : "") +
+                   "), one thread. Call once, before any other call. Returns SOLVED."});
+  c.push_back({"rti_int rti_prepare(rti_solver *s)",
+               "Preparation phase, before the measurement (the long one): integrates the N\n"
+               "intervals with sensitivities at the current guess, linearises, condenses and factors\n"
+               "the QP. SOLVED: prepared. INTEGRATOR_FAILED: a singular Newton matrix or a non-finite\n"
+               "state; QP_FAILED: the QP's factorisation broke down. On failure nothing is prepared\n"
+               "(feedback returns NOT_PREPARED) and the guess is kept: set a new guess, or shift."});
+  if (!mhe)
+    c.push_back({"rti_int rti_feedback(rti_solver *s, const rti_real *x0, rti_real *u0)",
+                 "Feedback phase, at the measurement: x0[NX] the measured state, u0[NU] out: the\n"
+                 "controls to apply now. Solves the prepared QP at x0 and takes the full step.\n"
+                 "SOLVED; QP_ITERATION_LIMIT: the QP's last iterate was used (u0 valid). QP_FAILED:\n"
+                 "the plan is kept, u0 = its first control (the previous solution, shifted).\n"
+                 "NAN_INPUT (x0 not finite) and NOT_PREPARED: nothing changed, u0 not written.\n"
+                 "Either way the next sample needs prepare again."});
+  else
+    c.push_back({"rti_int rti_feedback(rti_solver *s, const rti_real *y, const rti_real *u_applied, "
+                 "rti_real *x_est)",
+                 "Feedback phase, with the newest measurement: y[NYN] (layout above), u_applied[NUP]\n"
+                 "the plant's controls applied over the last interval; x_est[NX] out: the estimate of\n"
+                 "the newest state x_N. The measurement and the control enter the window whatever\n"
+                 "the QP does. SOLVED; QP_ITERATION_LIMIT: the QP's last iterate was used. QP_FAILED:\n"
+                 "no step, x_est = the current guess of x_N. NAN_INPUT (y or u_applied not finite)\n"
+                 "and NOT_PREPARED: nothing changed, x_est not written."});
+  c.push_back({"rti_int rti_shift(rti_solver *s)",
+               mhe ? "After feedback: updates the arrival cost with node 0, then moves the window one\n"
+                     "interval (states, controls, references, QP active set, integrator warm starts);\n"
+                     "the newest node is predicted as the last. Returns SOLVED."
+                   : "After feedback: moves the plan one interval ahead (states, controls, the QP's\n"
+                     "active set, the integrators' warm starts): the warm start of the next sample;\n"
+                     "the last interval keeps its controls. Returns SOLVED."});
+  const std::string later = "Takes effect at the next prepare. BAD_ARGUMENT (index out of range) and\n"
+                            "NAN_INPUT: nothing changed.";
+  c.push_back({"rti_int rti_set_reference(rti_solver *s, rti_int stage, const rti_real *yref)",
+               "stage 0..N-1: yref[NY], the stage reference; stage N: yref[NYN], the terminal one.\n" +
+                   later});
+  c.push_back({"rti_int rti_set_weight(rti_solver *s, rti_int terminal, const rti_real *W)",
+               "terminal 0: W[NY * NY], the stage weight; else W[NYN * NYN], the terminal weight;\n"
+               "column-major, symmetric positive semidefinite" +
+                   std::string(mhe ? ", diagonal (else BAD_ARGUMENT)" : "") + ".\n" + later});
+  c.push_back({"rti_int rti_set_params(rti_solver *s, rti_int stage, const rti_real *p)",
+               "p[NP], the online parameters of node 0..N, or of every node for stage -1. With NP\n"
+               "0 it does nothing. " + later});
+  c.push_back({"rti_int rti_set_constraint_bounds(rti_solver *s, rti_int stage, const rti_real *lo, "
+               "const rti_real *hi)",
+               "Bounds of the path rows of stage 0..N-1 (lo/hi[NH], order and names above) or of\n"
+               "every stage for -1; stage N: the terminal rows (lo/hi[NHN]). Soft rows keep their\n"
+               "backoff and penalties. lower > upper: BAD_ARGUMENT. " + later});
+  c.push_back({"rti_int rti_set_control_bounds(rti_solver *s, rti_int stage, const rti_real *lo, "
+               "const rti_real *hi)",
+               "Bounds of the model's controls on stage 0..N-1 (lo/hi[NU]), every stage for -1.\n"
+               "lower > upper: BAD_ARGUMENT. " + later});
+  c.push_back({"rti_int rti_set_state_guess(rti_solver *s, rti_int stage, const rti_real *x)",
+               "x[NX], the guess of the state at node 0..N (every node for -1): the next\n"
+               "linearisation point. Unprepares the solver. BAD_ARGUMENT, NAN_INPUT: nothing changed."});
+  c.push_back({"rti_int rti_set_control_guess(rti_solver *s, rti_int stage, const rti_real *u)",
+               "u[NU], the guess of the model's controls on stage 0..N-1 (every stage for -1).\n"
+               "Unprepares the solver. BAD_ARGUMENT, NAN_INPUT: nothing changed."});
+  c.push_back({"rti_int rti_set_threads(rti_solver *s, rti_int threads)",
+               "Threads of prepare's parallel regions (OpenMP builds; 1 otherwise has the same\n"
+               "result). threads < 1: BAD_ARGUMENT. Results do not depend on the count."});
+  c.push_back({"const rti_real *rti_get_state(const rti_solver *s, rti_int stage)",
+               "The current plan's state at node 0..N (clamped): NX values, valid until the next\n"
+               "call that changes the solver."});
+  c.push_back({"const rti_real *rti_get_control(const rti_solver *s, rti_int stage)",
+               "The current plan's controls on stage 0..N-1 (clamped): NU values (then NS slacks)."});
+  c.push_back({"const char *rti_status_string(rti_int status)",
+               "The name of a status (\"solved\", ...), \"unknown\" for other values."});
+  if (mhe) {
+    c.push_back({"const rti_real *rti_arrival_weight(const rti_solver *s)",
+                 "The arrival cost's square-root weight Pa: NX * NX, column-major upper triangular."});
+    c.push_back({"const rti_real *rti_arrival_prior(const rti_solver *s)",
+                 "The arrival cost's prior xbar: NX values."});
+  }
+  return c;
+}
+
+std::string comment_block(const std::string& text) {
+  std::string out = "/* ";
+  for (char ch : text) out += ch == '\n' ? std::string("\n * ") : std::string(1, ch);
+  return out + " */\n";
+}
+
+// Cuts [begin, end of `end`) out of `text` and returns it; throws if a marker is missing
+// (the kernel template and the emitter disagree: a bug, not a user error).
+std::string cut(std::string& text, const std::string& begin, const std::string& end) {
+  const size_t a = text.find(begin);
+  const size_t b = a == std::string::npos ? a : text.find(end, a);
+  if (b == std::string::npos) throw std::logic_error("ocp_rti_struct.h lacks '" + begin + "'");
+  std::string part = text.substr(a, b + end.size() - a);
+  text.erase(a, b + end.size() - a);
+  return part;
+}
+
+// The struct template with its status enum cut out (that goes into the public header).
+std::string struct_text(const SolverLayout& L, std::string* status_enum) {
+  std::string st(kernels::source("ocp_rti_struct.h"));
+  std::string status = cut(st, "/* Status of every solver call. */", "} rti_status;\n");
+  if (status_enum) *status_enum = status;
+  auto replace = [&st](const std::string& what, const std::string& by) {
+    const size_t k = st.find(what);
+    if (k == std::string::npos) throw std::logic_error("ocp_rti_struct.h lacks " + what);
+    st.replace(k, what.size(), by);
+  };
+  replace("RTI_INTEGRATOR_MEMBERS",
+          "rti_integrator_ms integ;          /* the N intervals' integrator memory */\n"
+          "  rti_int integ_first; /* integ.iv[(integ_first + k) % N] is interval k's: a ring, so\n"
+          "                          that a shift moves one warm start (rti_shift_integrators),\n"
+          "                          and each memory stays with the thread that shoots it */\n"
+          "  rti_real umod[RTI_N * (RTI_NU > 0 ? RTI_NU : 1)]; /* model controls, packed */");
+  replace("RTI_MHE_MEMBERS", L.mhe ? R"(rti_real Pa[RTI_NX * RTI_NX];      /* arrival cost: square-root weight, upper triangular */
+  rti_real xbar[RTI_NX];             /* arrival cost: prior of x_0 */
+  rti_real Wproc[RTI_NX];            /* 1 / process noise standard deviations */
+  rti_real Hm[RTI_NZQ * RTI_NZQ];    /* QP in (dx_0, du): Hessian, upper triangle (column-major) */
+  rti_real gbase[RTI_NZQ], gm[RTI_NZQ];
+  rti_real Gy[RTI_NZQ * RTI_NYN];    /* d gradient / d newest measurement */
+  rti_real Am[RTI_NCP * RTI_NZQ];    /* rows, row-major */
+  rti_real lbzm[RTI_NZQ], ubzm[RTI_NZQ];
+  rti_real yN_prep[RTI_NYN];         /* the terminal reference at preparation */
+  rti_real x0_lin[RTI_NX], u0_lin[RTI_NV]; /* node 0 at preparation (arrival update) */
+  rti_real qr[(2 * RTI_NX + RTI_NY) * (2 * RTI_NX + RTI_NV + 1)]; /* arrival update scratch */
+  rti_int qrpiv[2 * RTI_NX + RTI_NV];  /* its pivot rows */
+  rti_real xest[RTI_NX];             /* the newest estimate */
+  rti_real cs[RTI_NZQ], rs[RTI_NCP]; /* QP scaling: variables z = cs .* zs, rows times rs */
+  rti_real lbAm[RTI_NCP], ubAm[RTI_NCP]; /* scaled row bounds */)"
+                           : "/* none */");
+  return st;
+}
+
+}  // namespace
+
+std::string public_header(const SolverLayout& L) {
+  const ocp::Problem& P = *L.problem;
+  const std::string& p = L.p;
+  const std::string& PU = L.PU;
+  std::ostringstream h;
+  h << overview(L) << "#ifndef " << PU << "_H\n#define " << PU << "_H\n\n";
+  h << unit_preamble(*L.model, p) << "\n";
+  h << "#define " << PU << "_N " << P.N << " /* intervals */\n#define " << PU << "_NS " << L.ns
+    << " /* slacks per stage */\n#define " << PU << "_NY " << L.ny << " /* stage residual */\n#define "
+    << PU << "_NYN " << L.nyn << " /* terminal residual */\n#define " << PU << "_NH " << L.nh
+    << " /* path rows per stage */\n#define " << PU << "_NHN " << L.nhn << " /* terminal rows */\n";
+  if (L.mhe)
+    h << "#define " << PU << "_NUP " << (L.nu - 2 * static_cast<int>(P.hubers.size()))
+      << " /* the plant's controls (u_applied) */\n";
+  h << row_macros(L) << "\n";
+  std::string status;
+  struct_text(L, &status);
+  h << with_prefix(status, p) << "\n";
+  h << "typedef struct " << p << "_solver " << p << "_solver; /* defined in " << p
+    << "_internal.h */\n\n";
+  h << "#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n";
+  for (const Call& c : api_calls(L))
+    h << with_prefix(comment_block(c.doc), p) << with_prefix(c.proto, p) << ";\n\n";
+  h << "/* The host-side descriptor (rtigen_interface.h, in " << p << "_interface.c). */\n"
+    << "struct rtigen_solver_interface;\n"
+    << "const struct rtigen_solver_interface *" << p << "_interface(void);\n\n";
+  h << "#ifdef __cplusplus\n}\n#endif\n\n"
+    << "/* The struct's definition, for static allocation; its members are not API. */\n"
+    << "#include \"" << p << "_internal.h\"\n\n#endif\n";
+  return h.str();
+}
+
+std::string internal_header(const SolverLayout& L, const std::string& integrator_types) {
+  const ocp::Problem& P = *L.problem;
+  const std::string& p = L.p;
+  const std::string& PU = L.PU;
+  std::ostringstream h;
+  h << "/* " << p << "_internal.h: the internals of the solver '" << p
+    << "' (QP and integrator types, the solver\n * struct), generated by rtigen. Included at the "
+       "end of " << p << ".h, not on its own;\n * nothing here is API: members change between "
+       "rtigen versions. */\n"
+    << "#ifndef " << PU << "_INTERNAL_H\n#define " << PU << "_INTERNAL_H\n"
+    << "#ifndef " << PU << "_H\n#error \"include " << p << ".h, not " << p << "_internal.h\"\n#endif\n\n";
+  h << "#define " << PU << "_NROW " << L.nrow << "\n#define " << PU << "_NROWN " << L.nhn
+    << "\n#define " << PU << "_FREE_X0 " << (L.mhe ? 1 : 0) << "\n#define " << PU << "_LEVENBERG "
+    << c_number(P.levenberg_marquardt) << "\n#define " << PU << "_QP_PREDICT "
+    << (P.qp_predict && !L.mhe ? 1 : 0) << "\n#define " << PU << "_LS_CONST " << (L.ls_const ? 1 : 0)
+    << "\n\n";
+  h << with_prefix(R"(#ifndef RTI_INF
+#ifdef RTI_SINGLE
+#define RTI_INF 3.0e38f
+#define RTI_EPS 1.1920929e-07f
+#else
+#define RTI_INF 1.0e300
+#define RTI_EPS 2.220446049250313e-16
+#endif
+#endif
+#define rti_fmin(a, b) ((a) < (b) ? (a) : (b))
+#define rti_fmax(a, b) ((a) > (b) ? (a) : (b))
+#define rti_fabs(a) ((rti_real)fabs(a))
+#define rti_is_finite(x) (((x) - (x)) == 0)
+)", p);
+  h << kernel_text("qp_common.h", p) << kernel_text("qp_dense.h", p) << kernel_text("qp_ipm.h", p);
+  h << integrator_types << "\n";
+  h << with_prefix(struct_text(L, nullptr), p) << "\n#endif\n";
+  return h.str();
+}
+
+}  // namespace rtigen::emit

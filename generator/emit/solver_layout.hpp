@@ -1,0 +1,42 @@
+#pragma once
+// The first step of a solver unit: what the OCP block says, checked and laid out as
+// the sizes and constant tables the generated C needs (solver_layout.cpp). The header,
+// source, descriptor, report and kit steps (solver_emitter.cpp, solver_header.cpp,
+// kit_emitter.cpp) all read this one description.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "ocp/ocp.hpp"
+
+namespace rtigen::emit {
+
+struct SolverLayout {
+  const ocp::Problem* problem = nullptr;
+  const model::Model* model = nullptr;
+  std::string p, PU;  // prefix, upper-case prefix
+  bool mhe = false;
+  int nx = 0, nu = 0, np = 0, ny = 0, nyn = 0;
+  int nh = 0, nhn = 0;  // path rows per stage, terminal rows
+  int ns = 0, nv = 0;   // slacks per stage, QP variables per stage (nu + ns)
+  int nrow = 0;         // QP rows per stage (a soft row counts twice)
+  bool ls_const = false;  // the stage Jacobians are constants (LINEAR_LS)
+  std::vector<double> lbu, ubu;                   // per model control
+  std::vector<const ocp::Constraint*> path;      // stage rows
+  std::vector<const ocp::Constraint*> terminal;  // hard, state-only: also at N
+  std::vector<int> slack, uses_u;                 // per path row (size max(nh, 1))
+  std::vector<double> l1, l2, backoff, lbh, ubh, lbhN, ubhN;
+  std::vector<double> lin;                        // linear cost per stage variable
+  std::vector<double> W, WN, yref, yrefN;
+  nlohmann::json riccati;                         // the DARE's figures, if it was solved
+};
+
+// Throws dsl::Error (with the offending statement's location) for a problem that the
+// solver cannot take.
+SolverLayout lay_out_solver(const ocp::Problem& P);
+
+// The C name of path row i (or terminal row i): the model's `bound NAME:` or, for an
+// unnamed bound of a single variable, that variable ("ey"); else "row<i>".
+std::string row_name(const SolverLayout& L, bool terminal, int i);
+
+}  // namespace rtigen::emit
