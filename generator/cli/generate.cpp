@@ -119,7 +119,7 @@ int generate(const Options& opt, std::ostream& out, std::ostream& err) {
   }
   report["solvers"] = nlohmann::json::array();
   for (const ocp::Problem& P : program.problems) {
-    emit::SolverUnit unit = emit::solver_unit(P);
+    emit::SolverUnit unit = emit::solver_unit(P, fs::path(opt.model_file).parent_path().string());
     files.insert(files.end(), unit.files.begin(), unit.files.end());
     report["solvers"].push_back(unit.report);
   }

@@ -306,8 +306,9 @@ nlohmann::json solver_report(const SolverLayout& L, const IntegratorOptions& io,
 
 }  // namespace
 
-SolverUnit solver_unit(const ocp::Problem& P) {
-  const SolverLayout L = lay_out_solver(P);
+SolverUnit solver_unit(const ocp::Problem& P, const std::string& source_dir) {
+  SolverLayout L = lay_out_solver(P);
+  L.source_dir = source_dir;
   const IntegratorOptions io = integrator_options(P);
   const EmittedIntegrator integ = solver_integrator(L, io);
   nlohmann::json fn_ops = nlohmann::json::object();

@@ -1,8 +1,9 @@
 #pragma once
-// Emits the real-time-iteration solver of an `ocp` block: one header <name>.h (the
-// whole API and the solver struct), <name>.c (model functions, integrator, QP and RTI
-// kernels, all with the solver's prefix and static linkage except the API) and the
-// host-side descriptor <name>_interface.c (rtigen_interface.h).
+// Emits the real-time-iteration solver of an `ocp` or `mhe` block: the documented API
+// <name>.h, its internals <name>_internal.h (kernel types, the solver struct), <name>.c
+// (model functions, integrator, QP and RTI kernels, all with the solver's prefix and
+// static linkage except the API), the host-side descriptor <name>_interface.c
+// (rtigen_interface.h) and the closed-loop example example_<name>.c.
 #include <nlohmann/json.hpp>
 
 #include "emit/model_emitter.hpp"
@@ -17,6 +18,8 @@ struct SolverUnit {
 
 // Throws dsl::Error (with the offending statement's location) for a problem that the
 // solver cannot take, e.g. a terminal residual that depends on the controls.
-SolverUnit solver_unit(const ocp::Problem& problem);
+// `source_dir`: the model file's folder; the headers name model lines by their path
+// relative to it, under model/ (the kit's copy).
+SolverUnit solver_unit(const ocp::Problem& problem, const std::string& source_dir = "");
 
 }  // namespace rtigen::emit

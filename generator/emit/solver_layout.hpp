@@ -29,6 +29,7 @@ struct SolverLayout {
   std::vector<double> lin;                        // linear cost per stage variable
   std::vector<double> W, WN, yref, yrefN;
   nlohmann::json riccati;                         // the DARE's figures, if it was solved
+  std::string source_dir;  // the model file's folder: model lines are named relative to it
 };
 
 // Throws dsl::Error (with the offending statement's location) for a problem that the

@@ -74,7 +74,9 @@ foreach(m ${RTIGEN_SIM_MODELS})
     SOURCES ${sources})
   target_include_directories(sim_gen_${m} PUBLIC "${PROJECT_SOURCE_DIR}/generator/kernels")
   # OpenMP over the shooting intervals (set_threads, --threads); one thread by default
-  target_link_libraries(sim_gen_${m} PUBLIC OpenMP::OpenMP_C)
+  if(TARGET OpenMP::OpenMP_C)   # optional: serial without it
+    target_link_libraries(sim_gen_${m} PUBLIC OpenMP::OpenMP_C)
+  endif()
   target_link_libraries(rtigen_sim_registry PUBLIC sim_gen_${m})
 endforeach()
 string(APPEND extras_body "}\n")

@@ -12,3 +12,8 @@ add_dependencies(test_version rtigen rtigen-sim rtigen-qp)
 target_compile_definitions(test_version PRIVATE RTIGEN_EXE="$<TARGET_FILE:rtigen>"
   RTIGEN_SIM_EXE="$<TARGET_FILE:rtigen-sim>" RTIGEN_QP_EXE="$<TARGET_FILE:rtigen-qp>"
   RTIGEN_PROJECT_VERSION="${PROJECT_VERSION}")
+
+# The solver headers of the kit: the documented API, named rows, the MHE's own text.
+rtigen_add_gtest(test_kit_header LABEL unit SOURCES test_kit_header.cpp)
+add_dependencies(test_kit_header rtigen)
+target_compile_definitions(test_kit_header PRIVATE RTIGEN_EXE="$<TARGET_FILE:rtigen>")

@@ -1,0 +1,11 @@
+# The generated folder of every model in models/ as a build kit (issue 28): built from
+# the folder alone with its CMakeLists.txt, with its Makefile, and for a Cortex-M7, and
+# its examples run (check_kit.sh). One test per model file (a glob, not a list).
+file(GLOB kit_models CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/models/*.rti")
+foreach(model ${kit_models})
+  get_filename_component(name "${model}" NAME_WE)
+  add_test(NAME kit_${name}
+    COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/check_kit.sh" "$<TARGET_FILE:rtigen>" "${model}"
+            "${CMAKE_CURRENT_BINARY_DIR}")
+  set_tests_properties(kit_${name} PROPERTIES LABELS integration TIMEOUT 900)
+endforeach()
