@@ -239,10 +239,38 @@ std::vector<Call> api_calls(const SolverLayout& L) {
   return c;
 }
 
+// The text as a C comment, its words refilled to lines of at most 88 columns.
 std::string comment_block(const std::string& text) {
-  std::string out = "/* ";
-  for (char ch : text) out += ch == '\n' ? std::string("\n * ") : std::string(1, ch);
-  return out + " */\n";
+  std::istringstream words(text);
+  std::string out = "/*", line, w;
+  while (words >> w) {
+    if (!line.empty() && line.size() + 1 + w.size() > 85) {
+      out += " " + line + "\n *";
+      line.clear();
+    }
+    line += (line.empty() ? "" : " ") + w;
+  }
+  return out + " " + line + " */\n";
+}
+
+// A prototype broken after a comma when it is longer than 88 columns, the
+// continuation aligned after the opening parenthesis.
+std::string wrapped(const std::string& proto) {
+  const size_t open = proto.find('(');
+  std::string out, line;
+  size_t from = 0;
+  while (from < proto.size()) {
+    size_t comma = proto.find(", ", from);
+    std::string piece = proto.substr(from, comma == std::string::npos ? std::string::npos : comma + 2 - from);
+    if (!line.empty() && line.size() + piece.size() > 88) {
+      while (!line.empty() && line.back() == ' ') line.pop_back();
+      out += line + "\n";
+      line = std::string(open + 1, ' ');
+    }
+    line += piece;
+    from = comma == std::string::npos ? proto.size() : comma + 2;
+  }
+  return out + line;
 }
 
 // Cuts [begin, end of `end`) out of `text` and returns it; throws if a marker is missing
@@ -315,7 +343,7 @@ std::string public_header(const SolverLayout& L) {
     << "_internal.h */\n\n";
   h << "#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n";
   for (const Call& c : api_calls(L))
-    h << with_prefix(comment_block(c.doc), p) << with_prefix(c.proto, p) << ";\n\n";
+    h << comment_block(with_prefix(c.doc, p)) << wrapped(with_prefix(c.proto, p)) << ";\n\n";
   h << "/* The host-side descriptor (rtigen_interface.h, in " << p << "_interface.c). */\n"
     << "struct rtigen_solver_interface;\n"
     << "const struct rtigen_solver_interface *" << p << "_interface(void);\n\n";

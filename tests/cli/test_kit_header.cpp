@@ -9,16 +9,13 @@
 #include <regex>
 #include <sstream>
 
+#include "cli_util.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using rtigen_cli_test::slurp;
 
 fs::path generate(const std::string& model) {
   fs::path out = fs::temp_directory_path() / ("rtigen_header_" + std::to_string(::getpid())) / model;
@@ -76,9 +73,9 @@ TEST(KitHeader, TheMheHeaderDescribesTheEstimatorAndTheLayoutOfY) {
             std::string::npos);
   EXPECT_NE(h.find("y[14]: the `measure` of model/vehicle_estimator.rti:19 (1 value)"),
             std::string::npos);
-  EXPECT_NE(h.find("vehicle_est_feedback(vehicle_est_solver *s, const vehicle_est_real *y, "
-                   "const vehicle_est_real *u_applied, vehicle_est_real *x_est);"),
-            std::string::npos);
+  EXPECT_TRUE(std::regex_search(h, std::regex(R"(vehicle_est_feedback\(vehicle_est_solver \*s,\s+)"
+                                              R"(const vehicle_est_real \*y,\s+const vehicle_est_real )"
+                                              R"(\*u_applied,\s+vehicle_est_real \*x_est\);)")));
   EXPECT_NE(h.find("#define VEHICLE_EST_NUP 7"), std::string::npos);
 }
 

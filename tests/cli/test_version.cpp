@@ -12,16 +12,13 @@
 #include <sstream>
 #include <sys/wait.h>
 
+#include "cli_util.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using rtigen_cli_test::slurp;
 
 // stdout of a command and its exit status.
 std::pair<int, std::string> run(const std::string& cmd) {

@@ -63,7 +63,7 @@ done
 # 3. the Makefile with the Cortex-M7 cross compiler: the libraries only
 (cd "$w/make_only" && make clean > /dev/null &&
   make lib CC=arm-none-eabi-gcc AR=arm-none-eabi-ar \
-    CFLAGS="-O1 -std=c89 -pedantic-errors -mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard -mthumb" \
+    CFLAGS="-O0 -std=c89 -pedantic-errors -mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard -mthumb" \
     > "$w/arm.log")
 for a in "$w"/make_only/lib*.a; do
   arm-none-eabi-objdump -f "$a" | grep -q elf32-littlearm || { echo "$a: not for ARM" >&2; exit 1; }

@@ -28,7 +28,8 @@ case "$mode" in
     b="$work/find_package"; rm -rf "$b"
     cmake -S "$consumer" -B "$b" -DCMAKE_PREFIX_PATH="$prefix" $launch > "$b.log"
     cmake --build "$b" >> "$b.log"
-    "$b/consumer" ;;
+    "$b/consumer"
+    "$b/consumer_single" ;;
   subdirectory)
     b="$work/subdirectory"; rm -rf "$b"
     cmake -S "$consumer" -B "$b" -DCONSUMER_RTIGEN_SOURCE="$src" $launch > "$b.log"

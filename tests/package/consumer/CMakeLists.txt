@@ -12,4 +12,10 @@ rtigen_add_solver(mass_ctrl MODEL "${CMAKE_CURRENT_SOURCE_DIR}/tiny.rti")
 if(NOT CMAKE_CROSSCOMPILING)
   add_executable(consumer main.c)
   target_link_libraries(consumer PRIVATE mass_ctrl)
+  # the same solver in single precision with OpenMP, named explicitly
+  rtigen_add_solver(mass_ctrl_single MODEL "${CMAKE_CURRENT_SOURCE_DIR}/tiny.rti"
+    SOLVERS mass_nmpc PRECISION single OPENMP)
+  add_executable(consumer_single main.c)
+  target_link_libraries(consumer_single PRIVATE mass_ctrl_single)
+  target_compile_definitions(consumer_single PRIVATE CONSUMER_SINGLE)
 endif()
