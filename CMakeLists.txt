@@ -9,6 +9,25 @@ if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
 else()
   set(RTIGEN_TOP_LEVEL OFF)
 endif()
+# A cross build (a microcontroller's toolchain file) cannot run a generator it builds:
+# as a subproject it then takes the host's rtigen (RTIGEN_HOST_GENERATOR, found on the
+# PATH by default) and provides only rtigen_add_solver.
+if(CMAKE_CROSSCOMPILING AND NOT RTIGEN_TOP_LEVEL)
+  find_program(RTIGEN_HOST_GENERATOR rtigen DOC "the host's rtigen, for a cross build")
+  if(NOT RTIGEN_HOST_GENERATOR)
+    message(FATAL_ERROR "rtigen: cross-compiling; set RTIGEN_HOST_GENERATOR to a host rtigen")
+  endif()
+  add_executable(rtigen::rtigen IMPORTED GLOBAL)
+  set_target_properties(rtigen::rtigen PROPERTIES IMPORTED_LOCATION "${RTIGEN_HOST_GENERATOR}")
+  execute_process(COMMAND "${RTIGEN_HOST_GENERATOR}" --help OUTPUT_VARIABLE help ERROR_QUIET)
+  string(FIND "${help}" "--precision" precision_at)
+  if(precision_at GREATER -1)
+    set(RTIGEN_GENERATOR_HAS_PRECISION ON CACHE INTERNAL "")
+  endif()
+  include("${CMAKE_CURRENT_SOURCE_DIR}/cmake/RtigenAddSolver.cmake")
+  return()
+endif()
+
 option(RTIGEN_BUILD_TESTS "rtigen's own tests (Ceres, GTest, SuiteSparse)" ${RTIGEN_TOP_LEVEL})
 option(RTIGEN_BUILD_RUNTIME "rtigen-sim and rtigen-qp (toml++, OpenMP)" ${RTIGEN_TOP_LEVEL})
 if(RTIGEN_BUILD_TESTS AND NOT RTIGEN_BUILD_RUNTIME)
@@ -52,13 +71,14 @@ set(RTIGEN_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
 
 add_subdirectory(generator)
 add_executable(rtigen::rtigen ALIAS rtigen)
-# The option the generator's CLI accepts, for rtigen_add_solver's PRECISION.
+# Whether the generator's CLI takes --precision, for rtigen_add_solver's PRECISION (a
+# cache entry: the consumer's directories call the function too).
 file(READ "${CMAKE_CURRENT_SOURCE_DIR}/generator/cli/main.cpp" cli_text)
 string(FIND "${cli_text}" "\"--precision\"" precision_at)
 if(precision_at GREATER -1)
-  set(RTIGEN_GENERATOR_HAS_PRECISION ON)
+  set(RTIGEN_GENERATOR_HAS_PRECISION ON CACHE INTERNAL "")
 else()
-  set(RTIGEN_GENERATOR_HAS_PRECISION OFF)
+  set(RTIGEN_GENERATOR_HAS_PRECISION OFF CACHE INTERNAL "")
 endif()
 include(RtigenAddSolver)
 if(RTIGEN_BUILD_RUNTIME)

@@ -5,8 +5,9 @@
 #   subdirectory  the consumer with add_subdirectory(SOURCE): configure, build, run; no
 #                 rtigen test in its ctest, no build type forced into its cache
 #   cortex_m7     the consumer with the installed Cortex-M7 toolchain file (generator
-#                 from the host install, the solver library for the target), and the
-#                 generated kit of models/vehicle_nmpc.rti configured and built with it
+#                 from the host install, the solver library for the target), through
+#                 find_package and add_subdirectory, and the generated kit of
+#                 models/vehicle_nmpc.rti configured and built with it
 set -eu
 mode=$1 build=$2 src=$3 work=$4
 prefix="$work/prefix"
@@ -43,7 +44,7 @@ case "$mode" in
     "$b/consumer" ;;
   cortex_m7)
     tc="$prefix/lib/cmake/rtigen/toolchains/cortex-m7.cmake"
-    b="$work/cortex_m7"; rm -rf "$b" "$b-kit" "$work/kit"
+    b="$work/cortex_m7"; rm -rf "$b" "$b-kit" "$b-sub" "$work/kit"
     cmake -S "$consumer" -B "$b" -DCMAKE_TOOLCHAIN_FILE="$tc" -Drtigen_DIR="$prefix/lib/cmake/rtigen" \
       $launch > "$b.log"
     cmake --build "$b" >> "$b.log"
@@ -52,6 +53,11 @@ case "$mode" in
     cmake -S "$work/kit" -B "$b-kit" -DCMAKE_TOOLCHAIN_FILE="$tc" $launch > "$b-kit.log"
     cmake --build "$b-kit" --target vehicle_nmpc >> "$b-kit.log"
     arm-none-eabi-objdump -f "$b-kit/libvehicle_nmpc.a" | grep -q 'elf32-littlearm'
+    # the same through add_subdirectory: the cross build takes the host's generator
+    cmake -S "$consumer" -B "$b-sub" -DCMAKE_TOOLCHAIN_FILE="$tc" -DCONSUMER_RTIGEN_SOURCE="$src" \
+      -DRTIGEN_HOST_GENERATOR="$prefix/bin/rtigen" $launch > "$b-sub.log"
+    cmake --build "$b-sub" >> "$b-sub.log"
+    arm-none-eabi-objdump -f "$b-sub/libmass_ctrl.a" | grep -q 'elf32-littlearm'
     echo "Cortex-M7: $(arm-none-eabi-size -t "$b-kit/libvehicle_nmpc.a" | tail -1 | awk '{print $1}') bytes of text (vehicle_nmpc)" ;;
   *) echo "unknown mode $mode" >&2; exit 2 ;;
 esac
