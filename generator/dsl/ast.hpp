@@ -64,6 +64,7 @@ struct OcpItem {
 };
 struct OcpStmt {
   std::string keyword;
+  std::string label;  // `bound NAME: ...`: the constraint's name ("" if none)
   SourceLoc loc;
   std::vector<OcpItem> items;
 };

@@ -35,6 +35,7 @@ Program run(Load load, const std::string& name, const std::map<std::string, doub
     check();
     p.problems = elaborate_problems(file, p.models, errors);
     check();
+    for (const SourceFile& sf : sources.files()) p.sources.push_back({sf.path, sf.text});
     return p;
   } catch (const Stop&) {
   } catch (const diag::TooManyErrors&) {

@@ -339,7 +339,10 @@ class Declarations {
       size_t open = i + (tag.empty() ? 1 : 2), close = matching(t, open);
       StructLayout sl = members(Tokens(t.begin() + open + 1, t.begin() + close));
       ty = {sl.bytes, align_of_struct_};
-      if (!tag.empty()) types_["struct " + tag] = ty;
+      if (!tag.empty()) {
+        types_["struct " + tag] = ty;
+        layouts_["struct " + tag] = sl;  // for a typedef of the tag after it
+      }
       i = close + 1;
       if (td)
         for (const std::string& n : names(t, i)) {
@@ -358,7 +361,11 @@ class Declarations {
     }
     size_t e = i;
     Type base = specifier(t, e);
-    for (const std::string& n : names(t, e)) types_[n] = base;
+    const auto tagged = t[i] == "struct" ? layouts_.find("struct " + t.at(i + 1)) : layouts_.end();
+    for (const std::string& n : names(t, e)) {
+      types_[n] = base;
+      if (tagged != layouts_.end()) layouts_[n] = tagged->second;  // typedef struct tag name
+    }
   }
 
   static size_t matching(const Tokens& t, size_t open) {

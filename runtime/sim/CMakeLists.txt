@@ -74,7 +74,9 @@ foreach(m ${RTIGEN_SIM_MODELS})
     SOURCES ${sources})
   target_include_directories(sim_gen_${m} PUBLIC "${PROJECT_SOURCE_DIR}/generator/kernels")
   # OpenMP over the shooting intervals (set_threads, --threads); one thread by default
-  target_link_libraries(sim_gen_${m} PUBLIC OpenMP::OpenMP_C)
+  if(TARGET OpenMP::OpenMP_C)   # optional: serial without it
+    target_link_libraries(sim_gen_${m} PUBLIC OpenMP::OpenMP_C)
+  endif()
   target_link_libraries(rtigen_sim_registry PUBLIC sim_gen_${m})
 endforeach()
 string(APPEND extras_body "}\n")
@@ -82,7 +84,7 @@ file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/sim_registry_entries.inc" CON
 file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/sim_registry_extras.inc" CONTENT "${extras}${extras_body}")
 
 add_executable(rtigen-sim rtigen_sim_main.cpp)
-target_link_libraries(rtigen-sim PRIVATE rtigen_sim_registry CLI11::CLI11)
+target_link_libraries(rtigen-sim PRIVATE rtigen_sim_registry rtigen_version CLI11::CLI11)
 target_compile_options(rtigen-sim PRIVATE -Wall -Wextra)
 # --plot runs the plotting script beside the executable.
 configure_file("${PROJECT_SOURCE_DIR}/scripts/plot_scenario.py"

@@ -7,7 +7,7 @@
 #include <sstream>
 #include <string>
 
-#include "dsl/error.hpp"
+#include "dsl/diagnostics.hpp"
 #include "dsl/frontend.hpp"
 #include "emit/c_number.hpp"
 #include "emit/model_emitter.hpp"
