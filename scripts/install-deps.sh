@@ -2,7 +2,7 @@
 # Installs the Debian packages the build and the tests need, only those missing,
 # so `make demo` / `make test` work on a fresh machine and cost nothing on a ready one.
 set -euo pipefail
-pkgs=(cmake ninja-build g++ gcc make pkg-config
+pkgs=(cmake ninja-build g++ gcc make pkg-config ccache
       libeigen3-dev libsuitesparse-dev libceres-dev libgtest-dev
       libcli11-dev nlohmann-json3-dev libtomlplusplus-dev
       gcc-arm-none-eabi libnewlib-arm-none-eabi
