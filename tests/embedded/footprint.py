@@ -109,7 +109,8 @@ def footprint(gen, prefix, work):
     stack = {}
     for e in ENTRIES:
         total, chain, ext = worst_stack("%s_%s" % (prefix, e), nodes, edges)
-        stack[e] = {"bytes": total, "deepest": chain, "calls_out": ext}
+        # static functions are named file:function in the graph
+        stack[e] = {"bytes": total, "deepest": [f.rsplit(":", 1)[-1] for f in chain], "calls_out": ext}
     return {"text": text, "data": data, "bss": bss, "stack": stack}
 
 

@@ -8,8 +8,8 @@ instructions.py --rtigen RTIGEN --work DIR [--json OUT] [--qemu-json-dir DIR]
 The host counts: the loop's harness built at each level (gcc, no -march) and run under
 callgrind with K samples and with 1; a function's inclusive count of the first run
 less that of the second, over K - 1, is its mean per call after the first (the first
-prepare builds everything from a cold start). The ARM counts (the same mean) come
-from run_loop.py's JSON (bench_qemu_<loop>_m7_double.json in --qemu-json-dir, as the
+prepare builds everything from a cold start). The ARM counts (the mean over the same
+samples) come from run_loop.py's JSON (bench_qemu_<loop>_m7_double.json in --qemu-json-dir, as the
 embedded tests write it), or from a run of it when that is missing.
 """
 import argparse
@@ -54,13 +54,19 @@ def host_counts(args, loop, level, gen, defs):
 
 
 def arm_counts(args, loop):
+    """solver -> call -> the mean over the samples the host counts cover (2 .. K)"""
     path = os.path.join(args.qemu_json_dir or args.work, "bench_qemu_%s_m7_double.json" % loop)
-    if not os.path.exists(path):
+    fresh = os.path.exists(path) and all("prepare_per_sample" in v for v in json.load(open(path))["instructions"].values())
+    if not fresh:
         os.makedirs(os.path.dirname(path), exist_ok=True)
         subprocess.run([sys.executable, os.path.join(HERE, "run_loop.py"), "--rtigen", args.rtigen, "--loop", loop,
                         "--cpu", "m7", "--work", os.path.join(args.work, "qemu_" + loop), "--json", path],
                        stdout=subprocess.DEVNULL, check=True)
-    return json.load(open(path))["instructions"]
+    out = {}
+    for solver, v in json.load(open(path))["instructions"].items():
+        out[solver] = {e: round(sum(v[e + "_per_sample"][1:args.samples]) / (args.samples - 1))
+                       for e in ("prepare", "feedback")}
+    return out
 
 
 def main():
@@ -86,8 +92,9 @@ def main():
                 f = "%s_%s" % (s, e)
                 rows.append({"solver": s, "call": e, "x86_O2": o2[f], "x86_O3": o3[f],
                              "O2_over_O3": round(o2[f] / o3[f], 2) if o3[f] else None,
-                             "cortex_m7": arm.get(s, {}).get(e + "_mean")})
-    print("instructions per call (mean after the first): x86-64 gcc -O2 / -O3 (callgrind), Cortex-M7 (QEMU)")
+                             "cortex_m7": arm.get(s, {}).get(e)})
+    print("instructions per call, mean over samples 2 .. %d: x86-64 gcc -O2 / -O3 (callgrind), "
+          "Cortex-M7 -O2 (QEMU)" % args.samples)
     print("%-18s %-9s %12s %12s %7s %12s" % ("solver", "call", "x86 -O2", "x86 -O3", "O2/O3", "Cortex-M7"))
     for r in rows:
         print("%-18s %-9s %12d %12d %7s %12s" % (r["solver"], r["call"], r["x86_O2"], r["x86_O3"], r["O2_over_O3"],

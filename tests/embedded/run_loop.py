@@ -112,7 +112,8 @@ def cost_stats(costs, solvers):
         rest = lambda v: v[1:] if len(v) > 1 else v
         out[name] = {"prepare_first": prep[0], "prepare_mean": round(sum(rest(prep)) / len(rest(prep))),
                      "prepare_max": max(prep), "feedback_mean": round(sum(rest(fb)) / len(rest(fb))),
-                     "feedback_max": max(fb), "samples": len(mine)}
+                     "feedback_max": max(fb), "samples": len(mine),
+                     "prepare_per_sample": prep, "feedback_per_sample": fb}
     return out
 
 
