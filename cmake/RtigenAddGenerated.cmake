@@ -3,7 +3,9 @@
 # Runs the generator at build time on MODEL into ${CMAKE_CURRENT_BINARY_DIR}/<target>/
 # and compiles the listed generated C files (names relative to that folder) into the
 # static C library <target>, whose include directory is that folder. Every .rti file
-# beside MODEL is a dependency, so `include`d files trigger regeneration too.
+# beside MODEL is a dependency, so `include`d files trigger regeneration too. The stamp
+# leaves the commit out and the generator rewrites only changed files: a new commit
+# relinks rtigen and reruns it, but recompiles none of the generated C.
 function(rtigen_add_generated target)
   cmake_parse_arguments(G "" "MODEL" "SOURCES;ARGS;DEPENDS" ${ARGN})
   get_filename_component(model "${G_MODEL}" ABSOLUTE)
@@ -19,7 +21,7 @@ function(rtigen_add_generated target)
     endif()
   endforeach()
   add_custom_command(OUTPUT ${outs}
-    COMMAND rtigen "${model}" -o "${dir}" ${G_ARGS}
+    COMMAND rtigen "${model}" -o "${dir}" --stamp-without-commit ${G_ARGS}
     DEPENDS rtigen "${model}" ${siblings} ${G_DEPENDS}
     COMMENT "rtigen ${G_MODEL} -> ${target}" VERBATIM)
   add_library(${target} STATIC ${csrcs})

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -34,7 +35,16 @@ nlohmann::json functions_json(const std::vector<emit::EmittedModelFunctions::Ent
   return a;
 }
 
+// Writes `content` unless the file already holds exactly it: an unchanged file keeps its
+// time stamp, so a build that regenerates does not recompile what did not change.
 void write_file(const fs::path& path, const std::string& content) {
+  {
+    std::ifstream old(path, std::ios::binary);
+    if (old) {
+      std::string bytes((std::istreambuf_iterator<char>(old)), std::istreambuf_iterator<char>());
+      if (bytes == content) return;
+    }
+  }
   fs::create_directories(path.parent_path());
   std::ofstream f(path, std::ios::binary);
   f << content;
@@ -133,7 +143,7 @@ int generate(const Options& opt, std::ostream& out, std::ostream& err) {
 
   const std::vector<NamedText> sources = relative_sources(program);
   Provenance prov;
-  prov.version = version_string();
+  prov.version = opt.stamp_commit ? version_string() : version_number();
   prov.source = report["source"];
   prov.source_hash = hex64(sources_hash(sources));
   prov.options = options_text(opt);
@@ -144,7 +154,7 @@ int generate(const Options& opt, std::ostream& out, std::ostream& err) {
     src.push_back({{"path", s.path}, {"fnv1a64", hex64(fnv1a64(s.text))}});
   }
   report["rtigen"] = {{"version", version_number()},
-                      {"git_commit", git_commit()},
+                      {"git_commit", opt.stamp_commit ? git_commit() : std::string()},
                       {"options", prov.options},
                       {"sources_fnv1a64", prov.source_hash},
                       {"sources", src},

@@ -23,6 +23,9 @@ struct Options {
   std::map<std::string, double> overrides;  // -D NAME=VALUE
   IntegratorChoice integrator;
   bool quiet = false;
+  // false: the stamp and report.json carry the version number without the git commit,
+  // so that a new commit leaves the generated files (and what compiles them) unchanged
+  bool stamp_commit = true;
 };
 
 // Returns the exit status (0). Throws dsl::Error for errors in the model file and

@@ -67,6 +67,9 @@ int main(int argc, char** argv) {
   bool no_openmp = false;
   app.add_flag("--no-openmp", no_openmp, "no OpenMP pragmas over the shooting intervals");
   app.add_flag("-q,--quiet", opt.quiet, "print no report");
+  bool no_commit = false;
+  app.add_flag("--stamp-without-commit", no_commit,
+               "leave the git commit out of the files' stamp (the version number stays)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -74,6 +77,7 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : 2;
   }
   opt.integrator.openmp = !no_openmp;
+  opt.stamp_commit = !no_commit;
   for (const std::string& d : defines) {
     std::string err;
     if (!parse_define(d, opt.overrides, err)) {
