@@ -29,6 +29,9 @@ struct Options {
   // own `precision` statement (default double)
   std::optional<model::Precision> precision;
   bool quiet = false;
+  // false: the stamp and report.json carry the version number without the git commit,
+  // so that a new commit leaves the generated files (and what compiles them) unchanged
+  bool stamp_commit = true;
 };
 
 // Returns the exit status (0). Throws diag::Error for errors in the model file and

@@ -73,6 +73,9 @@ int main(int argc, char** argv) {
   bool no_openmp = false;
   app.add_flag("--no-openmp", no_openmp, "no OpenMP pragmas over the shooting intervals");
   app.add_flag("-q,--quiet", opt.quiet, "print no report");
+  bool no_commit = false;
+  app.add_flag("--stamp-without-commit", no_commit,
+               "leave the git commit out of the files' stamp (the version number stays)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -81,6 +84,7 @@ int main(int argc, char** argv) {
   }
   opt.integrator.openmp = !no_openmp;
   if (!precision.empty()) opt.precision = rtigen::model::parse_precision(precision);
+  opt.stamp_commit = !no_commit;
   for (const std::string& d : defines) {
     std::string err;
     if (!parse_define(d, opt.overrides, err)) {
