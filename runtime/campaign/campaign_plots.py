@@ -122,12 +122,21 @@ def timing(out, rep, runs):
     keys = list(rep["timing_us"])
     if not keys:
         return None
-    fig, axes = plt.subplots(1, len(keys), figsize=(3.3 * len(keys), 3.0), squeeze=False)
-    for ax, k in zip(axes[0], keys):
-        for stat, color in (("median", "tab:blue"), ("p99", "tab:orange"), ("max", "tab:red")):
-            v = [r["summary"]["timing"][k][stat] * 1e-3 for r in runs if k in r["summary"].get("timing", {})]
-            ax.hist(v, bins=30, histtype="step", color=color, label=stat)
-        ax.set_title(k.replace("_us", "") + " [ms]", fontsize=9)
+    cols = min(3, len(keys))
+    rows = (len(keys) + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(4.4 * cols, 3.0 * rows), squeeze=False)
+    for ax in list(axes.flat)[len(keys):]:
+        ax.axis("off")
+    for ax, k in zip(axes.flat, keys):
+        stats = {stat: [max(r["summary"]["timing"][k][stat] * 1e-3, 1e-4) for r in runs
+                        if k in r["summary"].get("timing", {})] for stat in ("median", "p99", "max")}
+        lo = math.log10(min(min(v) for v in stats.values()))
+        hi = math.log10(max(max(v) for v in stats.values())) + 1e-9
+        bins = [10 ** (lo + (hi - lo) * i / 40) for i in range(41)]  # milliseconds span decades
+        for (stat, v), color in zip(stats.items(), ("tab:blue", "tab:orange", "tab:red")):
+            ax.hist(v, bins=bins, histtype="step", color=color, label=stat)
+        ax.set_xscale("log")
+        ax.set_title(k.replace("_us", "") + " [ms] (log)", fontsize=9)
         ax.legend(fontsize=7)
         ax.grid(alpha=0.3)
     return _save(fig, out, "timing.png", "per-run median / p99 / max of each solver phase")
