@@ -129,6 +129,30 @@ def parallel(args):
     same_as_serial(args, d)
 
 
+def kill_session(sid):
+    """SIGKILL to every process of the session `sid` (started with start_new_session),
+    until none is left: a crash of the whole campaign, runs included."""
+    for _ in range(100):
+        left = []
+        for e in os.listdir("/proc"):
+            try:
+                if e.isdigit() and os.getsid(int(e)) == sid:
+                    with open("/proc/%s/stat" % e) as f:
+                        if f.read().rsplit(")", 1)[1].split()[0] != "Z":  # not yet reaped: ended
+                            left.append(int(e))
+            except OSError:
+                pass  # gone meanwhile
+        for pid in left:
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except OSError:
+                pass
+        if not left:
+            return
+        time.sleep(0.05)
+    fail("the campaign's processes did not end")
+
+
 def resume(args):
     d = plan(args, "resume")
     n = len(json.load(open(os.path.join(d, "plan.json")))["runs"])
@@ -137,9 +161,8 @@ def resume(args):
     t0 = time.time()
     while len(done()) < n // 2 and p.poll() is None and time.time() - t0 < 600:
         time.sleep(0.05)
-    os.killpg(p.pid, signal.SIGKILL)  # parallel and every run it started
-    p.wait()
-    time.sleep(0.2)
+    kill_session(p.pid)  # rtigen-campaign, parallel and every run (parallel gives each
+    p.wait()             # job a process group of its own: killpg would leave them running)
     before = {i: os.stat(os.path.join(d, "runs", i, "summary.json")).st_ino for i in done()}
     with open(os.path.join(d, "joblog")) as f:
         logged = {int(line.split("\t")[0]) for line in f.readlines()[1:]}
