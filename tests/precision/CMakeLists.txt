@@ -19,6 +19,19 @@ foreach(file ${model_files})
   set_tests_properties(precision.single_${name}_float_only PROPERTIES LABELS unit TIMEOUT 600)
 endforeach()
 
+# The check itself finds double arithmetic that no compiler warning shows (explicit casts).
+add_test(NAME precision.check_single_finds_hidden_double
+  COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/check_single.sh" "${CMAKE_CURRENT_SOURCE_DIR}/double_fixture")
+set_tests_properties(precision.check_single_finds_hidden_double PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "FAIL: uses_double.c calls [1-9][0-9]* double-precision helpers")
+
+# A precision the generator does not know: exit status 2, nothing written.
+add_test(NAME precision.cli_rejects_an_unknown_precision
+  COMMAND sh -c "\"$0\" \"$1\" -o \"$2\" --precision half; test $? -eq 2 && test ! -e \"$2\""
+          $<TARGET_FILE:rtigen> "${PROJECT_SOURCE_DIR}/models/pendulum.rti"
+          "${CMAKE_CURRENT_BINARY_DIR}/half")
+set_tests_properties(precision.cli_rejects_an_unknown_precision PROPERTIES LABELS unit)
+
 rtigen_add_gtest(test_precision LABEL unit SOURCES test_precision.cpp
   LIBS rtigen_core nlohmann_json::nlohmann_json)
 
