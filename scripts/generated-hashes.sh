@@ -13,7 +13,8 @@ mkdir -p "$work"
 cd "$src"
 for model in models/*.rti; do
   name=$(basename "$model" .rti)
-  if ! "$rtigen" -q "$model" -o "$work/$name" > "$work/$name.log" 2>&1; then
+  # without the commit in the stamp: the table holds from one commit to the next
+  if ! "$rtigen" -q --stamp-without-commit "$model" -o "$work/$name" > "$work/$name.log" 2>&1; then
     cat "$work/$name.log" >&2
     echo "generated-hashes: rtigen failed on $model" >&2
     exit 1

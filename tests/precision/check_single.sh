@@ -22,6 +22,8 @@ if grep -q '"precision": "double"' report.json || ! grep -q '"precision": "singl
   status=1
 fi
 for f in *.c; do
+  # the kit's example is a host program (stdio, a double RK4 plant): the kit test runs it
+  case "$f" in example_*.c) continue ;; esac
   gcc $strict -c "$f" -o "$tmp/host.o"
   # the host-side descriptors take doubles by design (rtigen_interface.h); host only
   case "$f" in *_interface.c) echo "$f: host ok"; continue ;; esac
