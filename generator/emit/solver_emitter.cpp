@@ -388,6 +388,8 @@ SolverUnit solver_unit(const ocp::Problem& P) {
       mhe ? "rti_int rti_feedback(rti_solver *s, const rti_real *y, const rti_real *u_applied, rti_real *x_est)"
           : "rti_int rti_feedback(rti_solver *s, const rti_real *x0, rti_real *u0)",
       "rti_int rti_shift(rti_solver *s)",
+      "rti_int rti_reset(rti_solver *s)",
+      "rti_int rti_set_fallback_control(rti_solver *s, const rti_real *u)",
       "rti_int rti_set_reference(rti_solver *s, rti_int stage, const rti_real *yref)",
       "rti_int rti_set_weight(rti_solver *s, rti_int terminal, const rti_real *W)",
       "rti_int rti_set_params(rti_solver *s, rti_int stage, const rti_real *p)",
@@ -506,7 +508,7 @@ static void rti_shift_integrators(rti_solver *s)
   std::string phases = kernel_text(mhe ? "mhe_phases.c" : "nmpc_phases.c", p);
   replace(phases, PU + "_INTEGRATOR_SHIFT", p + "_shift_integrators(s);");
   if (mhe) c << "static void " << p << "_mhe_init(" << p << "_solver *s);\n";
-  c << kernel_text("rti_linalg.c", p) << kern << kernel_text("interval_claims.c", p)
+  c << kernel_text("rti_linalg.c", p) << kernel_text("ocp_recovery.c", p) << kern << kernel_text("interval_claims.c", p)
     << kernel_text("ocp_condense.c", p) << phases;
 
   // ---- the host-side descriptor ----

@@ -4,7 +4,9 @@
 #    the Cortex-M7 one, no heap or stdio symbol (tests/ocp/check_embedded.sh);
 #  - every solver (each `ocp` and `mhe` block of every file) against the property that no
 #    state survives from one sample into the next but the plan and its warm starts
-#    (plan_property.hpp).
+#    (plan_property.hpp);
+#  - every solver of models/ under injected faults (fault_injection.hpp): the output
+#    contract, recovery without a user call, 1 and 2 threads bitwise the same.
 set(every_dir "${CMAKE_CURRENT_BINARY_DIR}")
 file(GLOB model_files CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/models/*.rti")
 file(GLOB_RECURSE test_model_files CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/tests/*.rti")
@@ -37,6 +39,8 @@ endforeach()
 # The solvers of a file: its `ocp NAME of` and `mhe NAME of` lines.
 set(plan_sources)
 set(plan_libs)
+set(fault_sources)
+set(fault_libs)
 foreach(file ${model_files} ${test_model_files})
   file(STRINGS "${file}" blocks REGEX "^[ \t]*(ocp|mhe)[ \t]+[A-Za-z_][A-Za-z_0-9]*[ \t]+of[ \t]")
   if(NOT blocks)
@@ -59,13 +63,25 @@ foreach(file ${model_files} ${test_model_files})
     else()
       set(MHE 0)
     endif()
+    configure_file(solver_adapter.hpp.in "${every_dir}/adapter_${P}.hpp" @ONLY)
     configure_file(plan_property_solver.cpp.in "${every_dir}/plan_${P}.cpp" @ONLY)
     list(APPEND plan_sources "${every_dir}/plan_${P}.cpp")
+    if(parent STREQUAL "models")
+      configure_file(fault_solver.cpp.in "${every_dir}/fault_${P}.cpp" @ONLY)
+      list(APPEND fault_sources "${every_dir}/fault_${P}.cpp")
+    endif()
   endforeach()
   rtigen_add_generated(${lib} MODEL "${file}" SOURCES ${srcs} ARGS -q)
   list(APPEND plan_libs ${lib})
+  if(parent STREQUAL "models")
+    list(APPEND fault_libs ${lib})
+  endif()
 endforeach()
 
 rtigen_add_gtest(test_plan_property LABEL unit
   SOURCES ${plan_sources} LIBS ${plan_libs})
 target_include_directories(test_plan_property PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+
+rtigen_add_gtest(test_fault_injection LABEL integration
+  SOURCES ${fault_sources} LIBS ${fault_libs})
+target_include_directories(test_fault_injection PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")

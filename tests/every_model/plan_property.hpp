@@ -9,7 +9,8 @@
 // "The plan" is what a sample legitimately hands to the next (copy_plan below): the
 // user's data (references, weights, bounds, parameters), the trajectory x, u (with the
 // slacks), the integrators' warm starts (stage values and Newton factorisations), the
-// QP's active set and, for an MHE, the arrival cost. The check runs a loop of
+// QP's active set, for an MHE, the arrival cost, and the last good plan fault recovery
+// starts from. The check runs a loop of
 // prepare / feedback / shift, and at some samples compares the solver with a freshly
 // initialised one given its plan, at 1 and 2 threads.
 #include <gtest/gtest.h>
@@ -71,6 +72,16 @@ void copy_plan(typename A::S& dst, const typename A::S& src) {
     copy_array(dst.Pa, src.Pa);
     copy_array(dst.xbar, src.xbar);
   }
+  // the last good plan (the last successful prepare's, shifted with the plan) and the
+  // mark that the next prepare starts from it: what a failed sample hands to the next
+  copy_array(dst.good_x, src.good_x);
+  copy_array(dst.good_u, src.good_u);
+  copy_array(dst.good_Pa, src.good_Pa);
+  copy_array(dst.good_xbar, src.good_xbar);
+  dst.good_valid = src.good_valid;
+  copy_array(dst.x_meas, src.x_meas);  // the held state a recovery starts from
+  dst.have_meas = src.have_meas;
+  dst.recover = src.recover;
 }
 
 // A named array of what prepare or feedback produced.
@@ -189,7 +200,12 @@ inline std::vector<std::vector<double>> initial_guesses(const std::string& name)
 // plant would: zeros there would be measurements far from its guess.
 template <class A>
 void apply_guesses(typename A::S& s) {
-  const auto g = initial_guesses(A::name);
+  auto g = initial_guesses(A::name);
+  // a line shorter than the solver's sizes (an MHE's controls include its Huber splits)
+  // is padded with zeros: the setters read the full size
+  if (!g[0].empty()) g[0].resize(A::nx);
+  if (!g[1].empty()) g[1].resize(A::np);
+  if (!g[2].empty()) g[2].resize(A::nup);
   if (!g[0].empty()) ASSERT_EQ(A::set_state_guess(&s, g[0].data()), 0);
   if (!g[1].empty()) ASSERT_EQ(A::set_params(&s, g[1].data()), 0);
   if (!g[2].empty()) ASSERT_EQ(A::set_control_guess(&s, g[2].data()), 0);

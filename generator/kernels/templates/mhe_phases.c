@@ -225,7 +225,8 @@ static void rti_phase_final_task(rti_solver *s)
   s->qp_factor_status = k;
 }
 
-rti_int rti_prepare(rti_solver *s)
+/* One try of the preparation (rti_prepare, ocp_recovery.c, retries it). */
+static rti_int rti_prepare_once(rti_solver *s)
 {
   s->prepared = 0;
   rti_copy(RTI_NX, s->x, s->x0_lin);
@@ -250,9 +251,24 @@ rti_int rti_feedback(rti_solver *s, const rti_real *y, const rti_real *u_applied
   rti_int i, k, qs;
   rti_real dy[RTI_NYN > 0 ? RTI_NYN : 1];
   const rti_int n = RTI_NZQ;
-  if (!rti_all_finite(RTI_NYN, y) || !rti_all_finite(RTI_NUP, u_applied)) return RTI_NAN_INPUT;
-  if (!s->prepared) return RTI_NOT_PREPARED;
+  if (!rti_all_finite(RTI_NYN, y) || !rti_all_finite(RTI_NUP, u_applied))
+    return rti_fallback_estimate(s, x_est, RTI_NAN_INPUT);
+  if (!rti_all_plausible(RTI_NYN, y) || !rti_all_plausible(RTI_NUP, u_applied))
+    return rti_fallback_estimate(s, x_est, RTI_IMPLAUSIBLE_INPUT);
+  if (!s->prepared) return rti_fallback_estimate(s, x_est, RTI_NOT_PREPARED);
   for (i = 0; i < RTI_NYN; ++i) dy[i] = y[i] - s->yN_prep[i];
+  /* a measurement RTI_GATE_SIGMAS of its standard deviations (the weight's 1/sigma^2)
+     from its prediction is a sensor fault: kept out of the window, where it would stay
+     N samples */
+  for (i = 0; i < RTI_NYN; ++i)
+    if (dy[i] * dy[i] * s->WN[i + RTI_NYN * i] > RTI_GATE_SIGMAS * RTI_GATE_SIGMAS)
+      return rti_fallback_estimate(s, x_est, RTI_IMPLAUSIBLE_INPUT);
+  for (i = 0; i < RTI_NMC; ++i) { /* the applied controls against the plan's, alike */
+    rti_int r = RTI_NYN + i, c = rti_meas_ctrl[i];
+    rti_real d = u_applied[c] - s->u[(RTI_N - 1) * RTI_NV + c];
+    if (d * d * s->W[r + RTI_NY * r] > RTI_GATE_SIGMAS * RTI_GATE_SIGMAS)
+      return rti_fallback_estimate(s, x_est, RTI_IMPLAUSIBLE_INPUT);
+  }
   rti_copy(n, s->gbase, s->gm);
   rti_gemv(n, RTI_NYN, 1, s->Gy, dy, s->gm);
   for (i = 0; i < RTI_NMC; ++i) {
@@ -271,8 +287,8 @@ rti_int rti_feedback(rti_solver *s, const rti_real *y, const rti_real *u_applied
   for (i = 0; i < RTI_NMC; ++i)
     s->yref[(RTI_N - 1) * RTI_NY + RTI_NYN + i] = u_applied[rti_meas_ctrl[i]];
   if (qs != RTI_QP_SOLVED && qs != RTI_QP_MAX_ITER) {
-    rti_copy(RTI_NX, s->x + RTI_N * RTI_NX, x_est);
-    return s->status = RTI_QP_FAILED;
+    rti_feedback_failed(s);
+    return s->status = rti_fallback_estimate(s, x_est, RTI_QP_FAILED);
   }
   {
     rti_real dx[RTI_NX], dxn[RTI_NX];
@@ -289,8 +305,15 @@ rti_int rti_feedback(rti_solver *s, const rti_real *y, const rti_real *u_applied
       rti_copy(RTI_NX, dxn, dx);
     }
   }
+  if (!rti_all_finite((RTI_N + 1) * RTI_NX, s->x) || !rti_all_finite(RTI_NZ, s->u)) {
+    rti_undo_step(s);
+    rti_feedback_failed(s);
+    return s->status = rti_fallback_estimate(s, x_est, RTI_QP_FAILED);
+  }
   rti_copy(RTI_NX, s->x + RTI_N * RTI_NX, s->xest);
   rti_copy(RTI_NX, s->xest, x_est);
+  rti_copy(RTI_NX, s->xest, s->x_meas);
+  s->have_meas = 1;
   return s->status = qs == RTI_QP_SOLVED ? RTI_SOLVED : RTI_QP_ITERATION_LIMIT;
 }
 
@@ -425,6 +448,7 @@ rti_int rti_shift(rti_solver *s)
   rti_int k, i;
   rti_arrival_update(s);
   rti_shift_active_set(s);
+  rti_shift_good_plan(s);
   for (k = 0; k < RTI_N; ++k) rti_copy(RTI_NX, s->x + (k + 1) * RTI_NX, s->x + k * RTI_NX);
   for (k = 0; k + 1 < RTI_N; ++k) {
     rti_copy(RTI_NV, s->u + (k + 1) * RTI_NV, s->u + k * RTI_NV);

@@ -68,7 +68,8 @@ static void rti_phase_final_task(rti_solver *s)
 #endif
 }
 
-rti_int rti_prepare(rti_solver *s)
+/* One try of the preparation (rti_prepare, ocp_recovery.c, retries it). */
+static rti_int rti_prepare_once(rti_solver *s)
 {
   rti_int k;
   s->prepared = 0;
@@ -89,12 +90,16 @@ rti_int rti_prepare(rti_solver *s)
   return s->status = RTI_SOLVED;
 }
 
-/* The feedback phase: embed x0, solve the QP, take the step, return u0. */
+/* The feedback phase: embed x0, solve the QP, take the step, return u0 (the fallback
+ * when there is no usable step, ocp_recovery.c). */
 rti_int rti_feedback(rti_solver *s, const rti_real *x0, rti_real *u0)
 {
   rti_int i, k, qs;
-  if (!rti_all_finite(RTI_NX, x0)) return RTI_NAN_INPUT;
-  if (!s->prepared) return RTI_NOT_PREPARED;
+  if (!rti_all_finite(RTI_NX, x0)) return rti_fallback(s, u0, RTI_NAN_INPUT);
+  if (!rti_all_plausible(RTI_NX, x0)) return rti_fallback(s, u0, RTI_IMPLAUSIBLE_INPUT);
+  rti_copy(RTI_NX, x0, s->x_meas);
+  s->have_meas = 1;
+  if (!s->prepared) return rti_fallback(s, u0, RTI_NOT_PREPARED);
   for (i = 0; i < RTI_NX; ++i) s->dx0[i] = x0[i] - s->x[i];
   rti_copy(RTI_NZ, s->g0, s->g);
   rti_gemv(RTI_NZ, RTI_NX, 1, s->G, s->dx0, s->g);
@@ -110,10 +115,9 @@ rti_int rti_feedback(rti_solver *s, const rti_real *x0, rti_real *u0)
   s->qp_iterations = s->qp.iter;
   s->prepared = 0;
   if (qs != RTI_QP_SOLVED && qs != RTI_QP_MAX_ITER) {
-    /* keep the plan: u0 is the current linearisation point (the shifted previous
-       solution); the solver state stays consistent for the next prepare */
-    rti_copy(RTI_NU, s->u, u0);
-    return s->status = RTI_QP_FAILED;
+    /* keep the plan (this prepare's, the last good one); the next prepare starts over */
+    rti_feedback_failed(s);
+    return s->status = rti_fallback(s, u0, RTI_QP_FAILED);
   }
   /* full step: controls, then states by the linearised dynamics */
   for (i = 0; i < RTI_NZ; ++i) s->u[i] += s->qp.z[i];
@@ -130,7 +134,12 @@ rti_int rti_feedback(rti_solver *s, const rti_real *x0, rti_real *u0)
       rti_copy(RTI_NX, dxn, dx);
     }
   }
-  rti_copy(RTI_NU, s->u, u0);
+  if (!rti_plan_usable(s)) { /* a garbage step (absurd references): undone */
+    rti_undo_step(s);
+    rti_feedback_failed(s);
+    return s->status = rti_fallback(s, u0, RTI_QP_FAILED);
+  }
+  for (i = 0; i < RTI_NU; ++i) u0[i] = rti_safe_control(s, s->u, i);
   return s->status = qs == RTI_QP_SOLVED ? RTI_SOLVED : RTI_QP_ITERATION_LIMIT;
 }
 
@@ -139,6 +148,7 @@ rti_int rti_shift(rti_solver *s)
 {
   rti_int k;
   rti_shift_active_set(s);
+  rti_shift_good_plan(s);
   for (k = 0; k < RTI_N; ++k) rti_copy(RTI_NX, s->x + (k + 1) * RTI_NX, s->x + k * RTI_NX);
   for (k = 0; k + 1 < RTI_N; ++k) rti_copy(RTI_NV, s->u + (k + 1) * RTI_NV, s->u + k * RTI_NV);
   RTI_INTEGRATOR_SHIFT

@@ -38,6 +38,7 @@ const char *rti_status_string(rti_int status)
     case RTI_NAN_INPUT: return "nan_input";
     case RTI_BAD_ARGUMENT: return "bad_argument";
     case RTI_NOT_PREPARED: return "not_prepared";
+    case RTI_IMPLAUSIBLE_INPUT: return "implausible_input";
     default: return "unknown";
   }
 }
@@ -98,10 +99,12 @@ rti_int rti_set_reference(rti_solver *s, rti_int stage, const rti_real *yref)
   if (stage < 0 || stage > RTI_N) return RTI_BAD_ARGUMENT;
   if (stage == RTI_N) {
     if (!rti_all_finite(RTI_NYN, yref)) return RTI_NAN_INPUT;
+    if (!rti_all_plausible(RTI_NYN, yref)) return RTI_IMPLAUSIBLE_INPUT;
     rti_copy(RTI_NYN, yref, s->yrefN);
     return RTI_SOLVED;
   }
   if (!rti_all_finite(RTI_NY, yref)) return RTI_NAN_INPUT;
+  if (!rti_all_plausible(RTI_NY, yref)) return RTI_IMPLAUSIBLE_INPUT;
   rti_copy(RTI_NY, yref, s->yref + stage * RTI_NY);
   return RTI_SOLVED;
 }

@@ -13,16 +13,32 @@
 #define RTI_NZQ (RTI_NZ + (RTI_FREE_X0 ? RTI_NX : 0)) /* QP variables (MHE: x0 too) */
 #define RTI_CLAIM_STRIDE (64 / sizeof(rti_int)) /* a 64-byte cache line of rti_int */
 
-/* Status of every solver call. */
+/* Status of every solver call. Whatever feedback returns, it writes a control (an MHE:
+ * an estimate) that is finite and, for the NMPC, within stage 0's control bounds: the
+ * step's for SOLVED and QP_ITERATION_LIMIT, else the fallback (the control given with
+ * set_fallback_control, else the last good plan's first control, clamped to the bounds;
+ * an MHE: the last good plan's newest node). No call is needed to recover from a
+ * failure: the next prepare re-initialises the plan from the last good one (the plan of
+ * the last successful prepare, shifted with the plan), clears the warm starts and tries
+ * again once; reset() does the same on request. */
 typedef enum {
   RTI_SOLVED = 0,             /* the QP was solved; the step was taken */
-  RTI_QP_ITERATION_LIMIT = 1, /* QP hit its iteration cap; its last iterate was used */
-  RTI_QP_FAILED = 2,          /* QP infeasible or broke down: the previous plan was kept
-                                 (u0 is the shifted previous solution) */
-  RTI_INTEGRATOR_FAILED = 3,  /* singular Newton matrix or non-finite state: not prepared */
-  RTI_NAN_INPUT = 4,          /* NaN or Inf in an argument: nothing was changed */
+  RTI_QP_ITERATION_LIMIT = 1, /* QP hit its iteration cap; its last iterate was used
+                                 (finite and within the bounds, else QP_FAILED) */
+  RTI_QP_FAILED = 2,          /* QP infeasible or broke down, or its step was not finite or
+                                 left the control bounds: the plan of this sample's
+                                 prepare was kept; u0 is the fallback */
+  RTI_INTEGRATOR_FAILED = 3,  /* prepare: singular Newton matrix or non-finite state, also
+                                 from the last good plan: not prepared, the plan is the
+                                 last good one; the next prepare tries again */
+  RTI_NAN_INPUT = 4,          /* NaN or Inf in an argument: nothing was changed (feedback:
+                                 u0 is the fallback) */
   RTI_BAD_ARGUMENT = 5,       /* index out of range, lower > upper, ...: nothing changed */
-  RTI_NOT_PREPARED = 6,       /* feedback without a successful prepare */
+  RTI_NOT_PREPARED = 6,       /* feedback without a successful prepare: u0 is the fallback */
+  RTI_IMPLAUSIBLE_INPUT = 7,  /* a measurement or reference beyond RTI_PLAUSIBLE_MAX (1e8)
+                                 in magnitude, or (MHE) a measurement RTI_GATE_SIGMAS
+                                 (1e5) standard deviations from its prediction: refused,
+                                 nothing changed (feedback: the fallback is written) */
   RTI_STATUS_COUNT
 } rti_status;
 
@@ -114,6 +130,20 @@ typedef struct {
   rti_int qp_factor_status;         /* the whole factorisation's (round 2) */
   rti_int qp_predict_status;        /* NMPC: the QP at the predicted state, in prepare */
   rti_int qp_predict_iterations;    /* and its iterations */
+
+  /* fault recovery and the fallback output (ocp_recovery.c) */
+  rti_real good_x[(RTI_N + 1) * RTI_NX]; /* the last good plan: a successful prepare's, */
+  rti_real good_u[RTI_NZ];               /* shifted with the plan */
+  rti_real good_Pa[RTI_FREE_X0 ? RTI_NX * RTI_NX : 1]; /* MHE: its arrival cost */
+  rti_real good_xbar[RTI_FREE_X0 ? RTI_NX : 1];
+  rti_real fallback_u[RTI_NU > 0 ? RTI_NU : 1]; /* set_fallback_control's */
+  rti_int good_valid, fallback_set;
+  rti_real x_meas[RTI_NX];          /* the last accepted measurement (NMPC: x0; MHE: the
+                                       estimate), the held state of a recovery */
+  rti_int have_meas;
+  rti_int recover;                  /* the next prepare starts from the last good plan (1)
+                                       or from the held state (2) */
+  rti_int recoveries, fallbacks;    /* counts: plans re-initialised, fallbacks written */
 
   /* the preparation's claims on its intervals (rti_claim_intervals, interval_claims.c):
      interval task t is taken by the thread that first sets claim[(t + 1) *
