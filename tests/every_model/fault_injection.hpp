@@ -184,8 +184,30 @@ std::vector<Fault> faults() {
   return list;
 }
 
+// Weights a least-squares cost cannot have: a negative diagonal entry (W = -W), a stage
+// weight of zeros. Refused with BAD_ARGUMENT, the weight kept.
+template <class A>
+void check_weights() {
+  auto s = fresh<A>(1);
+  const std::vector<double> W(s->W, s->W + A::ny * A::ny);
+  std::vector<double> neg(W), zero(W.size(), 0.0);
+  for (double& w : neg) w = -w;
+  EXPECT_EQ(A::set_weight(s.get(), 0, neg.data()), A::BAD_ARGUMENT) << "W = -W";
+  EXPECT_EQ(A::set_weight(s.get(), 0, zero.data()), A::BAD_ARGUMENT) << "W = 0";
+  EXPECT_TRUE(std::equal(W.begin(), W.end(), s->W)) << "the refused weight changed W";
+  EXPECT_EQ(A::set_weight(s.get(), 0, W.data()), 0) << "the file's own weight";
+  bool positive = false;  // a terminal weight with a positive diagonal entry, negated
+  for (int i = 0; i < A::nyn; ++i) positive = positive || s->WN[i + A::nyn * i] > 0;
+  if (positive) {
+    std::vector<double> WN(s->WN, s->WN + A::nyn * A::nyn);
+    for (double& w : WN) w = -w;
+    EXPECT_EQ(A::set_weight(s.get(), 1, WN.data()), A::BAD_ARGUMENT) << "WN = -WN";
+  }
+}
+
 template <class A>
 void check_faults() {
+  check_weights<A>();
   const Inputs in = nominal_inputs<A>();
   int cases = 0, samples = 0, fallbacks = 0, recoveries = 0, worst = 0;
   for (const Fault& f : faults<A>()) {

@@ -109,11 +109,21 @@ rti_int rti_set_reference(rti_solver *s, rti_int stage, const rti_real *yref)
   return RTI_SOLVED;
 }
 
-/* Stage weight (NY x NY column-major) or, for terminal != 0, the terminal weight. */
+/* Stage weight (NY x NY column-major) or, for terminal != 0, the terminal weight. A
+ * negative diagonal entry, or a stage weight without a positive one: BAD_ARGUMENT,
+ * nothing changed. */
 rti_int rti_set_weight(rti_solver *s, rti_int terminal, const rti_real *W)
 {
-  rti_int n = terminal ? RTI_NYN * RTI_NYN : RTI_NY * RTI_NY, diag;
+  rti_int n = terminal ? RTI_NYN * RTI_NYN : RTI_NY * RTI_NY, dim = terminal ? RTI_NYN : RTI_NY;
+  rti_int diag, i, positive = 0;
   if (!rti_all_finite(n, W)) return RTI_NAN_INPUT;
+  /* a weight is positive semidefinite, so no diagonal entry is negative; a stage weight
+     of zeros leaves the stage cost nothing to minimise */
+  for (i = 0; i < dim; ++i) {
+    if (W[i + dim * i] < 0) return RTI_BAD_ARGUMENT;
+    positive += W[i + dim * i] > 0;
+  }
+  if (!terminal && positive == 0) return RTI_BAD_ARGUMENT;
   diag = terminal || rti_is_diagonal(RTI_NY, W);
   /* the MHE's arrival update weighs node 0's residual by the square roots of W's
      diagonal (mhe_phases.c), so its stage weight must be diagonal */
