@@ -211,7 +211,7 @@ std::string solver_source(const SolverLayout& L, const EmittedIntegrator& integ,
   std::string phases = kernel_text(L.mhe ? "mhe_phases.c" : "nmpc_phases.c", p);
   replace_all(phases, L.PU + "_INTEGRATOR_SHIFT", p + "_shift_integrators(s);");
   if (L.mhe) c << "static void " << p << "_mhe_init(" << p << "_solver *s);\n";
-  c << kernel_text("rti_linalg.c", p) << kern << kernel_text("interval_claims.c", p)
+  c << kernel_text("rti_linalg.c", p) << kernel_text("ocp_recovery.c", p) << kern << kernel_text("interval_claims.c", p)
     << kernel_text("ocp_condense.c", p) << phases;
   return c.str();
 }

@@ -201,6 +201,16 @@ std::vector<Call> api_calls(const SolverLayout& L) {
                    : "After feedback: moves the plan one interval ahead (states, controls, the QP's\n"
                      "active set, the integrators' warm starts): the warm start of the next sample;\n"
                      "the last interval keeps its controls. Returns SOLVED."});
+  c.push_back({"rti_int rti_reset(rti_solver *s)",
+               "Any time: the plan back to the last good one (the last successful prepare's,\n"
+               "shifted with the plan), every warm start cleared (the integrators' stages and\n"
+               "factorisations, the QP's active set). Prepare does this by itself after a failure\n"
+               "(docs/fault_recovery.md); init is never needed to recover. Returns SOLVED."});
+  c.push_back({"rti_int rti_set_fallback_control(rti_solver *s, const rti_real *u)",
+               "Any time: u[NU], the control feedback writes, clamped to stage 0's bounds, when\n"
+               "no step is usable (any status but SOLVED and QP_ITERATION_LIMIT); u = 0 forgets\n"
+               "it, and the last good plan's first control is written instead. NAN_INPUT: nothing\n"
+               "changed."});
   const std::string later = "Takes effect at the next prepare. BAD_ARGUMENT (index out of range) and\n"
                             "NAN_INPUT: nothing changed.";
   c.push_back({"rti_int rti_set_reference(rti_solver *s, rti_int stage, const rti_real *yref)",
