@@ -305,7 +305,7 @@ std::string cut(std::string& text, const std::string& begin, const std::string& 
 // The struct template with its status enum cut out (that goes into the public header).
 std::string struct_text(const SolverLayout& L, std::string* status_enum) {
   std::string st(kernels::source("ocp_rti_struct.h"));
-  std::string status = cut(st, "/* Status of every solver call. */", "} rti_status;\n");
+  std::string status = cut(st, "/* Status of every solver call.", "} rti_status;\n");
   if (status_enum) *status_enum = status;
   auto replace = [&st](const std::string& what, const std::string& by) {
     const size_t k = st.find(what);

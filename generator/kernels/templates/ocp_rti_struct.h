@@ -14,7 +14,7 @@
 #define RTI_CLAIM_STRIDE (64 / sizeof(rti_int)) /* a 64-byte cache line of rti_int */
 
 /* Status of every solver call. Whatever feedback returns, it writes a control (an MHE:
- * an estimate) that is finite and, for the NMPC, within stage 0's control bounds: the
+ * an estimate) that is finite and, for a controller, within stage 0's control bounds: the
  * step's for SOLVED and QP_ITERATION_LIMIT, else the fallback (the control given with
  * set_fallback_control, else the last good plan's first control, clamped to the bounds;
  * an MHE: the last good plan's newest node). No call is needed to recover from a
