@@ -159,7 +159,7 @@ void chain_rhs(int n_masses, const T* x, const T* u, T* xdot) {
 
 // ---------------------------------------------------------------------------------------
 // The paper's four-wheel vehicle (models/vehicle.rti, models/include/vehicle_body.rti),
-// written from /work/shared/VEHICLE.md with vectors and frames rather than from the DSL
+// written from ../shared/VEHICLE.md with vectors and frames rather than from the DSL
 // text. Shares with the DSL file only the parameter values, the state / control order and
 // the smoothing choices (which are part of the model's definition).
 //   x = [ey, epsi, vx, vy, dpsi, r, p, wx, wy, om_fl, om_fr, om_rl, om_rr, delta, t]
