@@ -122,7 +122,7 @@ ocp::Problem elaborate_mhe(const ast::Block& b, const model::Model& m) {
       P.arrival = ac;
     } else {
       throw Error(st.loc, "unknown mhe statement '" + st.keyword +
-                              "' (horizon, integrator, measure, huber, arrival, bound, levenberg, precision)");
+                              "' (horizon, integrator, measure, huber, arrival, bound, levenberg, precision, qp)");
     }
   }
   if (!have_horizon) throw Error(b.loc, "mhe '" + b.name + "' has no 'horizon' statement");

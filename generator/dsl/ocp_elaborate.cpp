@@ -93,7 +93,7 @@ ocp::LeastSquares read_lsq(Items& it, const Scope& sc, bool terminal, ocp::Probl
 }  // namespace
 
 // Statements that ocp and mhe blocks share: horizon, integrator, bound, levenberg,
-// precision.
+// precision, qp.
 // Returns false for any other keyword.
 bool common_statement(const ast::OcpStmt& st, Items& it, const Scope& sc, ocp::Problem& P,
                       bool& have_horizon) {
@@ -179,6 +179,14 @@ bool common_statement(const ast::OcpStmt& st, Items& it, const Scope& sc, ocp::P
     P.levenberg_marquardt = sc.number(e);
     if (P.levenberg_marquardt < 0) throw Error(e.loc, "must be non-negative");
     it.finish();
+  } else if (st.keyword == "qp") {
+    it.expect_word("max_iterations");
+    const ast::Expr& e = it.expr("the QP's iteration limit");
+    const double v = sc.number(e);
+    if (v != std::floor(v) || v < 1 || v > 1000000)
+      throw Error(e.loc, "the QP's iteration limit must be an integer in 1..1000000");
+    it.finish();
+    P.qp_max_iterations = static_cast<int>(v);
   } else {
     return false;
   }
@@ -219,7 +227,7 @@ ocp::Problem elaborate_ocp(const ast::Block& b, const model::Model& m) {
       it.finish();
     } else {
       throw Error(st.loc, "unknown ocp statement '" + st.keyword +
-                              "' (horizon, integrator, minimize, terminal, bound, levenberg, warmstart, precision)");
+                              "' (horizon, integrator, minimize, terminal, bound, levenberg, warmstart, precision, qp)");
     }
   }
   if (!have_horizon) throw Error(b.loc, "ocp '" + b.name + "' has no 'horizon' statement");

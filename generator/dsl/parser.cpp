@@ -260,7 +260,7 @@ class Parser {
   static bool is_ocp_word(const std::string& w) {
     static const char* const words[] = {"intervals", "over", "steps", "newton", "weight", "at",
                                         "soft", "l1", "l2", "backoff", "in", "lsq", "sigma",
-                                        "prior", "process", "rho", "ref", "linear"};
+                                        "prior", "process", "rho", "ref", "linear", "max_iterations"};
     for (const char* x : words)
       if (w == x) return true;
     return false;

@@ -241,6 +241,16 @@ std::vector<Call> api_calls(const SolverLayout& L) {
   c.push_back({"rti_int rti_set_threads(rti_solver *s, rti_int threads)",
                "Threads of prepare's parallel regions (OpenMP builds; 1 otherwise has the same\n"
                "result). threads < 1: BAD_ARGUMENT. Results do not depend on the count."});
+  c.push_back({"rti_int rti_set_max_qp_iterations(rti_solver *s, rti_int n)",
+               "Any time: the QP's cap on active-set changes per solve (feedback's" +
+                   std::string(L.problem->qp_predict && !mhe ? ", and prepare's at the\npredicted state" : "") +
+                   "), RTI_QP_MAX_ITERATIONS after init (the file's `qp max_iterations`).\n"
+                   "It bounds the worst-case feedback time. When the QP hits it, feedback takes the\n"
+                   "QP's last iterate as the step only if it passes the output contract (a finite plan,\n"
+                   "stage 0's controls within their bounds) and returns QP_ITERATION_LIMIT; else the\n"
+                   "step is undone, the fallback written and QP_FAILED returned\n"
+                   "(docs/fault_recovery.md). The last solve's count: the host interface's get_stats.\n"
+                   "n < 1: BAD_ARGUMENT, nothing changed."});
   c.push_back({"const rti_real *rti_get_state(const rti_solver *s, rti_int stage)",
                "The current plan's state at node 0..N (clamped): NX values, valid until the next\n"
                "call that changes the solver."});
@@ -352,7 +362,9 @@ std::string public_header(const SolverLayout& L) {
     << " /* slacks per stage */\n#define " << PU << "_NSN " << L.nsn
     << " /* slacks at node N (soft terminal rows) */\n#define " << PU << "_NY " << L.ny << " /* stage residual */\n#define "
     << PU << "_NYN " << L.nyn << " /* terminal residual */\n#define " << PU << "_NH " << L.nh
-    << " /* path rows per stage */\n#define " << PU << "_NHN " << L.nhn << " /* terminal rows */\n";
+    << " /* path rows per stage */\n#define " << PU << "_NHN " << L.nhn << " /* terminal rows */\n#define "
+    << PU << "_QP_MAX_ITERATIONS " << P.qp_max_iterations
+    << " /* qp max_iterations: the cap at init */\n";
   if (L.mhe)
     h << "#define " << PU << "_NUP " << (L.nu - 2 * static_cast<int>(P.hubers.size()))
       << " /* the plant's controls (u_applied) */\n";

@@ -112,6 +112,9 @@ struct Problem {
   // (`warmstart previous`, the default), or prepare solves the QP at the predicted
   // state so that feedback starts from that active set (`warmstart predicted`)
   bool qp_predict = false;
+  // the QP's cap on active-set changes per solve (`qp max_iterations K`); the generated
+  // <P>_QP_MAX_ITERATIONS, settable at run time (set_max_qp_iterations)
+  int qp_max_iterations = 10000;
   model::Precision precision = model::Precision::Double;  // of the generated solver
   // MHE: the state measurements (state-only outputs) are the terminal residual and the
   // first part of each stage residual; the input measurements (model controls) follow;

@@ -37,10 +37,10 @@ int count(const std::string& s, const std::string& what) {
 TEST(KitHeader, TheNmpcHeaderIsTheDocumentedApiOnly) {
   fs::path out = generate("vehicle_nmpc");
   const std::string h = slurp(out / "vehicle_nmpc.h");
-  // the API: 17 calls, each right after its comment
+  // the API: 18 calls, each right after its comment
   const std::regex call(R"(\*/\n(const )?[a-z_]+ \*?vehicle_nmpc_[a-z_]+\([^;]*\);)");
   const auto n = std::distance(std::sregex_iterator(h.begin(), h.end(), call), std::sregex_iterator());
-  EXPECT_EQ(n, 17);
+  EXPECT_EQ(n, 18);
   // no kernel internals: no struct members, no QP or integrator types
   EXPECT_EQ(h.find("struct vehicle_nmpc_solver {"), std::string::npos);
   EXPECT_EQ(h.find("vehicle_nmpc_qp"), std::string::npos);

@@ -16,6 +16,9 @@ rtigen_add_gtest(test_rti_closed_loop LABEL integration SOURCES test_closed_loop
   LIBS ocp_pendulum_gen ocp_crane_gen)
 rtigen_add_gtest(test_rti_robustness LABEL unit SOURCES test_robustness.cpp
   LIBS ocp_pendulum_gen rtigen_test_heap_counter)
+# `qp max_iterations` / set_max_qp_iterations: honoured, reported, within bounds.
+rtigen_add_gtest(test_qp_iteration_limit LABEL unit SOURCES test_qp_iteration_limit.cpp
+  LIBS ocp_pendulum_gen)
 rtigen_add_gtest(test_gauss_newton_blocks LABEL unit SOURCES test_gauss_newton_blocks.cpp
   LIBS ocp_pendulum_gen Eigen3::Eigen)
 # The preparation's interval claims (templates/interval_claims.c) in a C harness.

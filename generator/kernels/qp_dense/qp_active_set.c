@@ -145,6 +145,9 @@ static rti_int rti_qp_inner(rti_qp_workspace *w, const rti_real *g, const rti_re
         if (kb < 0) {
             break;
         }
+        if (*iter >= st->max_iter) { /* z: the point of the active set as it is */
+            return RTI_QP_MAX_ITER;
+        }
         rti_qp_drop_factor(w, kb);
         *iter += 1;
     }

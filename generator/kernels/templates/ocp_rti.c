@@ -76,6 +76,7 @@ rti_int rti_init(rti_solver *s)
   s->qp_predict_iterations = 0;
   s->threads = s->team = 1;
   rti_qp_init(&s->qp, RTI_NZQ, RTI_NC, s->qp_reals, s->qp_ints);
+  s->qp.settings.max_iter = RTI_QP_MAX_ITERATIONS; /* the file's `qp max_iterations` */
   RTI_INTEGRATOR_INIT
   RTI_EXTRA_INIT
   return RTI_SOLVED;
@@ -90,6 +91,15 @@ rti_int rti_set_threads(rti_solver *s, rti_int threads)
                                      affinity mask by a system call, 1 us here */
 #endif
   s->qp.settings.threads = threads;
+  return RTI_SOLVED;
+}
+
+/* The QP's cap on active-set changes per solve (feedback's, and prepare's with
+ * warmstart predicted); what happens when it is hit: the solver header. */
+rti_int rti_set_max_qp_iterations(rti_solver *s, rti_int n)
+{
+  if (n < 1) return RTI_BAD_ARGUMENT;
+  s->qp.settings.max_iter = n;
   return RTI_SOLVED;
 }
 
