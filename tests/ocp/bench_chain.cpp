@@ -1,6 +1,7 @@
 // One chain-of-masses RTI solver in closed loop (compiled once per n_masses / N, see
 // CMakeLists.txt: CHAIN_SOLVER names the solver); writes its report row (a JSON array
-// of one object) to argv[1]. Run by bench_rti, which merges the rows.
+// of one object) to argv[1]; then bench_common.hpp's loop options. Run by bench_rti,
+// which merges the rows.
 #include <fstream>
 #include <string>
 
@@ -22,6 +23,7 @@ F(solver) s;
 }
 
 int main(int argc, char** argv) {
+  for (int i = 2; i < argc; ++i) bench::parse_option(i, argc, argv);
   const int M = (CHAIN_NX + 3) / 6, nx = CHAIN_NX, ny = 3 * M + 3;
   // the chain stretched along x from the anchor to the end mass at (1, 0, 0), at rest;
   // the controller holds the end there while the chain falls and swings
@@ -44,7 +46,7 @@ int main(int argc, char** argv) {
       },
       [] { F(prepare)(&s); },
       [](std::vector<double>& x, std::vector<double>& u) { F(feedback)(&s, x.data(), u.data()); },
-      [] { F(shift)(&s); }, plant, &s.qp_iterations);
+      [] { F(shift)(&s); }, plant, &s.qp_iterations, {0.1, {}});
   row["n_masses"] = M;
   if (argc > 1) std::ofstream(argv[1]) << nlohmann::json::array({row}).dump(2) << "\n";
   return 0;

@@ -1,12 +1,15 @@
 // Benchmark (reports, asserts nothing): preparation and feedback times of the generated
-// RTI solvers in closed loop — median, p99, max — with QP iterations, solver memory
-// (sizeof the struct), the Cortex-M7 code size of each solver's .c (-O2), and how the
-// step grows with N and with the state dimension (chain of masses).
+// RTI solvers in closed loop — median, p99, p99.9, max — with the distribution of the QP
+// iterations (the plant pushed every 100 samples), solver memory (sizeof the struct),
+// the Cortex-M7 code size of each solver's .c (-O2), and how the step grows with N and
+// with the state dimension (chain of masses).
 //
 //   bench_rti OUT.json [--chain EXE]... [--size NAME=FILE.c]... [--arm-gcc PATH]
+//             [--paced] [--period-us P] [--samples K] [--kick-every K] [--only NAME]
 //
 // The --chain executables (bench_chain.cpp, one per n_masses / N) write one row each;
-// their rows are merged into OUT.json and the table.
+// their rows are merged into OUT.json and the table (not with --only). The loop options
+// are bench_common.hpp's.
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -62,9 +65,16 @@ double exponent(double t0, double t1, double n0, double n1) { return std::log(t1
 int main(int argc, char** argv) {
   std::string out_file = argc > 1 ? argv[1] : "", arm_gcc;
   std::vector<std::string> chains;
+  std::string loop_args;  // the loop options, passed on to the chain executables
   std::map<std::string, std::string> sources;
-  for (int i = 2; i + 1 < argc; i += 2) {
-    std::string opt = argv[i], val = argv[i + 1];
+  for (int i = 2; i < argc; ++i) {
+    const int at = i;
+    if (bench::parse_option(i, argc, argv)) {
+      for (int j = at; j <= i; ++j) loop_args += std::string(" '") + argv[j] + "'";
+      continue;
+    }
+    if (i + 1 >= argc) break;
+    std::string opt = argv[i], val = argv[++i];
     if (opt == "--chain") chains.push_back(val);
     else if (opt == "--arm-gcc") arm_gcc = val;
     else if (opt == "--size" && val.find('=') != std::string::npos)
@@ -76,33 +86,38 @@ int main(int argc, char** argv) {
     rk4_plant([](const double* a, const double* b, double* f) { pendulum_f(a, b, nullptr, f); }, x, u,
               2.0 / PENDULUM_SWINGUP_N, 20);
   };
-  out.push_back(bench::run(
+  if (bench::wanted("pendulum_swingup")) out.push_back(bench::run(
       "pendulum_swingup", PENDULUM_SWINGUP_N, PENDULUM_NX, PENDULUM_SWINGUP_NZ, PENDULUM_SWINGUP_NC, sizeof pend,
       {0, M_PI, 0, 0}, 1, 400,
       [](std::vector<double>& x) { pendulum_swingup_init(&pend); pendulum_swingup_set_state_guess(&pend, -1, x.data()); },
       [] { pendulum_swingup_prepare(&pend); },
       [](std::vector<double>& x, std::vector<double>& u) { pendulum_swingup_feedback(&pend, x.data(), u.data()); },
-      [] { pendulum_swingup_shift(&pend); }, pend_plant, &pend.qp_iterations));
+      [] { pendulum_swingup_shift(&pend); }, pend_plant, &pend.qp_iterations,
+      {2.0 / PENDULUM_SWINGUP_N, {0, 0, 0, 2.0}}));
   auto crane_plant = [](double dt) {
     return [dt](std::vector<double>& x, const std::vector<double>& u) {
       rk4_plant([](const double* a, const double* b, double* f) { crane_f(a, b, nullptr, f); }, x, u, dt, 50);
     };
   };
-  out.push_back(bench::run(
+  // the crane's push: the load swinging at 0.5 rad/s
+  if (bench::wanted("crane_nmpc")) out.push_back(bench::run(
       "crane_nmpc", CRANE_NMPC_N, CRANE_NX, CRANE_NMPC_NZ, CRANE_NMPC_NC, sizeof crane10, {0, 0, 0.8, 0, 0, 0}, 2, 400,
       [](std::vector<double>& x) { crane_nmpc_init(&crane10); crane_nmpc_set_state_guess(&crane10, -1, x.data()); },
       [] { crane_nmpc_prepare(&crane10); },
       [](std::vector<double>& x, std::vector<double>& u) { crane_nmpc_feedback(&crane10, x.data(), u.data()); },
-      [] { crane_nmpc_shift(&crane10); }, crane_plant(0.1), &crane10.qp_iterations));
-  out.push_back(bench::run(
+      [] { crane_nmpc_shift(&crane10); }, crane_plant(0.1), &crane10.qp_iterations,
+      {0.1, {0, 0, 0, 0, 0, 0.5}}));
+  if (bench::wanted("crane_nmpc50")) out.push_back(bench::run(
       "crane_nmpc50", CRANE_NMPC50_N, CRANE_NX, CRANE_NMPC50_NZ, CRANE_NMPC50_NC, sizeof crane50, {0, 0, 0.8, 0, 0, 0},
       2, 400,
       [](std::vector<double>& x) { crane_nmpc50_init(&crane50); crane_nmpc50_set_state_guess(&crane50, -1, x.data()); },
       [] { crane_nmpc50_prepare(&crane50); },
       [](std::vector<double>& x, std::vector<double>& u) { crane_nmpc50_feedback(&crane50, x.data(), u.data()); },
-      [] { crane_nmpc50_shift(&crane50); }, crane_plant(0.05), &crane50.qp_iterations));
+      [] { crane_nmpc50_shift(&crane50); }, crane_plant(0.05), &crane50.qp_iterations,
+      {0.05, {0, 0, 0, 0, 0, 0.5}}));
 
-  out.push_back(bench::run(
+  // the vehicle's push: 0.5 m sideways and 0.05 rad of heading (a gust)
+  if (bench::wanted("vehicle_nmpc")) out.push_back(bench::run(
       "vehicle_nmpc", VEHICLE_NMPC_N, VEHICLE_NX, VEHICLE_NMPC_NZ, VEHICLE_NMPC_NC, sizeof vehicle, vehicle_x0(),
       VEHICLE_NU, 400,
       [](std::vector<double>& x) {
@@ -119,11 +134,11 @@ int main(int argc, char** argv) {
         rk4_plant([](const double* a, const double* b, double* f) { vehicle_f(a, b, vehicle_p, f); }, x, u,
                   20.0 / VEHICLE_NMPC_N, 100);
       },
-      &vehicle.qp_iterations));
+      &vehicle.qp_iterations, {20.0 / VEHICLE_NMPC_N / 10.0, {0.5, 0.05}, &vehicle.qp_predict_iterations}));
 
-  for (size_t c = 0; c < chains.size(); ++c) {
+  for (size_t c = 0; c < chains.size() && bench::options().only.empty(); ++c) {
     std::string tmp = "bench_chain_row_" + std::to_string(c) + ".json";
-    if (std::system(("'" + chains[c] + "' " + tmp).c_str()) != 0) continue;
+    if (std::system(("'" + chains[c] + "' " + tmp + loop_args).c_str()) != 0) continue;
     std::ifstream in(tmp);
     nlohmann::json rows = nlohmann::json::parse(in, nullptr, false);
     std::remove(tmp.c_str());
@@ -136,20 +151,43 @@ int main(int argc, char** argv) {
     r["cortex_m7_text_bytes"] = it != sources.end() && !arm_gcc.empty() ? cortex_m7_text(arm_gcc, it->second) : -1;
   }
 
-  std::printf("%-18s %4s %3s %4s %4s | %-26s | %-26s | %-9s | %8s | %8s\n", "solver", "N", "nx", "nz", "nc",
-              "prepare us median p99 max", "feedback us median p99 max", "QP it", "memory B", "M7 text");
+  std::printf("%s, %s; times in us\n", bench::options().paced ? "paced (each sample at its tick)" : "back to back",
+              std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "OMP_WAIT_POLICY unset");
+  std::printf("%-18s %4s %3s %4s %4s | %-35s | %-35s | %-14s | %8s | %8s\n", "solver", "N", "nx", "nz", "nc",
+              "prepare median p99 p99.9 max", "feedback median p99 p99.9 max", "QP it med/max", "memory B",
+              "M7 text");
   for (auto& r : out) {
     // -1: no size asked for (the sources and arm-none-eabi-gcc come from ctest's arguments)
     const long m7 = r["cortex_m7_text_bytes"].get<long>();
     const std::string m7s = m7 < 0 ? "-" : std::to_string(m7);
-    std::printf("%-18s %4d %3d %4d %4d | %8.1f %8.1f %8.1f | %8.1f %8.1f %8.1f | %4.0f %4.0f | %8zu | %8s\n",
+    const nlohmann::json &p = r["prepare_us"], &f = r["feedback_us"], &it = r["qp_iterations"];
+    std::printf("%-18s %4d %3d %4d %4d | %8.1f %8.1f %8.1f %8.1f | %8.1f %8.1f %8.1f %8.1f | %6.0f %6.0f | %8zu | %8s\n",
                 r["solver"].get<std::string>().c_str(), r["N"].get<int>(), r["nx"].get<int>(),
-                r["qp_variables"].get<int>(), r["qp_rows"].get<int>(), r["prepare_us"]["median"].get<double>(),
-                r["prepare_us"]["p99"].get<double>(), r["prepare_us"]["max"].get<double>(),
-                r["feedback_us"]["median"].get<double>(), r["feedback_us"]["p99"].get<double>(),
-                r["feedback_us"]["max"].get<double>(), r["qp_iterations"]["median"].get<double>(),
-                r["qp_iterations"]["max"].get<double>(), r["memory_bytes"].get<size_t>(),
-                m7s.c_str());
+                r["qp_variables"].get<int>(), r["qp_rows"].get<int>(), p["median"].get<double>(),
+                p["p99"].get<double>(), p["p99.9"].get<double>(), p["max"].get<double>(),
+                f["median"].get<double>(), f["p99"].get<double>(), f["p99.9"].get<double>(),
+                f["max"].get<double>(), it["median"].get<double>(), it["max"].get<double>(),
+                r["memory_bytes"].get<size_t>(), m7s.c_str());
+  }
+  std::printf("p99.9 / median: prepare, feedback; QP iterations per feedback (all samples | the 10 after each push),\n"
+              "histogram count by iterations\n");
+  for (auto& r : out) {
+    std::printf("%-18s %5.2f %5.2f |", r["solver"].get<std::string>().c_str(),
+                r["prepare_us"]["p99.9_over_median"].get<double>(), r["feedback_us"]["p99.9_over_median"].get<double>());
+    const char* keys[3][2] = {{"qp_iterations", "all"}, {"qp_iterations_after_kick", "after"},
+                              {"prepare_qp_iterations", "prepare"}};
+    for (auto& k : keys) {
+      if (!r.contains(k[0])) continue;
+      const nlohmann::json& it = r[k[0]];
+      std::printf(" %s p50 %.0f p99 %.0f max %.0f [", k[1],
+                  it["median"].get<double>(), it["p99"].get<double>(), it["max"].get<double>());
+      for (int lo = 0, hi = 0; lo <= it["max"].get<double>(); lo = hi + 1, hi = 2 * hi + 1) {
+        const std::string key = lo == hi ? std::to_string(lo) : std::to_string(lo) + "-" + std::to_string(hi);
+        if (it["histogram"].contains(key)) std::printf(" %s:%d", key.c_str(), it["histogram"][key].get<int>());
+      }
+      std::printf(" ]");
+    }
+    std::printf("\n");
   }
 
   // growth: the step (prepare + feedback medians) against N at n_masses 4, and against
