@@ -125,7 +125,7 @@ void rti_qp_cold_start(rti_qp_workspace *w)
 rti_int rti_qp_solve(rti_qp_workspace *w, const rti_real *g, const rti_real *lb,
                      const rti_real *ub, const rti_real *lbA, const rti_real *ubA)
 {
-    rti_int n = w->n, m = w->m, i, k, status, iter, done;
+    rti_int n = w->n, m = w->m, i, k, status, iter, done, capped;
     rti_real ginf, dz, t;
     const rti_qp_settings *st = &w->settings;
     status = rti_qp_check_vectors(n, m, g, lb, ub, lbA, ubA);
@@ -153,12 +153,18 @@ rti_int rti_qp_solve(rti_qp_workspace *w, const rti_real *g, const rti_real *lb,
             return status;
         }
     }
-    done = 0;
-    for (k = 0; w->reduced && !done; ++k) {
+    done = capped = 0;
+    for (k = 0; w->reduced && !done && !capped; ++k) {
         w->solver = RTI_QP_SOLVER_ACTIVE_SET;
         status = rti_qp_solve_reduced(w, g, lb, ub, lbA, ubA, &iter);
         done = status == RTI_QP_SOLVED;
-        if (!done) {
+        capped = status == RTI_QP_MAX_ITER;
+        if (capped) {
+            /* the cap: the reduced problem's iterate (its fixed bounds held) is the
+             * last one, and no factorisation of H follows it in this solve (a bounded
+             * feedback); the fixed bounds stay in the active set's view */
+            rti_qp_append_fixed(w);
+        } else if (!done) {
             /* released bounds: the reduced factorisation without them (the other
              * members stay, a warm start); after too many rounds, or when the reduced
              * problem itself failed, the full factorisation from here */
@@ -170,8 +176,8 @@ rti_int rti_qp_solve(rti_qp_workspace *w, const rti_real *g, const rti_real *lb,
             }
         }
     }
-    if (done) {
-        /* the reduced problem's answer is the full QP's */
+    if (done || capped) {
+        /* the reduced problem's answer is the full QP's (or the cap's last iterate) */
     } else if (w->eps == 0) {
         w->solver = RTI_QP_SOLVER_ACTIVE_SET;
         status = rti_qp_inner(w, g, lb, ub, lbA, ubA, &iter);
