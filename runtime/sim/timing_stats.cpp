@@ -27,6 +27,7 @@ TimingStats timing_stats(std::vector<std::int64_t> ns) {
   for (std::int64_t v : ns) sum += static_cast<long double>(v);
   s.median_us = median_ns * 1e-3;
   s.p99_us = nearest_rank(ns, 0.99) * 1e-3;
+  s.p999_us = nearest_rank(ns, 0.999) * 1e-3;
   s.max_us = static_cast<double>(ns.back()) * 1e-3;
   s.min_us = static_cast<double>(ns.front()) * 1e-3;
   s.mean_us = static_cast<double>(sum / static_cast<long double>(n)) * 1e-3;

@@ -4,7 +4,7 @@
 // Input: durations in nanoseconds (std::chrono::steady_clock ticks converted to ns).
 // Output: microseconds. Median: the mean of the two middle values for an even count.
 // p99: nearest rank, the ceil(0.99*n)-th smallest value (so with fewer than 100 samples it
-// is the maximum). Empty input gives count 0 and all statistics 0.
+// is the maximum); p99.9 the same with 0.999. Empty input gives count 0 and all statistics 0.
 #include <cstdint>
 #include <vector>
 
@@ -14,6 +14,7 @@ struct TimingStats {
   std::size_t count = 0;
   double median_us = 0.0;
   double p99_us = 0.0;
+  double p999_us = 0.0;
   double max_us = 0.0;
   double mean_us = 0.0;
   double min_us = 0.0;

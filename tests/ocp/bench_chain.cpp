@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
       samples,
       [&](std::vector<double>& x) {
         F(init)(&s);
+        if (bench::options().max_qp_iterations > 0) F(set_max_qp_iterations)(&s, bench::options().max_qp_iterations);
         F(set_state_guess)(&s, -1, x.data());
         for (int k = 0; k < U(N); ++k) F(set_reference)(&s, k, yref.data());
         F(set_reference)(&s, U(N), yrefN.data());

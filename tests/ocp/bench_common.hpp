@@ -2,12 +2,14 @@
 // solver — preparation and feedback median / p99 / p99.9 / max, the distribution of the
 // QP iterations (over the run and in the samples after a disturbance), memory.
 //
-// Options (bench::parse_option): --samples K, --paced (each sample starts at its tick
-// k * period of the wall clock, as a real-time loop's does: the solver idles between
-// calls, so caches cool and OpenMP's threads sleep; run with OMP_WAIT_POLICY=active to
-// keep them spinning), --period-us P (the pace; default the solver's sample period),
+// Options (bench::parse_option): --samples K, --paced (feedback at its tick k * period
+// of the wall clock, prepare right after the sample before, as a real-time iteration
+// runs them: the solver idles between its calls, so caches cool and OpenMP's threads
+// sleep; run with OMP_WAIT_POLICY=active to keep them spinning), --period-us P (the pace; default the solver's sample period),
 // --kick-every K (a push to the plant's state every K samples, 0: none; default 100),
-// --only NAME (only that solver).
+// --only NAME (only that solver), --max-qp-iterations K (the QP's cap, set after init),
+// --warmup K (K prepare + feedback at the initial state before the loop, untimed: the
+// first sample's QP then starts warm, as after a real loop's start-up).
 //
 // Work per call: under valgrind --tool=callgrind each prepare and feedback is dumped on
 // its own (client requests; no-ops otherwise): scripts/perf/work_per_call.py counts the
@@ -44,6 +46,8 @@ struct Options {
   double period_us = 0;   // 0: the solver's sample period
   int kick_every = 100;   // 0: no disturbance
   std::string only;       // empty: every solver
+  int max_qp_iterations = 0;  // > 0: set_max_qp_iterations after init
+  int warmup = 0;         // RTI iterations at the initial state before the loop (untimed)
 };
 inline Options& options() {
   static Options o;
@@ -67,6 +71,8 @@ inline bool parse_option(int& i, int argc, char** argv) {
   else if (a == "--period-us") o.period_us = std::atof(value());
   else if (a == "--kick-every") o.kick_every = std::max(0, std::atoi(value()));
   else if (a == "--only") o.only = value();
+  else if (a == "--max-qp-iterations") o.max_qp_iterations = std::max(1, std::atoi(value()));
+  else if (a == "--warmup") o.warmup = std::max(0, std::atoi(value()));
   else return false;
   return true;
 }
@@ -96,6 +102,17 @@ inline nlohmann::json iteration_stats(const std::vector<double>& it) {
   j["histogram"] = h;
   return j;
 }
+// iteration_stats' histogram as text, in order: " 0:381 1:12 2-3:4"
+template <class Json>
+std::string histogram_text(const Json& it) {
+  std::string out;
+  for (int lo = 0, hi = 0; lo <= it["max"].template get<double>(); lo = hi + 1, hi = 2 * hi + 1) {
+    const std::string key = lo == hi ? std::to_string(lo) : std::to_string(lo) + "-" + std::to_string(hi);
+    if (it["histogram"].contains(key))
+      out += " " + key + ":" + std::to_string(it["histogram"][key].template get<int>());
+  }
+  return out;
+}
 
 // What a loop knows beyond its calls: the sample period (the pace of --paced), the push
 // added to the plant's state every options().kick_every samples (empty: none), and
@@ -116,7 +133,12 @@ nlohmann::json run(const char* name, int N, int nx, int nz, int nc, size_t bytes
   if (o.samples > 0) samples = o.samples;
   const double period_us = o.period_us > 0 ? o.period_us : extra.period_s * 1e6;
   init(x);
-  std::vector<double> u(nu), tp, tf, iters, iters_after, prep_iters;
+  std::vector<double> u(nu);
+  for (int k = 0; k < o.warmup; ++k) {
+    prep();
+    fb(x, u);
+  }
+  std::vector<double> tp, tf, iters, iters_after, prep_iters;
   const int after = 10;  // "after a disturbance": the samples up to 10 after a kick
   int since_kick = after;
   const auto start = Clock::now();
@@ -125,13 +147,15 @@ nlohmann::json run(const char* name, int N, int nx, int nz, int nc, size_t bytes
       for (size_t i = 0; i < kick.size() && i < x.size(); ++i) x[i] += kick[i];
       since_kick = 0;
     }
-    if (o.paced && period_us > 0)
-      std::this_thread::sleep_until(start + std::chrono::microseconds(static_cast<long long>(k * period_us)));
     BENCH_WORK_ZERO();
     auto t0 = Clock::now();
     prep();
     auto t1 = Clock::now();
     BENCH_WORK_DUMP("prepare");
+    // paced: the measurement arrives at the tick; prepare ran before it (right after the
+    // previous sample), and the solver idles in between, as in a real-time iteration
+    if (o.paced && period_us > 0)
+      std::this_thread::sleep_until(start + std::chrono::microseconds(static_cast<long long>(k * period_us)));
     auto t1b = Clock::now();
     fb(x, u);
     auto t2 = Clock::now();
@@ -150,7 +174,8 @@ nlohmann::json run(const char* name, int N, int nx, int nz, int nc, size_t bytes
           {"period_us", o.paced ? period_us : 0.0}, {"prepare_us", p}, {"feedback_us", f},
           {"step_us_median", p["median"].get<double>() + f["median"].get<double>()},
           {"qp_iterations", iteration_stats(iters)},
-          {"qp_iterations_after_kick", iteration_stats(iters_after)}};
+          {"qp_iterations_after_kick", iteration_stats(iters_after)},
+          {"max_qp_iterations", o.max_qp_iterations}, {"warmup", o.warmup}, {"final_state", x}};
   if (extra.prepare_iterations) row["prepare_qp_iterations"] = iteration_stats(prep_iters);
   return row;
 }

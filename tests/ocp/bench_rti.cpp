@@ -57,6 +57,12 @@ long cortex_m7_text(const std::string& gcc, const std::string& file) {
   return text;
 }
 
+// --max-qp-iterations: the QP's cap, after init
+template <class Set, class Solver>
+void cap(Set set, Solver* s) {
+  if (bench::options().max_qp_iterations > 0) set(s, bench::options().max_qp_iterations);
+}
+
 // exponent a of t ~ n^a between two points
 double exponent(double t0, double t1, double n0, double n1) { return std::log(t1 / t0) / std::log(n1 / n0); }
 
@@ -89,7 +95,7 @@ int main(int argc, char** argv) {
   if (bench::wanted("pendulum_swingup")) out.push_back(bench::run(
       "pendulum_swingup", PENDULUM_SWINGUP_N, PENDULUM_NX, PENDULUM_SWINGUP_NZ, PENDULUM_SWINGUP_NC, sizeof pend,
       {0, M_PI, 0, 0}, 1, 400,
-      [](std::vector<double>& x) { pendulum_swingup_init(&pend); pendulum_swingup_set_state_guess(&pend, -1, x.data()); },
+      [](std::vector<double>& x) { pendulum_swingup_init(&pend); cap(pendulum_swingup_set_max_qp_iterations, &pend); pendulum_swingup_set_state_guess(&pend, -1, x.data()); },
       [] { pendulum_swingup_prepare(&pend); },
       [](std::vector<double>& x, std::vector<double>& u) { pendulum_swingup_feedback(&pend, x.data(), u.data()); },
       [] { pendulum_swingup_shift(&pend); }, pend_plant, &pend.qp_iterations,
@@ -102,7 +108,7 @@ int main(int argc, char** argv) {
   // the crane's push: the load swinging at 0.5 rad/s
   if (bench::wanted("crane_nmpc")) out.push_back(bench::run(
       "crane_nmpc", CRANE_NMPC_N, CRANE_NX, CRANE_NMPC_NZ, CRANE_NMPC_NC, sizeof crane10, {0, 0, 0.8, 0, 0, 0}, 2, 400,
-      [](std::vector<double>& x) { crane_nmpc_init(&crane10); crane_nmpc_set_state_guess(&crane10, -1, x.data()); },
+      [](std::vector<double>& x) { crane_nmpc_init(&crane10); cap(crane_nmpc_set_max_qp_iterations, &crane10); crane_nmpc_set_state_guess(&crane10, -1, x.data()); },
       [] { crane_nmpc_prepare(&crane10); },
       [](std::vector<double>& x, std::vector<double>& u) { crane_nmpc_feedback(&crane10, x.data(), u.data()); },
       [] { crane_nmpc_shift(&crane10); }, crane_plant(0.1), &crane10.qp_iterations,
@@ -110,7 +116,7 @@ int main(int argc, char** argv) {
   if (bench::wanted("crane_nmpc50")) out.push_back(bench::run(
       "crane_nmpc50", CRANE_NMPC50_N, CRANE_NX, CRANE_NMPC50_NZ, CRANE_NMPC50_NC, sizeof crane50, {0, 0, 0.8, 0, 0, 0},
       2, 400,
-      [](std::vector<double>& x) { crane_nmpc50_init(&crane50); crane_nmpc50_set_state_guess(&crane50, -1, x.data()); },
+      [](std::vector<double>& x) { crane_nmpc50_init(&crane50); cap(crane_nmpc50_set_max_qp_iterations, &crane50); crane_nmpc50_set_state_guess(&crane50, -1, x.data()); },
       [] { crane_nmpc50_prepare(&crane50); },
       [](std::vector<double>& x, std::vector<double>& u) { crane_nmpc50_feedback(&crane50, x.data(), u.data()); },
       [] { crane_nmpc50_shift(&crane50); }, crane_plant(0.05), &crane50.qp_iterations,
@@ -122,7 +128,7 @@ int main(int argc, char** argv) {
       VEHICLE_NU, 400,
       [](std::vector<double>& x) {
         const double u[VEHICLE_NU] = {0, 12.64, 0, 0, 0, 0};
-        vehicle_nmpc_init(&vehicle);
+        vehicle_nmpc_init(&vehicle); cap(vehicle_nmpc_set_max_qp_iterations, &vehicle);
         vehicle_nmpc_set_params(&vehicle, -1, vehicle_p);
         vehicle_nmpc_set_state_guess(&vehicle, -1, x.data());
         vehicle_nmpc_set_control_guess(&vehicle, -1, u);
@@ -181,11 +187,7 @@ int main(int argc, char** argv) {
       const nlohmann::json& it = r[k[0]];
       std::printf(" %s p50 %.0f p99 %.0f max %.0f [", k[1],
                   it["median"].get<double>(), it["p99"].get<double>(), it["max"].get<double>());
-      for (int lo = 0, hi = 0; lo <= it["max"].get<double>(); lo = hi + 1, hi = 2 * hi + 1) {
-        const std::string key = lo == hi ? std::to_string(lo) : std::to_string(lo) + "-" + std::to_string(hi);
-        if (it["histogram"].contains(key)) std::printf(" %s:%d", key.c_str(), it["histogram"][key].get<int>());
-      }
-      std::printf(" ]");
+      std::printf("%s ]", bench::histogram_text(it).c_str());
     }
     std::printf("\n");
   }

@@ -23,6 +23,7 @@ TEST(TimingStats, P99IsNearestRank) {
   std::reverse(v.begin(), v.end());
   auto s = timing_stats(v);
   EXPECT_DOUBLE_EQ(s.p99_us, 990.0);  // ceil(0.99*1000) = 990th value
+  EXPECT_DOUBLE_EQ(s.p999_us, 999.0);  // ceil(0.999*1000) = 999th value
   EXPECT_DOUBLE_EQ(s.max_us, 1000.0);
   EXPECT_DOUBLE_EQ(s.min_us, 1.0);
   EXPECT_DOUBLE_EQ(s.mean_us, 500.5);

@@ -7,6 +7,7 @@ rtigen_add_gtest(test_vehicle_scenario LABEL scenario TIMEOUT 300
 # preparation speedup at 2 threads against 1 (ctest -L bench -V prints the table).
 add_executable(bench_vehicle bench_vehicle.cpp machine_probe.cpp)
 target_link_libraries(bench_vehicle PRIVATE rtigen_sim_registry)
+target_include_directories(bench_vehicle PRIVATE "${PROJECT_SOURCE_DIR}/tests/ocp")  # bench_common.hpp
 target_compile_definitions(bench_vehicle PRIVATE RTIGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME bench.vehicle_table3
   COMMAND bench_vehicle "${PROJECT_BINARY_DIR}/bench_vehicle.json")

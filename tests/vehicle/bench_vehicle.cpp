@@ -10,7 +10,11 @@
 // printed over every repetition and over those the probes found two cores for (of full
 // speed, and of those the ones near each other).
 // Writes the JSON to argv[1] (default bench_vehicle.json) and prints the table;
-// argv[2], if given, is the number of repetitions (default 9).
+// argv[2], if given, is the number of repetitions (default 9). Options: --paced (each
+// sample at its tick of the wall clock, rtigen-sim's --paced: the solvers idle between
+// samples; run with OMP_WAIT_POLICY=active), --samples K (the first K of the scenario).
+// Beside the times (median, p99, p99.9, max): the QP iterations per feedback of both
+// solvers (percentiles and a histogram) over every repetition at 1 thread.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -21,6 +25,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench_common.hpp"
 #include "closed_loop.hpp"
 #include "machine_probe.hpp"
 #include "registry.hpp"
@@ -33,7 +38,16 @@ using namespace rtigen::sim;
 using json = nlohmann::ordered_json;
 
 int main(int argc, char** argv) {
-  const std::string out = argc > 1 ? argv[1] : "bench_vehicle.json";
+  std::vector<std::string> pos;
+  bool paced = false;
+  long samples = -1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--paced") paced = true;
+    else if (a == "--samples" && i + 1 < argc) samples = std::atol(argv[++i]);
+    else pos.push_back(a);
+  }
+  const std::string out = pos.size() > 0 ? pos[0] : "bench_vehicle.json";
   const Scenario sc = load_scenario(std::string(RTIGEN_SOURCE_DIR) + "/scenarios/icy_obstacles.toml");
   const Setup st = check_scenario(sc, builtin_registry());
   // the paper's four phases, then the shifts it has no figure for (0 here), which run
@@ -43,7 +57,12 @@ int main(int argc, char** argv) {
                           "mhe_shift"};
   const double paper[6] = {5.8, 15.2, 5.0, 16.6, 0, 0};
   const int max_threads = std::max(2u, std::min(8u, std::thread::hardware_concurrency()));
-  const int reps = argc > 2 ? std::max(1, std::atoi(argv[2])) : 9;
+  const int reps = pos.size() > 1 ? std::max(1, std::atoi(pos[1].c_str())) : 9;
+  auto options = [&](int threads) {
+    RunOptions o = run_options(sc, 1, threads, samples);
+    o.paced = paced;
+    return o;
+  };
   json j;
   j["scenario"] = sc.name;
   j["paper_ms"] = {{"nmpc_prepare", 5.8}, {"nmpc_feedback", 15.2}, {"mhe_prepare", 5.0},
@@ -58,15 +77,15 @@ int main(int argc, char** argv) {
   // one run at each thread count first, not counted: the very first run pays the first
   // touch of the solvers' memory and cold caches, all of it in the 1-thread run
   for (int threads = 1; threads <= max_threads; ++threads)
-    run_closed_loop(sc, st, run_options(sc, 1, threads));
+    run_closed_loop(sc, st, options(threads));
   for (int rep = 0; rep < reps; ++rep)
     for (int threads = 1; threads <= max_threads; ++threads) {
       if (threads == 1) probes.push_back(rtigen::bench::probe_machine());
-      logs[threads - 1].push_back(run_closed_loop(sc, st, run_options(sc, 1, threads)));
+      logs[threads - 1].push_back(run_closed_loop(sc, st, options(threads)));
       if (threads == max_threads) probes_after.push_back(rtigen::bench::probe_machine());
       if (rep == 0) {
-        const Evaluation ev = evaluate(sc, st, run_options(sc, 1, threads), logs[threads - 1].back());
-        ok = ok && ev.success;
+        const Evaluation ev = evaluate(sc, st, options(threads), logs[threads - 1].back());
+        ok = ok && (ev.success || samples > 0);  // a part of the scenario has no success to judge
       }
     }
   // The repetitions the machine gave two cores of their own to: the probes before and
@@ -152,7 +171,8 @@ int main(int argc, char** argv) {
         all.insert(all.end(), l.ns[phases[q]].begin(), l.ns[phases[q]].end());
       const TimingStats t = timing_stats(all);
       ts[threads - 1].push_back(t);
-      r[std::string(names[q]) + "_us"] = {{"median", t.median_us}, {"p99", t.p99_us}, {"max", t.max_us}};
+      r[std::string(names[q]) + "_us"] = {{"median", t.median_us}, {"p99", t.p99_us}, {"p99.9", t.p999_us},
+                                          {"max", t.max_us}};
     }
     if (threads > 1) {
       r["nmpc_prepare_speedup"] = {{"paired_median", paired(kCtrlPrepare, threads, all_reps)},
@@ -184,6 +204,17 @@ int main(int argc, char** argv) {
                              timing_stats(logs[0][rep].ns[kEstPrepare]).median_us},
                             {"nmpc_prepare_speedup_2_threads", paired(kCtrlPrepare, 2, only(rep))},
                             {"mhe_prepare_speedup_2_threads", paired(kEstPrepare, 2, only(rep))}});
+  // the QP iterations of every feedback at 1 thread (the same at any count)
+  {
+    std::vector<double> ctrl_it, est_it;
+    for (const RunLog& l : logs[0]) {
+      for (const SolverCall& c : l.ctrl) ctrl_it.push_back(c.qp_iterations);
+      for (const SolverCall& c : l.est) est_it.push_back(c.qp_iterations);
+    }
+    j["qp_iterations_1_thread"] = {{"nmpc", json::parse(bench::iteration_stats(ctrl_it).dump())},
+                                   {"mhe", json::parse(bench::iteration_stats(est_it).dump())}};
+  }
+  j["paced"] = paced;
   j["success"] = ok;
   j["nmpc_prepare_speedup_2_threads"] = paired(kCtrlPrepare, 2, all_reps);
   j["mhe_prepare_speedup_2_threads"] = paired(kEstPrepare, 2, all_reps);
@@ -209,15 +240,22 @@ int main(int argc, char** argv) {
   }
   std::ofstream(out) << j.dump(2) << "\n";
 
-  std::printf("Table 3 (paper's scenario, %s; ms; median / p99 / max over %d runs of each)\n",
-              sc.name.c_str(), reps);
-  std::printf("  %-14s %-26s %-26s %s\n", "", "1 thread", "2 threads", "paper");
+  std::printf("Table 3 (paper's scenario, %s%s; ms; median / p99 / p99.9 / max over %d runs of each)\n",
+              sc.name.c_str(), paced ? ", paced" : "", reps);
+  std::printf("  %-14s %-35s %-35s %s\n", "", "1 thread", "2 threads", "paper");
   for (int q = 0; q < 6; ++q) {
     const TimingStats &a = ts[0][q], &b = ts[1][q];
     char pp[16] = "    -";
     if (paper[q] > 0) std::snprintf(pp, sizeof pp, "%5.1f", paper[q]);
-    std::printf("  %-14s %7.3f %7.3f %8.3f   %7.3f %7.3f %8.3f   %s\n", names[q], a.median_us * 1e-3,
-                a.p99_us * 1e-3, a.max_us * 1e-3, b.median_us * 1e-3, b.p99_us * 1e-3, b.max_us * 1e-3, pp);
+    std::printf("  %-14s %7.3f %7.3f %8.3f %8.3f   %7.3f %7.3f %8.3f %8.3f   %s\n", names[q],
+                a.median_us * 1e-3, a.p99_us * 1e-3, a.p999_us * 1e-3, a.max_us * 1e-3, b.median_us * 1e-3,
+                b.p99_us * 1e-3, b.p999_us * 1e-3, b.max_us * 1e-3, pp);
+  }
+  for (const char* who : {"nmpc", "mhe"}) {
+    const json& it = j["qp_iterations_1_thread"][who];
+    std::printf("  %s QP iterations per feedback: p50 %.0f p99 %.0f p99.9 %.0f max %.0f, histogram%s\n", who,
+                it["median"].get<double>(), it["p99"].get<double>(), it["p99.9"].get<double>(),
+                it["max"].get<double>(), bench::histogram_text(it).c_str());
   }
   std::printf("  preparation speedup (median of paired per-sample ratios; the same of each sample's\n"
               "  fastest repetition; ratio of medians):\n");
