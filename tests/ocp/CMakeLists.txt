@@ -82,3 +82,10 @@ if(RTIGEN_ARM_GCC)
 endif()
 add_test(NAME bench_rti COMMAND bench_rti "${CMAKE_CURRENT_BINARY_DIR}/bench_rti.json" ${bench_args})
 set_tests_properties(bench_rti PROPERTIES LABELS bench)
+# The bench's loop options in a short paced run (in make test): the QP cap reaches the
+# solver (no feedback above 3 iterations) and the p99.9 / distribution lines are printed.
+add_test(NAME bench_rti_options_smoke
+  COMMAND bench_rti "${CMAKE_CURRENT_BINARY_DIR}/bench_rti_smoke.json" --only pendulum_swingup
+          --samples 60 --paced --period-us 200 --warmup 1 --max-qp-iterations 3 --kick-every 20)
+set_tests_properties(bench_rti_options_smoke PROPERTIES LABELS unit TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "pendulum_swingup +[0-9.]+ +[0-9.]+ [|] all p50 [0-9]+ p99 [0-9]+ max [0-3] [[]")
