@@ -6,8 +6,9 @@
 // of the wall clock, prepare right after the sample before, as a real-time iteration
 // runs them: the solver idles between its calls, so caches cool and OpenMP's threads
 // sleep; run with OMP_WAIT_POLICY=active to keep them spinning), --period-us P (the
-// pace; default the solver's sample period), --kick-every K (a push to the plant's state every K samples, 0: none; default 100),
-// --only NAME (only that solver), --max-qp-iterations K (the QP's cap, set after init),
+// pace; default the solver's sample period), --kick-every K (a push to the plant's
+// state every K samples, 0: none; default 100), --only NAME (only that solver),
+// --max-qp-iterations K (the QP's cap, set after init),
 // --warmup K (K prepare + feedback at the initial state before the loop, untimed: the
 // first sample's QP then starts warm, as after a real loop's start-up).
 //
