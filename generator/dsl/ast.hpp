@@ -40,7 +40,7 @@ struct Target {
 
 struct Binding {
   Target target;
-  ExprPtr value;  // null in a state/control/param declaration
+  ExprPtr value;  // a declaration: its range `in [lo, hi]`, else null
 };
 
 struct Stmt {

@@ -3,8 +3,17 @@
 #include "dsl/model_elaborator.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 namespace rtigen::dsl::elab {
+
+namespace {
+std::string number_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+}  // namespace
 
 void ModelElaborator::not_in_loop(const Stmt& s, int loop_depth, const char* what) {
   if (loop_depth > 0)
@@ -20,7 +29,7 @@ void ModelElaborator::stmt(const Stmt& s, int loop_depth) {
       not_in_loop(s, loop_depth, s.kind == Kind::State ? "a state declaration"
                                  : s.kind == Kind::Control ? "a control declaration"
                                                            : "a param declaration");
-      for (const auto& b : s.bindings) declare(s.kind, b.target);
+      for (const auto& b : s.bindings) declare(s.kind, b.target, b.value.get());
       break;
     case Kind::Let: for (const auto& b : s.bindings) let_def(b, loop_depth, Entry::What::Let); break;
     case Kind::Output: let_def(s.bindings[0], loop_depth, Entry::What::Output); break;
@@ -80,8 +89,36 @@ void ModelElaborator::const_def(const ast::Binding& b, int loop_depth) {
   }
 }
 
-void ModelElaborator::declare(Kind k, const ast::Target& t) {
+// `in [lo, hi]` of a state or parameter: two finite constants, lo <= hi.
+model::Range ModelElaborator::declared_range(Kind k, const ast::Target& t, const ast::Expr& r) {
+  if (k == Kind::Control)
+    throw Error(start_loc(r), "a control has no declared range: its limits are a bound of the ocp "
+                              "block (bound " + t.name + " in [lo, hi])");
+  const std::string what = "the range of '" + t.name + "'";
+  if (r.kind != ast::Expr::Kind::Vector || r.args.size() != 2)
+    throw Error(start_loc(r), what + " is written [lo, hi]: two numbers");
+  double v[2];
+  for (int i = 0; i < 2; ++i) {
+    const ast::Expr& a = *r.args[i];
+    Value x = value(a, Frame{});
+    if (x.vec || x.elems.size() != 1)
+      throw Error(start_loc(a), what + " is written [lo, hi]: two numbers, not vectors");
+    if (!fold(x.elems[0]))
+      throw Error(start_loc(a), what + " is not constant (it depends on a state, control, param "
+                                "or let)");
+    check_finite(x.elems[0], a.loc, what);
+    v[i] = g_->value(x.elems[0]);
+  }
+  if (v[0] > v[1])
+    throw Error(start_loc(r), what + " is empty: its lower end " + number_text(v[0]) +
+                                  " is above its upper end " + number_text(v[1]));
+  return model::Range{v[0], v[1], r.loc};
+}
+
+void ModelElaborator::declare(Kind k, const ast::Target& t, const ast::Expr* range) {
   check_new_name(t.name, t.loc);
+  std::optional<model::Range> rg;
+  if (range) rg = declared_range(k, t, *range);
   long n = 1;
   if (t.index) {
     n = integer(*t.index, Frame{}, "a vector size");
@@ -96,7 +133,7 @@ void ModelElaborator::declare(Kind k, const ast::Target& t) {
   for (long i = 0; i < n; ++i) {
     std::string name = t.index ? elem_name(t.name, i) : t.name;
     Expr var = g_->variable(name);
-    list.push_back({name, var, t.loc});
+    list.push_back({name, var, t.loc, rg});
     v.elems.push_back(var);
     if (k == Kind::State) der_loc_.emplace_back();
   }

@@ -18,4 +18,10 @@ constexpr int kMaxExpansionDepth = 2000;
 // exponentially: f1(x) = f0(x) + f0(x + 1), f2(x) = f1(x) + f1(x + 1), ...).
 constexpr long kMaxElaborationSteps = 4000000;
 
+// ocp and mhe blocks (docs/dsl.md, "Limits of a solver"): beyond these a solver is no
+// real-time solver; below them its memory is checked against `rtigen --max-memory`.
+constexpr int kMaxIntervals = 10000;        // `horizon N intervals`
+constexpr int kMaxIntegratorSteps = 1000;   // `integrator ... steps K`
+constexpr int kMaxNewtonIterations = 100;   // `integrator ... newton K`
+
 }  // namespace rtigen::dsl::limits

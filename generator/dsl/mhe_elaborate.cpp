@@ -71,7 +71,7 @@ ocp::Problem elaborate_mhe(const ast::Block& b, const model::Model& m) {
   for (const ocp::Huber& h : P.hubers) {
     const std::string base = m.controls[h.control].name;
     for (const char* side : {"_wp", "_wm"})
-      am.controls.push_back({base + side, g.variable(base + side), h.loc});
+      am.controls.push_back({base + side, g.variable(base + side), h.loc, std::nullopt});
   }
   Scope sc(am);
   bool have_horizon = false;

@@ -130,7 +130,8 @@ class ModelElaborator {
   void not_in_loop(const Stmt& s, int loop_depth, const char* what);
   void stmt(const Stmt& s, int loop_depth);
   void const_def(const ast::Binding& b, int loop_depth);
-  void declare(Kind k, const ast::Target& t);
+  void declare(Kind k, const ast::Target& t, const ast::Expr* range);
+  model::Range declared_range(Kind k, const ast::Target& t, const ast::Expr& r);
   void independent(const Stmt& s);
 
   // equations and loops (elaborate_equations.cpp)

@@ -2,6 +2,7 @@
 // blocks share (see the "Optimal control problems" part of docs/dsl.md).
 #include <cmath>
 
+#include "dsl/limits.hpp"
 #include "dsl/ocp_elaborate.hpp"
 #include "dsl/ocp_statements.hpp"
 
@@ -100,8 +101,9 @@ bool common_statement(const ast::OcpStmt& st, Items& it, const Scope& sc, ocp::P
   if (st.keyword == "horizon") {
     const ast::Expr& ne = it.expr("the number of intervals");
     double n = sc.number(ne);
-    if (n != std::floor(n) || n < 1 || n > 10000)
-      throw Error(ne.loc, "the number of intervals must be an integer in 1..10000");
+    if (n != std::floor(n) || n < 1 || n > limits::kMaxIntervals)
+      throw Error(ne.loc, "the number of intervals must be an integer in 1.." +
+                              std::to_string(limits::kMaxIntervals));
     it.expect_word("intervals");
     it.expect_word("over");
     const ast::Expr& le = it.expr("the horizon length");
@@ -109,6 +111,7 @@ bool common_statement(const ast::OcpStmt& st, Items& it, const Scope& sc, ocp::P
     if (!(L > 0) || !std::isfinite(L)) throw Error(le.loc, "the horizon length must be positive");
     it.finish();
     P.N = static_cast<int>(n);
+    P.horizon_loc = ne.loc;
     P.horizon = L;
     have_horizon = true;
   } else if (st.keyword == "integrator") {
@@ -125,7 +128,11 @@ bool common_statement(const ast::OcpStmt& st, Items& it, const Scope& sc, ocp::P
       if (!steps) it.expect_word("newton");
       const ast::Expr& e = it.expr("a count");
       double v = sc.number(e);
-      if (v != std::floor(v) || v < 1 || v > 1000) throw Error(e.loc, "expected an integer in 1..1000");
+      const int most = steps ? limits::kMaxIntegratorSteps : limits::kMaxNewtonIterations;
+      if (v != std::floor(v) || v < 1 || v > most)
+        throw Error(e.loc, std::string(steps ? "the integrator steps" : "the Newton iterations") +
+                               " must be an integer in 1.." + std::to_string(most));
+      (steps ? P.integrator.steps_loc : P.integrator.newton_loc) = e.loc;
       (steps ? P.integrator.steps : P.integrator.newton) = static_cast<int>(v);
     }
   } else if (st.keyword == "bound") {

@@ -337,7 +337,16 @@ class Parser {
       next();
       s.kind = kw == "state" ? Stmt::Kind::State : kw == "control" ? Stmt::Kind::Control
                                                                   : Stmt::Kind::Param;
-      do s.bindings.push_back({target(), nullptr}); while (at(Tok::Comma) && (next(), true));
+      // each item may carry its declared range: `param mu in [0.05, 1.5]` (the value, an
+      // expression, is checked in elaboration)
+      do {
+        ast::Binding b{target(), nullptr};
+        if (at(Tok::Ident) && cur().text == "in") {
+          next();
+          b.value = expr();
+        }
+        s.bindings.push_back(std::move(b));
+      } while (at(Tok::Comma) && (next(), true));
       expect_eol("a declaration");
     } else if (kw == "der" || kw == "output") {
       next();

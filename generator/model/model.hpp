@@ -14,10 +14,18 @@
 
 namespace rtigen::model {
 
+// The declared range of a state or parameter (`param mu in [0.05, 1.5]`): the values a
+// solver accepts for it as an input (a parameter, a measured state).
+struct Range {
+  double lo = 0.0, hi = 0.0;
+  diag::SourceLoc loc;  // the range's opening bracket
+};
+
 struct Symbol {
   std::string name;      // "om[2]" for element 2 of a vector declaration
   sym::Expr var;         // the Var node
   diag::SourceLoc loc;    // where it was declared
+  std::optional<Range> range;  // states and parameters only
 };
 
 struct Output {

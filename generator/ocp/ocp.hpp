@@ -20,6 +20,7 @@ struct IntegratorSpec {
   int steps = 1;   // integrator steps per shooting interval
   int newton = 2;  // Newton iterations per step (implicit methods)
   diag::SourceLoc loc;
+  diag::SourceLoc steps_loc, newton_loc;  // their numbers in the file, if given
 };
 
 enum class WeightKind {
@@ -100,6 +101,7 @@ struct Problem {
   const model::Model* model = nullptr;  // owned by the Program
   diag::SourceLoc loc;
   int N = 10;             // shooting intervals
+  diag::SourceLoc horizon_loc;  // N in the `horizon` statement
   double horizon = 1.0;   // length in the model's independent variable
   IntegratorSpec integrator;
   LeastSquares stage;
