@@ -12,6 +12,7 @@
 #include "dsl/frontend.hpp"
 #include "emit/integrator_emitter.hpp"
 #include "emit/kit_emitter.hpp"
+#include "emit/memory_guard.hpp"
 #include "emit/model_emitter.hpp"
 #include "emit/solver_emitter.hpp"
 #include "kernels/kernel_registry.hpp"
@@ -135,7 +136,8 @@ int generate(const Options& opt, std::ostream& out, std::ostream& err) {
   }
   report["solvers"] = nlohmann::json::array();
   for (const ocp::Problem& P : program.problems) {
-    emit::SolverUnit unit = emit::solver_unit(P, fs::path(opt.model_file).parent_path().string());
+    emit::SolverUnit unit =
+        emit::solver_unit(P, fs::path(opt.model_file).parent_path().string(), opt.max_memory);
     files.insert(files.end(), unit.files.begin(), unit.files.end());
     report["solvers"].push_back(unit.report);
   }
@@ -189,7 +191,8 @@ int generate(const Options& opt, std::ostream& out, std::ostream& err) {
           << "): N=" << js["N"] << ", QP " << js["qp_variables"] << " variables x " << js["qp_rows"]
           << " rows, integrator " << js["integrator"].get<std::string>() << " ("
           << js["integrator_stages"] << " stage(s), order " << js["integrator_order"] << ") x"
-          << js["integrator_steps"] << " steps\n";
+          << js["integrator_steps"] << " steps, memory "
+          << emit::human_bytes(js["memory_bytes"].get<long>()) << "\n";
   }
   return 0;
 }

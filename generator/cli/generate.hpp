@@ -29,6 +29,9 @@ struct Options {
   // own `precision` statement (default double)
   std::optional<model::Precision> precision;
   bool quiet = false;
+  // --max-memory: the largest solver struct (bytes, 64-bit host) generated; a larger one
+  // is refused with an error at the statement that drives its size (0: no limit)
+  long max_memory = 64L << 20;
   // false: the stamp and report.json carry the version number without the git commit,
   // so that a new commit leaves the generated files (and what compiles them) unchanged
   bool stamp_commit = true;

@@ -14,6 +14,7 @@
 
 #include "cli/generate.hpp"
 #include "diagnostics/error.hpp"
+#include "emit/memory_guard.hpp"
 #include "version/version.hpp"
 
 namespace fs = std::filesystem;
@@ -70,6 +71,11 @@ int main(int argc, char** argv) {
                  "double or single (float arithmetic only); default: each block's "
                  "`precision` statement, else double")
       ->check(CLI::IsMember({"double", "single"}));
+  std::string max_memory = "64M";
+  app.add_option("--max-memory", max_memory,
+                 "largest solver struct to generate, in bytes with an optional k, M or G "
+                 "(powers of 1024), on a 64-bit host; a larger solver is an error at the "
+                 "statement that drives its size; 0: no limit (default 64M)");
   bool no_openmp = false;
   app.add_flag("--no-openmp", no_openmp, "no OpenMP pragmas over the shooting intervals");
   app.add_flag("-q,--quiet", opt.quiet, "print no report");
@@ -83,6 +89,13 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : 2;
   }
   opt.integrator.openmp = !no_openmp;
+  if (max_memory == "0") {
+    opt.max_memory = 0;
+  } else if (!rtigen::emit::parse_byte_count(max_memory, opt.max_memory)) {
+    std::cerr << "rtigen: error: --max-memory expects a byte count such as 64M, 512k or "
+                 "1000000, got '" << max_memory << "'\n";
+    return 2;
+  }
   if (!precision.empty()) opt.precision = rtigen::model::parse_precision(precision);
   opt.stamp_commit = !no_commit;
   for (const std::string& d : defines) {
@@ -94,7 +107,16 @@ int main(int argc, char** argv) {
   }
   try {
     return rtigen::cli::generate(opt, std::cout, std::cerr);
-  } catch (const rtigen::diag::Error& e) {
+  } catch (rtigen::diag::Error& e) {
+    // the emitters' errors (a solver too large, ...) come after the front end, which
+    // attaches the source line to its own: read it here
+    if (e.source_line.empty() && e.loc.line > 0) {
+      std::ifstream f(e.loc.file, std::ios::binary);
+      std::string line;
+      for (int k = 0; k < e.loc.line && std::getline(f, line); ++k) {
+      }
+      if (f) e.source_line = line;
+    }
     std::cerr << rtigen::diag::format_diagnostic(e);
     return 2;
   } catch (const std::exception& e) {

@@ -11,7 +11,9 @@
 #include "emit/integrator_emitter.hpp"
 #include "emit/kernel_text.hpp"
 #include "emit/kit_emitter.hpp"
+#include "emit/memory_guard.hpp"
 #include "emit/solver_memory.hpp"
+#include "emit/solver_ranges.hpp"
 #include "emit/solver_header.hpp"
 #include "emit/solver_layout.hpp"
 #include "kernels/kernel_registry.hpp"
@@ -211,7 +213,8 @@ std::string solver_source(const SolverLayout& L, const EmittedIntegrator& integ,
   std::string phases = kernel_text(L.mhe ? "mhe_phases.c" : "nmpc_phases.c", p);
   replace_all(phases, L.PU + "_INTEGRATOR_SHIFT", p + "_shift_integrators(s);");
   if (L.mhe) c << "static void " << p << "_mhe_init(" << p << "_solver *s);\n";
-  c << kernel_text("rti_linalg.c", p) << kernel_text("ocp_recovery.c", p) << kern << kernel_text("interval_claims.c", p)
+  c << kernel_text("rti_linalg.c", p) << kernel_text("ocp_recovery.c", p)
+    << with_prefix(range_tables(*L.problem), p) << "\n" << kern << kernel_text("interval_claims.c", p)
     << kernel_text("ocp_condense.c", p) << phases;
   return c.str();
 }
@@ -272,32 +275,63 @@ nlohmann::json solver_report(const SolverLayout& L, const IntegratorOptions& io,
 
 }  // namespace
 
-SolverUnit solver_unit(const ocp::Problem& P, const std::string& source_dir) {
+namespace {
+
+// The two headers and the memory they lay out: all that is needed to know a solver's
+// size, so that an oversized one is refused before its C is emitted.
+struct Headers {
+  std::string pub, internal;
+  SolverMemory memory;
+};
+
+Headers solver_headers(const SolverLayout& L, const EmittedIntegrator& integ) {
+  Headers h;
+  h.pub = public_header(L);
+  h.internal = internal_header(L, integ.types);
+  // <P>_MEMORY_BYTES: the struct as laid out from both headers (its typedef, which the
+  // public header declares before the struct's tag is defined, moved after it), in the
+  // public one
+  const std::string td = "typedef struct " + L.p + "_solver " + L.p + "_solver;";
+  std::string both = h.pub + h.internal;
+  const size_t at = both.find(td);
+  if (at != std::string::npos) both.erase(at, td.size());
+  h.memory = solver_memory(both + "\n" + td + "\n", L.p);
+  h.pub.insert(h.pub.rfind("#endif"), h.memory.define + "\n");
+  return h;
+}
+
+// sizeof the solver struct on a 64-bit host in the problem's precision.
+long host_bytes(const ocp::Problem& P, const SolverMemory& m) {
+  return m.bytes_lp64[P.precision == model::Precision::Single ? 1 : 0];
+}
+
+}  // namespace
+
+long solver_bytes(const ocp::Problem& P) {
+  SolverLayout L = lay_out_solver(P);
+  const EmittedIntegrator integ = solver_integrator(L, integrator_options(P));
+  return host_bytes(P, solver_headers(L, integ).memory);
+}
+
+SolverUnit solver_unit(const ocp::Problem& P, const std::string& source_dir, long max_memory) {
   SolverLayout L = lay_out_solver(P);
   L.source_dir = source_dir;
   const IntegratorOptions io = integrator_options(P);
   const EmittedIntegrator integ = solver_integrator(L, io);
   nlohmann::json fn_ops = nlohmann::json::object();
   const model::Precision prec = P.precision;
-  std::string pub = public_header(L);
-  const std::string internal = internal_header(L, integ.types);
-  // <P>_MEMORY_BYTES: the struct as laid out from both headers (its typedef, which the
-  // public header declares before the struct's tag is defined, moved after it), in the
-  // public one
-  const std::string td = "typedef struct " + L.p + "_solver " + L.p + "_solver;";
-  std::string both = pub + internal;
-  const size_t at = both.find(td);
-  if (at != std::string::npos) both.erase(at, td.size());
-  const SolverMemory memory = solver_memory(both + "\n" + td + "\n", L.p);
-  pub.insert(pub.rfind("#endif"), memory.define + "\n");
+  Headers h = solver_headers(L, integ);
+  const long bytes = host_bytes(P, h.memory);
+  if (max_memory > 0) check_solver_memory(P, bytes, max_memory);
   SolverUnit out;
-  out.files.push_back({L.p + ".h", c_dialect(pub, prec)});
-  out.files.push_back({L.p + "_internal.h", c_dialect(internal, prec)});
+  out.files.push_back({L.p + ".h", c_dialect(h.pub, prec)});
+  out.files.push_back({L.p + "_internal.h", c_dialect(h.internal, prec)});
   out.files.push_back({L.p + ".c", c_dialect(solver_source(L, integ, fn_ops), prec)});
   out.files.push_back({L.p + "_interface.c", interface_source(L)});
   out.files.push_back({"example_" + L.p + ".c", example_source(L)});
   out.report = solver_report(L, io, integ, fn_ops);
-  out.report["memory"] = memory.report;
+  out.report["memory"] = h.memory.report;
+  out.report["memory_bytes"] = bytes;
   return out;
 }
 

@@ -20,6 +20,14 @@ struct SolverUnit {
 // solver cannot take, e.g. a terminal residual that depends on the controls.
 // `source_dir`: the model file's folder; the headers name model lines by their path
 // relative to it, under model/ (the kit's copy).
-SolverUnit solver_unit(const ocp::Problem& problem, const std::string& source_dir = "");
+// `max_memory` > 0: a solver whose struct takes more bytes (64-bit host, its precision)
+// is refused with an error at the statement that drives its size (memory_guard.hpp),
+// before its C is emitted.
+SolverUnit solver_unit(const ocp::Problem& problem, const std::string& source_dir = "",
+                       long max_memory = 0);
+
+// sizeof the solver struct of `problem` on a 64-bit host in its precision: its layout
+// and headers only.
+long solver_bytes(const ocp::Problem& problem);
 
 }  // namespace rtigen::emit

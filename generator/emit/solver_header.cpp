@@ -3,6 +3,7 @@
 // when to call it, and what every status it returns leaves behind.
 #include "emit/solver_header.hpp"
 
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <sstream>
@@ -12,6 +13,7 @@
 #include "emit/c_number.hpp"
 #include "emit/kernel_text.hpp"
 #include "emit/model_emitter.hpp"
+#include "emit/solver_ranges.hpp"
 #include "kernels/kernel_registry.hpp"
 
 namespace rtigen::emit {
@@ -119,6 +121,55 @@ std::string row_macros(const SolverLayout& L) {
   return s.str();
 }
 
+// The ranges the calls check (solver_ranges.hpp): each parameter's declared range, each
+// measured state's plausibility.
+std::string ranges_text(const SolverLayout& L) {
+  const ocp::Problem& P = *L.problem;
+  const model::Model& m = *L.model;
+  std::ostringstream s;
+  auto num = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.10g", v);
+    return std::string(buf);
+  };
+  auto range = [&](const std::optional<double>& lo, const std::optional<double>& hi,
+                   const char* none) {
+    return "[" + (lo ? num(*lo) : "-" + std::string(none)) + ", " +
+           (hi ? num(*hi) : std::string(none)) + "]";
+  };
+  const RangeTable pr = param_ranges(P);
+  bool any = false;
+  for (int i = 0; i < L.np; ++i) any = any || m.params[i].range.has_value();
+  if (any) {
+    s << " *\n * Parameter ranges (set_params: a value outside is BAD_ARGUMENT):\n";
+    for (int i = 0; i < L.np; ++i)
+      if (m.params[i].range)
+        s << " *   p[" << i << "] " << m.params[i].name << " in " << range(pr.lo[i], pr.hi[i], "inf")
+          << "  (" << where(L, m.params[i].range->loc) << ")\n";
+  }
+  const RangeTable xr = state_plausibility(P);
+  std::ostringstream xs;
+  auto line = [&](const std::string& entry, int i) {
+    if (!xr.lo[i] && !xr.hi[i]) return;
+    xs << " *   " << entry << " " << m.states[i].name << " in "
+       << range(xr.lo[i], xr.hi[i], "PLAUSIBLE_MAX") << "  ("
+       << (m.states[i].range ? "declared, " + where(L, m.states[i].range->loc)
+                             : std::string("its hard bounds widened")) << ")\n";
+  };
+  if (L.mhe) {
+    const std::vector<int> ms = measured_states(P);
+    for (size_t k = 0; k < ms.size(); ++k)
+      if (ms[k] >= 0) line("y[" + std::to_string(k) + "]", ms[k]);
+  } else {
+    for (int i = 0; i < L.nx; ++i) line("x[" + std::to_string(i) + "]", i);
+  }
+  s << " *\n * Plausibility of " << (L.mhe ? "y (feedback's measurement)" : "x0 (feedback's measured state)")
+    << ": a value outside is IMPLAUSIBLE_INPUT.\n * Each entry's range is +-" << L.PU
+    << "_PLAUSIBLE_MAX (1e8, #define it to change)" << (xs.str().empty() ? ".\n" : ", but:\n")
+    << xs.str();
+  return s.str();
+}
+
 std::string overview(const SolverLayout& L) {
   const ocp::Problem& P = *L.problem;
   const model::Model& m = *L.model;
@@ -154,7 +205,7 @@ std::string overview(const SolverLayout& L) {
       << " * with r = [y of the first measurement, the measured controls, 0 for the Huber\n"
       << " * residuals] (NY values), else the window starts from zero measurements.\n";
   if (L.mhe) s << " *\n" << measurement_layout(L);
-  s << constraint_text(L) << " */\n";
+  s << constraint_text(L) << ranges_text(L) << " */\n";
   return s.str();
 }
 
@@ -167,7 +218,8 @@ std::vector<Call> api_calls(const SolverLayout& L) {
   const bool mhe = L.mhe;
   std::vector<Call> c;
   c.push_back({"rti_int rti_init(rti_solver *s)",
-               "Sets every member from the model file: weights, references, bounds, parameters 0,\n"
+               "Sets every member from the model file: weights, references, bounds, parameters 0\n"
+               "(within their declared ranges: the nearest end),"
                "the guess (states 0, controls inside their bounds as close to 0 as allowed" +
                    std::string(mhe ? ", the\narrival prior and weight" : "") +
                    "), one thread. Call once, before any other call. Returns SOLVED."});
@@ -183,7 +235,8 @@ std::vector<Call> api_calls(const SolverLayout& L) {
                  "controls to apply now. Solves the prepared QP at x0 and takes the full step.\n"
                  "SOLVED; QP_ITERATION_LIMIT: the QP's last iterate was used (u0 valid). QP_FAILED:\n"
                  "the plan is kept, u0 = its first control (the previous solution, shifted).\n"
-                 "NAN_INPUT (x0 not finite) and NOT_PREPARED: nothing changed, u0 not written.\n"
+                 "NAN_INPUT (x0 not finite), IMPLAUSIBLE_INPUT (x0 outside its plausibility, listed\n"
+                 "above: refused before it touches the plan) and NOT_PREPARED: nothing changed.\n"
                  "Either way the next sample needs prepare again."});
   else
     c.push_back({"rti_int rti_feedback(rti_solver *s, const rti_real *y, const rti_real *u_applied, "
@@ -192,8 +245,9 @@ std::vector<Call> api_calls(const SolverLayout& L) {
                  "the plant's controls applied over the last interval; x_est[NX] out: the estimate of\n"
                  "the newest state x_N. The measurement and the control enter the window whatever\n"
                  "the QP does. SOLVED; QP_ITERATION_LIMIT: the QP's last iterate was used. QP_FAILED:\n"
-                 "no step, x_est = the current guess of x_N. NAN_INPUT (y or u_applied not finite)\n"
-                 "and NOT_PREPARED: nothing changed, x_est not written."});
+                 "no step, x_est = the current guess of x_N. NAN_INPUT (y or u_applied not finite),\n"
+                 "IMPLAUSIBLE_INPUT (an entry of y outside its plausibility, listed above, or beyond\n"
+                 "PLAUSIBLE_MAX; or far from its prediction) and NOT_PREPARED: nothing changed."});
   c.push_back({"rti_int rti_shift(rti_solver *s)",
                mhe ? "After feedback: updates the arrival cost with node 0, then moves the window one\n"
                      "interval (states, controls, references, QP active set, integrator warm starts);\n"
@@ -218,11 +272,18 @@ std::vector<Call> api_calls(const SolverLayout& L) {
                    later});
   c.push_back({"rti_int rti_set_weight(rti_solver *s, rti_int terminal, const rti_real *W)",
                "terminal 0: W[NY * NY], the stage weight; else W[NYN * NYN], the terminal weight;\n"
-               "column-major, symmetric positive semidefinite" +
-                   std::string(mhe ? ", diagonal (else BAD_ARGUMENT)" : "") + ".\n" + later});
+               "column-major. BAD_ARGUMENT, nothing changed: a negative diagonal entry; a full\n"
+               "(non-diagonal) W that is not symmetric (|W_ij - W_ji| > WEIGHT_TOL max|W|) or not\n"
+               "positive semidefinite (its Cholesky factorisation with the diagonal shifted by\n"
+               "dim WEIGHT_TOL max|W| fails; WEIGHT_TOL 1000 machine epsilons, #define it to\n"
+               "change); a stage weight without a positive diagonal entry (W = 0)" +
+                   std::string(mhe ? "; a stage weight that is not diagonal" : "") +
+                   ". The weight kept is (W + W')/2. Takes effect at the next prepare. NAN_INPUT:\n"
+                   "nothing changed."});
   c.push_back({"rti_int rti_set_params(rti_solver *s, rti_int stage, const rti_real *p)",
                "p[NP], the online parameters of node 0..N, or of every node for stage -1. With NP\n"
-               "0 it does nothing. " + later});
+               "0 it does nothing. A value outside its declared range (listed above): BAD_ARGUMENT,\n"
+               "nothing changed. " + later});
   c.push_back({"rti_int rti_set_constraint_bounds(rti_solver *s, rti_int stage, const rti_real *lo, "
                "const rti_real *hi)",
                "Bounds of the path rows of stage 0..N-1 (lo/hi[NH], order and names above) or of\n"

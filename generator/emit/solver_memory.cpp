@@ -34,6 +34,8 @@ SolverMemory solver_memory(const std::string& header, const std::string& prefix)
                    [](const MemberSize& a, const MemberSize& b) { return a.bytes > b.bytes; });
   nlohmann::json list = nlohmann::json::array();
   for (const MemberSize& ms : members) list.push_back({{"member", ms.name}, {"bytes", ms.bytes}});
+  m.bytes_lp64[0] = bytes[0][0];
+  m.bytes_lp64[1] = bytes[1][0];
   m.report = {{"struct", type},
               {"bytes", {{"double", {{"ilp32", bytes[0][1]}, {"lp64", bytes[0][0]}}},
                          {"single", {{"ilp32", bytes[1][1]}, {"lp64", bytes[1][0]}}}}},

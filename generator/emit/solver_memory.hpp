@@ -9,6 +9,7 @@ namespace rtigen::emit {
 struct SolverMemory {
   std::string define;   // #define <PREFIX>_MEMORY_BYTES ..., for the end of the header
   nlohmann::json report;  // sizeof per ABI and precision, the members by size
+  long bytes_lp64[2] = {0, 0};  // sizeof with 8-byte pointers: [0] double, [1] single
 };
 
 // `header` is the solver's header text up to its struct and API; `prefix` the solver's.

@@ -17,3 +17,16 @@ target_compile_definitions(test_version PRIVATE RTIGEN_EXE="$<TARGET_FILE:rtigen
 rtigen_add_gtest(test_kit_header LABEL unit SOURCES test_kit_header.cpp)
 add_dependencies(test_kit_header rtigen)
 target_compile_definitions(test_kit_header PRIVATE RTIGEN_EXE="$<TARGET_FILE:rtigen>")
+
+# The guard rails: memory in the report, --max-memory, declared ranges in the C.
+rtigen_add_gtest(test_cli_guards LABEL unit SOURCES test_cli_guards.cpp
+  LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_cli_guards rtigen)
+target_compile_definitions(test_cli_guards PRIVATE RTIGEN_EXE="$<TARGET_FILE:rtigen>")
+
+# The generated setters' input checks on the pendulum and vehicle NMPCs (tests/ocp
+# generates both).
+if(NOT RTIGEN_TEST_FOLDERS OR "ocp" IN_LIST RTIGEN_TEST_FOLDERS)
+  rtigen_add_gtest(test_input_checks LABEL unit SOURCES test_input_checks.cpp
+    LIBS ocp_pendulum_gen ocp_vehicle_gen)
+endif()

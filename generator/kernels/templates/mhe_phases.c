@@ -253,7 +253,7 @@ rti_int rti_feedback(rti_solver *s, const rti_real *y, const rti_real *u_applied
   const rti_int n = RTI_NZQ;
   if (!rti_all_finite(RTI_NYN, y) || !rti_all_finite(RTI_NUP, u_applied))
     return rti_fallback_estimate(s, x_est, RTI_NAN_INPUT);
-  if (!rti_all_plausible(RTI_NYN, y) || !rti_all_plausible(RTI_NUP, u_applied))
+  if (!rti_in_ranges(RTI_NYN, y, rti_y_lo, rti_y_hi) || !rti_all_plausible(RTI_NUP, u_applied))
     return rti_fallback_estimate(s, x_est, RTI_IMPLAUSIBLE_INPUT);
   if (!s->prepared) return rti_fallback_estimate(s, x_est, RTI_NOT_PREPARED);
   for (i = 0; i < RTI_NYN; ++i) dy[i] = y[i] - s->yN_prep[i];

@@ -153,7 +153,8 @@ rti_int rti_feedback(rti_solver *s, const rti_real *x0, rti_real *u0)
 {
   rti_int i, k, qs;
   if (!rti_all_finite(RTI_NX, x0)) return rti_fallback(s, u0, RTI_NAN_INPUT);
-  if (!rti_all_plausible(RTI_NX, x0)) return rti_fallback(s, u0, RTI_IMPLAUSIBLE_INPUT);
+  if (!rti_in_ranges(RTI_NX, x0, rti_x_lo, rti_x_hi))
+    return rti_fallback(s, u0, RTI_IMPLAUSIBLE_INPUT);
   rti_copy(RTI_NX, x0, s->x_meas);
   s->have_meas = 1;
   if (!s->prepared) return rti_fallback(s, u0, RTI_NOT_PREPARED);

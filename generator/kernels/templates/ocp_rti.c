@@ -25,6 +25,56 @@
 #include <omp.h>
 #endif
 
+/* Relative tolerance of a weight's checks: the asymmetry |W_ij - W_ji| it accepts, and
+ * the shift of the diagonal (times dim max|W_ij|) under which its Cholesky must succeed:
+ * a semidefinite weight passes, rounding included; one with an eigenvalue below minus
+ * that shift does not. */
+#ifndef RTI_WEIGHT_TOL
+#define RTI_WEIGHT_TOL (1000 * RTI_EPS)
+#endif
+
+/* Every entry of v within [lo_i, hi_i] (NaN fails): the declared ranges of the
+ * parameters and the plausibility ranges of the measurements (the tables before this
+ * text). */
+static rti_int rti_in_ranges(rti_int n, const rti_real *v, const rti_real *lo,
+                             const rti_real *hi)
+{
+  rti_int i;
+  for (i = 0; i < n; ++i)
+    if (!(v[i] >= lo[i] && v[i] <= hi[i])) return 0;
+  return 1;
+}
+
+/* A full weight (dim x dim, column-major, finite, dim <= RTI_WMAX) symmetric within
+ * RTI_WEIGHT_TOL and positive semidefinite: the Cholesky factorisation of W + shift I
+ * succeeds, shift = dim RTI_WEIGHT_TOL max|W_ij|. 1 if so. */
+#define RTI_WMAX (RTI_NY > RTI_NYN ? RTI_NY : RTI_NYN)
+static rti_int rti_weight_psd(rti_int dim, const rti_real *W)
+{
+  rti_real L[RTI_WMAX > 0 ? RTI_WMAX * RTI_WMAX : 1], scale = 0, shift;
+  rti_int i, j, k;
+  for (i = 0; i < dim * dim; ++i) scale = rti_fmax(scale, rti_fabs(W[i]));
+  if (scale == 0) return 1;
+  for (j = 0; j < dim; ++j)
+    for (i = 0; i < j; ++i) {
+      rti_real d = W[i + dim * j] - W[j + dim * i];
+      if (rti_fabs(d) > RTI_WEIGHT_TOL * scale) return 0;
+    }
+  shift = dim * RTI_WEIGHT_TOL * scale;
+  for (j = 0; j < dim; ++j) { /* the lower triangle, column by column */
+    rti_real djj = W[j + dim * j] + shift;
+    for (k = 0; k < j; ++k) djj -= L[j + dim * k] * L[j + dim * k];
+    if (!(djj > 0)) return 0;
+    L[j + dim * j] = sqrt(djj);
+    for (i = j + 1; i < dim; ++i) {
+      rti_real a = W[i + dim * j];
+      for (k = 0; k < j; ++k) a -= L[i + dim * k] * L[j + dim * k];
+      L[i + dim * j] = a / L[j + dim * j];
+    }
+  }
+  return 1;
+}
+
 /* Index of block Gam(k, j), 0 <= j < k <= N. */
 #define RTI_GAM(s, k, j) ((s)->Gam + ((k) * ((k) - 1) / 2 + (j)) * RTI_NX * RTI_NU)
 
@@ -56,6 +106,8 @@ rti_int rti_init(rti_solver *s)
     rti_copy(RTI_NHP, rti_init_ubh, s->ubh + k * RTI_NHP);
     rti_copy(RTI_NY, rti_init_yref, s->yref + k * RTI_NY);
   }
+  for (k = 0; k < (RTI_N + 1) * RTI_NP; ++k) /* 0, or the end of its declared range near it */
+    s->p[k] = rti_fmin(rti_fmax(0, rti_p_lo[k % RTI_NPP]), rti_p_hi[k % RTI_NPP]);
   for (k = RTI_N * RTI_NV; k < RTI_NZ; ++k) { /* the terminal slacks */
     s->lbu[k] = 0;
     s->ubu[k] = RTI_INF;
@@ -110,12 +162,14 @@ rti_int rti_set_reference(rti_solver *s, rti_int stage, const rti_real *yref)
 }
 
 /* Stage weight (NY x NY column-major) or, for terminal != 0, the terminal weight. A
- * negative diagonal entry, or a stage weight without a positive one: BAD_ARGUMENT,
- * nothing changed. */
+ * negative diagonal entry, a full weight that is not symmetric positive semidefinite
+ * (rti_weight_psd), or a stage weight without a positive diagonal entry: BAD_ARGUMENT,
+ * nothing changed. The weight kept is (W + W')/2. */
 rti_int rti_set_weight(rti_solver *s, rti_int terminal, const rti_real *W)
 {
   rti_int n = terminal ? RTI_NYN * RTI_NYN : RTI_NY * RTI_NY, dim = terminal ? RTI_NYN : RTI_NY;
-  rti_int diag, i, positive = 0;
+  rti_int diag, i, j, positive = 0;
+  rti_real *dst = terminal ? s->WN : s->W;
   if (!rti_all_finite(n, W)) return RTI_NAN_INPUT;
   /* a weight is positive semidefinite, so no diagonal entry is negative; a stage weight
      of zeros leaves the stage cost nothing to minimise */
@@ -124,11 +178,13 @@ rti_int rti_set_weight(rti_solver *s, rti_int terminal, const rti_real *W)
     positive += W[i + dim * i] > 0;
   }
   if (!terminal && positive == 0) return RTI_BAD_ARGUMENT;
-  diag = terminal || rti_is_diagonal(RTI_NY, W);
+  diag = rti_is_diagonal(dim, W);
+  if (!diag && !rti_weight_psd(dim, W)) return RTI_BAD_ARGUMENT;
   /* the MHE's arrival update weighs node 0's residual by the square roots of W's
      diagonal (mhe_phases.c), so its stage weight must be diagonal */
-  if (RTI_FREE_X0 && !diag) return RTI_BAD_ARGUMENT;
-  rti_copy(n, W, terminal ? s->WN : s->W);
+  if (RTI_FREE_X0 && !terminal && !diag) return RTI_BAD_ARGUMENT;
+  for (j = 0; j < dim; ++j)
+    for (i = 0; i < dim; ++i) dst[i + dim * j] = (W[i + dim * j] + W[j + dim * i]) / 2;
   if (!terminal) {
     s->ls_ready = 0;
     s->w_diag = diag;
@@ -136,13 +192,15 @@ rti_int rti_set_weight(rti_solver *s, rti_int terminal, const rti_real *W)
   return RTI_SOLVED;
 }
 
-/* Parameters of stage 0..N, or of every stage for stage == -1. */
+/* Parameters of stage 0..N, or of every stage for stage == -1. A value outside its
+ * declared range (rti_p_lo, rti_p_hi): BAD_ARGUMENT, nothing changed. */
 rti_int rti_set_params(rti_solver *s, rti_int stage, const rti_real *p)
 {
   rti_int k;
   if (stage < -1 || stage > RTI_N) return RTI_BAD_ARGUMENT;
   if (RTI_NP == 0) return RTI_SOLVED;
   if (!rti_all_finite(RTI_NP, p)) return RTI_NAN_INPUT;
+  if (!rti_in_ranges(RTI_NP, p, rti_p_lo, rti_p_hi)) return RTI_BAD_ARGUMENT;
   for (k = 0; k <= RTI_N; ++k)
     if (stage == -1 || stage == k) rti_copy(RTI_NP, p, s->p + k * RTI_NPP);
   return RTI_SOLVED;
