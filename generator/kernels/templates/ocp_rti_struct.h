@@ -35,12 +35,10 @@ typedef enum {
                                  u0 is the fallback) */
   RTI_BAD_ARGUMENT = 5,       /* index out of range, lower > upper, ...: nothing changed */
   RTI_NOT_PREPARED = 6,       /* feedback without a successful prepare: u0 is the fallback */
-  RTI_IMPLAUSIBLE_INPUT = 7,  /* a measurement outside its plausibility (the header lists
-                                 the states' that are not RTI_PLAUSIBLE_MAX, 1e8), a
-                                 reference beyond 1e8 in magnitude, or (MHE) a
-                                 measurement RTI_GATE_SIGMAS (1e5) standard deviations
-                                 from its prediction: refused, nothing changed
-                                 (feedback: the fallback is written) */
+  RTI_IMPLAUSIBLE_INPUT = 7,  /* a measurement outside its plausibility (see above), a
+                                 reference beyond 1e8, or (MHE) a measurement 1e5 sigmas
+                                 (RTI_GATE_SIGMAS) from its prediction: refused, nothing
+                                 changed (feedback: the fallback is written) */
   RTI_STATUS_COUNT
 } rti_status;
 
