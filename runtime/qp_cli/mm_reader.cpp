@@ -56,6 +56,7 @@ MarosMeszarosProblem parse_maros_meszaros(const std::string& text, const std::st
   }
   size_t i = 0;
   bool have_n = false, have_m = false;
+  int n_line = 0;  // where n is set, for the messages about the problem's size
   std::set<std::string> seen;
   auto next_nonempty = [&]() {
     while (i < lines.size() && split(lines[i]).empty()) ++i;
@@ -69,7 +70,7 @@ MarosMeszarosProblem parse_maros_meszaros(const std::string& text, const std::st
     if (t.size() == 1) break;  // first block name
     if (t.size() != 2) throw ParseError(file, ln, "expected 'key value'");
     if (t[0] == "name") p.name = t[1];
-    else if (t[0] == "n") { p.n = to_size(t[1], file, ln); have_n = true; }
+    else if (t[0] == "n") { p.n = to_size(t[1], file, ln); have_n = true; n_line = ln; }
     else if (t[0] == "m") { p.m = to_size(t[1], file, ln); have_m = true; }
     else if (t[0] == "objective_constant") p.objective_constant = to_number(t[1], file, ln);
     else if (t[0] == "optimal_cost") p.optimal_cost = to_number(t[1], file, ln);
@@ -78,13 +79,16 @@ MarosMeszarosProblem parse_maros_meszaros(const std::string& text, const std::st
     ++i;
   }
   if (!have_n || !have_m) throw ParseError(file, static_cast<int>(i) + 1, "'n' and 'm' must precede the blocks");
-  if (p.n < 1) throw ParseError(file, 0, "n must be at least 1");
+  if (p.n < 1) throw ParseError(file, n_line, "n must be at least 1");
   if (static_cast<double>(p.n) * p.n + static_cast<double>(p.m) * p.n > 5e7)
-    throw ParseError(file, 0, "problem too large for the dense solver");
+    throw ParseError(file, n_line, "problem too large for the dense solver");
   const int n = p.n, m = p.m;
+  std::vector<int> p_lines;  // the line of each row of P, for the symmetry check's message
+  // The block grows row by row, once each row is read: the memory it takes is bounded by
+  // the file's length, whatever sizes the header claims.
   auto read_block = [&](std::vector<double>& dst, int rows, int cols, bool allow_inf,
                         const std::string& bname) {
-    dst.assign(static_cast<size_t>(rows) * cols, 0.0);
+    dst.clear();
     for (int r = 0; r < rows; ++r) {
       if (cols == 0) break;
       next_nonempty();
@@ -98,8 +102,9 @@ MarosMeszarosProblem parse_maros_meszaros(const std::string& text, const std::st
       for (int c = 0; c < cols; ++c) {
         double v = to_number(t[c], file, ln);
         if (!allow_inf && !std::isfinite(v)) throw ParseError(file, ln, "block " + bname + ": infinite entry");
-        dst[static_cast<size_t>(r) * cols + c] = v;
+        dst.push_back(v);
       }
+      if (bname == "P") p_lines.push_back(ln);
       ++i;
     }
   };
@@ -131,9 +136,13 @@ MarosMeszarosProblem parse_maros_meszaros(const std::string& text, const std::st
   p.l.resize(m, -std::numeric_limits<double>::infinity());
   p.u.resize(m, std::numeric_limits<double>::infinity());
   for (int r = 0; r < n; ++r)
-    for (int c = 0; c < r; ++c)
-      if (std::fabs(p.P[r * n + c] - p.P[c * n + r]) > 1e-12 * (1 + std::fabs(p.P[r * n + c])))
-        throw ParseError(file, 0, "P is not symmetric");
+    for (int c = 0; c < r; ++c) {
+      const double a = p.P[static_cast<size_t>(r) * n + c], b = p.P[static_cast<size_t>(c) * n + r];
+      if (std::fabs(a - b) > 1e-12 * (1 + std::fabs(a)))
+        throw ParseError(file, p_lines[r], "P is not symmetric: row " + std::to_string(r + 1) +
+                                               ", column " + std::to_string(c + 1) +
+                                               " differs from its transpose");
+    }
   return p;
 }
 

@@ -4,7 +4,7 @@ rtigen_add_gtest(test_qp_generated LABEL unit
 rtigen_add_gtest(test_qp_maros_meszaros LABEL integration TIMEOUT 300
   SOURCES test_qp_maros_meszaros.cpp LIBS rtigen_qp_driver)
 rtigen_add_gtest(test_qp_cli LABEL unit
-  SOURCES test_qp_cli.cpp LIBS rtigen_qp_driver)
+  SOURCES test_qp_cli.cpp LIBS rtigen_qp_driver nlohmann_json::nlohmann_json)
 add_dependencies(test_qp_cli rtigen-qp)
 target_compile_definitions(test_qp_cli PRIVATE RTIGEN_QP_EXE="$<TARGET_FILE:rtigen-qp>")
 rtigen_add_gtest(test_qp_c89 LABEL unit SOURCES test_qp_c89.cpp)

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "mm_reader.hpp"
 
 namespace {
@@ -85,6 +87,59 @@ TEST(MarosMeszarosReader, RejectsGarbageWithoutThrowingOther) {
   const char* cases[] = {"n -1\nm 0\n", "n 2\nm 1\nP\n1 0\n0 1\nP\n", "n 2\nm 0\nP\n1 nan\n0 1\n",
                          "n 1e9\nm 1\nP\n", "name x\nn 2\nm 0\nq\n1 2\n", "\xff\xfe\x00garbage"};
   for (const char* c : cases) EXPECT_THROW(rtigen::qp::parse_maros_meszaros(c), rtigen::qp::ParseError) << c;
+}
+
+// A name that is not UTF-8 is taken as bytes: the problem is solved and the output is
+// valid JSON, the bad byte replaced by U+FFFD (before, dump() threw type_error.316).
+TEST(RtigenQpCli, NonUtf8NameIsSolvedWithValidJson) {
+  std::string text = kHs21;
+  text.replace(text.find("HS21"), 4, "HS\xff" "21");
+  write(tmp("latin.qp"), text);
+  std::string out, err;
+  ASSERT_EQ(run(tmp("latin.qp"), &out, &err), 0) << err;
+  nlohmann::json j = nlohmann::json::parse(out);  // throws on invalid UTF-8
+  EXPECT_EQ(j["name"], "HS\xef\xbf\xbd" "21");
+  EXPECT_EQ(j["status"], "solved");
+  EXPECT_NEAR(j["objective"].get<double>(), -99.96, 1e-6);
+  EXPECT_TRUE(err.empty()) << err;
+}
+
+// Every malformed file is reported as FILE:LINE: what, on the line that is wrong.
+TEST(MarosMeszarosReader, EveryErrorNamesItsLine) {
+  struct Case {
+    const char* text;
+    int line;
+    const char* what;
+  };
+  const Case cases[] = {
+      {"n 0\nm 0\nP\n", 1, "n must be at least 1"},
+      {"m 0\nn 8000\nP\n", 2, "too large"},
+      {"n 2\nm 0\nP\n1 2\n3 1\nq\n0 0\nlb\n0 0\nub\n1 1\n", 5, "not symmetric"},
+      {"n 2\nm 0\nP\n1 0\n", 4, "unexpected end of file in block P"},
+      {"n 2\nm 0\nP\n1 0\n0 1\nq\n0 0\nlb\n0 0\n", 9, "missing block ub"},
+      {"n 2\nm 0\nfoo\n", 3, "unknown block 'foo'"},
+      {"n 2\nm 0\nwhat 3\n", 3, "unknown key 'what'"},
+      {"name a b\n", 1, "expected 'key value'"},
+      {"n 2\nm 1\nP\n1 0\n0 1\nA\n1 inf\n", 7, "infinite entry"},
+      {"n 2\n\n\nm 1e400\n", 4, "bad size"},
+  };
+  for (const Case& c : cases) {
+    try {
+      rtigen::qp::parse_maros_meszaros(c.text, "f.qp");
+      ADD_FAILURE() << "accepted: " << c.text;
+    } catch (const rtigen::qp::ParseError& e) {
+      EXPECT_EQ(e.line(), c.line) << e.what();
+      const std::string prefix = "f.qp:" + std::to_string(c.line) + ": ";
+      EXPECT_EQ(std::string(e.what()).rfind(prefix, 0), 0u) << e.what();
+      EXPECT_NE(std::string(e.what()).find(c.what), std::string::npos) << e.what();
+    }
+  }
+}
+
+// Sizes the header claims but the file does not hold are refused before any memory is
+// taken for them: a 20-byte file cannot ask for 400 MB.
+TEST(MarosMeszarosReader, ClaimedSizesDoNotAllocate) {
+  EXPECT_THROW(rtigen::qp::parse_maros_meszaros("n 7000\nm 0\nP\n1\n"), rtigen::qp::ParseError);
 }
 
 }  // namespace
