@@ -206,8 +206,9 @@ void read_scenario_table(Scenario& sc, const toml::table& root) {
   if (!(sc.sample_time > 0)) t.fail("sample_time", "must be > 0");
   sc.duration = *t.num("duration", true);
   if (!(sc.duration > 0)) t.fail("duration", "must be > 0");
+  // The ratio first: llround of a ratio beyond long's range (1e300 / 1e-300) is undefined.
+  if (!(sc.duration / sc.sample_time <= 1e8)) t.fail("duration", "more than 1e8 samples");
   if (sc.samples() < 1) t.fail("duration", "shorter than one sample_time");
-  if (sc.samples() > 100000000) t.fail("duration", "more than 1e8 samples");
   if (auto n = t.integer("substeps", false)) {
     if (*n < 1 || *n > 100000) t.fail("substeps", "must be in 1..100000");
     sc.substeps = static_cast<int>(*n);
@@ -288,7 +289,7 @@ void read_obstacles(Scenario& sc, const toml::table& root) {
     o.lower = t.num("lower", false);
     o.upper = t.num("upper", false);
     if (auto c = t.integer("constraint", false)) {
-      if (*c < 0) t.fail("constraint", "must be >= 0");
+      if (*c < 0 || *c > 1000000) t.fail("constraint", "must be in 0..1000000");
       o.constraint = static_cast<int>(*c);
     }
     read_obstacle_extent(t, o);
