@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS  ?= $(shell nproc)
 OUT   ?= out
 
-.PHONY: all deps configure build demo test bench embedded clean
+.PHONY: all deps configure build demo test bench embedded clean test-asan fuzz
 
 all: build
 
@@ -32,6 +32,22 @@ bench: build
 # the Cortex-M tests: footprint, closed loops on QEMU (tests/embedded)
 embedded: build
 	@cd $(BUILD) && ctest --output-on-failure -L embedded
+
+# The suite's fast folders with AddressSanitizer + UBSan (the `asan` preset, build-asan/;
+# docs/testing.md says which folders and why). Not part of `make test`.
+ASAN_FOLDERS ?= dsl;qp;sim;symbolic;cli;fuzz
+test-asan: deps
+	@cmake --preset asan $(LAUNCHER) "-DRTIGEN_TEST_FOLDERS=$(ASAN_FOLDERS)" > /dev/null
+	@cmake --build build-asan -j $(JOBS)
+	@cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+	  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	  ctest --output-on-failure -LE "bench|embedded" -E "^memcheck\\." -j $(JOBS)
+
+# libFuzzer on the three readers, FUZZ_SECONDS each (tests/fuzz/run.sh; needs clang).
+FUZZ_SECONDS ?= 60
+fuzz:
+	@scripts/install-deps.sh fuzz
+	@tests/fuzz/run.sh $(FUZZ_SECONDS)
 
 clean:
 	rm -rf $(BUILD) $(OUT)

@@ -9,6 +9,10 @@ pkgs=(cmake ninja-build g++ gcc make pkg-config ccache
       python3-matplotlib valgrind
       qemu-system-arm               # tests/embedded: the solvers on an emulated Cortex-M
       parallel slurm-wlm munge)     # rtigen-campaign: GNU parallel, a local Slurm cluster
+# `install-deps.sh fuzz` (make fuzz): clang and its libFuzzer / sanitizer runtimes as well
+if [ "${1:-}" = fuzz ]; then
+  pkgs+=(clang libclang-rt-14-dev libomp-14-dev)  # libomp: the tests' OpenMP with clang
+fi
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
