@@ -36,12 +36,12 @@ embedded: build
 # The suite's fast folders with AddressSanitizer + UBSan (the `asan` preset, build-asan/;
 # docs/testing.md says which folders and why). Not part of `make test`.
 ASAN_FOLDERS ?= dsl;qp;sim;symbolic;cli;fuzz
+# (the sanitized generator runs during the build too: the options apply there as well)
+ASAN_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 test-asan: deps
 	@cmake --preset asan $(LAUNCHER) "-DRTIGEN_TEST_FOLDERS=$(ASAN_FOLDERS)" > /dev/null
-	@cmake --build build-asan -j $(JOBS)
-	@cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
-	  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-	  ctest --output-on-failure -LE "bench|embedded" -E "^memcheck\\." -j $(JOBS)
+	@$(ASAN_ENV) cmake --build build-asan -j $(JOBS)
+	@cd build-asan && $(ASAN_ENV) ctest --output-on-failure -LE "bench|embedded" -E "^memcheck\\." -j $(JOBS)
 
 # libFuzzer on the three readers, FUZZ_SECONDS each (tests/fuzz/run.sh; needs clang).
 FUZZ_SECONDS ?= 60

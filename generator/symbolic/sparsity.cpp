@@ -44,10 +44,12 @@ Sparsity dependency_pattern(const Graph& g, const std::vector<Expr>& f,
     if (n.op != Op::Var) throw std::invalid_argument("dependency_pattern: not a variable");
     column[n.ivalue] = j;
   }
+  // Rows are reached through data(): with no variables (words == 0, e.g. a model without
+  // parameters) dep is empty and &dep[0] would bind a reference to null (UBSan).
   std::vector<std::uint64_t> dep(static_cast<size_t>(top + 1) * words, 0);
   for (std::uint32_t i = 0; i <= top; ++i) {
     const Node& n = g.node(Expr{i});
-    std::uint64_t* d = &dep[static_cast<size_t>(i) * words];
+    std::uint64_t* d = dep.data() + static_cast<size_t>(i) * words;
     if (n.op == Op::Var) {
       int j = column[n.ivalue];
       if (j >= 0) d[j / 64] |= std::uint64_t(1) << (j % 64);
@@ -55,7 +57,7 @@ Sparsity dependency_pattern(const Graph& g, const std::vector<Expr>& f,
     }
     int ar = op_arity(n.op);
     for (int k = 0; k < ar; ++k) {
-      const std::uint64_t* s = &dep[static_cast<size_t>(k == 0 ? n.a.id : n.b.id) * words];
+      const std::uint64_t* s = dep.data() + static_cast<size_t>(k == 0 ? n.a.id : n.b.id) * words;
       for (int w = 0; w < words; ++w) d[w] |= s[w];
     }
   }
