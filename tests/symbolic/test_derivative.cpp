@@ -134,3 +134,14 @@ TEST(Sparsity, DependencyPatternIsExactForSeparableFunctions) {
   EXPECT_FALSE(s.has(2, 0));
   EXPECT_EQ(s.nnz(), 3);
 }
+
+// No variables (a model without parameters): an empty pattern, and under make test-asan
+// no row of the empty dependency table is touched (UBSan found &dep[0] there).
+TEST(Sparsity, DependencyPatternOnNoVariablesIsEmpty) {
+  Graph g;
+  Expr x = g.variable("x");
+  Sparsity s = dependency_pattern(g, {g.mul(x, x), g.constant(1.0)}, {});
+  EXPECT_EQ(s.rows, 2);
+  EXPECT_EQ(s.cols, 0);
+  EXPECT_EQ(s.nnz(), 0);
+}
