@@ -95,6 +95,8 @@ int generate(const Options& opt, std::ostream& out, std::ostream& err) {
     for (model::Model& m : program.models) m.precision = *opt.precision;
     for (ocp::Problem& P : program.problems) P.precision = *opt.precision;
   }
+  if (opt.threads_max)
+    for (ocp::Problem& P : program.problems) P.threads_max = *opt.threads_max;
 
   std::vector<emit::GeneratedFile> files;
   nlohmann::json report;

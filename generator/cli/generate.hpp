@@ -28,6 +28,9 @@ struct Options {
   // --precision: the real type of every model and solver of the file; unset, each block's
   // own `precision` statement (default double)
   std::optional<model::Precision> precision;
+  // --threads-max: the most threads a solver's preparation runs (one integrator scratch
+  // each in its struct); unset: 2
+  std::optional<int> threads_max;
   bool quiet = false;
   // false: the stamp and report.json carry the version number without the git commit,
   // so that a new commit leaves the generated files (and what compiles them) unchanged

@@ -70,6 +70,11 @@ int main(int argc, char** argv) {
                  "double or single (float arithmetic only); default: each block's "
                  "`precision` statement, else double")
       ->check(CLI::IsMember({"double", "single"}));
+  int threads_max = 0;
+  app.add_option("--threads-max", threads_max,
+                 "most threads a solver's preparation runs (set_threads asks for more: this "
+                 "many); each takes one integrator scratch in the solver's struct. Default 2")
+      ->check(CLI::Range(1, 256));
   bool no_openmp = false;
   app.add_flag("--no-openmp", no_openmp, "no OpenMP pragmas over the shooting intervals");
   app.add_flag("-q,--quiet", opt.quiet, "print no report");
@@ -85,6 +90,7 @@ int main(int argc, char** argv) {
   opt.integrator.openmp = !no_openmp;
   if (!precision.empty()) opt.precision = rtigen::model::parse_precision(precision);
   opt.stamp_commit = !no_commit;
+  if (threads_max > 0) opt.threads_max = threads_max;
   for (const std::string& d : defines) {
     std::string err;
     if (!parse_define(d, opt.overrides, err)) {

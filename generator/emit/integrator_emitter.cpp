@@ -148,6 +148,7 @@ EmittedIntegrator emit_integrator(const IntegratorDims& d, const IntegratorOptio
   def("SHIFT_API", nm.shift_api ? "1" : "0");
   def("WARM_COPY", nm.warm_copy ? "1" : "0");
   def("HORIZON_API", nm.horizon_api ? "1" : "0");
+  def("SHARED_SCRATCH", nm.shared_scratch ? "1" : "0");
   if (nm.static_linkage) {
     ty << "#define " << P << "_IRK_STATIC\n#define " << P << "_IRK_API static\n";
   }

@@ -42,6 +42,8 @@ struct IntegratorNaming {
   bool status_string = true;       // emit <prefix>_integrator_status_string
   bool shift_api = true;           // emit <prefix>_integrator_ms_shift
   bool warm_copy = false;          // emit the static <prefix>_integrator_copy_warm
+  bool shared_scratch = false;     // the intervals' memories without scratch: the embedding
+                                   // unit passes one per thread (RTI_IRK_SHARED_SCRATCH)
   bool numeric_constants = true;   // emit <PREFIX>_INF, _LU_EPS, ... (c_numeric_constants);
                                    // false: the embedding unit has them
   // emit <prefix>_integrate_ms and _integrator_ms_set_threads; an embedding unit that

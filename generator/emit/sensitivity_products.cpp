@@ -42,12 +42,12 @@ std::string sensitivity_products(const std::string& p, const SensitivityLayout& 
   // R = J_i S + (0 | ju_i | jp_i), by rows
   o << "/* R = [J_i S + (0 | df_i/du | df_i/dp)]_i by rows (S = [I 0 0] on the first step:\n"
        " * then J_i S is J_i's columns of the Newton system's states) */\n"
-    << "static void " << p << "_irk_sens_rhs(" << p << "_integrator *ws, " << in
-    << " first_step)\n{\n  " << in << " c;\n  const " << real << " *S = ws->S, *J;\n  " << real
-    << " *R = ws->R;\n  if (first_step) {\n    for (c = 0; c < " << l.stages * nx * nvr
+    << "static void " << p << "_irk_sens_rhs(const " << real << " *jx, " << p
+    << "_integrator_scratch *w, " << in << " first_step)\n{\n  " << in << " c;\n  const " << real
+    << " *S = w->S, *J;\n  " << real << " *R = w->R;\n  if (first_step) {\n    for (c = 0; c < " << l.stages * nx * nvr
     << "; ++c)\n      R[c] = 0;\n";
   for (int i = 0; i < l.stages; ++i) {
-    o << "    J = ws->jx + " << i * nx * nx << ";\n";
+    o << "    J = jx + " << i * nx * nx << ";\n";
     for (int rr = 0; rr < nx; ++rr) {
       const int r = state_of(rr), row = nvr * row_of(i, rr);
       std::string line;
@@ -75,7 +75,7 @@ std::string sensitivity_products(const std::string& p, const SensitivityLayout& 
       for (int k = 0; k < nx; ++k) {
         const int r = state_of(rr);
         if (has(l.jx, r, k))
-          o << "    const " << real << " j" << i << "_" << r + nx * k << " = ws->jx["
+          o << "    const " << real << " j" << i << "_" << r + nx * k << " = jx["
             << i * nx * nx + r + nx * k << "];\n";
       }
   o << "    for (c = 0; c < " << nvr << "; ++c) {\n";
@@ -104,18 +104,18 @@ std::string sensitivity_products(const std::string& p, const SensitivityLayout& 
       std::string line;
       for (int c = 0; c < l.nu; ++c)
         if (has(l.ju, r, c))
-          line += " R[" + lit(row + nd + c) + "] += ws->ju[" + lit(i * nx * nud + r + nx * c) + "];";
+          line += " R[" + lit(row + nd + c) + "] += w->ju[" + lit(i * nx * nud + r + nx * c) + "];";
       for (int c = 0; c < nps; ++c)
         if (has(l.jp, r, c))
-          line += " R[" + lit(row + nd + l.nu + c) + "] += ws->jp[" + lit(i * nx * npd + r + nx * c) + "];";
+          line += " R[" + lit(row + nd + l.nu + c) + "] += w->jp[" + lit(i * nx * npd + r + nx * c) + "];";
       if (!line.empty()) o << " " << line << "\n";
     }
   o << "}\n\n";
 
   // S += sum_i hb_i dK_i
   o << "/* S += sum_i hb_i dK_i (dK in R, by rows) */\nstatic void " << p << "_irk_sens_accumulate("
-    << p << "_integrator *ws)\n{\n  " << in << " c;\n  " << real << " *S = ws->S;\n  const " << real
-    << " *R = ws->R, *b = " << p << "_irk_hb;\n";
+    << p << "_integrator_scratch *w)\n{\n  " << in << " c;\n  " << real << " *S = w->S;\n  const " << real
+    << " *R = w->R, *b = " << p << "_irk_hb;\n";
   for (int i = 0; i < l.stages; ++i)
     for (int rr = 0; rr < nx; ++rr)
       o << "  for (c = 0; c < " << nvr << "; ++c)\n    S[" << nvr * state_of(rr) << " + c] += b[" << i

@@ -93,6 +93,7 @@ EmittedIntegrator solver_integrator(const SolverLayout& L, const IntegratorOptio
   naming.horizon_api = false;  // the condensing's parallel region runs the intervals
   naming.shift_api = false;    // the solver's memories are a ring (integ_first)
   naming.warm_copy = true;
+  naming.shared_scratch = true;  // integ_scratch: one per thread, not per interval
   naming.numeric_constants = false;  // the solver's internal header has its own
   naming.status_string = false;
   return emit_integrator(integrator_dims(*L.model), io, naming);
@@ -168,16 +169,17 @@ static rti_integrator *rti_interval_memory(rti_solver *s, rti_int k)
 }
 
 /* Interval k: xend_k, A_k, B_k from x_k and the model's controls of u_k (a task
- * of the condensing's first round, which runs the intervals in parallel). 0: ok. */
-static rti_int rti_shoot_interval(rti_solver *s, rti_int k)
+ * of the condensing's first round, which runs the intervals in parallel), in the
+ * integrator scratch of the calling thread's slot (< RTI_THREADS_MAX). 0: ok. */
+static rti_int rti_shoot_interval(rti_solver *s, rti_int k, rti_int slot)
 {
   rti_int i;
   rti_real *um = s->umod + k * RTI_NU; /* one entry when NU = 0: not read then */
   for (i = 0; i < RTI_NU; ++i) um[i] = s->u[k * RTI_NV + i];
   /* no P: the integrator is generated without parameter sensitivities */
   s->integ.status[k] =
-      rti_irk_interval(rti_interval_memory(s, k), s->x + k * RTI_NX, um, s->p + k * RTI_NPP,
-                       s->xend + k * RTI_NX, s->A + k * RTI_NX * RTI_NX,
+      rti_irk_interval(rti_interval_memory(s, k), s->integ_scratch + slot, s->x + k * RTI_NX, um,
+                       s->p + k * RTI_NPP, s->xend + k * RTI_NX, s->A + k * RTI_NX * RTI_NX,
                        s->B + k * RTI_NX * RTI_NU, 0);
   return s->integ.status[k] != RTI_IRK_OK;
 }
@@ -206,7 +208,9 @@ std::string solver_source(const SolverLayout& L, const EmittedIntegrator& integ,
   c << kernel_text("qp_common.c", p) << kernel_text("qp_dense.c", p) << kernel_text("qp_ipm.c", p);
   c << integ.definitions << "\n" << with_prefix(kIntervalGlue, p);
   std::string kern = kernel_text("ocp_rti.c", p);
-  replace_all(kern, L.PU + "_INTEGRATOR_INIT", p + "_integrator_ms_init(&s->integ);\n  s->integ_first = 0;");
+  replace_all(kern, L.PU + "_INTEGRATOR_INIT",
+              p + "_integrator_ms_init(&s->integ);\n  s->integ_first = 0;\n  for (k = 0; k < " + L.PU +
+                  "_THREADS_MAX; ++k) " + p + "_integrator_scratch_init(s->integ_scratch + k);");
   replace_all(kern, L.PU + "_EXTRA_INIT", L.mhe ? p + "_mhe_init(s);" : std::string());
   std::string phases = kernel_text(L.mhe ? "mhe_phases.c" : "nmpc_phases.c", p);
   replace_all(phases, L.PU + "_INTEGRATOR_SHIFT", p + "_shift_integrators(s);");
@@ -288,7 +292,8 @@ SolverUnit solver_unit(const ocp::Problem& P, const std::string& source_dir) {
   std::string both = pub + internal;
   const size_t at = both.find(td);
   if (at != std::string::npos) both.erase(at, td.size());
-  const SolverMemory memory = solver_memory(both + "\n" + td + "\n", L.p);
+  const SolverMemory memory =
+      solver_memory(both + "\n" + td + "\n", L.p, model::precision_name(prec));
   pub.insert(pub.rfind("#endif"), memory.define + "\n");
   SolverUnit out;
   out.files.push_back({L.p + ".h", c_dialect(pub, prec)});
@@ -298,6 +303,7 @@ SolverUnit solver_unit(const ocp::Problem& P, const std::string& source_dir) {
   out.files.push_back({"example_" + L.p + ".c", example_source(L)});
   out.report = solver_report(L, io, integ, fn_ops);
   out.report["memory"] = memory.report;
+  out.report["memory"]["threads_max"] = P.threads_max;  // integrator scratches in the struct
   return out;
 }
 

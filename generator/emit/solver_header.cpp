@@ -240,7 +240,8 @@ std::vector<Call> api_calls(const SolverLayout& L) {
                "Unprepares the solver. BAD_ARGUMENT, NAN_INPUT: nothing changed."});
   c.push_back({"rti_int rti_set_threads(rti_solver *s, rti_int threads)",
                "Threads of prepare's parallel regions (OpenMP builds; 1 otherwise has the same\n"
-               "result). threads < 1: BAD_ARGUMENT. Results do not depend on the count."});
+               "result); the intervals' region runs at most THREADS_MAX. threads < 1:\n"
+               "BAD_ARGUMENT. Results do not depend on the count."});
   c.push_back({"const rti_real *rti_get_state(const rti_solver *s, rti_int stage)",
                "The current plan's state at node 0..N (clamped): NX values, valid until the next\n"
                "call that changes the solver."});
@@ -313,7 +314,9 @@ std::string struct_text(const SolverLayout& L, std::string* status_enum) {
     st.replace(k, what.size(), by);
   };
   replace("RTI_INTEGRATOR_MEMBERS",
-          "rti_integrator_ms integ;          /* the N intervals' integrator memory */\n"
+          "rti_integrator_ms integ;          /* the N intervals' integrator memory: warm starts */\n"
+          "  rti_integrator_scratch integ_scratch[RTI_THREADS_MAX]; /* the integrator's scratch, one\n"
+          "                          per thread of the preparation (its slot: omp_get_thread_num) */\n"
           "  rti_int integ_first; /* integ.iv[(integ_first + k) % N] is interval k's: a ring, so\n"
           "                          that a shift moves one warm start (rti_shift_integrators),\n"
           "                          and each memory stays with the thread that shoots it */\n"
@@ -352,7 +355,9 @@ std::string public_header(const SolverLayout& L) {
     << " /* slacks per stage */\n#define " << PU << "_NSN " << L.nsn
     << " /* slacks at node N (soft terminal rows) */\n#define " << PU << "_NY " << L.ny << " /* stage residual */\n#define "
     << PU << "_NYN " << L.nyn << " /* terminal residual */\n#define " << PU << "_NH " << L.nh
-    << " /* path rows per stage */\n#define " << PU << "_NHN " << L.nhn << " /* terminal rows */\n";
+    << " /* path rows per stage */\n#define " << PU << "_NHN " << L.nhn << " /* terminal rows */\n"
+    << "#define " << PU << "_THREADS_MAX " << P.threads_max
+    << " /* most threads prepare runs (rtigen --threads-max): asked for more, it runs this many */\n";
   if (L.mhe)
     h << "#define " << PU << "_NUP " << (L.nu - 2 * static_cast<int>(P.hubers.size()))
       << " /* the plant's controls (u_applied) */\n";

@@ -8,10 +8,12 @@ namespace rtigen::emit {
 
 struct SolverMemory {
   std::string define;   // #define <PREFIX>_MEMORY_BYTES ..., for the end of the header
-  nlohmann::json report;  // sizeof per ABI and precision, the members by size
+  nlohmann::json report;  // sizeof per ABI, the members by size
 };
 
-// `header` is the solver's header text up to its struct and API; `prefix` the solver's.
-SolverMemory solver_memory(const std::string& header, const std::string& prefix);
+// `header` is the solver's header text up to its struct and API; `prefix` the solver's;
+// `precision` the name of the real type the header fixes ("double", "single").
+SolverMemory solver_memory(const std::string& header, const std::string& prefix,
+                           const std::string& precision);
 
 }  // namespace rtigen::emit

@@ -88,10 +88,10 @@ static void rti_irk_stage_state(const rti_real *x, const rti_real *K, rti_int i,
  * C, then E's own LU (scratch); ws->piv: E's row swaps, then C's. */
 #define RTI_IRK_ND2 (RTI_IRK_ND * RTI_IRK_ND)
 
-static rti_int rti_irk_factor_block2(rti_integrator *ws)
+static rti_int rti_irk_factor_block2(rti_integrator *ws, rti_integrator_scratch *w)
 {
     rti_real *Ei = ws->M, *C = ws->M + RTI_IRK_ND2, *E = ws->M + 2 * RTI_IRK_ND2;
-    const rti_real *J1 = ws->jx, *J2 = ws->jx + RTI_IRK_NX * RTI_IRK_NX;
+    const rti_real *J1 = w->jx, *J2 = J1 + RTI_IRK_NX * RTI_IRK_NX;
     const rti_real a12a21 = rti_irk_hAi[1] * rti_irk_hAi[2];
     rti_int r, c, st;
     for (c = 0; c < RTI_IRK_ND; ++c) {
@@ -106,15 +106,15 @@ static rti_int rti_irk_factor_block2(rti_integrator *ws)
     if ((st = rti_irk_e_lu_factor(E, ws->piv)) != 0)
         return st;
     /* E X = I by rows, RTI_IRK_EROW long (ND with E's own LU; else padded to NVR, the
-       block LU's solve by rows), in the scratch ws->dX */
+       block LU's solve by rows), in the scratch w->dX */
     for (r = 0; r < RTI_IRK_ND * RTI_IRK_EROW; ++r)
-        ws->dX[r] = 0;
+        w->dX[r] = 0;
     for (r = 0; r < RTI_IRK_ND; ++r)
-        ws->dX[RTI_IRK_EROW * r + r] = 1;
-    rti_irk_e_lu_solve_rows(E, ws->piv, ws->dX);
+        w->dX[RTI_IRK_EROW * r + r] = 1;
+    rti_irk_e_lu_solve_rows(E, ws->piv, w->dX);
     for (r = 0; r < RTI_IRK_ND; ++r)
         for (c = 0; c < RTI_IRK_ND; ++c) {
-            const rti_real x = ws->dX[RTI_IRK_EROW * r + c];
+            const rti_real x = w->dX[RTI_IRK_EROW * r + c];
             Ei[RTI_IRK_ND * r + c] = x;
             C[r + RTI_IRK_ND * c] -= a12a21 * x;
         }
@@ -151,11 +151,12 @@ static void rti_irk_einv_rows(const rti_real *Ei, const rti_real *X, rti_real *Y
 
 /* M dK = R for ncol columns stored by rows (row r at R + ld * r; ncol = ld = 1: a
  * vector, else ncol = ld = RTI_IRK_NVR), overwriting R by dK, from the block form
- * (scratch: ws->dX). */
-static void rti_irk_solve_block2(rti_integrator *ws, rti_real *R, rti_int ld, rti_int ncol)
+ * (scratch: w->dX). */
+static void rti_irk_solve_block2(const rti_integrator *ws, rti_integrator_scratch *w, rti_real *R,
+                                 rti_int ld, rti_int ncol)
 {
     const rti_real *Ei = ws->M, *C = ws->M + RTI_IRK_ND2;
-    rti_real *R1 = R, *R2 = R + ld * RTI_IRK_ND, *T = ws->dX;
+    rti_real *R1 = R, *R2 = R + ld * RTI_IRK_ND, *T = w->dX;
     rti_int i, c;
     rti_irk_einv_rows(Ei, R1, T, 0, 1, ld, ncol);                  /* T = E^-1 R1 */
     for (i = 0; i < RTI_IRK_ND; ++i)                               /* R2 -= a21 T */
@@ -179,13 +180,20 @@ static void rti_irk_solve_block2(rti_integrator *ws, rti_real *R, rti_int ld, rt
 #endif
 
 /* M = I - [hA_ij J_i] over the Newton system's states (rti_irk_dyn) from the stage
- * Jacobians in ws->jx, then factorised; a NaN/Inf from the model gives
- * RTI_IRK_NOT_FINITE, a singular M RTI_IRK_SINGULAR. */
-static rti_int rti_irk_factor_newton_matrix(rti_integrator *ws)
+ * Jacobians in w->jx (their quadrature rows kept with M, in ws->jq), then factorised;
+ * a NaN/Inf from the model gives RTI_IRK_NOT_FINITE, a singular M RTI_IRK_SINGULAR. */
+static rti_int rti_irk_factor_newton_matrix(rti_integrator *ws, rti_integrator_scratch *w)
 {
     rti_int i, j, r, c;
+#if RTI_IRK_NQ > 0
+    for (i = 0; i < RTI_IRK_STAGES; ++i)
+        for (r = 0; r < RTI_IRK_NQ; ++r)
+            for (c = 0; c < RTI_IRK_ND; ++c)
+                ws->jq[(i * RTI_IRK_NQ + r) * RTI_IRK_ND + c] =
+                    w->jx[i * RTI_IRK_NX * RTI_IRK_NX + rti_irk_quad[r] + RTI_IRK_NX * rti_irk_dyn[c]];
+#endif
 #if RTI_IRK_STAGES == 2
-    i = rti_irk_factor_block2(ws);
+    i = rti_irk_factor_block2(ws, w);
     ws->lu_block = i == 0;
     if (i <= 0) {
         ws->lu_valid = i == 0;
@@ -198,7 +206,7 @@ static rti_int rti_irk_factor_newton_matrix(rti_integrator *ws)
             rti_real *col = ws->M + RTI_IRK_NSD * (j * RTI_IRK_ND + c);
             for (i = 0; i < RTI_IRK_STAGES; ++i) {
                 const rti_real a = rti_irk_hA[i * RTI_IRK_STAGES + j];
-                const rti_real *jic = ws->jx + RTI_IRK_NX * (i * RTI_IRK_NX + rti_irk_dyn[c]);
+                const rti_real *jic = w->jx + RTI_IRK_NX * (i * RTI_IRK_NX + rti_irk_dyn[c]);
                 for (r = 0; r < RTI_IRK_ND; ++r)
                     col[i * RTI_IRK_ND + r] = -a * jic[rti_irk_dyn[r]];
             }
@@ -211,22 +219,22 @@ static rti_int rti_irk_factor_newton_matrix(rti_integrator *ws)
 
 #if RTI_IRK_NQ > 0
 /* The quadrature rows of the full Newton system, M_QQ = I and M_QD = -[hA_ij J_i^QD]
+ * (J_i^QD in jq, as rti_integrator keeps it)
  * (no component of f depends on a quadrature state): dK_i^Q = rhs_i^Q +
  * sum_j hA_ij J_i^QD dK_j^D, for ncol columns of rows at stride ld (row (i, q) of the
  * quadrature part at rq + ld * (i * NQ + q), row (j, d) of the Newton system's at
  * rd + ld * (j * ND + d)). */
-static void rti_irk_quadrature_rows(const rti_integrator *ws, const rti_real *rd,
-                                    rti_real *rq, rti_int ld, rti_int ncol)
+static void rti_irk_quadrature_rows(const rti_real *jq, const rti_real *rd, rti_real *rq,
+                                    rti_int ld, rti_int ncol)
 {
     rti_int i, j, q, d, c;
     for (i = 0; i < RTI_IRK_STAGES; ++i) {
-        const rti_real *J = ws->jx + i * RTI_IRK_NX * RTI_IRK_NX;
         for (q = 0; q < RTI_IRK_NQ; ++q) {
             rti_real *row = rq + ld * (i * RTI_IRK_NQ + q);
+            const rti_real *J = jq + (i * RTI_IRK_NQ + q) * RTI_IRK_ND;
             for (j = 0; j < RTI_IRK_STAGES; ++j)
                 for (d = 0; d < RTI_IRK_ND; ++d) {
-                    const rti_real m = rti_irk_hA[i * RTI_IRK_STAGES + j] *
-                                       J[rti_irk_quad[q] + RTI_IRK_NX * rti_irk_dyn[d]];
+                    const rti_real m = rti_irk_hA[i * RTI_IRK_STAGES + j] * J[d];
                     const rti_real *src = rd + ld * (j * RTI_IRK_ND + d);
                     if (m != 0)
                         for (c = 0; c < ncol; ++c)
@@ -237,45 +245,47 @@ static void rti_irk_quadrature_rows(const rti_integrator *ws, const rti_real *rd
 }
 #endif
 
-/* f and its Jacobians at every stage: values into ws->g, Jacobians into ws->jx/ju/jp. */
-static void rti_irk_stage_jacobians(rti_integrator *ws, const rti_real *K,
+/* f and its Jacobians at every stage: values into w->g, Jacobians into w->jx/ju/jp. */
+static void rti_irk_stage_jacobians(rti_integrator_scratch *w, const rti_real *K,
                                     const rti_real *u, const rti_real *p)
 {
     rti_int i;
     for (i = 0; i < RTI_IRK_STAGES; ++i) {
-        rti_irk_stage_state(ws->x, K, i, ws->xs);
-        RTI_IRK_F_JAC(ws->xs, u, p, ws->g + i * RTI_IRK_NX,
-                      ws->jx + i * RTI_IRK_NX * RTI_IRK_NX,
-                      ws->ju + i * RTI_IRK_NX * RTI_IRK_NUD,
-                      ws->jp + i * RTI_IRK_NX * RTI_IRK_NPD);
+        rti_irk_stage_state(w->x, K, i, w->xs);
+        RTI_IRK_F_JAC(w->xs, u, p, w->g + i * RTI_IRK_NX,
+                      w->jx + i * RTI_IRK_NX * RTI_IRK_NX,
+                      w->ju + i * RTI_IRK_NX * RTI_IRK_NUD,
+                      w->jp + i * RTI_IRK_NX * RTI_IRK_NPD);
     }
 }
 
-/* The stage sensitivities dK = M^-1 [J_i S + (0 | ju_i | jp_i)] into ws->R, and
+/* The stage sensitivities dK = M^-1 [J_i S + (0 | ju_i | jp_i)] into w->R, and
  * S += sum_i hb_i dK_i. M holds the factorisation at the converged stages. R and S are
  * stored by rows (row r of S at S + r*nv), so the products with J and the solve run
  * along rows of constant length nv; the products are emitted for the model's sparsity
  * (rti_irk_sens_rhs, rti_irk_sens_accumulate: emit/sensitivity_products). */
-static void rti_irk_sensitivities(rti_integrator *ws, rti_int first_step)
+static void rti_irk_sensitivities(rti_integrator *ws, rti_integrator_scratch *w,
+                                  rti_int first_step)
 {
-    rti_irk_sens_rhs(ws, first_step);
+    rti_irk_sens_rhs(w->jx, w, first_step);
 #if RTI_IRK_STAGES == 2
     if (ws->lu_block)
-        rti_irk_solve_block2(ws, ws->R, RTI_IRK_NVR, RTI_IRK_NVR);
+        rti_irk_solve_block2(ws, w, w->R, RTI_IRK_NVR, RTI_IRK_NVR);
     else
 #endif
-        rti_irk_full_lu_solve_rows(ws->M, ws->piv, ws->R);
+        rti_irk_full_lu_solve_rows(ws->M, ws->piv, w->R);
 #if RTI_IRK_NQ > 0
-    rti_irk_quadrature_rows(ws, ws->R, ws->R + RTI_IRK_NVR * RTI_IRK_NSD, RTI_IRK_NVR,
+    rti_irk_quadrature_rows(ws->jq, w->R, w->R + RTI_IRK_NVR * RTI_IRK_NSD, RTI_IRK_NVR,
                             RTI_IRK_NVR);
 #endif
-    rti_irk_sens_accumulate(ws);
+    rti_irk_sens_accumulate(w);
 }
 
-/* Integrates ws->x over the interval (and ws->S with sens != 0; the caller set S to
- * [I 0 0], stored by rows). Returns RTI_IRK_OK, _SINGULAR or _NOT_FINITE. */
-static rti_int rti_irk_run(rti_integrator *ws, const rti_real *u, const rti_real *p,
-                           rti_int sens)
+/* Integrates w->x over the interval (and w->S with sens != 0; the caller set S to
+ * [I 0 0], stored by rows), from and into ws's warm start. Returns RTI_IRK_OK,
+ * _SINGULAR or _NOT_FINITE. */
+static rti_int rti_irk_run(rti_integrator *ws, rti_integrator_scratch *w, const rti_real *u,
+                           const rti_real *p, rti_int sens)
 {
     rti_int step, it, i, r, status;
     rti_real step_max = 0;
@@ -292,30 +302,30 @@ static rti_int rti_irk_run(rti_integrator *ws, const rti_real *u, const rti_real
                the previous call left (RTI_IRK_REUSE_LU) */
             if (it == 0 && !(sens && step > 0) &&
                 !(RTI_IRK_REUSE_LU && step == 0 && ws->warm && ws->lu_valid)) {
-                rti_irk_stage_jacobians(ws, K, u, p);
-                if ((status = rti_irk_factor_newton_matrix(ws)) != RTI_IRK_OK)
+                rti_irk_stage_jacobians(w, K, u, p);
+                if ((status = rti_irk_factor_newton_matrix(ws, w)) != RTI_IRK_OK)
                     return status;
             } else {
                 for (i = 0; i < RTI_IRK_STAGES; ++i) {
-                    rti_irk_stage_state(ws->x, K, i, ws->xs);
-                    RTI_IRK_F(ws->xs, u, p, ws->g + i * RTI_IRK_NX);
+                    rti_irk_stage_state(w->x, K, i, w->xs);
+                    RTI_IRK_F(w->xs, u, p, w->g + i * RTI_IRK_NX);
                 }
             }
             for (i = 0; i < RTI_IRK_NS; ++i) /* -G = f(X) - K */
-                ws->g[i] -= K[i];
+                w->g[i] -= K[i];
             for (i = 0; i < RTI_IRK_STAGES; ++i) /* the Newton system's part */
                 for (r = 0; r < RTI_IRK_ND; ++r)
-                    ws->gd[i * RTI_IRK_ND + r] = ws->g[i * RTI_IRK_NX + rti_irk_dyn[r]];
+                    w->gd[i * RTI_IRK_ND + r] = w->g[i * RTI_IRK_NX + rti_irk_dyn[r]];
 #if RTI_IRK_STAGES == 2
             if (ws->lu_block)
-                rti_irk_solve_block2(ws, ws->gd, 1, 1);
+                rti_irk_solve_block2(ws, w, w->gd, 1, 1);
             else
 #endif
-                rti_irk_full_lu_solve(ws->M, ws->piv, ws->gd);
+                rti_irk_full_lu_solve(ws->M, ws->piv, w->gd);
             step_max = 0;
             for (i = 0; i < RTI_IRK_STAGES; ++i)
                 for (r = 0; r < RTI_IRK_ND; ++r) {
-                    const rti_real d = ws->gd[i * RTI_IRK_ND + r];
+                    const rti_real d = w->gd[i * RTI_IRK_ND + r];
                     K[i * RTI_IRK_NX + rti_irk_dyn[r]] += d;
                     step_max = rti_fmax(step_max, rti_fabs(d));
                 }
@@ -325,8 +335,8 @@ static rti_int rti_irk_run(rti_integrator *ws, const rti_real *u, const rti_real
                 rti_int q;
                 for (i = 0; i < RTI_IRK_STAGES; ++i)
                     for (q = 0; q < RTI_IRK_NQ; ++q)
-                        gq[i * RTI_IRK_NQ + q] = ws->g[i * RTI_IRK_NX + rti_irk_quad[q]];
-                rti_irk_quadrature_rows(ws, ws->gd, gq, 1, 1);
+                        gq[i * RTI_IRK_NQ + q] = w->g[i * RTI_IRK_NX + rti_irk_quad[q]];
+                rti_irk_quadrature_rows(ws->jq, w->gd, gq, 1, 1);
                 for (i = 0; i < RTI_IRK_STAGES; ++i)
                     for (q = 0; q < RTI_IRK_NQ; ++q) {
                         const rti_real d = gq[i * RTI_IRK_NQ + q];
@@ -337,15 +347,15 @@ static rti_int rti_irk_run(rti_integrator *ws, const rti_real *u, const rti_real
 #endif
         }
         if (sens) {
-            rti_irk_stage_jacobians(ws, K, u, p);
-            if ((status = rti_irk_factor_newton_matrix(ws)) != RTI_IRK_OK)
+            rti_irk_stage_jacobians(w, K, u, p);
+            if ((status = rti_irk_factor_newton_matrix(ws, w)) != RTI_IRK_OK)
                 return status;
-            rti_irk_sensitivities(ws, step == 0);
+            rti_irk_sensitivities(ws, w, step == 0);
         }
         for (i = 0; i < RTI_IRK_STAGES; ++i) {
             const rti_real b = rti_irk_hb[i];
             for (r = 0; r < RTI_IRK_NX; ++r)
-                ws->x[r] += b * K[i * RTI_IRK_NX + r];
+                w->x[r] += b * K[i * RTI_IRK_NX + r];
         }
     }
     ws->newton_step = step_max;

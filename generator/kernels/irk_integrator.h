@@ -32,6 +32,9 @@
  *                    rti_integrator_ms_set_threads (an embedding unit may leave them
  *                    out: one that runs the intervals in its own parallel region calls
  *                    rti_irk_interval on each ws->iv[k], as rti_integrate_ms does)
+ *   RTI_IRK_SHARED_SCRATCH 1: the intervals' memories hold their warm starts only;
+ *                    the embedding unit passes each rti_irk_interval a scratch of
+ *                    its own (one per thread), and emits none of the public calls
  *   RTI_IRK_F, RTI_IRK_F_JAC  the model functions (docs/generated_c.md signatures)
  * Without RTI_IRK_NX this file declares nothing (the host library rti_kernels compiles
  * every kernel as it is). */
@@ -86,25 +89,23 @@ typedef enum {
     RTI_IRK_STATUS_COUNT
 } rti_irk_status;
 
-/* Memory of one shooting interval: the warm start and all scratch space. Initialise
- * with rti_integrator_init; plain data, so it may sit inside any other struct. After a
- * failed call the outputs are untouched and the warm start is discarded. */
-typedef struct rti_integrator {
-    rti_real K[RTI_IRK_STEPS * RTI_IRK_NS]; /* stage slopes of every step (warm start) */
-    rti_int warm;                           /* 1: K holds the previous call's stages */
-    rti_int lu_valid;                       /* 1: M holds a factorised Newton matrix */
-    rti_int lu_block;                       /* 1: M holds it in two-stage block form
-                                               (irk_implicit.c), 0: as the LU of M */
-    rti_int status;                         /* status of the last call */
-    rti_real newton_step;                   /* max-norm of the last Newton update */
+/* RTI_IRK_SHARED_SCRATCH 1: an interval's memory holds its warm start only, and the
+   caller hands each call a scratch of its own (one per thread: an embedding solver);
+   0 (default): each interval's memory has its own scratch (the public calls). */
+#ifndef RTI_IRK_SHARED_SCRATCH
+#define RTI_IRK_SHARED_SCRATCH 0
+#endif
+
+/* The scratch of one call: rewritten by every call before it is read (the Jacobians'
+ * structural zeros, never written by the model, are the same in every interval's), so
+ * the intervals a thread shoots one after another may share one. */
+typedef struct rti_integrator_scratch {
     rti_real x[RTI_IRK_NX];                 /* current state within the interval */
     rti_real S[RTI_IRK_NX * RTI_IRK_NVR];   /* sensitivities [A_D B P], by rows (nvr each;
                                                A_D: A's columns of the Newton states) */
     rti_real xs[RTI_IRK_NX];                /* a stage's state */
     rti_real g[RTI_IRK_NS];                 /* stage function values / Newton residual */
     rti_real gd[RTI_IRK_NSD];               /* the Newton system's part of it / step */
-    rti_real M[RTI_IRK_NM];                 /* Newton matrix, then its LU factors */
-    rti_int piv[RTI_IRK_NSD];               /* LU row swaps */
     rti_real jx[RTI_IRK_STAGES * RTI_IRK_NX * RTI_IRK_NX];  /* df/dx at each stage */
     rti_real ju[RTI_IRK_STAGES * RTI_IRK_NX * RTI_IRK_NUD]; /* df/du at each stage */
     rti_real jp[RTI_IRK_STAGES * RTI_IRK_NX * RTI_IRK_NPD]; /* df/dp at each stage */
@@ -114,6 +115,30 @@ typedef struct rti_integrator {
     rti_real dX[RTI_IRK_NX * RTI_IRK_NVR];  /* a stage state's sensitivities, by rows
                                                (explicit methods); the block solve's
                                                scratch (two-stage implicit ones) */
+} rti_integrator_scratch;
+
+/* Memory of one shooting interval: what a call leaves for the next one to start from
+ * (and, without RTI_IRK_SHARED_SCRATCH, the scratch space). Initialise with
+ * rti_integrator_init; plain data, so it may sit inside any other struct. After a
+ * failed call the outputs are untouched and the warm start is discarded. */
+typedef struct rti_integrator {
+    rti_real K[RTI_IRK_STEPS * RTI_IRK_NS]; /* stage slopes of every step (warm start) */
+    rti_int warm;                           /* 1: K holds the previous call's stages */
+    rti_int lu_valid;                       /* 1: M holds a factorised Newton matrix */
+    rti_int lu_block;                       /* 1: M holds it in two-stage block form
+                                               (irk_implicit.c), 0: as the LU of M */
+    rti_int status;                         /* status of the last call */
+    rti_real newton_step;                   /* max-norm of the last Newton update */
+    rti_real M[RTI_IRK_NM];                 /* Newton matrix, then its LU factors */
+    rti_int piv[RTI_IRK_NSD];               /* LU row swaps */
+    /* the quadrature states' rows of df/dx over the Newton system's states at each stage
+       (jq[(i * NQ + q) * ND + d]), of the Jacobians M was built from: the quadrature
+       states' Newton update takes them, also on a warm call that reuses M (one unused
+       entry without quadrature states) */
+    rti_real jq[RTI_IRK_NQ > 0 ? RTI_IRK_STAGES * RTI_IRK_NQ * RTI_IRK_ND : 1];
+#if !RTI_IRK_SHARED_SCRATCH
+    rti_integrator_scratch w;               /* the calls' scratch */
+#endif
 } rti_integrator;
 
 /* Multiple shooting: the memory of RTI_IRK_N intervals, each its own (no data shared
@@ -123,6 +148,10 @@ typedef struct rti_integrator_ms {
     rti_int status[RTI_IRK_N];    /* interval k's status of the last call */
     rti_int threads;              /* OpenMP threads of the multiple-shooting call */
 } rti_integrator_ms;
+
+#if RTI_IRK_SHARED_SCRATCH && (RTI_IRK_SINGLE_API || RTI_IRK_HORIZON_API)
+#error "the public integrator calls need the intervals' own scratch"
+#endif
 
 #ifndef RTI_IRK_STATIC
 /* Clears the memory (cold start). */

@@ -5,32 +5,42 @@
 
 #ifdef RTI_IRK_NX
 
+/* Clears a scratch; the Jacobians' structural zeros are never written by the model. */
+static void rti_integrator_scratch_init(rti_integrator_scratch *w)
+{
+    rti_int i;
+    for (i = 0; i < RTI_IRK_NX; ++i)
+        w->x[i] = w->xs[i] = 0;
+    for (i = 0; i < RTI_IRK_NX * RTI_IRK_NVR; ++i)
+        w->S[i] = w->dX[i] = 0;
+    for (i = 0; i < RTI_IRK_NS; ++i)
+        w->g[i] = 0;
+    for (i = 0; i < RTI_IRK_NSD; ++i)
+        w->gd[i] = 0;
+    for (i = 0; i < RTI_IRK_STAGES * RTI_IRK_NX * RTI_IRK_NX; ++i)
+        w->jx[i] = 0;
+    for (i = 0; i < RTI_IRK_STAGES * RTI_IRK_NX * RTI_IRK_NUD; ++i)
+        w->ju[i] = 0;
+    for (i = 0; i < RTI_IRK_STAGES * RTI_IRK_NX * RTI_IRK_NPD; ++i)
+        w->jp[i] = 0;
+    for (i = 0; i < RTI_IRK_NS * RTI_IRK_NVR; ++i)
+        w->R[i] = 0;
+}
+
 RTI_IRK_API void rti_integrator_init(rti_integrator *ws)
 {
     rti_int i;
     for (i = 0; i < RTI_IRK_STEPS * RTI_IRK_NS; ++i)
         ws->K[i] = 0;
-    for (i = 0; i < RTI_IRK_NX; ++i)
-        ws->x[i] = ws->xs[i] = 0;
-    for (i = 0; i < RTI_IRK_NX * RTI_IRK_NVR; ++i)
-        ws->S[i] = ws->dX[i] = 0;
-    for (i = 0; i < RTI_IRK_NS; ++i)
-        ws->g[i] = 0;
-    for (i = 0; i < RTI_IRK_NSD; ++i) {
-        ws->gd[i] = 0;
+    for (i = 0; i < RTI_IRK_NSD; ++i)
         ws->piv[i] = 0;
-    }
     for (i = 0; i < RTI_IRK_NM; ++i)
         ws->M[i] = 0;
-    /* Structural zeros of the Jacobians are never written by the model: zero them here. */
-    for (i = 0; i < RTI_IRK_STAGES * RTI_IRK_NX * RTI_IRK_NX; ++i)
-        ws->jx[i] = 0;
-    for (i = 0; i < RTI_IRK_STAGES * RTI_IRK_NX * RTI_IRK_NUD; ++i)
-        ws->ju[i] = 0;
-    for (i = 0; i < RTI_IRK_STAGES * RTI_IRK_NX * RTI_IRK_NPD; ++i)
-        ws->jp[i] = 0;
-    for (i = 0; i < RTI_IRK_NS * RTI_IRK_NVR; ++i)
-        ws->R[i] = 0;
+    for (i = 0; i < (RTI_IRK_NQ > 0 ? RTI_IRK_STAGES * RTI_IRK_NQ * RTI_IRK_ND : 1); ++i)
+        ws->jq[i] = 0;
+#if !RTI_IRK_SHARED_SCRATCH
+    rti_integrator_scratch_init(&ws->w);
+#endif
     ws->warm = 0;
     ws->lu_valid = 0;
     ws->lu_block = 0;
@@ -53,10 +63,11 @@ static rti_int rti_irk_all_finite(const rti_real *v, rti_int n)
     return ((acc[0] + acc[1]) + (acc[2] + acc[3])) + a == 0;
 }
 
-/* One interval; writes the outputs only on success. */
-static rti_int rti_irk_interval(rti_integrator *ws, const rti_real *x, const rti_real *u,
-                                const rti_real *p, rti_real *x_next, rti_real *A,
-                                rti_real *B, rti_real *P)
+/* One interval from ws's warm start, in the scratch w; writes the outputs only on
+ * success. */
+static rti_int rti_irk_interval(rti_integrator *ws, rti_integrator_scratch *w, const rti_real *x,
+                                const rti_real *u, const rti_real *p, rti_real *x_next,
+                                rti_real *A, rti_real *B, rti_real *P)
 {
     rti_int i, status, sens = A != 0;
     if (x == 0 || x_next == 0 || (RTI_IRK_NU > 0 && u == 0) || (RTI_IRK_NP > 0 && p == 0) ||
@@ -66,18 +77,18 @@ static rti_int rti_irk_interval(rti_integrator *ws, const rti_real *x, const rti
         !rti_irk_all_finite(p, RTI_IRK_NP))
         return ws->status = RTI_IRK_BAD_INPUT;
     for (i = 0; i < RTI_IRK_NX; ++i)
-        ws->x[i] = x[i];
+        w->x[i] = x[i];
     if (sens) {
         for (i = 0; i < RTI_IRK_NX * RTI_IRK_NVR; ++i)
-            ws->S[i] = 0;
+            w->S[i] = 0;
         for (i = 0; i < RTI_IRK_ND; ++i) /* [I 0 0], stored by rows */
-            ws->S[RTI_IRK_NVR * RTI_IRK_DYN(i) + i] = 1;
+            w->S[RTI_IRK_NVR * RTI_IRK_DYN(i) + i] = 1;
     }
-    status = rti_irk_run(ws, u, p, sens);
+    status = rti_irk_run(ws, w, u, p, sens);
     if (status == RTI_IRK_OK &&
-        (!rti_irk_all_finite(ws->x, RTI_IRK_NX) ||
+        (!rti_irk_all_finite(w->x, RTI_IRK_NX) ||
          !rti_irk_all_finite(ws->K, RTI_IRK_STEPS * RTI_IRK_NS) ||
-         (sens && !rti_irk_all_finite(ws->S, RTI_IRK_NX * RTI_IRK_NVR))))
+         (sens && !rti_irk_all_finite(w->S, RTI_IRK_NX * RTI_IRK_NVR))))
         status = RTI_IRK_NOT_FINITE;
     if (status != RTI_IRK_OK) {
         ws->warm = 0; /* never warm-start from a failed solve */
@@ -86,11 +97,11 @@ static rti_int rti_irk_interval(rti_integrator *ws, const rti_real *x, const rti
     }
     ws->warm = !RTI_IRK_EXPLICIT;
     for (i = 0; i < RTI_IRK_NX; ++i)
-        x_next[i] = ws->x[i];
+        x_next[i] = w->x[i];
     if (sens) {
         rti_int j; /* S by rows -> A, B, P column-major */
         for (i = 0; i < RTI_IRK_NX; ++i) {
-            const rti_real *si = ws->S + RTI_IRK_NVR * i;
+            const rti_real *si = w->S + RTI_IRK_NVR * i;
             for (j = 0; j < RTI_IRK_ND; ++j)
                 A[i + RTI_IRK_NX * RTI_IRK_DYN(j)] = si[j];
 #if RTI_IRK_NQ > 0
@@ -110,7 +121,7 @@ static rti_int rti_irk_interval(rti_integrator *ws, const rti_real *x, const rti
 RTI_IRK_API rti_int rti_integrate(rti_integrator *ws, const rti_real *x, const rti_real *u,
                                   const rti_real *p, rti_real *x_next)
 {
-    return rti_irk_interval(ws, x, u, p, x_next, 0, 0, 0);
+    return rti_irk_interval(ws, &ws->w, x, u, p, x_next, 0, 0, 0);
 }
 
 RTI_IRK_API rti_int rti_integrate_sens(rti_integrator *ws, const rti_real *x,
@@ -120,7 +131,7 @@ RTI_IRK_API rti_int rti_integrate_sens(rti_integrator *ws, const rti_real *x,
 {
     if (A == 0)
         return ws->status = RTI_IRK_BAD_INPUT;
-    return rti_irk_interval(ws, x, u, p, x_next, A, B, P);
+    return rti_irk_interval(ws, &ws->w, x, u, p, x_next, A, B, P);
 }
 #endif
 
@@ -149,10 +160,10 @@ static void rti_integrator_copy_warm(rti_integrator *a, const rti_integrator *b)
     for (i = 0; i < RTI_IRK_NSD; ++i)
         a->piv[i] = b->piv[i];
 #if RTI_IRK_NQ > 0
-    /* the stage Jacobians M was built from: the quadrature states' Newton update takes
-       their rows */
-    for (i = 0; i < RTI_IRK_STAGES * RTI_IRK_NX * RTI_IRK_NX; ++i)
-        a->jx[i] = b->jx[i];
+    /* the quadrature rows of the stage Jacobians M was built from, which the
+       quadrature states' Newton update takes */
+    for (i = 0; i < RTI_IRK_STAGES * RTI_IRK_NQ * RTI_IRK_ND; ++i)
+        a->jq[i] = b->jq[i];
 #endif
     a->warm = b->warm;
     a->lu_valid = b->lu_valid;
@@ -192,7 +203,7 @@ RTI_IRK_API rti_int rti_integrate_ms(rti_integrator_ms *ws, const rti_real *x,
     for (k = 0; k < RTI_IRK_N; ++k) {
         /* pointers are offset only when the array has elements (u or p may be NULL) */
         ws->status[k] = rti_irk_interval(
-            &ws->iv[k], x + k * RTI_IRK_NX, RTI_IRK_NU > 0 ? u + k * RTI_IRK_NU : u,
+            &ws->iv[k], &ws->iv[k].w, x + k * RTI_IRK_NX, RTI_IRK_NU > 0 ? u + k * RTI_IRK_NU : u,
             RTI_IRK_NP > 0 ? p + k * RTI_IRK_NP : p, x_next + k * RTI_IRK_NX,
             A != 0 ? A + k * RTI_IRK_NX * RTI_IRK_NX : A,
             A != 0 && RTI_IRK_NU > 0 ? B + k * RTI_IRK_NX * RTI_IRK_NU : B,

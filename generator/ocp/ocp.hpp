@@ -113,6 +113,9 @@ struct Problem {
   // state so that feedback starts from that active set (`warmstart predicted`)
   bool qp_predict = false;
   model::Precision precision = model::Precision::Double;  // of the generated solver
+  // most threads the preparation runs (rtigen --threads-max): the solver's struct has an
+  // integrator scratch for each
+  int threads_max = 2;
   // MHE: the state measurements (state-only outputs) are the terminal residual and the
   // first part of each stage residual; the input measurements (model controls) follow;
   // then one Huber residual per `huber`. `model` then points to `augmented`, the model

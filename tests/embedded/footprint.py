@@ -3,9 +3,10 @@
 
 footprint.py --rtigen RTIGEN --work DIR [--json OUT] [--memory-only]
 
-1. Generates every model in models/ and checks, for each solver header, that
-   <PREFIX>_MEMORY_BYTES equals sizeof(<prefix>_solver) at compile time: host gcc and
-   arm-none-eabi-gcc (Cortex-M7), in double and in single precision.
+1. Generates every model in models/ in double and in single precision
+   (rtigen --precision) and checks, for each solver header, that <PREFIX>_MEMORY_BYTES
+   equals sizeof(<prefix>_solver) at compile time: host gcc and arm-none-eabi-gcc
+   (Cortex-M7), and that report.json states the same size for the Cortex-M.
 2. Compiles the solvers of FOOTPRINT for the Cortex-M7 (-O2, -mfpu=fpv5-d16) with
    -fstack-usage and -fcallgraph-info=su, and measures .text/.data/.bss of each
    (arm-none-eabi-size) and the worst-case stack of its prepare, feedback and shift:
@@ -39,18 +40,18 @@ def run(cmd, cwd=None):
     return r.stdout
 
 
-def check_memory_bytes(gen, header, prefix, work):
-    """MEMORY_BYTES == sizeof on the host and the Cortex-M7, in double and single"""
+def check_memory_bytes(gen, header, prefix, work, report):
+    """MEMORY_BYTES == sizeof on the host and the Cortex-M7 (the report's figure there)"""
     up = prefix.upper()
     src = os.path.join(work, "memory_%s.c" % prefix)
     with open(src, "w") as f:
         f.write('#include "%s"\n' % os.path.basename(header))
         f.write("typedef char %s_memory_bytes_is_sizeof[%s_MEMORY_BYTES == sizeof(%s_solver) ? 1 : -1];\n"
                 % (prefix, up, prefix))
+        f.write("typedef char %s_report_is_sizeof[sizeof(void *) != 4 || %dUL == sizeof(%s_solver) ? 1 : -1];\n"
+                % (prefix, report["memory"]["bytes"]["ilp32"], prefix))
     for cc, flags in (("gcc", []), ("arm-none-eabi-gcc", M7)):
-        for single in (False, True):
-            defs = ["-D%s_SINGLE" % up] if single else []
-            run([cc] + flags + defs + ["-std=c89", "-I" + gen, "-fsyntax-only", src])
+        run([cc] + flags + ["-std=c89", "-I" + gen, "-fsyntax-only", src])
 
 
 def callgraph(ci_text):
@@ -122,28 +123,35 @@ def main():
     ap.add_argument("--memory-only", action="store_true")
     args = ap.parse_args()
     out = {"cortex_m7": {}, "memory_bytes_checked": []}
-    reports, dirs = {}, {}  # solver -> its report, the folder of its generated files
+    # (solver, precision) -> its report, the folder of its generated files
+    reports, dirs = {}, {}
     for m in sorted(glob.glob(os.path.join(SOURCE, "models", "*.rti"))):
-        d = os.path.join(args.work, os.path.basename(m)[:-4])
-        run([args.rtigen, m, "-o", d, "-q"])
-        for s in json.load(open(os.path.join(d, "report.json"))).get("solvers", []):
-            reports[s["name"]], dirs[s["name"]] = s, d
-    for name in sorted(reports):
-        check_memory_bytes(dirs[name], os.path.join(dirs[name], name + ".h"), name, args.work)
-        out["memory_bytes_checked"].append(name)
+        for prec in ("double", "single"):
+            d = os.path.join(args.work, os.path.basename(m)[:-4] + "_" + prec)
+            run([args.rtigen, m, "-o", d, "-q", "--precision", prec])
+            for s in json.load(open(os.path.join(d, "report.json"))).get("solvers", []):
+                if s["memory"]["precision"] != prec:
+                    sys.exit("%s: report.json states %s, generated in %s" % (s["name"], s["memory"]["precision"], prec))
+                reports[s["name"], prec], dirs[s["name"], prec] = s, d
+    for key in sorted(reports):
+        name = key[0]
+        check_memory_bytes(dirs[key], os.path.join(dirs[key], name + ".h"), name, args.work, reports[key])
+        out["memory_bytes_checked"].append("%s (%s)" % key)
     for name in [] if args.memory_only else FOOTPRINT:
-        if name not in reports:
+        if (name, "double") not in reports:
             sys.exit("no solver %s in models/" % name)
-        f = footprint(dirs[name], name, args.work)
-        f["ram_bytes"] = reports[name]["memory"]["bytes"]["double"]["ilp32"]
+        f = footprint(dirs[name, "double"], name, args.work)
+        f["ram_bytes"] = reports[name, "double"]["memory"]["bytes"]["ilp32"]
+        f["ram_bytes_single"] = reports[name, "single"]["memory"]["bytes"]["ilp32"]
+        f["ram_members"] = reports[name, "double"]["memory"]["members_ilp32"]
         out["cortex_m7"][name] = f
-        print("%-16s .text %7d .data %4d .bss %4d  RAM (struct) %8d  stack: prepare %5d feedback %5d shift %5d"
-              % (name, f["text"], f["data"], f["bss"], f["ram_bytes"], f["stack"]["prepare"]["bytes"],
-                 f["stack"]["feedback"]["bytes"], f["stack"]["shift"]["bytes"]))
+        print("%-16s .text %7d .data %4d .bss %4d  RAM (struct) %8d (single %8d)  stack: prepare %5d feedback %5d shift %5d"
+              % (name, f["text"], f["data"], f["bss"], f["ram_bytes"], f["ram_bytes_single"],
+                 f["stack"]["prepare"]["bytes"], f["stack"]["feedback"]["bytes"], f["stack"]["shift"]["bytes"]))
     if args.json:
         with open(args.json, "w") as fh:
             json.dump(out, fh, indent=2)
-    print("MEMORY_BYTES == sizeof (host, Cortex-M7; double, single): %d solvers" % len(out["memory_bytes_checked"]))
+    print("MEMORY_BYTES == sizeof (host, Cortex-M7): %d solvers and precisions" % len(out["memory_bytes_checked"]))
 
 
 if __name__ == "__main__":

@@ -12,7 +12,8 @@
 // QP's active set, for an MHE, the arrival cost, and the last good plan fault recovery
 // starts from. The check runs a loop of
 // prepare / feedback / shift, and at some samples compares the solver with a freshly
-// initialised one given its plan, at 1 and 2 threads.
+// initialised one given its plan, at 1, 2 and 3 threads (3: more than the struct's
+// integrator scratches, THREADS_MAX 2, so the preparation runs 2).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -57,7 +58,7 @@ void copy_plan(typename A::S& dst, const typename A::S& src) {
     copy_array(d.K, s.K);
     copy_array(d.M, s.M);
     copy_array(d.piv, s.piv);
-    copy_array(d.jx, s.jx);  // read by the quadrature states' Newton update only
+    copy_array(d.jq, s.jq);  // read by the quadrature states' Newton update only
     d.warm = s.warm;
     d.lu_valid = s.lu_valid;
     d.lu_block = s.lu_block;
@@ -265,7 +266,7 @@ void check_plan_property() {
   int solved = 0, prepared = 0, samples = 0;
   for (int k = 0, next = 0; k <= 500; ++k) {
     if (k == checks[next]) {
-      check_sample<A>(*a, k, k == 200 ? 2 : 1);
+      check_sample<A>(*a, k, k == 200 ? 2 : k == 500 ? 3 : 1); // 3: above THREADS_MAX (2)
       ++next;
       if (::testing::Test::HasFailure()) return;
     } else {

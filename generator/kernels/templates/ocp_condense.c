@@ -79,13 +79,16 @@ static void rti_prepare_linear_ls(rti_solver *s)
 #endif
 
 /* Everything of one stage that does not need the other stages, after the integration:
- * the Gauss-Newton blocks and the constraint linearisation. Stages run in parallel. */
-static rti_int rti_prepare_stage(rti_solver *s, rti_int k)
+ * the Gauss-Newton blocks and the constraint linearisation. Stages run in parallel;
+ * the residual's Jacobians of a stage k > 0 are used here only, in the calling
+ * thread's pair of s->Jx, s->Ju (its slot). */
+static rti_int rti_prepare_stage(rti_solver *s, rti_int k, rti_int slot)
 {
   rti_int i, j;
   const rti_real *x = s->x + k * RTI_NX, *u = s->u + k * RTI_NV, *p = s->p + k * RTI_NPP;
+  const rti_int pair = k == 0 ? 0 : 1 + slot;
   rti_real *res = s->res + k * (RTI_NY > RTI_NYN ? RTI_NY : RTI_NYN);
-  rti_real *Jx = s->Jx + k * RTI_NY * RTI_NX, *Ju = s->Ju + k * RTI_NY * RTI_NU;
+  rti_real *Jx = s->Jx + pair * RTI_NY * RTI_NX, *Ju = s->Ju + pair * RTI_NY * RTI_NU;
   rti_real *q = s->q + k * RTI_NX, *r = s->r + k * RTI_NU;
 #if RTI_LS_CONST
   const rti_real *WJx = s->WJx, *WJu = s->WJu;
@@ -629,13 +632,22 @@ static rti_int rti_later_task(rti_int p, rti_int *index)
   return rti_later_kind[i];
 }
 
+/* What a thread's interval tasks need: the rounds' counters, and the thread's slot of
+ * the integrator scratch (its number in the region: two threads never share one, and
+ * an interval's result does not depend on the scratch it ran in). */
+typedef struct {
+  rti_rounds *r;
+  rti_int slot;
+} rti_shooter;
+
 /* Interval task t (rti_claim_intervals): the integration of interval N-1-t and its
  * stage blocks, then counted (shot), a failure flagged before. */
-static void rti_shoot_task(rti_solver *s, rti_int t, void *rounds)
+static void rti_shoot_task(rti_solver *s, rti_int t, void *shooter)
 {
-  rti_rounds *r = (rti_rounds *)rounds;
+  rti_rounds *r = ((rti_shooter *)shooter)->r;
   const rti_int k = RTI_N - 1 - t;
-  if (rti_shoot_interval(s, k) != 0 || rti_prepare_stage(s, k) != 0) {
+  const rti_int slot = ((rti_shooter *)shooter)->slot;
+  if (rti_shoot_interval(s, k, slot) != 0 || rti_prepare_stage(s, k, slot) != 0) {
 #ifdef _OPENMP
 #pragma omp atomic write seq_cst
 #endif
@@ -645,16 +657,19 @@ static void rti_shoot_task(rti_solver *s, rti_int t, void *rounds)
 }
 
 /* Both rounds of rti_linearise_and_condense, by every thread of its parallel region
- * (or by the one thread, without a region). */
-static void rti_condense_rounds(rti_solver *s, rti_rounds *r)
+ * (or by the one thread, without a region): thread `slot` of the region (0 without). */
+static void rti_condense_rounds(rti_solver *s, rti_rounds *r, rti_int slot)
 {
   rti_int t;
+  rti_shooter me;
+  me.r = r;
+  me.slot = slot;
   /* no barrier after the intervals: a thread done with its own goes on to the next
      round's tasks, which wait for the intervals they need (shot). Last interval
      first: each thread's intervals are shot in the order the cost-to-go needs them
      (N-1 down to 0), so the recursion, started by the first thread done, follows
      them as they come instead of waiting for the other thread's last. */
-  rti_claim_intervals(s, rti_shoot_task, r);
+  rti_claim_intervals(s, rti_shoot_task, &me);
   /* From here every task waits for what it needs, then does its work unless an
      interval failed, then counts itself, so that no task waits for ever. Each thread
      takes the next task from a counter (what a dynamic schedule does, without the
@@ -762,12 +777,13 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
   rti_claims_next_epoch(s);
 #ifdef _OPENMP
   if (s->team > 1) { /* one thread without a region: with one, the runtime allocates a
-                        team each time (about 1 us here) */
-#pragma omp parallel num_threads(s->team)
-    rti_condense_rounds(s, &r);
+                        team each time (about 1 us here); at most RTI_THREADS_MAX, the
+                        integrator scratches the struct has */
+#pragma omp parallel num_threads(s->team < RTI_THREADS_MAX ? s->team : RTI_THREADS_MAX)
+    rti_condense_rounds(s, &r, omp_get_thread_num());
     return r.failed ? 1 : 0;
   }
 #endif
-  rti_condense_rounds(s, &r);
+  rti_condense_rounds(s, &r, 0);
   return r.failed ? 1 : 0;
 }

@@ -75,8 +75,10 @@ struct rti_solver {
   rti_real q[(RTI_N + 1) * RTI_NX];
   rti_real r[RTI_N * RTI_NU];
   rti_real res[(RTI_N + 1) * (RTI_NY > RTI_NYN ? RTI_NY : RTI_NYN)]; /* residual - ref */
-  rti_real Jx[RTI_N * RTI_NY * RTI_NX];   /* residual Jacobians (zeros never written) */
-  rti_real Ju[RTI_N * RTI_NY * RTI_NU];
+  /* residual Jacobians (zeros never written): stage 0's (the MHE's arrival update reads
+     them), then one pair per thread of the preparation for the stages it linearises */
+  rti_real Jx[(RTI_THREADS_MAX + 1) * RTI_NY * RTI_NX];
+  rti_real Ju[(RTI_THREADS_MAX + 1) * RTI_NY * RTI_NU];
   rti_real JxN[RTI_NYN > 0 ? RTI_NYN * RTI_NX : 1];
   rti_real h[RTI_N * RTI_NHP], Dx[RTI_N * RTI_NHP * RTI_NX], Du[RTI_N * RTI_NHP * RTI_NU];
   rti_real hN[RTI_NHNP], DxN[RTI_NHNP * RTI_NX];
