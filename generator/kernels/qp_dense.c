@@ -57,8 +57,7 @@ rti_int rti_qp_init(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
     w->bf = p; p += n;
     w->hb = p; p += n;
     w->ab = p; p += m;
-    w->zf = p; p += n;
-    w->Ar = p;
+    w->zf = p;
     w->act = ibuf;
     w->side = ibuf + n;
     w->cstate = ibuf + 2 * n;

@@ -10,7 +10,8 @@
  * it cancels) and the upper triangular R are stored: every product with J or J2 J2' is
  * a triangular solve with L and products with Q1, since J2 J2' = L^-T (I - Q1 Q1') L^-1.
  * L (lower) and R (strict upper part; its diagonal in a vector) share one n x n array,
- * Q1 has another: the workspace holds 2 n^2 + m n reals and O(n + m) more.
+ * Q1 has another: the workspace holds 2 n^2 reals and O(n + m) more (the rows are
+ * read where the caller keeps A).
  * Adding a constraint costs O(n^2) (one solve, O(n q) for Q1); dropping one re-
  * triangularises R with Givens rotations applied to Q1. A simple bound has normal e_i
  * and L^-1 e_i is as sparse as column i of L, so bounds on decoupled variables (slacks)
@@ -53,7 +54,7 @@
 #endif
 
 /* Workspace sizes (numbers of rti_real and rti_int) for n variables and m rows. */
-#define RTI_QP_WORKSPACE_REALS(n, m) (2 * (n) * (n) + (m) * (n) + 21 * (n) + 6 * (m) + 4)
+#define RTI_QP_WORKSPACE_REALS(n, m) (2 * (n) * (n) + 21 * (n) + 6 * (m) + 4)
 #define RTI_QP_WORKSPACE_INTS(n, m) (12 * (n) + (m) + 4)
 
 /* Settings (set by rti_qp_init; change between calls as needed). */
@@ -113,8 +114,8 @@ typedef struct {
                                while b stays the same (hb_valid) */
     rti_int nf;            /* variables not fixed (n - nfix) */
     rti_int *fidx;         /* n: their indices, increasing */
-    rti_real *Ar, *zf;     /* m x nf by rows: A over them (the rows the reduced problem
-                              sees, built by the factorisation); nf: z gathered there */
+    rti_real *zf;          /* nf: z gathered at them (the reduced problem's rows are
+                              A's, read through fidx) */
     rti_int hb_valid;
     /* the Cholesky's blocks, which several threads may share (rti_qp_chol_blocks):
        the two counters on cache lines of their own (the pads, 64 bytes each), as one

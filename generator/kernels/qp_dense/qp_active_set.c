@@ -38,7 +38,7 @@ static void rti_qp_row_values(rti_qp_workspace *w)
             w->zf[i] = w->z[w->fidx[i]];
         }
         for (i = 0; i < w->m; ++i) {
-            w->av[i] = rti_qp_dot(0, w->nf, w->Ar + i * w->nf, w->zf);
+            w->av[i] = rti_qp_dot_gather(w->nf, w->A + i * n, w->fidx, w->zf);
         }
         return;
     }

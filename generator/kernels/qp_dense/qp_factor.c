@@ -266,23 +266,36 @@ static rti_int rti_qp_factor_h(rti_qp_workspace *w, const rti_real *H, rti_int a
     return rti_qp_factor_h_end(w);
 }
 
-/* Rows r0 .. r1-1 of the rows' part: a reduced factorisation's rows over the variables
- * not fixed, gathered once (each solve reads them at least once, in the rows' values),
- * and the rows' norms. Reads only what rti_qp_factor_h left; disjoint row ranges may
- * run at the same time. */
+/* Rows r0 .. r1-1 of the rows' part: the rows' norms (a reduced factorisation's over
+ * the variables not fixed, read in place through fidx). Reads only what
+ * rti_qp_factor_h left; disjoint row ranges may run at the same time. */
 static void rti_qp_rows_prepare(rti_qp_workspace *w, const rti_real *A, rti_int r0,
                                 rti_int r1)
 {
-    rti_int n = w->n, nf = w->nf, i, c;
+    rti_int n = w->n, i;
     const rti_real *a;
     for (i = r0; i < r1; ++i) {
         a = A + i * n;
         if (w->reduced) {
-            rti_real *ar = w->Ar + i * nf;
-            for (c = 0; c < nf; ++c) {
-                ar[c] = a[w->fidx[c]];
+            rti_real s = 0, s0 = 0, s1 = 0, s2 = 0, s3 = 0, x;
+            rti_int c;
+            /* rti_qp_dot of the gathered row with itself: the same sums in its order */
+            for (c = 0; c + 3 < w->nf; c += 4) {
+                x = a[w->fidx[c]];
+                s0 += x * x;
+                x = a[w->fidx[c + 1]];
+                s1 += x * x;
+                x = a[w->fidx[c + 2]];
+                s2 += x * x;
+                x = a[w->fidx[c + 3]];
+                s3 += x * x;
             }
-            w->anorm[i] = sqrt(rti_qp_dot(0, nf, ar, ar));
+            for (; c < w->nf; ++c) {
+                x = a[w->fidx[c]];
+                s0 += x * x;
+            }
+            s = (s0 + s1) + (s2 + s3);
+            w->anorm[i] = sqrt(s);
         } else {
             w->anorm[i] = sqrt(rti_qp_dot(0, n, a, a));
         }

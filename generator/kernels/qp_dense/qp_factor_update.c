@@ -22,6 +22,25 @@ static rti_real rti_qp_dot(rti_int lo, rti_int hi, const rti_real *a, const rti_
     return (s0 + s1) + (s2 + s3);
 }
 
+/* sum of a[idx[i]] b[i] over i in [0, n): rti_qp_dot of the gathered a, the same sums
+ * in the same order (a reduced factorisation's rows read in place, without a copy) */
+static rti_real rti_qp_dot_gather(rti_int n, const rti_real *a, const rti_int *idx,
+                                  const rti_real *b)
+{
+    rti_int i;
+    rti_real s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+    for (i = 0; i + 3 < n; i += 4) {
+        s0 += a[idx[i]] * b[i];
+        s1 += a[idx[i + 1]] * b[i + 1];
+        s2 += a[idx[i + 2]] * b[i + 2];
+        s3 += a[idx[i + 3]] * b[i + 3];
+    }
+    for (; i < n; ++i) {
+        s0 += a[idx[i]] * b[i];
+    }
+    return (s0 + s1) + (s2 + s3);
+}
+
 /* v = L^-1 v in place (L column-major lower, internal order), from index lo on
  * (v[0..lo) must be 0); the decoupled variables (from ncpl on) only scale. Four
  * columns of L at a time: their own rows first, then every later entry takes the
@@ -111,12 +130,13 @@ static rti_real rti_qp_project(rti_qp_workspace *w, rti_int c, rti_int s,
         lo = pinv[c];
         v[lo] = s;
     } else if (w->reduced) { /* the row over the variables not fixed */
-        a = w->Ar + (c - n) * w->nf;
+        a = w->A + (c - n) * n;
         lo = n;
         for (i = 0; i < w->nf; ++i) {
-            if (a[i] != 0) {
+            const rti_real ai = a[w->fidx[i]];
+            if (ai != 0) {
                 k = pinv[w->fidx[i]];
-                v[k] = s * a[i];
+                v[k] = s * ai;
                 lo = k < lo ? k : lo;
             }
         }
