@@ -28,6 +28,9 @@ struct Options {
   // --precision: the real type of every model and solver of the file; unset, each block's
   // own `precision` statement (default double)
   std::optional<model::Precision> precision;
+  // --threads-max: the most threads a solver's preparation runs (one integrator scratch
+  // each in its struct); unset: 2
+  std::optional<int> threads_max;
   bool quiet = false;
   // --max-memory: the largest solver struct (bytes, 64-bit host) generated; a larger one
   // is refused with an error at the statement that drives its size (0: no limit)

@@ -118,6 +118,9 @@ struct Problem {
   // <P>_QP_MAX_ITERATIONS, settable at run time (set_max_qp_iterations)
   int qp_max_iterations = 10000;
   model::Precision precision = model::Precision::Double;  // of the generated solver
+  // most threads the preparation runs (rtigen --threads-max): the solver's struct has an
+  // integrator scratch for each
+  int threads_max = 2;
   // MHE: the state measurements (state-only outputs) are the terminal residual and the
   // first part of each stage residual; the input measurements (model controls) follow;
   // then one Huber residual per `huber`. `model` then points to `augmented`, the model
