@@ -44,13 +44,16 @@ struct Binding {
 };
 
 struct Stmt {
-  enum class Kind { Const, State, Control, Param, Let, Der, Output, Independent, Def, For, Precision };
+  enum class Kind { Const, State, Control, Param, Let, Der, Output, Independent, Def, For, Precision,
+                    Table };
   Kind kind = Kind::Let;
   SourceLoc loc;                  // the keyword
-  std::vector<Binding> bindings;  // Independent: {name, rate}; Def: {name, body}; For: {var};
-                                  // Precision: {the type's name}
-  std::vector<Target> params;     // Def
-  ExprPtr lo, hi;                 // For: inclusive range
+  std::vector<Binding> bindings;  // Independent: {name, rate (null: time)}; Def: {name, body};
+                                  // For: {var}; Precision: {the type's name}; Table: {name}
+  std::vector<Target> params;     // Def; Table: the argument, the method, then the options
+  ExprPtr lo, hi;                 // For: inclusive range; Table: breakpoints, values
+  std::string file;               // Table from a CSV file: its path (relative: to this file)
+  SourceLoc file_loc;             // Table: the file name's string
   std::vector<Stmt> body;         // For
 };
 

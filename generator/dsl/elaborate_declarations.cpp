@@ -26,6 +26,7 @@ void ModelElaborator::stmt(const Stmt& s, int loop_depth) {
     case Kind::Output: let_def(s.bindings[0], loop_depth, Entry::What::Output); break;
     case Kind::Der: der(s.bindings[0]); break;
     case Kind::Independent: not_in_loop(s, loop_depth, "'independent'"); independent(s); break;
+    case Kind::Table: not_in_loop(s, loop_depth, "a table"); table(s); break;
     case Kind::Precision: {
       not_in_loop(s, loop_depth, "'precision'");
       const ast::Target& t = s.bindings[0].target;
@@ -110,13 +111,27 @@ void ModelElaborator::independent(const Stmt& s) {
   if (m_.independent)
     throw Error(s.loc, "the independent variable is already declared (at " +
                            to_string(m_.independent->loc) + ")");
-  check_new_name(t.name, t.loc);
+  // `independent s` alone names the variable (time, unless a later `independent s rate
+  // E` gives its rate: E may then use lets that use s).
+  const bool rate_later = clock_name_ == t.name && s.bindings[0].value;
+  if (!clock_name_.empty() && !rate_later)
+    throw Error(s.loc, "the independent variable is already declared (at " + to_string(clock_loc_) + ")");
+  if (!rate_later) {
+    check_new_name(t.name, t.loc);
+    // Defined before the rate is read: the rate may depend on the variable itself (a
+    // track's curvature kappa(s) in the speed along it).
+    define(t.name, t.loc, Entry::What::Independent, {});
+    clock_name_ = t.name;
+    clock_loc_ = t.loc;
+  }
+  Entry& e = scopes_.front()[t.name];
+  if (!s.bindings[0].value) return;  // `independent t`: time, by that name
   const ast::Expr& rx = *s.bindings[0].value;
   Expr rate = scalar(rx, Frame{});
   if (g_->is_zero(rate))
     throw Error(start_loc(rx), "the rate of '" + t.name + "' is identically zero");
   check_finite(rate, rx.loc, "the rate");
-  define(t.name, t.loc, Entry::What::Independent, one(rate));
+  e.value = one(rate);
   m_.independent = model::Independent{t.name, rate, s.loc};
 }
 

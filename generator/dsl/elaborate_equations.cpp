@@ -138,6 +138,7 @@ void ModelElaborator::finish() {
   m_.xdot = der_;
   if (m_.independent)
     for (Expr& e : m_.xdot) e = g_->div(e, m_.independent->rate);
+  add_clock_state();
 }
 
 }  // namespace rtigen::dsl::elab

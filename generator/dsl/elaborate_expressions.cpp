@@ -64,9 +64,8 @@ const Entry& ModelElaborator::readable(const std::string& n, const SourceLoc& lo
     case Entry::What::Output:
       throw Error(loc, "output '" + n + "' cannot be used in an expression (define it "
                        "with let and output that)");
-    case Entry::What::Independent:
-      throw Error(loc, "'" + n + "' is the independent variable; the model cannot depend "
-                       "on it");
+    case Entry::What::Table:
+      throw Error(loc, "'" + n + "' is a table; call it as " + n + "(...)");
     default: return e;
   }
 }
@@ -79,6 +78,7 @@ Value ModelElaborator::value(const ast::Expr& x, const Frame& f) {
     case EK::Name: {
       if (x.name == "pi" && !find(x.name, f)) return one(g_->constant(M_PI));
       const Entry& e = readable(x.name, x.loc, f);
+      if (e.what == Entry::What::Independent) return one(clock(x.loc));
       if (e.open)
         throw Error(x.loc, "vector '" + x.name + "' is still being defined by its loop; "
                            "use its elements here, or the whole vector after the loop");
@@ -138,6 +138,12 @@ Value ModelElaborator::call(const ast::Expr& x, const Frame& f) {
       throw Error(x.loc, "'" + x.name + "' is used before it is defined (at " +
                              to_string(it->second.first) + ")");
     throw Error(x.loc, "unknown function '" + x.name + "'" + suggestion(x.name, f, true));
+  }
+  if (e->what == Entry::What::Table) {
+    arity(x, 1);
+    Expr r = g_->table(e->first, scalar(*x.args[0], f));
+    check_finite(r, x.loc, "the result");
+    return one(r);
   }
   if (e->what != Entry::What::Def)
     throw Error(x.loc, "'" + x.name + "' is " + what_name(e->what) + ", not a function");
@@ -224,9 +230,10 @@ void ModelElaborator::check_body(const ast::Expr& x, const Scope& params) {
     else throw Error(x.loc, "unknown function '" + x.name + "'" + suggestion(x.name, f, true));
   } else if (x.kind == EK::Call) {
     const Entry* e = find(x.name, f);
-    if (e->what != Entry::What::Def)
+    if (e->what == Entry::What::Table) arity(x, 1);
+    else if (e->what != Entry::What::Def)
       throw Error(x.loc, "'" + x.name + "' is " + what_name(e->what) + ", not a function");
-    if (x.args.size() != e->def->params.size()) arity(x, static_cast<int>(e->def->params.size()));
+    else if (x.args.size() != e->def->params.size()) arity(x, static_cast<int>(e->def->params.size()));
   }
   for (const auto& a : x.args) check_body(*a, params);
 }

@@ -17,5 +17,6 @@ constexpr int kMaxExpansionDepth = 2000;
 // Expression nodes built while elaborating (loops and function expansion can blow up
 // exponentially: f1(x) = f0(x) + f0(x + 1), f2(x) = f1(x) + f1(x + 1), ...).
 constexpr long kMaxElaborationSteps = 4000000;
+constexpr long kMaxTablePoints = 100000;             // breakpoints of one table
 
 }  // namespace rtigen::dsl::limits

@@ -37,7 +37,8 @@ struct Value {
 struct Entry {
   // Failed: a name whose defining statement had an error; its uses are not reported
   // again (they would only repeat that error).
-  enum class What { Const, State, Control, Param, Let, LoopVar, Output, Def, Independent, Failed };
+  enum class What { Const, State, Control, Param, Let, LoopVar, Output, Def, Independent, Table,
+                    Failed };
   What what = What::Let;
   Value value;
   SourceLoc loc;
@@ -45,7 +46,8 @@ struct Entry {
   // defined (line 0 = not yet); `open` until the outermost loop ends.
   std::vector<SourceLoc> elem_locs;
   bool open = false;
-  int first = 0;                // State: index in model.states; Output: in model.outputs
+  int first = 0;                // State: index in model.states; Output: in model.outputs;
+                                // Table: the graph's table index
   const Stmt* def = nullptr;    // Def
 };
 
@@ -132,6 +134,10 @@ class ModelElaborator {
   void const_def(const ast::Binding& b, int loop_depth);
   void declare(Kind k, const ast::Target& t);
   void independent(const Stmt& s);
+  // tables and the independent variable in expressions (elaborate_tables.cpp)
+  void table(const Stmt& s);
+  Expr clock(const SourceLoc& loc);
+  void add_clock_state();
 
   // equations and loops (elaborate_equations.cpp)
   void let_def(const ast::Binding& b, int loop_depth, Entry::What w);
@@ -158,6 +164,9 @@ class ModelElaborator {
   bool failed_ = false;               // a statement of this block had an error
   bool give_up_ = false;              // a size limit was hit: no further statement
   std::set<std::string> der_failed_;  // states whose der statement had an error
+  std::string clock_name_;            // the independent variable's name ("" if none)
+  SourceLoc clock_loc_;
+  Expr clock_;                        // its Var once an expression used it (id 0: not yet)
 };
 
 }  // namespace rtigen::dsl::elab

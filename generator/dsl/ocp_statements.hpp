@@ -119,6 +119,12 @@ class Scope {
   }
 
   Values call(const ast::Expr& e) const {
+    auto t = m_.tables.find(e.name);
+    if (t != m_.tables.end()) {
+      if (e.args.size() != 1)
+        throw Error(e.loc, "table " + e.name + " takes 1 argument, found " + std::to_string(e.args.size()));
+      return {g_.table(t->second, scalar(*e.args[0]))};
+    }
     const Builtin* b = find_builtin(e.name);
     if (!b) {
       if (const NonSmooth* ns = find_nonsmooth(e.name))

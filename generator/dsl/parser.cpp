@@ -25,7 +25,7 @@ namespace {
 // mean").
 const std::vector<std::string> kStatementWords = {"const", "state", "control", "param",
                                                   "let", "der", "output", "independent",
-                                                  "def", "for", "include", "end"};
+                                                  "def", "for", "include", "table", "end"};
 const std::vector<std::string> kTopLevelWords = {"model", "ocp", "mhe", "include"};
 
 }  // namespace
@@ -355,12 +355,20 @@ class Parser {
       s.kind = Stmt::Kind::Independent;
       const Token& n = name("the name of the independent variable");
       ast::Target tg{n.text, nullptr, n.loc};
+      if (at(Tok::Newline)) {  // `independent t`: names time, the model is not reparametrised
+        s.bindings.push_back({std::move(tg), nullptr});
+        expect_eol("the independent variable");
+        return s;
+      }
       if (!(at(Tok::Ident) && cur().text == "rate"))
-        throw Error(cur().loc, "expected 'rate' after 'independent " + tg.name + "', found " +
-                                   describe(cur()));
+        throw Error(cur().loc, "expected 'rate' or the end of the line after 'independent " +
+                                   tg.name + "', found " + describe(cur()));
       next();
       s.bindings.push_back({std::move(tg), expr()});
       expect_eol("the rate");
+    } else if (kw == "table") {  // not reserved: only a statement's first word
+      next();
+      table(s);
     } else if (kw == "def") {
       next();
       s.kind = Stmt::Kind::Def;
@@ -397,10 +405,45 @@ class Parser {
       throw Error(t.loc, "'" + kw + "' inside a block: is an 'end' missing?");
     } else {
       throw Error(t.loc, "expected a statement (const, state, control, param, let, der, output, "
-                         "independent, def, for or include), found '" + kw + "'" +
+                         "independent, table, def, for or include), found '" + kw + "'" +
                          diag::did_you_mean(kw, kStatementWords));
     }
     return s;
+  }
+
+  // table NAME(ARG) = METHOD ([x0, ...] [v0, ...] | from "file.csv") {OPTION}
+  void table(Stmt& s) {
+    s.kind = Stmt::Kind::Table;
+    const Token& n = name("a table name");
+    s.bindings.push_back({ast::Target{n.text, nullptr, n.loc}, nullptr});
+    expect(Tok::LParen, "'(' after the table name");
+    const Token& a = name("the name of the table's argument");
+    s.params.push_back({a.text, nullptr, a.loc});
+    expect(Tok::RParen, "')' after the table's argument");
+    expect(Tok::Assign, "'=' after " + n.text + "(" + a.text + ")");
+    const Token& m = name("'linear' or 'cubic'");
+    s.params.push_back({m.text, nullptr, m.loc});
+    if (at(Tok::Ident) && cur().text == "from") {
+      next();
+      const Token& f = expect(Tok::String, "a CSV file name in double quotes after 'from'");
+      s.file_loc = f.loc;
+      std::filesystem::path p(f.text);
+      if (p.is_relative()) p = std::filesystem::path(file_.path).parent_path() / p;
+      s.file = p.lexically_normal().string();
+    } else {
+      if (!at(Tok::LBracket))
+        throw Error(cur().loc, "expected the breakpoints [x0, x1, ...] or 'from \"file.csv\"', "
+                               "found " + describe(cur()));
+      s.lo = expr();
+      if (!at(Tok::LBracket))
+        throw Error(cur().loc, "expected the values [v0, v1, ...], found " + describe(cur()));
+      s.hi = expr();
+    }
+    while (at(Tok::Ident)) {
+      const Token& o = next();
+      s.params.push_back({o.text, nullptr, o.loc});
+    }
+    expect_eol("a table");
   }
 
   ast::Target target() {

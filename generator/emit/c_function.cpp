@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "emit/c_number.hpp"
+#include "emit/table_functions.hpp"
 
 namespace rtigen::emit {
 
@@ -38,6 +39,7 @@ class Printer {
   }
 
   EmittedFunction run(const std::string& real) {
+    real_ = real;
     count_uses();
     std::ostringstream body;
     // Temporaries in topological order: operands are always printed before users.
@@ -73,6 +75,7 @@ class Printer {
     proto << ")";
     out.prototype = proto.str();
     std::ostringstream code;
+    for (int k : tables_) code << table_definition(table_prefix(real), real, g_.table_data(k));
     if (!f_.comment.empty()) code << "/* " << f_.comment << " */\n";
     code << (f_.is_static ? "static " : "") << out.prototype << "\n{\n";
     if (!temps.empty()) {
@@ -201,6 +204,11 @@ class Printer {
       case Op::Pow:
         ++ops_.fun;
         return std::string(c_function_name(n.op)) + "(" + ref(n.a.id) + ", " + ref(n.b.id) + ")";
+      case Op::Table:
+        ++ops_.fun;
+        tables_.insert(n.ivalue);
+        return table_function_name(table_prefix(real_), g_.table_data(n.ivalue)) + "(" +
+               ref(n.a.id) + ")";
       case Op::Const:
       case Op::Var: return ref(i);
       default:
@@ -209,8 +217,18 @@ class Printer {
     }
   }
 
+  // Tables are named after the unit's prefix, the real type's name without "_real".
+  static std::string table_prefix(const std::string& real) {
+    const std::string suffix = "_real";
+    if (real.size() > suffix.size() && real.compare(real.size() - suffix.size(), suffix.size(), suffix) == 0)
+      return real.substr(0, real.size() - suffix.size());
+    return real;
+  }
+
   const Graph& g_;
   const CFunction& f_;
+  std::string real_;
+  std::set<int> tables_;  // the tables the function calls
   std::map<int, std::string> var_text_;
   std::map<std::uint32_t, std::string> temp_name_;
   std::vector<int> uses_;

@@ -58,6 +58,19 @@ std::string problem_text(const SolverLayout& L) {
       << " * r stacks the state measurements h(x_k), the applied controls, the Huber\n"
       << " * residuals; the terminal residual is h(x_N) alone, compared with the newest y.\n";
   }
+  if (m.clock >= 0)
+    s << " * x[" << m.clock << "] is the independent variable " << m.states[m.clock].name
+      << " itself (d" << m.states[m.clock].name << "/d" << t << " = 1), as the model uses it:\n"
+      << " * x0[" << m.clock << "] is the current " << m.states[m.clock].name
+      << "; the integrator evaluates the model at each interval's start\n"
+      << " * plus its stages' offsets.\n";
+  for (const auto& [name, k] : m.tables) {
+    const sym::PiecewisePoly& tb = m.graph->table_data(k);
+    s << " * Table " << name << ": " << (tb.degree == 1 ? "linear" : "cubic (natural spline)")
+      << " on " << tb.segments() + 1 << " breakpoints in [" << c_number(tb.x.front()) << ", "
+      << c_number(tb.x.back()) << "], "
+      << (tb.outside == sym::Outside::Clamp ? "clamped" : "extrapolated") << " outside.\n";
+  }
   return s.str();
 }
 

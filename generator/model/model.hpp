@@ -42,6 +42,12 @@ struct Model {
   std::vector<sym::Expr> xdot;       // one per state, same order; already divided by rate
   std::vector<Output> outputs;       // in declaration order
   std::optional<Independent> independent;
+  // The independent variable used in expressions (t, or s of a spatial model): the last
+  // state, its derivative 1, so the integrator's stage values are the interval's start
+  // plus each stage's offset and x0's last entry is the current time or position. -1:
+  // the model does not use it (and stays autonomous).
+  int clock = -1;
+  std::map<std::string, int> tables;  // the model's tables: name -> graph table index
   std::map<std::string, double> constants;  // named scalar constants (for reports, OCPs)
   Precision precision = Precision::Double;  // of the generated model functions
 

@@ -50,6 +50,10 @@ Partials local_partials(Graph& g, Expr e) {
     case Op::Log: return {g.div(g.one(), a), g.zero()};
     case Op::Sqrt: return {g.div(g.constant(0.5), e), g.zero()};
     case Op::Tanh: return {g.sub(g.one(), g.sq(e)), g.zero()};
+    case Op::Table: {
+      const int d = g.derivative_table(n.ivalue);
+      return {d < 0 ? g.zero() : g.table(d, a), g.zero()};
+    }
     case Op::Const:
     case Op::Var: break;
   }

@@ -29,6 +29,7 @@ const char* op_name(Op op) {
     case Op::Log: return "log";
     case Op::Sqrt: return "sqrt";
     case Op::Tanh: return "tanh";
+    case Op::Table: return "table";
   }
   return "?";
 }
@@ -255,7 +256,7 @@ Expr Graph::pow(Expr a, Expr b) {
 Expr Graph::unary(Op op, Expr a) {
   if (op == Op::Neg) return neg(a);
   if (op == Op::Sq) return sq(a);
-  if (op_arity(op) != 1 || op == Op::PowInt) throw std::logic_error("unary: not a unary op");
+  if (op_arity(op) != 1 || op == Op::PowInt || op == Op::Table) throw std::logic_error("unary: not a unary op");
   if (is_const(a)) return constant(apply_unary(op, value(a)));
   Node n;
   n.op = op;
@@ -280,6 +281,50 @@ Expr Graph::binary(Op op, Expr a, Expr b) {
     }
     default: throw std::logic_error("binary: not a binary op");
   }
+}
+
+}  // namespace rtigen::sym
+
+namespace rtigen::sym {
+
+int Graph::add_table(PiecewisePoly t) {
+  for (const PiecewisePoly& o : tables_)
+    if (o.name == t.name) throw std::invalid_argument("table '" + t.name + "' exists");
+  if (t.segments() < 1 || t.c.size() != static_cast<size_t>(t.segments()) * (t.degree + 1))
+    throw std::invalid_argument("table '" + t.name + "': malformed");
+  tables_.push_back(std::move(t));
+  derivative_of_.push_back(-2);
+  return static_cast<int>(tables_.size()) - 1;
+}
+
+Expr Graph::table(int k, Expr a) {
+  if (k < 0 || k >= static_cast<int>(tables_.size())) throw std::out_of_range("table index");
+  if (is_const(a)) return constant(tables_[k].eval(value(a)));
+  Node n;
+  n.op = Op::Table;
+  n.a = a;
+  n.ivalue = k;
+  return intern(n);
+}
+
+int Graph::derivative_table(int k) {
+  if (derivative_of_.at(k) != -2) return derivative_of_[k];
+  PiecewisePoly d = tables_[k].derivative();
+  int r = -1;
+  if (!d.is_zero()) {
+    // a unique name: the table's own plus "_d", numbered on the (unlikely) clash with a
+    // user's table of that name
+    std::string base = d.name;
+    for (int i = 2;; ++i) {
+      bool clash = false;
+      for (const PiecewisePoly& o : tables_) clash = clash || o.name == d.name;
+      if (!clash) break;
+      d.name = base + std::to_string(i);
+    }
+    r = add_table(std::move(d));
+  }
+  derivative_of_[k] = r;
+  return r;
 }
 
 }  // namespace rtigen::sym

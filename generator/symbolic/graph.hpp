@@ -15,6 +15,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "symbolic/table.hpp"
+
 namespace rtigen::sym {
 
 enum class Op : std::uint8_t {
@@ -26,6 +28,7 @@ enum class Op : std::uint8_t {
   PowInt, // a ^ n, n = integer constant in ivalue (|n| <= 64): emitted as products
   Sq,     // a*a, the most frequent power
   Sin, Cos, Tan, Asin, Acos, Atan, Atan2 /* atan2(a, b) */, Exp, Log, Sqrt, Tanh,
+  Table,  // Graph::table_data(ivalue) evaluated at a (a piecewise polynomial)
 };
 
 const char* op_name(Op op);
@@ -42,7 +45,7 @@ struct Node {
   Op op = Op::Const;
   Expr a, b;           // operands (unused ones are 0)
   double value = 0.0;  // Const
-  int ivalue = 0;      // Var: variable index; PowInt: exponent
+  int ivalue = 0;      // Var: variable index; PowInt: exponent; Table: table index
 };
 
 class Graph {
@@ -67,6 +70,16 @@ class Graph {
   Expr unary(Op op, Expr a);          // Neg, Sq, Sin ... Tanh
   Expr binary(Op op, Expr a, Expr b); // Add ... Div, Pow, Atan2
 
+  // Tables: add_table registers one (its name must be unique in the graph) and returns
+  // its index; table(k, a) is table k at a (folded when a is constant). The derivative
+  // of table k is the table derivative_table(k), made once and kept; it is -1 when that
+  // derivative is identically zero.
+  int add_table(PiecewisePoly t);
+  Expr table(int k, Expr a);
+  int derivative_table(int k);
+  const PiecewisePoly& table_data(int k) const { return tables_[k]; }
+  std::size_t num_tables() const { return tables_.size(); }
+
   // Inspection.
   const Node& node(Expr e) const { return nodes_[e.id]; }
   std::size_t size() const { return nodes_.size(); }
@@ -90,6 +103,8 @@ class Graph {
   std::vector<Expr> var_nodes_;
   std::vector<std::string> var_names_;
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> table_;  // hash -> ids
+  std::vector<PiecewisePoly> tables_;
+  std::vector<int> derivative_of_;  // derivative table per table: -2 not made yet, -1 zero
 };
 
 }  // namespace rtigen::sym

@@ -10,6 +10,28 @@
 
 namespace rtigen::sym {
 
+// A piecewise polynomial at `a` in T's arithmetic (a Jet carries the derivative along):
+// the segment found by comparisons, as PiecewisePoly::eval does on doubles.
+template <class T>
+T eval_table(const PiecewisePoly& t, const T& a) {
+  const double lo = t.x.front(), hi = t.x.back();
+  T v = a;
+  if (a < T(lo) || a > T(hi)) {
+    if (t.outside == Outside::Zero) return T(0.0);
+    if (t.outside == Outside::Clamp) return T(t.eval(a < T(lo) ? lo : hi));
+  }
+  int s = 0, e = t.segments();
+  while (e - s > 1) {
+    const int mid = (s + e) / 2;
+    if (v < T(t.x[mid])) e = mid;
+    else s = mid;
+  }
+  const T d = v - T(t.x[s]);
+  T r = T(0.0);
+  for (int k = t.degree; k >= 0; --k) r = r * d + T(t.c[static_cast<size_t>(s) * (t.degree + 1) + k]);
+  return r;
+}
+
 // variable_values[i] is the value of variable index i (size >= g.num_variables(),
 // unused entries may hold anything). Returns one value per output.
 template <class T>
@@ -53,6 +75,7 @@ std::vector<T> evaluate(const Graph& g, const std::vector<Expr>& outputs,
       case Op::Log: v[i] = log(*a); break;
       case Op::Sqrt: v[i] = sqrt(*a); break;
       case Op::Tanh: v[i] = tanh(*a); break;
+      case Op::Table: v[i] = eval_table(g.table_data(n.ivalue), *a); break;
     }
   }
   std::vector<T> out;

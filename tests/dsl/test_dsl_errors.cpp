@@ -273,12 +273,20 @@ TEST(DslErrors, IndependentTwice) {
 TEST(DslErrors, IndependentRateZero) {
   EXPECT_DSL_ERROR(model("  independent s rate x - x\n"), 3, 22, "identically zero");
 }
-TEST(DslErrors, IndependentUsed) {
-  EXPECT_DSL_ERROR(model("  independent s rate 1 + x^2\n  der x = s\n"), 4, 11,
-                   "'s' is the independent variable");
+TEST(DslErrors, IndependentIndexed) {
+  EXPECT_DSL_ERROR(model("  independent s rate 1 + x^2\n  der x = s[0]\n"), 4, 11,
+                   "'s' is not a vector");
 }
 TEST(DslErrors, IndependentWithoutRate) {
-  EXPECT_DSL_ERROR(model("  independent s sdot\n"), 3, 17, "expected 'rate'");
+  EXPECT_DSL_ERROR(model("  independent s sdot\n"), 3, 17, "expected 'rate' or the end of the line");
+}
+TEST(DslErrors, IndependentRateForAnotherName) {
+  EXPECT_DSL_ERROR(model("  independent s\n  independent q rate 2\n"), 4, 3,
+                   "already declared (at t.rti:3:15)");
+}
+TEST(DslErrors, DerOfIndependent) {
+  EXPECT_DSL_ERROR(model("  independent t\n  der t = 1\n  der x = t\n"), 4, 7,
+                   "der needs a state, but 't' is the independent variable");
 }
 
 }  // namespace

@@ -36,6 +36,32 @@ foreach(c ${cases})
             --drivers "${CMAKE_CURRENT_BINARY_DIR}" --case ${c})
   set_tests_properties(ocp_casadi.${c} PROPERTIES LABELS integration TIMEOUT 300)
 endforeach()
+
+# The race car on a curvature table (track.rti, crosscheck_track.py): tables, the
+# independent variable in expressions.
+set(track_solvers track_cubic track_linear)
+set(srcs)
+foreach(p ${track_solvers})
+  list(APPEND srcs ${p}.c ${p}.h)
+endforeach()
+rtigen_add_generated(ocp_casadi_track_gen MODEL "${CMAKE_CURRENT_SOURCE_DIR}/track.rti"
+  SOURCES ${srcs} ARGS -q)
+foreach(p ${track_solvers})
+  string(TOUPPER ${p} PU)
+  add_executable(converge_${p} converge.c)
+  target_compile_definitions(converge_${p} PRIVATE SOLVER=${p} SOLVER_UC=${PU})
+  target_link_libraries(converge_${p} PRIVATE ocp_casadi_track_gen)
+endforeach()
+execute_process(COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/crosscheck_track.py" --list
+  OUTPUT_VARIABLE cases OUTPUT_STRIP_TRAILING_WHITESPACE)
+string(REPLACE "\n" ";" cases "${cases}")
+foreach(c ${cases})
+  add_test(NAME ocp_casadi.${c}
+    COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/crosscheck_track.py"
+            --drivers "${CMAKE_CURRENT_BINARY_DIR}" --case ${c})
+  set_tests_properties(ocp_casadi.${c} PROPERTIES LABELS integration TIMEOUT 300)
+endforeach()
+
 if(casadi_missing)  # configure says so; the tests then fail, never pass silently
   message(WARNING "ocp_casadi: Python3 (${Python3_EXECUTABLE}) has no casadi: "
                   "run scripts/install-deps.sh")

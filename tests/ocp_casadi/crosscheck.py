@@ -25,6 +25,10 @@ import sys
 X0 = [0.0, 0.35, 0.0, 0.0]
 M, MB, L, G = 1.0, 0.1, 0.8, 9.81  # cart mass, bob mass, rod length, gravity
 INF = math.inf
+# tight enough that the optimum is known to far below the checks' 1e-6
+IPOPT_OPTIONS = {"print_time": False, "ipopt": {
+    "print_level": 0, "tol": 1e-13, "constr_viol_tol": 1e-13, "acceptable_iter": 0,
+    "bound_relax_factor": 0.0, "max_iter": 1000, "mu_strategy": "adaptive"}}
 
 
 def pend_rhs(ca, x, u):
@@ -180,11 +184,7 @@ class Ocp:
         ubw = [INF] * (4 * (N + 1)) + [self.prob["F"]] * N + [INF] * (8 * N) \
             + [INF] * (self.ns * N + self.nsn)
         w0 = X0 * (N + 1) + [0.0] * N + [0.0] * (8 * N) + [0.0] * (self.ns * N + self.nsn)
-        nlp = ca.nlpsol("nlp", "ipopt", {"x": w, "f": J, "g": g},
-                        {"print_time": False, "ipopt": {
-                            "print_level": 0, "tol": 1e-13, "constr_viol_tol": 1e-13,
-                            "acceptable_iter": 0, "bound_relax_factor": 0.0,
-                            "max_iter": 1000, "mu_strategy": "adaptive"}})
+        nlp = ca.nlpsol("nlp", "ipopt", {"x": w, "f": J, "g": g}, IPOPT_OPTIONS)
         r = nlp(x0=w0, lbx=lbw, ubx=ubw, lbg=lbg, ubg=ubg)
         stats = nlp.stats()
         wv = [float(v) for v in r["x"].full().ravel()]

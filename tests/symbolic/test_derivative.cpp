@@ -134,3 +134,34 @@ TEST(Sparsity, DependencyPatternIsExactForSeparableFunctions) {
   EXPECT_FALSE(s.has(2, 0));
   EXPECT_EQ(s.nnz(), 3);
 }
+
+// Tables: the symbolic derivative (the derivative table's node) against the Jet that the
+// interpreter carries through the table's own polynomial, inside, at a breakpoint and
+// outside (clamped: slope 0; extrapolated: the end polynomial's slope).
+TEST(Derivative, TablesMatchCeresJets) {
+  for (Outside out : {Outside::Clamp, Outside::Extrapolate}) {
+    Graph g;
+    Expr x = g.variable("x"), y = g.variable("y");
+    const int k = g.add_table(cubic_table("k", {0, 1, 2.5, 4}, {1, -1, 0.5, 2}, out));
+    const int l = g.add_table(linear_table("l", {0, 1, 2.5, 4}, {1, -1, 0.5, 2}, out));
+    Expr f = g.add(g.mul(g.table(k, g.mul(x, y)), y), g.unary(Op::Sin, g.table(l, x)));
+    SparseExprMatrix J = jacobian(g, {f}, {x, y});
+    for (double xv : {0.3, 1.0, 1.7, 3.9, 5.0, -2.0}) {
+      const double yv = 1.1;
+      std::vector<ceres::Jet<double, 2>> in = {ceres::Jet<double, 2>(xv, 0),
+                                               ceres::Jet<double, 2>(yv, 1)};
+      auto jet = evaluate(g, {f}, in)[0];
+      std::vector<Expr> d = J.dense_column_major(g);
+      std::vector<double> dv = evaluate<double>(g, d, {xv, yv});
+      EXPECT_NEAR(dv[0], jet.v[0], 1e-13) << "x = " << xv;
+      EXPECT_NEAR(dv[1], jet.v[1], 1e-13) << "x = " << xv;
+    }
+  }
+  // a constant argument folds; the linear table's second derivative is zero
+  Graph g;
+  Expr x = g.variable("x");
+  const int l = g.add_table(linear_table("l", {0, 1}, {0, 2}, Outside::Clamp));
+  EXPECT_TRUE(g.is_const(g.table(l, g.constant(0.25)), 0.5));
+  Expr d1 = jacobian(g, {g.table(l, x)}, {x}).at(0, 0, g);
+  EXPECT_TRUE(jacobian(g, {d1}, {x}).nz.empty());
+}
