@@ -4,6 +4,7 @@
 
 #include "dsl/ocp_elaborate.hpp"
 #include "dsl/ocp_statements.hpp"
+#include "symbolic/sparsity.hpp"
 
 namespace rtigen::dsl {
 namespace ocp_detail {
@@ -92,6 +93,59 @@ ocp::LeastSquares read_lsq(Items& it, const Scope& sc, bool terminal, ocp::Probl
 
 }  // namespace
 
+// `bound [NAME:] E in [lo, hi] [soft] [l1 a] [l2 b] [backoff c]`, and the same after
+// `terminal` (then on x_N only: E may not read the controls).
+void read_bound(const ast::OcpStmt& st, Items& it, const Scope& sc, ocp::Problem& P, bool terminal) {
+  ocp::Constraint c;
+  c.loc = it.loc();
+  c.terminal = terminal;
+  const ast::Expr& be = it.expr("the bounded expression");
+  Values ex = sc.eval(be);
+  // the name: the label, else a bounded variable's own name (vectors get [k])
+  const std::string base = !st.label.empty() ? st.label
+                           : be.kind == ast::Expr::Kind::Name ? be.name : std::string();
+  it.expect_word("in");
+  const ast::Expr& re = it.expr("[lower, upper]");
+  std::vector<double> lh = sc.numbers(re);
+  if (lh.size() != 2) throw Error(re.loc, "expected [lower, upper]");
+  for (double& v : lh) v = v >= 1e300 ? 1e300 : v <= -1e300 ? -1e300 : v;
+  if (lh[0] > lh[1]) throw Error(re.loc, "the lower bound exceeds the upper bound");
+  c.lo = lh[0];
+  c.hi = lh[1];
+  while (!it.done()) {
+    if (it.word("soft")) {
+      c.soft = true;
+    } else if (it.word("l1")) {
+      c.l1 = sc.number(it.expr("the L1 weight"));
+    } else if (it.word("l2")) {
+      c.l2 = sc.number(it.expr("the L2 weight"));
+    } else if (it.word("backoff")) {
+      c.backoff = sc.number(it.expr("the backoff"));
+    } else {
+      throw Error(it.loc(), "expected 'soft', 'l1', 'l2' or 'backoff'");
+    }
+  }
+  if ((c.l1 != 0 || c.l2 != 0 || c.backoff != 0) && !c.soft)
+    throw Error(c.loc, "l1, l2 and backoff need 'soft'");
+  if (c.soft && c.l1 <= 0 && c.l2 <= 0)
+    throw Error(c.loc, "a soft constraint needs a positive l1 or l2 weight");
+  if (c.l1 < 0 || c.l2 < 0 || c.backoff < 0)
+    throw Error(c.loc, "l1, l2 and backoff must be non-negative");
+  if (terminal)
+    for (Expr e : ex) {
+      const sym::Graph& g = *P.model->graph;
+      if (!sym::dependency_pattern(g, {e}, P.model->u_vars()).rowind.empty())
+        throw Error(c.loc, "a terminal bound is on x_N: it must not depend on the controls");
+      if (sym::dependency_pattern(g, {e}, P.model->x_vars()).rowind.empty())
+        throw Error(c.loc, "a terminal bound must depend on the states");
+    }
+  for (size_t k = 0; k < ex.size(); ++k) {
+    c.expr = ex[k];
+    c.name = base.empty() || ex.size() == 1 ? base : base + "[" + std::to_string(k) + "]";
+    P.constraints.push_back(c);
+  }
+}
+
 // Statements that ocp and mhe blocks share: horizon, integrator, bound, levenberg,
 // precision.
 // Returns false for any other keyword.
@@ -129,45 +183,7 @@ bool common_statement(const ast::OcpStmt& st, Items& it, const Scope& sc, ocp::P
       (steps ? P.integrator.steps : P.integrator.newton) = static_cast<int>(v);
     }
   } else if (st.keyword == "bound") {
-    ocp::Constraint c;
-    c.loc = it.loc();
-    const ast::Expr& be = it.expr("the bounded expression");
-    Values ex = sc.eval(be);
-    // the name: the label, else a bounded variable's own name (vectors get [k])
-    const std::string base = !st.label.empty() ? st.label
-                             : be.kind == ast::Expr::Kind::Name ? be.name : std::string();
-    it.expect_word("in");
-    const ast::Expr& re = it.expr("[lower, upper]");
-    std::vector<double> lh = sc.numbers(re);
-    if (lh.size() != 2) throw Error(re.loc, "expected [lower, upper]");
-    for (double& v : lh) v = v >= 1e300 ? 1e300 : v <= -1e300 ? -1e300 : v;
-    if (lh[0] > lh[1]) throw Error(re.loc, "the lower bound exceeds the upper bound");
-    c.lo = lh[0];
-    c.hi = lh[1];
-    while (!it.done()) {
-      if (it.word("soft")) {
-        c.soft = true;
-      } else if (it.word("l1")) {
-        c.l1 = sc.number(it.expr("the L1 weight"));
-      } else if (it.word("l2")) {
-        c.l2 = sc.number(it.expr("the L2 weight"));
-      } else if (it.word("backoff")) {
-        c.backoff = sc.number(it.expr("the backoff"));
-      } else {
-        throw Error(it.loc(), "expected 'soft', 'l1', 'l2' or 'backoff'");
-      }
-    }
-    if ((c.l1 != 0 || c.l2 != 0 || c.backoff != 0) && !c.soft)
-      throw Error(c.loc, "l1, l2 and backoff need 'soft'");
-    if (c.soft && c.l1 <= 0 && c.l2 <= 0)
-      throw Error(c.loc, "a soft constraint needs a positive l1 or l2 weight");
-    if (c.l1 < 0 || c.l2 < 0 || c.backoff < 0)
-      throw Error(c.loc, "l1, l2 and backoff must be non-negative");
-    for (size_t k = 0; k < ex.size(); ++k) {
-      c.expr = ex[k];
-      c.name = base.empty() || ex.size() == 1 ? base : base + "[" + std::to_string(k) + "]";
-      P.constraints.push_back(c);
-    }
+    read_bound(st, it, sc, P, false);
   } else if (st.keyword == "precision") {
     const SourceLoc at = it.loc();
     const auto prec = model::parse_precision(it.bare_name());
@@ -209,7 +225,11 @@ ocp::Problem elaborate_ocp(const ast::Block& b, const model::Model& m) {
         P.stage = read_lsq(it, sc, false, P);
       }
     } else if (st.keyword == "terminal") {
-      it.expect_word("lsq");
+      if (it.word("bound")) {
+        read_bound(st, it, sc, P, true);
+        continue;
+      }
+      if (!it.word("lsq")) throw Error(it.loc(), "expected 'lsq' or 'bound' after 'terminal'");
       P.terminal = read_lsq(it, sc, true, P);
     } else if (st.keyword == "warmstart") {
       const SourceLoc at = it.loc();

@@ -237,8 +237,15 @@ class Parser {
     ast::OcpStmt st;
     st.keyword = k.text;
     st.loc = k.loc;
-    if (st.keyword == "bound" && at(Tok::Ident) && pos_ + 1 < toks_.size() &&
-        toks_[pos_ + 1].kind == Tok::Colon) {
+    bool bound = st.keyword == "bound";
+    if (st.keyword == "terminal" && at(Tok::Ident) && cur().text == "bound") {
+      ast::OcpItem item;  // `terminal bound ...`: the word, then a bound's syntax
+      item.loc = cur().loc;
+      item.word = next().text;
+      st.items.push_back(std::move(item));
+      bound = true;
+    }
+    if (bound && at(Tok::Ident) && pos_ + 1 < toks_.size() && toks_[pos_ + 1].kind == Tok::Colon) {
       st.label = next().text;  // `bound obstacle: ey in [...]`
       next();
     }

@@ -45,6 +45,10 @@ std::string problem_text(const SolverLayout& L) {
       << " *     rows), s_k >= 0, and lbhN - s_N <= hN(x_N) <= ubhN + s_N: the path rows on\n"
       << " *     the states alone hold at node N too, a soft one with a slack s_N >= 0 of its\n"
       << " *     own; a soft row's bounds are tightened by its backoff.\n";
+    bool terminal_only = false;
+    for (const ocp::Constraint& c : P.constraints) terminal_only = terminal_only || c.terminal;
+    if (terminal_only)
+      s << " *     The `terminal bound` rows of hN hold at node N only.\n";
   } else {
     s << " * The estimation problem, solved approximately once per sample by one Gauss-Newton\n"
       << " * step (RTI) over a moving window of N = " << P.N << " intervals (" << c_number(P.horizon)

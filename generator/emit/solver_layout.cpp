@@ -49,8 +49,8 @@ std::vector<double> full_weight(const ocp::LeastSquares& ls) {
   return W;
 }
 
-// Control bounds into lbu/ubu; every other constraint a path row, and the hard
-// state-only ones also a terminal row.
+// Control bounds into lbu/ubu; every other constraint a path row, the state-only ones
+// also a terminal row, and a `terminal bound` a terminal row only.
 void classify(const ocp::Problem& P, SolverLayout& L) {
   const model::Model& m = *P.model;
   const sym::Graph& g = *m.graph;
@@ -68,7 +68,7 @@ void classify(const ocp::Problem& P, SolverLayout& L) {
     }
     if (!g.depends_on_variables(k.expr))
       throw dsl::Error(k.loc, "this constraint does not depend on any state or control");
-    L.path.push_back(&k);
+    if (!k.terminal) L.path.push_back(&k);
     if (!depends_on_any(g, {k.expr}, u)) L.terminal.push_back(&k);  // soft: a slack at N
   }
 }

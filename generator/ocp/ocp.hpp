@@ -55,7 +55,7 @@ struct Constraint {
   double lo = -1e300, hi = 1e300;
   bool soft = false;
   double l1 = 0.0, l2 = 0.0, backoff = 0.0;
-  bool terminal = false;  // also imposed on the terminal state (state-only, hard)
+  bool terminal = false;  // `terminal bound`: on x_N only (a function of x and p)
   diag::SourceLoc loc;
 };
 

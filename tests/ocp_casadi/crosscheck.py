@@ -48,11 +48,15 @@ EXPRS = {
     "omega": (lambda ca, x, u: x[3], False),
     "Fv": (lambda ca, x, u: u[0] * x[2], True),
     "bob": (lambda ca, x, u: x[0] - L * ca.sin(x[1]), False),
+    "vcos": (lambda ca, x, u: x[2] * ca.cos(x[1]) + 0.1 * x[3], False),
 }
 
 
-def bound(expr, lo, hi, soft=False, l1=0.0, l2=0.0, backoff=0.0):
-    return dict(expr=expr, lo=lo, hi=hi, soft=soft, l1=l1, l2=l2, backoff=backoff)
+def bound(expr, lo, hi, soft=False, l1=0.0, l2=0.0, backoff=0.0, terminal=False):
+    """A `bound` (terminal=False) or a `terminal bound` (on x_N only); the terminal ones
+    come after every path bound, so a path bound's index is its row on the stages."""
+    return dict(expr=expr, lo=lo, hi=hi, soft=soft, l1=l1, l2=l2, backoff=backoff,
+                terminal=terminal)
 
 
 STAGE_W = [10, 10, 0.1, 0.1, 0.01]
@@ -69,6 +73,9 @@ PROBLEMS = {
                       bounds=[bound("bob", -0.45, 0.45), bound("v", -0.9, 0.9, True, l1=4)]),
     "pend_terminal": dict(N=10, T=0.5, W=[10, 1, 0.1, 0.1, 0.01], WN=[1, 1, 1, 1], F=10,
                           bounds=[bound("theta", -0.5, 0.12, True, l1=1, l2=200)]),
+    "pend_tbound": dict(N=20, T=1.0, W=[10, 1, 0.1, 0.1, 0.01], WN=[1, 1, 1, 1], F=30,
+                        bounds=[bound("bob", -0.05, 0.05, terminal=True),
+                                bound("vcos", -0.2, 0.2, True, l1=1, l2=100, terminal=True)]),
 }
 
 # case: (solver, threads, per-stage bounds {stage: (lo list, hi list)}, what must be active)
@@ -89,6 +96,8 @@ CASES = {
     "linear_cost_and_path": ("pend_path", 1, {}, [("reach", 0), ("slack", 1, "path", True)]),
     "terminal_soft": ("pend_terminal", 1, {}, [("slack", 0, "N", True)]),
     "terminal_soft_2threads": ("pend_terminal", 2, {}, [("slack", 0, "N", True)]),
+    "terminal_bounds": ("pend_tbound", 1, {}, [("reachN", 0), ("slack", 1, "N", True)]),
+    "terminal_bounds_2threads": ("pend_tbound", 2, {}, [("reachN", 0), ("slack", 1, "N", True)]),
 }
 
 
@@ -100,9 +109,10 @@ class Ocp:
         self.N, self.nx, self.nu = prob["N"], 4, 1
         self.h = prob["T"] / prob["N"] / 2  # gl1, 2 steps per interval
         self.bounds = prob["bounds"]
-        self.path = list(range(len(self.bounds)))
+        self.path = [i for i, b in enumerate(self.bounds) if not b["terminal"]]
+        assert all(self.bounds[i]["terminal"] for i in range(len(self.path), len(self.bounds)))
         self.term = [i for i, b in enumerate(self.bounds) if not EXPRS[b["expr"]][1]]
-        self.ns = sum(1 for b in self.bounds if b["soft"])
+        self.ns = sum(1 for i in self.path if self.bounds[i]["soft"])
         self.nsn = sum(1 for i in self.term if self.bounds[i]["soft"])
         self.stage_bounds = stage_bounds
 
@@ -140,7 +150,8 @@ class Ocp:
                 xs = xs + self.h * Kj
             add(X[k + 1] - xs, [0] * 4, [0] * 4)
             si = 0
-            for i, b in enumerate(self.bounds):
+            for i in self.path:
+                b = self.bounds[i]
                 f, uses_u = EXPRS[b["expr"]]
                 e = f(ca, x, u)
                 lo, hi = self.limits(k, i)
@@ -258,7 +269,7 @@ def run_case(name, drivers):
     dJ = abs(J_rti - ip["J"])
     check(dJ <= 1e-8 * max(1.0, abs(ip["J"])),
           f"objective: {J_rti:.15g} against {ip['J']:.15g} (difference {dJ:.2e})")
-    soft_path = [i for i, b in enumerate(prob["bounds"]) if b["soft"]]
+    soft_path = [i for i in ocp.path if prob["bounds"][i]["soft"]]
     soft_term = [i for i in ocp.term if prob["bounds"][i]["soft"]]
     for a in active:
         if a[0] == "slack":
@@ -275,8 +286,9 @@ def run_case(name, drivers):
         else:
             i = a[1]
             f = EXPRS[prob["bounds"][i]["expr"]][0]
+            nodes = [ocp.N] if a[0] == "reachN" else range(1, ocp.N + 1)
             gap = min(min(abs(float(f(ca, ca.DM(rti["x"][4 * k:4 * k + 4]), None)) - b)
-                          for b in ocp.limits(k, i)) for k in range(1, ocp.N + 1))
+                          for b in ocp.limits(k, i)) for k in nodes)
             check(gap <= 1e-8, f"hard bound {i} ({prob['bounds'][i]['expr']}) reached: "
                                f"closest {gap:.2e}")
     return not fails
