@@ -101,6 +101,9 @@ Value ModelElaborator::value(const ast::Expr& x, const Frame& f) {
     }
     case EK::Neg: return one(g_->neg(scalar(*x.args[0], f)));
     case EK::Binary: {
+      if (!comparison_spelling(x.op).empty())
+        throw Error(x.loc, "a comparison ('" + comparison_spelling(x.op) +
+                               "') is only allowed as the condition of if(cond, a, b)");
       Expr a = scalar(*x.args[0], f), b = scalar(*x.args[1], f);
       if (x.op == '/' && g_->is_zero(b)) throw Error(x.loc, "division by zero");
       Expr r = x.op == '+' ? g_->add(a, b) : x.op == '-' ? g_->sub(a, b)
@@ -158,6 +161,15 @@ Value ModelElaborator::builtin(const Builtin& b, const ast::Expr& x, const Frame
     Expr s = v.elems[0];
     for (std::size_t i = 1; i < v.elems.size(); ++i) s = g_->add(s, v.elems[i]);
     return one(s);
+  }
+  if (b.kind == Builtin::Kind::If) {
+    const ast::Expr& c = *x.args[0];
+    if (c.kind != ast::Expr::Kind::Binary || comparison_spelling(c.op).empty())
+      throw Error(start_loc(c), "the condition of if() is a comparison: l < r, l > r, l <= r or l >= r");
+    Expr l = scalar(*c.args[0], f), r = scalar(*c.args[1], f);
+    Expr v = apply_if(*g_, c.op, l, r, scalar(*x.args[1], f), scalar(*x.args[2], f));
+    check_finite(v, x.loc, "the result");
+    return one(v);
   }
   std::vector<Expr> a;
   for (const auto& arg : x.args) a.push_back(scalar(*arg, f));

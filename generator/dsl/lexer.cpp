@@ -81,6 +81,16 @@ class Lexer {
       case '*': k = Tok::Star; break;
       case '/': k = Tok::Slash; break;
       case '^': k = Tok::Caret; break;
+      case '<':
+      case '>':
+        if (peek(1) == '=') {
+          bump();
+          bump();
+          push(c == '<' ? Tok::LessEq : Tok::GreaterEq, c == '<' ? "<=" : ">=", l);
+          return;
+        }
+        k = c == '<' ? Tok::Less : Tok::Greater;
+        break;
       case '.':
         if (peek(1) == '.') { bump(); bump(); push(Tok::DotDot, "..", l); return; }
         throw Error(l, "unexpected '.'");
@@ -198,6 +208,10 @@ const char* tok_spelling(Tok k) {
     case Tok::Slash: return "'/'";
     case Tok::Caret: return "'^'";
     case Tok::DotDot: return "'..'";
+    case Tok::Less: return "'<'";
+    case Tok::Greater: return "'>'";
+    case Tok::LessEq: return "'<='";
+    case Tok::GreaterEq: return "'>='";
     case Tok::Eof: return "end of file";
   }
   return "?";

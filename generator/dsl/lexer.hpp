@@ -13,6 +13,7 @@ enum class Tok {
   Ident, Number, String, Newline,
   LParen, RParen, LBracket, RBracket, Comma, Colon, Assign,
   Plus, Minus, Star, Slash, Caret, DotDot,
+  Less, Greater, LessEq, GreaterEq,  // only in the condition of if()
   Eof,
 };
 

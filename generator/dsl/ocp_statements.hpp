@@ -42,6 +42,9 @@ class Scope {
       }
       case ast::Expr::Kind::Neg: return {g_.neg(scalar(*e.args.at(0)))};
       case ast::Expr::Kind::Binary: {
+        if (!comparison_spelling(e.op).empty())
+          throw Error(e.loc, "a comparison ('" + comparison_spelling(e.op) +
+                                 "') is only allowed as the condition of if(cond, a, b)");
         Expr a = scalar(*e.args.at(0)), b = scalar(*e.args.at(1));
         switch (e.op) {
           case '+': return {g_.add(a, b)};
@@ -140,6 +143,13 @@ class Scope {
     if (static_cast<int>(e.args.size()) != b->arity)
       throw Error(e.loc, e.name + " takes " + std::to_string(b->arity) + " argument" +
                              (b->arity == 1 ? "" : "s") + ", found " + std::to_string(e.args.size()));
+    if (b->kind == Builtin::Kind::If) {
+      const ast::Expr& c = *e.args[0];
+      if (c.kind != ast::Expr::Kind::Binary || comparison_spelling(c.op).empty())
+        throw Error(c.loc, "the condition of if() is a comparison: l < r, l > r, l <= r or l >= r");
+      return {apply_if(g_, c.op, scalar(*c.args[0]), scalar(*c.args[1]), scalar(*e.args[1]),
+                       scalar(*e.args[2]))};
+    }
     std::vector<Expr> a;
     for (const auto& x : e.args) a.push_back(scalar(*x));
     return {apply_builtin(g_, *b, a)};

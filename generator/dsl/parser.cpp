@@ -497,6 +497,19 @@ class Parser {
     return e;
   }
 
+  // argument := expr [ (<|>|<=|>=) expr ]: a comparison, which elaboration allows
+  // only as the condition of if(cond, a, b). Binary ops '<', '>', 'l' (<=), 'g' (>=).
+  ExprPtr argument() {
+    ExprPtr e = expr();
+    if (at(Tok::Less) || at(Tok::Greater) || at(Tok::LessEq) || at(Tok::GreaterEq)) {
+      const Token& op = next();
+      const char c = op.kind == Tok::Less ? '<' : op.kind == Tok::Greater ? '>'
+                   : op.kind == Tok::LessEq ? 'l' : 'g';
+      e = binary(c, op.loc, std::move(e), expr());
+    }
+    return e;
+  }
+
   // term := unary { (*|/) unary }
   ExprPtr term() {
     ExprPtr e = unary();
@@ -563,7 +576,7 @@ class Parser {
           e->name = t.text;
           next();
           if (!at(Tok::RParen))
-            do e->args.push_back(expr()); while (at(Tok::Comma) && (next(), true));
+            do e->args.push_back(argument()); while (at(Tok::Comma) && (next(), true));
           expect(Tok::RParen, "')' or ',' in the argument list of " + t.text + "()");
           return e;
         }

@@ -119,6 +119,7 @@ class Printer {
       if (n.op == Op::Var) used_args_.insert(arg_of(n.ivalue));
       if (ar >= 1) ++uses_[n.a.id];
       if (ar >= 2) ++uses_[n.b.id];
+      if (ar >= 3) ++uses_[n.c.id];
       // Products expanded from powers read their base several times.
       if (n.op == Op::Sq || n.op == Op::PowInt) uses_[n.a.id] += 2;
     }
@@ -149,6 +150,7 @@ class Printer {
       int d = 1;
       if (ar >= 1) d = std::max(d, 1 + depth[n.a.id]);
       if (ar >= 2) d = std::max(d, 1 + depth[n.b.id]);
+      if (ar >= 3) d = std::max(d, 1 + depth[n.c.id]);
       if (d > kMaxDepth) {
         forced_temp_.insert(i);
         d = 0;
@@ -204,6 +206,9 @@ class Printer {
       case Op::Pow:
         ++ops_.fun;
         return std::string(c_function_name(n.op)) + "(" + ref(n.a.id) + ", " + ref(n.b.id) + ")";
+      case Op::Select:
+        ++ops_.add;
+        return ref(n.a.id) + (n.ivalue ? " >= 0.0 ? " : " > 0.0 ? ") + ref(n.b.id) + " : " + ref(n.c.id);
       case Op::Table:
         ++ops_.fun;
         tables_.insert(n.ivalue);

@@ -68,6 +68,13 @@ std::string problem_text(const SolverLayout& L) {
       << " * x0[" << m.clock << "] is the current " << m.states[m.clock].name
       << "; the integrator evaluates the model at each interval's start\n"
       << " * plus its stages' offsets.\n";
+  std::vector<sym::Expr> roots = m.xdot;  // what this solver evaluates
+  roots.insert(roots.end(), P.stage.residual.begin(), P.stage.residual.end());
+  if (P.terminal) roots.insert(roots.end(), P.terminal->residual.begin(), P.terminal->residual.end());
+  for (const ocp::Constraint& c : P.constraints) roots.push_back(c.expr);
+  if (m.graph->uses(roots, sym::Op::Select))
+    s << " * Piecewise functions (if, abs, min, max) appear: their derivatives jump where\n"
+      << " * they switch, so an optimum at a switch may make the iteration chatter.\n";
   for (const auto& [name, k] : m.tables) {
     const sym::PiecewisePoly& tb = m.graph->table_data(k);
     s << " * Table " << name << ": " << (tb.degree == 1 ? "linear" : "cubic (natural spline)")

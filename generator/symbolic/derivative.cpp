@@ -54,6 +54,7 @@ Partials local_partials(Graph& g, Expr e) {
       const int d = g.derivative_table(n.ivalue);
       return {d < 0 ? g.zero() : g.table(d, a), g.zero()};
     }
+    case Op::Select:  // forward and reverse treat it themselves (no product with 0/1)
     case Op::Const:
     case Op::Var: break;
   }
@@ -89,6 +90,12 @@ std::vector<Expr> forward(Graph& g, const std::vector<Expr>& outputs,
     const Node n = g.node(Expr{i});
     int ar = op_arity(n.op);
     if (ar == 0) continue;
+    if (n.op == Op::Select) {  // the chosen branch's derivative (the condition's is 0)
+      if (!active[n.b.id] && !active[n.c.id]) continue;
+      dot[i] = g.select(n.a, dot[n.b.id], dot[n.c.id], n.ivalue != 0);
+      active[i] = !g.is_zero(dot[i]);
+      continue;
+    }
     bool act_a = active[n.a.id] != 0, act_b = ar == 2 && active[n.b.id] != 0;
     if (!act_a && !act_b) continue;
     Partials p = local_partials(g, Expr{i});
@@ -117,6 +124,12 @@ std::vector<Expr> reverse(Graph& g, const std::vector<Expr>& outputs,
     const Node n = g.node(Expr{i});
     int ar = op_arity(n.op);
     if (ar == 0) continue;
+    if (n.op == Op::Select) {  // the adjoint goes to the chosen branch only
+      const bool ge = n.ivalue != 0;
+      bar[n.b.id] = g.add(bar[n.b.id], g.select(n.a, bar[i], g.zero(), ge));
+      bar[n.c.id] = g.add(bar[n.c.id], g.select(n.a, g.zero(), bar[i], ge));
+      continue;
+    }
     Partials p = local_partials(g, Expr{i});
     bar[n.a.id] = g.add(bar[n.a.id], g.mul(p.da, bar[i]));
     if (ar == 2) bar[n.b.id] = g.add(bar[n.b.id], g.mul(p.db, bar[i]));

@@ -30,6 +30,7 @@ const char* op_name(Op op) {
     case Op::Sqrt: return "sqrt";
     case Op::Tanh: return "tanh";
     case Op::Table: return "table";
+    case Op::Select: return "select";
   }
   return "?";
 }
@@ -44,6 +45,7 @@ int op_arity(Op op) {
     case Op::Div:
     case Op::Pow:
     case Op::Atan2: return 2;
+    case Op::Select: return 3;
     default: return 1;
   }
 }
@@ -64,13 +66,14 @@ std::uint64_t hash_node(const Node& n) {
   mix(static_cast<std::uint64_t>(n.op));
   mix(n.a.id);
   mix(n.b.id);
+  mix(n.c.id);
   mix(bits_of(n.value));
   mix(static_cast<std::uint64_t>(static_cast<std::int64_t>(n.ivalue)));
   return h;
 }
 
 bool same_node(const Node& x, const Node& y) {
-  return x.op == y.op && x.a == y.a && x.b == y.b && bits_of(x.value) == bits_of(y.value) &&
+  return x.op == y.op && x.a == y.a && x.b == y.b && x.c == y.c && bits_of(x.value) == bits_of(y.value) &&
          x.ivalue == y.ivalue;
 }
 
@@ -146,6 +149,24 @@ bool Graph::depends_on_variables(Expr e) const {
     int ar = op_arity(n.op);
     if (ar >= 1) seen[n.a.id] = 1;
     if (ar >= 2) seen[n.b.id] = 1;
+    if (ar >= 3) seen[n.c.id] = 1;
+  }
+  return false;
+}
+
+bool Graph::uses(const std::vector<Expr>& roots, Op op) const {
+  std::uint32_t top = 0;
+  for (Expr e : roots) top = e.id > top ? e.id : top;
+  std::vector<char> seen(top + 1, 0);
+  for (Expr e : roots) seen[e.id] = 1;
+  for (std::uint32_t i = top + 1; i-- > 0;) {
+    if (!seen[i]) continue;
+    const Node& n = nodes_[i];
+    if (n.op == op) return true;
+    int ar = op_arity(n.op);
+    if (ar >= 1) seen[n.a.id] = 1;
+    if (ar >= 2) seen[n.b.id] = 1;
+    if (ar >= 3) seen[n.c.id] = 1;
   }
   return false;
 }
@@ -295,6 +316,18 @@ int Graph::add_table(PiecewisePoly t) {
   tables_.push_back(std::move(t));
   derivative_of_.push_back(-2);
   return static_cast<int>(tables_.size()) - 1;
+}
+
+Expr Graph::select(Expr a, Expr b, Expr c, bool or_equal) {
+  if (is_const(a)) return (or_equal ? value(a) >= 0.0 : value(a) > 0.0) ? b : c;
+  if (b == c) return b;
+  Node n;
+  n.op = Op::Select;
+  n.a = a;
+  n.b = b;
+  n.c = c;
+  n.ivalue = or_equal ? 1 : 0;
+  return intern(n);
 }
 
 Expr Graph::table(int k, Expr a) {

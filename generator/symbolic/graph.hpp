@@ -29,10 +29,11 @@ enum class Op : std::uint8_t {
   Sq,     // a*a, the most frequent power
   Sin, Cos, Tan, Asin, Acos, Atan, Atan2 /* atan2(a, b) */, Exp, Log, Sqrt, Tanh,
   Table,  // Graph::table_data(ivalue) evaluated at a (a piecewise polynomial)
+  Select, // a > 0 ? b : c (ivalue 1: a >= 0 ? b : c); the one node with three operands
 };
 
 const char* op_name(Op op);
-int op_arity(Op op);  // 0, 1 or 2
+int op_arity(Op op);  // 0, 1, 2 or 3 (Select)
 
 struct Expr {
   std::uint32_t id = 0;
@@ -43,7 +44,7 @@ struct Expr {
 
 struct Node {
   Op op = Op::Const;
-  Expr a, b;           // operands (unused ones are 0)
+  Expr a, b, c;        // operands (unused ones are 0; c: Select only)
   double value = 0.0;  // Const
   int ivalue = 0;      // Var: variable index; PowInt: exponent; Table: table index
 };
@@ -74,6 +75,10 @@ class Graph {
   // its index; table(k, a) is table k at a (folded when a is constant). The derivative
   // of table k is the table derivative_table(k), made once and kept; it is -1 when that
   // derivative is identically zero.
+  // if(a > 0, b, c), or with or_equal if(a >= 0, b, c): piecewise, both branches are
+  // evaluated (so both must be finite wherever the other is chosen).
+  Expr select(Expr a, Expr b, Expr c, bool or_equal = false);
+
   int add_table(PiecewisePoly t);
   Expr table(int k, Expr a);
   int derivative_table(int k);
@@ -96,6 +101,8 @@ class Graph {
 
   // Does `e` depend on any variable (not a constant expression)?
   bool depends_on_variables(Expr e) const;
+  // Does a node of kind `op` occur in the expressions `roots`?
+  bool uses(const std::vector<Expr>& roots, Op op) const;
 
  private:
   Expr intern(const Node& n);

@@ -47,6 +47,7 @@ std::vector<T> evaluate(const Graph& g, const std::vector<Expr>& outputs,
     const Node& n = g.node(Expr{i});
     const T* a = n.a.id < i ? &v[n.a.id] : nullptr;
     const T* b = n.b.id < i ? &v[n.b.id] : nullptr;
+    const T* c = n.c.id < i ? &v[n.c.id] : nullptr;
     switch (n.op) {
       case Op::Const: v[i] = T(n.value); break;
       case Op::Var: v[i] = variable_values.at(n.ivalue); break;
@@ -76,6 +77,7 @@ std::vector<T> evaluate(const Graph& g, const std::vector<Expr>& outputs,
       case Op::Sqrt: v[i] = sqrt(*a); break;
       case Op::Tanh: v[i] = tanh(*a); break;
       case Op::Table: v[i] = eval_table(g.table_data(n.ivalue), *a); break;
+      case Op::Select: v[i] = (n.ivalue ? *a >= T(0.0) : *a > T(0.0)) ? *b : *c; break;
     }
   }
   std::vector<T> out;

@@ -55,7 +55,7 @@ Sparsity dependency_pattern(const Graph& g, const std::vector<Expr>& f,
     }
     int ar = op_arity(n.op);
     for (int k = 0; k < ar; ++k) {
-      const std::uint64_t* s = &dep[static_cast<size_t>(k == 0 ? n.a.id : n.b.id) * words];
+      const std::uint64_t* s = &dep[static_cast<size_t>(k == 0 ? n.a.id : k == 1 ? n.b.id : n.c.id) * words];
       for (int w = 0; w < words; ++w) d[w] |= s[w];
     }
   }

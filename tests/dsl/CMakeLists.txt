@@ -2,5 +2,6 @@ rtigen_add_gtest(test_dsl LABEL unit
   SOURCES test_dsl_errors.cpp test_dsl_models.cpp test_dsl_limits.cpp test_dsl_fuzz.cpp
           test_dsl_recovery.cpp
           test_dsl_named_bounds.cpp test_dsl_tables.cpp test_dsl_terminal_bounds.cpp
+          test_dsl_piecewise.cpp
           dsl_test_util.cpp
   LIBS rtigen_core)

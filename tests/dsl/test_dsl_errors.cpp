@@ -154,11 +154,8 @@ TEST(DslErrors, WrongArgumentCount) {
 TEST(DslErrors, UnknownFunction) {
   EXPECT_DSL_ERROR(model("  der x = foo(x)\n"), 3, 11, "unknown function 'foo'");
 }
-TEST(DslErrors, AbsNotDifferentiable) {
-  EXPECT_DSL_ERROR(model("  der x = 1 + abs(x)\n"), 3, 15, "abs is not differentiable; use sabs(x, eps)");
-}
-TEST(DslErrors, MaxNotDifferentiable) {
-  EXPECT_DSL_ERROR(model("  der x = max(x, 0)\n"), 3, 11, "use smax(a, b, w)");
+TEST(DslErrors, FmodNotDifferentiable) {
+  EXPECT_DSL_ERROR(model("  der x = 1 + fmod(x, 2)\n"), 3, 15, "fmod is not differentiable");
 }
 TEST(DslErrors, SignNotDifferentiable) {
   EXPECT_DSL_ERROR(model("  der x = sign(x)\n"), 3, 11, "use tanh(x/eps)");

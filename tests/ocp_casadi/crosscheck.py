@@ -9,7 +9,8 @@ Gauss-Legendre 1 integrator (implicit midpoint, its stage equations as NLP const
 the least-squares costs, the soft bounds (lo + c - s <= h <= hi - c + s, s >= 0, cost
 l1 s + l2 s^2 / 2, on every stage and, for a bound on the states only, at node N with its
 own slack), the hard bounds (a state-only one also at node N, not at the fixed node 0),
-the linear cost. Each case asserts:
+the linear cost, the terminal bounds (node N only), the piecewise residual. Each case
+asserts:
   - the RTI converged (step < 1e-10, every call SOLVED);
   - its trajectory satisfies this file's dynamics and constraints;
   - its controls equal IPOPT's to 1e-6 relative and its objective IPOPT's to 1e-8;
@@ -49,7 +50,13 @@ EXPRS = {
     "Fv": (lambda ca, x, u: u[0] * x[2], True),
     "bob": (lambda ca, x, u: x[0] - L * ca.sin(x[1]), False),
     "vcos": (lambda ca, x, u: x[2] * ca.cos(x[1]) + 0.1 * x[3], False),
+    "F": (lambda ca, x, u: u[0], True),
 }
+
+
+def asymmetric_angle(ca, x, u):
+    """pend_piecewise's stage residual: the angle counted twice when positive."""
+    return [x[0], ca.if_else(x[1] > 0, 2 * x[1], x[1]), x[2], x[3], u[0]]
 
 
 def bound(expr, lo, hi, soft=False, l1=0.0, l2=0.0, backoff=0.0, terminal=False):
@@ -76,11 +83,17 @@ PROBLEMS = {
     "pend_tbound": dict(N=20, T=1.0, W=[10, 1, 0.1, 0.1, 0.01], WN=[1, 1, 1, 1], F=30,
                         bounds=[bound("bob", -0.05, 0.05, terminal=True),
                                 bound("vcos", -0.2, 0.2, True, l1=1, l2=100, terminal=True)]),
+    "pend_piecewise": dict(N=20, T=1.0, W=STAGE_W, WN=[20, 20, 1, 1], F=30,
+                           # abs(F) <= 8 of features.rti as the equivalent smooth
+                           # -8 <= F <= 8: IPOPT stalls at the kink of |F| from F = 0
+                           residual=asymmetric_angle, bounds=[bound("F", -8, 8)]),
 }
 
 # case: (solver, threads, per-stage bounds {stage: (lo list, hi list)}, what must be active)
 # "active" entries: ("slack", bound index, "path"|"N", True = used / False = zero),
-# ("reach", bound index) a hard bound reached on some stage.
+# ("reach", bound index) a hard bound reached on some stage, ("reachN", i) at node N,
+# ("reachU", i) a bound on the controls at some stage, ("both_signs", state index) the
+# state on both sides of 0 (an if() on it takes both branches).
 STAGE_BOUNDS = {**{k: ([-0.12, -1.5, -20], [0.12, 1.5, 20]) for k in range(5, 10)},
                 20: ([-0.1, -20], [0.1, 20])}
 CASES = {
@@ -98,6 +111,7 @@ CASES = {
     "terminal_soft_2threads": ("pend_terminal", 2, {}, [("slack", 0, "N", True)]),
     "terminal_bounds": ("pend_tbound", 1, {}, [("reachN", 0), ("slack", 1, "N", True)]),
     "terminal_bounds_2threads": ("pend_tbound", 2, {}, [("reachN", 0), ("slack", 1, "N", True)]),
+    "piecewise": ("pend_piecewise", 1, {}, [("reachU", 0), ("both_signs", 1)]),
 }
 
 
@@ -140,7 +154,7 @@ class Ocp:
         add(X[0] - ca.DM(X0), [0] * 4, [0] * 4)
         for k in range(N):
             x, u = X[k], U[k]
-            y = ca.vertcat(x, u)
+            y = ca.vertcat(*prob["residual"](ca, x, u)) if "residual" in prob else ca.vertcat(x, u)
             J += 0.5 * sum(W[i] * y[i]**2 for i in range(5))
             J += prob.get("linear", 0.0) * u[0]
             xs = x
@@ -283,6 +297,17 @@ def run_case(name, drivers):
             check(ok, f"slack of bound {i} ({prob['bounds'][i]['expr']}) at "
                       f"{'the stages' if where == 'path' else 'node N'}: max {smax:.3e}, "
                       f"{'used' if used else 'unused'} as meant")
+        elif a[0] == "both_signs":  # the if() of the residual takes both branches
+            v = [rti["x"][4 * k + a[1]] for k in range(1, ocp.N)]
+            check(min(v) < -1e-3 and max(v) > 1e-3,
+                  f"state {a[1]} on both sides of the if(): {min(v):.3g} .. {max(v):.3g}")
+        elif a[0] == "reachU":  # a bound on the controls reached at some stage
+            i = a[1]
+            f = EXPRS[prob["bounds"][i]["expr"]][0]
+            gap = min(min(abs(float(f(ca, None, [u])) - b) for b in ocp.limits(k, i))
+                      for k, u in enumerate(u_rti))
+            check(gap <= 1e-8, f"hard bound {i} ({prob['bounds'][i]['expr']}) reached: "
+                               f"closest {gap:.2e}")
         else:
             i = a[1]
             f = EXPRS[prob["bounds"][i]["expr"]][0]

@@ -165,3 +165,28 @@ TEST(Derivative, TablesMatchCeresJets) {
   Expr d1 = jacobian(g, {g.table(l, x)}, {x}).at(0, 0, g);
   EXPECT_TRUE(jacobian(g, {d1}, {x}).nz.empty());
 }
+
+// Select (if, abs, min, max): the derivative of the chosen branch, forward and reverse,
+// against the Jets on both sides of the switch and with a tie (>= takes the first branch).
+TEST(Derivative, SelectMatchesCeresJets) {
+  Graph g;
+  Expr x = g.variable("x"), y = g.variable("y");
+  Expr f = g.add(g.select(g.sub(x, y), g.mul(x, g.sq(y)), g.unary(Op::Sin, x)),
+                 g.select(g.sub(y, g.constant(1.0)), g.sq(x), y, true));
+  SparseExprMatrix J = jacobian(g, {f}, {x, y});
+  std::vector<Expr> rev = reverse(g, {f}, {g.one()}, {x, y});
+  for (auto [xv, yv] : std::vector<std::pair<double, double>>{{2, 1}, {0.5, 1.5}, {1, 1}, {-1, 0.2}}) {
+    std::vector<ceres::Jet<double, 2>> in = {ceres::Jet<double, 2>(xv, 0), ceres::Jet<double, 2>(yv, 1)};
+    auto jet = evaluate(g, {f}, in)[0];
+    std::vector<double> dv = evaluate<double>(g, J.dense_column_major(g), {xv, yv});
+    std::vector<double> rv = evaluate<double>(g, rev, {xv, yv});
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_NEAR(dv[k], jet.v[k], 1e-14) << xv << ", " << yv;
+      EXPECT_NEAR(rv[k], jet.v[k], 1e-14) << xv << ", " << yv;
+    }
+  }
+  EXPECT_TRUE(g.is_const(g.select(g.constant(0.0), x, y, true)) == false);
+  EXPECT_EQ(g.select(g.constant(0.0), x, y, true), x);
+  EXPECT_EQ(g.select(g.constant(0.0), x, y), y);
+  EXPECT_EQ(g.select(x, y, y), y);
+}
