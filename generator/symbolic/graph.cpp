@@ -138,23 +138,10 @@ bool Graph::is_const(Expr e, double v) const {
   return n.op == Op::Const && n.value == v;
 }
 
-bool Graph::depends_on_variables(Expr e) const {
-  // Operands precede their users, so one backwards sweep over the cone suffices.
-  std::vector<char> seen(e.id + 1, 0);
-  seen[e.id] = 1;
-  for (std::uint32_t i = e.id + 1; i-- > 0;) {
-    if (!seen[i]) continue;
-    const Node& n = nodes_[i];
-    if (n.op == Op::Var) return true;
-    int ar = op_arity(n.op);
-    if (ar >= 1) seen[n.a.id] = 1;
-    if (ar >= 2) seen[n.b.id] = 1;
-    if (ar >= 3) seen[n.c.id] = 1;
-  }
-  return false;
-}
+bool Graph::depends_on_variables(Expr e) const { return uses({e}, Op::Var); }
 
 bool Graph::uses(const std::vector<Expr>& roots, Op op) const {
+  // Operands precede their users, so one backwards sweep over the cone suffices.
   std::uint32_t top = 0;
   for (Expr e : roots) top = e.id > top ? e.id : top;
   std::vector<char> seen(top + 1, 0);

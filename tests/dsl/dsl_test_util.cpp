@@ -33,6 +33,12 @@ std::vector<double> eval(const model::Model& m, const std::vector<sym::Expr>& ex
   return sym::evaluate<double>(g, exprs, values);
 }
 
+model::Model only_model(const std::string& src) {
+  Program p = parse_string(src, "t.rti");
+  EXPECT_EQ(p.models.size(), 1u);
+  return std::move(p.models.at(0));
+}
+
 std::string temp_dir(const std::string& name) {
   namespace fs = std::filesystem;
   fs::path p = fs::temp_directory_path() / ("rtigen_dsl_" + std::to_string(::getpid()) + "_" + name);

@@ -25,6 +25,9 @@ Error error_of(const std::string& src, const std::map<std::string, double>& over
         << "message: " << e_.message;                                                \
   } while (0)
 
+// The one model of `src` (file name t.rti); fails the test if there is not exactly one.
+model::Model only_model(const std::string& src);
+
 // A model around `body` (one statement a line), with state x declared first.
 std::string model(const std::string& body);
 

@@ -9,19 +9,13 @@
 namespace rtigen::dsl::test {
 namespace {
 
-model::Model one_model(const std::string& src) {
-  Program p = parse_string(src, "t.rti");
-  EXPECT_EQ(p.models.size(), 1u);
-  return std::move(p.models.at(0));
-}
-
 double d_dx(model::Model& m, sym::Expr e, double x) {
   sym::Expr d = sym::jacobian(*m.graph, {e}, {m.states[0].var}).at(0, 0, *m.graph);
   return eval(m, {d}, {{"x", x}})[0];
 }
 
 TEST(DslPiecewise, IfSelectsAndDifferentiatesTheChosenBranch) {
-  model::Model m = one_model(model("  output y = [if(x > 1, x^2, 3*x), if(x <= 1, 1, 0), "
+  model::Model m = only_model(model("  output y = [if(x > 1, x^2, 3*x), if(x <= 1, 1, 0), "
                                    "if(2*x >= 2, 5, 6), if(x < 1, 7, 8)]\n  der x = 1\n"));
   const auto& y = m.outputs[0].values;
   EXPECT_DOUBLE_EQ(eval(m, {y[0]}, {{"x", 2.0}})[0], 4.0);
@@ -37,7 +31,7 @@ TEST(DslPiecewise, IfSelectsAndDifferentiatesTheChosenBranch) {
 }
 
 TEST(DslPiecewise, AbsMinMaxAndSmoothAbs) {
-  model::Model m = one_model(model("  output y = [abs(x - 1), min(x, 2*x), max(x, 2*x), "
+  model::Model m = only_model(model("  output y = [abs(x - 1), min(x, 2*x), max(x, 2*x), "
                                    "smooth_abs(x, 0.5)]\n  der x = 1\n"));
   const auto& y = m.outputs[0].values;
   for (double x : {-1.5, 0.5, 3.0}) {
@@ -51,7 +45,7 @@ TEST(DslPiecewise, AbsMinMaxAndSmoothAbs) {
     EXPECT_DOUBLE_EQ(d_dx(m, y[3], x), x / std::sqrt(x * x + 0.25));
   }
   // constants still fold
-  model::Model c = one_model(model("  const k = abs(-3) + max(1, 2) + if(1 > 2, 10, 20)\n  der x = k\n"));
+  model::Model c = only_model(model("  const k = abs(-3) + max(1, 2) + if(1 > 2, 10, 20)\n  der x = k\n"));
   EXPECT_DOUBLE_EQ(c.constants.at("k"), 25.0);
 }
 

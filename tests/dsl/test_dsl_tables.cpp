@@ -10,12 +10,6 @@
 namespace rtigen::dsl::test {
 namespace {
 
-model::Model one_model(const std::string& src) {
-  Program p = parse_string(src, "t.rti");
-  EXPECT_EQ(p.models.size(), 1u);
-  return std::move(p.models.at(0));
-}
-
 // d xdot[row] / d var, evaluated at `at`
 double partial(model::Model& m, int row, sym::Expr var, const std::map<std::string, double>& at) {
   sym::SparseExprMatrix J = sym::jacobian(*m.graph, {m.xdot[row]}, {var});
@@ -23,7 +17,7 @@ double partial(model::Model& m, int row, sym::Expr var, const std::map<std::stri
 }
 
 TEST(DslTables, LinearInterpolatesAndClamps) {
-  model::Model m = one_model(model("  table k(z) = linear [0, 1, 3] [2, 4, 0]\n  der x = k(x)\n"));
+  model::Model m = only_model(model("  table k(z) = linear [0, 1, 3] [2, 4, 0]\n  der x = k(x)\n"));
   const sym::Expr x = m.states[0].var;
   EXPECT_DOUBLE_EQ(eval(m, m.xdot, {{"x", 0.5}})[0], 3.0);
   EXPECT_DOUBLE_EQ(eval(m, m.xdot, {{"x", 2.0}})[0], 2.0);
@@ -36,7 +30,7 @@ TEST(DslTables, LinearInterpolatesAndClamps) {
 }
 
 TEST(DslTables, LinearExtrapolates) {
-  model::Model m = one_model(model("  table k(z) = linear [0, 1, 3] [2, 4, 0] extrapolate\n"
+  model::Model m = only_model(model("  table k(z) = linear [0, 1, 3] [2, 4, 0] extrapolate\n"
                                    "  der x = k(x)\n"));
   EXPECT_DOUBLE_EQ(eval(m, m.xdot, {{"x", -1.0}})[0], 0.0);
   EXPECT_DOUBLE_EQ(eval(m, m.xdot, {{"x", 4.0}})[0], -2.0);
@@ -46,7 +40,7 @@ TEST(DslTables, LinearExtrapolates) {
 // The natural cubic spline through (0,0), (1,1), (2,0): M1 = -3 (6 (-1 - 1) / (2 (1 + 1)) ),
 // so on [0, 1] y = 1.5 d - 0.5 d^3 and on [1, 2] y = 1 - 1.5 d^2 + 0.5 d^3.
 TEST(DslTables, CubicIsTheNaturalSplineWithItsDerivatives) {
-  model::Model m = one_model(model("  table k(z) = cubic [0, 1, 2] [0, 1, 0]\n  der x = k(x)\n"));
+  model::Model m = only_model(model("  table k(z) = cubic [0, 1, 2] [0, 1, 0]\n  der x = k(x)\n"));
   const sym::Expr x = m.states[0].var;
   for (double d : {0.0, 0.25, 0.7}) {
     EXPECT_NEAR(eval(m, m.xdot, {{"x", d}})[0], 1.5 * d - 0.5 * d * d * d, 1e-15);
@@ -100,7 +94,7 @@ TEST(DslTables, UsableInOcpExpressions) {
 // The independent variable in an expression: the last state, derivative 1 (after the
 // division by the rate for a spatial model), named as declared.
 TEST(DslTables, IndependentVariableBecomesTheClockState) {
-  model::Model m = one_model(model("  control u\n  table k(z) = linear [0, 10] [0, 1]\n"
+  model::Model m = only_model(model("  control u\n  table k(z) = linear [0, 10] [0, 1]\n"
                                    "  independent s\n  let sdot = 2 + x^2 + k(s)\n"
                                    "  independent s rate sdot\n  der x = u*s\n"));
   ASSERT_EQ(m.nx(), 2);
@@ -116,11 +110,11 @@ TEST(DslTables, IndependentVariableBecomesTheClockState) {
 }
 
 TEST(DslTables, TimeByNameAndAutonomousModelsUnchanged) {
-  model::Model m = one_model(model("  independent t\n  der x = -x + sin(t)\n"));
+  model::Model m = only_model(model("  independent t\n  der x = -x + sin(t)\n"));
   EXPECT_EQ(m.nx(), 2);
   EXPECT_FALSE(m.independent.has_value());
   EXPECT_DOUBLE_EQ(eval(m, m.xdot, {{"x", 1.0}, {"t", 0.5}})[0], -1.0 + std::sin(0.5));
-  model::Model a = one_model(model("  independent t\n  der x = -x\n"));
+  model::Model a = only_model(model("  independent t\n  der x = -x\n"));
   EXPECT_EQ(a.nx(), 1);  // t unused: no clock state
   EXPECT_EQ(a.clock, -1);
 }

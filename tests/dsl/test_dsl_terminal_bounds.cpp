@@ -10,16 +10,17 @@ namespace {
 const char* kModel =
     "model m\n  state x, y\n  control u\n  param q\n  der x = u\n  der y = x\nend\n";
 
-Program parse(const std::string& ocp_body) {
-  return parse_string(std::string(kModel) + "ocp o of m\n  horizon 5 intervals over 1\n" +
-                          "  minimize lsq [x, u] weight diag(1)\n" + ocp_body + "end\n",
-                      "t.rti");
+// kModel is 7 lines and the ocp's own statements 3: a body line is line 11
+std::string with_ocp(const std::string& body) {
+  return std::string(kModel) + "ocp o of m\n  horizon 5 intervals over 1\n"
+                               "  minimize lsq [x, u] weight diag(1)\n" + body + "end\n";
 }
 
 TEST(DslTerminalBounds, RowsAtNodeNOnly) {
-  Program p = parse("  bound x in [-2, 2]\n  bound x*u in [-1, 1]\n"
-                    "  terminal bound goal: x^2 + q*sin(y) in [0, 0.5]\n"
-                    "  terminal bound y in [-1, 1] soft l1 2 l2 10\n");
+  Program p = parse_string(with_ocp("  bound x in [-2, 2]\n  bound x*u in [-1, 1]\n"
+                                    "  terminal bound goal: x^2 + q*sin(y) in [0, 0.5]\n"
+                                    "  terminal bound y in [-1, 1] soft l1 2 l2 10\n"),
+                           "t.rti");
   const auto& c = p.problems[0].constraints;
   ASSERT_EQ(c.size(), 4u);
   EXPECT_TRUE(c[2].terminal);
@@ -39,21 +40,15 @@ TEST(DslTerminalBounds, RowsAtNodeNOnly) {
 }
 
 TEST(DslTerminalBounds, Misuse) {
-  // model(...) is 7 lines and the ocp's own statements 3: the body starts at line 11
-  EXPECT_DSL_ERROR(std::string(kModel) + "ocp o of m\n  horizon 5 intervals over 1\n"
-                       "  minimize lsq [x, u] weight diag(1)\n  terminal bound x + u in [-1, 1]\nend\n",
+  EXPECT_DSL_ERROR(with_ocp("  terminal bound x + u in [-1, 1]\n"),
                    11, 18, "must not depend on the controls");
-  EXPECT_DSL_ERROR(std::string(kModel) + "ocp o of m\n  horizon 5 intervals over 1\n"
-                       "  minimize lsq [x, u] weight diag(1)\n  terminal bound 2*q in [-1, 1]\nend\n",
+  EXPECT_DSL_ERROR(with_ocp("  terminal bound 2*q in [-1, 1]\n"),
                    11, 18, "must depend on the states");
-  EXPECT_DSL_ERROR(std::string(kModel) + "ocp o of m\n  horizon 5 intervals over 1\n"
-                       "  minimize lsq [x, u] weight diag(1)\n  terminal bound x in [1, -1]\nend\n",
+  EXPECT_DSL_ERROR(with_ocp("  terminal bound x in [1, -1]\n"),
                    11, 23, "lower bound exceeds the upper bound");
-  EXPECT_DSL_ERROR(std::string(kModel) + "ocp o of m\n  horizon 5 intervals over 1\n"
-                       "  minimize lsq [x, u] weight diag(1)\n  terminal bound x in [-1, 1] l1 3\nend\n",
+  EXPECT_DSL_ERROR(with_ocp("  terminal bound x in [-1, 1] l1 3\n"),
                    11, 18, "l1, l2 and backoff need 'soft'");
-  EXPECT_DSL_ERROR(std::string(kModel) + "ocp o of m\n  horizon 5 intervals over 1\n"
-                       "  minimize lsq [x, u] weight diag(1)\n  terminal x in [-1, 1]\nend\n",
+  EXPECT_DSL_ERROR(with_ocp("  terminal x in [-1, 1]\n"),
                    11, 12, "expected 'lsq' or 'bound' after 'terminal'");
 }
 

@@ -27,15 +27,19 @@ endif()
 
 execute_process(COMMAND "${Python3_EXECUTABLE}" -c "import casadi"
   RESULT_VARIABLE casadi_missing OUTPUT_QUIET ERROR_QUIET)
-execute_process(COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/crosscheck.py" --list
-  OUTPUT_VARIABLE cases OUTPUT_STRIP_TRAILING_WHITESPACE)
-string(REPLACE "\n" ";" cases "${cases}")
-foreach(c ${cases})
-  add_test(NAME ocp_casadi.${c}
-    COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/crosscheck.py"
-            --drivers "${CMAKE_CURRENT_BINARY_DIR}" --case ${c})
-  set_tests_properties(ocp_casadi.${c} PROPERTIES LABELS integration TIMEOUT 300)
-endforeach()
+# one test per case that a cross-check script lists
+function(crosscheck_tests script)
+  execute_process(COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/${script}" --list
+    OUTPUT_VARIABLE cases OUTPUT_STRIP_TRAILING_WHITESPACE)
+  string(REPLACE "\n" ";" cases "${cases}")
+  foreach(c ${cases})
+    add_test(NAME ocp_casadi.${c}
+      COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/${script}"
+              --drivers "${CMAKE_CURRENT_BINARY_DIR}" --case ${c})
+    set_tests_properties(ocp_casadi.${c} PROPERTIES LABELS integration TIMEOUT 300)
+  endforeach()
+endfunction()
+crosscheck_tests(crosscheck.py)
 
 # The race car on a curvature table (track.rti, crosscheck_track.py): tables, the
 # independent variable in expressions.
@@ -52,15 +56,7 @@ foreach(p ${track_solvers})
   target_compile_definitions(converge_${p} PRIVATE SOLVER=${p} SOLVER_UC=${PU})
   target_link_libraries(converge_${p} PRIVATE ocp_casadi_track_gen)
 endforeach()
-execute_process(COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/crosscheck_track.py" --list
-  OUTPUT_VARIABLE cases OUTPUT_STRIP_TRAILING_WHITESPACE)
-string(REPLACE "\n" ";" cases "${cases}")
-foreach(c ${cases})
-  add_test(NAME ocp_casadi.${c}
-    COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/crosscheck_track.py"
-            --drivers "${CMAKE_CURRENT_BINARY_DIR}" --case ${c})
-  set_tests_properties(ocp_casadi.${c} PROPERTIES LABELS integration TIMEOUT 300)
-endforeach()
+crosscheck_tests(crosscheck_track.py)
 
 if(casadi_missing)  # configure says so; the tests then fail, never pass silently
   message(WARNING "ocp_casadi: Python3 (${Python3_EXECUTABLE}) has no casadi: "

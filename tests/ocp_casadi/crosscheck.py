@@ -260,13 +260,7 @@ def run_case(name, drivers):
     for k, (lo, hi) in sorted(stage_bounds.items()):
         cmd += [str(k)] + [repr(v) for v in lo] + [repr(v) for v in hi]
     rti = json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
-    fails = []
-
-    def check(ok, what):
-        print(("  ok    " if ok else "  FAIL  ") + what)
-        if not ok:
-            fails.append(what)
-
+    check = Checks()
     print(f"case {name}: solver {solver}, {threads} thread(s)")
     check(rti["status"] == 0 and rti["prepare_status"] == 0 and rti["step"] < 1e-10,
           f"RTI converged: {rti['iterations']} iterations, last step {rti['step']:.2e}, "
@@ -316,23 +310,36 @@ def run_case(name, drivers):
                           for b in ocp.limits(k, i)) for k in nodes)
             check(gap <= 1e-8, f"hard bound {i} ({prob['bounds'][i]['expr']}) reached: "
                                f"closest {gap:.2e}")
-    return not fails
+    return not check.fails
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def cli(doc, cases_by_name, run):
+    """The command line of a cross-check script: --list, or run the cases given."""
+    ap = argparse.ArgumentParser(description=doc.splitlines()[0])
     ap.add_argument("--list", action="store_true", help="print the case names")
     ap.add_argument("--drivers", help="folder of the converge_<solver> executables")
     ap.add_argument("--case", action="append", help="case to run (default: all)")
     args = ap.parse_args()
     if args.list:
-        print("\n".join(CASES))
+        print("\n".join(cases_by_name))
         return 0
-    cases = args.case or list(CASES)
-    passed = sum(run_case(c, args.drivers) for c in cases)
+    cases = args.case or list(cases_by_name)
+    passed = sum(run(c, args.drivers) for c in cases)
     print(f"{passed} passed, {len(cases) - passed} failed")
     return 0 if passed == len(cases) else 1
 
 
+class Checks:
+    """Prints each check as it is made; `fails` lists those that failed."""
+
+    def __init__(self):
+        self.fails = []
+
+    def __call__(self, ok, what):
+        print(("  ok    " if ok else "  FAIL  ") + what)
+        if not ok:
+            self.fails.append(what)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(cli(__doc__, CASES, run_case))

@@ -17,7 +17,6 @@ linear interpolant. Each case asserts:
   - the lateral-acceleration bound is reached and the curvature matters (the plan is not
     the straight-track one).
 """
-import argparse
 import json
 import math
 import os
@@ -26,7 +25,7 @@ import sys
 
 import numpy as np
 
-from crosscheck import IPOPT_OPTIONS, flatten
+from crosscheck import IPOPT_OPTIONS, Checks, cli, flatten
 
 S_KNOTS = [0, 4, 8, 12, 16, 20, 24, 28, 32, 36, 40]
 K_KNOTS = [0, 0, 0.04, 0.09, 0.08, 0.03, -0.02, -0.07, -0.04, 0, 0]
@@ -170,12 +169,7 @@ def run_case(name, drivers):
     solver, kind, x0 = CASES[name]
     cmd = [os.path.join(drivers, "converge_" + solver), "1"] + [repr(v) for v in x0]
     rti = json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
-    fails = []
-
-    def check(ok, what):
-        print(("  ok    " if ok else "  FAIL  ") + what)
-        if not ok:
-            fails.append(what)
+    check = Checks()
 
     print(f"case {name}: solver {solver}, {kind} curvature table, x0 {x0}")
     check(rti["status"] == 0 and rti["prepare_status"] == 0 and rti["step"] < 1e-10,
@@ -202,23 +196,8 @@ def run_case(name, drivers):
     u0 = straight.solve()["u"]
     dstraight = max(abs(a - b) for a, b in zip(u_rti, u0))
     check(dstraight > 1e-2, f"the curvature changes the plan: {dstraight:.3g} from the straight track's")
-    return not fails
-
-
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--list", action="store_true", help="print the case names")
-    ap.add_argument("--drivers", help="folder of the converge_<solver> executables")
-    ap.add_argument("--case", action="append", help="case to run (default: all)")
-    args = ap.parse_args()
-    if args.list:
-        print("\n".join(CASES))
-        return 0
-    cases = args.case or list(CASES)
-    passed = sum(run_case(c, args.drivers) for c in cases)
-    print(f"{passed} passed, {len(cases) - passed} failed")
-    return 0 if passed == len(cases) else 1
+    return not check.fails
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(cli(__doc__, CASES, run_case))
