@@ -64,9 +64,8 @@ const Entry& ModelElaborator::readable(const std::string& n, const SourceLoc& lo
     case Entry::What::Output:
       throw Error(loc, "output '" + n + "' cannot be used in an expression (define it "
                        "with let and output that)");
-    case Entry::What::Independent:
-      throw Error(loc, "'" + n + "' is the independent variable; the model cannot depend "
-                       "on it");
+    case Entry::What::Table:
+      throw Error(loc, "'" + n + "' is a table; call it as " + n + "(...)");
     default: return e;
   }
 }
@@ -79,6 +78,7 @@ Value ModelElaborator::value(const ast::Expr& x, const Frame& f) {
     case EK::Name: {
       if (x.name == "pi" && !find(x.name, f)) return one(g_->constant(M_PI));
       const Entry& e = readable(x.name, x.loc, f);
+      if (e.what == Entry::What::Independent) return one(clock(x.loc));
       if (e.open)
         throw Error(x.loc, "vector '" + x.name + "' is still being defined by its loop; "
                            "use its elements here, or the whole vector after the loop");
@@ -101,6 +101,9 @@ Value ModelElaborator::value(const ast::Expr& x, const Frame& f) {
     }
     case EK::Neg: return one(g_->neg(scalar(*x.args[0], f)));
     case EK::Binary: {
+      if (!comparison_spelling(x.op).empty())
+        throw Error(x.loc, "a comparison ('" + comparison_spelling(x.op) +
+                               "') is only allowed as the condition of if(cond, a, b)");
       Expr a = scalar(*x.args[0], f), b = scalar(*x.args[1], f);
       if (x.op == '/' && g_->is_zero(b)) throw Error(x.loc, "division by zero");
       Expr r = x.op == '+' ? g_->add(a, b) : x.op == '-' ? g_->sub(a, b)
@@ -139,6 +142,12 @@ Value ModelElaborator::call(const ast::Expr& x, const Frame& f) {
                              to_string(it->second.first) + ")");
     throw Error(x.loc, "unknown function '" + x.name + "'" + suggestion(x.name, f, true));
   }
+  if (e->what == Entry::What::Table) {
+    arity(x, 1);
+    Expr r = g_->table(e->first, scalar(*x.args[0], f));
+    check_finite(r, x.loc, "the result");
+    return one(r);
+  }
   if (e->what != Entry::What::Def)
     throw Error(x.loc, "'" + x.name + "' is " + what_name(e->what) + ", not a function");
   return expand(*e, x, f);
@@ -152,6 +161,15 @@ Value ModelElaborator::builtin(const Builtin& b, const ast::Expr& x, const Frame
     Expr s = v.elems[0];
     for (std::size_t i = 1; i < v.elems.size(); ++i) s = g_->add(s, v.elems[i]);
     return one(s);
+  }
+  if (b.kind == Builtin::Kind::If) {
+    const ast::Expr& c = *x.args[0];
+    if (c.kind != ast::Expr::Kind::Binary || comparison_spelling(c.op).empty())
+      throw Error(start_loc(c), "the condition of if() is a comparison: l < r, l > r, l <= r or l >= r");
+    Expr l = scalar(*c.args[0], f), r = scalar(*c.args[1], f);
+    Expr v = apply_if(*g_, c.op, l, r, scalar(*x.args[1], f), scalar(*x.args[2], f));
+    check_finite(v, x.loc, "the result");
+    return one(v);
   }
   std::vector<Expr> a;
   for (const auto& arg : x.args) a.push_back(scalar(*arg, f));
@@ -224,9 +242,10 @@ void ModelElaborator::check_body(const ast::Expr& x, const Scope& params) {
     else throw Error(x.loc, "unknown function '" + x.name + "'" + suggestion(x.name, f, true));
   } else if (x.kind == EK::Call) {
     const Entry* e = find(x.name, f);
-    if (e->what != Entry::What::Def)
+    if (e->what == Entry::What::Table) arity(x, 1);
+    else if (e->what != Entry::What::Def)
       throw Error(x.loc, "'" + x.name + "' is " + what_name(e->what) + ", not a function");
-    if (x.args.size() != e->def->params.size()) arity(x, static_cast<int>(e->def->params.size()));
+    else if (x.args.size() != e->def->params.size()) arity(x, static_cast<int>(e->def->params.size()));
   }
   for (const auto& a : x.args) check_body(*a, params);
 }

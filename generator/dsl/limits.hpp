@@ -17,6 +17,7 @@ constexpr int kMaxExpansionDepth = 2000;
 // Expression nodes built while elaborating (loops and function expansion can blow up
 // exponentially: f1(x) = f0(x) + f0(x + 1), f2(x) = f1(x) + f1(x + 1), ...).
 constexpr long kMaxElaborationSteps = 4000000;
+constexpr long kMaxTablePoints = 100000;             // breakpoints of one table
 
 // ocp and mhe blocks (docs/dsl.md, "Limits of a solver"): beyond these a solver is no
 // real-time solver; below them its memory is checked against `rtigen --max-memory`.

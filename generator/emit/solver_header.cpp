@@ -47,6 +47,10 @@ std::string problem_text(const SolverLayout& L) {
       << " *     rows), s_k >= 0, and lbhN - s_N <= hN(x_N) <= ubhN + s_N: the path rows on\n"
       << " *     the states alone hold at node N too, a soft one with a slack s_N >= 0 of its\n"
       << " *     own; a soft row's bounds are tightened by its backoff.\n";
+    bool terminal_only = false;
+    for (const ocp::Constraint& c : P.constraints) terminal_only = terminal_only || c.terminal;
+    if (terminal_only)
+      s << " *     The `terminal bound` rows of hN hold at node N only.\n";
   } else {
     s << " * The estimation problem, solved approximately once per sample by one Gauss-Newton\n"
       << " * step (RTI) over a moving window of N = " << P.N << " intervals (" << c_number(P.horizon)
@@ -59,6 +63,26 @@ std::string problem_text(const SolverLayout& L) {
       << " * measured (their residual is w_k - u_applied_k), and the Huber split variables.\n"
       << " * r stacks the state measurements h(x_k), the applied controls, the Huber\n"
       << " * residuals; the terminal residual is h(x_N) alone, compared with the newest y.\n";
+  }
+  if (m.clock >= 0)
+    s << " * x[" << m.clock << "] is the independent variable " << m.states[m.clock].name
+      << " itself (d" << m.states[m.clock].name << "/d" << t << " = 1), as the model uses it:\n"
+      << " * x0[" << m.clock << "] is the current " << m.states[m.clock].name
+      << "; the integrator evaluates the model at each interval's start\n"
+      << " * plus its stages' offsets.\n";
+  std::vector<sym::Expr> roots = m.xdot;  // what this solver evaluates
+  roots.insert(roots.end(), P.stage.residual.begin(), P.stage.residual.end());
+  if (P.terminal) roots.insert(roots.end(), P.terminal->residual.begin(), P.terminal->residual.end());
+  for (const ocp::Constraint& c : P.constraints) roots.push_back(c.expr);
+  if (m.graph->uses(roots, sym::Op::Select))
+    s << " * Piecewise functions (if, abs, min, max) appear: their derivatives jump where\n"
+      << " * they switch, so an optimum at a switch may make the iteration chatter.\n";
+  for (const auto& [name, k] : m.tables) {
+    const sym::PiecewisePoly& tb = m.graph->table_data(k);
+    s << " * Table " << name << ": " << (tb.degree == 1 ? "linear" : "cubic (natural spline)")
+      << " on " << tb.segments() + 1 << " breakpoints in [" << c_number(tb.x.front()) << ", "
+      << c_number(tb.x.back()) << "], "
+      << (tb.outside == sym::Outside::Clamp ? "clamped" : "extrapolated") << " outside.\n";
   }
   return s.str();
 }

@@ -29,6 +29,8 @@ const char* op_name(Op op) {
     case Op::Log: return "log";
     case Op::Sqrt: return "sqrt";
     case Op::Tanh: return "tanh";
+    case Op::Table: return "table";
+    case Op::Select: return "select";
   }
   return "?";
 }
@@ -43,6 +45,7 @@ int op_arity(Op op) {
     case Op::Div:
     case Op::Pow:
     case Op::Atan2: return 2;
+    case Op::Select: return 3;
     default: return 1;
   }
 }
@@ -63,13 +66,14 @@ std::uint64_t hash_node(const Node& n) {
   mix(static_cast<std::uint64_t>(n.op));
   mix(n.a.id);
   mix(n.b.id);
+  mix(n.c.id);
   mix(bits_of(n.value));
   mix(static_cast<std::uint64_t>(static_cast<std::int64_t>(n.ivalue)));
   return h;
 }
 
 bool same_node(const Node& x, const Node& y) {
-  return x.op == y.op && x.a == y.a && x.b == y.b && bits_of(x.value) == bits_of(y.value) &&
+  return x.op == y.op && x.a == y.a && x.b == y.b && x.c == y.c && bits_of(x.value) == bits_of(y.value) &&
          x.ivalue == y.ivalue;
 }
 
@@ -134,17 +138,22 @@ bool Graph::is_const(Expr e, double v) const {
   return n.op == Op::Const && n.value == v;
 }
 
-bool Graph::depends_on_variables(Expr e) const {
+bool Graph::depends_on_variables(Expr e) const { return uses({e}, Op::Var); }
+
+bool Graph::uses(const std::vector<Expr>& roots, Op op) const {
   // Operands precede their users, so one backwards sweep over the cone suffices.
-  std::vector<char> seen(e.id + 1, 0);
-  seen[e.id] = 1;
-  for (std::uint32_t i = e.id + 1; i-- > 0;) {
+  std::uint32_t top = 0;
+  for (Expr e : roots) top = e.id > top ? e.id : top;
+  std::vector<char> seen(top + 1, 0);
+  for (Expr e : roots) seen[e.id] = 1;
+  for (std::uint32_t i = top + 1; i-- > 0;) {
     if (!seen[i]) continue;
     const Node& n = nodes_[i];
-    if (n.op == Op::Var) return true;
+    if (n.op == op) return true;
     int ar = op_arity(n.op);
     if (ar >= 1) seen[n.a.id] = 1;
     if (ar >= 2) seen[n.b.id] = 1;
+    if (ar >= 3) seen[n.c.id] = 1;
   }
   return false;
 }
@@ -255,7 +264,7 @@ Expr Graph::pow(Expr a, Expr b) {
 Expr Graph::unary(Op op, Expr a) {
   if (op == Op::Neg) return neg(a);
   if (op == Op::Sq) return sq(a);
-  if (op_arity(op) != 1 || op == Op::PowInt) throw std::logic_error("unary: not a unary op");
+  if (op_arity(op) != 1 || op == Op::PowInt || op == Op::Table) throw std::logic_error("unary: not a unary op");
   if (is_const(a)) return constant(apply_unary(op, value(a)));
   Node n;
   n.op = op;
@@ -280,6 +289,62 @@ Expr Graph::binary(Op op, Expr a, Expr b) {
     }
     default: throw std::logic_error("binary: not a binary op");
   }
+}
+
+}  // namespace rtigen::sym
+
+namespace rtigen::sym {
+
+int Graph::add_table(PiecewisePoly t) {
+  for (const PiecewisePoly& o : tables_)
+    if (o.name == t.name) throw std::invalid_argument("table '" + t.name + "' exists");
+  if (t.segments() < 1 || t.c.size() != static_cast<size_t>(t.segments()) * (t.degree + 1))
+    throw std::invalid_argument("table '" + t.name + "': malformed");
+  tables_.push_back(std::move(t));
+  derivative_of_.push_back(-2);
+  return static_cast<int>(tables_.size()) - 1;
+}
+
+Expr Graph::select(Expr a, Expr b, Expr c, bool or_equal) {
+  if (is_const(a)) return (or_equal ? value(a) >= 0.0 : value(a) > 0.0) ? b : c;
+  if (b == c) return b;
+  Node n;
+  n.op = Op::Select;
+  n.a = a;
+  n.b = b;
+  n.c = c;
+  n.ivalue = or_equal ? 1 : 0;
+  return intern(n);
+}
+
+Expr Graph::table(int k, Expr a) {
+  if (k < 0 || k >= static_cast<int>(tables_.size())) throw std::out_of_range("table index");
+  if (is_const(a)) return constant(tables_[k].eval(value(a)));
+  Node n;
+  n.op = Op::Table;
+  n.a = a;
+  n.ivalue = k;
+  return intern(n);
+}
+
+int Graph::derivative_table(int k) {
+  if (derivative_of_.at(k) != -2) return derivative_of_[k];
+  PiecewisePoly d = tables_[k].derivative();
+  int r = -1;
+  if (!d.is_zero()) {
+    // a unique name: the table's own plus "_d", numbered on the (unlikely) clash with a
+    // user's table of that name
+    std::string base = d.name;
+    for (int i = 2;; ++i) {
+      bool clash = false;
+      for (const PiecewisePoly& o : tables_) clash = clash || o.name == d.name;
+      if (!clash) break;
+      d.name = base + std::to_string(i);
+    }
+    r = add_table(std::move(d));
+  }
+  derivative_of_[k] = r;
+  return r;
 }
 
 }  // namespace rtigen::sym

@@ -15,6 +15,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "symbolic/table.hpp"
+
 namespace rtigen::sym {
 
 enum class Op : std::uint8_t {
@@ -26,10 +28,12 @@ enum class Op : std::uint8_t {
   PowInt, // a ^ n, n = integer constant in ivalue (|n| <= 64): emitted as products
   Sq,     // a*a, the most frequent power
   Sin, Cos, Tan, Asin, Acos, Atan, Atan2 /* atan2(a, b) */, Exp, Log, Sqrt, Tanh,
+  Table,  // Graph::table_data(ivalue) evaluated at a (a piecewise polynomial)
+  Select, // a > 0 ? b : c (ivalue 1: a >= 0 ? b : c); the one node with three operands
 };
 
 const char* op_name(Op op);
-int op_arity(Op op);  // 0, 1 or 2
+int op_arity(Op op);  // 0, 1, 2 or 3 (Select)
 
 struct Expr {
   std::uint32_t id = 0;
@@ -40,9 +44,9 @@ struct Expr {
 
 struct Node {
   Op op = Op::Const;
-  Expr a, b;           // operands (unused ones are 0)
+  Expr a, b, c;        // operands (unused ones are 0; c: Select only)
   double value = 0.0;  // Const
-  int ivalue = 0;      // Var: variable index; PowInt: exponent
+  int ivalue = 0;      // Var: variable index; PowInt: exponent; Table: table index
 };
 
 class Graph {
@@ -67,6 +71,20 @@ class Graph {
   Expr unary(Op op, Expr a);          // Neg, Sq, Sin ... Tanh
   Expr binary(Op op, Expr a, Expr b); // Add ... Div, Pow, Atan2
 
+  // Tables: add_table registers one (its name must be unique in the graph) and returns
+  // its index; table(k, a) is table k at a (folded when a is constant). The derivative
+  // of table k is the table derivative_table(k), made once and kept; it is -1 when that
+  // derivative is identically zero.
+  // if(a > 0, b, c), or with or_equal if(a >= 0, b, c): piecewise, both branches are
+  // evaluated (so both must be finite wherever the other is chosen).
+  Expr select(Expr a, Expr b, Expr c, bool or_equal = false);
+
+  int add_table(PiecewisePoly t);
+  Expr table(int k, Expr a);
+  int derivative_table(int k);
+  const PiecewisePoly& table_data(int k) const { return tables_[k]; }
+  std::size_t num_tables() const { return tables_.size(); }
+
   // Inspection.
   const Node& node(Expr e) const { return nodes_[e.id]; }
   std::size_t size() const { return nodes_.size(); }
@@ -83,6 +101,8 @@ class Graph {
 
   // Does `e` depend on any variable (not a constant expression)?
   bool depends_on_variables(Expr e) const;
+  // Does a node of kind `op` occur in the expressions `roots`?
+  bool uses(const std::vector<Expr>& roots, Op op) const;
 
  private:
   Expr intern(const Node& n);
@@ -90,6 +110,8 @@ class Graph {
   std::vector<Expr> var_nodes_;
   std::vector<std::string> var_names_;
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> table_;  // hash -> ids
+  std::vector<PiecewisePoly> tables_;
+  std::vector<int> derivative_of_;  // derivative table per table: -2 not made yet, -1 zero
 };
 
 }  // namespace rtigen::sym

@@ -10,6 +10,28 @@
 
 namespace rtigen::sym {
 
+// A piecewise polynomial at `a` in T's arithmetic (a Jet carries the derivative along):
+// the segment found by comparisons, as PiecewisePoly::eval does on doubles.
+template <class T>
+T eval_table(const PiecewisePoly& t, const T& a) {
+  const double lo = t.x.front(), hi = t.x.back();
+  T v = a;
+  if (a < T(lo) || a > T(hi)) {
+    if (t.outside == Outside::Zero) return T(0.0);
+    if (t.outside == Outside::Clamp) return T(t.eval(a < T(lo) ? lo : hi));
+  }
+  int s = 0, e = t.segments();
+  while (e - s > 1) {
+    const int mid = (s + e) / 2;
+    if (v < T(t.x[mid])) e = mid;
+    else s = mid;
+  }
+  const T d = v - T(t.x[s]);
+  T r = T(0.0);
+  for (int k = t.degree; k >= 0; --k) r = r * d + T(t.c[static_cast<size_t>(s) * (t.degree + 1) + k]);
+  return r;
+}
+
 // variable_values[i] is the value of variable index i (size >= g.num_variables(),
 // unused entries may hold anything). Returns one value per output.
 template <class T>
@@ -25,6 +47,7 @@ std::vector<T> evaluate(const Graph& g, const std::vector<Expr>& outputs,
     const Node& n = g.node(Expr{i});
     const T* a = n.a.id < i ? &v[n.a.id] : nullptr;
     const T* b = n.b.id < i ? &v[n.b.id] : nullptr;
+    const T* c = n.c.id < i ? &v[n.c.id] : nullptr;
     switch (n.op) {
       case Op::Const: v[i] = T(n.value); break;
       case Op::Var: v[i] = variable_values.at(n.ivalue); break;
@@ -53,6 +76,8 @@ std::vector<T> evaluate(const Graph& g, const std::vector<Expr>& outputs,
       case Op::Log: v[i] = log(*a); break;
       case Op::Sqrt: v[i] = sqrt(*a); break;
       case Op::Tanh: v[i] = tanh(*a); break;
+      case Op::Table: v[i] = eval_table(g.table_data(n.ivalue), *a); break;
+      case Op::Select: v[i] = (n.ivalue ? *a >= T(0.0) : *a > T(0.0)) ? *b : *c; break;
     }
   }
   std::vector<T> out;

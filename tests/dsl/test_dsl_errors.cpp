@@ -154,11 +154,8 @@ TEST(DslErrors, WrongArgumentCount) {
 TEST(DslErrors, UnknownFunction) {
   EXPECT_DSL_ERROR(model("  der x = foo(x)\n"), 3, 11, "unknown function 'foo'");
 }
-TEST(DslErrors, AbsNotDifferentiable) {
-  EXPECT_DSL_ERROR(model("  der x = 1 + abs(x)\n"), 3, 15, "abs is not differentiable; use sabs(x, eps)");
-}
-TEST(DslErrors, MaxNotDifferentiable) {
-  EXPECT_DSL_ERROR(model("  der x = max(x, 0)\n"), 3, 11, "use smax(a, b, w)");
+TEST(DslErrors, FmodNotDifferentiable) {
+  EXPECT_DSL_ERROR(model("  der x = 1 + fmod(x, 2)\n"), 3, 15, "fmod is not differentiable");
 }
 TEST(DslErrors, SignNotDifferentiable) {
   EXPECT_DSL_ERROR(model("  der x = sign(x)\n"), 3, 11, "use tanh(x/eps)");
@@ -273,12 +270,20 @@ TEST(DslErrors, IndependentTwice) {
 TEST(DslErrors, IndependentRateZero) {
   EXPECT_DSL_ERROR(model("  independent s rate x - x\n"), 3, 22, "identically zero");
 }
-TEST(DslErrors, IndependentUsed) {
-  EXPECT_DSL_ERROR(model("  independent s rate 1 + x^2\n  der x = s\n"), 4, 11,
-                   "'s' is the independent variable");
+TEST(DslErrors, IndependentIndexed) {
+  EXPECT_DSL_ERROR(model("  independent s rate 1 + x^2\n  der x = s[0]\n"), 4, 11,
+                   "'s' is not a vector");
 }
 TEST(DslErrors, IndependentWithoutRate) {
-  EXPECT_DSL_ERROR(model("  independent s sdot\n"), 3, 17, "expected 'rate'");
+  EXPECT_DSL_ERROR(model("  independent s sdot\n"), 3, 17, "expected 'rate' or the end of the line");
+}
+TEST(DslErrors, IndependentRateForAnotherName) {
+  EXPECT_DSL_ERROR(model("  independent s\n  independent q rate 2\n"), 4, 3,
+                   "already declared (at t.rti:3:15)");
+}
+TEST(DslErrors, DerOfIndependent) {
+  EXPECT_DSL_ERROR(model("  independent t\n  der t = 1\n  der x = t\n"), 4, 7,
+                   "der needs a state, but 't' is the independent variable");
 }
 
 }  // namespace

@@ -3,7 +3,7 @@
 # CasADi on the same discretised problem, written independently in crosscheck.py.
 # CasADi is a test-only Python dependency (scripts/install-deps.sh installs it).
 find_package(Python3 COMPONENTS Interpreter)
-set(solvers pend_l1 pend_l2 pend_soft pend_predicted pend_path pend_terminal)
+set(solvers pend_l1 pend_l2 pend_soft pend_predicted pend_path pend_terminal pend_tbound pend_piecewise)
 set(srcs)
 foreach(p ${solvers})
   list(APPEND srcs ${p}.c ${p}.h)
@@ -27,15 +27,37 @@ endif()
 
 execute_process(COMMAND "${Python3_EXECUTABLE}" -c "import casadi"
   RESULT_VARIABLE casadi_missing OUTPUT_QUIET ERROR_QUIET)
-execute_process(COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/crosscheck.py" --list
-  OUTPUT_VARIABLE cases OUTPUT_STRIP_TRAILING_WHITESPACE)
-string(REPLACE "\n" ";" cases "${cases}")
-foreach(c ${cases})
-  add_test(NAME ocp_casadi.${c}
-    COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/crosscheck.py"
-            --drivers "${CMAKE_CURRENT_BINARY_DIR}" --case ${c})
-  set_tests_properties(ocp_casadi.${c} PROPERTIES LABELS integration TIMEOUT 300)
+# one test per case that a cross-check script lists
+function(crosscheck_tests script)
+  execute_process(COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/${script}" --list
+    OUTPUT_VARIABLE cases OUTPUT_STRIP_TRAILING_WHITESPACE)
+  string(REPLACE "\n" ";" cases "${cases}")
+  foreach(c ${cases})
+    add_test(NAME ocp_casadi.${c}
+      COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/${script}"
+              --drivers "${CMAKE_CURRENT_BINARY_DIR}" --case ${c})
+    set_tests_properties(ocp_casadi.${c} PROPERTIES LABELS integration TIMEOUT 300)
+  endforeach()
+endfunction()
+crosscheck_tests(crosscheck.py)
+
+# The race car on a curvature table (track.rti, crosscheck_track.py): tables, the
+# independent variable in expressions.
+set(track_solvers track_cubic track_linear)
+set(srcs)
+foreach(p ${track_solvers})
+  list(APPEND srcs ${p}.c ${p}.h)
 endforeach()
+rtigen_add_generated(ocp_casadi_track_gen MODEL "${CMAKE_CURRENT_SOURCE_DIR}/track.rti"
+  SOURCES ${srcs} ARGS -q)
+foreach(p ${track_solvers})
+  string(TOUPPER ${p} PU)
+  add_executable(converge_${p} converge.c)
+  target_compile_definitions(converge_${p} PRIVATE SOLVER=${p} SOLVER_UC=${PU})
+  target_link_libraries(converge_${p} PRIVATE ocp_casadi_track_gen)
+endforeach()
+crosscheck_tests(crosscheck_track.py)
+
 if(casadi_missing)  # configure says so; the tests then fail, never pass silently
   message(WARNING "ocp_casadi: Python3 (${Python3_EXECUTABLE}) has no casadi: "
                   "run scripts/install-deps.sh")

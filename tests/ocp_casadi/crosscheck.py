@@ -9,7 +9,8 @@ Gauss-Legendre 1 integrator (implicit midpoint, its stage equations as NLP const
 the least-squares costs, the soft bounds (lo + c - s <= h <= hi - c + s, s >= 0, cost
 l1 s + l2 s^2 / 2, on every stage and, for a bound on the states only, at node N with its
 own slack), the hard bounds (a state-only one also at node N, not at the fixed node 0),
-the linear cost. Each case asserts:
+the linear cost, the terminal bounds (node N only), the piecewise residual. Each case
+asserts:
   - the RTI converged (step < 1e-10, every call SOLVED);
   - its trajectory satisfies this file's dynamics and constraints;
   - its controls equal IPOPT's to 1e-6 relative and its objective IPOPT's to 1e-8;
@@ -25,6 +26,10 @@ import sys
 X0 = [0.0, 0.35, 0.0, 0.0]
 M, MB, L, G = 1.0, 0.1, 0.8, 9.81  # cart mass, bob mass, rod length, gravity
 INF = math.inf
+# tight enough that the optimum is known to far below the checks' 1e-6
+IPOPT_OPTIONS = {"print_time": False, "ipopt": {
+    "print_level": 0, "tol": 1e-13, "constr_viol_tol": 1e-13, "acceptable_iter": 0,
+    "bound_relax_factor": 0.0, "max_iter": 1000, "mu_strategy": "adaptive"}}
 
 
 def pend_rhs(ca, x, u):
@@ -44,11 +49,21 @@ EXPRS = {
     "omega": (lambda ca, x, u: x[3], False),
     "Fv": (lambda ca, x, u: u[0] * x[2], True),
     "bob": (lambda ca, x, u: x[0] - L * ca.sin(x[1]), False),
+    "vcos": (lambda ca, x, u: x[2] * ca.cos(x[1]) + 0.1 * x[3], False),
+    "F": (lambda ca, x, u: u[0], True),
 }
 
 
-def bound(expr, lo, hi, soft=False, l1=0.0, l2=0.0, backoff=0.0):
-    return dict(expr=expr, lo=lo, hi=hi, soft=soft, l1=l1, l2=l2, backoff=backoff)
+def asymmetric_angle(ca, x, u):
+    """pend_piecewise's stage residual: the angle counted twice when positive."""
+    return [x[0], ca.if_else(x[1] > 0, 2 * x[1], x[1]), x[2], x[3], u[0]]
+
+
+def bound(expr, lo, hi, soft=False, l1=0.0, l2=0.0, backoff=0.0, terminal=False):
+    """A `bound` (terminal=False) or a `terminal bound` (on x_N only); the terminal ones
+    come after every path bound, so a path bound's index is its row on the stages."""
+    return dict(expr=expr, lo=lo, hi=hi, soft=soft, l1=l1, l2=l2, backoff=backoff,
+                terminal=terminal)
 
 
 STAGE_W = [10, 10, 0.1, 0.1, 0.01]
@@ -65,11 +80,20 @@ PROBLEMS = {
                       bounds=[bound("bob", -0.45, 0.45), bound("v", -0.9, 0.9, True, l1=4)]),
     "pend_terminal": dict(N=10, T=0.5, W=[10, 1, 0.1, 0.1, 0.01], WN=[1, 1, 1, 1], F=10,
                           bounds=[bound("theta", -0.5, 0.12, True, l1=1, l2=200)]),
+    "pend_tbound": dict(N=20, T=1.0, W=[10, 1, 0.1, 0.1, 0.01], WN=[1, 1, 1, 1], F=30,
+                        bounds=[bound("bob", -0.05, 0.05, terminal=True),
+                                bound("vcos", -0.2, 0.2, True, l1=1, l2=100, terminal=True)]),
+    "pend_piecewise": dict(N=20, T=1.0, W=STAGE_W, WN=[20, 20, 1, 1], F=30,
+                           # abs(F) <= 8 of features.rti as the equivalent smooth
+                           # -8 <= F <= 8: IPOPT stalls at the kink of |F| from F = 0
+                           residual=asymmetric_angle, bounds=[bound("F", -8, 8)]),
 }
 
 # case: (solver, threads, per-stage bounds {stage: (lo list, hi list)}, what must be active)
 # "active" entries: ("slack", bound index, "path"|"N", True = used / False = zero),
-# ("reach", bound index) a hard bound reached on some stage.
+# ("reach", bound index) a hard bound reached on some stage, ("reachN", i) at node N,
+# ("reachU", i) a bound on the controls at some stage, ("both_signs", state index) the
+# state on both sides of 0 (an if() on it takes both branches).
 STAGE_BOUNDS = {**{k: ([-0.12, -1.5, -20], [0.12, 1.5, 20]) for k in range(5, 10)},
                 20: ([-0.1, -20], [0.1, 20])}
 CASES = {
@@ -85,6 +109,9 @@ CASES = {
     "linear_cost_and_path": ("pend_path", 1, {}, [("reach", 0), ("slack", 1, "path", True)]),
     "terminal_soft": ("pend_terminal", 1, {}, [("slack", 0, "N", True)]),
     "terminal_soft_2threads": ("pend_terminal", 2, {}, [("slack", 0, "N", True)]),
+    "terminal_bounds": ("pend_tbound", 1, {}, [("reachN", 0), ("slack", 1, "N", True)]),
+    "terminal_bounds_2threads": ("pend_tbound", 2, {}, [("reachN", 0), ("slack", 1, "N", True)]),
+    "piecewise": ("pend_piecewise", 1, {}, [("reachU", 0), ("both_signs", 1)]),
 }
 
 
@@ -96,9 +123,10 @@ class Ocp:
         self.N, self.nx, self.nu = prob["N"], 4, 1
         self.h = prob["T"] / prob["N"] / 2  # gl1, 2 steps per interval
         self.bounds = prob["bounds"]
-        self.path = list(range(len(self.bounds)))
+        self.path = [i for i, b in enumerate(self.bounds) if not b["terminal"]]
+        assert all(self.bounds[i]["terminal"] for i in range(len(self.path), len(self.bounds)))
         self.term = [i for i, b in enumerate(self.bounds) if not EXPRS[b["expr"]][1]]
-        self.ns = sum(1 for b in self.bounds if b["soft"])
+        self.ns = sum(1 for i in self.path if self.bounds[i]["soft"])
         self.nsn = sum(1 for i in self.term if self.bounds[i]["soft"])
         self.stage_bounds = stage_bounds
 
@@ -126,7 +154,7 @@ class Ocp:
         add(X[0] - ca.DM(X0), [0] * 4, [0] * 4)
         for k in range(N):
             x, u = X[k], U[k]
-            y = ca.vertcat(x, u)
+            y = ca.vertcat(*prob["residual"](ca, x, u)) if "residual" in prob else ca.vertcat(x, u)
             J += 0.5 * sum(W[i] * y[i]**2 for i in range(5))
             J += prob.get("linear", 0.0) * u[0]
             xs = x
@@ -136,7 +164,8 @@ class Ocp:
                 xs = xs + self.h * Kj
             add(X[k + 1] - xs, [0] * 4, [0] * 4)
             si = 0
-            for i, b in enumerate(self.bounds):
+            for i in self.path:
+                b = self.bounds[i]
                 f, uses_u = EXPRS[b["expr"]]
                 e = f(ca, x, u)
                 lo, hi = self.limits(k, i)
@@ -180,11 +209,7 @@ class Ocp:
         ubw = [INF] * (4 * (N + 1)) + [self.prob["F"]] * N + [INF] * (8 * N) \
             + [INF] * (self.ns * N + self.nsn)
         w0 = X0 * (N + 1) + [0.0] * N + [0.0] * (8 * N) + [0.0] * (self.ns * N + self.nsn)
-        nlp = ca.nlpsol("nlp", "ipopt", {"x": w, "f": J, "g": g},
-                        {"print_time": False, "ipopt": {
-                            "print_level": 0, "tol": 1e-13, "constr_viol_tol": 1e-13,
-                            "acceptable_iter": 0, "bound_relax_factor": 0.0,
-                            "max_iter": 1000, "mu_strategy": "adaptive"}})
+        nlp = ca.nlpsol("nlp", "ipopt", {"x": w, "f": J, "g": g}, IPOPT_OPTIONS)
         r = nlp(x0=w0, lbx=lbw, ubx=ubw, lbg=lbg, ubg=ubg)
         stats = nlp.stats()
         wv = [float(v) for v in r["x"].full().ravel()]
@@ -235,13 +260,7 @@ def run_case(name, drivers):
     for k, (lo, hi) in sorted(stage_bounds.items()):
         cmd += [str(k)] + [repr(v) for v in lo] + [repr(v) for v in hi]
     rti = json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
-    fails = []
-
-    def check(ok, what):
-        print(("  ok    " if ok else "  FAIL  ") + what)
-        if not ok:
-            fails.append(what)
-
+    check = Checks()
     print(f"case {name}: solver {solver}, {threads} thread(s)")
     check(rti["status"] == 0 and rti["prepare_status"] == 0 and rti["step"] < 1e-10,
           f"RTI converged: {rti['iterations']} iterations, last step {rti['step']:.2e}, "
@@ -258,7 +277,7 @@ def run_case(name, drivers):
     dJ = abs(J_rti - ip["J"])
     check(dJ <= 1e-8 * max(1.0, abs(ip["J"])),
           f"objective: {J_rti:.15g} against {ip['J']:.15g} (difference {dJ:.2e})")
-    soft_path = [i for i, b in enumerate(prob["bounds"]) if b["soft"]]
+    soft_path = [i for i in ocp.path if prob["bounds"][i]["soft"]]
     soft_term = [i for i in ocp.term if prob["bounds"][i]["soft"]]
     for a in active:
         if a[0] == "slack":
@@ -272,30 +291,55 @@ def run_case(name, drivers):
             check(ok, f"slack of bound {i} ({prob['bounds'][i]['expr']}) at "
                       f"{'the stages' if where == 'path' else 'node N'}: max {smax:.3e}, "
                       f"{'used' if used else 'unused'} as meant")
+        elif a[0] == "both_signs":  # the if() of the residual takes both branches
+            v = [rti["x"][4 * k + a[1]] for k in range(1, ocp.N)]
+            check(min(v) < -1e-3 and max(v) > 1e-3,
+                  f"state {a[1]} on both sides of the if(): {min(v):.3g} .. {max(v):.3g}")
+        elif a[0] == "reachU":  # a bound on the controls reached at some stage
+            i = a[1]
+            f = EXPRS[prob["bounds"][i]["expr"]][0]
+            gap = min(min(abs(float(f(ca, None, [u])) - b) for b in ocp.limits(k, i))
+                      for k, u in enumerate(u_rti))
+            check(gap <= 1e-8, f"hard bound {i} ({prob['bounds'][i]['expr']}) reached: "
+                               f"closest {gap:.2e}")
         else:
             i = a[1]
             f = EXPRS[prob["bounds"][i]["expr"]][0]
+            nodes = [ocp.N] if a[0] == "reachN" else range(1, ocp.N + 1)
             gap = min(min(abs(float(f(ca, ca.DM(rti["x"][4 * k:4 * k + 4]), None)) - b)
-                          for b in ocp.limits(k, i)) for k in range(1, ocp.N + 1))
+                          for b in ocp.limits(k, i)) for k in nodes)
             check(gap <= 1e-8, f"hard bound {i} ({prob['bounds'][i]['expr']}) reached: "
                                f"closest {gap:.2e}")
-    return not fails
+    return not check.fails
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def cli(doc, cases_by_name, run):
+    """The command line of a cross-check script: --list, or run the cases given."""
+    ap = argparse.ArgumentParser(description=doc.splitlines()[0])
     ap.add_argument("--list", action="store_true", help="print the case names")
     ap.add_argument("--drivers", help="folder of the converge_<solver> executables")
     ap.add_argument("--case", action="append", help="case to run (default: all)")
     args = ap.parse_args()
     if args.list:
-        print("\n".join(CASES))
+        print("\n".join(cases_by_name))
         return 0
-    cases = args.case or list(CASES)
-    passed = sum(run_case(c, args.drivers) for c in cases)
+    cases = args.case or list(cases_by_name)
+    passed = sum(run(c, args.drivers) for c in cases)
     print(f"{passed} passed, {len(cases) - passed} failed")
     return 0 if passed == len(cases) else 1
 
 
+class Checks:
+    """Prints each check as it is made; `fails` lists those that failed."""
+
+    def __init__(self):
+        self.fails = []
+
+    def __call__(self, ok, what):
+        print(("  ok    " if ok else "  FAIL  ") + what)
+        if not ok:
+            self.fails.append(what)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(cli(__doc__, CASES, run_case))

@@ -145,3 +145,59 @@ TEST(Sparsity, DependencyPatternOnNoVariablesIsEmpty) {
   EXPECT_EQ(s.cols, 0);
   EXPECT_EQ(s.nnz(), 0);
 }
+
+// Tables: the symbolic derivative (the derivative table's node) against the Jet that the
+// interpreter carries through the table's own polynomial, inside, at a breakpoint and
+// outside (clamped: slope 0; extrapolated: the end polynomial's slope).
+TEST(Derivative, TablesMatchCeresJets) {
+  for (Outside out : {Outside::Clamp, Outside::Extrapolate}) {
+    Graph g;
+    Expr x = g.variable("x"), y = g.variable("y");
+    const int k = g.add_table(cubic_table("k", {0, 1, 2.5, 4}, {1, -1, 0.5, 2}, out));
+    const int l = g.add_table(linear_table("l", {0, 1, 2.5, 4}, {1, -1, 0.5, 2}, out));
+    Expr f = g.add(g.mul(g.table(k, g.mul(x, y)), y), g.unary(Op::Sin, g.table(l, x)));
+    SparseExprMatrix J = jacobian(g, {f}, {x, y});
+    for (double xv : {0.3, 1.0, 1.7, 3.9, 5.0, -2.0}) {
+      const double yv = 1.1;
+      std::vector<ceres::Jet<double, 2>> in = {ceres::Jet<double, 2>(xv, 0),
+                                               ceres::Jet<double, 2>(yv, 1)};
+      auto jet = evaluate(g, {f}, in)[0];
+      std::vector<Expr> d = J.dense_column_major(g);
+      std::vector<double> dv = evaluate<double>(g, d, {xv, yv});
+      EXPECT_NEAR(dv[0], jet.v[0], 1e-13) << "x = " << xv;
+      EXPECT_NEAR(dv[1], jet.v[1], 1e-13) << "x = " << xv;
+    }
+  }
+  // a constant argument folds; the linear table's second derivative is zero
+  Graph g;
+  Expr x = g.variable("x");
+  const int l = g.add_table(linear_table("l", {0, 1}, {0, 2}, Outside::Clamp));
+  EXPECT_TRUE(g.is_const(g.table(l, g.constant(0.25)), 0.5));
+  Expr d1 = jacobian(g, {g.table(l, x)}, {x}).at(0, 0, g);
+  EXPECT_TRUE(jacobian(g, {d1}, {x}).nz.empty());
+}
+
+// Select (if, abs, min, max): the derivative of the chosen branch, forward and reverse,
+// against the Jets on both sides of the switch and with a tie (>= takes the first branch).
+TEST(Derivative, SelectMatchesCeresJets) {
+  Graph g;
+  Expr x = g.variable("x"), y = g.variable("y");
+  Expr f = g.add(g.select(g.sub(x, y), g.mul(x, g.sq(y)), g.unary(Op::Sin, x)),
+                 g.select(g.sub(y, g.constant(1.0)), g.sq(x), y, true));
+  SparseExprMatrix J = jacobian(g, {f}, {x, y});
+  std::vector<Expr> rev = reverse(g, {f}, {g.one()}, {x, y});
+  for (auto [xv, yv] : std::vector<std::pair<double, double>>{{2, 1}, {0.5, 1.5}, {1, 1}, {-1, 0.2}}) {
+    std::vector<ceres::Jet<double, 2>> in = {ceres::Jet<double, 2>(xv, 0), ceres::Jet<double, 2>(yv, 1)};
+    auto jet = evaluate(g, {f}, in)[0];
+    std::vector<double> dv = evaluate<double>(g, J.dense_column_major(g), {xv, yv});
+    std::vector<double> rv = evaluate<double>(g, rev, {xv, yv});
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_NEAR(dv[k], jet.v[k], 1e-14) << xv << ", " << yv;
+      EXPECT_NEAR(rv[k], jet.v[k], 1e-14) << xv << ", " << yv;
+    }
+  }
+  EXPECT_TRUE(g.is_const(g.select(g.constant(0.0), x, y, true)) == false);
+  EXPECT_EQ(g.select(g.constant(0.0), x, y, true), x);
+  EXPECT_EQ(g.select(g.constant(0.0), x, y), y);
+  EXPECT_EQ(g.select(x, y, y), y);
+}
