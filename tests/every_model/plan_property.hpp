@@ -82,6 +82,7 @@ void copy_plan(typename A::S& dst, const typename A::S& src) {
   copy_array(dst.x_meas, src.x_meas);  // the held state a recovery starts from
   dst.have_meas = src.have_meas;
   dst.recover = src.recover;
+  dst.retried = src.retried;
 }
 
 // A named array of what prepare or feedback produced.

@@ -278,6 +278,7 @@ rti_int rti_feedback(rti_solver *s, const rti_real *y, const rti_real *u_applied
   }
   for (i = 0; i < n; ++i) s->gm[i] *= s->cs[i];
   qs = rti_qp_solve(&s->qp, s->gm, s->lbzm, s->ubzm, s->lbAm, s->ubAm);
+  rti_clamp_step(n, s->qp.z, s->lbzm, s->ubzm);
   for (i = 0; i < n; ++i) s->qp.z[i] *= s->cs[i];
   s->qp_status = qs;
   s->qp_iterations = s->qp.iter;

@@ -169,6 +169,7 @@ rti_int rti_feedback(rti_solver *s, const rti_real *x0, rti_real *u0)
   }
   rti_qp_scale_vector(s, s->g);
   qs = rti_qp_solve(&s->qp, s->g, s->lbz, s->ubz, s->lbA, s->ubA);
+  rti_clamp_step(RTI_NZ, s->qp.z, s->lbz, s->ubz);
   rti_qp_scale_vector(s, s->qp.z);
   s->qp_status = qs;
   s->qp_iterations = s->qp.iter;

@@ -70,6 +70,19 @@ static void rti_held_state(const rti_solver *s, rti_real *x)
   for (i = 0; i < RTI_NX; ++i) x[i] = v[i] - v[i] == 0 ? v[i] : 0;
 }
 
+/* The QP's step z (n entries) clamped to its bounds: the last iterate of a solve that
+ * hit its iteration limit may leave them by the QP's tolerance or more, and the step
+ * sets every stage's controls of the plan the solver reports. A NaN stays (the plan's
+ * check refuses it). */
+static void rti_clamp_step(rti_int n, rti_real *z, const rti_real *lb, const rti_real *ub)
+{
+  rti_int i;
+  for (i = 0; i < n; ++i) {
+    if (z[i] < lb[i]) z[i] = lb[i];
+    if (z[i] > ub[i]) z[i] = ub[i];
+  }
+}
+
 /* The plan re-initialised, the warm starts cleared; the user's data stay. From the last
  * good plan, or, with `held` (or before any good plan), the held state on every node and
  * init's controls: the guess a user would give after init. */
@@ -152,13 +165,13 @@ static rti_int rti_fallback(rti_solver *s, rti_real *u0, rti_int status)
   return status;
 }
 
-/* The step's plan is usable: every state and control finite, stage 0's controls within
- * their bounds up to rounding (the output is clamped to them). */
+/* The step's plan is usable: every state and control finite, every stage's controls
+ * (and slacks) within their bounds up to rounding (the output is clamped to them). */
 static rti_int rti_plan_usable(const rti_solver *s)
 {
   rti_int i;
   if (!rti_all_finite((RTI_N + 1) * RTI_NX, s->x) || !rti_all_finite(RTI_NZ, s->u)) return 0;
-  for (i = 0; i < RTI_NU; ++i) {
+  for (i = 0; i < RTI_NZ; ++i) {
     rti_real tol = 1e-6 * (1 + fabs(s->u[i]));
     if (s->u[i] < s->lbu[i] - tol || s->u[i] > s->ubu[i] + tol) return 0;
   }
@@ -183,15 +196,19 @@ static void rti_feedback_failed(rti_solver *s) { s->recover = 2; }
  * with cold warm starts: from the last good plan, or from the held state when the first
  * try already started from it (s->recover: 1 the last good plan, 2 the held state). A
  * plan that fails twice is left at the held guess, and the next prepare starts from it
- * cold. */
+ * cold. s->retried counts the prepares in a row whose first try failed. */
 static rti_int rti_prepare_once(rti_solver *s);
 rti_int rti_prepare(rti_solver *s)
 {
   rti_int st, from = s->recover;
   if (from) rti_recover_plan(s, from == 2);
   st = rti_prepare_once(s);
+  s->retried = st != RTI_SOLVED ? s->retried + 1 : 0;
   if (st != RTI_SOLVED) {
-    rti_recover_plan(s, from >= 1);
+    /* the held state also when the sample before needed its second try: the last good
+       plan it started from is what the failures come from (a plan a long absurd
+       reference drove away, shifted sample after sample) */
+    rti_recover_plan(s, from >= 1 || s->retried > 1);
     st = rti_prepare_once(s);
     if (st != RTI_SOLVED) {
       rti_recover_plan(s, 1);

@@ -145,6 +145,7 @@ struct rti_solver {
   rti_int have_meas;
   rti_int recover;                  /* the next prepare starts from the last good plan (1)
                                        or from the held state (2) */
+  rti_int retried;                  /* prepares in a row whose first try failed */
   rti_int recoveries, fallbacks;    /* counts: plans re-initialised, fallbacks written */
 
   /* the preparation's claims on its intervals (rti_claim_intervals, interval_claims.c):
