@@ -10,7 +10,8 @@ target_compile_options(rtigen_timing PRIVATE -Wall -Wextra)
 # The simulator core: knows generated code only through rtigen_interface.h tables.
 add_library(rtigen_sim STATIC
   scenario_loader.cpp scenario_check.cpp registry_lookup.cpp plant.cpp noise.cpp
-  closed_loop.cpp summary.cpp scenario_overrides.cpp run_folder.cpp)
+  closed_loop.cpp summary.cpp scenario_overrides.cpp run_folder.cpp faults.cpp
+  scenario_base.cpp)
 target_include_directories(rtigen_sim PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}"
   "${PROJECT_SOURCE_DIR}/generator/kernels")   # rtigen_interface.h
 target_link_libraries(rtigen_sim PUBLIC rtigen_timing tomlplusplus::tomlplusplus

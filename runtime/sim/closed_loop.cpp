@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "faults.hpp"
 #include "noise.hpp"
 #include "plant.hpp"
 
@@ -73,6 +74,10 @@ std::vector<std::string> names(const char* const* n, int count, const char* fall
     out.push_back(n && n[i] ? n[i] : std::string(fallback) + std::to_string(i));
   return out;
 }
+
+// The generated solvers' usable statuses: SOLVED (code 0; a hand-written solver's
+// success) and QP_ITERATION_LIMIT (the iterate is finite and within the bounds).
+bool usable(const SolverInstance& s, int rc) { return rc == 0 || s.status(rc) == "qp_iteration_limit"; }
 
 bool all_finite(const std::vector<double>& v) {
   for (double a : v)
@@ -221,6 +226,8 @@ RunLog run_closed_loop(const Scenario& sc, const Setup& st, const RunOptions& op
       for (int i = 0; i < ei->nyN; ++i) r[i] = y[i];
       for (int i = ei->nyN, j = 0; i < ei->ny && j < static_cast<int>(ue.size()); ++i, ++j) r[i] = ue[j];
       for (int k = 0; k < ei->N; ++k) ei->set_reference(est->get(), k, r.data());
+      // the terminal one too: the first preparation linearises the newest measurement there
+      ei->set_reference(est->get(), ei->N, y.data());
     }
   }
 
@@ -240,6 +247,31 @@ RunLog run_closed_loop(const Scenario& sc, const Setup& st, const RunOptions& op
     }
   };
   std::vector<double> plo(ci ? std::max(ci->np, 1) : 0), clo, chi;
+  FaultInjector faults(sc.faults, st.fault_entry);
+
+  // An unusable estimate: the previous one, propagated over the sample by the estimator's
+  // model with the control applied then (u_prev), at the plant's parameters (e.g. the
+  // road's curvature); held when the estimator's model is not registered.
+  std::unique_ptr<Plant> est_plant;
+  std::vector<double> pe_now, ue_model;
+  if (est && st.est_model) {
+    est_plant = std::make_unique<Plant>(*st.est_model, sc.substeps);
+    pe_now.assign(std::max(st.est_model->np, 1), 0.0);
+    ue_model.assign(std::max(st.est_model->nu, 1), 0.0);
+  }
+  auto propagate = [&](std::vector<double>& xe) {
+    if (!est_plant) return;
+    const rtigen_model_interface& em = *st.est_model;
+    for (int i = 0; i < em.np; ++i)
+      pe_now[i] = st.est_p_plant[i] >= 0 ? plant_param_now(st.est_p_plant[i]) : 0.0;
+    for (int j = 0; j < em.nu; ++j)
+      ue_model[j] = j < static_cast<int>(st.est_u_from.size()) && st.est_u_from[j] >= 0
+                        ? u_prev[st.est_u_from[j]] : 0.0;
+    est_plant->set_params(pe_now);
+    est_plant->reset(xe, 0.0, 0.0);
+    est_plant->step(ue_model.data(), sc.sample_time);
+    if (est_plant->finite()) xe = est_plant->state();
+  };
 
   const double Ts = sc.sample_time;
   const Clock::time_point start = Clock::now();
@@ -250,6 +282,7 @@ RunLog run_closed_loop(const Scenario& sc, const Setup& st, const RunOptions& op
       std::this_thread::sleep_until(start + std::chrono::duration_cast<Clock::duration>(
                                                 std::chrono::duration<double>(k * Ts)));
     int est_prep = 0, ctrl_prep = 0;
+    bool faulted = false;
     const double s_now = plant.independent();
     // Per-stage data before the preparation phases: parameters (map preview at each
     // stage's position, the estimate for params_from_estimate) and constraint bounds
@@ -310,27 +343,41 @@ RunLog run_closed_loop(const Scenario& sc, const Setup& st, const RunOptions& op
       y_held = y;
       for (std::size_t j = 0; j < st.est_u_from.size(); ++j)
         ue[j] = st.est_u_from[j] >= 0 ? u_prev[st.est_u_from[j]] : 0.0;
+      bool hit = faults.apply("measurement", k, y.data(), y.size());
+      hit = faults.apply("u_applied", k, ue.data(), ue.size()) || hit;
+      faulted = faulted || hit;
       t0 = Clock::now();
       int rc = ei->feedback(est->get(), y.data(), ue.data(), estimate.data());
       ns[kEstFeedback] = since(t0);
       log.est.push_back(est->stats(rc));
       log.est.back().prepare_status = est_prep;
       log.est_status_names.push_back(est->status(rc));
-      if (all_finite(estimate)) latest_est = estimate;
+      const bool good = usable(*est, rc) && all_finite(estimate);
+      if (!good) {
+        if (k > 0) propagate(latest_est);  // from the previous sample's estimate
+        estimate = latest_est;
+        ++log.propagated;
+      }
+      log.est_propagated.push_back(good ? 0 : 1);
+      latest_est = estimate;
     } else {
       for (int i = 0; i < nx; ++i) estimate[i] = x[i];
       sens_noise.add_to(estimate.data());
       if (lost) estimate = estimate_held;
       estimate_held = estimate;
+      faulted = faults.apply("measurement", k, estimate.data(), estimate.size()) || faulted;
     }
     if (ctrl) {
       for (std::size_t i = 0; i < x0c.size(); ++i) x0c[i] = estimate[st.ctrl_x_from[i]];
+      faulted = faults.apply("x0", k, x0c.data(), x0c.size()) || faulted;
       t0 = Clock::now();
       int rc = ci->feedback(ctrl->get(), x0c.data(), uc.data(), uc.data());  // u_applied: unused by an NMPC
       ns[kCtrlFeedback] = since(t0);
       log.ctrl.push_back(ctrl->stats(rc));
       log.ctrl.back().prepare_status = ctrl_prep;
       log.ctrl_status_names.push_back(ctrl->status(rc));
+      log.ctrl_fallback.push_back(usable(*ctrl, rc) ? 0 : 1);
+      log.fallback_controls += log.ctrl_fallback.back();
       for (int j = 0; j < nu; ++j) u[j] = uc[st.plant_u_from[j]];
       double sl = std::nan("");
       if (st.ctrl_extras.get_control && st.ctrl_extras.nv > ci->nu) {
@@ -349,6 +396,8 @@ RunLog run_closed_loop(const Scenario& sc, const Setup& st, const RunOptions& op
     ua = u;
     act_noise.add_to(ua.data());
 
+    log.faulted.push_back(faulted ? 1 : 0);
+    log.faulted_samples += faulted ? 1 : 0;
     log.t.push_back(k * Ts);  // exact, not a running sum
     log.independent.push_back(plant.independent());
     log.x.insert(log.x.end(), x, x + nx);

@@ -11,6 +11,15 @@
 // Every phase is timed with std::chrono::steady_clock (ns), per sample. A control that is
 // not finite is not applied: the previous one is held (counted in RunLog::held). A plant
 // state that is no longer finite ends the run early (RunLog::aborted).
+//
+// An estimator failure is an estimator failure: when the estimator's status is not a
+// usable one (code 0, SOLVED, or "qp_iteration_limit"; the generated solvers' contract)
+// or its estimate is not finite, the controller gets the last estimate it was given,
+// propagated over the sample by the estimator's model (RK4, `substeps` steps) with the
+// control applied (held, when the estimator's model is not registered); counted in
+// RunLog::propagated. A controller status that is not usable means its control is the
+// solver's fallback (RunLog::fallback_controls). [[fault]] tables corrupt the measurement,
+// the estimator's u_applied or the controller's x0 (faults.hpp).
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -79,6 +88,10 @@ struct RunLog {
   double final_t = 0.0, final_independent = 0.0;
   long samples = 0;                    // completed samples
   long held = 0;                       // samples where a non-finite u was not applied
+  long propagated = 0;                 // samples whose estimate was the model's propagation
+  long fallback_controls = 0;          // samples whose control was the solver's fallback
+  long faulted_samples = 0;            // samples with a [[fault]] active
+  std::vector<int> est_propagated, ctrl_fallback, faulted;  // per sample (0 / 1)
   std::vector<int> dropped;            // per sample, with [noise] dropout: 1 if the
                                        // measurement was lost (the last one held)
   bool stopped = false;                // the progress callback stopped the run

@@ -33,6 +33,14 @@ void Plant::reset(const std::vector<double>& x0, double t0, double independent0)
   update_params(t_, independent());
 }
 
+void Plant::set_params(const std::vector<double>& p) {
+  if (static_cast<int>(p.size()) < model_.np)
+    throw std::invalid_argument("Plant::set_params: too few values");
+  std::copy(p.begin(), p.begin() + model_.np, p_const_.begin());
+  p_ = p_const_;
+  update_params(t_, independent());
+}
+
 void Plant::update_params(double t, double s) {
   for (std::size_t k = 0; k < profiles_.size(); ++k) {
     const ParamProfile& pr = profiles_[k];

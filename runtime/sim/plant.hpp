@@ -35,6 +35,8 @@ class Plant {
   // s for a spatial model, t for a time model.
   double independent() const { return spatial_ ? z_[model_.nx] : t_; }
   const std::vector<double>& params() const { return p_; }  // as of the last step
+  // New constant parameter values (np; profiles still override theirs).
+  void set_params(const std::vector<double>& p);
   bool finite() const;
 
  private:

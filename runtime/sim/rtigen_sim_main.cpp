@@ -57,6 +57,10 @@ void print_summary(const Evaluation& ev, const fs::path& out, std::ostream& os) 
     for (const auto& [s, n] : c["status"].items()) os << " " << s << "=" << n;
     os << "\n";
   }
+  if (j.contains("faults")) os << "  faults active on " << j["faulted_samples"] << " samples\n";
+  if (j.value("propagated_estimates", 0) > 0 || j.value("fallback_controls", 0) > 0)
+    os << "  propagated estimates: " << j.value("propagated_estimates", 0)
+       << ", fallback controls: " << j.value("fallback_controls", 0) << "\n";
   // The obstacle scenario's figures (issue 6), when present.
   auto num = [](const nlohmann::ordered_json& v, const char* f = "%.3f") {
     char b[32];

@@ -53,6 +53,26 @@ struct EstimateGroup {
   std::vector<std::string> states;
 };
 
+// An injected fault ([[fault]]): from sample `start` on, for `samples` samples, a signal
+// between the plant and the solvers is corrupted (after noise and dropout):
+//   kind "zero_frame": every entry of the channel is 0 (a dropped CAN frame read as zeros)
+//        "value":      one entry (`index` or `name`) is `value` (a glitch: 50 m of GPS)
+//        "offset":     one entry gets `value` added (a sensor bias)
+//        "stale":      the channel holds its value of the sample before `start` (a frozen
+//                      sensor)
+//   channel "measurement": the estimator's y (without an estimator: the controller's
+//           measured state), "u_applied": the control the estimator is told was applied,
+//           "x0": the controller's initial state (the estimate it gets).
+struct Fault {
+  std::string kind, channel;
+  int index = -1;            // the entry (value, offset); -1: given by name, or all
+  std::string name;          // the entry by name (resolved by check_scenario)
+  double value = 0.0;        // may be NaN or +-inf: that is a fault too
+  long start = 0;            // the first sample (from `start`, or `time` / sample_time)
+  long samples = 1;
+  std::string key;           // "fault K", for messages
+};
+
 struct SuccessCriteria {
   std::vector<double> target;     // nx values; empty: no state criterion
   std::vector<double> tolerance;  // nx values (>= 0)
@@ -113,6 +133,8 @@ struct Scenario {
   std::vector<double> u_lower, u_upper, x_lower, x_upper;  // empty: none
   // [[obstacle]]
   std::vector<Obstacle> obstacles;
+  // [[fault]]
+  std::vector<Fault> faults;
   // [success]
   SuccessCriteria success;
 

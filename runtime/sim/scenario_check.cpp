@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "faults.hpp"
+
 namespace rtigen::sim {
 
 namespace {
@@ -155,6 +157,8 @@ Setup check_scenario(const Scenario& sc, const Registry& reg) {
 
   // The estimate vector: the estimator's states, or the (noisy) plant state.
   std::vector<std::string> est_x = xs;
+  FaultChannels channels;  // the names of the signals a [[fault]] may corrupt
+  channels.measurement = xs;
   bool est_named = true;
   if (st.estimator) {
     const rtigen_solver_interface& e = *st.estimator;
@@ -162,6 +166,7 @@ Setup check_scenario(const Scenario& sc, const Registry& reg) {
     est_named = es.named;
     est_x = es.named ? es.x : names_of(nullptr, e.nx, "xhat");
     const int ny_meas = e.nyN > 0 ? e.nyN : e.ny;  // MHE feedback reads the terminal size
+    channels.measurement.clear();
     if (!sc.measured_outputs.empty()) {
       const std::string mm = sc.measurement_model.empty() ? (e.model ? e.model : "") : sc.measurement_model;
       st.meas_model = reg.model(mm);
@@ -173,6 +178,9 @@ Setup check_scenario(const Scenario& sc, const Registry& reg) {
           fail(sc, "measurement.outputs", "'" + o + "' is not a registered output of '" + mm + "'");
         st.meas_outputs.push_back(ot->second.at(o));
         st.measurement_size += ot->second.at(o).ny;
+        const int ny = ot->second.at(o).ny;  // "imu[0]", ..., or "position" for one value
+        for (int i = 0; i < ny; ++i)
+          channels.measurement.push_back(ny == 1 ? o : o + "[" + std::to_string(i) + "]");
       }
       const rtigen_model_interface& mmi = *st.meas_model;
       for (const std::string& n : names_of(mmi.state_names, mmi.nx, "x")) {
@@ -206,6 +214,7 @@ Setup check_scenario(const Scenario& sc, const Registry& reg) {
       expect_size(sc, "noise.sensor_sigma", sc.sensor_sigma, st.measured.size(),
                   "one per measured state");
       st.measurement_size = static_cast<int>(st.measured.size());
+      for (int i : st.measured) channels.measurement.push_back(xs[i]);
     }
     if (auto it = reg.extras.find(e.name ? e.name : ""); it != reg.extras.end())
       st.est_extras = it->second;
@@ -221,6 +230,7 @@ Setup check_scenario(const Scenario& sc, const Registry& reg) {
     st.est_u_from = map_signals(sc, "scenario.estimator", es, es.named ? es.u : names_of(nullptr, e.nu, "u"),
                                 us, true, true, "estimator controls");
     expect_size(sc, "initial.xhat", sc.xhat0, e.nx, "the estimator's states");
+    channels.u_applied = es.named ? es.u : names_of(nullptr, e.nu, "u");
   } else {
     if (!sc.measured_outputs.empty())
       fail(sc, "measurement.outputs", "only with an estimator");
@@ -256,6 +266,7 @@ Setup check_scenario(const Scenario& sc, const Registry& reg) {
     auto cu = cs.named ? cs.u : names_of(nullptr, c.nu, "u");
     st.ctrl_x_from = map_signals(sc, "scenario.controller", cs, cx, est_x, est_named, false,
                                  "controller states");
+    channels.x0 = cx;
     Signals plant_sig{xs, us, ps, true};
     st.plant_u_from = map_signals(sc, "scenario.controller", plant_sig, us, cu, cs.named, false,
                                   "plant controls");
@@ -305,6 +316,8 @@ Setup check_scenario(const Scenario& sc, const Registry& reg) {
                                      (ps.empty() ? std::string(" (it has none)")
                                                  : " (parameters: " + join(ps) + ")"));
   }
+  st.measurement_names = channels.measurement;
+  st.fault_entry = resolve_faults(sc, channels, st.fault_entry_name);
   return st;
 }
 

@@ -49,6 +49,11 @@ struct Setup {
   std::vector<std::vector<int>> group_index;  // per [[estimate_group]]: estimate indices
   SolverExtras ctrl_extras, est_extras;        // zeros when the registry has none
   const rtigen_model_interface* est_model = nullptr;  // the estimator's model, if registered
+  // The entries of the measurement (the estimator's y, or the measured plant state
+  // without one): state names, or "output[i]" ("output" for a one-value output).
+  std::vector<std::string> measurement_names;
+  std::vector<int> fault_entry;  // per [[fault]]: the entry it corrupts, -1: all
+  std::vector<std::string> fault_entry_name;  // ... its name ("all")
 };
 
 Setup check_scenario(const Scenario& sc, const Registry& reg);

@@ -1,6 +1,7 @@
 // Reading a scenario file with toml++: every key is looked up through a TableReader that
 // knows its table's name and remembers which keys it used, so that a missing, ill-typed or
 // unknown key is reported as "FILE:LINE: [table] key: what is wrong".
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +10,7 @@
 #include <toml++/toml.h>
 
 #include "scenario.hpp"
+#include "scenario_base.hpp"
 #include "scenario_overrides.hpp"
 
 namespace rtigen::sim {
@@ -40,7 +42,9 @@ bool overridden(const Scenario& sc, const toml::node* n) {
   return n && n->source().path && *n->source().path != sc.file;
 }
 std::string origin(const Scenario& sc, const toml::node* n, int fallback = 0) {
-  if (overridden(sc, n)) return *n->source().path;
+  if (overridden(sc, n) && n->source().path->rfind("--set ", 0) == 0) return *n->source().path;
+  if (overridden(sc, n))  // from a base file ([scenario] base)
+    return *n->source().path + (line_of(n) ? ":" + std::to_string(line_of(n)) : std::string());
   int line = line_of(n) ? line_of(n) : fallback;
   return line > 0 ? sc.file + ":" + std::to_string(line) : sc.file;
 }
@@ -298,6 +302,61 @@ void read_obstacles(Scenario& sc, const toml::table& root) {
   }
 }
 
+// [[fault]] tables: what, where and when (check_scenario resolves `name` and checks
+// `index` against the channel's size).
+void read_faults(Scenario& sc, const toml::table& root) {
+  static const std::set<std::string> kinds = {"zero_frame", "value", "offset", "stale"};
+  static const std::set<std::string> channels = {"measurement", "u_applied", "x0"};
+  int k = 0;
+  for (const toml::table* ft : table_array(sc, root, "fault")) {
+    Fault f;
+    f.key = "fault " + std::to_string(k++);
+    TableReader t(sc, ft, f.key, line_of(ft));
+    f.kind = *t.str("kind", true);
+    if (!kinds.count(f.kind))
+      t.fail("kind", "\"" + f.kind + "\": expected \"zero_frame\", \"value\", \"offset\" or \"stale\"");
+    f.channel = t.str("channel", false).value_or("measurement");
+    if (!channels.count(f.channel))
+      t.fail("channel", "\"" + f.channel + "\": expected \"measurement\", \"u_applied\" or \"x0\"");
+    std::optional<std::int64_t> index = t.integer("index", false);
+    std::optional<std::string> name = t.str("name", false);
+    const bool one_entry = f.kind == "value" || f.kind == "offset";
+    if (index && name) t.fail("name", "either `index` or `name`, not both");
+    if (one_entry && !index && !name) t.fail("", "kind \"" + f.kind + "\" needs the entry: `index` or `name`");
+    if (!one_entry && (index || name))
+      t.fail(index ? "index" : "name", "kind \"" + f.kind + "\" corrupts the whole channel: no entry");
+    if (index) {
+      if (*index < 0 || *index > 1000000) t.fail("index", "must be in 0..1000000");
+      f.index = static_cast<int>(*index);
+    }
+    f.name = name.value_or("");
+    if (const toml::node* v = t.node("value", one_entry)) {
+      if (!one_entry) t.fail("value", "kind \"" + f.kind + "\" takes no value");
+      if (v->is_integer()) f.value = static_cast<double>(v->as_integer()->get());
+      else if (v->is_floating_point()) f.value = v->as_floating_point()->get();  // nan, inf too
+      else t.fail("value", "expected a number, got " + type_name(*v));
+    }
+    std::optional<std::int64_t> start = t.integer("start", false);
+    std::optional<double> time = t.num("time", false);
+    if (start && time) t.fail("time", "either `start` (a sample) or `time` [s], not both");
+    if (!start && !time) t.fail("", "needs `start` (the first sample) or `time` [s]");
+    if (time && *time < 0) t.fail("time", "must be >= 0");
+    if (start && *start < 0) t.fail("start", "must be >= 0");
+    f.start = start ? static_cast<long>(std::min<std::int64_t>(*start, 1LL << 40))
+                    : static_cast<long>(std::llround(std::min(*time, 1e12) / sc.sample_time));
+    if (f.start >= sc.samples())
+      t.fail(start ? "start" : "time", "sample " + std::to_string(f.start) + " is beyond the run's " +
+                                           std::to_string(sc.samples()) + " samples");
+    if (auto n = t.integer("samples", false)) {
+      if (*n < 1 || *n > 100000000) t.fail("samples", "must be in 1..100000000");
+      f.samples = static_cast<long>(*n);
+    }
+    if (f.kind == "stale" && f.start < 1) t.fail("start", "a stale channel holds the sample before: start >= 1");
+    t.finish();
+    sc.faults.push_back(std::move(f));
+  }
+}
+
 }  // namespace
 
 double ParamProfile::value_at(double where) const {
@@ -333,13 +392,14 @@ Scenario parse_scenario(const std::string& text, const std::string& file,
        << ": TOML syntax error: " << e.description();
     throw ScenarioError(os.str());
   }
+  const bool based = apply_base(root, file);
   apply_overrides(root, overrides);
   sc.overrides = overrides;
-  if (overrides.empty()) {
+  if (overrides.empty() && !based) {
     sc.as_run = text;
   } else {
     std::ostringstream os;
-    os << "# " << file << " as run, with";
+    os << "# " << file << " as run" << (based ? ", on its base" : "") << (overrides.empty() ? "" : ", with");
     for (const std::string& o : overrides) os << " " << toml::value<std::string>(override_origin(o));
     os << "\n" << root << "\n";
     sc.as_run = os.str();
@@ -347,12 +407,12 @@ Scenario parse_scenario(const std::string& text, const std::string& file,
   static const std::set<std::string> known = {"scenario", "initial", "reference", "params",
                                               "param_profile", "noise", "measurement",
                                               "limits", "obstacle", "success",
-                                              "estimate_group"};
+                                              "estimate_group", "fault"};
   for (const auto& [k, v] : root) {
     if (!known.count(std::string(k.str()))) {
       std::ostringstream os;
       os << origin(sc, &v) << ": [" << k.str() << "]: unknown table (known: scenario, initial, reference, params, "
-         << "param_profile, noise, measurement, limits, obstacle, success, estimate_group)";
+         << "param_profile, noise, measurement, limits, obstacle, success, estimate_group, fault)";
       throw ScenarioError(os.str());
     }
   }
@@ -415,6 +475,7 @@ Scenario parse_scenario(const std::string& text, const std::string& file,
     t.finish();
   }
   read_obstacles(sc, root);
+  read_faults(sc, root);
   {
     int k = 0;
     for (const toml::table* gt : table_array(sc, root, "estimate_group")) {

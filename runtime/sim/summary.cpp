@@ -129,8 +129,18 @@ Evaluation evaluate(const Scenario& sc, const Setup& st, const RunOptions& opt,
       iters += call.qp_iterations;
       max_iters = std::max<long>(max_iters, call.qp_iterations);
     }
+    // every status other than code 0 (SOLVED), by name: prepare's and feedback's
+    std::map<std::string, long> prep_bad, bad;
+    long bad_total = 0;
+    for (std::size_t k = 0; k < calls.size(); ++k) {
+      if (calls[k].prepare_status != 0 && k < prep.size()) ++prep_bad[prep[k]];
+      if (calls[k].status != 0 && k < names.size()) ++bad[names[k]], ++bad_total;
+    }
     c["prepare_status"] = by_prep;
     c["status"] = by_name;
+    c["not_solved"] = bad;
+    c["not_solved_total"] = bad_total;
+    c["prepare_not_solved"] = prep_bad;
     c["qp_status"] = by_qp;
     c["qp_iterations_total"] = iters;
     c["qp_iterations_max"] = max_iters;
@@ -140,6 +150,21 @@ Evaluation evaluate(const Scenario& sc, const Setup& st, const RunOptions& opt,
   if (st.controller) status["controller"] = counts(log.ctrl_prepare_names, log.ctrl_status_names, log.ctrl);
   if (st.estimator) status["estimator"] = counts(log.est_prepare_names, log.est_status_names, log.est);
   j["status_counts"] = status;
+  // what the loop did about failures (closed_loop.hpp), and the faults injected
+  if (st.estimator) j["propagated_estimates"] = log.propagated;
+  if (st.controller) j["fallback_controls"] = log.fallback_controls;
+  if (!sc.faults.empty()) {
+    json faults = json::array();
+    for (std::size_t q = 0; q < sc.faults.size(); ++q) {
+      const Fault& f = sc.faults[q];
+      faults.push_back({{"kind", f.kind}, {"channel", f.channel},
+                        {"entry", q < st.fault_entry_name.size() ? json(st.fault_entry_name[q]) : json()},
+                        {"value", f.kind == "value" || f.kind == "offset" ? json(f.value) : json()},
+                        {"start", f.start}, {"samples", f.samples}});
+    }
+    j["faults"] = faults;
+    j["faulted_samples"] = log.faulted_samples;
+  }
 
   // Criteria.
   nlohmann::ordered_json metrics = nlohmann::ordered_json::object();
@@ -389,8 +414,10 @@ void write_csv(const RunLog& log, const std::string& path, bool timing) {
   const bool has_dropped = !log.dropped.empty();
   if (has_dropped) out << ",dropped";
   const bool has_c = !log.ctrl.empty(), has_e = !log.est.empty();
-  if (has_c) out << ",ctrl_prepare_status,ctrl_status,ctrl_qp_status,ctrl_qp_iter,ctrl_kkt";
-  if (has_e) out << ",est_prepare_status,est_status,est_qp_status,est_qp_iter,est_kkt";
+  const bool has_fault = std::find(log.faulted.begin(), log.faulted.end(), 1) != log.faulted.end();
+  if (has_fault) out << ",fault";
+  if (has_c) out << ",ctrl_prepare_status,ctrl_status,ctrl_qp_status,ctrl_qp_iter,ctrl_kkt,ctrl_fallback";
+  if (has_e) out << ",est_prepare_status,est_status,est_qp_status,est_qp_iter,est_kkt,est_propagated";
   for (int p = 0; p < kPhaseCount && timing; ++p) {
     bool est_phase = p == kEstPrepare || p == kEstFeedback || p == kEstShift;
     bool ctrl_phase = p == kCtrlPrepare || p == kCtrlFeedback || p == kCtrlShift;
@@ -411,8 +438,9 @@ void write_csv(const RunLog& log, const std::string& path, bool timing) {
     auto call = [&](const SolverCall& c) {
       out << "," << c.prepare_status << "," << c.status << "," << c.qp_status << "," << c.qp_iterations << "," << c.kkt;
     };
-    if (has_c) call(log.ctrl[k]);
-    if (has_e) call(log.est[k]);
+    if (has_fault) out << "," << log.faulted[k];
+    if (has_c) call(log.ctrl[k]), out << "," << log.ctrl_fallback[k];
+    if (has_e) call(log.est[k]), out << "," << log.est_propagated[k];
     for (int p = 0; p < kPhaseCount && timing; ++p) {
       bool est_phase = p == kEstPrepare || p == kEstFeedback || p == kEstShift;
       bool ctrl_phase = p == kCtrlPrepare || p == kCtrlFeedback || p == kCtrlShift;

@@ -10,7 +10,7 @@ endforeach()
 
 rtigen_add_gtest(test_sim_unit LABEL unit
   SOURCES test_timing_stats.cpp test_noise.cpp test_scenario_loader.cpp test_rk4_plant.cpp
-          test_scenario_overrides.cpp
+          test_scenario_overrides.cpp test_faults.cpp
           test_closed_loop.cpp fake_solvers.cpp
   LIBS rtigen_sim_registry sim_test_oscillator sim_test_spatial)
 target_include_directories(test_sim_unit PRIVATE "${PROJECT_SOURCE_DIR}/tests")

@@ -175,7 +175,8 @@ TEST(ClosedLoop, CsvAndSummaryFiles) {
   std::getline(in, header);
   EXPECT_EQ(header,
             "t,x_q,x_dq,u_u,ua_u,xhat_q,xhat_dq,ctrl_prepare_status,ctrl_status,ctrl_qp_status,ctrl_qp_iter,ctrl_kkt,"
-            "est_prepare_status,est_status,est_qp_status,est_qp_iter,est_kkt,estimator_prepare_us,"
+            "ctrl_fallback,est_prepare_status,est_status,est_qp_status,est_qp_iter,est_kkt,est_propagated,"
+            "estimator_prepare_us,"
             "estimator_feedback_us,estimator_shift_us,controller_prepare_us,"
             "controller_feedback_us,controller_shift_us,plant_us");
   int rows = 0;
