@@ -29,6 +29,18 @@ foreach(scenario pendulum_swingup crane cart_friction)
   set_tests_properties(scenario.${scenario} PROPERTIES LABELS scenario TIMEOUT 900)
 endforeach()
 
+# The paper's scenario with a sensor fault (scenarios/icy_obstacles_*.toml): its criteria
+# met through rtigen-sim's exit status, and the fault counted and dealt with (about 2 s
+# each).
+foreach(scenario icy_obstacles_zero_frame icy_obstacles_gps_glitch icy_obstacles_gps_1e6)
+  add_test(NAME scenario.${scenario}
+    COMMAND rtigen-sim "${PROJECT_SOURCE_DIR}/scenarios/${scenario}.toml"
+            --out "${PROJECT_BINARY_DIR}/scenario-runs/${scenario}" -q)
+  set_tests_properties(scenario.${scenario} PROPERTIES LABELS scenario TIMEOUT 300)
+endforeach()
+rtigen_add_gtest(test_sim_fault_scenarios LABEL scenario TIMEOUT 300
+  SOURCES test_fault_scenarios.cpp LIBS rtigen_sim_registry)
+
 # The same closed loops under valgrind's memcheck: an out-of-bounds read or an
 # uninitialised value in the generated solvers or the simulator fails the test (the
 # numbers alone can hide one: it only made the bend scenario fail at random).

@@ -11,6 +11,7 @@
 #include "closed_loop.hpp"
 #include "fake_solvers.hpp"
 #include "plant.hpp"
+#include "scenario_errors.hpp"
 #include "summary.hpp"
 
 using namespace rtigen::sim;
@@ -33,24 +34,7 @@ x = [1.0, 0.0]
 yref = [0.0, 0.0, 0.0]
 )";
 
-std::string error_of(const std::string& text) {
-  try {
-    Scenario sc = parse_scenario(text, "f.toml");
-    check_scenario(sc, simtest::test_registry());
-  } catch (const ScenarioError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    return std::string("WRONG EXCEPTION: ") + e.what();
-  }
-  return "no error";
-}
-
-#define EXPECT_ERROR(text, ...)                                                          \
-  do {                                                                                   \
-    std::string msg = error_of(text);                                                    \
-    for (const char* part : {__VA_ARGS__})                                               \
-      EXPECT_NE(msg.find(part), std::string::npos) << "expected '" << part << "' in: " << msg; \
-  } while (0)
+std::string error_of(const std::string& text) { return simtest::scenario_error_of(text, "f.toml"); }
 
 struct FaultRun {
   Scenario sc;

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "fake_solvers.hpp"
+#include "scenario_errors.hpp"
 #include "scenario.hpp"
 #include "scenario_check.hpp"
 
@@ -40,17 +41,7 @@ tolerance = [0.05, 0.05]
 )";
 
 // The message of the ScenarioError that loading (and checking) `text` throws.
-std::string error_of(const std::string& text) {
-  try {
-    Scenario sc = parse_scenario(text, "t.toml");
-    check_scenario(sc, simtest::test_registry());
-  } catch (const ScenarioError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    return std::string("WRONG EXCEPTION: ") + e.what();
-  }
-  return "no error";
-}
+std::string error_of(const std::string& text) { return simtest::scenario_error_of(text, "t.toml"); }
 
 std::string replace(std::string s, const std::string& from, const std::string& to) {
   auto at = s.find(from);
@@ -58,13 +49,6 @@ std::string replace(std::string s, const std::string& from, const std::string& t
   if (at != std::string::npos) s.replace(at, from.size(), to);
   return s;
 }
-
-#define EXPECT_ERROR(text, ...)                                              \
-  do {                                                                       \
-    std::string msg = error_of(text);                                        \
-    for (const char* part : {__VA_ARGS__}) EXPECT_NE(msg.find(part), std::string::npos) \
-        << "expected '" << part << "' in: " << msg;                          \
-  } while (0)
 
 }  // namespace
 

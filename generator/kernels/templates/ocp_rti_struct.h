@@ -37,7 +37,7 @@ typedef enum {
   RTI_NOT_PREPARED = 6,       /* feedback without a successful prepare: u0 is the fallback */
   RTI_IMPLAUSIBLE_INPUT = 7,  /* a measurement or reference beyond RTI_PLAUSIBLE_MAX (1e8)
                                  in magnitude, or (MHE) a measurement RTI_GATE_SIGMAS
-                                 (1e5) standard deviations from its prediction: refused,
+                                 (1e3) standard deviations from its prediction: refused,
                                  nothing changed (feedback: the fallback is written) */
   RTI_STATUS_COUNT
 } rti_status;
@@ -143,6 +143,7 @@ struct rti_solver {
   rti_real x_meas[RTI_NX];          /* the last accepted measurement (NMPC: x0; MHE: the
                                        estimate), the held state of a recovery */
   rti_int have_meas;
+  rti_int gate_refused;             /* MHE: measurements its gate refused in a row */
   rti_int recover;                  /* the next prepare starts from the last good plan (1)
                                        or from the held state (2) */
   rti_int recoveries, fallbacks;    /* counts: plans re-initialised, fallbacks written */

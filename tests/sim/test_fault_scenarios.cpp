@@ -1,0 +1,86 @@
+// The paper's scenario with a sensor fault at sample 60 (scenarios/icy_obstacles_*.toml):
+// an all-zero measurement frame, a GPS glitch of ey = 50 m, and one of 1e6 m. Each run
+// must meet the scenario's own criteria (both obstacles cleared, the friction estimate
+// settled after its jump), with the fault seen and dealt with: the MHE refuses the
+// faulty frame (a non-SOLVED status, counted), the NMPC gets the previous estimate
+// propagated by the model instead (counted, and close to the true state), and both
+// solvers are SOLVED again on every sample from 3 after the fault on.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "closed_loop.hpp"
+#include "registry.hpp"
+#include "summary.hpp"
+
+using namespace rtigen::sim;
+
+namespace {
+
+struct Case {
+  const char* file;
+  const char* entry;  // the fault's entry in summary.json
+};
+
+class FaultScenario : public ::testing::TestWithParam<Case> {};
+
+TEST_P(FaultScenario, RefusesTheFrameDeadReckonsAndClearsBothObstacles) {
+  const Scenario sc = load_scenario(std::string(RTIGEN_SOURCE_DIR) + "/scenarios/" + GetParam().file);
+  const Setup st = check_scenario(sc, builtin_registry());
+  const RunOptions opt = run_options(sc);
+  const RunLog log = run_closed_loop(sc, st, opt);
+  const Evaluation ev = evaluate(sc, st, opt, log);
+  const auto& j = ev.summary;
+  ASSERT_FALSE(log.aborted) << log.abort_reason;
+  ASSERT_EQ(log.samples, 190);
+  ASSERT_EQ(sc.faults.size(), 1u);
+  const long at = sc.faults[0].start;
+  EXPECT_EQ(at, 60);
+  EXPECT_EQ(j["faults"][0]["entry"], GetParam().entry);
+  EXPECT_EQ(j["faulted_samples"], 1);
+
+  // the MHE did not take the frame: a non-SOLVED status at the fault, counted by name
+  const auto& e = j["status_counts"]["estimator"];
+  EXPECT_GT(e["not_solved_total"].get<long>(), 0) << e.dump();
+  EXPECT_EQ(log.est_status_names[at], "implausible_input");
+  EXPECT_EQ(e["not_solved"].value("implausible_input", 0), 1) << e.dump();
+  // ... and the NMPC got the previous estimate propagated by the model: close to the truth
+  EXPECT_GT(j["propagated_estimates"].get<long>(), 0);
+  EXPECT_EQ(j["propagated_estimates"].get<long>(), e["not_solved_total"].get<long>());
+  EXPECT_EQ(log.est_propagated[at], 1);
+  const int ey = 0, vx = 2;
+  ASSERT_EQ(log.estimate_names[ey], "ey");
+  ASSERT_EQ(log.estimate_names[vx], "vx");
+  EXPECT_LT(std::fabs(log.xhat[at * log.nxhat + ey] - log.x[at * log.nx + ey]), 0.05);
+  EXPECT_LT(std::fabs(log.xhat[at * log.nxhat + vx] - log.x[at * log.nx + vx]), 0.05);
+  // both solvers SOLVED again from 3 samples after the fault on
+  for (long k = at + 3; k < log.samples; ++k) {
+    EXPECT_EQ(log.est_status_names[k], "solved") << k;
+    EXPECT_EQ(log.ctrl_status_names[k], "solved") << k;
+    EXPECT_EQ(log.est_prepare_names[k], "solved") << k;
+  }
+  EXPECT_EQ(j["fallback_controls"], 0);
+
+  // the scenario's own criteria: both obstacles on the fine trajectory, the friction
+  // estimate within 0.05 within 20 m of its jump, the control bounds
+  EXPECT_FALSE(j["collision"].get<bool>());
+  ASSERT_EQ(j["min_clearance_m"].size(), 2u);
+  for (std::size_t o = 0; o < 2; ++o) {
+    ASSERT_FALSE(j["min_clearance_m"][o].is_null()) << "obstacle " << o << " never reached";
+    EXPECT_GT(j["min_clearance_m"][o].get<double>(), 0.0) << j["obstacle_names"][o];
+  }
+  EXPECT_TRUE(ev.success) << j["failed_criteria"].dump();
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Paper, FaultScenario,
+    ::testing::Values(Case{"icy_obstacles_zero_frame.toml", "all"},
+                      Case{"icy_obstacles_gps_glitch.toml", "position"},
+                      Case{"icy_obstacles_gps_1e6.toml", "position"}),
+    [](const ::testing::TestParamInfo<Case>& i) {
+      std::string n = i.param.file;
+      return n.substr(14, n.size() - 19);  // "icy_obstacles_" ... ".toml"
+    });
+
+}  // namespace
