@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ostream>
 #include <string>
 
 #include "closed_loop.hpp"
@@ -23,11 +24,13 @@ struct Case {
   const char* entry;  // the fault's entry in summary.json
 };
 
+void PrintTo(const Case& c, std::ostream* os) { *os << c.file; }
+
 class FaultScenario : public ::testing::TestWithParam<Case> {};
 
 TEST_P(FaultScenario, RefusesTheFrameDeadReckonsAndClearsBothObstacles) {
   const Scenario sc = load_scenario(std::string(RTIGEN_SOURCE_DIR) + "/scenarios/" + GetParam().file);
-  const Setup st = check_scenario(sc, builtin_registry());
+  const rtigen::sim::Setup st = check_scenario(sc, builtin_registry());
   const RunOptions opt = run_options(sc);
   const RunLog log = run_closed_loop(sc, st, opt);
   const Evaluation ev = evaluate(sc, st, opt, log);
