@@ -128,7 +128,8 @@ def instrument(src, prefix):
         "\n    ins_wait += __rdtsc() - a;" + s[end:]
     s = replace_once(s, "  const %s_int k = %s_N - 1 - t;\n" % (P, PU),
                      "  const %s_int k = %s_N - 1 - t;\n  ins_open(1000 + (int)k);\n" % (P, PU))
-    rounds = "static void %s_condense_rounds(%s_solver *s, %s_rounds *r)\n{\n  %s_int t;\n" % (P, P, P, P)
+    rounds = ("static void %s_condense_rounds(%s_solver *s, %s_rounds *r, %s_int slot)\n{\n"
+              "  %s_int t;\n" % (P, P, P, P, P))
     code = CODE.replace("PU_", PU + "_").replace("P_", P + "_")
     s = replace_once(s, rounds, code + rounds + "  ins_open(-1);\n  ins_close();\n")
     loop = ("  for (t = P_take_next(&r->next); t < PU_EARLY_TASKS + PU_LATER_TASKS;\n"
@@ -137,8 +138,10 @@ def instrument(src, prefix):
     s = replace_once(s, "  %s_claims_next_epoch(s);\n" % P,
                      "  %s_claims_next_epoch(s);\n  if (ins_region < INS_REGIONS) ins_reg0[ins_region] = __rdtsc();\n" % P)
     mark = "  if (ins_region < INS_REGIONS) ins_reg1[ins_region] = __rdtsc();\n  ins_region++;\n"
-    for tail in ("#pragma omp parallel num_threads(s->team)\n    %s_condense_rounds(s, &r);\n" % P,
-                 "#endif\n  %s_condense_rounds(s, &r);\n" % P):
+    team = "s->team < %s_THREADS_MAX ? s->team : %s_THREADS_MAX" % (PU, PU)
+    for tail in ("#pragma omp parallel num_threads(%s)\n    %s_condense_rounds(s, &r, "
+                 "omp_get_thread_num());\n" % (team, P),
+                 "#endif\n  %s_condense_rounds(s, &r, 0);\n" % P):
         s = replace_once(s, tail, tail + mark)
     return HEADER + s
 

@@ -76,7 +76,7 @@ TEST(CliGuards, TheReportAndTheConsoleStateEachSolversMemory) {
   for (const auto& s : rep["solvers"]) {
     const long bytes = s["memory_bytes"].get<long>();
     // the figure is the struct on a 64-bit host in the solver's precision, as laid out
-    EXPECT_EQ(bytes, s["memory"]["bytes"]["double"]["lp64"].get<long>()) << s["name"];
+    EXPECT_EQ(bytes, s["memory"]["bytes"]["lp64"].get<long>()) << s["name"];
     EXPECT_GT(bytes, 1000);
     EXPECT_NE(r.out.find("solver " + s["name"].get<std::string>() + " ("), std::string::npos);
   }

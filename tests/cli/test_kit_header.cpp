@@ -46,7 +46,8 @@ TEST(KitHeader, TheNmpcHeaderIsTheDocumentedApiOnly) {
   EXPECT_EQ(h.find("vehicle_nmpc_qp"), std::string::npos);
   EXPECT_EQ(h.find("vehicle_nmpc_integrator"), std::string::npos);
   EXPECT_NE(h.find("#include \"vehicle_nmpc_internal.h\""), std::string::npos);
-  EXPECT_LT(count(h, "\n"), 250);
+  // 18 documented calls, the statuses and the named rows: a page a call at most, no internals
+  EXPECT_LT(count(h, "\n"), 275);
   // the rows named from the model (`bound obstacle: ey ...`, `bound delta ...`), with lines
   EXPECT_NE(h.find("#define VEHICLE_NMPC_H_OBSTACLE 1 /* model/vehicle_nmpc.rti:33 */"),
             std::string::npos) << h;

@@ -23,7 +23,7 @@ check_run() {
       n++
       if ($(NF - 1) != "status") { print ex ": no status: " $0; bad = 1 }
       s = $NF
-      if (s !~ /^(solved|qp_iteration_limit|qp_failed_kept_previous_plan|integrator_failed|nan_input|bad_argument|not_prepared)$/) {
+      if (s !~ /^(solved|qp_iteration_limit|qp_failed_kept_previous_plan|integrator_failed|nan_input|bad_argument|not_prepared|implausible_input)$/) {
         print ex ": unknown status " s; bad = 1
       }
       for (i = 3; i < NF - 1; i++)

@@ -16,11 +16,6 @@
  * model's before the Huber split), rti_init_xbar[], rti_init_sigma_prior[] and
  * rti_init_sigma_process[]. */
 
-/* The measurement gate lets a measurement through after this many refusals in a row. */
-#ifndef RTI_GATE_PERSIST
-#define RTI_GATE_PERSIST RTI_N
-#endif
-
 static void rti_mhe_init(rti_solver *s)
 {
   rti_int i, k;
@@ -263,30 +258,17 @@ rti_int rti_feedback(rti_solver *s, const rti_real *y, const rti_real *u_applied
   if (!s->prepared) return rti_fallback_estimate(s, x_est, RTI_NOT_PREPARED);
   for (i = 0; i < RTI_NYN; ++i) dy[i] = y[i] - s->yN_prep[i];
   /* a measurement RTI_GATE_SIGMAS of its standard deviations (the weight's 1/sigma^2)
-     from its prediction at the newest node (h(x_N) = yN_prep + the terminal residual) is
-     a sensor fault: kept out of the window, where it would stay N samples. Not before
-     the first accepted measurement (the window is then init's or the user's guess), and
-     not after RTI_GATE_PERSIST refusals in a row: a sensor that keeps saying so for a
-     window's length is not glitching, the window is what is wrong, and refusing it for
-     good would lock the estimator out. */
-  if (s->have_meas && s->gate_refused < RTI_GATE_PERSIST) {
-    const rti_real *resN = s->res + RTI_N * (RTI_NY > RTI_NYN ? RTI_NY : RTI_NYN);
-    rti_int far = 0;
-    for (i = 0; i < RTI_NYN; ++i) {
-      const rti_real e = dy[i] - resN[i];
-      far |= e * e * s->WN[i + RTI_NYN * i] > RTI_GATE_SIGMAS * RTI_GATE_SIGMAS;
-    }
-    for (i = 0; i < RTI_NMC; ++i) { /* the applied controls against the plan's, alike */
-      rti_int r = RTI_NYN + i, c = rti_meas_ctrl[i];
-      rti_real d = u_applied[c] - s->u[(RTI_N - 1) * RTI_NV + c];
-      far |= d * d * s->W[r + RTI_NY * r] > RTI_GATE_SIGMAS * RTI_GATE_SIGMAS;
-    }
-    if (far) {
-      ++s->gate_refused;
+     from its prediction is a sensor fault: kept out of the window, where it would stay
+     N samples */
+  for (i = 0; i < RTI_NYN; ++i)
+    if (dy[i] * dy[i] * s->WN[i + RTI_NYN * i] > RTI_GATE_SIGMAS * RTI_GATE_SIGMAS)
       return rti_fallback_estimate(s, x_est, RTI_IMPLAUSIBLE_INPUT);
-    }
+  for (i = 0; i < RTI_NMC; ++i) { /* the applied controls against the plan's, alike */
+    rti_int r = RTI_NYN + i, c = rti_meas_ctrl[i];
+    rti_real d = u_applied[c] - s->u[(RTI_N - 1) * RTI_NV + c];
+    if (d * d * s->W[r + RTI_NY * r] > RTI_GATE_SIGMAS * RTI_GATE_SIGMAS)
+      return rti_fallback_estimate(s, x_est, RTI_IMPLAUSIBLE_INPUT);
   }
-  s->gate_refused = 0;
   rti_copy(n, s->gbase, s->gm);
   rti_gemv(n, RTI_NYN, 1, s->Gy, dy, s->gm);
   for (i = 0; i < RTI_NMC; ++i) {

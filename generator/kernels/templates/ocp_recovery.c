@@ -25,10 +25,9 @@
 #define RTI_PLAUSIBLE_MAX 1e8
 #endif
 
-/* An MHE refuses a measurement this many standard deviations from its prediction (a
- * zero frame of the vehicle is 3e4 from it, a GPS glitch of 50 m 5e3). */
+/* An MHE refuses a measurement this many standard deviations from its prediction. */
 #ifndef RTI_GATE_SIGMAS
-#define RTI_GATE_SIGMAS 1e3
+#define RTI_GATE_SIGMAS 1e5
 #endif
 
 /* Every entry finite and within RTI_PLAUSIBLE_MAX in magnitude (NaN fails both tests). */

@@ -36,7 +36,7 @@ typedef enum {
   RTI_BAD_ARGUMENT = 5,       /* index out of range, lower > upper, ...: nothing changed */
   RTI_NOT_PREPARED = 6,       /* feedback without a successful prepare: u0 is the fallback */
   RTI_IMPLAUSIBLE_INPUT = 7,  /* a measurement outside its plausibility (see above), a
-                                 reference beyond 1e8, or (MHE) a measurement 1e3 sigmas
+                                 reference beyond 1e8, or (MHE) a measurement 1e5 sigmas
                                  (RTI_GATE_SIGMAS) from its prediction: refused, nothing
                                  changed (feedback: the fallback is written) */
   RTI_STATUS_COUNT
@@ -145,7 +145,6 @@ struct rti_solver {
   rti_real x_meas[RTI_NX];          /* the last accepted measurement (NMPC: x0; MHE: the
                                        estimate), the held state of a recovery */
   rti_int have_meas;
-  rti_int gate_refused;             /* MHE: measurements its gate refused in a row */
   rti_int recover;                  /* the next prepare starts from the last good plan (1)
                                        or from the held state (2) */
   rti_int retried;                  /* prepares in a row whose first try failed */

@@ -123,6 +123,7 @@ static void rti_gemm_nn_dense(rti_int m, rti_int n, rti_int k, const rti_real *A
   }
 }
 
+#if RTI_NYN > 0 /* its one use: the terminal cost's Gauss-Newton block */
 /* C = beta C + A' B, column-major, A k x m, B k x n; C is not read when beta == 0. */
 static void rti_gemm_tn(rti_int m, rti_int n, rti_int k, const rti_real *A, const rti_real *B,
                         rti_real beta, rti_real *C)
@@ -135,6 +136,7 @@ static void rti_gemm_tn(rti_int m, rti_int n, rti_int k, const rti_real *A, cons
       C[i + m * j] = beta == 0 ? acc : beta * C[i + m * j] + acc;
     }
 }
+#endif
 
 /* 1 if the n x n column-major W has no nonzero off its diagonal. */
 static rti_int rti_is_diagonal(rti_int n, const rti_real *W)
