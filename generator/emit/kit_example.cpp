@@ -130,7 +130,8 @@ std::string mhe_main(const SolverLayout& L) {
     << "    " << p << "_measure(x, p, y);\n"
     << "    " << p << "_prepare(&solver);\n"
     << "    status = " << p << "_feedback(&solver, y, w, xest);\n"
-    << "    for (i = 0; i < NX; ++i) err = err > fabs(xest[i] - x[i]) ? err : fabs(xest[i] - x[i]);\n"
+    << "    for (i = 0; i < NX; ++i)\n"
+    << "      err = err > fabs((double)(xest[i] - x[i])) ? err : fabs((double)(xest[i] - x[i]));\n"
     << "    printf(\"sample %d x_est0 %.6g error %.3g status %s\\n\", k, (double)xest[0], err,\n"
     << "           " << p << "_status_string(status));\n"
     << "    if (status == " << L.PU << "_SOLVED) ++solved;\n"
@@ -172,9 +173,10 @@ std::string example_source(const SolverLayout& L) {
     for (size_t i = 0; i < P.measured_controls.size(); ++i) s << (i ? ", " : "") << P.measured_controls[i];
     s << (P.measured_controls.empty() ? "0" : "") << "}; /* the controls measured, in r's order */\n";
   }
-  s << "\n"
-    << plant_functions(L) << "\n" << kRk4 << "\n" << (L.mhe ? mhe_main(L) : nmpc_main(L));
-  return s.str();
+  s << "\n" << plant_functions(L) << "\n" << kRk4 << "\n";
+  // the plant in the solver's precision (float literals and sinf, ... for single); main
+  // prints in double, through explicit casts
+  return c_dialect(s.str(), P.precision) + (L.mhe ? mhe_main(L) : nmpc_main(L));
 }
 
 }  // namespace rtigen::emit

@@ -22,11 +22,10 @@ if grep -q '"precision": "double"' report.json || ! grep -q '"precision": "singl
   status=1
 fi
 for f in *.c; do
-  # the kit's example is a host program (stdio, a double RK4 plant): the kit test runs it
-  case "$f" in example_*.c) continue ;; esac
   gcc $strict -c "$f" -o "$tmp/host.o"
-  # the host-side descriptors take doubles by design (rtigen_interface.h); host only
-  case "$f" in *_interface.c) echo "$f: host ok"; continue ;; esac
+  # the host-side descriptors take doubles by design (rtigen_interface.h), and the kit's
+  # example is a host program (stdio; it prints through double casts): host only
+  case "$f" in *_interface.c|example_*.c) echo "$f: host ok"; continue ;; esac
   arm-none-eabi-gcc $m4f $strict -c "$f" -o "$tmp/m4f.o"
   helpers=$(arm-none-eabi-nm -u "$tmp/m4f.o" | awk '$2 ~ /^__aeabi_d/ {print $2}' | tr '\n' ' ')
   calls=$(arm-none-eabi-objdump -dr "$tmp/m4f.o" | grep -c "R_ARM_THM_CALL.*__aeabi_d" || true)
