@@ -46,7 +46,13 @@ struct Fault {
   bool replay = false;
 };
 
-constexpr int kSamples = 70, kStart = 6;
+// A fault starts at sample kStart and lasts its length; every run goes on for kAfter
+// samples after it clears, so a long fault gets the same time to be undone as a short
+// one. The fault-free run is as long as the run of the longest fault (kLongest).
+constexpr int kStart = 6, kAfter = 64, kLongest = 20;
+inline int samples(const Fault& f) {
+  return kStart + (f.target == Target::None ? kLongest : f.length) + kAfter;
+}
 
 struct Run {
   std::vector<Part> out;  // per sample: output, status, plan, plant state
@@ -178,7 +184,7 @@ Run run_loop(const Fault& f, int threads, const Run* nominal,
   for (int i = 0; i < A::nx; ++i) plant[i] = wobble(0, i, plant[i]);
   const bool refs = f.target == Target::Reference || f.target == Target::RandomReference;
   if (f.safe_control) EXPECT_EQ(A::set_fallback_control(s.get(), safe_control<A>(*s).data()), 0);
-  for (int k = 0; k < kSamples; ++k) {
+  for (int k = 0; k < samples(f); ++k) {
     const bool during = k >= kStart && k < end;
     if (k == kStart) saved.assign(s->yref, s->yref + A::N * A::ny);
     if (k == kStart) saved.insert(saved.end(), s->yrefN, s->yrefN + A::nyn);
@@ -198,7 +204,7 @@ Run run_loop(const Fault& f, int threads, const Run* nominal,
           << "sample " << k << ": " << A::status(st);
     if (!usable(st)) ++run.unusable[st];
     if (std::getenv("FAULT_TRACE") && f.name == std::getenv("FAULT_TRACE")) {
-      std::printf("k %2d prep %d (+%d) fb %d u %g plant", k, pst, s->recoveries - rec0, st, out[0]);
+      std::printf("k %2d prep %d (+%d) fb %d qp %d it %d u %g plant", k, pst, s->recoveries - rec0, st, (int)s->qp_status, (int)s->qp_iterations, out[0]);
       for (double v : plant) std::printf(" %.3g", v);
       std::printf("\n");
     }
@@ -231,7 +237,6 @@ Run run_loop(const Fault& f, int threads, const Run* nominal,
 inline bool known_failure(const std::string& solver, const std::string& fault) {
   static const char* const known[] = {
       "vehicle_nmpc: references 1e6 x1",       // one QP_FAILED 6 samples after the fault
-      "crane_nmpc50: NaN x10, safe control",  // the load still swings at the end
   };
   for (const char* k : known)
     if (solver + ": " + fault == k) return true;
@@ -250,15 +255,17 @@ void check_run(const Fault& f, const Run& run, const Run& nominal) {
   const bool in_window = A::mhe && f.target != Target::InvertedBounds;
   const int allowed = 3 + (in_window ? A::N : 0);
   std::string seq;  // the statuses from the fault's start, for the message
-  for (int k = kStart; k < kSamples; ++k) seq += " " + std::to_string(run.status[k]);
+  for (int k = kStart; k < samples(f); ++k) seq += " " + std::to_string(run.status[k]);
   EXPECT_LE(run.recovery, allowed) << "usable for good only " << run.recovery
                                    << " samples after the fault; statuses from its start:" << seq;
   if (f.replay) return;
   const std::vector<double>& end = run.state.back();
+  const std::size_t last = run.state.size() - 1;  // the fault-free run at the same sample
   for (int i = 0; i < A::nx; ++i) {
     double range = 1;
-    for (const auto& x : nominal.state) range = std::max(range, 1 + std::fabs(x[i]));
-    const double ref = nominal.state.back()[i];
+    for (std::size_t k = 0; k <= last; ++k)
+      range = std::max(range, 1 + std::fabs(nominal.state[k][i]));
+    const double ref = nominal.state[last][i];
     EXPECT_LE(std::fabs(end[i] - ref), 0.1 * range)
         << (A::mhe ? "estimate" : "plant state") << " " << i << " at the end: " << end[i]
         << " against " << ref << " without the fault; statuses from its start:" << seq;
@@ -281,9 +288,9 @@ std::vector<Fault> faults() {
         list.push_back({t, values[v], len, tname + " " + names[v] + " x" + std::to_string(len),
                         false, !A::mhe && !refusable(values[v])});
   if (A::mhe)
-    list.push_back({Target::Measurement, 1e3, 20, "impossible measurement x20"});
+    list.push_back({Target::Measurement, 1e3, kLongest, "impossible measurement x20"});
   else
-    list.push_back({Target::Reference, 1e3, 20, "impossible reference x20", false, true});
+    list.push_back({Target::Reference, 1e3, kLongest, "impossible reference x20", false, true});
   list.push_back({Target::InvertedBounds, 0, 1, "inverted bounds"});
   list.push_back({Target::Stale, 0, 10, "stale measurement x10"});
   list.push_back({Target::RandomMeasurement, 0, 12, "random measurement x12"});
