@@ -216,6 +216,23 @@ bool common_statement(const ast::OcpStmt& st, Items& it, const Scope& sc, ocp::P
   return true;
 }
 
+namespace {
+
+// `minimize [terminal] [linear] E` (after `minimize`): a cost term beyond least
+// squares; its form is checked where it is laid out (emit/solver_costs.cpp).
+ocp::CostTerm read_cost_term(Items& it, const Scope& sc) {
+  ocp::CostTerm c;
+  c.terminal = it.word("terminal");
+  c.linear = it.word("linear");
+  c.loc = it.loc();
+  c.expr = sc.scalar(it.expr(c.linear ? "a linear cost expression"
+                                      : "'lsq', 'linear', 'terminal' or a cost expression"));
+  it.finish();
+  return c;
+}
+
+}  // namespace
+
 ocp::Problem elaborate_ocp(const ast::Block& b, const model::Model& m) {
   ocp::Problem P;
   P.kind = ocp::Kind::Nmpc;
@@ -229,16 +246,8 @@ ocp::Problem elaborate_ocp(const ast::Block& b, const model::Model& m) {
     Items it(st);
     if (common_statement(st, it, sc, P, have_horizon)) continue;
     if (st.keyword == "minimize") {
-      if (it.word("linear")) {
-        ocp::LinearCost lc;
-        lc.loc = it.loc();
-        lc.expr = sc.scalar(it.expr("a linear cost expression"));
-        it.finish();
-        P.linear_costs.push_back(lc);
-      } else {
-        it.expect_word("lsq");
-        P.stage = read_lsq(it, sc, false, P);
-      }
+      if (it.word("lsq")) P.stage = read_lsq(it, sc, false, P);
+      else P.cost_terms.push_back(read_cost_term(it, sc));
     } else if (st.keyword == "terminal") {
       if (it.word("bound")) {
         read_bound(st, it, sc, P, true);

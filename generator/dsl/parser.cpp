@@ -245,6 +245,12 @@ class Parser {
       st.items.push_back(std::move(item));
       bound = true;
     }
+    if (st.keyword == "minimize" && at(Tok::Ident) && cur().text == "terminal") {
+      ast::OcpItem item;  // `minimize terminal [linear] E`: a word there, not a name
+      item.loc = cur().loc;
+      item.word = next().text;
+      st.items.push_back(std::move(item));
+    }
     if (bound && at(Tok::Ident) && pos_ + 1 < toks_.size() && toks_[pos_ + 1].kind == Tok::Colon) {
       st.label = next().text;  // `bound obstacle: ey in [...]`
       next();

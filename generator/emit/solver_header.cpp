@@ -13,6 +13,7 @@
 #include "emit/c_number.hpp"
 #include "emit/kernel_text.hpp"
 #include "emit/model_emitter.hpp"
+#include "emit/solver_costs.hpp"
 #include "emit/solver_ranges.hpp"
 #include "kernels/kernel_registry.hpp"
 
@@ -40,7 +41,8 @@ std::string problem_text(const SolverLayout& L) {
       << c_number(P.horizon) << " in " << t << ")\n"
       << " *     sum_k 1/2 |r(x_k, u_k) - yref_k|^2_W + 1/2 |rN(x_N) - yrefN|^2_WN\n"
       << " *     + sum_k (l1' s_k + 1/2 s_k' diag(l2) s_k) + l1N' s_N + 1/2 s_N' diag(l2N) s_N\n"
-      << " *     + linear cost\n"
+      << " *     + sum_k c' u_k (the `minimize linear` terms in the controls alone)\n"
+      << cost_text(P, [&](const dsl::SourceLoc& l) { return where(L, l); })
       << " *   subject to x_0 = x0 (the state measured at the sample: feedback's argument),\n"
       << " *     x_{k+1} = F(x_k, u_k, p_k) (the model integrated over one interval),\n"
       << " *     lbu <= u_k <= ubu, lbh - s_k <= h(x_k, u_k) <= ubh + s_k (s_k only on soft\n"
@@ -74,6 +76,7 @@ std::string problem_text(const SolverLayout& L) {
   roots.insert(roots.end(), P.stage.residual.begin(), P.stage.residual.end());
   if (P.terminal) roots.insert(roots.end(), P.terminal->residual.begin(), P.terminal->residual.end());
   for (const ocp::Constraint& c : P.constraints) roots.push_back(c.expr);
+  for (const ocp::CostTerm& c : P.cost_terms) roots.push_back(c.expr);
   if (m.graph->uses(roots, sym::Op::Select))
     s << " * Piecewise functions (if, abs, min, max) appear: their derivatives jump where\n"
       << " * they switch, so an optimum at a switch may make the iteration chatter.\n";

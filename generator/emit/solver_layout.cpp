@@ -182,8 +182,11 @@ SolverLayout lay_out_solver(const ocp::Problem& P) {
   classify(P, L);
   lay_out_rows(g, m.u_vars(), L);
   lay_out_linear_cost(P, g, L);
+  lay_out_costs(P, L);
   lay_out_cost(P, L);
-  L.ls_const = stage_jacobians_constant(g, P.stage.residual, m.x_vars(), m.u_vars());
+  // a general stage cost's Hessian changes the blocks Q, S, R with the point
+  L.ls_const = stage_jacobians_constant(g, P.stage.residual, m.x_vars(), m.u_vars()) &&
+               L.cost.support.empty();
   return L;
 }
 

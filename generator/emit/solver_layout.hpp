@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "emit/solver_costs.hpp"
 #include "ocp/ocp.hpp"
 
 namespace rtigen::emit {
@@ -30,6 +31,7 @@ struct SolverLayout {
   std::vector<int> slackN;                        // per terminal row: its slack or -1
   std::vector<double> l1N, l2N, backoffN;
   std::vector<double> lin;                        // linear cost per stage variable
+  CostLayout cost, costN;  // the other cost terms on the stages, at node N (solver_costs.hpp)
   std::vector<double> W, WN, yref, yrefN;
   nlohmann::json riccati;                         // the DARE's figures, if it was solved
   std::string source_dir;  // the model file's folder: model lines are named relative to it

@@ -60,10 +60,22 @@ struct Constraint {
   diag::SourceLoc loc;
 };
 
-// Σ_k cᵀ z_k for z = a control: e.g. the L1 part of a Huber penalty written as
-// `minimize linear rho*(wp + wm)`. Stored as a linear expression in the controls.
+// Σ_k cᵀ z_k for z = a control: the MHE's L1 part of a Huber penalty, rho*(wp + wm).
+// Stored as a linear expression in the controls.
 struct LinearCost {
   sym::Expr expr;  // must be linear in the controls and independent of the states
+  diag::SourceLoc loc;
+};
+
+// A cost term beyond least squares (`minimize [terminal] [linear] E`): Σ_k E(x_k, u_k, p_k)
+// on the stages, or E(x_N, p_N) at node N. Linear: E affine in x and u (coefficients may
+// depend on p), its gradient enters the condensed QP's gradient. General: any smooth E,
+// its exact gradient, and its exact Hessian made positive definite (eigenvalues clipped)
+// added to the Gauss-Newton blocks (emit/solver_costs.cpp).
+struct CostTerm {
+  sym::Expr expr;
+  bool linear = false;
+  bool terminal = false;
   diag::SourceLoc loc;
 };
 
@@ -109,6 +121,7 @@ struct Problem {
   std::optional<RiccatiPoint> riccati_at;
   std::vector<Constraint> constraints;
   std::vector<LinearCost> linear_costs;
+  std::vector<CostTerm> cost_terms;
   double levenberg_marquardt = 0.0;  // added to the condensed Hessian's diagonal
   // NMPC: feedback's QP starts from the previous sample's active set, shifted
   // (`warmstart previous`, the default), or prepare solves the QP at the predicted

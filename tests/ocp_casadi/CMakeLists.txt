@@ -58,6 +58,26 @@ foreach(p ${track_solvers})
 endforeach()
 crosscheck_tests(crosscheck_track.py)
 
+# The costs beyond least squares (costs.rti, crosscheck_costs.py): linear costs on the
+# states, a minimum-time race, general smooth costs.
+set(cost_solvers pend_linear pend_general pend_clipped race_time)
+set(srcs)
+foreach(p ${cost_solvers})
+  list(APPEND srcs ${p}.c ${p}.h)
+endforeach()
+rtigen_add_generated(ocp_casadi_costs_gen MODEL "${CMAKE_CURRENT_SOURCE_DIR}/costs.rti"
+  SOURCES ${srcs} ARGS -q)
+if(OpenMP_C_FOUND)
+  target_link_libraries(ocp_casadi_costs_gen PUBLIC OpenMP::OpenMP_C)
+endif()
+foreach(p ${cost_solvers})
+  string(TOUPPER ${p} PU)
+  add_executable(converge_${p} converge.c)
+  target_compile_definitions(converge_${p} PRIVATE SOLVER=${p} SOLVER_UC=${PU})
+  target_link_libraries(converge_${p} PRIVATE ocp_casadi_costs_gen)
+endforeach()
+crosscheck_tests(crosscheck_costs.py)
+
 if(casadi_missing)  # configure says so; the tests then fail, never pass silently
   message(WARNING "ocp_casadi: Python3 (${Python3_EXECUTABLE}) has no casadi: "
                   "run scripts/install-deps.sh")

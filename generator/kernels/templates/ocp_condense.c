@@ -107,6 +107,8 @@ static rti_int rti_prepare_stage(rti_solver *s, rti_int k, rti_int slot)
   rti_gemv_t(RTI_NY, RTI_NX, 1, WJx, res, q);
   rti_zero(RTI_NU, r);
   rti_gemv_t(RTI_NY, RTI_NU, 1, WJu, res, r);
+  rti_add_stage_cost(x, u, p, q, r, s->Q + k * RTI_NX * RTI_NX, s->S + k * RTI_NX * RTI_NU,
+                     s->R + k * RTI_NU * RTI_NU); /* ocp_costs.c */
 #if RTI_NH > 0
   rti_path(x, u, p, s->h + k * RTI_NHP, s->Dx + k * RTI_NHP * RTI_NX,
            s->Du + k * RTI_NHP * RTI_NU);
@@ -143,6 +145,7 @@ static void rti_prepare_terminal(rti_solver *s)
   (void)i;
   (void)x;
 #endif
+  rti_add_term_cost(x, p, q, Q); /* ocp_costs.c */
 #if RTI_NHN > 0
   rti_term_path(x, p, s->hN, s->DxN);
 #else
