@@ -120,6 +120,9 @@ ocp::Problem elaborate_mhe(const ast::Block& b, const model::Model& m) {
       ac.sigma_process = read_deviations(it, sc, nx);
       it.finish();
       P.arrival = ac;
+    } else if (st.keyword == "minimize") {
+      throw Error(st.loc, "an mhe block's cost is its measurements' least squares, the arrival "
+                          "cost and the huber penalties: 'minimize' is an ocp statement");
     } else {
       throw Error(st.loc, "unknown mhe statement '" + st.keyword +
                               "' (horizon, integrator, measure, huber, arrival, bound, levenberg, precision, qp)");

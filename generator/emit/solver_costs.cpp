@@ -15,11 +15,6 @@ namespace {
 
 using sym::Expr;
 
-bool depends_on_any(const sym::Graph& g, const std::vector<Expr>& f, const std::vector<Expr>& vars) {
-  if (vars.empty() || f.empty()) return false;
-  return sym::dependency_pattern(g, f, vars).nnz() > 0;
-}
-
 // A `minimize linear` term: affine in vars (its gradient may depend on the parameters).
 void check_linear(sym::Graph& g, const ocp::CostTerm& c, const std::vector<Expr>& vars) {
   for (Expr d : sym::jacobian(g, {c.expr}, vars).dense_column_major(g))
@@ -131,12 +126,17 @@ std::string cost_functions(const SolverLayout& L, nlohmann::json& ops) {
 std::string cost_text(const ocp::Problem& P,
                       const std::function<std::string(const diag::SourceLoc&)>& where) {
   if (P.cost_terms.empty()) return "";
+  bool general = false;
+  for (const ocp::CostTerm& c : P.cost_terms) general = general || !c.linear;
   std::ostringstream s;
   s << " *     + sum_k c(x_k, u_k, p_k) + cN(x_N, p_N): the `minimize` terms beyond least\n"
-    << " *     squares, with their exact gradient; a general (not `linear`) term's exact\n"
-    << " *     Hessian, its eigenvalues raised to at least 1.5e-8 (single precision:\n"
-    << " *     3.5e-4), joins the Gauss-Newton Hessian (the iteration converges to the\n"
-    << " *     problem's own optimum, at a linear rate):\n";
+    << " *     squares (stage terms on k = 0..N-1), with their exact gradient";
+  if (general)
+    s << "; a general\n"
+      << " *     term's exact Hessian, its eigenvalues raised to at least 1.5e-8 (single\n"
+      << " *     precision: 3.5e-4), joins the Gauss-Newton Hessian: the iteration converges\n"
+      << " *     to the problem's own optimum, at a linear rate";
+  s << ":\n";
   for (const ocp::CostTerm& c : P.cost_terms)
     s << " *       " << (c.terminal ? "terminal " : "stage    ") << (c.linear ? "linear  " : "general ")
       << where(c.loc) << "\n";

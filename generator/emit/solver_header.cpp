@@ -41,7 +41,6 @@ std::string problem_text(const SolverLayout& L) {
       << c_number(P.horizon) << " in " << t << ")\n"
       << " *     sum_k 1/2 |r(x_k, u_k) - yref_k|^2_W + 1/2 |rN(x_N) - yrefN|^2_WN\n"
       << " *     + sum_k (l1' s_k + 1/2 s_k' diag(l2) s_k) + l1N' s_N + 1/2 s_N' diag(l2N) s_N\n"
-      << " *     + sum_k c' u_k (the `minimize linear` terms in the controls alone)\n"
       << cost_text(P, [&](const dsl::SourceLoc& l) { return where(L, l); })
       << " *   subject to x_0 = x0 (the state measured at the sample: feedback's argument),\n"
       << " *     x_{k+1} = F(x_k, u_k, p_k) (the model integrated over one interval),\n"

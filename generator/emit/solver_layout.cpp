@@ -11,14 +11,15 @@
 
 namespace rtigen::emit {
 
-namespace {
-
-using sym::Expr;
-
-bool depends_on_any(const sym::Graph& g, const std::vector<Expr>& f, const std::vector<Expr>& vars) {
+bool depends_on_any(const sym::Graph& g, const std::vector<sym::Expr>& f,
+                    const std::vector<sym::Expr>& vars) {
   if (vars.empty() || f.empty()) return false;
   return sym::dependency_pattern(g, f, vars).nnz() > 0;
 }
+
+namespace {
+
+using sym::Expr;
 
 // True when the residual is affine in x and u, its Jacobians constants (acados'
 // LINEAR_LS): then Q, S, R = J' W J change only with W, and prepare reuses them.

@@ -41,6 +41,10 @@ struct SolverLayout {
 // solver cannot take.
 SolverLayout lay_out_solver(const ocp::Problem& P);
 
+// True when some of f depends on some of vars (Var nodes).
+bool depends_on_any(const sym::Graph& g, const std::vector<sym::Expr>& f,
+                    const std::vector<sym::Expr>& vars);
+
 // The C name of path row i (or terminal row i): the model's `bound NAME:` or, for an
 // unnamed bound of a single variable, that variable ("ey"); else "row<i>".
 std::string row_name(const SolverLayout& L, bool terminal, int i);

@@ -91,7 +91,7 @@ TEST(DslCosts, Misuse) {
   // an estimator's costs are its measurements' least squares
   EXPECT_DSL_ERROR(std::string(kModel) + "mhe e of m\n  horizon 5 intervals over 1\n"
                                          "  minimize exp(x)\nend\n",
-                   10, 3, "unknown mhe statement");
+                   10, 3, "'minimize' is an ocp statement");
 }
 
 }  // namespace

@@ -77,6 +77,16 @@ foreach(p ${cost_solvers})
   target_link_libraries(converge_${p} PRIVATE ocp_casadi_costs_gen)
 endforeach()
 crosscheck_tests(crosscheck_costs.py)
+# the Hessian clipping on matrices of known eigendecomposition: the test includes a
+# generated unit (pend_clipped.c) to reach its static function
+add_executable(test_cost_project cost_project.c)
+target_include_directories(test_cost_project PRIVATE
+  "${CMAKE_CURRENT_BINARY_DIR}/ocp_casadi_costs_gen")
+add_dependencies(test_cost_project ocp_casadi_costs_gen)
+target_link_libraries(test_cost_project PRIVATE m)
+set_target_properties(test_cost_project PROPERTIES C_STANDARD 90 C_EXTENSIONS OFF)
+add_test(NAME ocp_costs.hessian_clipping COMMAND test_cost_project)
+set_tests_properties(ocp_costs.hessian_clipping PROPERTIES LABELS unit)
 
 if(casadi_missing)  # configure says so; the tests then fail, never pass silently
   message(WARNING "ocp_casadi: Python3 (${Python3_EXECUTABLE}) has no casadi: "
