@@ -41,41 +41,34 @@ function(crosscheck_tests script)
 endfunction()
 crosscheck_tests(crosscheck.py)
 
+# The generated library `gen` of the solvers of `model` (a file of this folder) and a
+# converge_<solver> driver for each.
+function(converge_drivers gen model)
+  set(srcs)
+  foreach(p ${ARGN})
+    list(APPEND srcs ${p}.c ${p}.h)
+  endforeach()
+  rtigen_add_generated(${gen} MODEL "${CMAKE_CURRENT_SOURCE_DIR}/${model}"
+    SOURCES ${srcs} ARGS -q)
+  foreach(p ${ARGN})
+    string(TOUPPER ${p} PU)
+    add_executable(converge_${p} converge.c)
+    target_compile_definitions(converge_${p} PRIVATE SOLVER=${p} SOLVER_UC=${PU})
+    target_link_libraries(converge_${p} PRIVATE ${gen})
+  endforeach()
+endfunction()
+
 # The race car on a curvature table (track.rti, crosscheck_track.py): tables, the
 # independent variable in expressions.
-set(track_solvers track_cubic track_linear)
-set(srcs)
-foreach(p ${track_solvers})
-  list(APPEND srcs ${p}.c ${p}.h)
-endforeach()
-rtigen_add_generated(ocp_casadi_track_gen MODEL "${CMAKE_CURRENT_SOURCE_DIR}/track.rti"
-  SOURCES ${srcs} ARGS -q)
-foreach(p ${track_solvers})
-  string(TOUPPER ${p} PU)
-  add_executable(converge_${p} converge.c)
-  target_compile_definitions(converge_${p} PRIVATE SOLVER=${p} SOLVER_UC=${PU})
-  target_link_libraries(converge_${p} PRIVATE ocp_casadi_track_gen)
-endforeach()
+converge_drivers(ocp_casadi_track_gen track.rti track_cubic track_linear)
 crosscheck_tests(crosscheck_track.py)
 
 # The costs beyond least squares (costs.rti, crosscheck_costs.py): linear costs on the
 # states, a minimum-time race, general smooth costs.
-set(cost_solvers pend_linear pend_general pend_clipped race_time)
-set(srcs)
-foreach(p ${cost_solvers})
-  list(APPEND srcs ${p}.c ${p}.h)
-endforeach()
-rtigen_add_generated(ocp_casadi_costs_gen MODEL "${CMAKE_CURRENT_SOURCE_DIR}/costs.rti"
-  SOURCES ${srcs} ARGS -q)
-if(OpenMP_C_FOUND)
+converge_drivers(ocp_casadi_costs_gen costs.rti pend_linear pend_general pend_clipped race_time)
+if(OpenMP_C_FOUND)  # 2 threads run 2 threads
   target_link_libraries(ocp_casadi_costs_gen PUBLIC OpenMP::OpenMP_C)
 endif()
-foreach(p ${cost_solvers})
-  string(TOUPPER ${p} PU)
-  add_executable(converge_${p} converge.c)
-  target_compile_definitions(converge_${p} PRIVATE SOLVER=${p} SOLVER_UC=${PU})
-  target_link_libraries(converge_${p} PRIVATE ocp_casadi_costs_gen)
-endforeach()
 crosscheck_tests(crosscheck_costs.py)
 # the Hessian clipping on matrices of known eigendecomposition: the test includes a
 # generated unit (pend_clipped.c) to reach its static function

@@ -313,6 +313,23 @@ def run_case(name, drivers):
     return not check.fails
 
 
+def midpoint_stages(ca, X, U, h, rhs, steps=2):
+    """The stage values K of a plan (X, U) under the Gauss-Legendre 1 integrator with
+    `steps` steps of length h per interval: each step's K = rhs(x + h/2 K, u, k, j)
+    solved by Newton from rhs(x, u, k, j) (k the interval, j the step)."""
+    K = []
+    kv = ca.SX.sym("k", X[0].shape[0])
+    for k in range(len(U)):
+        xs = X[k]
+        for j in range(steps):
+            res = ca.Function("res", [kv], [kv - rhs(xs + 0.5 * h * kv, U[k], k, j)])
+            Kj = ca.rootfinder("rf", "newton", res, {"abstol": 1e-15, "max_iter": 100})(
+                rhs(xs, U[k], k, j))
+            K.append(Kj)
+            xs = xs + h * Kj
+    return K
+
+
 def cli(doc, cases_by_name, run):
     """The command line of a cross-check script: --list, or run the cases given."""
     ap = argparse.ArgumentParser(description=doc.splitlines()[0])

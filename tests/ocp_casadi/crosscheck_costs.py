@@ -22,7 +22,7 @@ import os
 import subprocess
 import sys
 
-from crosscheck import IPOPT_OPTIONS, Checks, cli, flatten, pend_rhs
+from crosscheck import IPOPT_OPTIONS, Checks, cli, flatten, midpoint_stages, pend_rhs
 from crosscheck_track import L, curvature
 
 INF = math.inf
@@ -169,18 +169,8 @@ class Ocp:
         n = rti["nx"]
         X = [ca.DM(rti["x"][n * k:n * k + nx]) for k in range(N + 1)]
         U = [ca.DM(rti["u"][nu * k:nu * k + nu]) for k in range(N)]
-        K = []
-        kv = ca.SX.sym("k", nx)
-        for k in range(N):
-            xs = X[k]
-            for j in range(2):
-                f = self.m["rhs"]
-                res = ca.Function("res", [kv], [kv - f(ca, xs + 0.5 * self.h * kv, U[k],
-                                                       self.kap[k][j])])
-                Kj = ca.rootfinder("rf", "newton", res, {"abstol": 1e-15, "max_iter": 100})(
-                    f(ca, xs, U[k], self.kap[k][j]))
-                K.append(Kj)
-                xs = xs + self.h * Kj
+        K = midpoint_stages(ca, X, U, self.h,
+                            lambda x, u, k, j: self.m["rhs"](ca, x, u, self.kap[k][j]))
         J, g, lbg, ubg = self.build(X, U, K)
         gv = [float(v) for v in ca.DM(g).full().ravel()]
         viol = max(max(lo - v, v - hi, 0.0) for v, lo, hi in zip(gv, lbg, ubg))
