@@ -70,15 +70,23 @@ void lay_out_costs(const ocp::Problem& P, SolverLayout& L) {
   const std::vector<Expr> x = m.x_vars(), u = m.u_vars();
   std::vector<Expr> xu = x;
   xu.insert(xu.end(), u.begin(), u.end());
+  // what a term may move: not a time-domain model's clock state, which the horizon fixes
+  std::vector<Expr> x_free, xu_free;
+  for (size_t i = 0; i < x.size(); ++i)
+    if (static_cast<int>(i) != m.clock) x_free.push_back(x[i]);
+  xu_free = x_free;
+  xu_free.insert(xu_free.end(), u.begin(), u.end());
+  const std::string clock = m.clock >= 0 ? " (the clock state " + m.states[m.clock].name +
+                                               " is fixed by the horizon)" : "";
   Expr stage = g.zero(), term = g.zero();
   bool any_stage = false, any_term = false;
   for (const ocp::CostTerm& c : P.cost_terms) {
     if (L.mhe) throw dsl::Error(c.loc, "an mhe block takes least-squares costs only");
     if (c.terminal && depends_on_any(g, {c.expr}, u))
       throw dsl::Error(c.loc, "a terminal cost must not depend on the controls (x_N has none)");
-    if (!depends_on_any(g, {c.expr}, c.terminal ? x : xu))
+    if (!depends_on_any(g, {c.expr}, c.terminal ? x_free : xu_free))
       throw dsl::Error(c.loc, std::string("this cost term depends on no ") +
-                                  (c.terminal ? "state" : "state or control") +
+                                  (c.terminal ? "state" : "state or control") + clock +
                                   ": it cannot change the solution");
     if (c.linear) check_linear(g, c, c.terminal ? x : xu);
     if (constant_control_gradient(g, c, m, L.lin)) continue;

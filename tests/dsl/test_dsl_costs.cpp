@@ -86,6 +86,22 @@ TEST(DslCosts, Misuse) {
   EXPECT_LAYOUT_ERROR("  minimize terminal linear w\n", 11, 28, "must not depend on the controls");
   EXPECT_LAYOUT_ERROR("  minimize 3*q\n", 11, 12, "depends on no state or control");
   EXPECT_LAYOUT_ERROR("  minimize terminal linear 2\n", 11, 28, "depends on no state");
+  // a time-domain model's clock: its value at every node is fixed by the horizon
+  const std::string timed = "model c\n  state x\n  control u\n  independent t\n  der x = u*t\nend\n"
+                            "ocp o of c\n  horizon 5 intervals over 1\n  minimize lsq [x, u]\n";
+  for (const char* term : {"  minimize terminal linear 2*t\n", "  minimize t^2\n"}) {
+    Program p = parse_string(timed + term + "end\n", "t.rti");
+    try {
+      emit::lay_out_solver(p.problems.at(0));
+      ADD_FAILURE() << "no error for " << term;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.loc.line, 10);
+      EXPECT_NE(e.message.find("the clock state t is fixed by the horizon"), std::string::npos)
+          << e.message;
+    }
+  }
+  Program moving = parse_string(timed + "  minimize terminal x*t\nend\n", "t.rti");
+  EXPECT_TRUE(emit::lay_out_solver(moving.problems.at(0)).costN.present);  // x moves
   EXPECT_DSL_ERROR(with_ocp("  minimize terminal\n"), 11, 3, "or a cost expression");
   EXPECT_DSL_ERROR(with_ocp("  minimize linear x y\n"), 11, 21, "unexpected text");
   // an estimator's costs are its measurements' least squares
