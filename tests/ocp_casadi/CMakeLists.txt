@@ -80,6 +80,17 @@ target_link_libraries(test_cost_project PRIVATE m)
 set_target_properties(test_cost_project PROPERTIES C_STANDARD 90 C_EXTENSIONS OFF)
 add_test(NAME ocp_costs.hessian_clipping COMMAND test_cost_project)
 set_tests_properties(ocp_costs.hessian_clipping PROPERTIES LABELS unit)
+# the costs in single precision: float only, on the host and the Cortex-M4F (the clipping's
+# Jacobi rotations included; tests/precision/check_single.sh)
+set(dir "${CMAKE_CURRENT_BINARY_DIR}/costs_single")
+add_custom_command(OUTPUT "${dir}/report.json"
+  COMMAND rtigen "${CMAKE_CURRENT_SOURCE_DIR}/costs.rti" -o "${dir}" --precision single -q
+  DEPENDS rtigen costs.rti racecar_body.rti
+  COMMENT "rtigen --precision single costs.rti" VERBATIM)
+add_custom_target(ocp_costs_single ALL DEPENDS "${dir}/report.json")
+add_test(NAME ocp_costs.single_float_only
+  COMMAND sh "${PROJECT_SOURCE_DIR}/tests/precision/check_single.sh" "${dir}")
+set_tests_properties(ocp_costs.single_float_only PROPERTIES LABELS unit TIMEOUT 600)
 
 if(casadi_missing)  # configure says so; the tests then fail, never pass silently
   message(WARNING "ocp_casadi: Python3 (${Python3_EXECUTABLE}) has no casadi: "
