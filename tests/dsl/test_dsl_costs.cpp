@@ -2,6 +2,7 @@
 // the solver's layout (the constant control gradient, the stage or terminal cost with its
 // gradient and the Hessian's support), and the errors of their misuse.
 #include "dsl_test_util.hpp"
+#include "emit/solver_emitter.hpp"
 #include "emit/solver_layout.hpp"
 
 namespace rtigen::dsl::test {
@@ -76,6 +77,23 @@ TEST(DslCosts, Layout) {
   EXPECT_EQ(c.cost.hess.size(), 4u);
   EXPECT_EQ(c.costN.support, (std::vector<int>{1}));
   EXPECT_FALSE(c.ls_const);
+}
+
+// The header's problem statement names each term with its file line; the Hessian's
+// clipping only where a general term is.
+TEST(DslCosts, HeaderStatesTheTerms) {
+  auto header = [](const std::string& body) {
+    Program p = parse_string(with_ocp(body), "t.rti");
+    return emit::solver_unit(p.problems.at(0)).files.at(0).content;
+  };
+  const std::string lin = header("  minimize linear 3*x\n  minimize terminal linear y\n");
+  EXPECT_NE(lin.find("stage    linear  model/t.rti:11"), std::string::npos) << lin;
+  EXPECT_NE(lin.find("terminal linear  model/t.rti:12"), std::string::npos);
+  EXPECT_EQ(lin.find("eigenvalues raised"), std::string::npos);
+  const std::string gen = header("  minimize exp(x)\n");
+  EXPECT_NE(gen.find("stage    general model/t.rti:11"), std::string::npos) << gen;
+  EXPECT_NE(gen.find("eigenvalues raised to at least 1.5e-8"), std::string::npos);
+  EXPECT_EQ(header("").find("beyond least"), std::string::npos);
 }
 
 TEST(DslCosts, Misuse) {
