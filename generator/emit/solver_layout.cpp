@@ -11,14 +11,15 @@
 
 namespace rtigen::emit {
 
-namespace {
-
-using sym::Expr;
-
-bool depends_on_any(const sym::Graph& g, const std::vector<Expr>& f, const std::vector<Expr>& vars) {
+bool depends_on_any(const sym::Graph& g, const std::vector<sym::Expr>& f,
+                    const std::vector<sym::Expr>& vars) {
   if (vars.empty() || f.empty()) return false;
   return sym::dependency_pattern(g, f, vars).nnz() > 0;
 }
+
+namespace {
+
+using sym::Expr;
 
 // True when the residual is affine in x and u, its Jacobians constants (acados'
 // LINEAR_LS): then Q, S, R = J' W J change only with W, and prepare reuses them.
@@ -182,8 +183,11 @@ SolverLayout lay_out_solver(const ocp::Problem& P) {
   classify(P, L);
   lay_out_rows(g, m.u_vars(), L);
   lay_out_linear_cost(P, g, L);
+  lay_out_costs(P, L);
   lay_out_cost(P, L);
-  L.ls_const = stage_jacobians_constant(g, P.stage.residual, m.x_vars(), m.u_vars());
+  // a general stage cost's Hessian changes the blocks Q, S, R with the point
+  L.ls_const = stage_jacobians_constant(g, P.stage.residual, m.x_vars(), m.u_vars()) &&
+               L.cost.support.empty();
   return L;
 }
 

@@ -41,22 +41,56 @@ function(crosscheck_tests script)
 endfunction()
 crosscheck_tests(crosscheck.py)
 
+# The generated library `gen` of the solvers of `model` (a file of this folder) and a
+# converge_<solver> driver for each.
+function(converge_drivers gen model)
+  set(srcs)
+  foreach(p ${ARGN})
+    list(APPEND srcs ${p}.c ${p}.h)
+  endforeach()
+  rtigen_add_generated(${gen} MODEL "${CMAKE_CURRENT_SOURCE_DIR}/${model}"
+    SOURCES ${srcs} ARGS -q)
+  foreach(p ${ARGN})
+    string(TOUPPER ${p} PU)
+    add_executable(converge_${p} converge.c)
+    target_compile_definitions(converge_${p} PRIVATE SOLVER=${p} SOLVER_UC=${PU})
+    target_link_libraries(converge_${p} PRIVATE ${gen})
+  endforeach()
+endfunction()
+
 # The race car on a curvature table (track.rti, crosscheck_track.py): tables, the
 # independent variable in expressions.
-set(track_solvers track_cubic track_linear)
-set(srcs)
-foreach(p ${track_solvers})
-  list(APPEND srcs ${p}.c ${p}.h)
-endforeach()
-rtigen_add_generated(ocp_casadi_track_gen MODEL "${CMAKE_CURRENT_SOURCE_DIR}/track.rti"
-  SOURCES ${srcs} ARGS -q)
-foreach(p ${track_solvers})
-  string(TOUPPER ${p} PU)
-  add_executable(converge_${p} converge.c)
-  target_compile_definitions(converge_${p} PRIVATE SOLVER=${p} SOLVER_UC=${PU})
-  target_link_libraries(converge_${p} PRIVATE ocp_casadi_track_gen)
-endforeach()
+converge_drivers(ocp_casadi_track_gen track.rti track_cubic track_linear)
 crosscheck_tests(crosscheck_track.py)
+
+# The costs beyond least squares (costs.rti, crosscheck_costs.py): linear costs on the
+# states, a minimum-time race, general smooth costs.
+converge_drivers(ocp_casadi_costs_gen costs.rti pend_linear pend_general pend_clipped race_time)
+if(OpenMP_C_FOUND)  # 2 threads run 2 threads
+  target_link_libraries(ocp_casadi_costs_gen PUBLIC OpenMP::OpenMP_C)
+endif()
+crosscheck_tests(crosscheck_costs.py)
+# the Hessian clipping on matrices of known eigendecomposition: the test includes a
+# generated unit (pend_clipped.c) to reach its static function
+add_executable(test_cost_project cost_project.c)
+target_include_directories(test_cost_project PRIVATE
+  "${CMAKE_CURRENT_BINARY_DIR}/ocp_casadi_costs_gen")
+add_dependencies(test_cost_project ocp_casadi_costs_gen)
+target_link_libraries(test_cost_project PRIVATE m)
+set_target_properties(test_cost_project PROPERTIES C_STANDARD 90 C_EXTENSIONS OFF)
+add_test(NAME ocp_costs.hessian_clipping COMMAND test_cost_project)
+set_tests_properties(ocp_costs.hessian_clipping PROPERTIES LABELS unit)
+# the costs in single precision: float only, on the host and the Cortex-M4F (the clipping's
+# Jacobi rotations included; tests/precision/check_single.sh)
+set(dir "${CMAKE_CURRENT_BINARY_DIR}/costs_single")
+add_custom_command(OUTPUT "${dir}/report.json"
+  COMMAND rtigen "${CMAKE_CURRENT_SOURCE_DIR}/costs.rti" -o "${dir}" --precision single -q
+  DEPENDS rtigen costs.rti racecar_body.rti
+  COMMENT "rtigen --precision single costs.rti" VERBATIM)
+add_custom_target(ocp_costs_single ALL DEPENDS "${dir}/report.json")
+add_test(NAME ocp_costs.single_float_only
+  COMMAND sh "${PROJECT_SOURCE_DIR}/tests/precision/check_single.sh" "${dir}")
+set_tests_properties(ocp_costs.single_float_only PROPERTIES LABELS unit TIMEOUT 600)
 
 if(casadi_missing)  # configure says so; the tests then fail, never pass silently
   message(WARNING "ocp_casadi: Python3 (${Python3_EXECUTABLE}) has no casadi: "
