@@ -10,6 +10,7 @@ target_sources(rtigen_core PRIVATE
   frontend.cpp
   lexer.cpp
   ocp_elaborate.cpp
+  ocp_perstage.cpp
   mhe_elaborate.cpp
   parser.cpp
   source.cpp)

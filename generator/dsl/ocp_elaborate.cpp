@@ -67,6 +67,7 @@ ocp::LeastSquares read_lsq(Items& it, const Scope& sc, bool terminal, ocp::Probl
       ls.yref = sc.numbers(e);
       if (ls.yref.size() != ls.residual.size())
         throw Error(e.loc, "the reference needs " + std::to_string(ls.residual.size()) + " values");
+    } else if (read_per_stage(it, ls, terminal)) {
     } else if (terminal && it.word("at")) {
       const ast::Expr& e = it.expr("[x..., u..., p...]");
       std::vector<double> v = sc.numbers(e);
@@ -83,7 +84,7 @@ ocp::LeastSquares read_lsq(Items& it, const Scope& sc, bool terminal, ocp::Probl
       if (pt.p.empty()) pt.p.assign(m.np(), 0.0);
       P.riccati_at = pt;
     } else {
-      throw Error(it.loc(), "expected 'weight', 'ref'" + std::string(terminal ? " or 'at'" : ""));
+      throw Error(it.loc(), "expected 'weight', 'ref'" + std::string(terminal ? " or 'at'" : " or 'per stage'"));
     }
   }
   for (Expr r : ls.residual)
@@ -106,13 +107,7 @@ void read_bound(const ast::OcpStmt& st, Items& it, const Scope& sc, ocp::Problem
   const std::string base = !st.label.empty() ? st.label
                            : be.kind == ast::Expr::Kind::Name ? be.name : std::string();
   it.expect_word("in");
-  const ast::Expr& re = it.expr("[lower, upper]");
-  std::vector<double> lh = sc.numbers(re);
-  if (lh.size() != 2) throw Error(re.loc, "expected [lower, upper]");
-  for (double& v : lh) v = v >= 1e300 ? 1e300 : v <= -1e300 ? -1e300 : v;
-  if (lh[0] > lh[1]) throw Error(re.loc, "the lower bound exceeds the upper bound");
-  c.lo = lh[0];
-  c.hi = lh[1];
+  read_bound_range(it.expr("[lower, upper]"), sc, *P.model, c);
   while (!it.done()) {
     if (it.word("soft")) {
       c.soft = true;
@@ -246,6 +241,8 @@ ocp::Problem elaborate_ocp(const ast::Block& b, const model::Model& m) {
       }
       if (!it.word("lsq")) throw Error(it.loc(), "expected 'lsq' or 'bound' after 'terminal'");
       P.terminal = read_lsq(it, sc, true, P);
+    } else if (st.keyword == "shift") {
+      read_shift(it, P);
     } else if (st.keyword == "warmstart") {
       const SourceLoc at = it.loc();
       const std::string w = it.bare_name();
@@ -254,7 +251,7 @@ ocp::Problem elaborate_ocp(const ast::Block& b, const model::Model& m) {
       it.finish();
     } else {
       throw Error(st.loc, "unknown ocp statement '" + st.keyword +
-                              "' (horizon, integrator, minimize, terminal, bound, levenberg, warmstart, precision, qp)");
+                              "' (horizon, integrator, minimize, terminal, bound, levenberg, warmstart, shift, precision, qp)");
     }
   }
   if (!have_horizon) throw Error(b.loc, "ocp '" + b.name + "' has no 'horizon' statement");

@@ -178,6 +178,16 @@ class Items {
     if (done() || !s_.items[k_].expr) throw Error(loc(), std::string("expected ") + what + " here");
     return *s_.items[k_++].expr;
   }
+  // The word w, or a bare name spelled w (`per stage`, `shift references`): consumed.
+  bool word_name(const char* w) {
+    if (done()) return false;
+    const ast::OcpItem& i = s_.items[k_];
+    if (i.word == w || (i.expr && i.expr->kind == ast::Expr::Kind::Name && i.expr->name == w)) {
+      ++k_;
+      return true;
+    }
+    return false;
+  }
   // A bare name (e.g. `gl2`, `riccati`), or "" when the next item is something else.
   std::string bare_name() {
     if (done() || !s_.items[k_].expr || s_.items[k_].expr->kind != ast::Expr::Kind::Name) return "";
@@ -196,6 +206,13 @@ class Items {
 // horizon, integrator, bound, levenberg, precision: true when `st` was one of them.
 bool common_statement(const ast::OcpStmt& st, Items& it, const Scope& sc, ocp::Problem& P,
                       bool& have_horizon);
+
+// ocp_perstage.cpp: a bound's [lo, hi] (constants or expressions of the parameters),
+// `per stage` after a stage weight, the `shift` statement.
+void read_bound_range(const ast::Expr& re, const Scope& sc, const model::Model& m,
+                      ocp::Constraint& c);
+bool read_per_stage(Items& it, ocp::LeastSquares& ls, bool terminal);
+void read_shift(Items& it, ocp::Problem& P);
 
 ocp::Problem elaborate_mhe(const ast::Block& b, const model::Model& m);
 

@@ -6,6 +6,7 @@
 
 #include "dsl/diagnostics.hpp"
 #include "emit/kernel_text.hpp"
+#include "emit/solver_perstage.hpp"
 #include "ocp/riccati.hpp"
 #include "symbolic/derivative.hpp"
 
@@ -60,8 +61,8 @@ void classify(const ocp::Problem& P, SolverLayout& L) {
   for (const ocp::Constraint& k : P.constraints) {
     int iu = index_in(u, k.expr);
     if (iu >= 0 && !k.soft) {
-      L.lbu[iu] = std::max(L.lbu[iu], k.lo);
-      L.ubu[iu] = std::min(L.ubu[iu], k.hi);
+      if (!k.lo_param) L.lbu[iu] = std::max(L.lbu[iu], k.lo);  // else: at prepare
+      if (!k.hi_param) L.ubu[iu] = std::min(L.ubu[iu], k.hi);
       if (L.lbu[iu] > L.ubu[iu])
         throw dsl::Error(k.loc, "the bounds of control " + m.controls[iu].name + " admit no value");
       continue;
@@ -93,8 +94,8 @@ void lay_out_rows(sym::Graph& g, const std::vector<Expr>& u, SolverLayout& L) {
     }
     L.nrow += k.soft ? 2 : 1;
     L.uses_u[i] = depends_on_any(g, {k.expr}, u) ? 1 : 0;
-    L.lbh.push_back(k.lo);
-    L.ubh.push_back(k.hi);
+    L.lbh.push_back(k.lo_param ? -1e300 : k.lo);  // a side given by parameters: at prepare
+    L.ubh.push_back(k.hi_param ? 1e300 : k.hi);
   }
   // the terminal rows: a soft one has a slack of its own at node N (the last NSN QP
   // variables) and two rows, as on the stages
@@ -112,8 +113,8 @@ void lay_out_rows(sym::Graph& g, const std::vector<Expr>& u, SolverLayout& L) {
       L.backoffN[i] = k.backoff;
     }
     L.nrown += k.soft ? 2 : 1;
-    L.lbhN.push_back(k.lo);
-    L.ubhN.push_back(k.hi);
+    L.lbhN.push_back(k.lo_param ? -1e300 : k.lo);
+    L.ubhN.push_back(k.hi_param ? 1e300 : k.hi);
   }
   L.nv = L.nu + L.ns;
 }
@@ -181,9 +182,11 @@ SolverLayout lay_out_solver(const ocp::Problem& P) {
     throw dsl::Error(P.terminal->loc, "the terminal residual must not depend on the controls");
   classify(P, L);
   lay_out_rows(g, m.u_vars(), L);
+  lay_out_param_bounds(P, L);
   lay_out_linear_cost(P, g, L);
   lay_out_cost(P, L);
-  L.ls_const = stage_jacobians_constant(g, P.stage.residual, m.x_vars(), m.u_vars());
+  // a weight per stage: the blocks differ between stages, so none is reused
+  L.ls_const = !P.stage.per_stage && stage_jacobians_constant(g, P.stage.residual, m.x_vars(), m.u_vars());
   return L;
 }
 

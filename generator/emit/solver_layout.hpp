@@ -31,6 +31,10 @@ struct SolverLayout {
   std::vector<double> l1N, l2N, backoffN;
   std::vector<double> lin;                        // linear cost per stage variable
   std::vector<double> W, WN, yref, yrefN;
+  // the bound sides given by parameters (solver_perstage.hpp): each side's array (0 lbu,
+  // 1 ubu, 2 lbh, 3 ubh, 4 lbhN, 5 ubhN), its entry there, its expression of p
+  std::vector<int> pb_target, pb_index;
+  std::vector<sym::Expr> pb_expr;
   nlohmann::json riccati;                         // the DARE's figures, if it was solved
   std::string source_dir;  // the model file's folder: model lines are named relative to it
 };

@@ -36,6 +36,9 @@ struct LeastSquares {
   WeightKind kind = WeightKind::Diagonal;
   std::vector<double> weight;
   std::vector<double> yref;  // initial reference (zeros when the file gives none)
+  // `weight ... per stage` (stage cost only): a weight per stage, set_weight(s, k, W) for
+  // one stage; otherwise one weight shared by the stages (N - 1 fewer NY x NY arrays)
+  bool per_stage = false;
   diag::SourceLoc loc;
 };
 
@@ -57,6 +60,9 @@ struct Constraint {
   bool soft = false;
   double l1 = 0.0, l2 = 0.0, backoff = 0.0;
   bool terminal = false;  // `terminal bound`: on x_N only (a function of x and p)
+  // a side given by an expression of the parameters (`bound u in [-umax, umax]`): lo/hi
+  // are then unused, the side is evaluated from each stage's parameters at prepare
+  std::optional<sym::Expr> lo_param, hi_param;
   diag::SourceLoc loc;
 };
 
@@ -117,6 +123,9 @@ struct Problem {
   // the QP's cap on active-set changes per solve (`qp max_iterations K`); the generated
   // <P>_QP_MAX_ITERATIONS, settable at run time (set_max_qp_iterations)
   int qp_max_iterations = 10000;
+  // `shift references params`: rti_shift also moves the stage references / the stage
+  // parameters one stage ahead with the plan (the last stage, and node N, keep theirs)
+  bool shift_references = false, shift_params = false;
   model::Precision precision = model::Precision::Double;  // of the generated solver
   // most threads the preparation runs (rtigen --threads-max): the solver's struct has an
   // integrator scratch for each

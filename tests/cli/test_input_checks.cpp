@@ -18,7 +18,7 @@ namespace {
 // One solver's calls, so that both run the same checks.
 template <class S>
 struct Api {
-  int ny, nyn, nx;
+  int ny, nyn, nx, N;
   int (*init)(S*);
   int (*set_weight)(S*, int, const double*);
   const double* (*W)(const S*, int terminal);
@@ -44,15 +44,15 @@ template <class S>
 void check_weights(S& s, S& copy, const Api<S>& a) {
   ASSERT_EQ(a.init(&s), 0);
   for (int terminal = 0; terminal < 2; ++terminal) {
-    const int n = terminal ? a.nyn : a.ny;
+    const int n = terminal ? a.nyn : a.ny, stage = terminal ? a.N : -1;  // -1: every stage
     std::vector<double> good = coupled(a.W(&s, terminal), n);
-    ASSERT_EQ(a.set_weight(&s, terminal, good.data()), 0) << "a definite full weight";
+    ASSERT_EQ(a.set_weight(&s, stage, good.data()), 0) << "a definite full weight";
     for (int i = 0; i < n; ++i)  // stored as (W + W')/2 (a Riccati weight is symmetric to
       for (int j = 0; j < n; ++j)  // rounding only)
         EXPECT_EQ(a.W(&s, terminal)[i + n * j], (good[i + n * j] + good[j + n * i]) / 2);
     std::memcpy(&copy, &s, sizeof s);
     auto refused = [&](const std::vector<double>& W, const char* what) {
-      EXPECT_EQ(a.set_weight(&s, terminal, W.data()), 5) << what << " terminal " << terminal;
+      EXPECT_EQ(a.set_weight(&s, stage, W.data()), 5) << what << " terminal " << terminal;
       EXPECT_EQ(std::memcmp(&copy, &s, sizeof s), 0) << what << ": something changed";
     };
     std::vector<double> neg = good;  // W = -W
@@ -76,12 +76,12 @@ void check_weights(S& s, S& copy, const Api<S>& a) {
     std::vector<double> rank1(n * n);
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) rank1[i + n * j] = v[i] * v[j];
-    EXPECT_EQ(a.set_weight(&s, terminal, rank1.data()), 0) << "rank one, terminal " << terminal;
-    if (terminal) EXPECT_EQ(a.set_weight(&s, terminal, zero.data()), 0) << "a zero terminal weight";
+    EXPECT_EQ(a.set_weight(&s, stage, rank1.data()), 0) << "rank one, terminal " << terminal;
+    if (terminal) EXPECT_EQ(a.set_weight(&s, stage, zero.data()), 0) << "a zero terminal weight";
     // an asymmetry within the tolerance is accepted and stored symmetrised
     std::vector<double> near = good;
     near[1] *= 1 + 1e-15;
-    ASSERT_EQ(a.set_weight(&s, terminal, near.data()), 0);
+    ASSERT_EQ(a.set_weight(&s, stage, near.data()), 0);
     EXPECT_EQ(a.W(&s, terminal)[1], a.W(&s, terminal)[n]);
   }
 }
@@ -91,13 +91,14 @@ void check_weights(S& s, S& copy, const Api<S>& a) {
 TEST(InputChecks, PendulumWeights) {
   check_weights(ps, ps_copy,
                 Api<pendulum_swingup_solver>{PENDULUM_SWINGUP_NY, PENDULUM_SWINGUP_NYN,
-                                             PENDULUM_SWINGUP_NX, pendulum_swingup_init,
+                                             PENDULUM_SWINGUP_NX, PENDULUM_SWINGUP_N,
+                                             pendulum_swingup_init,
                                              pendulum_swingup_set_weight, pendulum_W});
 }
 
 TEST(InputChecks, VehicleWeights) {
   check_weights(vs, vs_copy,
-                Api<vehicle_nmpc_solver>{VEHICLE_NMPC_NY, VEHICLE_NMPC_NYN, VEHICLE_NMPC_NX,
+                Api<vehicle_nmpc_solver>{VEHICLE_NMPC_NY, VEHICLE_NMPC_NYN, VEHICLE_NMPC_NX, VEHICLE_NMPC_N,
                                          vehicle_nmpc_init, vehicle_nmpc_set_weight, vehicle_W});
 }
 

@@ -304,16 +304,16 @@ void check_weights() {
   const std::vector<double> W(s->W, s->W + A::ny * A::ny);
   std::vector<double> neg(W), zero(W.size(), 0.0);
   for (double& w : neg) w = -w;
-  EXPECT_EQ(A::set_weight(s.get(), 0, neg.data()), A::BAD_ARGUMENT) << "W = -W";
-  EXPECT_EQ(A::set_weight(s.get(), 0, zero.data()), A::BAD_ARGUMENT) << "W = 0";
+  EXPECT_EQ(A::set_weight(s.get(), -1, neg.data()), A::BAD_ARGUMENT) << "W = -W";
+  EXPECT_EQ(A::set_weight(s.get(), -1, zero.data()), A::BAD_ARGUMENT) << "W = 0";
   EXPECT_TRUE(std::equal(W.begin(), W.end(), s->W)) << "the refused weight changed W";
-  EXPECT_EQ(A::set_weight(s.get(), 0, W.data()), 0) << "the file's own weight";
+  EXPECT_EQ(A::set_weight(s.get(), -1, W.data()), 0) << "the file's own weight";
   bool positive = false;  // a terminal weight with a positive diagonal entry, negated
   for (int i = 0; i < A::nyn; ++i) positive = positive || s->WN[i + A::nyn * i] > 0;
   if (positive) {
     std::vector<double> WN(s->WN, s->WN + A::nyn * A::nyn);
     for (double& w : WN) w = -w;
-    EXPECT_EQ(A::set_weight(s.get(), 1, WN.data()), A::BAD_ARGUMENT) << "WN = -WN";
+    EXPECT_EQ(A::set_weight(s.get(), A::N, WN.data()), A::BAD_ARGUMENT) << "WN = -WN";
   }
 }
 

@@ -90,10 +90,10 @@ TEST(MheKalman, NonDiagonalStageWeightIsRejected) {
   std::vector<double> W(ny * ny, 0.0), before(s.W, s.W + ny * ny);
   for (int i = 0; i < ny; ++i) W[i + ny * i] = 2.0 + i;
   W[1] = W[ny] = 0.5;
-  EXPECT_EQ(lti_mhe_set_weight(&s, 0, W.data()), LTI_MHE_BAD_ARGUMENT);
+  EXPECT_EQ(lti_mhe_set_weight(&s, -1, W.data()), LTI_MHE_BAD_ARGUMENT);
   EXPECT_EQ(std::vector<double>(s.W, s.W + ny * ny), before);
   W[1] = W[ny] = 0.0;
-  EXPECT_EQ(lti_mhe_set_weight(&s, 0, W.data()), 0);
+  EXPECT_EQ(lti_mhe_set_weight(&s, -1, W.data()), 0);
   EXPECT_EQ(s.W[ny + 1], 3.0);
   EXPECT_EQ(lti_mhe_prepare(&s), 0);
 }

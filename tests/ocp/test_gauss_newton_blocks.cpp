@@ -18,7 +18,7 @@ double blocks_error(const Mat& W) {
   EXPECT_EQ(pendulum_swingup_init(&s), 0);
   const double x0[NX] = {0.1, 2.5, -0.3, 0.7};
   EXPECT_EQ(pendulum_swingup_set_state_guess(&s, -1, x0), 0);
-  EXPECT_EQ(pendulum_swingup_set_weight(&s, 0, W.data()), 0);
+  EXPECT_EQ(pendulum_swingup_set_weight(&s, -1, W.data()), 0);
   EXPECT_EQ(pendulum_swingup_prepare(&s), 0);
   const Mat Jx = Eigen::Map<const Mat>(s.Jx, NY, NX), Ju = Eigen::Map<const Mat>(s.Ju, NY, NU);
   const Mat Q = Eigen::Map<const Mat>(s.Q, NX, NX), S = Eigen::Map<const Mat>(s.S, NX, NU),

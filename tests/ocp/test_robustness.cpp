@@ -56,7 +56,7 @@ TEST(Robustness, NaNOrInfInputsAreRejectedAndTheSolverStaysUsable) {
     EXPECT_EQ(pendulum_swingup_set_reference(&s, 3, yref.data()), PENDULUM_SWINGUP_NAN_INPUT);
     std::vector<double> W(PENDULUM_SWINGUP_NY * PENDULUM_SWINGUP_NY, 1.0);
     W[0] = bad;
-    EXPECT_EQ(pendulum_swingup_set_weight(&s, 0, W.data()), PENDULUM_SWINGUP_NAN_INPUT);
+    EXPECT_EQ(pendulum_swingup_set_weight(&s, -1, W.data()), PENDULUM_SWINGUP_NAN_INPUT);
     double lo[1] = {bad}, hi[1] = {1};
     EXPECT_EQ(pendulum_swingup_set_control_bounds(&s, -1, lo, hi),
               bad != bad ? PENDULUM_SWINGUP_NAN_INPUT : (lo[0] > hi[0] ? PENDULUM_SWINGUP_BAD_ARGUMENT : 0));

@@ -62,3 +62,18 @@ if(casadi_missing)  # configure says so; the tests then fail, never pass silentl
   message(WARNING "ocp_casadi: Python3 (${Python3_EXECUTABLE}) has no casadi: "
                   "run scripts/install-deps.sh")
 endif()
+
+# Per-stage data (perstage.rti, crosscheck_perstage.py, test_perstage.cpp): a weight per
+# stage, bounds given by parameters, references and parameters moved by the shift.
+set(ps_solvers ps_weights ps_shift)
+rtigen_add_generated(ocp_casadi_perstage_gen MODEL "${CMAKE_CURRENT_SOURCE_DIR}/perstage.rti"
+  SOURCES ps_weights.c ps_weights.h ps_shift.c ps_shift.h ARGS -q)
+foreach(p ${ps_solvers})
+  string(TOUPPER ${p} PU)
+  add_executable(converge_${p} converge_perstage.c)
+  target_compile_definitions(converge_${p} PRIVATE SOLVER=${p} SOLVER_UC=${PU})
+  target_link_libraries(converge_${p} PRIVATE ocp_casadi_perstage_gen)
+endforeach()
+crosscheck_tests(crosscheck_perstage.py)
+rtigen_add_gtest(test_ocp_perstage LABEL unit SOURCES test_perstage.cpp
+  LIBS ocp_casadi_perstage_gen)

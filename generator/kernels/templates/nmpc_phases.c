@@ -130,6 +130,9 @@ static rti_int rti_prepare_once(rti_solver *s)
 {
   rti_int k;
   s->prepared = 0;
+#if RTI_NBP > 0
+  rti_apply_param_bounds(s); /* the bounds given by parameters, from each node's */
+#endif
   if (rti_linearise_and_condense(s) != 0) return s->status = RTI_INTEGRATOR_FAILED;
   k = s->qp_factor_status;
 #if RTI_QP_PREDICT
@@ -210,6 +213,7 @@ rti_int rti_shift(rti_solver *s)
   rti_int k;
   rti_shift_active_set(s);
   rti_shift_good_plan(s);
+  rti_shift_data(s);
   for (k = 0; k < RTI_N; ++k) rti_copy(RTI_NX, s->x + (k + 1) * RTI_NX, s->x + k * RTI_NX);
   for (k = 0; k + 1 < RTI_N; ++k) rti_copy(RTI_NV, s->u + (k + 1) * RTI_NV, s->u + k * RTI_NV);
   RTI_INTEGRATOR_SHIFT

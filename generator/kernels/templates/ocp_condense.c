@@ -32,23 +32,23 @@ static void rti_gauss_newton_by_rows(const rti_real *Jx, const rti_real *Ju, con
   }
 }
 
-/* The Gauss-Newton blocks from the residual's Jacobians: WJx = W Jx, WJu = W Ju,
- * Q = Jx' W Jx, S = Jx' W Ju, R = Ju' W Ju. */
-static void rti_gauss_newton_blocks(const rti_solver *s, const rti_real *Jx, const rti_real *Ju,
-                                    rti_real *WJx, rti_real *WJu, rti_real *Q, rti_real *S,
-                                    rti_real *R)
+/* The Gauss-Newton blocks of stage k from the residual's Jacobians: WJx = W Jx, WJu =
+ * W Ju, Q = Jx' W Jx, S = Jx' W Ju, R = Ju' W Ju, W stage k's weight. */
+static void rti_gauss_newton_blocks(const rti_solver *s, rti_int k, const rti_real *Jx,
+                                    const rti_real *Ju, rti_real *WJx, rti_real *WJu, rti_real *Q,
+                                    rti_real *S, rti_real *R)
 {
   rti_real JT[RTI_NY * (RTI_NX > RTI_NU ? RTI_NX : RTI_NU)];
   if (s->w_diag) { /* as an estimator's weights usually are: W scales the rows, and the
                       Jacobians' zeros are left out (the MHE's 24 x 16 and 24 x 9 have
                       51 and 11 nonzeros) */
-    rti_scale_rows(RTI_NY, RTI_NX, s->W, Jx, WJx);
-    rti_scale_rows(RTI_NY, RTI_NU, s->W, Ju, WJu);
+    rti_scale_rows(RTI_NY, RTI_NX, RTI_STAGE_W(s, k), Jx, WJx);
+    rti_scale_rows(RTI_NY, RTI_NU, RTI_STAGE_W(s, k), Ju, WJu);
     rti_gauss_newton_by_rows(Jx, Ju, WJx, WJu, Q, S, R);
     return;
   }
-  rti_gemm_nn(RTI_NY, RTI_NX, RTI_NY, s->W, Jx, 0, WJx);
-  rti_gemm_nn(RTI_NY, RTI_NU, RTI_NY, s->W, Ju, 0, WJu);
+  rti_gemm_nn(RTI_NY, RTI_NX, RTI_NY, RTI_STAGE_W(s, k), Jx, 0, WJx);
+  rti_gemm_nn(RTI_NY, RTI_NU, RTI_NY, RTI_STAGE_W(s, k), Ju, 0, WJu);
   /* the products with a transpose as rti_gemm_nn of the transposed factor, which skips
      the zeros of the other (Ju's) */
   rti_transpose(RTI_NY, RTI_NX, Jx, JT);
@@ -68,7 +68,7 @@ static void rti_prepare_linear_ls(rti_solver *s)
   rti_int k;
   rti_real res[RTI_NY];
   rti_stage_res(s->x, s->u, s->p, res, s->Jx, s->Ju);
-  rti_gauss_newton_blocks(s, s->Jx, s->Ju, s->WJx, s->WJu, s->Q, s->S, s->R);
+  rti_gauss_newton_blocks(s, 0, s->Jx, s->Ju, s->WJx, s->WJu, s->Q, s->S, s->R);
   for (k = 1; k < RTI_N; ++k) {
     rti_copy(RTI_NX * RTI_NX, s->Q, s->Q + k * RTI_NX * RTI_NX);
     rti_copy(RTI_NX * RTI_NU, s->S, s->S + k * RTI_NX * RTI_NU);
@@ -99,7 +99,7 @@ static rti_int rti_prepare_stage(rti_solver *s, rti_int k, rti_int slot)
   rti_stage_res(x, u, p, res, Jx, Ju);
   for (i = 0; i < RTI_NY; ++i) res[i] -= s->yref[k * RTI_NY + i];
 #if !RTI_LS_CONST
-  rti_gauss_newton_blocks(s, Jx, Ju, WJx, WJu, s->Q + k * RTI_NX * RTI_NX,
+  rti_gauss_newton_blocks(s, k, Jx, Ju, WJx, WJu, s->Q + k * RTI_NX * RTI_NX,
                           s->S + k * RTI_NX * RTI_NU, s->R + k * RTI_NU * RTI_NU);
 #endif
   /* q = Jx' W res, r = Ju' W res */

@@ -115,7 +115,7 @@ rti_int rti_init(rti_solver *s)
   rti_copy(RTI_NHNP, rti_init_lbhN, s->lbhN);
   rti_copy(RTI_NHNP, rti_init_ubhN, s->ubhN);
   rti_copy(RTI_NYN > 0 ? RTI_NYN : 1, rti_init_yrefN, s->yrefN);
-  rti_copy(RTI_NY * RTI_NY, rti_init_W, s->W);
+  for (k = 0; k < RTI_NW; ++k) rti_copy(RTI_NY * RTI_NY, rti_init_W, s->W + k * RTI_NY * RTI_NY);
   s->w_diag = rti_is_diagonal(RTI_NY, s->W);
   rti_copy(RTI_NYN > 0 ? RTI_NYN * RTI_NYN : 1, rti_init_WN, s->WN);
   /* the initial guess for the controls: inside their bounds, as close to 0 as allowed */
@@ -155,10 +155,12 @@ rti_int rti_set_max_qp_iterations(rti_solver *s, rti_int n)
   return RTI_SOLVED;
 }
 
-/* Stage k < N: NY values; k == N: the terminal reference (NYN values). */
+/* Stage k < N: NY values, or every stage's for k == -1; k == N: the terminal reference
+ * (NYN values). */
 rti_int rti_set_reference(rti_solver *s, rti_int stage, const rti_real *yref)
 {
-  if (stage < 0 || stage > RTI_N) return RTI_BAD_ARGUMENT;
+  rti_int k;
+  if (stage < -1 || stage > RTI_N) return RTI_BAD_ARGUMENT;
   if (stage == RTI_N) {
     if (!rti_all_finite(RTI_NYN, yref)) return RTI_NAN_INPUT;
     if (!rti_all_plausible(RTI_NYN, yref)) return RTI_IMPLAUSIBLE_INPUT;
@@ -167,19 +169,23 @@ rti_int rti_set_reference(rti_solver *s, rti_int stage, const rti_real *yref)
   }
   if (!rti_all_finite(RTI_NY, yref)) return RTI_NAN_INPUT;
   if (!rti_all_plausible(RTI_NY, yref)) return RTI_IMPLAUSIBLE_INPUT;
-  rti_copy(RTI_NY, yref, s->yref + stage * RTI_NY);
+  for (k = 0; k < RTI_N; ++k)
+    if (stage == -1 || stage == k) rti_copy(RTI_NY, yref, s->yref + k * RTI_NY);
   return RTI_SOLVED;
 }
 
-/* Stage weight (NY x NY column-major) or, for terminal != 0, the terminal weight. A
- * negative diagonal entry, a full weight that is not symmetric positive semidefinite
- * (rti_weight_psd), or a stage weight without a positive diagonal entry: BAD_ARGUMENT,
- * nothing changed. The weight kept is (W + W')/2. */
-rti_int rti_set_weight(rti_solver *s, rti_int terminal, const rti_real *W)
+/* Stage k's weight (NY x NY column-major; k = -1: every stage's), k == N: the terminal
+ * weight (NYN x NYN). One stage alone only with a weight per stage (RTI_W_PER_STAGE),
+ * else BAD_ARGUMENT. A negative diagonal entry, a full weight that is not symmetric
+ * positive semidefinite (rti_weight_psd), or a stage weight without a positive diagonal
+ * entry: BAD_ARGUMENT, nothing changed. The weight kept is (W + W')/2. */
+rti_int rti_set_weight(rti_solver *s, rti_int stage, const rti_real *W)
 {
+  const rti_int terminal = stage == RTI_N;
   rti_int n = terminal ? RTI_NYN * RTI_NYN : RTI_NY * RTI_NY, dim = terminal ? RTI_NYN : RTI_NY;
-  rti_int diag, i, j, positive = 0;
-  rti_real *dst = terminal ? s->WN : s->W;
+  rti_int diag, i, j, k, positive = 0;
+  if (stage < -1 || stage > RTI_N || (!RTI_W_PER_STAGE && stage >= 0 && !terminal))
+    return RTI_BAD_ARGUMENT;
   if (!rti_all_finite(n, W)) return RTI_NAN_INPUT;
   /* a weight is positive semidefinite, so no diagonal entry is negative; a stage weight
      of zeros leaves the stage cost nothing to minimise */
@@ -193,17 +199,24 @@ rti_int rti_set_weight(rti_solver *s, rti_int terminal, const rti_real *W)
   /* the MHE's arrival update weighs node 0's residual by the square roots of W's
      diagonal (mhe_phases.c), so its stage weight must be diagonal */
   if (RTI_FREE_X0 && !terminal && !diag) return RTI_BAD_ARGUMENT;
-  for (j = 0; j < dim; ++j)
-    for (i = 0; i < dim; ++i) dst[i + dim * j] = (W[i + dim * j] + W[j + dim * i]) / 2;
+  for (k = terminal ? 0 : RTI_NW - 1; k >= 0; --k) {
+    rti_real *dst = terminal ? s->WN : s->W + k * RTI_NY * RTI_NY;
+    if (!terminal && stage >= 0 && k != stage) continue;
+    for (j = 0; j < dim; ++j)
+      for (i = 0; i < dim; ++i) dst[i + dim * j] = (W[i + dim * j] + W[j + dim * i]) / 2;
+  }
   if (!terminal) {
     s->ls_ready = 0;
-    s->w_diag = diag;
+    s->w_diag = 1;
+    for (k = 0; k < RTI_NW; ++k)
+      s->w_diag = s->w_diag && rti_is_diagonal(RTI_NY, s->W + k * RTI_NY * RTI_NY);
   }
   return RTI_SOLVED;
 }
 
 /* Parameters of stage 0..N, or of every stage for stage == -1. A value outside its
- * declared range (rti_p_lo, rti_p_hi): BAD_ARGUMENT, nothing changed. */
+ * declared range (rti_p_lo, rti_p_hi), or one that orders a bound given by parameters
+ * lower > upper (ocp_perstage.c): BAD_ARGUMENT, nothing changed. */
 rti_int rti_set_params(rti_solver *s, rti_int stage, const rti_real *p)
 {
   rti_int k;
@@ -211,6 +224,7 @@ rti_int rti_set_params(rti_solver *s, rti_int stage, const rti_real *p)
   if (RTI_NP == 0) return RTI_SOLVED;
   if (!rti_all_finite(RTI_NP, p)) return RTI_NAN_INPUT;
   if (!rti_in_ranges(RTI_NP, p, rti_p_lo, rti_p_hi)) return RTI_BAD_ARGUMENT;
+  if (!rti_param_bounds_ok(s, stage, p)) return RTI_BAD_ARGUMENT;
   for (k = 0; k <= RTI_N; ++k)
     if (stage == -1 || stage == k) rti_copy(RTI_NP, p, s->p + k * RTI_NPP);
   return RTI_SOLVED;

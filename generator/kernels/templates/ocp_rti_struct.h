@@ -11,6 +11,9 @@
 #define RTI_NCP (RTI_NC > 0 ? RTI_NC : 1)
 #define RTI_NGAMMA (RTI_N * (RTI_N + 1) / 2)  /* blocks Gamma(k, j), 0 <= j < k <= N */
 #define RTI_NZQ (RTI_NZ + (RTI_FREE_X0 ? RTI_NX : 0)) /* QP variables (MHE: x0 too) */
+#define RTI_NW (RTI_W_PER_STAGE ? RTI_N : 1) /* stage weights: one per stage (`weight ...
+                                                per stage`) or one for all */
+#define RTI_STAGE_W(s, k) ((s)->W + (RTI_W_PER_STAGE ? (k) : 0) * RTI_NY * RTI_NY)
 #define RTI_CLAIM_STRIDE (64 / sizeof(rti_int)) /* a 64-byte cache line of rti_int */
 
 /* Status of every solver call. Whatever feedback returns, it writes a control (an MHE:
@@ -52,7 +55,7 @@ struct rti_solver {
   rti_real p[(RTI_N + 1) * RTI_NPP];/* online parameters per stage */
   rti_real yref[RTI_N * RTI_NY];    /* stage references */
   rti_real yrefN[RTI_NYN > 0 ? RTI_NYN : 1]; /* terminal reference */
-  rti_real W[RTI_NY * RTI_NY];      /* stage weight (column-major) */
+  rti_real W[RTI_NW * RTI_NY * RTI_NY]; /* stage weight(s) (column-major) */
   rti_real WN[RTI_NYN > 0 ? RTI_NYN * RTI_NYN : 1]; /* terminal weight */
   rti_real lbu[RTI_NZ], ubu[RTI_NZ]; /* bounds of the entries of u (slacks: >= 0) */
   rti_real lbh[RTI_N * RTI_NHP], ubh[RTI_N * RTI_NHP]; /* path constraint bounds */
@@ -65,7 +68,7 @@ struct rti_solver {
   /* linearisation (preparation phase) */
   rti_real WJx[RTI_NY * RTI_NX], WJu[RTI_NY * RTI_NU]; /* W Jx, W Ju when RTI_LS_CONST */
   rti_int ls_ready;                 /* RTI_LS_CONST: Q, S, R, WJx, WJu hold the current W */
-  rti_int w_diag;                   /* W has no nonzero off its diagonal (set with W) */
+  rti_int w_diag;                   /* no W has a nonzero off its diagonal (set with W) */
   rti_real xend[RTI_N * RTI_NX];          /* end states of the intervals */
   rti_real A[RTI_N * RTI_NX * RTI_NX];    /* d xend / d x_k */
   rti_real B[RTI_N * RTI_NX * RTI_NU];    /* d xend / d u_k */
