@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -70,6 +71,29 @@ std::string options_text(const Options& opt) {
   return s;
 }
 
+// The user's C files of the model's external functions into the kit (under their own
+// names) and into the report, for the kit's build.
+void add_externals(const model::Model& m, nlohmann::json& jm, std::vector<emit::GeneratedFile>& files) {
+  jm["externals"] = nlohmann::json::array();
+  for (const model::Model::External& x : m.externals) {
+    const std::string base = fs::path(x.file).filename().string();
+    std::ifstream in(x.file, std::ios::binary);
+    if (!in) throw dsl::Error(x.loc, "cannot read the external function's C file '" + x.file + "'");
+    std::ostringstream text;
+    text << in.rdbuf();
+    bool have = false;
+    for (const emit::GeneratedFile& f : files)
+      if (f.name == base) {
+        if (f.content != text.str())
+          throw dsl::Error(x.loc, "two different C files are named '" + base + "' in the kit");
+        have = true;
+      }
+    if (!have) files.push_back({base, text.str()});
+    jm["externals"].push_back({{"name", x.name}, {"file", base},
+                               {"c_name", m.graph->external_data(x.index).name}});
+  }
+}
+
 // The model sources with paths relative to the model file's folder (an include from
 // outside it keeps only its file name), for the hash and the kit's copy under model/.
 std::vector<NamedText> relative_sources(const dsl::Program& program) {
@@ -99,7 +123,7 @@ int generate(const Options& opt, std::ostream& out, std::ostream& err) {
   if (opt.threads_max)
     for (ocp::Problem& P : program.problems) P.threads_max = *opt.threads_max;
 
-  std::vector<emit::GeneratedFile> files;
+  std::vector<emit::GeneratedFile> files, user_files;  // user_files: copied as they are
   nlohmann::json report;
   report["generator"] = "rtigen";
   report["source"] = fs::path(opt.model_file).filename().string();
@@ -132,6 +156,7 @@ int generate(const Options& opt, std::ostream& out, std::ostream& err) {
     jm["independent"] = m.independent ? m.independent->name : "t";
     jm["precision"] = model::precision_name(m.precision);
     jm["graph_nodes"] = m.graph->size();
+    add_externals(m, jm, user_files);
     jm["functions"] = functions_json(unit.functions);
     jm["integrator"] = nlohmann::json::parse(iu.report.json());
     report["models"].push_back(jm);
@@ -158,6 +183,7 @@ int generate(const Options& opt, std::ostream& out, std::ostream& err) {
   prov.source_hash = hex64(sources_hash(sources));
   prov.options = options_text(opt);
   stamp_files(files, prov);
+  files.insert(files.end(), user_files.begin(), user_files.end());
   nlohmann::json src = nlohmann::json::array();
   for (const NamedText& s : sources) {
     files.push_back({"model/" + s.path, s.text});  // the model as read, byte for byte

@@ -6,6 +6,7 @@ target_sources(rtigen_core PRIVATE
   elaborate_declarations.cpp
   elaborate_equations.cpp
   elaborate_expressions.cpp
+  elaborate_externals.cpp
   elaborate_tables.cpp
   frontend.cpp
   lexer.cpp

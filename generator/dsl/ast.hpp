@@ -45,15 +45,18 @@ struct Binding {
 
 struct Stmt {
   enum class Kind { Const, State, Control, Param, Let, Der, Output, Independent, Def, For, Precision,
-                    Table };
+                    Table, External };
   Kind kind = Kind::Let;
   SourceLoc loc;                  // the keyword
   std::vector<Binding> bindings;  // Independent: {name, rate (null: time)}; Def: {name, body};
                                   // For: {var}; Precision: {the type's name}; Table: {name}
-  std::vector<Target> params;     // Def; Table: the argument, the method, then the options
-  ExprPtr lo, hi;                 // For: inclusive range; Table: breakpoints, values
-  std::string file;               // Table from a CSV file: its path (relative: to this file)
-  SourceLoc file_loc;             // Table: the file name's string
+  std::vector<Target> params;     // Def; Table: the argument, the method, then the options;
+                                  // External: the arguments
+  ExprPtr lo, hi;                 // For: inclusive range; Table: breakpoints, values;
+                                  // External: lo, the number of outputs
+  std::string file;               // Table from a CSV file, External: its path (relative: to
+                                  // this file)
+  SourceLoc file_loc;             // Table, External: the file name's string
   std::vector<Stmt> body;         // For
 };
 

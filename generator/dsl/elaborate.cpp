@@ -20,6 +20,7 @@ const char* what_name(Entry::What w) {
     case Entry::What::Def: return "a function";
     case Entry::What::Independent: return "the independent variable";
     case Entry::What::Table: return "a table";
+    case Entry::What::External: return "an external function";
     case Entry::What::Failed: return "a name whose definition failed";
   }
   return "?";
@@ -125,7 +126,8 @@ std::string ModelElaborator::suggestion(const std::string& n, const Frame& f, bo
   if (call) names = builtin_function_names();
   auto add = [&](const Scope& s) {
     for (const auto& kv : s)
-      if (!call || kv.second.what == Entry::What::Def || kv.second.what == Entry::What::Table)
+      if (!call || kv.second.what == Entry::What::Def || kv.second.what == Entry::What::Table ||
+          kv.second.what == Entry::What::External)
         names.push_back(kv.first);
   };
   if (f.params) add(*f.params);

@@ -36,6 +36,7 @@ void ModelElaborator::stmt(const Stmt& s, int loop_depth) {
     case Kind::Der: der(s.bindings[0]); break;
     case Kind::Independent: not_in_loop(s, loop_depth, "'independent'"); independent(s); break;
     case Kind::Table: not_in_loop(s, loop_depth, "a table"); table(s); break;
+    case Kind::External: not_in_loop(s, loop_depth, "an external declaration"); external(s); break;
     case Kind::Precision: {
       not_in_loop(s, loop_depth, "'precision'");
       const ast::Target& t = s.bindings[0].target;

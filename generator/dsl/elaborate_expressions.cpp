@@ -148,6 +148,7 @@ Value ModelElaborator::call(const ast::Expr& x, const Frame& f) {
     check_finite(r, x.loc, "the result");
     return one(r);
   }
+  if (e->what == Entry::What::External) return external_call(*e, x, f);
   if (e->what != Entry::What::Def)
     throw Error(x.loc, "'" + x.name + "' is " + what_name(e->what) + ", not a function");
   return expand(*e, x, f);

@@ -38,7 +38,7 @@ struct Entry {
   // Failed: a name whose defining statement had an error; its uses are not reported
   // again (they would only repeat that error).
   enum class What { Const, State, Control, Param, Let, LoopVar, Output, Def, Independent, Table,
-                    Failed };
+                    External, Failed };
   What what = What::Let;
   Value value;
   SourceLoc loc;
@@ -47,7 +47,8 @@ struct Entry {
   std::vector<SourceLoc> elem_locs;
   bool open = false;
   int first = 0;                // State: index in model.states; Output: in model.outputs;
-                                // Table: the graph's table index
+                                // Table: the graph's table index; External: its
+                                // external function's
   const Stmt* def = nullptr;    // Def
 };
 
@@ -137,6 +138,9 @@ class ModelElaborator {
   void independent(const Stmt& s);
   // tables and the independent variable in expressions (elaborate_tables.cpp)
   void table(const Stmt& s);
+  // external C functions (elaborate_externals.cpp)
+  void external(const Stmt& s);
+  Value external_call(const Entry& e, const ast::Expr& x, const Frame& f);
   Expr clock(const SourceLoc& loc);
   void add_clock_state();
 

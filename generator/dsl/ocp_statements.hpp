@@ -128,6 +128,10 @@ class Scope {
         throw Error(e.loc, "table " + e.name + " takes 1 argument, found " + std::to_string(e.args.size()));
       return {g_.table(t->second, scalar(*e.args[0]))};
     }
+    for (const model::Model::External& x : m_.externals)
+      if (x.name == e.name)
+        throw Error(e.loc, "'" + e.name + "' is an external function of model '" + m_.name +
+                               "': call it in the model (an output) and use that here");
     const Builtin* b = find_builtin(e.name);
     if (!b) {
       if (const NonSmooth* ns = find_nonsmooth(e.name))

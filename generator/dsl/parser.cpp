@@ -25,7 +25,8 @@ namespace {
 // mean").
 const std::vector<std::string> kStatementWords = {"const", "state", "control", "param",
                                                   "let", "der", "output", "independent",
-                                                  "def", "for", "include", "table", "end"};
+                                                  "def", "for", "include", "table", "external",
+                                                  "end"};
 const std::vector<std::string> kTopLevelWords = {"model", "ocp", "mhe", "include"};
 
 }  // namespace
@@ -385,6 +386,9 @@ class Parser {
     } else if (kw == "table") {  // not reserved: only a statement's first word
       next();
       table(s);
+    } else if (kw == "external") {  // not reserved either
+      next();
+      external(s);
     } else if (kw == "def") {
       next();
       s.kind = Stmt::Kind::Def;
@@ -421,10 +425,36 @@ class Parser {
       throw Error(t.loc, "'" + kw + "' inside a block: is an 'end' missing?");
     } else {
       throw Error(t.loc, "expected a statement (const, state, control, param, let, der, output, "
-                         "independent, table, def, for or include), found '" + kw + "'" +
+                         "independent, table, external, def, for or include), found '" + kw + "'" +
                          diag::did_you_mean(kw, kStatementWords));
     }
     return s;
+  }
+
+  // external NAME(ARG, ...) -> N from "file.c"
+  void external(Stmt& s) {
+    s.kind = Stmt::Kind::External;
+    const Token& n = name("an external function's name");
+    s.bindings.push_back({ast::Target{n.text, nullptr, n.loc}, nullptr});
+    expect(Tok::LParen, "'(' after the external function's name");
+    do {
+      const Token& a = name("an argument's name");
+      s.params.push_back({a.text, nullptr, a.loc});
+    } while (at(Tok::Comma) && (next(), true));
+    expect(Tok::RParen, "')' or ',' in the argument list");
+    expect(Tok::Minus, "'->' and the number of outputs after the arguments");
+    expect(Tok::Greater, "'->' and the number of outputs after the arguments");
+    s.lo = expr();
+    if (!(at(Tok::Ident) && cur().text == "from"))
+      throw Error(cur().loc, "expected 'from \"file.c\"' after the number of outputs, found " +
+                                 describe(cur()));
+    next();
+    const Token& f = expect(Tok::String, "the C file's name in double quotes after 'from'");
+    s.file_loc = f.loc;
+    std::filesystem::path p(f.text);
+    if (p.is_relative()) p = std::filesystem::path(file_.path).parent_path() / p;
+    s.file = p.lexically_normal().string();
+    expect_eol("an external declaration");
   }
 
   // table NAME(ARG) = METHOD ([x0, ...] [v0, ...] | from "file.csv") {OPTION}

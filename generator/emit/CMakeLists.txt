@@ -2,7 +2,7 @@
 # integrator and solver units.
 target_sources(rtigen_core PRIVATE c_function.cpp c_number.cpp model_emitter.cpp kernel_text.cpp
   solver_emitter.cpp solver_memory.cpp struct_layout.cpp host_adapters.cpp
-  solver_layout.cpp solver_perstage.cpp solver_header.cpp kit_example.cpp kit_emitter.cpp solver_ranges.cpp memory_guard.cpp
+  external_functions.cpp solver_layout.cpp solver_perstage.cpp solver_header.cpp kit_example.cpp kit_emitter.cpp solver_ranges.cpp memory_guard.cpp
   table_functions.cpp)
 foreach(part integrator solver)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake")

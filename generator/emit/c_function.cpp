@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "emit/c_number.hpp"
+#include "emit/external_functions.hpp"
 #include "emit/table_functions.hpp"
 
 namespace rtigen::emit {
@@ -76,6 +77,8 @@ class Printer {
     out.prototype = proto.str();
     std::ostringstream code;
     for (int k : tables_) code << table_definition(table_prefix(real), real, g_.table_data(k));
+    for (const auto& [k, jac] : externals_)
+      code << external_wrapper(table_prefix(real), real, g_.external_data(k), jac);
     if (!f_.comment.empty()) code << "/* " << f_.comment << " */\n";
     code << (f_.is_static ? "static " : "") << out.prototype << "\n{\n";
     if (!temps.empty()) {
@@ -120,8 +123,10 @@ class Printer {
       if (ar >= 1) ++uses_[n.a.id];
       if (ar >= 2) ++uses_[n.b.id];
       if (ar >= 3) ++uses_[n.c.id];
-      // Products expanded from powers read their base several times.
+      // Products expanded from powers read their base several times; an external's
+      // argument is read by every output and Jacobian entry of the call.
       if (n.op == Op::Sq || n.op == Op::PowInt) uses_[n.a.id] += 2;
+      if (n.op == Op::ExtArg) uses_[n.b.id] += 2;
     }
   }
 
@@ -133,7 +138,7 @@ class Printer {
 
   bool needs_temp(std::uint32_t i) const {
     const Node& n = g_.node(Expr{i});
-    if (is_leaf(n.op)) return false;
+    if (is_leaf(n.op) || n.op == Op::ExtArg) return false;  // a chain link has no value
     return uses_[i] > 1 || forced_temp_.count(i) > 0;
   }
 
@@ -145,7 +150,7 @@ class Printer {
     for (std::uint32_t i = 0; i < uses_.size(); ++i) {
       if (uses_[i] == 0) continue;
       const Node& n = g_.node(Expr{i});
-      if (is_leaf(n.op) || uses_[i] > 1) continue;
+      if (is_leaf(n.op) || uses_[i] > 1 || n.op == Op::ExtArg) continue;
       int ar = sym::op_arity(n.op);
       int d = 1;
       if (ar >= 1) d = std::max(d, 1 + depth[n.a.id]);
@@ -214,6 +219,16 @@ class Printer {
         tables_.insert(n.ivalue);
         return table_function_name(table_prefix(real_), g_.table_data(n.ivalue)) + "(" +
                ref(n.a.id) + ")";
+      case Op::External:
+      case Op::ExternalJac: {
+        ++ops_.fun;
+        const bool jac = n.op == Op::ExternalJac;
+        externals_.insert({n.ivalue, jac});
+        std::string call = external_wrapper_name(table_prefix(real_), g_.external_data(n.ivalue), jac) + "(";
+        for (Expr a : g_.external_args(Expr{i})) call += ref(a.id) + ", ";
+        return call + std::to_string(static_cast<int>(n.value)) + ")";
+      }
+      case Op::ExtArg: throw std::logic_error("emit: an argument list has no value");
       case Op::Const:
       case Op::Var: return ref(i);
       default:
@@ -234,6 +249,7 @@ class Printer {
   const CFunction& f_;
   std::string real_;
   std::set<int> tables_;  // the tables the function calls
+  std::set<std::pair<int, bool>> externals_;  // the external wrappers it calls (jac: true)
   std::map<int, std::string> var_text_;
   std::map<std::uint32_t, std::string> temp_name_;
   std::vector<int> uses_;

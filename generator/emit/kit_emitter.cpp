@@ -1,6 +1,7 @@
 // kit_files: the folder's README.md, CMakeLists.txt and Makefile (see kit_emitter.hpp).
 #include "emit/kit_emitter.hpp"
 
+#include <algorithm>
 #include <sstream>
 
 namespace rtigen::emit {
@@ -10,6 +11,23 @@ namespace {
 using nlohmann::json;
 
 std::string stem(const std::string& file) { return file.substr(0, file.rfind('.')); }
+
+// The model's external functions' C files (`external ... from "f.c"`, copied into the
+// kit), each once; and the solvers' model.
+std::vector<std::string> external_files(const json& m) {
+  std::vector<std::string> out;
+  if (m.contains("externals"))
+    for (const json& x : m["externals"]) {
+      const std::string f = x["file"];
+      if (std::find(out.begin(), out.end(), f) == out.end()) out.push_back(f);
+    }
+  return out;
+}
+std::vector<std::string> model_external_files(const json& r, const std::string& model) {
+  for (const json& m : r["models"])
+    if (m["name"] == model) return external_files(m);
+  return {};
+}
 
 // The memory figure of a solver if the report carries one (bytes), else "".
 std::string memory_of(const json& s) {
@@ -96,12 +114,19 @@ std::string cmake_lists(const json& r) {
     s << "kit_library(" << n << "_model " << n << "_model.c)\n"
       << "kit_library(" << n << "_integrator " << n << "_integrator.c)\n"
       << "target_link_libraries(" << n << "_integrator PUBLIC " << n << "_model)\n";
+    const std::vector<std::string> ext = external_files(m);
+    if (ext.empty()) continue;
+    s << "# the user's C of model " << n << "'s external functions\nkit_library(" << n << "_external";
+    for (const std::string& f : ext) s << " " << f;
+    s << ")\ntarget_link_libraries(" << n << "_model PUBLIC " << n << "_external)\n";
   }
   s << "set(kit_example_targets)\n";
   for (const json& v : r["solvers"]) {
     const std::string n = v["name"];
-    s << "kit_library(" << n << " " << n << ".c)\n"
-      << "if(KIT_EXAMPLES)\n  add_executable(example_" << n << " example_" << n << ".c)\n"
+    s << "kit_library(" << n << " " << n << ".c)\n";
+    if (!model_external_files(r, v["model"]).empty())
+      s << "target_link_libraries(" << n << " PUBLIC " << v["model"].get<std::string>() << "_external)\n";
+    s << "if(KIT_EXAMPLES)\n  add_executable(example_" << n << " example_" << n << ".c)\n"
       << "  target_link_libraries(example_" << n << " PRIVATE " << n << ")\n"
       << "  list(APPEND kit_example_targets example_" << n << ")\nendif()\n";
   }
@@ -121,14 +146,21 @@ std::string makefile(const json& r) {
     const std::string n = m["name"];
     lib(n + "_model", n + "_model.o");
     lib(n + "_integrator", n + "_integrator.o");
+    std::string objs;
+    for (const std::string& f : external_files(m)) objs += (objs.empty() ? "" : " ") + stem(f) + ".o";
+    if (!objs.empty()) lib(n + "_external", objs);
   }
   for (const json& v : r["solvers"]) {
     const std::string n = v["name"];
+    const std::string ext = model_external_files(r, v["model"]).empty()
+                                ? std::string()
+                                : " lib" + v["model"].get<std::string>() + "_external.a";
     lib(n, n + ".o");
     examples += " example_" + n;
     objs_all += " example_" + n + ".o";
-    rules += "example_" + n + ": example_" + n + ".o lib" + n + ".a\n\t$(CC) $(CFLAGS) $(LDFLAGS) -o $@ example_" +
-             n + ".o lib" + n + ".a $(LDLIBS)\n\n";
+    rules += "example_" + n + ": example_" + n + ".o lib" + n + ".a" + ext +
+             "\n\t$(CC) $(CFLAGS) $(LDFLAGS) -o $@ example_" + n + ".o lib" + n + ".a" + ext +
+             " $(LDLIBS)\n\n";
   }
   s << "# The kit's build with make alone (README.md). CC, CFLAGS, LDFLAGS, LDLIBS and AR can\n"
     << "# be given on the command line, e.g. make lib CC=arm-none-eabi-gcc CFLAGS=\"-O2 ...\".\n"

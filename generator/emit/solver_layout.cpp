@@ -142,7 +142,14 @@ void lay_out_cost(const ocp::Problem& P, SolverLayout& L) {
   L.W = full_weight(P.stage);
   if (P.terminal) {
     if (P.terminal->kind == ocp::WeightKind::Riccati) {
-      ocp::RiccatiResult rr = ocp::terminal_weight_from_riccati(P);
+      ocp::RiccatiResult rr;
+      try {
+        rr = ocp::terminal_weight_from_riccati(P);
+      } catch (const dsl::Error&) {
+        throw;
+      } catch (const std::runtime_error& e) {  // e.g. an external function, which it cannot run
+        throw dsl::Error(P.terminal->loc, std::string("the Riccati weight: ") + e.what());
+      }
       L.WN = rr.WN;
       L.riccati = {{"iterations", rr.iterations}, {"residual", rr.residual}};
     } else {
@@ -180,6 +187,9 @@ SolverLayout lay_out_solver(const ocp::Problem& P) {
   L.nyn = P.terminal ? static_cast<int>(P.terminal->residual.size()) : 0;
   if (P.terminal && depends_on_any(g, P.terminal->residual, m.u_vars()))
     throw dsl::Error(P.terminal->loc, "the terminal residual must not depend on the controls");
+  if (!m.externals.empty() && P.precision != m.precision)
+    throw dsl::Error(P.loc, "model '" + m.name + "' calls external C functions, written in its "
+                            "precision: the solver must have it too (no 'precision' statement)");
   classify(P, L);
   lay_out_rows(g, m.u_vars(), L);
   lay_out_param_bounds(P, L);

@@ -56,6 +56,13 @@ struct Model {
   // the model does not use it (and stays autonomous).
   int clock = -1;
   std::map<std::string, int> tables;  // the model's tables: name -> graph table index
+  // `external f(a, b) -> n from "f.c"`: the user's C functions, in declaration order
+  struct External {
+    std::string name, file;  // the model's name for it; the C file (resolved path)
+    int index = 0;           // in the graph's externals (its C name: <model>_<name>)
+    diag::SourceLoc loc;
+  };
+  std::vector<External> externals;
   std::map<std::string, double> constants;  // named scalar constants (for reports, OCPs)
   Precision precision = Precision::Double;  // of the generated model functions
 

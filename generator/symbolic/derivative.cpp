@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "symbolic/external.hpp"
+
 namespace rtigen::sym {
 
 namespace {
@@ -55,6 +57,9 @@ Partials local_partials(Graph& g, Expr e) {
       return {d < 0 ? g.zero() : g.table(d, a), g.zero()};
     }
     case Op::Select:  // forward and reverse treat it themselves (no product with 0/1)
+    case Op::ExtArg:  // and these (external.hpp)
+    case Op::External:
+    case Op::ExternalJac:
     case Op::Const:
     case Op::Var: break;
   }
@@ -90,6 +95,16 @@ std::vector<Expr> forward(Graph& g, const std::vector<Expr>& outputs,
     const Node n = g.node(Expr{i});
     int ar = op_arity(n.op);
     if (ar == 0) continue;
+    if (n.op == Op::ExtArg) {  // an argument list is active if an argument is
+      active[i] = active[n.a.id] || active[n.b.id];
+      continue;
+    }
+    if (n.op == Op::External || n.op == Op::ExternalJac) {
+      if (!active[n.a.id]) continue;
+      dot[i] = external_forward(g, Expr{i}, dot, active);
+      active[i] = !g.is_zero(dot[i]);
+      continue;
+    }
     if (n.op == Op::Select) {  // the chosen branch's derivative (the condition's is 0)
       if (!active[n.b.id] && !active[n.c.id]) continue;
       dot[i] = g.select(n.a, dot[n.b.id], dot[n.c.id], n.ivalue != 0);
@@ -124,6 +139,11 @@ std::vector<Expr> reverse(Graph& g, const std::vector<Expr>& outputs,
     const Node n = g.node(Expr{i});
     int ar = op_arity(n.op);
     if (ar == 0) continue;
+    if (n.op == Op::ExtArg) continue;  // External's adjoint goes to the arguments
+    if (n.op == Op::External || n.op == Op::ExternalJac) {
+      external_reverse(g, Expr{i}, bar);
+      continue;
+    }
     if (n.op == Op::Select) {  // the adjoint goes to the chosen branch only
       const bool ge = n.ivalue != 0;
       bar[n.b.id] = g.add(bar[n.b.id], g.select(n.a, bar[i], g.zero(), ge));

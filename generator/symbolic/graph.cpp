@@ -31,6 +31,9 @@ const char* op_name(Op op) {
     case Op::Tanh: return "tanh";
     case Op::Table: return "table";
     case Op::Select: return "select";
+    case Op::ExtArg: return "extarg";
+    case Op::External: return "external";
+    case Op::ExternalJac: return "external_jac";
   }
   return "?";
 }
@@ -44,7 +47,8 @@ int op_arity(Op op) {
     case Op::Mul:
     case Op::Div:
     case Op::Pow:
-    case Op::Atan2: return 2;
+    case Op::Atan2:
+    case Op::ExtArg: return 2;
     case Op::Select: return 3;
     default: return 1;
   }

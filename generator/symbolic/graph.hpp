@@ -30,6 +30,12 @@ enum class Op : std::uint8_t {
   Sin, Cos, Tan, Asin, Acos, Atan, Atan2 /* atan2(a, b) */, Exp, Log, Sqrt, Tanh,
   Table,  // Graph::table_data(ivalue) evaluated at a (a piecewise polynomial)
   Select, // a > 0 ? b : c (ivalue 1: a >= 0 ? b : c); the one node with three operands
+  // External C functions (external.cpp): an argument list is a chain of ExtArg links
+  // (a: the previous link, the constant 0 for the first; b: the argument), so that the
+  // walks over operands see every argument.
+  ExtArg,
+  External,     // output `value` of external function ivalue at the arguments of chain a
+  ExternalJac,  // entry `value` = i + nout j (d out_i / d arg_j) of its Jacobian at chain a
 };
 
 const char* op_name(Op op);
@@ -47,6 +53,12 @@ struct Node {
   Expr a, b, c;        // operands (unused ones are 0; c: Select only)
   double value = 0.0;  // Const
   int ivalue = 0;      // Var: variable index; PowInt: exponent; Table: table index
+};
+
+// A user C function (its name in the C code, its argument and output counts).
+struct ExternalFn {
+  std::string name;
+  int nargs = 0, nout = 0;
 };
 
 class Graph {
@@ -85,6 +97,17 @@ class Graph {
   const PiecewisePoly& table_data(int k) const { return tables_[k]; }
   std::size_t num_tables() const { return tables_.size(); }
 
+  // External functions (external.cpp): add_external registers one and returns its
+  // index; external(k, args) is its nout outputs at args (never folded: rtigen cannot
+  // run it). An output's derivative is an entry of the user's Jacobian
+  // (external_jacobian), whose own derivatives are not available.
+  int add_external(ExternalFn f);
+  const ExternalFn& external_data(int k) const { return externals_[k]; }
+  std::size_t num_externals() const { return externals_.size(); }
+  std::vector<Expr> external(int k, const std::vector<Expr>& args);
+  Expr external_jacobian(Expr output, int arg);
+  std::vector<Expr> external_args(Expr node) const;  // of an External/ExternalJac node
+
   // Inspection.
   const Node& node(Expr e) const { return nodes_[e.id]; }
   std::size_t size() const { return nodes_.size(); }
@@ -112,6 +135,7 @@ class Graph {
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> table_;  // hash -> ids
   std::vector<PiecewisePoly> tables_;
   std::vector<int> derivative_of_;  // derivative table per table: -2 not made yet, -1 zero
+  std::vector<ExternalFn> externals_;
 };
 
 }  // namespace rtigen::sym

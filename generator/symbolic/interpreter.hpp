@@ -78,6 +78,11 @@ std::vector<T> evaluate(const Graph& g, const std::vector<Expr>& outputs,
       case Op::Tanh: v[i] = tanh(*a); break;
       case Op::Table: v[i] = eval_table(g.table_data(n.ivalue), *a); break;
       case Op::Select: v[i] = (n.ivalue ? *a >= T(0.0) : *a > T(0.0)) ? *b : *c; break;
+      case Op::ExtArg: v[i] = T(0.0); break;  // a link of an argument list, no value
+      case Op::External:
+      case Op::ExternalJac:
+        throw std::runtime_error("the external function '" + g.external_data(n.ivalue).name +
+                                 "' cannot be evaluated by rtigen (it is C code of the user's)");
     }
   }
   std::vector<T> out;

@@ -9,3 +9,9 @@ foreach(model ${kit_models})
             "${CMAKE_CURRENT_BINARY_DIR}")
   set_tests_properties(kit_${name} PROPERTIES LABELS integration TIMEOUT 900)
 endforeach()
+# A model that calls an external C function (tests/ocp_casadi/external.rti): the kit
+# copies the user's file and builds it as <model>_external.
+add_test(NAME kit_external_function
+  COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/check_kit.sh" "$<TARGET_FILE:rtigen>"
+          "${PROJECT_SOURCE_DIR}/tests/ocp_casadi/external.rti" "${CMAKE_CURRENT_BINARY_DIR}")
+set_tests_properties(kit_external_function PROPERTIES LABELS integration TIMEOUT 900)

@@ -77,3 +77,12 @@ endforeach()
 crosscheck_tests(crosscheck_perstage.py)
 rtigen_add_gtest(test_ocp_perstage LABEL unit SOURCES test_perstage.cpp
   LIBS ocp_casadi_perstage_gen)
+
+# An external C function (external.rti, pend_accel.c, test_external.cpp): the user's file
+# compiled beside the generated code, the OCP on it against the same OCP without it.
+rtigen_add_generated(ocp_casadi_external_gen MODEL "${CMAKE_CURRENT_SOURCE_DIR}/external.rti"
+  SOURCES pend_ext_model.c pend_sym_model.c ext_nmpc.c sym_nmpc.c pend_accel.c
+          pend_ext_model.h pend_sym_model.h ext_nmpc.h sym_nmpc.h ARGS -q
+  DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/pend_accel.c")
+rtigen_add_gtest(test_ocp_external LABEL unit SOURCES test_external.cpp
+  LIBS ocp_casadi_external_gen)
