@@ -85,6 +85,12 @@ std::string problem_text(const SolverLayout& L) {
       << c_number(tb.x.back()) << "], "
       << (tb.outside == sym::Outside::Clamp ? "clamped" : "extrapolated") << " outside.\n";
   }
+  for (const model::Model::External& x : m.externals) {
+    const sym::ExternalFn& f = m.graph->external_data(x.index);
+    s << " * External function " << x.name << " (" << f.nargs << " arguments, " << f.nout
+      << " outputs): the user's " << f.name << " and " << f.name << "_jac (" << where(L, x.loc)
+      << "),\n * linked from the library " << m.name << "_external; its Jacobian is the derivative.\n";
+  }
   return s.str();
 }
 

@@ -70,7 +70,7 @@ rtigen_add_generated(ocp_casadi_perstage_gen MODEL "${CMAKE_CURRENT_SOURCE_DIR}/
   SOURCES ps_weights.c ps_weights.h ps_shift.c ps_shift.h ARGS -q)
 foreach(p ${ps_solvers})
   string(TOUPPER ${p} PU)
-  add_executable(converge_${p} converge_perstage.c)
+  add_executable(converge_${p} converge.c)
   target_compile_definitions(converge_${p} PRIVATE SOLVER=${p} SOLVER_UC=${PU})
   target_link_libraries(converge_${p} PRIVATE ocp_casadi_perstage_gen)
 endforeach()

@@ -4,11 +4,16 @@
  * 1e-10, then the plan as JSON on stdout. Built once per solver with SOLVER (its prefix)
  * and SOLVER_UC (the prefix's macros) defined.
  *
- * converge THREADS X0_1 .. X0_NX [STAGE LO_1 .. LO_NH HI_1 .. HI_NH] ...
- * STAGE -1..N: set_constraint_bounds(STAGE, LO, HI) before the first prepare. */
+ * converge THREADS X0_1 .. X0_NX [STAGE LO_1 .. LO_NH HI_1 .. HI_NH | w STAGE D_1 .. D_NY
+ *                                 | p STAGE P_1 .. P_NP | r STAGE Y_1 .. Y_NY] ...
+ * STAGE -1..N: set_constraint_bounds(STAGE, LO, HI) before the first prepare; the
+ * per-stage data of crosscheck_perstage.py: w, set_weight(STAGE, diag(D)); p,
+ * set_params(STAGE, P); r, set_reference(STAGE, Y); in the order given. The JSON has the
+ * bounds the solver held at the end (those given by parameters evaluated). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #define CAT2(a, b) a##b
 #define CAT(a, b) CAT2(a, b)
@@ -19,6 +24,7 @@
 #include STR(SOLVER.h)
 
 #define NX DIM(NX)
+#define NY DIM(NY)
 #define NZ DIM(NZ)
 #define NH DIM(NH)
 #define NHN DIM(NHN)
@@ -32,6 +38,26 @@ static void print_array(const char *name, const double *v, int n, const char *en
   printf("  \"%s\": [", name);
   for (i = 0; i < n; ++i) printf("%s%.17g", i ? ", " : "", v[i]);
   printf("]%s\n", end);
+}
+
+/* One `w`, `p` or `r` item at argv[*a] (its letter): the call's status, *a moved past it;
+ * 2 for a short item. */
+static int set_item(int argc, char **argv, int *a)
+{
+  static double W[NY * NY], v[NY > DIM(NP) ? NY : (DIM(NP) > 0 ? DIM(NP) : 1)];
+  const char *what = argv[(*a)++];
+  int stage, n, i;
+  if (*a >= argc) return 2;
+  stage = atoi(argv[(*a)++]);
+  n = strcmp(what, "p") == 0 ? DIM(NP) : stage == DIM(N) ? DIM(NYN) : NY;
+  if (*a + n > argc) return 2;
+  for (i = 0; i < n; ++i) v[i] = atof(argv[*a + i]);
+  *a += n;
+  if (strcmp(what, "p") == 0) return API(set_params)(&s, stage, v);
+  if (strcmp(what, "r") == 0) return API(set_reference)(&s, stage, v);
+  for (i = 0; i < n * n; ++i) W[i] = 0;
+  for (i = 0; i < n; ++i) W[i + n * i] = v[i];
+  return API(set_weight)(&s, stage, W);
 }
 
 int main(int argc, char **argv)
@@ -49,7 +75,13 @@ int main(int argc, char **argv)
   if (API(set_threads)(&s, threads) != 0) return 2;
   if (API(set_state_guess)(&s, -1, x0) != 0) return 2;
   for (a = 2 + NX; a < argc;) {
-    int stage = atoi(argv[a++]), n = stage == DIM(N) ? NHN : NH;
+    int stage, n;
+    if (strchr("wpr", argv[a][0]) && argv[a][0] != 0) {
+      if (set_item(argc, argv, &a) != 0) return 3;
+      continue;
+    }
+    stage = atoi(argv[a++]);
+    n = stage == DIM(N) ? NHN : NH;
     if (a + 2 * n > argc) {
       fprintf(stderr, "%s: stage %d needs %d lower and %d upper bounds\n", argv[0], stage, n, n);
       return 2;
@@ -73,6 +105,12 @@ int main(int argc, char **argv)
          prepare_status, status, DIM(N), NX, DIM(NU));
   printf("  \"nv\": %d, \"nsn\": %d,\n", DIM(NV), DIM(NSN));
   print_array("x", s.x, (DIM(N) + 1) * NX, ",");
+  print_array("lbu", s.lbu, NZ, ",");
+  print_array("ubu", s.ubu, NZ, ",");
+  print_array("lbh", s.lbh, NH > 0 ? DIM(N) * NH : 0, ",");
+  print_array("ubh", s.ubh, NH > 0 ? DIM(N) * NH : 0, ",");
+  print_array("lbhN", s.lbhN, NHN, ",");
+  print_array("ubhN", s.ubhN, NHN, ",");
   print_array("u", s.u, NZ, "");
   printf("}\n");
   return 0;
