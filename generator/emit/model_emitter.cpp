@@ -106,6 +106,18 @@ EmittedModelFunctions emit_model_functions(const model::Model& m, const std::str
                                            bool static_linkage, bool outputs) {
   EmittedModelFunctions out;
   const std::string der = m.independent ? "d/d" + m.independent->name : "d/dt";
+  // the user's external functions: a file that includes this header has its
+  // definitions checked against the types the generated code calls them with
+  for (const model::Model::External& x : m.externals) {
+    if (static_linkage) break;
+    const sym::ExternalFn& fn = m.graph->external_data(x.index);
+    const std::string real = prefix + "_real";
+    out.declarations += "/* the user's external function " + x.name + ": in[" + std::to_string(fn.nargs) +
+                        "] -> out[" + std::to_string(fn.nout) + "], and its Jacobian jac[" +
+                        std::to_string(fn.nout * fn.nargs) + "] (column-major) */\nvoid " + fn.name +
+                        "(const " + real + " *in, " + real + " *out);\nvoid " + fn.name + "_jac(const " +
+                        real + " *in, " + real + " *jac);\n";
+  }
   emit_pair(m, prefix, static_linkage, "f", "xdot = " + der + " x = f(x, u, p)", m.xdot, out);
   if (!outputs) return out;
   for (const model::Output& o : m.outputs)

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Per-stage data of perstage.rti against IPOPT (CasADi): weights, parameters, bounds.
 
-Each case runs one generated solver of perstage.rti to convergence (converge_perstage.c:
+Each case runs one generated solver of perstage.rti to convergence (converge.c:
 the per-stage data set through the API, then prepare + feedback without a shift until
 the QP step is below 1e-10) and solves the same discretised OCP with IPOPT, written here
 from docs/dsl.md: the pendulum and its Gauss-Legendre 1 integrator as crosscheck.py has

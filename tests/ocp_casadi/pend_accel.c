@@ -1,7 +1,10 @@
 /* The pendulum on a cart's accelerations (dv/dt, domega/dt) as a user's external C
  * function for tests/ocp_casadi/external.rti, with its Jacobian by hand: in = (theta,
- * omega, F), out[2], jac[2 x 3] column-major (jac[i + 2 j] = d out_i / d in_j). */
+ * omega, F), out[2], jac[2 x 3] column-major (jac[i + 2 j] = d out_i / d in_j). The
+ * model's header declares both, so the compiler checks them against the generated calls. */
 #include <math.h>
+
+#include "pend_ext_model.h"
 
 #define PEND_M 1.0
 #define PEND_MB 0.1
