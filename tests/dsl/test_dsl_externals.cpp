@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "dsl_test_util.hpp"
+#include "emit/solver_layout.hpp"
 #include "symbolic/derivative.hpp"
 
 namespace rtigen::dsl::test {
@@ -66,6 +67,28 @@ TEST(DslExternals, Misuse) {
   EXPECT_DSL_ERROR(ext_model(decl("a", "1"), "  der x = f(u)") +
                        "ocp o of m\n  horizon 5 intervals over 1\n  minimize lsq [x, f(u)]\nend\n",
                    11, 20, "is an external function of model 'm'");
+}
+
+// What a solver cannot do with user C: another precision than the model's (the file is
+// compiled once), a Riccati weight (rtigen would have to run the model).
+TEST(DslExternals, SolverMisuse) {
+  const std::string m = ext_model(decl("a", "1"), "  der x = f(u) + y");
+  auto error_at = [](const std::string& src, int line, const std::string& phrase) {
+    Program p = parse_string(src, "t.rti");
+    try {
+      emit::lay_out_solver(p.problems.at(0));
+      ADD_FAILURE() << "no error for: " << src;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.loc.line, line) << e.message;
+      EXPECT_NE(e.message.find(phrase), std::string::npos) << e.message;
+    }
+  };
+  error_at(m + "ocp o of m\n  horizon 5 intervals over 1\n  minimize lsq [x, u]\n"
+               "  precision single\nend\n",
+           9, "must have it too");
+  error_at(m + "ocp o of m\n  horizon 5 intervals over 1\n  minimize lsq [x, y, u]\n"
+               "  terminal lsq [x, y] weight riccati at [0, 0, 0, 0]\nend\n",
+           12, "cannot be evaluated by rtigen");
 }
 
 }  // namespace
