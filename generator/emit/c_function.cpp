@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include "emit/c_number.hpp"
 #include "emit/external_functions.hpp"
@@ -48,8 +49,14 @@ class Printer {
     limit_inline_depth();
     for (std::uint32_t i = 0; i < uses_.size(); ++i)
       if (uses_[i] > 0 && needs_temp(i)) temps.push_back(i);
+    int ntemp = 0;
     for (std::uint32_t i : temps) {
-      std::string name = "t" + std::to_string(temp_name_.size());
+      const Node& n = g_.node(Expr{i});
+      if (n.op == Op::External || n.op == Op::ExternalJac) {  // an entry of a call's result
+        temp_name_[i] = external_result(i, body);
+        continue;
+      }
+      std::string name = "t" + std::to_string(ntemp++);
       std::string rhs = expr_text(i, /*top=*/true);
       temp_name_[i] = name;
       body << "  " << name << " = " << rhs << ";\n";
@@ -77,19 +84,20 @@ class Printer {
     out.prototype = proto.str();
     std::ostringstream code;
     for (int k : tables_) code << table_definition(table_prefix(real), real, g_.table_data(k));
-    for (const auto& [k, jac] : externals_)
-      code << external_wrapper(table_prefix(real), real, g_.external_data(k), jac);
+    for (const auto& [k, jac] : externals_) code << external_prototype(g_.external_data(k), real, jac);
     if (!f_.comment.empty()) code << "/* " << f_.comment << " */\n";
     code << (f_.is_static ? "static " : "") << out.prototype << "\n{\n";
-    if (!temps.empty()) {
+    if (ntemp > 0) {
       // C89: all declarations at the top of the block, several per line to stay compact.
-      for (size_t k = 0; k < temps.size(); k += 12) {
+      for (int k = 0; k < ntemp; k += 12) {
         code << "  " << real << " ";
-        for (size_t j = k; j < temps.size() && j < k + 12; ++j)
-          code << (j > k ? ", " : "") << "t" << j;
+        for (int j = k; j < ntemp && j < k + 12; ++j) code << (j > k ? ", " : "") << "t" << j;
         code << ";\n";
       }
     }
+    for (size_t k = 0; k < calls_.size(); ++k)  // each external call's arguments and result
+      code << "  " << real << " xin" << k << "[" << calls_[k].nin << "], xout" << k << "["
+           << calls_[k].nout << "];\n";
     // Silence unused-parameter warnings for inputs no output depends on.
     for (const CArg& a : f_.inputs)
       if (!used_args_.count(a.name)) code << "  (void)" << a.name << ";\n";
@@ -127,6 +135,7 @@ class Printer {
       // argument is read by every output and Jacobian entry of the call.
       if (n.op == Op::Sq || n.op == Op::PowInt) uses_[n.a.id] += 2;
       if (n.op == Op::ExtArg) uses_[n.b.id] += 2;
+      if (n.op == Op::External || n.op == Op::ExternalJac) forced_temp_.insert(i);
     }
   }
 
@@ -220,21 +229,36 @@ class Printer {
         return table_function_name(table_prefix(real_), g_.table_data(n.ivalue)) + "(" +
                ref(n.a.id) + ")";
       case Op::External:
-      case Op::ExternalJac: {
-        ++ops_.fun;
-        const bool jac = n.op == Op::ExternalJac;
-        externals_.insert({n.ivalue, jac});
-        std::string call = external_wrapper_name(table_prefix(real_), g_.external_data(n.ivalue), jac) + "(";
-        for (Expr a : g_.external_args(Expr{i})) call += ref(a.id) + ", ";
-        return call + std::to_string(static_cast<int>(n.value)) + ")";
-      }
-      case Op::ExtArg: throw std::logic_error("emit: an argument list has no value");
+      case Op::ExternalJac:  // always a temporary (external_result)
+      case Op::ExtArg: throw std::logic_error("emit: an external node printed as an expression");
       case Op::Const:
       case Op::Var: return ref(i);
       default:
         ++ops_.fun;
         return std::string(c_function_name(n.op)) + "(" + ref(n.a.id) + ")";
     }
+  }
+
+  // Entry `value` of the result of the user's call that node i reads: the call itself,
+  // into xout<k>, the first time its argument list and kind (values or Jacobian) is read.
+  std::string external_result(std::uint32_t i, std::ostringstream& body) {
+    const Node& n = g_.node(Expr{i});
+    const bool jac = n.op == Op::ExternalJac;
+    const sym::ExternalFn& fn = g_.external_data(n.ivalue);
+    const auto key = std::make_tuple(n.a.id, n.ivalue, jac);
+    auto it = call_index_.find(key);
+    if (it == call_index_.end()) {
+      const int k = static_cast<int>(calls_.size());
+      calls_.push_back({fn.nargs, jac ? fn.nout * fn.nargs : fn.nout});
+      it = call_index_.emplace(key, k).first;
+      externals_.insert({n.ivalue, jac});
+      ++ops_.fun;
+      const std::vector<Expr> args = g_.external_args(Expr{i});
+      for (size_t j = 0; j < args.size(); ++j)
+        body << "  xin" << k << "[" << j << "] = " << ref(args[j].id) << ";\n";
+      body << "  " << fn.name << (jac ? "_jac" : "") << "(xin" << k << ", xout" << k << ");\n";
+    }
+    return "xout" + std::to_string(it->second) + "[" + std::to_string(static_cast<int>(n.value)) + "]";
   }
 
   // Tables are named after the unit's prefix, the real type's name without "_real".
@@ -249,7 +273,12 @@ class Printer {
   const CFunction& f_;
   std::string real_;
   std::set<int> tables_;  // the tables the function calls
-  std::set<std::pair<int, bool>> externals_;  // the external wrappers it calls (jac: true)
+  std::set<std::pair<int, bool>> externals_;  // the user's functions it calls (jac: true)
+  struct Call {
+    int nin, nout;
+  };
+  std::vector<Call> calls_;  // the external calls, in order: xin<k>, xout<k>
+  std::map<std::tuple<std::uint32_t, int, bool>, int> call_index_;  // (chain, external, jac)
   std::map<int, std::string> var_text_;
   std::map<std::uint32_t, std::string> temp_name_;
   std::vector<int> uses_;

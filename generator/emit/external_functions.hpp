@@ -1,18 +1,14 @@
 #pragma once
-// The C of external functions (`external f(a, b) -> n from "f.c"`): the user's
-// prototypes and the wrappers the generated expressions call (one value each).
+// The C of external functions (`external f(a, b) -> n from "f.c"`): the prototypes of the
+// user's functions that the generated code calls (c_function.cpp emits the calls).
 #include <string>
 
 #include "symbolic/graph.hpp"
 
 namespace rtigen::emit {
 
-// prefix_ext_<name>(a0, .., j) (output j) or prefix_ext_<name>_jac(a0, .., k) (Jacobian
-// entry k, column-major nout x nargs).
-std::string external_wrapper_name(const std::string& prefix, const sym::ExternalFn& f, bool jac);
-
-// The user's prototype and the wrapper, guarded so that a unit defines each once.
-std::string external_wrapper(const std::string& prefix, const std::string& real,
-                             const sym::ExternalFn& f, bool jac);
+// `void <name>(const real *in, real *out);` (jac: <name>_jac with jac[nout * nargs],
+// column-major), guarded so that a unit declares each once.
+std::string external_prototype(const sym::ExternalFn& f, const std::string& real, bool jac);
 
 }  // namespace rtigen::emit

@@ -56,6 +56,9 @@ std::string readme(const json& r) {
     s << "| `" << n << "_model.{h,c}` | model `" << n << "`: nx " << m["nx"] << ", nu " << m["nu"]
       << ", np " << m["np"] << "; right-hand side, Jacobians, outputs |\n"
       << "| `" << n << "_integrator.{h,c}` | a standalone integrator of the model |\n";
+    for (const std::string& f : external_files(m))
+      s << "| `" << f << "` | the user's external functions of model `" << n << "` (a copy), built as `"
+        << n << "_external` |\n";
   }
   for (const json& v : r["solvers"]) {
     const std::string n = v["name"], mem = memory_of(v);
