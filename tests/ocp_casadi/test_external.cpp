@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 extern "C" {
@@ -111,6 +112,8 @@ TEST(OcpExternal, SolvesAsTheOcpWithoutIt) {
     worst = std::fmax(worst, std::fabs(ue[k] - us[k]));
     umax = std::fmax(umax, std::fabs(us[k]));
   }
+  std::printf("max |u_external - u_language| = %.3g over %zu controls (largest |u| %.3g)\n", worst,
+              ue.size(), umax);
   EXPECT_LT(worst, 1e-9 * umax) << "controls of the OCP with the external against without";
   EXPECT_NEAR(umax, 8.0, 1e-9) << "the force bound is reached";
 }
