@@ -6,10 +6,12 @@ target_sources(rtigen_core PRIVATE
   elaborate_declarations.cpp
   elaborate_equations.cpp
   elaborate_expressions.cpp
+  elaborate_externals.cpp
   elaborate_tables.cpp
   frontend.cpp
   lexer.cpp
   ocp_elaborate.cpp
+  ocp_perstage.cpp
   mhe_elaborate.cpp
   parser.cpp
   source.cpp)

@@ -6,6 +6,7 @@
 
 #include "dsl/diagnostics.hpp"
 #include "emit/kernel_text.hpp"
+#include "emit/solver_perstage.hpp"
 #include "ocp/riccati.hpp"
 #include "symbolic/derivative.hpp"
 
@@ -61,8 +62,8 @@ void classify(const ocp::Problem& P, SolverLayout& L) {
   for (const ocp::Constraint& k : P.constraints) {
     int iu = index_in(u, k.expr);
     if (iu >= 0 && !k.soft) {
-      L.lbu[iu] = std::max(L.lbu[iu], k.lo);
-      L.ubu[iu] = std::min(L.ubu[iu], k.hi);
+      if (!k.lo_param) L.lbu[iu] = std::max(L.lbu[iu], k.lo);  // else: at prepare
+      if (!k.hi_param) L.ubu[iu] = std::min(L.ubu[iu], k.hi);
       if (L.lbu[iu] > L.ubu[iu])
         throw dsl::Error(k.loc, "the bounds of control " + m.controls[iu].name + " admit no value");
       continue;
@@ -94,8 +95,8 @@ void lay_out_rows(sym::Graph& g, const std::vector<Expr>& u, SolverLayout& L) {
     }
     L.nrow += k.soft ? 2 : 1;
     L.uses_u[i] = depends_on_any(g, {k.expr}, u) ? 1 : 0;
-    L.lbh.push_back(k.lo);
-    L.ubh.push_back(k.hi);
+    L.lbh.push_back(k.lo_param ? -1e300 : k.lo);  // a side given by parameters: at prepare
+    L.ubh.push_back(k.hi_param ? 1e300 : k.hi);
   }
   // the terminal rows: a soft one has a slack of its own at node N (the last NSN QP
   // variables) and two rows, as on the stages
@@ -113,8 +114,8 @@ void lay_out_rows(sym::Graph& g, const std::vector<Expr>& u, SolverLayout& L) {
       L.backoffN[i] = k.backoff;
     }
     L.nrown += k.soft ? 2 : 1;
-    L.lbhN.push_back(k.lo);
-    L.ubhN.push_back(k.hi);
+    L.lbhN.push_back(k.lo_param ? -1e300 : k.lo);
+    L.ubhN.push_back(k.hi_param ? 1e300 : k.hi);
   }
   L.nv = L.nu + L.ns;
 }
@@ -142,7 +143,14 @@ void lay_out_cost(const ocp::Problem& P, SolverLayout& L) {
   L.W = full_weight(P.stage);
   if (P.terminal) {
     if (P.terminal->kind == ocp::WeightKind::Riccati) {
-      ocp::RiccatiResult rr = ocp::terminal_weight_from_riccati(P);
+      ocp::RiccatiResult rr;
+      try {
+        rr = ocp::terminal_weight_from_riccati(P);
+      } catch (const dsl::Error&) {
+        throw;
+      } catch (const std::runtime_error& e) {  // e.g. an external function, which it cannot run
+        throw dsl::Error(P.terminal->loc, std::string("the Riccati weight: ") + e.what());
+      }
       L.WN = rr.WN;
       L.riccati = {{"iterations", rr.iterations}, {"residual", rr.residual}};
     } else {
@@ -180,13 +188,19 @@ SolverLayout lay_out_solver(const ocp::Problem& P) {
   L.nyn = P.terminal ? static_cast<int>(P.terminal->residual.size()) : 0;
   if (P.terminal && depends_on_any(g, P.terminal->residual, m.u_vars()))
     throw dsl::Error(P.terminal->loc, "the terminal residual must not depend on the controls");
+  if (!m.externals.empty() && P.precision != m.precision)
+    throw dsl::Error(P.loc, "model '" + m.name + "' calls external C functions, written in its "
+                            "precision: the solver must have it too (no 'precision' statement)");
   classify(P, L);
   lay_out_rows(g, m.u_vars(), L);
+  lay_out_param_bounds(P, L);
   lay_out_linear_cost(P, g, L);
   lay_out_costs(P, L);
   lay_out_cost(P, L);
-  // a general stage cost's Hessian changes the blocks Q, S, R with the point
-  L.ls_const = stage_jacobians_constant(g, P.stage.residual, m.x_vars(), m.u_vars()) &&
+  // a general stage cost's Hessian changes the blocks Q, S, R with the point; a weight
+  // per stage makes the blocks differ between stages: then none is reused
+  L.ls_const = !P.stage.per_stage &&
+               stage_jacobians_constant(g, P.stage.residual, m.x_vars(), m.u_vars()) &&
                L.cost.support.empty();
   return L;
 }

@@ -96,3 +96,27 @@ if(casadi_missing)  # configure says so; the tests then fail, never pass silentl
   message(WARNING "ocp_casadi: Python3 (${Python3_EXECUTABLE}) has no casadi: "
                   "run scripts/install-deps.sh")
 endif()
+
+# Per-stage data (perstage.rti, crosscheck_perstage.py, test_perstage.cpp): a weight per
+# stage, bounds given by parameters, references and parameters moved by the shift.
+set(ps_solvers ps_weights ps_shift)
+rtigen_add_generated(ocp_casadi_perstage_gen MODEL "${CMAKE_CURRENT_SOURCE_DIR}/perstage.rti"
+  SOURCES ps_weights.c ps_weights.h ps_shift.c ps_shift.h ARGS -q)
+foreach(p ${ps_solvers})
+  string(TOUPPER ${p} PU)
+  add_executable(converge_${p} converge.c)
+  target_compile_definitions(converge_${p} PRIVATE SOLVER=${p} SOLVER_UC=${PU})
+  target_link_libraries(converge_${p} PRIVATE ocp_casadi_perstage_gen)
+endforeach()
+crosscheck_tests(crosscheck_perstage.py)
+rtigen_add_gtest(test_ocp_perstage LABEL unit SOURCES test_perstage.cpp
+  LIBS ocp_casadi_perstage_gen)
+
+# An external C function (external.rti, pend_accel.c, test_external.cpp): the user's file
+# compiled beside the generated code, the OCP on it against the same OCP without it.
+rtigen_add_generated(ocp_casadi_external_gen MODEL "${CMAKE_CURRENT_SOURCE_DIR}/external.rti"
+  SOURCES pend_ext_model.c pend_sym_model.c ext_nmpc.c sym_nmpc.c pend_accel.c
+          pend_ext_model.h pend_sym_model.h ext_nmpc.h sym_nmpc.h ARGS -q
+  DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/pend_accel.c")
+rtigen_add_gtest(test_ocp_external LABEL unit SOURCES test_external.cpp
+  LIBS ocp_casadi_external_gen)
