@@ -219,7 +219,7 @@ std::string solver_source(const SolverLayout& L, const EmittedIntegrator& integ,
   if (L.mhe) c << "static void " << p << "_mhe_init(" << p << "_solver *s);\n";
   c << kernel_text("rti_linalg.c", p) << kernel_text("ocp_recovery.c", p)
     << with_prefix(range_tables(*L.problem), p) << "\n" << kern << kernel_text("interval_claims.c", p)
-    << kernel_text("ocp_condense.c", p) << phases;
+    << (L.mhe ? kernel_text("mhe_gate.c", p) : std::string()) << kernel_text("ocp_condense.c", p) << phases;
   return c.str();
 }
 

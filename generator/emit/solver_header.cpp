@@ -268,10 +268,20 @@ std::vector<Call> api_calls(const SolverLayout& L) {
                  "Feedback phase, with the newest measurement: y[NYN] (layout above), u_applied[NUP]\n"
                  "the plant's controls applied over the last interval; x_est[NX] out: the estimate of\n"
                  "the newest state x_N. The measurement and the control enter the window whatever\n"
-                 "the QP does. SOLVED; QP_ITERATION_LIMIT: the QP's last iterate was used. QP_FAILED:\n"
-                 "no step, x_est = the current guess of x_N. NAN_INPUT (y or u_applied not finite),\n"
-                 "IMPLAUSIBLE_INPUT (an entry of y outside its plausibility, listed above, or beyond\n"
-                 "PLAUSIBLE_MAX; or far from its prediction) and NOT_PREPARED: nothing changed."});
+                 "the QP does, each entry with a weight of 1 (used) or 0 (refused: it neither pulls\n"
+                 "the estimate nor is repeated, and the arrival cost does not take it in). Refused:\n"
+                 "an entry of y outside its plausibility (listed above); an entry of y more than\n"
+                 "PRED_GATE_SIGMAS (1e3) standard deviations of its noise from the window's prediction\n"
+                 "h(x_N) + JxN d_N while its gate is armed; every entry of a frame with more than half\n"
+                 "of them refused; a measured control beyond PLAUSIBLE_MAX or GATE_SIGMAS (1e5) from\n"
+                 "the plan's. An entry's gate is disarmed after GATE_STREAK (3) refusals in a row (a\n"
+                 "real jump is then followed) and armed again after N samples in a row inside it. At this\n"
+                 "sample a refused entry counts as equal to its prediction. SOLVED;\n"
+                 "QP_ITERATION_LIMIT: the QP's last iterate was used. IMPLAUSIBLE_INPUT: entries were\n"
+                 "refused (get_refused), the rest used, x_est = the step's estimate. QP_FAILED: no\n"
+                 "step, x_est = the current guess of x_N. NAN_INPUT (y or u_applied not finite) and\n"
+                 "NOT_PREPARED: the frame enters with weight 0 (a finite, plausible applied control\n"
+                 "is used), nothing else changed, x_est = the fallback. docs/fault_recovery.md."});
   c.push_back({"rti_int rti_shift(rti_solver *s)",
                mhe ? "After feedback: updates the arrival cost with node 0, then moves the window one\n"
                      "interval (states, controls, references, QP active set, integrator warm starts);\n"
@@ -349,6 +359,15 @@ std::vector<Call> api_calls(const SolverLayout& L) {
                  "The arrival cost's square-root weight Pa: NX * NX, column-major upper triangular."});
     c.push_back({"const rti_real *rti_arrival_prior(const rti_solver *s)",
                  "The arrival cost's prior xbar: NX values."});
+    c.push_back({"const rti_int *rti_get_refused(const rti_solver *s)",
+                 "The last feedback's verdict per entry of y (NYN), then per measured control: 0 used,\n"
+                 "1 outside its plausibility, 2 far from its prediction, 3 refused with its frame\n"
+                 "(after NAN_INPUT or NOT_PREPARED: 3 for y; a control 0 when finite and plausible)."});
+    c.push_back({"long rti_refused_samples(const rti_solver *s)",
+                 "The count of feedbacks that refused an entry (get_refused not all 0) since init."});
+    c.push_back({"const rti_int *rti_get_measurement_weights(const rti_solver *s, rti_int stage)",
+                 "The weights (1 used, 0 refused) of stage 0..N-1's (clamped) measurement rows: NY\n"
+                 "values (the entries of y, the measured controls, then 1 for the Huber rows)."});
   }
   return c;
 }
@@ -430,7 +449,14 @@ std::string struct_text(const SolverLayout& L, std::string* status_enum) {
   rti_int qrpiv[2 * RTI_NX + RTI_NV];  /* its pivot rows */
   rti_real xest[RTI_NX];             /* the newest estimate */
   rti_real cs[RTI_NZQ], rs[RTI_NCP]; /* QP scaling: variables z = cs .* zs, rows times rs */
-  rti_real lbAm[RTI_NCP], ubAm[RTI_NCP]; /* scaled row bounds */)"
+  rti_real lbAm[RTI_NCP], ubAm[RTI_NCP]; /* scaled row bounds */
+  rti_int wmask[RTI_N * RTI_NY];     /* the stages' measurement weights, 0 or 1 (mhe_gate.c) */
+  rti_int ymask[RTI_NY];             /* the newest frame's (NYN), shifted into stage N-1 */
+  rti_int refused[RTI_NY];           /* the last feedback's verdict per entry of y, then per
+                                        measured control (REFUSED_*) */
+  rti_int streak[RTI_NY], rearm[RTI_NY]; /* per entry of y: refusals in a row; samples
+                                        inside the gate until it is armed again (0: armed) */
+  long refused_samples;              /* feedbacks that refused an entry, since init */)"
                            : L.problem->precision == model::Precision::Single
                                  ? "rti_real qscale[RTI_NZ]; /* QP scaling: z = qscale .* zs (single precision) */"
                                  : "/* none */");
@@ -457,7 +483,15 @@ std::string public_header(const SolverLayout& L) {
     << " /* most threads prepare runs (rtigen --threads-max): asked for more, it runs this many */\n";
   if (L.mhe)
     h << "#define " << PU << "_NUP " << (L.nu - 2 * static_cast<int>(P.hubers.size()))
-      << " /* the plant's controls (u_applied) */\n";
+      << " /* the plant's controls (u_applied) */\n"
+      << "#ifndef " << PU << "_PRED_GATE_SIGMAS /* feedback refuses an entry of y this many standard\n"
+      << "   deviations of its noise from its prediction (while its gate is armed) */\n#define " << PU
+      << "_PRED_GATE_SIGMAS 1e3\n#endif\n#ifndef " << PU << "_GATE_STREAK /* refusals in a row of an "
+      << "entry that disarm its gate */\n#define " << PU << "_GATE_STREAK 3\n#endif\n"
+      << "/* get_refused's verdicts: used; outside its plausibility; far from its prediction;\n"
+      << "   refused with its frame (more than half of it refused, a NaN, not prepared) */\n#define "
+      << PU << "_REFUSED_NONE 0\n#define " << PU << "_REFUSED_RANGE 1\n#define " << PU
+      << "_REFUSED_GATE 2\n#define " << PU << "_REFUSED_FRAME 3\n";
   h << row_macros(L) << "\n";
   std::string status;
   struct_text(L, &status);

@@ -183,7 +183,8 @@ SolverLayout lay_out_solver(const ocp::Problem& P) {
   lay_out_rows(g, m.u_vars(), L);
   lay_out_linear_cost(P, g, L);
   lay_out_cost(P, L);
-  L.ls_const = stage_jacobians_constant(g, P.stage.residual, m.x_vars(), m.u_vars());
+  // an MHE's stages differ by their measurement weights (mhe_gate.c): never shared blocks
+  L.ls_const = !L.mhe && stage_jacobians_constant(g, P.stage.residual, m.x_vars(), m.u_vars());
   return L;
 }
 

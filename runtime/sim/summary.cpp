@@ -152,6 +152,11 @@ Evaluation evaluate(const Scenario& sc, const Setup& st, const RunOptions& opt,
   j["status_counts"] = status;
   // what the loop did about failures (closed_loop.hpp), and the faults injected
   if (st.estimator) j["propagated_estimates"] = log.propagated;
+  if (st.estimator) {  // samples whose measurement the estimator refused, wholly or in part
+    long refused = 0;
+    for (const std::string& n : log.est_status_names) refused += n == "implausible_input" || n == "nan_input";
+    j["refused_samples"] = refused;
+  }
   if (st.controller) j["fallback_controls"] = log.fallback_controls;
   if (!sc.faults.empty()) {
     json faults = json::array();

@@ -14,3 +14,9 @@ rtigen_add_generated(mhe_cart_gen MODEL "${PROJECT_SOURCE_DIR}/models/cart_frict
           cart_model.h cart_estimation_model.h cart_nmpc.h cart_mhe.h)
 rtigen_add_gtest(test_mhe_closed_loop LABEL integration SOURCES test_closed_loop_estimation.cpp
   LIBS mhe_cart_gen)
+
+# Refused measurement entries: weight 0 in the window, against the Kalman filter.
+rtigen_add_generated(mhe_lti2_gen MODEL "${CMAKE_CURRENT_SOURCE_DIR}/lti2.rti"
+  SOURCES lti2_model.c lti2_model_interface.c lti2_mhe.c lti2_mhe_interface.c lti2_model.h lti2_mhe.h)
+rtigen_add_gtest(test_mhe_refused LABEL unit SOURCES test_mhe_refused.cpp
+  LIBS mhe_lti2_gen Eigen3::Eigen)

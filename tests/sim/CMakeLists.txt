@@ -32,8 +32,7 @@ endforeach()
 # The paper's scenario with a sensor fault (scenarios/icy_obstacles_*.toml): its criteria
 # met through rtigen-sim's exit status, and the fault counted and dealt with (about 2 s
 # each).
-# zero_frame and gps_glitch (same folder) are not met yet: the MHE takes those frames
-foreach(scenario icy_obstacles_gps_1e6)
+foreach(scenario icy_obstacles_zero_frame icy_obstacles_gps_glitch icy_obstacles_gps_1e6)
   add_test(NAME scenario.${scenario}
     COMMAND rtigen-sim "${PROJECT_SOURCE_DIR}/scenarios/${scenario}.toml"
             --out "${PROJECT_BINARY_DIR}/scenario-runs/${scenario}" -q)

@@ -2,9 +2,11 @@
 // an all-zero measurement frame, a GPS glitch of ey = 50 m, and one of 1e6 m. Each run
 // must meet the scenario's own criteria (both obstacles cleared, the friction estimate
 // settled after its jump), with the fault seen and dealt with: the MHE refuses the
-// faulty frame (a non-SOLVED status, counted), the NMPC gets the previous estimate
-// propagated by the model instead (counted, and close to the true state), and both
-// solvers are SOLVED again on every sample from 3 after the fault on.
+// faulty entries (a non-SOLVED status, counted in refused_samples; they enter its window
+// with weight 0, mhe_gate.c), the NMPC gets the previous estimate propagated by the
+// model instead (counted, and close to the true state), both solvers are SOLVED again on
+// every sample from 3 after the fault on, and the friction estimate is within the
+// scenario's 0.05 after its jump.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -48,6 +50,7 @@ TEST_P(FaultScenario, RefusesTheFrameDeadReckonsAndClearsBothObstacles) {
   EXPECT_GT(e["not_solved_total"].get<long>(), 0) << e.dump();
   EXPECT_EQ(log.est_status_names[at], "implausible_input");
   EXPECT_EQ(e["not_solved"].value("implausible_input", 0), 1) << e.dump();
+  EXPECT_EQ(j["refused_samples"].get<long>(), 1);
   // ... and the NMPC got the previous estimate propagated by the model: close to the truth
   EXPECT_GT(j["propagated_estimates"].get<long>(), 0);
   EXPECT_EQ(j["propagated_estimates"].get<long>(), e["not_solved_total"].get<long>());
@@ -73,14 +76,22 @@ TEST_P(FaultScenario, RefusesTheFrameDeadReckonsAndClearsBothObstacles) {
     ASSERT_FALSE(j["min_clearance_m"][o].is_null()) << "obstacle " << o << " never reached";
     EXPECT_GT(j["min_clearance_m"][o].get<double>(), 0.0) << j["obstacle_names"][o];
   }
+  // mu after its jump at 80 m: settled within 20 m, then within the tolerance
+  const auto& mu = j["estimation"][0];
+  ASSERT_EQ(mu["name"], "mu");
+  const auto& after = mu["segments"][1];
+  ASSERT_EQ(after["from"].get<double>(), 80.0);
+  ASSERT_FALSE(after["settle_distance"].is_null());
+  EXPECT_LT(after["settle_distance"].get<double>(), 20.0);
+  EXPECT_LT(after["rms_error_after_settling"].get<double>(), mu["tolerance"].get<double>());
   EXPECT_TRUE(ev.success) << j["failed_criteria"].dump();
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Paper, FaultScenario,
-    // icy_obstacles_zero_frame.toml and icy_obstacles_gps_glitch.toml are not met yet:
-    // the MHE's gate (1e5 sigmas from the last accepted measurement) takes those frames
-    ::testing::Values(Case{"icy_obstacles_gps_1e6.toml", "position"}),
+    ::testing::Values(Case{"icy_obstacles_zero_frame.toml", "all"},
+                      Case{"icy_obstacles_gps_glitch.toml", "position"},
+                      Case{"icy_obstacles_gps_1e6.toml", "position"}),
     [](const ::testing::TestParamInfo<Case>& i) {
       std::string n = i.param.file;
       return n.substr(14, n.size() - 19);  // "icy_obstacles_" ... ".toml"

@@ -27,6 +27,7 @@ static void rti_mhe_init(rti_solver *s)
   }
   for (k = 0; k <= RTI_N; ++k) rti_copy(RTI_NX, rti_init_xbar, s->x + k * RTI_NX);
   s->ncand = -1; /* no candidates yet: the first factorisation scans H */
+  rti_gate_init(s);
 }
 
 /* The current arrival cost (square-root weight, column-major upper triangular; prior). */
@@ -244,37 +245,32 @@ static rti_int rti_prepare_once(rti_solver *s)
 }
 
 /* The feedback phase: embed the newest measurement y (NYN) and the control applied over
- * the last interval (RTI_NUP), solve, step; x_est = the estimate of the newest state. */
+ * the last interval (RTI_NUP), solve, step; x_est = the estimate of the newest state.
+ * The gate (mhe_gate.c) decides first which entries are used: a refused one is replaced
+ * here by its prediction and enters the window with weight 0. */
 rti_int rti_feedback(rti_solver *s, const rti_real *y, const rti_real *u_applied,
                      rti_real *x_est)
 {
-  rti_int i, k, qs;
-  rti_real dy[RTI_NYN > 0 ? RTI_NYN : 1];
+  rti_int i, k, qs, refused;
+  rti_real dy[RTI_NYN > 0 ? RTI_NYN : 1], yw[RTI_NYN > 0 ? RTI_NYN : 1];
   const rti_int n = RTI_NZQ;
-  if (!rti_all_finite(RTI_NYN, y) || !rti_all_finite(RTI_NUP, u_applied))
+  if (!rti_all_finite(RTI_NYN, y) || !rti_all_finite(RTI_NUP, u_applied)) {
+    rti_refuse_frame(s, u_applied);
     return rti_fallback_estimate(s, x_est, RTI_NAN_INPUT);
-  if (!rti_in_ranges(RTI_NYN, y, rti_y_lo, rti_y_hi) || !rti_all_plausible(RTI_NUP, u_applied))
-    return rti_fallback_estimate(s, x_est, RTI_IMPLAUSIBLE_INPUT);
-  if (!s->prepared) return rti_fallback_estimate(s, x_est, RTI_NOT_PREPARED);
-  for (i = 0; i < RTI_NYN; ++i) dy[i] = y[i] - s->yN_prep[i];
-  /* a measurement RTI_GATE_SIGMAS of its standard deviations (the weight's 1/sigma^2)
-     from its prediction is a sensor fault: kept out of the window, where it would stay
-     N samples */
-  for (i = 0; i < RTI_NYN; ++i)
-    if (dy[i] * dy[i] * s->WN[i + RTI_NYN * i] > RTI_GATE_SIGMAS * RTI_GATE_SIGMAS)
-      return rti_fallback_estimate(s, x_est, RTI_IMPLAUSIBLE_INPUT);
-  for (i = 0; i < RTI_NMC; ++i) { /* the applied controls against the plan's, alike */
-    rti_int r = RTI_NYN + i, c = rti_meas_ctrl[i];
-    rti_real d = u_applied[c] - s->u[(RTI_N - 1) * RTI_NV + c];
-    if (d * d * s->W[r + RTI_NY * r] > RTI_GATE_SIGMAS * RTI_GATE_SIGMAS)
-      return rti_fallback_estimate(s, x_est, RTI_IMPLAUSIBLE_INPUT);
   }
+  if (!s->prepared) {
+    rti_refuse_frame(s, u_applied);
+    return rti_fallback_estimate(s, x_est, RTI_NOT_PREPARED);
+  }
+  refused = rti_gate(s, y, u_applied, yw);
+  for (i = 0; i < RTI_NYN; ++i) dy[i] = yw[i] - s->yN_prep[i];
   rti_copy(n, s->gbase, s->gm);
   rti_gemv(n, RTI_NYN, 1, s->Gy, dy, s->gm);
   for (i = 0; i < RTI_NMC; ++i) {
     rti_int r = RTI_NYN + i, c = rti_meas_ctrl[i];
     rti_real *ref = s->yref + (RTI_N - 1) * RTI_NY + r;
-    s->gm[RTI_NX + (RTI_N - 1) * RTI_NV + c] -= s->W[r + RTI_NY * r] * (u_applied[c] - *ref);
+    if (s->refused[r] == RTI_REFUSED_NONE)
+      s->gm[RTI_NX + (RTI_N - 1) * RTI_NV + c] -= s->W[r + RTI_NY * r] * (u_applied[c] - *ref);
   }
   for (i = 0; i < n; ++i) s->gm[i] *= s->cs[i];
   qs = rti_qp_solve(&s->qp, s->gm, s->lbzm, s->ubzm, s->lbAm, s->ubAm);
@@ -283,10 +279,12 @@ rti_int rti_feedback(rti_solver *s, const rti_real *y, const rti_real *u_applied
   s->qp_status = qs;
   s->qp_iterations = s->qp.iter;
   s->prepared = 0;
-  /* the measurement and the control belong to the window whatever the QP did */
-  rti_copy(RTI_NYN, y, s->yrefN);
+  /* the measurement and the control belong to the window whatever the QP did (a
+     refused entry with weight 0, its prediction or the plan's control as its value) */
+  rti_copy(RTI_NYN, yw, s->yrefN);
   for (i = 0; i < RTI_NMC; ++i)
-    s->yref[(RTI_N - 1) * RTI_NY + RTI_NYN + i] = u_applied[rti_meas_ctrl[i]];
+    if (s->refused[RTI_NYN + i] == RTI_REFUSED_NONE)
+      s->yref[(RTI_N - 1) * RTI_NY + RTI_NYN + i] = u_applied[rti_meas_ctrl[i]];
   if (qs != RTI_QP_SOLVED && qs != RTI_QP_MAX_ITER) {
     rti_feedback_failed(s);
     return s->status = rti_fallback_estimate(s, x_est, RTI_QP_FAILED);
@@ -315,6 +313,7 @@ rti_int rti_feedback(rti_solver *s, const rti_real *y, const rti_real *u_applied
   rti_copy(RTI_NX, s->xest, x_est);
   rti_copy(RTI_NX, s->xest, s->x_meas);
   s->have_meas = 1;
+  if (refused) return s->status = RTI_IMPLAUSIBLE_INPUT; /* the step's estimate, written */
   return s->status = qs == RTI_QP_SOLVED ? RTI_SOLVED : RTI_QP_ITERATION_LIMIT;
 }
 
@@ -448,6 +447,7 @@ rti_int rti_shift(rti_solver *s)
 {
   rti_int k, i;
   rti_arrival_update(s);
+  rti_shift_weights(s);
   rti_shift_active_set(s);
   rti_shift_good_plan(s);
   for (k = 0; k < RTI_N; ++k) rti_copy(RTI_NX, s->x + (k + 1) * RTI_NX, s->x + k * RTI_NX);

@@ -35,10 +35,13 @@ typedef enum {
                                  u0 is the fallback) */
   RTI_BAD_ARGUMENT = 5,       /* index out of range, lower > upper, ...: nothing changed */
   RTI_NOT_PREPARED = 6,       /* feedback without a successful prepare: u0 is the fallback */
-  RTI_IMPLAUSIBLE_INPUT = 7,  /* a measurement outside its plausibility (see above), a
-                                 reference beyond 1e8, or (MHE) a measurement 1e5 sigmas
-                                 (RTI_GATE_SIGMAS) from its prediction: refused, nothing
-                                 changed (feedback: the fallback is written) */
+  RTI_IMPLAUSIBLE_INPUT = 7,  /* a measurement outside its plausibility (see above) or a
+                                 reference beyond 1e8: refused, nothing changed (feedback:
+                                 the fallback is written). An MHE's feedback: entries of y
+                                 outside their plausibility or far from their prediction,
+                                 or applied controls far from the plan's, were refused and
+                                 entered the window with weight 0, the rest was used and
+                                 the step's estimate is written (get_refused: which) */
   RTI_STATUS_COUNT
 } rti_status;
 
