@@ -268,20 +268,22 @@ std::vector<Call> api_calls(const SolverLayout& L) {
                  "Feedback phase, with the newest measurement: y[NYN] (layout above), u_applied[NUP]\n"
                  "the plant's controls applied over the last interval; x_est[NX] out: the estimate of\n"
                  "the newest state x_N. The measurement and the control enter the window whatever\n"
-                 "the QP does, each entry with a weight of 1 (used) or 0 (refused: it neither pulls\n"
-                 "the estimate nor is repeated, and the arrival cost does not take it in). Refused:\n"
-                 "an entry of y outside its plausibility (listed above); an entry of y more than\n"
-                 "PRED_GATE_SIGMAS (1e3) standard deviations of its noise from the window's prediction\n"
-                 "h(x_N) + JxN d_N while its gate is armed; every entry of a frame with more than half\n"
-                 "of them refused; a measured control beyond PLAUSIBLE_MAX or GATE_SIGMAS (1e5) from\n"
-                 "the plan's. An entry's gate is disarmed after GATE_STREAK (3) refusals in a row (a\n"
-                 "real jump is then followed) and armed again after N samples in a row inside it. At this\n"
+                 "the QP does, each entry of y with a weight of 1 (used) or 0 (refused: it neither\n"
+                 "pulls the estimate nor is repeated, and the arrival cost does not take it in).\n"
+                 "Refused: an entry of y outside its plausibility (listed above); an entry of y more\n"
+                 "than PRED_GATE_SIGMAS (1e3) standard deviations of its noise from the window's\n"
+                 "prediction h(x_N) + JxN d_N while its gate is armed; every entry of a frame with\n"
+                 "more than half of them refused. A measured control beyond PLAUSIBLE_MAX or\n"
+                 "GATE_SIGMAS (1e5) from the plan's is refused and replaced by the last accepted one\n"
+                 "(weight 0 would leave it free). An entry's gate is disarmed after GATE_STREAK (3)\n"
+                 "refusals in a row (a real jump is then followed up to JUMP_GATE_SIGMAS, 1e4) and\n"
+                 "armed again after N samples in a row inside it. At this\n"
                  "sample a refused entry counts as equal to its prediction. SOLVED;\n"
                  "QP_ITERATION_LIMIT: the QP's last iterate was used. IMPLAUSIBLE_INPUT: entries were\n"
                  "refused (get_refused), the rest used, x_est = the step's estimate. QP_FAILED: no\n"
                  "step, x_est = the current guess of x_N. NAN_INPUT (y or u_applied not finite) and\n"
                  "NOT_PREPARED: the frame enters with weight 0 (a finite, plausible applied control\n"
-                 "is used), nothing else changed, x_est = the fallback. docs/fault_recovery.md."});
+                 "is used, another replaced as above), nothing else changed, x_est = the fallback. docs/fault_recovery.md."});
   c.push_back({"rti_int rti_shift(rti_solver *s)",
                mhe ? "After feedback: updates the arrival cost with node 0, then moves the window one\n"
                      "interval (states, controls, references, QP active set, integrator warm starts);\n"
@@ -367,7 +369,7 @@ std::vector<Call> api_calls(const SolverLayout& L) {
                  "The count of feedbacks that refused an entry (get_refused not all 0) since init."});
     c.push_back({"const rti_int *rti_get_measurement_weights(const rti_solver *s, rti_int stage)",
                  "The weights (1 used, 0 refused) of stage 0..N-1's (clamped) measurement rows: NY\n"
-                 "values (the entries of y, the measured controls, then 1 for the Huber rows)."});
+                 "values (the entries of y, then 1 for the measured controls' and Huber rows)."});
   }
   return c;
 }
@@ -487,7 +489,9 @@ std::string public_header(const SolverLayout& L) {
       << "#ifndef " << PU << "_PRED_GATE_SIGMAS /* feedback refuses an entry of y this many standard\n"
       << "   deviations of its noise from its prediction (while its gate is armed) */\n#define " << PU
       << "_PRED_GATE_SIGMAS 1e3\n#endif\n#ifndef " << PU << "_GATE_STREAK /* refusals in a row of an "
-      << "entry that disarm its gate */\n#define " << PU << "_GATE_STREAK 3\n#endif\n"
+      << "entry that disarm its gate */\n#define " << PU << "_GATE_STREAK 3\n#endif\n#ifndef " << PU
+      << "_JUMP_GATE_SIGMAS /* the gate of an entry while disarmed: no jump is physical\n"
+      << "   beyond it */\n#define " << PU << "_JUMP_GATE_SIGMAS 1e4\n#endif\n"
       << "/* get_refused's verdicts: used; outside its plausibility; far from its prediction;\n"
       << "   refused with its frame (more than half of it refused, a NaN, not prepared) */\n#define "
       << PU << "_REFUSED_NONE 0\n#define " << PU << "_REFUSED_RANGE 1\n#define " << PU

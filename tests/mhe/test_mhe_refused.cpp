@@ -192,9 +192,9 @@ TEST(MheRefused, AfterAStreakOfRefusalsAJumpIsFollowed) {
   Vec Bd;
   discretisation(Ad, Bd);
   const Data d = simulate(Ad, Bd);
-  const int t0 = 20;  // the position jumps by 1e3 for good at t0 (a sensor's offset)
+  const int t0 = 20;  // the position jumps by 5e2 (5e3 sigmas) for good at t0
   const MheRun r = run_mhe(d, [&](int t, double* y) {
-    if (t >= t0) y[0] += 1e3;
+    if (t >= t0) y[0] += 5e2;
   });
   for (int t = t0; t < t0 + LTI2_MHE_GATE_STREAK; ++t) {
     EXPECT_EQ(r.status[t - N], LTI2_MHE_IMPLAUSIBLE_INPUT) << t;
@@ -203,5 +203,25 @@ TEST(MheRefused, AfterAStreakOfRefusalsAJumpIsFollowed) {
   // then used (the gate disarmed until the innovations are back inside it): followed
   const int t1 = t0 + LTI2_MHE_GATE_STREAK;
   for (int t = t1; t < t1 + N; ++t) EXPECT_EQ(r.refused[t - N][0], 0) << t;
-  EXPECT_GT(r.est[t1 + N - 1 - N](0), 500.0);
+  EXPECT_GT(r.est[t1 + N - 1 - N](0), 250.0);
+}
+
+TEST(MheRefused, NoStreakLetsThroughAJumpBeyondTheLooseGate) {
+  Eigen::Matrix2d Ad;
+  Vec Bd;
+  discretisation(Ad, Bd);
+  const Data d = simulate(Ad, Bd);
+  const int t0 = 20;  // 1e4 m (1e5 sigmas) for 20 samples: never physical, always refused
+  const MheRun r = run_mhe(d, [&](int t, double* y) {
+    if (t >= t0 && t < t0 + 20) y[0] += 1e4;
+  });
+  for (int t = t0; t < t0 + 20; ++t) EXPECT_EQ(r.refused[t - N][0], 2) << t;
+  // the window without those positions is the Kalman filter without them, from the
+  // first sample used on (at a refused one the entry counts as its prediction)
+  const std::vector<Vec> kf =
+      kalman(Ad, Bd, d, [&](int k, int i) { return !(i == 0 && k >= t0 && k < t0 + 20); });
+  for (int t = t0 + 20; t <= T; ++t) {
+    EXPECT_EQ(r.status[t - N], 0) << t;
+    EXPECT_LE((r.est[t - N] - kf[t]).norm(), 1e-8 * (1 + kf[t].norm())) << t;
+  }
 }

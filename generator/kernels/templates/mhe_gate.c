@@ -1,8 +1,8 @@
 /* The MHE's measurement gate and the window's measurement weights.
  *
- * Weights: every stage of the window carries a 0/1 weight per measurement row (its
- * NYN state measurements, then its NMC applied controls: s->wmask, NY per stage; the
- * Huber rows are always 1). A refused entry enters the window with weight 0: it
+ * Weights: every stage of the window carries a 0/1 weight per row of its NYN state
+ * measurements (s->wmask, NY per stage: the applied controls' and the Huber rows are
+ * always 1). A refused entry of y enters the window with weight 0: it
  * neither pulls the estimate nor is repeated by the shift, and the arrival-cost update,
  * which reads node 0's linearised rows, finds a zero row in it, no information. The
  * condensing evaluates each stage's residual through rti_stage_res, redefined below
@@ -18,15 +18,20 @@
  * refused is refused whole (a frame fault, as a dropped frame read as zeros: its entries
  * near their predictions are as wrong as the others). Entry i's gate is disarmed after
  * RTI_GATE_STREAK refusals in a row (a real jump of what it measures is then followed:
- * its next samples are used whatever their innovation) and armed again after N samples
- * in a row inside the gate (the window has caught up).
+ * its next samples are held only to the loose gate of RTI_JUMP_GATE_SIGMAS, 1e4
+ * standard deviations, beyond which no jump is physical: GPS 100 m, a wheel speed 10
+ * rad/s in the vehicle) and armed again after N samples in a row inside the tight gate
+ * (the window has caught up).
  * The applied controls keep the loose gate of RTI_GATE_SIGMAS (1e5) standard
- * deviations from the plan's control (that control is only the previous guess).
+ * deviations from the plan's control (that control is only the previous guess). A
+ * refused applied control is replaced by the last accepted one (the row's value the
+ * shift repeated), with its weight: a control row of weight 0 would leave that control
+ * free, and a window of them without a prior (unobservable).
  *
  * Template: pasted after ocp_rti.c, before ocp_condense.c (whose rti_prepare_stage
  * calls rti_stage_res with s in scope and x = s->x + k NX); the unit defines RTI_NMC. */
 
-/* The thresholds (RTI_PRED_GATE_SIGMAS, RTI_GATE_STREAK) and the verdicts
+/* The thresholds (RTI_PRED_GATE_SIGMAS, RTI_JUMP_GATE_SIGMAS, RTI_GATE_STREAK) and the verdicts
  * (RTI_REFUSED_*) are the generated header's. */
 
 /* Stage k's residual (the model's) with the rows of weight 0 cleared. */
@@ -37,7 +42,7 @@ static void rti_masked_stage_res(const rti_solver *s, const rti_real *x, const r
   const rti_int *w = s->wmask + k * RTI_NY;
   rti_int i, j;
   rti_stage_res(x, u, p, r, drdx, drdu);
-  for (i = 0; i < RTI_NYN + RTI_NMC; ++i) {
+  for (i = 0; i < RTI_NYN; ++i) {
     if (w[i]) continue;
     r[i] = s->yref[k * RTI_NY + i];
     for (j = 0; j < RTI_NX; ++j) drdx[i + RTI_NY * j] = 0;
@@ -73,10 +78,11 @@ static void rti_predicted_measurement(const rti_solver *s, rti_real *yhat)
 static rti_int rti_gate_entry(const rti_solver *s, rti_int i, rti_real y, rti_real yhat,
                               rti_int *within)
 {
-  const rti_real e = y - yhat, lim = RTI_PRED_GATE_SIGMAS;
-  *within = e * e * s->WN[i + RTI_NYN * i] <= lim * lim;
+  const rti_real e2 = (y - yhat) * (y - yhat) * s->WN[i + RTI_NYN * i];
+  const rti_real lim = s->rearm[i] == 0 ? RTI_PRED_GATE_SIGMAS : RTI_JUMP_GATE_SIGMAS;
+  *within = e2 <= RTI_PRED_GATE_SIGMAS * RTI_PRED_GATE_SIGMAS;
   if (!(y >= rti_y_lo[i] && y <= rti_y_hi[i])) return RTI_REFUSED_RANGE;
-  return s->rearm[i] == 0 && !*within ? RTI_REFUSED_GATE : RTI_REFUSED_NONE;
+  return e2 > lim * lim ? RTI_REFUSED_GATE : RTI_REFUSED_NONE;
 }
 
 /* The streak rule of entry i after this sample's verdict (refused) and innovation
@@ -93,8 +99,8 @@ static void rti_gate_count(rti_solver *s, rti_int i, rti_int refused, rti_int wi
 }
 
 /* feedback's gate: refused[] for y (NYN) and the measured controls (NMC) of u_applied,
- * the newest frame's weights ymask, stage N-1's control weights, and y's refused
- * entries replaced in yw by their prediction (the prepared QP still holds their
+ * the newest frame's weights ymask, and y's refused entries replaced in yw by their
+ * prediction (the prepared QP still holds their
  * curvature: a measurement equal to the prediction moves nothing). The number of
  * refused entries. */
 static rti_int rti_gate(rti_solver *s, const rti_real *y, const rti_real *u_applied, rti_real *yw)
@@ -121,7 +127,6 @@ static rti_int rti_gate(rti_solver *s, const rti_real *y, const rti_real *u_appl
                         : d * d * s->W[r + RTI_NY * r] > RTI_GATE_SIGMAS * RTI_GATE_SIGMAS
                               ? RTI_REFUSED_GATE
                               : RTI_REFUSED_NONE;
-    s->wmask[(RTI_N - 1) * RTI_NY + r] = s->refused[r] == RTI_REFUSED_NONE;
     n += s->refused[r] != RTI_REFUSED_NONE;
   }
   /* a control that is not measured is not used: beyond PLAUSIBLE_MAX it only shows */
@@ -132,8 +137,7 @@ static rti_int rti_gate(rti_solver *s, const rti_real *y, const rti_real *u_appl
 
 /* A feedback that solves nothing (a NaN input, not prepared): the whole frame enters
  * the window with weight 0; an applied control that is finite and plausible is still
- * stage N-1's (its row is the interval's only prior of that control), another has
- * weight 0. */
+ * stage N-1's, another is replaced by the last accepted one. */
 static void rti_refuse_frame(rti_solver *s, const rti_real *u_applied)
 {
   rti_int i;
@@ -145,7 +149,6 @@ static void rti_refuse_frame(rti_solver *s, const rti_real *u_applied)
   for (i = 0; i < RTI_NMC; ++i) {
     const rti_int r = RTI_NYN + i, c = rti_meas_ctrl[i], ok = rti_all_plausible(1, u_applied + c);
     s->refused[r] = ok ? RTI_REFUSED_NONE : RTI_REFUSED_FRAME;
-    s->wmask[(RTI_N - 1) * RTI_NY + r] = ok;
     if (ok) s->yref[(RTI_N - 1) * RTI_NY + r] = u_applied[c];
   }
   ++s->refused_samples;
@@ -170,7 +173,7 @@ const rti_int *rti_get_refused(const rti_solver *s) { return s->refused; }
 long rti_refused_samples(const rti_solver *s) { return s->refused_samples; }
 
 /* Stage k's (0..N-1, clamped) measurement weights: 1 used, 0 refused (NY entries: the
- * state measurements, the measured controls, then the Huber rows, always 1). */
+ * state measurements, then the measured controls' and the Huber rows, always 1). */
 const rti_int *rti_get_measurement_weights(const rti_solver *s, rti_int stage)
 {
   const rti_int k = stage < 0 ? 0 : stage >= RTI_N ? RTI_N - 1 : stage;
