@@ -198,8 +198,9 @@ SolverLayout lay_out_solver(const ocp::Problem& P) {
   lay_out_costs(P, L);
   lay_out_cost(P, L);
   // a general stage cost's Hessian changes the blocks Q, S, R with the point; a weight
-  // per stage makes the blocks differ between stages: then none is reused
-  L.ls_const = !P.stage.per_stage &&
+  // per stage, or an MHE's measurement weights (mhe_gate.c), make the blocks differ
+  // between stages: then none is reused
+  L.ls_const = !L.mhe && !P.stage.per_stage &&
                stage_jacobians_constant(g, P.stage.residual, m.x_vars(), m.u_vars()) &&
                L.cost.support.empty();
   return L;
