@@ -12,4 +12,5 @@ target_sources(rtigen_core PRIVATE
   ocp_elaborate.cpp
   mhe_elaborate.cpp
   parser.cpp
+  rate_elaborate.cpp
   source.cpp)

@@ -80,6 +80,7 @@ ocp::Problem elaborate_mhe(const ast::Block& b, const model::Model& m) {
   for (const ast::OcpStmt& st : b.ocp_stmts) {
     Items it(st);
     if (st.keyword == "huber") continue;
+    if (rate_statement(st, sc, P)) continue;  // an error: rates are for ocp blocks
     if (common_statement(st, it, sc, P, have_horizon)) continue;
     if (st.keyword == "measure") {
       SourceLoc ml = it.loc();

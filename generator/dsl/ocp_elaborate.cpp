@@ -227,6 +227,7 @@ ocp::Problem elaborate_ocp(const ast::Block& b, const model::Model& m) {
   bool have_horizon = false;
   for (const ast::OcpStmt& st : b.ocp_stmts) {
     Items it(st);
+    if (rate_statement(st, sc, P)) continue;
     if (common_statement(st, it, sc, P, have_horizon)) continue;
     if (st.keyword == "minimize") {
       if (it.word("linear")) {
@@ -254,7 +255,7 @@ ocp::Problem elaborate_ocp(const ast::Block& b, const model::Model& m) {
       it.finish();
     } else {
       throw Error(st.loc, "unknown ocp statement '" + st.keyword +
-                              "' (horizon, integrator, minimize, terminal, bound, levenberg, warmstart, precision, qp)");
+                              "' (horizon, integrator, minimize, terminal, bound, rate, levenberg, warmstart, precision, qp)");
     }
   }
   if (!have_horizon) throw Error(b.loc, "ocp '" + b.name + "' has no 'horizon' statement");

@@ -197,6 +197,10 @@ class Items {
 bool common_statement(const ast::OcpStmt& st, Items& it, const Scope& sc, ocp::Problem& P,
                       bool& have_horizon);
 
+// `rate u weight w` and `bound rate u in [lo, hi]` (rate_elaborate.cpp): true when `st`
+// was one of them; an error in an mhe block.
+bool rate_statement(const ast::OcpStmt& st, const Scope& sc, ocp::Problem& P);
+
 ocp::Problem elaborate_mhe(const ast::Block& b, const model::Model& m);
 
 }  // namespace rtigen::dsl::ocp_detail

@@ -138,6 +138,13 @@ std::string residual_functions(const SolverLayout& L, nlohmann::json& ops) {
   return c.str();
 }
 
+// The input rates' tables (ocp_rates.c), only with rates.
+std::string rate_tables(const SolverLayout& L) {
+  if (!L.rates) return "";
+  return real_array("rti_real", "rti_rate_w", L.rate_w) + int_array("rti_int", "rti_rate_u", L.rate_u) +
+         real_array("rti_real", "rti_rate_lo", L.rate_lo) + real_array("rti_real", "rti_rate_hi", L.rate_hi);
+}
+
 // The constant tables the kernels read (ocp_rti.c's list).
 std::string constant_tables(const SolverLayout& L) {
   return with_prefix(real_array("rti_real", "rti_init_W", L.W) + real_array("rti_real", "rti_init_WN", L.WN) +
@@ -158,7 +165,7 @@ std::string constant_tables(const SolverLayout& L) {
                          int_array("rti_int", "rti_soft_slackN", L.slackN) +
                          real_array("rti_real", "rti_lin_cost", L.lin) + mhe_tables(*L.problem) +
                          int_array("rti_int", "rti_soft_slack", L.slack) +
-                         int_array("rti_int", "rti_h_uses_u", L.uses_u),
+                         int_array("rti_int", "rti_h_uses_u", L.uses_u) + rate_tables(L),
                      L.p) +
          "\n";
 }
@@ -213,13 +220,16 @@ std::string solver_source(const SolverLayout& L, const EmittedIntegrator& integ,
   replace_all(kern, L.PU + "_INTEGRATOR_INIT",
               p + "_integrator_ms_init(&s->integ);\n  s->integ_first = 0;\n  for (k = 0; k < " + L.PU +
                   "_THREADS_MAX; ++k) " + p + "_integrator_scratch_init(s->integ_scratch + k);");
-  replace_all(kern, L.PU + "_EXTRA_INIT", L.mhe ? p + "_mhe_init(s);" : std::string());
+  replace_all(kern, L.PU + "_EXTRA_INIT",
+              L.mhe ? p + "_mhe_init(s);" : L.rates ? p + "_rates_init(s);" : std::string());
   std::string phases = kernel_text(L.mhe ? "mhe_phases.c" : "nmpc_phases.c", p);
   replace_all(phases, L.PU + "_INTEGRATOR_SHIFT", p + "_shift_integrators(s);");
   if (L.mhe) c << "static void " << p << "_mhe_init(" << p << "_solver *s);\n";
+  if (L.rates) c << "static void " << p << "_rates_init(" << p << "_solver *s);\n";
   c << kernel_text("rti_linalg.c", p) << kernel_text("ocp_recovery.c", p)
     << with_prefix(range_tables(*L.problem), p) << "\n" << kern << kernel_text("interval_claims.c", p)
-    << kernel_text("ocp_condense.c", p) << phases;
+    << (L.rates ? kernel_text("ocp_rates.c", p) : std::string()) << kernel_text("ocp_condense.c", p)
+    << phases;
   return c.str();
 }
 

@@ -28,6 +28,31 @@ std::string where(const SolverLayout& L, const dsl::SourceLoc& l) {
   return "model/" + rel.generic_string() + ":" + std::to_string(l.line);
 }
 
+// The input rates: the penalty and rows they add, each with its model line.
+std::string rates_text(const SolverLayout& L) {
+  const ocp::Problem& P = *L.problem;
+  if (P.rates.empty()) return "";
+  std::ostringstream s;
+  s << " *     Input rates, k = 0..N-1, u_{-1} the control applied at the previous sample\n"
+    << " *     (set_previous_control; shift sets it to the control feedback wrote):\n";
+  auto num = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.10g", v);
+    return std::string(v <= -1e300 ? "-inf" : v >= 1e300 ? "inf" : buf);
+  };
+  for (const ocp::Rate& r : P.rates) {
+    const std::string u = L.model->controls[r.control].name;
+    if (r.penalised)
+      s << " *       + sum_k 1/2 " << num(r.weight) << " (" << u << "_k - " << u << "_{k-1})^2  ("
+        << where(L, r.weight_loc) << ")\n";
+    if (r.bounded)
+      s << " *       " << num(r.lo) << " <= " << u << "_k - " << u << "_{k-1} <= " << num(r.hi)
+        << ", hard  (" << where(L, r.bound_loc)
+        << ")\n";
+  }
+  return s.str();
+}
+
 // The problem solved, in the notation the calls below use.
 std::string problem_text(const SolverLayout& L) {
   const ocp::Problem& P = *L.problem;
@@ -47,6 +72,7 @@ std::string problem_text(const SolverLayout& L) {
       << " *     rows), s_k >= 0, and lbhN - s_N <= hN(x_N) <= ubhN + s_N: the path rows on\n"
       << " *     the states alone hold at node N too, a soft one with a slack s_N >= 0 of its\n"
       << " *     own; a soft row's bounds are tightened by its backoff.\n";
+    s << rates_text(L);
     bool terminal_only = false;
     for (const ocp::Constraint& c : P.constraints) terminal_only = terminal_only || c.terminal;
     if (terminal_only)
@@ -342,6 +368,16 @@ std::vector<Call> api_calls(const SolverLayout& L) {
                "call that changes the solver."});
   c.push_back({"const rti_real *rti_get_control(const rti_solver *s, rti_int stage)",
                "The current plan's controls on stage 0..N-1 (clamped): NU values (then NS slacks)."});
+  if (L.rates) {
+    c.push_back({"rti_int rti_set_previous_control(rti_solver *s, const rti_real *u)",
+                 "u[NU], the control u_{-1} the rates of stage 0 are taken from: the control applied\n"
+                 "at the previous sample. init sets it to the initial control guess; shift sets it to\n"
+                 "the control the last feedback wrote; set it for the first sample, and after feedback\n"
+                 "(before or after shift) when the plant applied another control (saturation, a\n"
+                 "fallback of its own). Takes effect at the next prepare. NAN_INPUT: nothing changed."});
+    c.push_back({"const rti_real *rti_get_previous_control(const rti_solver *s)",
+                 "u_{-1}, the control the next prepare takes the rates of stage 0 from: NU values."});
+  }
   c.push_back({"const char *rti_status_string(rti_int status)",
                "The name of a status (\"solved\", ...), \"unknown\" for other values."});
   if (mhe) {
@@ -398,6 +434,13 @@ std::string cut(std::string& text, const std::string& begin, const std::string& 
   return part;
 }
 
+// The input rates' members (ocp_rates.c), only with rates.
+std::string rate_members(const SolverLayout& L) {
+  if (!L.rates) return "";
+  return "\n  rti_real u_prev[RTI_NU];    /* u_{-1} of the rates: the control applied before */\n"
+         "  rti_real u_applied[RTI_NU]; /* the control the last feedback wrote (shift: u_prev) */";
+}
+
 // The struct template with its status enum cut out (that goes into the public header).
 std::string struct_text(const SolverLayout& L, std::string* status_enum) {
   std::string st(kernels::source("ocp_rti_struct.h"));
@@ -432,8 +475,9 @@ std::string struct_text(const SolverLayout& L, std::string* status_enum) {
   rti_real cs[RTI_NZQ], rs[RTI_NCP]; /* QP scaling: variables z = cs .* zs, rows times rs */
   rti_real lbAm[RTI_NCP], ubAm[RTI_NCP]; /* scaled row bounds */)"
                            : L.problem->precision == model::Precision::Single
-                                 ? "rti_real qscale[RTI_NZ]; /* QP scaling: z = qscale .* zs (single precision) */"
-                                 : "/* none */");
+                                 ? "rti_real qscale[RTI_NZ]; /* QP scaling: z = qscale .* zs (single precision) */" +
+                                       rate_members(L)
+                                 : L.rates ? rate_members(L) : "/* none */");
   return st;
 }
 
@@ -491,7 +535,11 @@ std::string internal_header(const SolverLayout& L, const std::string& integrator
     << "\n#define " << PU << "_FREE_X0 " << (L.mhe ? 1 : 0) << "\n#define " << PU << "_LEVENBERG "
     << c_number(P.levenberg_marquardt) << "\n#define " << PU << "_QP_PREDICT "
     << (P.qp_predict && !L.mhe ? 1 : 0) << "\n#define " << PU << "_LS_CONST " << (L.ls_const ? 1 : 0)
-    << "\n\n";
+    << "\n";
+  if (L.rates)
+    h << "#define " << PU << "_RATES 1 /* input rates (ocp_rates.c) */\n#define " << PU << "_NRATE "
+      << L.nrate << " /* rate rows per stage, after the path rows */\n";
+  h << "\n";
   h << c_numeric_constants(p, P.precision) << with_prefix(R"(#define rti_fmin(a, b) ((a) < (b) ? (a) : (b))
 #define rti_fmax(a, b) ((a) > (b) ? (a) : (b))
 #define rti_fabs(a) ((rti_real)fabs(a))

@@ -135,6 +135,25 @@ void lay_out_linear_cost(const ocp::Problem& P, sym::Graph& g, SolverLayout& L) 
   }
 }
 
+// Input rates: a weight per control, and one row per stage and bounded rate after the
+// stage's path rows (so that the QP's active set shifts with them, ocp_rti.c).
+void lay_out_rates(const ocp::Problem& P, SolverLayout& L) {
+  L.rates = !P.rates.empty();
+  L.rate_w.assign(std::max(L.nu, 1), 0.0);
+  for (const ocp::Rate& r : P.rates) {
+    if (r.penalised) L.rate_w[r.control] = r.weight;
+    if (!r.bounded) continue;
+    L.rate_u.push_back(r.control);
+    L.rate_lo.push_back(r.lo);
+    L.rate_hi.push_back(r.hi);
+  }
+  L.nrate = static_cast<int>(L.rate_u.size());
+  L.nrow += L.nrate;
+  for (std::vector<double>* v : {&L.rate_lo, &L.rate_hi})
+    if (v->empty()) v->push_back(0.0);
+  if (L.rate_u.empty()) L.rate_u.push_back(0);
+}
+
 // Weights (the terminal one may come from the Riccati equation), references, and the
 // slacks' bounds after the controls'.
 void lay_out_cost(const ocp::Problem& P, SolverLayout& L) {
@@ -182,6 +201,7 @@ SolverLayout lay_out_solver(const ocp::Problem& P) {
   classify(P, L);
   lay_out_rows(g, m.u_vars(), L);
   lay_out_linear_cost(P, g, L);
+  lay_out_rates(P, L);
   lay_out_cost(P, L);
   L.ls_const = stage_jacobians_constant(g, P.stage.residual, m.x_vars(), m.u_vars());
   return L;

@@ -30,6 +30,12 @@ struct SolverLayout {
   std::vector<int> slackN;                        // per terminal row: its slack or -1
   std::vector<double> l1N, l2N, backoffN;
   std::vector<double> lin;                        // linear cost per stage variable
+  // input rates (ocp::Rate): the penalty's weight per model control (0: none), and the
+  // rate rows of each stage, after its path rows (nrate of the nrow): control, bounds
+  bool rates = false;
+  int nrate = 0;
+  std::vector<double> rate_w, rate_lo, rate_hi;
+  std::vector<int> rate_u;
   std::vector<double> W, WN, yref, yrefN;
   nlohmann::json riccati;                         // the DARE's figures, if it was solved
   std::string source_dir;  // the model file's folder: model lines are named relative to it

@@ -67,6 +67,17 @@ struct LinearCost {
   diag::SourceLoc loc;
 };
 
+// NMPC only: the rate of a control, u_k - u_{k-1} on stages k = 0..N-1, with u_{-1} the
+// control applied at the previous sample (`rate u weight w`: the penalty
+// 1/2 w (u_k - u_{k-1})^2; `bound rate u in [lo, hi]`: a hard row of the condensed QP).
+struct Rate {
+  int control = -1;  // index among the model's controls
+  double weight = 0.0;
+  bool penalised = false, bounded = false;
+  double lo = -1e300, hi = 1e300;
+  diag::SourceLoc weight_loc, bound_loc;
+};
+
 // MHE only: a measured output with its standard deviation (weight σ⁻²).
 struct Measurement {
   std::string name;
@@ -109,6 +120,7 @@ struct Problem {
   std::optional<RiccatiPoint> riccati_at;
   std::vector<Constraint> constraints;
   std::vector<LinearCost> linear_costs;
+  std::vector<Rate> rates;  // one per rated control, in the order first written
   double levenberg_marquardt = 0.0;  // added to the condensed Hessian's diagonal
   // NMPC: feedback's QP starts from the previous sample's active set, shifted
   // (`warmstart previous`, the default), or prepare solves the QP at the predicted

@@ -58,6 +58,32 @@ foreach(p ${track_solvers})
 endforeach()
 crosscheck_tests(crosscheck_track.py)
 
+# The input rates (rates.rti, crosscheck_rates.py): penalties and bounds on u_k - u_{k-1}
+# with u_{-1} set, against IPOPT; and a closed loop on the rate bound
+# (closed_loop_rates.c).
+set(rate_solvers pend_rate pend_rate_bound pend_rate_both)
+set(srcs)
+foreach(p ${rate_solvers})
+  list(APPEND srcs ${p}.c ${p}.h)
+endforeach()
+rtigen_add_generated(ocp_casadi_rates_gen MODEL "${CMAKE_CURRENT_SOURCE_DIR}/rates.rti"
+  SOURCES ${srcs} ARGS -q)
+foreach(p ${rate_solvers})
+  string(TOUPPER ${p} PU)
+  add_executable(converge_${p} converge.c)
+  target_compile_definitions(converge_${p} PRIVATE SOLVER=${p} SOLVER_UC=${PU} WITH_PREVIOUS_CONTROL)
+  target_link_libraries(converge_${p} PRIVATE ocp_casadi_rates_gen)
+endforeach()
+crosscheck_tests(crosscheck_rates.py)
+foreach(p pend_rate_bound pend_rate_both)
+  string(TOUPPER ${p} PU)
+  add_executable(closed_loop_${p} closed_loop_rates.c)
+  target_compile_definitions(closed_loop_${p} PRIVATE SOLVER=${p} SOLVER_UC=${PU}
+    RATE_LO=-3.0 RATE_HI=2.5)
+  target_link_libraries(closed_loop_${p} PRIVATE ocp_casadi_rates_gen m)
+  add_test(NAME ocp_casadi.rates_closed_loop_${p} COMMAND closed_loop_${p})
+endforeach()
+
 if(casadi_missing)  # configure says so; the tests then fail, never pass silently
   message(WARNING "ocp_casadi: Python3 (${Python3_EXECUTABLE}) has no casadi: "
                   "run scripts/install-deps.sh")

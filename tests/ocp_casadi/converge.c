@@ -5,10 +5,13 @@
  * and SOLVER_UC (the prefix's macros) defined.
  *
  * converge THREADS X0_1 .. X0_NX [STAGE LO_1 .. LO_NH HI_1 .. HI_NH] ...
- * STAGE -1..N: set_constraint_bounds(STAGE, LO, HI) before the first prepare. */
+ * STAGE -1..N: set_constraint_bounds(STAGE, LO, HI) before the first prepare.
+ * Built with WITH_PREVIOUS_CONTROL (a solver with input rates), `prev U_1 .. U_NU` among
+ * them sets u_{-1} (set_previous_control), which the loop keeps (no shift). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #define CAT2(a, b) a##b
 #define CAT(a, b) CAT2(a, b)
@@ -38,7 +41,7 @@ int main(int argc, char **argv)
 {
   double x0[NX], u0[DIM(NU) > 0 ? DIM(NU) : 1], lo[NMAX > 0 ? NMAX : 1], hi[NMAX > 0 ? NMAX : 1];
   double step = 0;
-  int i, a, it, status = -1, prepare_status = -1, threads, iterations = 0;
+  int i, a, n, it, status = -1, prepare_status = -1, threads, iterations = 0;
   if (argc < 2 + NX) {
     fprintf(stderr, "usage: %s THREADS X0 (%d values) [STAGE LO.. HI..]...\n", argv[0], NX);
     return 2;
@@ -49,7 +52,17 @@ int main(int argc, char **argv)
   if (API(set_threads)(&s, threads) != 0) return 2;
   if (API(set_state_guess)(&s, -1, x0) != 0) return 2;
   for (a = 2 + NX; a < argc;) {
-    int stage = atoi(argv[a++]), n = stage == DIM(N) ? NHN : NH;
+    int stage;
+#ifdef WITH_PREVIOUS_CONTROL
+    if (strcmp(argv[a], "prev") == 0 && a + DIM(NU) < argc) {
+      for (i = 0; i < DIM(NU); ++i) u0[i] = atof(argv[a + 1 + i]);
+      a += 1 + DIM(NU);
+      if (API(set_previous_control)(&s, u0) != 0) return 2;
+      continue;
+    }
+#endif
+    stage = atoi(argv[a++]);
+    n = stage == DIM(N) ? NHN : NH;
     if (a + 2 * n > argc) {
       fprintf(stderr, "%s: stage %d needs %d lower and %d upper bounds\n", argv[0], stage, n, n);
       return 2;

@@ -149,7 +149,7 @@ static rti_int rti_prepare_once(rti_solver *s)
 
 /* The feedback phase: embed x0, solve the QP, take the step, return u0 (the fallback
  * when there is no usable step, ocp_recovery.c). */
-rti_int rti_feedback(rti_solver *s, const rti_real *x0, rti_real *u0)
+static rti_int rti_feedback_step(rti_solver *s, const rti_real *x0, rti_real *u0)
 {
   rti_int i, k, qs;
   if (!rti_all_finite(RTI_NX, x0)) return rti_fallback(s, u0, RTI_NAN_INPUT);
@@ -204,10 +204,22 @@ rti_int rti_feedback(rti_solver *s, const rti_real *x0, rti_real *u0)
   return s->status = qs == RTI_QP_SOLVED ? RTI_SOLVED : RTI_QP_ITERATION_LIMIT;
 }
 
+rti_int rti_feedback(rti_solver *s, const rti_real *x0, rti_real *u0)
+{
+  const rti_int status = rti_feedback_step(s, x0, u0);
+#ifdef RTI_RATES
+  rti_copy(RTI_NU, u0, s->u_applied); /* whatever the status: the control written */
+#endif
+  return status;
+}
+
 /* Moves the plan one interval ahead: the warm start for the next sample. */
 rti_int rti_shift(rti_solver *s)
 {
   rti_int k;
+#ifdef RTI_RATES
+  rti_copy(RTI_NU, s->u_applied, s->u_prev); /* u_{-1}: the control that was applied */
+#endif
   rti_shift_active_set(s);
   rti_shift_good_plan(s);
   for (k = 0; k < RTI_N; ++k) rti_copy(RTI_NX, s->x + (k + 1) * RTI_NX, s->x + k * RTI_NX);

@@ -364,6 +364,9 @@ static void rti_condense_hessian_row(rti_solver *s, rti_int k)
     }
   for (i = k * RTI_NV; i < (k + 1) * RTI_NV; ++i) s->Hc[i + RTI_NZ * i] += s->levenberg;
   if (k == RTI_N - 1) rti_condense_terminal_slack_columns(s);
+#ifdef RTI_RATES
+  rti_rate_hessian_column(s, k); /* ocp_rates.c */
+#endif
   /* the NMPC QP's input check of these rows of its lower triangle, here while they are
      in this thread's cache (the factorisation is then told H is checked; the MHE's QP
      checks its own Hessian, which holds Hc); the last stage's task checks the terminal
@@ -427,6 +430,9 @@ static void rti_condense_gradient(rti_solver *s)
       rti_int c = RTI_N * RTI_NV + rti_soft_slackN[i];
       s->g0[c] = rti_soft_l2N[i] * s->u[c] + rti_soft_l1N[i];
     }
+#ifdef RTI_RATES
+  rti_rate_gradient(s);
+#endif
 }
 
 /* One constraint row of stage k: coefficients Dx Gam(k, j) for j < k, the stage's own
@@ -522,6 +528,9 @@ static void rti_condense_stage_rows(rti_solver *s, rti_int k)
       rti_condense_row(s, row++, k, Dx, RTI_NHP, Du, -1, -1, h, lo, hi, 0);
     }
   }
+#ifdef RTI_RATES
+  rti_rate_rows(s, k, row);
+#endif
 }
 
 /* Defined by the phases template (nmpc_phases.c, mhe_phases.c), tasks of round 2 below:
