@@ -29,15 +29,18 @@ std::vector<int> rated_controls(const ast::Expr& e, const Scope& sc, const model
   try {
     v = sc.eval(e);
   } catch (Error&) {
-    throw Error(e.loc, "expected a control of model '" + m.name + "' here");
+    if (e.kind != ast::Expr::Kind::Name) throw;
+    throw Error(e.loc, "unknown control '" + e.name + "' of model '" + m.name + "'");
   }
   std::vector<int> out;
   for (Expr x : v) {
     int c = -1;
     for (int i = 0; i < m.nu(); ++i)
       if (m.controls[i].var == x) c = i;
-    if (c < 0) throw Error(e.loc, "a rate is on a control of model '" + m.name +
-                                      "' (a name, not an expression)");
+    if (c < 0)
+      throw Error(e.loc, "a rate is on a control of model '" + m.name + "'" +
+                             (e.kind == ast::Expr::Kind::Name ? ": '" + e.name + "' is not one"
+                                                              : " (a name, not an expression)"));
     out.push_back(c);
   }
   return out;
