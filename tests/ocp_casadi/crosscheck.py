@@ -269,14 +269,7 @@ def run_case(name, drivers):
           f"slacks: {rti['nv'] - 1} per stage, {rti['nsn']} at N (expected {ocp.ns}, {ocp.nsn})")
     J_rti, viol, u_rti, S, SN = ocp.evaluate(rti)
     check(viol <= 1e-8, f"RTI plan feasible in the independent model: violation {viol:.2e}")
-    ip = ocp.solve()
-    check(ip["ok"], f"IPOPT: {ip['status']} after {ip['iterations']} iterations")
-    du = max(abs(a - b) for a, b in zip(u_rti, ip["u"]))
-    scale = max(1.0, max(abs(b) for b in ip["u"]))
-    check(du <= 1e-6 * scale, f"controls: max |u_rti - u_ipopt| = {du:.2e} (scale {scale:.3g})")
-    dJ = abs(J_rti - ip["J"])
-    check(dJ <= 1e-8 * max(1.0, abs(ip["J"])),
-          f"objective: {J_rti:.15g} against {ip['J']:.15g} (difference {dJ:.2e})")
+    compare_with_ipopt(check, ocp.solve(), u_rti, J_rti)
     soft_path = [i for i in ocp.path if prob["bounds"][i]["soft"]]
     soft_term = [i for i in ocp.term if prob["bounds"][i]["soft"]]
     for a in active:
@@ -311,6 +304,17 @@ def run_case(name, drivers):
             check(gap <= 1e-8, f"hard bound {i} ({prob['bounds'][i]['expr']}) reached: "
                                f"closest {gap:.2e}")
     return not check.fails
+
+
+def compare_with_ipopt(check, ip, u_rti, J_rti):
+    """IPOPT solved; the RTI's controls equal its to 1e-6 relative, its objective to 1e-8."""
+    check(ip["ok"], f"IPOPT: {ip['status']} after {ip['iterations']} iterations")
+    du = max(abs(a - b) for a, b in zip(u_rti, ip["u"]))
+    scale = max(1.0, max(abs(b) for b in ip["u"]))
+    check(du <= 1e-6 * scale, f"controls: max |u_rti - u_ipopt| = {du:.2e} (scale {scale:.3g})")
+    dJ = abs(J_rti - ip["J"])
+    check(dJ <= 1e-8 * max(1.0, abs(ip["J"])),
+          f"objective: {J_rti:.15g} against {ip['J']:.15g} (difference {dJ:.2e})")
 
 
 def cli(doc, cases_by_name, run):

@@ -18,8 +18,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from crosscheck import (INF, IPOPT_OPTIONS, STAGE_W, X0, Checks, Ocp, bound, cli,  # noqa: E402
-                        flatten)
+from crosscheck import STAGE_W, X0, Checks, Ocp, bound, cli, compare_with_ipopt  # noqa: E402
 
 BASE = dict(N=20, T=1.0, W=STAGE_W, WN=[20, 20, 1, 1], F=30)
 PROBLEMS = {
@@ -86,14 +85,7 @@ def run_case(name, drivers):
           f"status {rti['status']}")
     J_rti, viol, u_rti, S, _ = ocp.evaluate(rti)
     check(viol <= 1e-8, f"RTI plan feasible in the independent model: violation {viol:.2e}")
-    ip = ocp.solve()
-    check(ip["ok"], f"IPOPT: {ip['status']} after {ip['iterations']} iterations")
-    du = max(abs(a - b) for a, b in zip(u_rti, ip["u"]))
-    scale = max(1.0, max(abs(b) for b in ip["u"]))
-    check(du <= 1e-6 * scale, f"controls: max |u_rti - u_ipopt| = {du:.2e} (scale {scale:.3g})")
-    dJ = abs(J_rti - ip["J"])
-    check(dJ <= 1e-8 * max(1.0, abs(ip["J"])),
-          f"objective: {J_rti:.15g} against {ip['J']:.15g} (difference {dJ:.2e})")
+    compare_with_ipopt(check, ocp.solve(), u_rti, J_rti)
     rates = ocp.rates([[u] for u in u_rti])
     for c in checks:
         if c[0] == "slack":
