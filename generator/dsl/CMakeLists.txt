@@ -14,4 +14,5 @@ target_sources(rtigen_core PRIVATE
   ocp_perstage.cpp
   mhe_elaborate.cpp
   parser.cpp
+  rate_elaborate.cpp
   source.cpp)

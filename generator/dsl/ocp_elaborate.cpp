@@ -239,6 +239,7 @@ ocp::Problem elaborate_ocp(const ast::Block& b, const model::Model& m) {
   bool have_horizon = false;
   for (const ast::OcpStmt& st : b.ocp_stmts) {
     Items it(st);
+    if (rate_statement(st, sc, P)) continue;
     if (common_statement(st, it, sc, P, have_horizon)) continue;
     if (st.keyword == "minimize") {
       if (it.word("lsq")) P.stage = read_lsq(it, sc, false, P);
@@ -260,7 +261,7 @@ ocp::Problem elaborate_ocp(const ast::Block& b, const model::Model& m) {
       it.finish();
     } else {
       throw Error(st.loc, "unknown ocp statement '" + st.keyword +
-                              "' (horizon, integrator, minimize, terminal, bound, levenberg, warmstart, shift, precision, qp)");
+                              "' (horizon, integrator, minimize, terminal, bound, rate, levenberg, warmstart, shift, precision, qp)");
     }
   }
   if (!have_horizon) throw Error(b.loc, "ocp '" + b.name + "' has no 'horizon' statement");

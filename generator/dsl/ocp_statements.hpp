@@ -217,6 +217,9 @@ void read_bound_range(const ast::Expr& re, const Scope& sc, const model::Model& 
                       ocp::Constraint& c);
 bool read_per_stage(Items& it, ocp::LeastSquares& ls, bool terminal);
 void read_shift(Items& it, ocp::Problem& P);
+// `rate u weight w` and `bound rate u in [lo, hi]` (rate_elaborate.cpp): true when `st`
+// was one of them; an error in an mhe block.
+bool rate_statement(const ast::OcpStmt& st, const Scope& sc, ocp::Problem& P);
 
 ocp::Problem elaborate_mhe(const ast::Block& b, const model::Model& m);
 

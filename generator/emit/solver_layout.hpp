@@ -32,6 +32,12 @@ struct SolverLayout {
   std::vector<double> l1N, l2N, backoffN;
   std::vector<double> lin;                        // linear cost per stage variable
   CostLayout cost, costN;  // the other cost terms on the stages, at node N (solver_costs.hpp)
+  // input rates (ocp::Rate): the penalty's weight per model control (0: none), and the
+  // rate rows of each stage, after its path rows (nrate of the nrow): control, bounds
+  bool rates = false;
+  int nrate = 0;
+  std::vector<double> rate_w, rate_lo, rate_hi;
+  std::vector<int> rate_u;
   std::vector<double> W, WN, yref, yrefN;
   // the bound sides given by parameters (solver_perstage.hpp): each side's array (0 lbu,
   // 1 ubu, 2 lbh, 3 ubh, 4 lbhN, 5 ubhN), its entry there, its expression of p

@@ -10,6 +10,8 @@
  * per-stage data of crosscheck_perstage.py: w, set_weight(STAGE, diag(D)); p,
  * set_params(STAGE, P); r, set_reference(STAGE, Y); in the order given. The JSON has the
  * bounds the solver held at the end (those given by parameters evaluated). */
+ * Built with WITH_PREVIOUS_CONTROL (a solver with input rates), `prev U_1 .. U_NU` among
+ * them sets u_{-1} (set_previous_control), which the loop keeps (no shift). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -64,7 +66,7 @@ int main(int argc, char **argv)
 {
   double x0[NX], u0[DIM(NU) > 0 ? DIM(NU) : 1], lo[NMAX > 0 ? NMAX : 1], hi[NMAX > 0 ? NMAX : 1];
   double step = 0;
-  int i, a, it, status = -1, prepare_status = -1, threads, iterations = 0;
+  int i, a, n, it, status = -1, prepare_status = -1, threads, iterations = 0;
   if (argc < 2 + NX) {
     fprintf(stderr, "usage: %s THREADS X0 (%d values) [STAGE LO.. HI..]...\n", argv[0], NX);
     return 2;
@@ -76,6 +78,14 @@ int main(int argc, char **argv)
   if (API(set_state_guess)(&s, -1, x0) != 0) return 2;
   for (a = 2 + NX; a < argc;) {
     int stage, n;
+#ifdef WITH_PREVIOUS_CONTROL
+    if (strcmp(argv[a], "prev") == 0 && a + DIM(NU) < argc) {
+      for (i = 0; i < DIM(NU); ++i) u0[i] = atof(argv[a + 1 + i]);
+      a += 1 + DIM(NU);
+      if (API(set_previous_control)(&s, u0) != 0) return 2;
+      continue;
+    }
+#endif
     if (strchr("wpr", argv[a][0]) && argv[a][0] != 0) {
       if (set_item(argc, argv, &a) != 0) return 3;
       continue;
