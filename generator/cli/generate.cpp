@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "cli/provenance.hpp"
+#include "diagnostics/error.hpp"
 #include "dsl/frontend.hpp"
 #include "emit/integrator_emitter.hpp"
 #include "emit/kit_emitter.hpp"
@@ -120,6 +121,9 @@ int generate(const Options& opt, std::ostream& out, std::ostream& err) {
     io.intervals = opt.integrator.intervals;
     io.openmp = opt.integrator.openmp;
     io.precision = m.precision;
+    if (io.method == emit::IntegratorMethod::RK4 && m.nz() > 0)
+      throw diag::Error(m.algebraics[0].loc, "model '" + m.name + "' has algebraic states (a DAE): "
+                        "generate it with an implicit integrator (--integrator gl1, gl2 or radau3)");
     emit::IntegratorUnit iu = emit::emit_integrator_unit(m, io, f_ops, f_jac_ops);
     for (const auto& f : iu.files) files.push_back({f.name, f.text});
     nlohmann::json jm;

@@ -3,6 +3,7 @@
 target_sources(rtigen_core PRIVATE
   builtins.cpp
   elaborate.cpp
+  elaborate_algebraic.cpp
   elaborate_declarations.cpp
   elaborate_equations.cpp
   elaborate_expressions.cpp

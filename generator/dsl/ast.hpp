@@ -45,11 +45,12 @@ struct Binding {
 
 struct Stmt {
   enum class Kind { Const, State, Control, Param, Let, Der, Output, Independent, Def, For, Precision,
-                    Table };
+                    Table, Algebraic, Residual };
   Kind kind = Kind::Let;
   SourceLoc loc;                  // the keyword
   std::vector<Binding> bindings;  // Independent: {name, rate (null: time)}; Def: {name, body};
-                                  // For: {var}; Precision: {the type's name}; Table: {name}
+                                  // For: {var}; Precision: {the type's name}; Table: {name};
+                                  // Residual (`0 = E`): {no name, E}
   std::vector<Target> params;     // Def; Table: the argument, the method, then the options
   ExprPtr lo, hi;                 // For: inclusive range; Table: breakpoints, values
   std::string file;               // Table from a CSV file: its path (relative: to this file)

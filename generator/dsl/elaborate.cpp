@@ -21,6 +21,7 @@ const char* what_name(Entry::What w) {
     case Entry::What::Independent: return "the independent variable";
     case Entry::What::Table: return "a table";
     case Entry::What::Failed: return "a name whose definition failed";
+    case Entry::What::Algebraic: return "an algebraic state";
   }
   return "?";
 }
@@ -77,7 +78,9 @@ void ModelElaborator::mark_failed(const Stmt& s, bool in_loop) {
   }
   for (const ast::Binding& b : s.bindings) {
     const ast::Target& t = b.target;
-    if (s.kind == Kind::Der) {
+    if (s.kind == Kind::Residual) {
+      alg_failed_ = true;
+    } else if (s.kind == Kind::Der) {
       der_failed_.insert(t.name);
     } else if (!scopes_.front().count(t.name) && !(in_loop && !t.index && s.kind != Kind::State &&
                                                    s.kind != Kind::Control && s.kind != Kind::Param)) {
@@ -93,7 +96,7 @@ void ModelElaborator::mark_failed(const Stmt& s, bool in_loop) {
 void ModelElaborator::prescan(const std::vector<Stmt>& stmts, bool in_loop) {
   for (const Stmt& s : stmts) {
     if (s.kind == Kind::For) { prescan(s.body, true); continue; }
-    if (s.kind == Kind::Der) continue;
+    if (s.kind == Kind::Der || s.kind == Kind::Residual) continue;
     for (const ast::Binding& b : s.bindings) {
       bool local = in_loop && !b.target.index && s.kind != Kind::State &&
                    s.kind != Kind::Control && s.kind != Kind::Param;

@@ -26,14 +26,17 @@ void ModelElaborator::stmt(const Stmt& s, int loop_depth) {
     case Kind::State:
     case Kind::Control:
     case Kind::Param:
+    case Kind::Algebraic:
       not_in_loop(s, loop_depth, s.kind == Kind::State ? "a state declaration"
                                  : s.kind == Kind::Control ? "a control declaration"
-                                                           : "a param declaration");
+                                 : s.kind == Kind::Param ? "a param declaration"
+                                                         : "an algebraic declaration");
       for (const auto& b : s.bindings) declare(s.kind, b.target, b.value.get());
       break;
     case Kind::Let: for (const auto& b : s.bindings) let_def(b, loop_depth, Entry::What::Let); break;
     case Kind::Output: let_def(s.bindings[0], loop_depth, Entry::What::Output); break;
     case Kind::Der: der(s.bindings[0]); break;
+    case Kind::Residual: residual(s.bindings[0]); break;
     case Kind::Independent: not_in_loop(s, loop_depth, "'independent'"); independent(s); break;
     case Kind::Table: not_in_loop(s, loop_depth, "a table"); table(s); break;
     case Kind::Precision: {
@@ -92,6 +95,9 @@ void ModelElaborator::const_def(const ast::Binding& b, int loop_depth) {
 
 // `in [lo, hi]` of a state or parameter: two finite constants, lo <= hi.
 model::Range ModelElaborator::declared_range(Kind k, const ast::Target& t, const ast::Expr& r) {
+  if (k == Kind::Algebraic)
+    throw Error(start_loc(r), "an algebraic state has no declared range: it follows from its "
+                              "equations");
   if (k == Kind::Control)
     throw Error(start_loc(r), "a control has no declared range: its limits are a bound of the ocp "
                               "block (bound " + t.name + " in [lo, hi])");
@@ -127,7 +133,8 @@ void ModelElaborator::declare(Kind k, const ast::Target& t, const ast::Expr* ran
       throw Error(start_loc(*t.index), "vector size " + std::to_string(n) + " of '" + t.name +
                                     "' is out of range (1 .. 1000000)");
   }
-  std::vector<model::Symbol>& list = k == Kind::State ? m_.states : k == Kind::Control ? m_.controls : m_.params;
+  std::vector<model::Symbol>& list = k == Kind::State ? m_.states : k == Kind::Control ? m_.controls
+                                     : k == Kind::Param ? m_.params : m_.algebraics;
   Value v;
   v.vec = t.index != nullptr;
   int first = static_cast<int>(list.size());
@@ -139,7 +146,8 @@ void ModelElaborator::declare(Kind k, const ast::Target& t, const ast::Expr* ran
     if (k == Kind::State) der_loc_.emplace_back();
   }
   Entry& e = define(t.name, t.loc, k == Kind::State ? Entry::What::State
-                                   : k == Kind::Control ? Entry::What::Control : Entry::What::Param, v);
+                                   : k == Kind::Control ? Entry::What::Control
+                                   : k == Kind::Param ? Entry::What::Param : Entry::What::Algebraic, v);
   e.first = first;
 }
 

@@ -60,6 +60,9 @@ void ModelElaborator::let_def(const ast::Binding& b, int loop_depth, Entry::What
 void ModelElaborator::der(const ast::Binding& b) {
   const ast::Target& t = b.target;
   Entry& e = lookup(t.name, t.loc, Frame{});
+  if (e.what == Entry::What::Algebraic)
+    throw Error(t.loc, "'" + t.name + "' is an algebraic state: it has no der equation (its "
+                       "value follows from the equations 0 = g(x, z, u, p))");
   if (e.what != Entry::What::State)
     throw Error(t.loc, "der needs a state, but '" + t.name + "' is " + what_name(e.what));
   long i = 0;
@@ -139,6 +142,7 @@ void ModelElaborator::finish() {
   if (m_.independent)
     for (Expr& e : m_.xdot) e = g_->div(e, m_.independent->rate);
   add_clock_state();
+  finish_algebraic();
 }
 
 }  // namespace rtigen::dsl::elab

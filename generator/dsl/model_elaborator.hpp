@@ -38,7 +38,7 @@ struct Entry {
   // Failed: a name whose defining statement had an error; its uses are not reported
   // again (they would only repeat that error).
   enum class What { Const, State, Control, Param, Let, LoopVar, Output, Def, Independent, Table,
-                    Failed };
+                    Failed, Algebraic };
   What what = What::Let;
   Value value;
   SourceLoc loc;
@@ -143,6 +143,8 @@ class ModelElaborator {
   // equations and loops (elaborate_equations.cpp)
   void let_def(const ast::Binding& b, int loop_depth, Entry::What w);
   void der(const ast::Binding& b);
+  void residual(const ast::Binding& b);  // `0 = g` (elaborate_algebraic.cpp)
+  void finish_algebraic();
   void loop(const Stmt& s, int loop_depth);
   void close_vectors();
   void finish();
@@ -159,6 +161,7 @@ class ModelElaborator {
   std::vector<std::string> open_;
   std::vector<SourceLoc> der_loc_;
   std::vector<Expr> der_;
+  bool alg_failed_ = false;           // a `0 = g` statement had an error
   std::map<std::pair<const Stmt*, std::vector<std::uint32_t>>, Value> memo_;
   int depth_ = 0;
   long steps_ = 0;

@@ -137,6 +137,10 @@ void read_bound(const ast::OcpStmt& st, Items& it, const Scope& sc, ocp::Problem
       const sym::Graph& g = *P.model->graph;
       if (!sym::dependency_pattern(g, {e}, P.model->u_vars()).rowind.empty())
         throw Error(c.loc, "a terminal bound is on x_N: it must not depend on the controls");
+      if (P.model->nz() > 0 && sym::dependency_pattern(g, {e}, P.model->z_vars()).nnz() > 0 &&
+          sym::dependency_pattern(g, P.model->alg, P.model->u_vars()).nnz() > 0)
+        throw Error(c.loc, "a terminal bound is on x_N: it must not use algebraic states whose "
+                           "equations depend on the controls");
       if (sym::dependency_pattern(g, {e}, P.model->x_vars()).rowind.empty())
         throw Error(c.loc, "a terminal bound must depend on the states");
     }
@@ -176,6 +180,9 @@ bool common_statement(const ast::OcpStmt& st, Items& it, const Scope& sc, ocp::P
     else if (meth == "radau3") P.integrator.method = ocp::IntegratorMethod::Radau3;
     else if (meth == "rk4") P.integrator.method = ocp::IntegratorMethod::RK4;
     else throw Error(ml, "unknown integrator; use gl1, gl2, radau3 or rk4");
+    if (meth == "rk4" && P.model->nz() > 0)
+      throw Error(ml, "model '" + P.model->name + "' has algebraic states (a DAE): use an implicit "
+                      "integrator (gl1, gl2 or radau3), not rk4");
     P.integrator.loc = st.loc;
     while (!it.done()) {
       bool steps = it.word("steps");

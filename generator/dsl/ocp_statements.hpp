@@ -91,7 +91,7 @@ class Scope {
 
  private:
   const Expr* symbol(const std::string& n) const {
-    for (const auto* list : {&m_.states, &m_.controls, &m_.params})
+    for (const auto* list : {&m_.states, &m_.controls, &m_.params, &m_.algebraics})
       for (const model::Symbol& s : *list)
         if (s.name == n) return &s.var;
     return nullptr;

@@ -25,7 +25,8 @@ namespace {
 // mean").
 const std::vector<std::string> kStatementWords = {"const", "state", "control", "param",
                                                   "let", "der", "output", "independent",
-                                                  "def", "for", "include", "table", "end"};
+                                                  "def", "for", "include", "table", "end",
+                                                  "algebraic"};
 const std::vector<std::string> kTopLevelWords = {"model", "ocp", "mhe", "include"};
 
 }  // namespace
@@ -103,6 +104,7 @@ class Parser {
   // --- token helpers --------------------------------------------------------------
   const Token& cur() const { return toks_[pos_]; }
   bool at(Tok k) const { return cur().kind == k; }
+  bool peek_is_assign() const { return pos_ + 1 < toks_.size() && toks_[pos_ + 1].kind == Tok::Assign; }
   bool is_kw(const char* k) const { return at(Tok::Ident) && cur().text == k; }
   const Token& next() { const Token& t = toks_[pos_]; if (pos_ + 1 < toks_.size()) ++pos_; return t; }
   void skip_newlines() { while (at(Tok::Newline)) next(); }
@@ -333,6 +335,14 @@ class Parser {
     const Token& t = cur();
     Stmt s;
     s.loc = t.loc;
+    if (t.kind == Tok::Number && t.number == 0 && peek_is_assign()) {  // `0 = g`: a DAE residual
+      next();
+      next();
+      s.kind = Stmt::Kind::Residual;
+      s.bindings.push_back({ast::Target{"", nullptr, s.loc}, expr()});
+      expect_eol("an algebraic equation");
+      return s;
+    }
     if (t.kind != Tok::Ident) throw Error(t.loc, "expected a statement, found " + describe(t));
     const std::string kw = t.text;
     if (kw == "const" || kw == "let") {
@@ -340,10 +350,10 @@ class Parser {
       s.kind = kw == "const" ? Stmt::Kind::Const : Stmt::Kind::Let;
       do s.bindings.push_back(binding()); while (at(Tok::Comma) && (next(), true));
       expect_eol(kw == "const" ? "a const definition" : "a let definition");
-    } else if (kw == "state" || kw == "control" || kw == "param") {
-      next();
+    } else if (kw == "state" || kw == "control" || kw == "param" || kw == "algebraic") {
+      next();  // (`algebraic` is not reserved: only a statement's first word)
       s.kind = kw == "state" ? Stmt::Kind::State : kw == "control" ? Stmt::Kind::Control
-                                                                  : Stmt::Kind::Param;
+               : kw == "param" ? Stmt::Kind::Param : Stmt::Kind::Algebraic;
       // each item may carry its declared range: `param mu in [0.05, 1.5]` (the value, an
       // expression, is checked in elaboration)
       do {
@@ -420,8 +430,8 @@ class Parser {
     } else if (kw == "ocp" || kw == "mhe") {
       throw Error(t.loc, "'" + kw + "' inside a block: is an 'end' missing?");
     } else {
-      throw Error(t.loc, "expected a statement (const, state, control, param, let, der, output, "
-                         "independent, table, def, for or include), found '" + kw + "'" +
+      throw Error(t.loc, "expected a statement (const, state, control, param, algebraic, let, der, "
+                         "output, independent, table, def, for, include or 0 = ...), found '" + kw + "'" +
                          diag::did_you_mean(kw, kStatementWords));
     }
     return s;

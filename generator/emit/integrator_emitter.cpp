@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "emit/algebraic.hpp"
 #include "emit/c_number.hpp"
 #include "emit/kernel_text.hpp"
 #include "emit/lu_fixed_size.hpp"
@@ -53,10 +54,15 @@ std::string int_table(const std::string& type, const std::string& name, const st
 
 IntegratorDims integrator_dims(const model::Model& m) {
   IntegratorDims d{m.name, m.nx(), m.nu(), m.np(), {}, {}, {}, {}};
-  const sym::Sparsity J = sym::dependency_pattern(*m.graph, m.xdot, m.x_vars());
+  // (of a DAE: the total derivatives, through z)
+  const bool dae = uses_algebraic(m, m.xdot);
+  const sym::Sparsity J = dae ? total_jacobian(m, m.xdot, m.x_vars()).pattern
+                              : sym::dependency_pattern(*m.graph, m.xdot, m.x_vars());
   d.jx = J;
-  d.ju = sym::dependency_pattern(*m.graph, m.xdot, m.u_vars());
-  d.jp = sym::dependency_pattern(*m.graph, m.xdot, m.p_vars());
+  d.ju = dae ? total_jacobian(m, m.xdot, m.u_vars()).pattern
+             : sym::dependency_pattern(*m.graph, m.xdot, m.u_vars());
+  d.jp = dae ? total_jacobian(m, m.xdot, m.p_vars()).pattern
+             : sym::dependency_pattern(*m.graph, m.xdot, m.p_vars());
   for (int c = 0; c < m.nx(); ++c)
     if (J.colptr[c] == J.colptr[c + 1]) d.quadrature.push_back(c);
   if (static_cast<int>(d.quadrature.size()) == m.nx()) d.quadrature.clear();  // nothing to solve for

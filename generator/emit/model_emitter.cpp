@@ -4,6 +4,7 @@
 #include <cctype>
 #include <sstream>
 
+#include "emit/algebraic.hpp"
 #include "emit/c_number.hpp"
 #include "emit/kernel_text.hpp"
 #include "symbolic/derivative.hpp"
@@ -45,10 +46,10 @@ void emit_pair(const model::Model& m, const std::string& prefix, bool is_static,
   f.is_static = is_static;
   f.inputs = in;
   f.outputs = {{out_name, values, false}};
-  EmittedFunction ef = emit_c_function(g, f, real);
+  EmittedFunction ef = emit_function_of_z(m, f, real);
 
   const int rows = static_cast<int>(values.size());
-  sym::SparseExprMatrix J = sym::jacobian(g, values, concat(concat(x, u), p));
+  sym::SparseExprMatrix J = total_jacobian(m, values, concat(concat(x, u), p));
   std::vector<sym::Expr> dense = J.dense_column_major(g);
   const std::string d = base == "f" ? "dfd" : "dyd";
   CFunction fj;
@@ -60,7 +61,7 @@ void emit_pair(const model::Model& m, const std::string& prefix, bool is_static,
                 {d + "x", columns(dense, rows, 0, m.nx()), true},
                 {d + "u", columns(dense, rows, m.nx(), m.nu()), true},
                 {d + "p", columns(dense, rows, m.nx() + m.nu(), m.np()), true}};
-  EmittedFunction ej = emit_c_function(g, fj, real);
+  EmittedFunction ej = emit_function_of_z(m, fj, real);
 
   // CCS patterns of the three blocks, so users and tests can see the structure.
   std::ostringstream tables;
@@ -105,6 +106,7 @@ void emit_pair(const model::Model& m, const std::string& prefix, bool is_static,
 EmittedModelFunctions emit_model_functions(const model::Model& m, const std::string& prefix,
                                            bool static_linkage, bool outputs) {
   EmittedModelFunctions out;
+  out.definitions = algebraic_solver(m, prefix);
   const std::string der = m.independent ? "d/d" + m.independent->name : "d/dt";
   emit_pair(m, prefix, static_linkage, "f", "xdot = " + der + " x = f(x, u, p)", m.xdot, out);
   if (!outputs) return out;
@@ -117,7 +119,7 @@ EmittedModelFunctions emit_model_functions(const model::Model& m, const std::str
     r.is_static = static_linkage;
     r.inputs = {{"x", m.x_vars()}, {"u", m.u_vars()}, {"p", m.p_vars()}};
     r.outputs = {{"rate", {m.independent->rate}, false}};
-    EmittedFunction er = emit_c_function(*m.graph, r, prefix + "_real");
+    EmittedFunction er = emit_function_of_z(m, r, prefix + "_real");
     if (!static_linkage) out.declarations += "/* " + r.comment + " */\n" + er.prototype + ";\n";
     out.definitions += er.code + "\n";
     out.functions.push_back({r.name, er.ops});

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <sstream>
 
+#include "emit/algebraic.hpp"
 #include "emit/c_number.hpp"
 #include "emit/host_adapters.hpp"
 #include "emit/integrator_emitter.hpp"
@@ -111,7 +112,7 @@ std::string residual_functions(const SolverLayout& L, nlohmann::json& ops) {
   std::ostringstream c;
   auto emit_fn = [&](const std::string& name, const std::string& comment, bool with_u,
                      const std::vector<Expr>& values) {
-    sym::SparseExprMatrix Jx = sym::jacobian(g, values, x);
+    sym::SparseExprMatrix Jx = total_jacobian(m, values, x);
     CFunction f;
     f.name = L.p + "_" + name;
     f.comment = comment;
@@ -121,10 +122,10 @@ std::string residual_functions(const SolverLayout& L, nlohmann::json& ops) {
     f.inputs.push_back({"p", pv});
     f.outputs = {{"r", values, false}, {"drdx", Jx.dense_column_major(g), true}};
     if (with_u) {
-      sym::SparseExprMatrix Ju = sym::jacobian(g, values, u);
+      sym::SparseExprMatrix Ju = total_jacobian(m, values, u);
       f.outputs.push_back({"drdu", Ju.dense_column_major(g), true});
     }
-    EmittedFunction e = emit_c_function(g, f, L.p + "_real");
+    EmittedFunction e = emit_function_of_z(m, f, L.p + "_real");
     c << e.code << "\n";
     ops[f.name] = e.ops.total();
   };

@@ -5,6 +5,7 @@
 #include <cctype>
 
 #include "dsl/diagnostics.hpp"
+#include "emit/algebraic.hpp"
 #include "emit/kernel_text.hpp"
 #include "ocp/riccati.hpp"
 #include "symbolic/derivative.hpp"
@@ -69,7 +70,7 @@ void classify(const ocp::Problem& P, SolverLayout& L) {
     if (!g.depends_on_variables(k.expr))
       throw dsl::Error(k.loc, "this constraint does not depend on any state or control");
     if (!k.terminal) L.path.push_back(&k);
-    if (!depends_on_any(g, {k.expr}, u)) L.terminal.push_back(&k);  // soft: a slack at N
+    if (!depends_on_controls(m, {k.expr})) L.terminal.push_back(&k);  // soft: a slack at N
   }
 }
 
@@ -92,7 +93,7 @@ void lay_out_rows(sym::Graph& g, const std::vector<Expr>& u, SolverLayout& L) {
       L.backoff[i] = k.backoff;
     }
     L.nrow += k.soft ? 2 : 1;
-    L.uses_u[i] = depends_on_any(g, {k.expr}, u) ? 1 : 0;
+    L.uses_u[i] = depends_on_any(g, {k.expr}, u) || depends_on_controls(*L.model, {k.expr}) ? 1 : 0;
     L.lbh.push_back(k.lo);
     L.ubh.push_back(k.hi);
   }
@@ -177,13 +178,14 @@ SolverLayout lay_out_solver(const ocp::Problem& P) {
   if (P.stage.residual.empty()) throw dsl::Error(P.loc, "the problem has no stage residual");
   L.ny = static_cast<int>(P.stage.residual.size());
   L.nyn = P.terminal ? static_cast<int>(P.terminal->residual.size()) : 0;
-  if (P.terminal && depends_on_any(g, P.terminal->residual, m.u_vars()))
+  if (P.terminal && depends_on_controls(m, P.terminal->residual))
     throw dsl::Error(P.terminal->loc, "the terminal residual must not depend on the controls");
   classify(P, L);
   lay_out_rows(g, m.u_vars(), L);
   lay_out_linear_cost(P, g, L);
   lay_out_cost(P, L);
-  L.ls_const = stage_jacobians_constant(g, P.stage.residual, m.x_vars(), m.u_vars());
+  L.ls_const = !uses_algebraic(m, P.stage.residual) &&
+               stage_jacobians_constant(g, P.stage.residual, m.x_vars(), m.u_vars());
   return L;
 }
 

@@ -16,6 +16,7 @@ std::vector<sym::Expr> vars(const std::vector<Symbol>& symbols) {
 std::vector<sym::Expr> Model::x_vars() const { return vars(states); }
 std::vector<sym::Expr> Model::u_vars() const { return vars(controls); }
 std::vector<sym::Expr> Model::p_vars() const { return vars(params); }
+std::vector<sym::Expr> Model::z_vars() const { return vars(algebraics); }
 
 const Output* Model::find_output(const std::string& name) const {
   for (const Output& o : outputs)

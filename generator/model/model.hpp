@@ -49,6 +49,15 @@ struct Model {
   std::vector<Symbol> states, controls, params;
   std::vector<sym::Expr> xdot;       // one per state, same order; already divided by rate
   std::vector<Output> outputs;       // in declaration order
+  // Algebraic states of an index-1 DAE (`algebraic z`, `0 = g(x, z, u, p)`): as many
+  // residuals alg as algebraics, dalg/dz nonsingular; xdot, outputs and the OCP's
+  // expressions may use them (emit/algebraic.hpp solves z from alg = 0). dz_vars: one
+  // Var per entry of dz/dx, dz/du, dz/dp (nz x (nx + nu + np), column-major), the
+  // placeholders the total Jacobians are written with. All empty for an ODE.
+  std::vector<Symbol> algebraics;
+  std::vector<sym::Expr> alg;
+  std::vector<diag::SourceLoc> alg_loc;  // each residual's `0 =`
+  std::vector<sym::Expr> dz_vars;
   std::optional<Independent> independent;
   // The independent variable used in expressions (t, or s of a spatial model): the last
   // state, its derivative 1, so the integrator's stage values are the interval's start
@@ -62,9 +71,11 @@ struct Model {
   int nx() const { return static_cast<int>(states.size()); }
   int nu() const { return static_cast<int>(controls.size()); }
   int np() const { return static_cast<int>(params.size()); }
+  int nz() const { return static_cast<int>(algebraics.size()); }
   std::vector<sym::Expr> x_vars() const;
   std::vector<sym::Expr> u_vars() const;
   std::vector<sym::Expr> p_vars() const;
+  std::vector<sym::Expr> z_vars() const;
   const Output* find_output(const std::string& name) const;
 };
 
