@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <sstream>
 
+#include "emit/algebraic.hpp"
 #include "emit/c_function.hpp"
 #include "emit/c_number.hpp"
 #include "emit/kit_emitter.hpp"
@@ -27,7 +28,8 @@ std::string plant_functions(const SolverLayout& L) {
   f.is_static = true;
   f.inputs = {{"x", m.x_vars()}, {"u", m.u_vars()}, {"p", m.p_vars()}};
   f.outputs = {{"xdot", m.xdot, false}};
-  std::string code = emit_c_function(*m.graph, f, L.p + "_real").code;
+  // (a DAE's plant solves its algebraic states as the model functions do)
+  std::string code = algebraic_solver(m, L.p) + emit_function_of_z(m, f, L.p + "_real").code;
   if (L.mhe) {
     CFunction h;
     h.name = L.p + "_measure";

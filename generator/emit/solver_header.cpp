@@ -70,6 +70,16 @@ std::string problem_text(const SolverLayout& L) {
       << " * x0[" << m.clock << "] is the current " << m.states[m.clock].name
       << "; the integrator evaluates the model at each interval's start\n"
       << " * plus its stages' offsets.\n";
+  if (m.nz() > 0) {
+    s << " * The model is an index-1 DAE: der x = f(x, z, u, p), 0 = g(x, z, u, p) with the\n"
+      << " * algebraic states z = (";
+    for (int k = 0; k < m.nz(); ++k) s << (k ? ", " : "") << m.algebraics[k].name;
+    s << "), dg/dz nonsingular. Wherever z appears (f, r, h)\n"
+      << " * it is solved from g = 0 at that point by Newton's method from z = 0, the\n"
+      << " * derivatives through dz/d(x, u) = -(dg/dz)^-1 dg/d(x, u); at a node k, z is the one\n"
+      << " * consistent with x_k, u_k. Where g = 0 is not solved (dg/dz singular, no\n"
+      << " * convergence) the interval fails as an integrator failure.\n";
+  }
   std::vector<sym::Expr> roots = m.xdot;  // what this solver evaluates
   roots.insert(roots.end(), P.stage.residual.begin(), P.stage.residual.end());
   if (P.terminal) roots.insert(roots.end(), P.terminal->residual.begin(), P.terminal->residual.end());

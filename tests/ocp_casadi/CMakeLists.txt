@@ -62,3 +62,20 @@ if(casadi_missing)  # configure says so; the tests then fail, never pass silentl
   message(WARNING "ocp_casadi: Python3 (${Python3_EXECUTABLE}) has no casadi: "
                   "run scripts/install-deps.sh")
 endif()
+
+# Algebraic states (dae.rti, crosscheck_dae.py): the pendulum as an index-1 DAE against
+# IPOPT on the DAE's own collocation equations, and against its ODE form.
+set(dae_solvers dae_pend ode_pend)
+set(srcs)
+foreach(p ${dae_solvers})
+  list(APPEND srcs ${p}.c ${p}.h)
+endforeach()
+rtigen_add_generated(ocp_casadi_dae_gen MODEL "${CMAKE_CURRENT_SOURCE_DIR}/dae.rti"
+  SOURCES ${srcs} ARGS -q)
+foreach(p ${dae_solvers})
+  string(TOUPPER ${p} PU)
+  add_executable(converge_${p} converge.c)
+  target_compile_definitions(converge_${p} PRIVATE SOLVER=${p} SOLVER_UC=${PU})
+  target_link_libraries(converge_${p} PRIVATE ocp_casadi_dae_gen)
+endforeach()
+crosscheck_tests(crosscheck_dae.py)
