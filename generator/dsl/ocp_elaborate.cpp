@@ -137,11 +137,11 @@ void read_bound(const ast::OcpStmt& st, Items& it, const Scope& sc, ocp::Problem
       const sym::Graph& g = *P.model->graph;
       if (!sym::dependency_pattern(g, {e}, P.model->u_vars()).rowind.empty())
         throw Error(c.loc, "a terminal bound is on x_N: it must not depend on the controls");
-      if (P.model->nz() > 0 && sym::dependency_pattern(g, {e}, P.model->z_vars()).nnz() > 0 &&
-          sym::dependency_pattern(g, P.model->alg, P.model->u_vars()).nnz() > 0)
+      const bool uses_z = P.model->nz() > 0 && sym::dependency_pattern(g, {e}, P.model->z_vars()).nnz() > 0;
+      if (uses_z && sym::dependency_pattern(g, P.model->alg, P.model->u_vars()).nnz() > 0)
         throw Error(c.loc, "a terminal bound is on x_N: it must not use algebraic states whose "
                            "equations depend on the controls");
-      if (sym::dependency_pattern(g, {e}, P.model->x_vars()).rowind.empty())
+      if (!uses_z && sym::dependency_pattern(g, {e}, P.model->x_vars()).rowind.empty())
         throw Error(c.loc, "a terminal bound must depend on the states");
     }
   for (size_t k = 0; k < ex.size(); ++k) {
