@@ -37,6 +37,9 @@ int control_index(const model::Model& m, Expr e) {
 }  // namespace
 
 ocp::Problem elaborate_mhe(const ast::Block& b, const model::Model& m) {
+  if (m.nz() > 0)  // (its augmented copy of the model would need z's placeholders resized)
+    throw Error(b.loc, "model '" + m.name + "' has algebraic states: an mhe block on a DAE is not "
+                       "supported (an ocp block is)");
   ocp::Problem P;
   P.kind = ocp::Kind::Mhe;
   P.name = b.name;

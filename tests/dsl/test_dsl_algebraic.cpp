@@ -84,6 +84,9 @@ TEST(DslAlgebraic, OcpErrors) {
                    "ocp o of m\n  horizon 10 intervals over 1.0\n"
                    "  minimize lsq [x, u] weight diag(1, 1)\n  terminal bound z in [-1, 1]\nend\n",
                    11, 18, "must not use algebraic states whose equations depend on the controls");
+  // no estimator on a DAE
+  EXPECT_DSL_ERROR(std::string(kDae) + "mhe e of m\n  horizon 10 intervals over 1.0\nend\n", 8, 1,
+                   "an mhe block on a DAE is not supported");
 }
 
 }  // namespace
