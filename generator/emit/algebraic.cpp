@@ -83,13 +83,17 @@ namespace {
 
 // The Newton iteration for z, the LU of dg/dz and the solve, in rti_ names (renamed to
 // the unit's prefix): RTI_ALG_NZ algebraic states, RTI_ALG_NW = nx + nu + np columns.
-const char* const kSolver = R"(#define RTI_ALG_ABS(a) ((a) < 0 ? -(a) : (a))
+const char* const kSolver = R"(#include <float.h>
+#define RTI_ALG_ABS(a) ((a) < 0 ? -(a) : (a))
+/* the real type's machine epsilon (both operands of the type: no promotion) */
+#define RTI_ALG_EPS \
+  (sizeof(rti_real) == sizeof(float) ? (rti_real)FLT_EPSILON : (rti_real)DBL_EPSILON)
 
-/* LU with partial pivoting of dg/dz (column-major); 1: a pivot is below a relative
-   1e-14 (1e-6 in single precision) of the largest entry, or not finite: singular. */
+/* LU with partial pivoting of dg/dz (column-major); 1: a pivot is below 64 machine
+   epsilons of the largest entry, or not finite: singular. */
 static rti_int rti_alg_lu(rti_real *a, rti_int *piv)
 {
-  const rti_real eps = sizeof(rti_real) < sizeof(double) ? (rti_real)1e-6 : (rti_real)1e-14;
+  const rti_real eps = 64 * RTI_ALG_EPS;
   rti_real amax = 0;
   rti_int i, j, k;
   for (i = 0; i < RTI_ALG_NZ * RTI_ALG_NZ; ++i)
@@ -137,14 +141,16 @@ static void rti_alg_lu_solve(const rti_real *a, const rti_int *piv, rti_real *b)
   }
 }
 
-/* z with g(x, z, u, p) = 0 by Newton's method from z = 0, and with dz not NULL
+/* z with g(x, z, u, p) = 0 by Newton's method from z = 0, stopped after a step below
+   4096 machine epsilons relative to 1 + |z| (about 1e-12 in double, 5e-4 in single
+   precision: quadratic convergence leaves an error of about its square), and with dz not NULL
    dz/d(x, u, p) = -(dg/dz)^-1 dg/d(x, u, p) at the solution (column-major, nz rows,
    nx + nu + np columns). 0: solved; 1: dg/dz singular or not finite; 2: no
    convergence in 30 iterations. */
 static rti_int rti_alg_solve(const rti_real *x, const rti_real *u, const rti_real *p, rti_real *z,
                              rti_real *dz)
 {
-  const rti_real tol = sizeof(rti_real) < sizeof(double) ? (rti_real)1e-5 : (rti_real)1e-12;
+  const rti_real tol = 4096 * RTI_ALG_EPS;
   rti_real g[RTI_ALG_NZ], M[RTI_ALG_NZ * RTI_ALG_NZ];
   rti_int piv[RTI_ALG_NZ], it, i, done = 0;
   for (i = 0; i < RTI_ALG_NZ; ++i) z[i] = 0;

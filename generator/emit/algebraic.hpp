@@ -3,8 +3,9 @@
 // generated C. Wherever a function of (x, u, p) (the model's f, an output, a residual
 // or constraint of the OCP) uses z, z is the solution of g(x, z, u, p) = 0 at that
 // point, found by Newton's method from z = 0 (<p>_alg_solve: at most 30 iterations,
-// stopped when the step is below 1e-12 (1e-5 in single precision) relative to 1 + |z|;
-// dg/dz is factorised with partial pivoting). The function's Jacobians are the total
+// stopped when the step is below 4096 machine epsilons relative to 1 + |z|, 9e-13 in
+// double and 5e-4 in single precision, whose square the quadratic convergence leaves as
+// the error; dg/dz is factorised with partial pivoting). The function's Jacobians are the total
 // ones, through the implicit function theorem: dE/dw = E_w + E_z dz/dw with
 // dz/dw = -(dg/dz)^-1 dg/dw for w = x, u, p, exact at the solution. An implicit
 // integrator's stage equations K_i = f(X_i, z(X_i)) are then the collocation

@@ -36,7 +36,8 @@ static void pendulum(void)
 {
   const double x[4] = {0.1, 0.35, -0.2, 0.7}, u[1] = {2.5}, h = 1e-6;
   double xd[4], xo[4], Ad[16], Bd[4], Ao[16], Bo[4], Afd[16], Bfd[4], xp[4], xm[4], w[5];
-  double yd[2], yo[2], dyd[8], dyo[8], dydu_d[2], dydu_o[2];
+  /* (the Jacobians' structural zeros are not written: zero them here) */
+  double yd[2], yo[2], dyd[8] = {0}, dyo[8] = {0}, dydu_d[2] = {0}, dydu_o[2] = {0};
   static pend_dae_integrator wd;
   static pend_ode_integrator wo;
   int j, i, st;
@@ -76,7 +77,7 @@ static void cubic(void)
 {
   const double x[2] = {0.8, -0.3}, u[1] = {0.4}, p[1] = {0.7}, h = 1e-6;
   double xe[2], A[4], B[2], P[2], Afd[4], Bfd[2], Pfd[2], xp[2], xm[2], w[4];
-  double z, dzdx[2], dzdu[1], dzdp[1];
+  double z, dzdx[2] = {0}, dzdu[1] = {0}, dzdp[1] = {0};
   static cubic_integrator ws;
   int i, j;
   cubic_integrator_init(&ws);

@@ -43,19 +43,22 @@ crosscheck_tests(crosscheck.py)
 
 # The race car on a curvature table (track.rti, crosscheck_track.py): tables, the
 # independent variable in expressions.
-set(track_solvers track_cubic track_linear)
-set(srcs)
-foreach(p ${track_solvers})
-  list(APPEND srcs ${p}.c ${p}.h)
-endforeach()
-rtigen_add_generated(ocp_casadi_track_gen MODEL "${CMAKE_CURRENT_SOURCE_DIR}/track.rti"
-  SOURCES ${srcs} ARGS -q)
-foreach(p ${track_solvers})
-  string(TOUPPER ${p} PU)
-  add_executable(converge_${p} converge.c)
-  target_compile_definitions(converge_${p} PRIVATE SOLVER=${p} SOLVER_UC=${PU})
-  target_link_libraries(converge_${p} PRIVATE ocp_casadi_track_gen)
-endforeach()
+# The solvers named after MODEL generated into the library TARGET, each with its
+# converge_<solver> driver.
+function(converge_drivers target model)
+  set(srcs)
+  foreach(p ${ARGN})
+    list(APPEND srcs ${p}.c ${p}.h)
+  endforeach()
+  rtigen_add_generated(${target} MODEL "${CMAKE_CURRENT_SOURCE_DIR}/${model}" SOURCES ${srcs} ARGS -q)
+  foreach(p ${ARGN})
+    string(TOUPPER ${p} PU)
+    add_executable(converge_${p} converge.c)
+    target_compile_definitions(converge_${p} PRIVATE SOLVER=${p} SOLVER_UC=${PU})
+    target_link_libraries(converge_${p} PRIVATE ${target})
+  endforeach()
+endfunction()
+converge_drivers(ocp_casadi_track_gen track.rti track_cubic track_linear)
 crosscheck_tests(crosscheck_track.py)
 
 if(casadi_missing)  # configure says so; the tests then fail, never pass silently
@@ -65,17 +68,5 @@ endif()
 
 # Algebraic states (dae.rti, crosscheck_dae.py): the pendulum as an index-1 DAE against
 # IPOPT on the DAE's own collocation equations, and against its ODE form.
-set(dae_solvers dae_pend ode_pend)
-set(srcs)
-foreach(p ${dae_solvers})
-  list(APPEND srcs ${p}.c ${p}.h)
-endforeach()
-rtigen_add_generated(ocp_casadi_dae_gen MODEL "${CMAKE_CURRENT_SOURCE_DIR}/dae.rti"
-  SOURCES ${srcs} ARGS -q)
-foreach(p ${dae_solvers})
-  string(TOUPPER ${p} PU)
-  add_executable(converge_${p} converge.c)
-  target_compile_definitions(converge_${p} PRIVATE SOLVER=${p} SOLVER_UC=${PU})
-  target_link_libraries(converge_${p} PRIVATE ocp_casadi_dae_gen)
-endforeach()
+converge_drivers(ocp_casadi_dae_gen dae.rti dae_pend ode_pend dae_sing)
 crosscheck_tests(crosscheck_dae.py)

@@ -12,11 +12,14 @@ u_k)), which the stage residual (a weighed) and the hard bound on a use. Cases:
   - dae_vs_ipopt: the RTI converged, its plan feasible in this model, its controls equal
     IPOPT's to 1e-6 relative and its objective IPOPT's to 1e-8, the bound on a reached;
   - dae_vs_ode_form: the same problem written as an ODE (ode_pend, the mass matrix solved by
-    hand) converges to the same controls and states, to 1e-9 relative.
+    hand) converges to the same controls and states, to 1e-9 relative;
+  - dae_singular: a DAE whose dg/dz is singular where Newton starts (dae_sing) makes
+    prepare return INTEGRATOR_FAILED (the value the generated header gives it).
 """
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 
@@ -139,6 +142,15 @@ def run_case(name, drivers):
     import casadi as ca
 
     check = Checks()
+    if name == "dae_singular":
+        with open(os.path.join(drivers, "ocp_casadi_dae_gen", "dae_sing.h")) as h:
+            failed = int(re.search(r"DAE_SING_INTEGRATOR_FAILED = (\d+)", h.read()).group(1))
+        cmd = [os.path.join(drivers, "converge_dae_sing"), "1", "0.5"]
+        out = json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
+        print(f"case {name}: solver dae_sing")
+        check(out["prepare_status"] == failed,
+              f"prepare status {out['prepare_status']} (INTEGRATOR_FAILED = {failed})")
+        return not check.fails
     rti = converge(drivers, "dae_pend")
     print(f"case {name}: solver dae_pend")
     check(rti["status"] == 0 and rti["prepare_status"] == 0 and rti["step"] < 1e-10,
@@ -166,7 +178,7 @@ def run_case(name, drivers):
     return not check.fails
 
 
-CASES = ["dae_vs_ipopt", "dae_vs_ode_form"]
+CASES = ["dae_vs_ipopt", "dae_vs_ode_form", "dae_singular"]
 
 if __name__ == "__main__":
     sys.exit(cli(__doc__, CASES, run_case))
