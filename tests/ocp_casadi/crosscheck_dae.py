@@ -13,8 +13,8 @@ u_k)), which the stage residual (a weighed) and the hard bound on a use. Cases:
     IPOPT's to 1e-6 relative and its objective IPOPT's to 1e-8, the bound on a reached;
   - dae_vs_ode_form: the same problem written as an ODE (ode_pend, the mass matrix solved by
     hand) converges to the same controls and states, to 1e-9 relative;
-  - dae_singular: a DAE whose dg/dz is singular where Newton starts (dae_sing) makes
-    prepare return INTEGRATOR_FAILED (the value the generated header gives it).
+  - dae_singular: a DAE whose dg/dz is singular at x0 (dae_sing) makes prepare return
+    INTEGRATOR_FAILED (the value the generated header gives it).
 """
 import json
 import math
@@ -145,7 +145,7 @@ def run_case(name, drivers):
     if name == "dae_singular":
         with open(os.path.join(drivers, "ocp_casadi_dae_gen", "dae_sing.h")) as h:
             failed = int(re.search(r"DAE_SING_INTEGRATOR_FAILED = (\d+)", h.read()).group(1))
-        cmd = [os.path.join(drivers, "converge_dae_sing"), "1", "0.5"]
+        cmd = [os.path.join(drivers, "converge_dae_sing"), "1", "1.0"]
         out = json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
         print(f"case {name}: solver dae_sing")
         check(out["prepare_status"] == failed,
