@@ -145,3 +145,7 @@ rtigen_add_generated(ocp_casadi_external_gen MODEL "${CMAKE_CURRENT_SOURCE_DIR}/
   DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/pend_accel.c")
 rtigen_add_gtest(test_ocp_external LABEL unit SOURCES test_external.cpp
   LIBS ocp_casadi_external_gen)
+# Algebraic states (dae.rti, crosscheck_dae.py): the pendulum as an index-1 DAE against
+# IPOPT on the DAE's own collocation equations, and against its ODE form.
+converge_drivers(ocp_casadi_dae_gen dae.rti dae_pend ode_pend dae_sing)
+crosscheck_tests(crosscheck_dae.py)
