@@ -2,6 +2,8 @@
 # ocp::Problem.
 target_sources(rtigen_core PRIVATE
   builtins.cpp
+  elaborate_convexify.cpp
+  ocp_convexify.cpp
   elaborate.cpp
   elaborate_declarations.cpp
   elaborate_equations.cpp

@@ -41,6 +41,11 @@ struct Target {
 struct Binding {
   Target target;
   ExprPtr value;  // a declaration: its range `in [lo, hi]`, else null
+  // An integer control `control gear in {1..5} convexify dwell 3` (docs/dsl.md, "Integer
+  // controls by outer convexification"): the set's ends (null: no set), the word
+  // `convexify` (line 0: absent) and the dwell (null: none).
+  ExprPtr set_lo, set_hi, dwell;
+  SourceLoc set_loc, convexify_loc;
 };
 
 struct Stmt {

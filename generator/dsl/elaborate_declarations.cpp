@@ -29,7 +29,10 @@ void ModelElaborator::stmt(const Stmt& s, int loop_depth) {
       not_in_loop(s, loop_depth, s.kind == Kind::State ? "a state declaration"
                                  : s.kind == Kind::Control ? "a control declaration"
                                                            : "a param declaration");
-      for (const auto& b : s.bindings) declare(s.kind, b.target, b.value.get());
+      for (const auto& b : s.bindings) {
+        if (b.set_lo || b.convexify_loc.line != 0) integer_control(s.kind, b);
+        else declare(s.kind, b.target, b.value.get());
+      }
       break;
     case Kind::Let: for (const auto& b : s.bindings) let_def(b, loop_depth, Entry::What::Let); break;
     case Kind::Output: let_def(s.bindings[0], loop_depth, Entry::What::Output); break;

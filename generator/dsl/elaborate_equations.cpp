@@ -138,6 +138,7 @@ void ModelElaborator::finish() {
   m_.xdot = der_;
   if (m_.independent)
     for (Expr& e : m_.xdot) e = g_->div(e, m_.independent->rate);
+  convexify_dynamics();  // (before the clock: its derivative stays exactly 1)
   add_clock_state();
 }
 

@@ -131,6 +131,7 @@ void ModelElaborator::arity(const ast::Expr& x, int n) {
 
 Value ModelElaborator::call(const ast::Expr& x, const Frame& f) {
   if (!find(x.name, f)) {
+    if (x.name == "select") return select_call(x, f);
     if (const Builtin* b = find_builtin(x.name)) return builtin(*b, x, f);
     if (const NonSmooth* n = find_nonsmooth(x.name)) return nonsmooth(*n, x, f);
   }
@@ -236,7 +237,8 @@ void ModelElaborator::check_body(const ast::Expr& x, const Scope& params) {
   if (x.kind == EK::Name || x.kind == EK::Index) {
     if (!(x.name == "pi" && x.kind == EK::Name) && !find(x.name, f)) lookup(x.name, x.loc, f);
   } else if (x.kind == EK::Call && !find(x.name, f)) {
-    if (const Builtin* b = find_builtin(x.name)) arity(x, b->arity);
+    if (x.name == "select") arity(x, 2);
+    else if (const Builtin* b = find_builtin(x.name)) arity(x, b->arity);
     else if (const NonSmooth* n = find_nonsmooth(x.name)) arity(x, n->arity);
     else if (later_.count(x.name)) lookup(x.name, x.loc, f);  // used before it is defined
     else throw Error(x.loc, "unknown function '" + x.name + "'" + suggestion(x.name, f, true));

@@ -73,6 +73,8 @@ class Lexer {
       case '[': k = Tok::LBracket; ++depth_; break;
       case ')': k = Tok::RParen; if (depth_ > 0) --depth_; break;
       case ']': k = Tok::RBracket; if (depth_ > 0) --depth_; break;
+      case '{': k = Tok::LBrace; break;
+      case '}': k = Tok::RBrace; break;
       case ',': k = Tok::Comma; break;
       case ':': k = Tok::Colon; break;
       case '=': k = Tok::Assign; break;
@@ -208,6 +210,8 @@ const char* tok_spelling(Tok k) {
     case Tok::Slash: return "'/'";
     case Tok::Caret: return "'^'";
     case Tok::DotDot: return "'..'";
+    case Tok::LBrace: return "'{'";
+    case Tok::RBrace: return "'}'";
     case Tok::Less: return "'<'";
     case Tok::Greater: return "'>'";
     case Tok::LessEq: return "'<='";

@@ -14,6 +14,7 @@ enum class Tok {
   LParen, RParen, LBracket, RBracket, Comma, Colon, Assign,
   Plus, Minus, Star, Slash, Caret, DotDot,
   Less, Greater, LessEq, GreaterEq,  // only in the condition of if()
+  LBrace, RBrace,  // only in an integer set: control gear in {1..5}
   Eof,
 };
 

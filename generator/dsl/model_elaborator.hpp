@@ -135,6 +135,10 @@ class ModelElaborator {
   void declare(Kind k, const ast::Target& t, const ast::Expr* range);
   model::Range declared_range(Kind k, const ast::Target& t, const ast::Expr& r);
   void independent(const Stmt& s);
+  // integer controls by outer convexification (elaborate_convexify.cpp)
+  void integer_control(Kind k, const ast::Binding& b);
+  Value select_call(const ast::Expr& x, const Frame& f);
+  void convexify_dynamics();
   // tables and the independent variable in expressions (elaborate_tables.cpp)
   void table(const Stmt& s);
   Expr clock(const SourceLoc& loc);
@@ -168,6 +172,8 @@ class ModelElaborator {
   std::string clock_name_;            // the independent variable's name ("" if none)
   SourceLoc clock_loc_;
   Expr clock_;                        // its Var once an expression used it (id 0: not yet)
+  Expr gear_;                         // the integer control's placeholder Var (id 0: none);
+                                      // replaced by each value of its set in the dynamics
 };
 
 }  // namespace rtigen::dsl::elab

@@ -282,6 +282,7 @@ std::vector<ocp::Problem> elaborate_problems(const ast::File& file,
         if (p.name == b.name) throw Error(b.name_loc, "a problem named '" + b.name + "' is defined twice");
       out.push_back(b.kind == ast::Block::Kind::Mhe ? ocp_detail::elaborate_mhe(b, *m)
                                                     : ocp_detail::elaborate_ocp(b, *m));
+      ocp_detail::add_convexification(b, out.back());
     } catch (Error& e) {
       errors.add(std::move(e));
     }

@@ -111,6 +111,9 @@ class Scope {
       elems.push_back(*s);
     }
     if (!elems.empty()) return elems;
+    if (m_.integer_control && m_.integer_control->name == n)
+      throw Error(loc, "'" + n + "' is an integer control convexified by model '" + m_.name +
+                       "': an ocp or mhe block sees only its multipliers w_" + n);
     throw Error(loc, "unknown name '" + n + "': an ocp block sees the states, controls, "
                      "parameters, constants and outputs of model '" + m_.name + "'");
   }
@@ -198,5 +201,9 @@ bool common_statement(const ast::OcpStmt& st, Items& it, const Scope& sc, ocp::P
                       bool& have_horizon);
 
 ocp::Problem elaborate_mhe(const ast::Block& b, const model::Model& m);
+// The rows an integer control by outer convexification adds to an ocp block (bounds
+// 0 <= w_gear[k] <= 1, the equality sum_k w_gear[k] = 1; ocp_convexify.cpp); an mhe block
+// of such a model is refused.
+void add_convexification(const ast::Block& b, ocp::Problem& P);
 
 }  // namespace rtigen::dsl::ocp_detail

@@ -350,7 +350,15 @@ class Parser {
         ast::Binding b{target(), nullptr};
         if (at(Tok::Ident) && cur().text == "in") {
           next();
-          b.value = expr();
+          if (at(Tok::LBrace)) integer_set(b);
+          else b.value = expr();
+        }
+        if (at(Tok::Ident) && cur().text == "convexify") {
+          b.convexify_loc = next().loc;
+          if (at(Tok::Ident) && cur().text == "dwell") {
+            next();
+            b.dwell = expr();
+          }
         }
         s.bindings.push_back(std::move(b));
       } while (at(Tok::Comma) && (next(), true));
@@ -471,6 +479,15 @@ class Parser {
       expect(Tok::RBracket, "']'");
     }
     return t;
+  }
+
+  // `{lo..hi}` of an integer control (its meaning is checked in elaboration).
+  void integer_set(ast::Binding& b) {
+    b.set_loc = next().loc;
+    b.set_lo = expr();
+    expect(Tok::DotDot, "'..' in the integer set {lo..hi}");
+    b.set_hi = expr();
+    expect(Tok::RBrace, "'}' closing the integer set {lo..hi}");
   }
 
   ast::Binding binding() {

@@ -10,6 +10,7 @@
 #include "emit/host_adapters.hpp"
 #include "emit/integrator_emitter.hpp"
 #include "emit/kernel_text.hpp"
+#include "emit/rounding_emitter.hpp"
 #include "emit/kit_emitter.hpp"
 #include "emit/memory_guard.hpp"
 #include "emit/solver_memory.hpp"
@@ -219,7 +220,7 @@ std::string solver_source(const SolverLayout& L, const EmittedIntegrator& integ,
   if (L.mhe) c << "static void " << p << "_mhe_init(" << p << "_solver *s);\n";
   c << kernel_text("rti_linalg.c", p) << kernel_text("ocp_recovery.c", p)
     << with_prefix(range_tables(*L.problem), p) << "\n" << kern << kernel_text("interval_claims.c", p)
-    << kernel_text("ocp_condense.c", p) << phases;
+    << kernel_text("ocp_condense.c", p) << phases << rounding_source(L);
   return c.str();
 }
 

@@ -13,6 +13,7 @@
 #include "emit/c_number.hpp"
 #include "emit/kernel_text.hpp"
 #include "emit/model_emitter.hpp"
+#include "emit/rounding_emitter.hpp"
 #include "emit/solver_ranges.hpp"
 #include "kernels/kernel_registry.hpp"
 
@@ -467,6 +468,7 @@ std::string public_header(const SolverLayout& L) {
   h << "#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n";
   for (const Call& c : api_calls(L))
     h << comment_block(with_prefix(c.doc, p)) << wrapped(with_prefix(c.proto, p)) << ";\n\n";
+  h << rounding_header(L);
   h << "/* The host-side descriptor (rtigen_interface.h, in " << p << "_interface.c). */\n"
     << "struct rtigen_solver_interface;\n"
     << "const struct rtigen_solver_interface *" << p << "_interface(void);\n\n";

@@ -42,6 +42,19 @@ struct Independent {
   diag::SourceLoc loc;
 };
 
+// An integer control treated by partial outer convexification (`control gear in {1..5}
+// convexify`, docs/dsl.md): it is not a control of the model; its multipliers
+// w_gear[0..n-1] (w_gear[k] for the value lo + k) are, in [0, 1] with sum 1, and the
+// dynamics are sum_k w_gear[k] f(x, u, lo + k).
+struct IntegerControl {
+  std::string name;   // "gear"
+  int lo = 1, hi = 1;  // the set {lo..hi}
+  int first = 0;       // index in Model::controls of w_gear[0]; hi - lo + 1 follow
+  int dwell = 0;       // the rounding's minimum dwell in intervals (0: none)
+  diag::SourceLoc loc;
+  int count() const { return hi - lo + 1; }
+};
+
 struct Model {
   std::string name;
   diag::SourceLoc loc;
@@ -58,6 +71,7 @@ struct Model {
   std::map<std::string, int> tables;  // the model's tables: name -> graph table index
   std::map<std::string, double> constants;  // named scalar constants (for reports, OCPs)
   Precision precision = Precision::Double;  // of the generated model functions
+  std::optional<IntegerControl> integer_control;  // at most one
 
   int nx() const { return static_cast<int>(states.size()); }
   int nu() const { return static_cast<int>(controls.size()); }

@@ -3,5 +3,6 @@ rtigen_add_gtest(test_dsl LABEL unit
           test_dsl_recovery.cpp
           test_dsl_named_bounds.cpp test_dsl_qp_options.cpp test_dsl_ranges.cpp
           test_dsl_tables.cpp test_dsl_terminal_bounds.cpp test_dsl_piecewise.cpp
+          test_dsl_convexify.cpp
           dsl_test_util.cpp
   LIBS rtigen_core)
