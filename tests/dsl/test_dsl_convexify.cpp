@@ -73,6 +73,9 @@ TEST(DslConvexify, Errors) {
                    "depends on the integer control 'gear'");
   EXPECT_DSL_ERROR(model(kGear3 + "  der x = gear\n") + "ocp o of m\n  horizon 5 intervals over 1\n"
                    "  minimize lsq [x, gear]\nend\n", 8, 20, "is an integer control convexified");
+  EXPECT_DSL_ERROR(model(kGear3 + "  der x = gear\n") + "mhe e of m\n  horizon 5 intervals over 1\n"
+                   "  measure x sigma 1\n  arrival prior [0] sigma [1] process [1]\nend\n", 6, 1,
+                   "an mhe block does not estimate it");
 }
 
 }  // namespace

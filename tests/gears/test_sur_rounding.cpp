@@ -18,26 +18,25 @@ namespace {
 const rti_real kW[8] = {0.6, 0.4, 0.6, 0.4, 0.6, 0.4, 0.2, 0.8};
 const rti_real kDt[4] = {1, 1, 1, 1};
 
-TEST(SurRounding, HandComputedWithoutDwell) {
-  // deficits before each pick: (0.6, 0.4) -> 0; (0.2, 0.8) -> 1; (0.8, 0.2) -> 0;
-  // (0.0, 1.0) -> 1; the accumulated differences after: +-0.4, +-0.2, +-0.2, 0.
+// The rounding of kW from no previous value with `dwell`: its picks and gap.
+void expect_rounding(rti_int dwell, const std::vector<rti_int>& picks, double gap_want) {
   rti_int g[4];
   rti_real gap = -1;
-  EXPECT_EQ(rti_sur_round(kW, 4, 2, kDt, 0, -1, 0, g, &gap), 0);
-  EXPECT_EQ(std::vector<rti_int>(g, g + 4), (std::vector<rti_int>{0, 1, 0, 1}));
-  EXPECT_NEAR(gap, 0.4, 1e-12);
+  EXPECT_EQ(rti_sur_round(kW, 4, 2, kDt, dwell, -1, 0, g, &gap), picks[0]);
+  EXPECT_EQ(std::vector<rti_int>(g, g + 4), picks) << "dwell " << dwell;
+  EXPECT_NEAR(gap, gap_want, 1e-12) << "dwell " << dwell;
 }
 
-TEST(SurRounding, HandComputedWithDwell) {
+TEST(SurRounding, HandComputed) {
+  // no dwell: deficits before each pick (0.6, 0.4) -> 0; (0.2, 0.8) -> 1; (0.8, 0.2) -> 0;
+  // (0.0, 1.0) -> 1; the accumulated differences after: +-0.4, +-0.2, +-0.2, 0.
+  expect_rounding(0, {0, 1, 0, 1}, 0.4);
   // dwell 2: interval 1 may not shift (1 interval after the start), interval 2 may:
   // picks 0, 0, 1, 1; differences after each: (-0.4, 0.4), (-0.8, 0.8), (-0.2, 0.2), 0.
-  rti_int g[4];
-  rti_real gap = -1;
-  EXPECT_EQ(rti_sur_round(kW, 4, 2, kDt, 2, -1, 0, g, &gap), 0);
-  EXPECT_EQ(std::vector<rti_int>(g, g + 4), (std::vector<rti_int>{0, 0, 1, 1}));
-  EXPECT_NEAR(gap, 0.8, 1e-12);
+  expect_rounding(2, {0, 0, 1, 1}, 0.8);
   // the same with value 1 applied one interval ago: interval 0 must keep it
-  EXPECT_EQ(rti_sur_round(kW, 4, 2, kDt, 2, 1, 1, g, &gap), 1);
+  rti_real gap = -1;
+  EXPECT_EQ(rti_sur_round(kW, 4, 2, kDt, 2, 1, 1, nullptr, &gap), 1);
 }
 
 TEST(SurRounding, BadInputIsRefused) {
