@@ -31,7 +31,10 @@ void ModelElaborator::stmt(const Stmt& s, int loop_depth) {
                                  : s.kind == Kind::Control ? "a control declaration"
                                  : s.kind == Kind::Param ? "a param declaration"
                                                          : "an algebraic declaration");
-      for (const auto& b : s.bindings) declare(s.kind, b.target, b.value.get());
+      for (const auto& b : s.bindings) {
+        if (b.set_lo || b.convexify_loc.line != 0) integer_control(s.kind, b);
+        else declare(s.kind, b.target, b.value.get());
+      }
       break;
     case Kind::Let: for (const auto& b : s.bindings) let_def(b, loop_depth, Entry::What::Let); break;
     case Kind::Output: let_def(s.bindings[0], loop_depth, Entry::What::Output); break;

@@ -11,6 +11,7 @@
 #include "emit/host_adapters.hpp"
 #include "emit/integrator_emitter.hpp"
 #include "emit/kernel_text.hpp"
+#include "emit/rounding_emitter.hpp"
 #include "emit/kit_emitter.hpp"
 #include "emit/memory_guard.hpp"
 #include "emit/solver_memory.hpp"
@@ -234,7 +235,8 @@ std::string solver_source(const SolverLayout& L, const EmittedIntegrator& integ,
     << with_prefix(range_tables(*L.problem), p) << "\n" << kernel_text("ocp_perstage.c", p) << kern
     << kernel_text("interval_claims.c", p) << (L.mhe ? kernel_text("mhe_gate.c", p) : std::string())
     << (L.rates ? kernel_text("ocp_rates.c", p) : std::string()) << kernel_text("ocp_costs.c", p)
-    << kernel_text("ocp_condense.c", p) << phases;
+    << kernel_text("ocp_condense.c", p) << phases
+    << rounding_source(L);
   return c.str();
 }
 
