@@ -9,8 +9,8 @@
 // "The plan" is what a sample legitimately hands to the next (copy_plan below): the
 // user's data (references, weights, bounds, parameters), the trajectory x, u (with the
 // slacks), the integrators' warm starts (stage values and Newton factorisations), the
-// QP's active set, for an MHE, the arrival cost, and the last good plan fault recovery
-// starts from. The check runs a loop of
+// QP's active set, for an MHE, the arrival cost, with input rates u_{-1} and the control
+// feedback wrote, and the last good plan fault recovery starts from. The check runs a loop of
 // prepare / feedback / shift, and at some samples compares the solver with a freshly
 // initialised one given its plan, at 1, 2 and 3 threads (3: more than the struct's
 // integrator scratches, THREADS_MAX 2, so the preparation runs 2).
@@ -30,6 +30,15 @@ template <class T, std::size_t n>
 void copy_array(T (&dst)[n], const T (&src)[n]) {
   std::memcpy(dst, src, sizeof dst);
 }
+
+// Input rates' u_{-1} and the control feedback wrote (members of a solver with rates).
+template <class S>
+auto copy_rates(S& dst, const S& src, int) -> decltype(dst.u_prev, void()) {
+  copy_array(dst.u_prev, src.u_prev);
+  copy_array(dst.u_applied, src.u_applied);
+}
+template <class S>
+void copy_rates(S&, const S&, long) {}
 
 // The plan of src into dst (see the file's comment); dst's QP workspace keeps its own
 // buffers (the workspace points into its solver's arrays, so solvers are never copied
@@ -73,6 +82,7 @@ void copy_plan(typename A::S& dst, const typename A::S& src) {
     copy_array(dst.Pa, src.Pa);
     copy_array(dst.xbar, src.xbar);
   }
+  copy_rates(dst, src, 0);
   // the last good plan (the last successful prepare's, shifted with the plan) and the
   // mark that the next prepare starts from it: what a failed sample hands to the next
   copy_array(dst.good_x, src.good_x);
