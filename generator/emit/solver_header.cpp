@@ -277,7 +277,8 @@ std::vector<Call> api_calls(const SolverLayout& L) {
                  "GATE_SIGMAS (1e5) from the plan's is refused and replaced by the last accepted one\n"
                  "(weight 0 would leave it free). An entry's gate is disarmed after GATE_STREAK (3)\n"
                  "refusals in a row (a real jump is then followed up to JUMP_GATE_SIGMAS, 1e4) and\n"
-                 "armed again after N samples in a row inside it. At this\n"
+                 "armed again after N samples in a row inside it; from init, no gate until a sample\n"
+                 "inside it, the tight one after N in a row. At this\n"
                  "sample a refused entry counts as equal to its prediction. SOLVED;\n"
                  "QP_ITERATION_LIMIT: the QP's last iterate was used. IMPLAUSIBLE_INPUT: entries were\n"
                  "refused (get_refused), the rest used, x_est = the step's estimate. QP_FAILED: no\n"
@@ -458,6 +459,7 @@ std::string struct_text(const SolverLayout& L, std::string* status_enum) {
                                         measured control (REFUSED_*) */
   rti_int streak[RTI_NY], rearm[RTI_NY]; /* per entry of y: refusals in a row; samples
                                         inside the gate until it is armed again (0: armed) */
+  rti_int settled[RTI_NY];           /* per entry of y: a sample inside the gate since init */
   long refused_samples;              /* feedbacks that refused an entry, since init */)"
                            : L.problem->precision == model::Precision::Single
                                  ? "rti_real qscale[RTI_NZ]; /* QP scaling: z = qscale .* zs (single precision) */"

@@ -183,6 +183,7 @@ TEST(CliGuards, DeclaredRangesAreCheckedByTheGeneratedC) {
          "  printf(\"v -20.5 %d\\n\", st);\n"
          "  re_prepare(&e);\n"
          "  y[0] = -10.5; printf(\"y -10.5 %d\\n\", re_feedback(&e, y, ua, xe));\n"
+         "  re_shift(&e); re_prepare(&e); /* the refused entry's feedback took its step */\n"
          "  y[0] = 0.5; printf(\"y 0.5 %d\\n\", re_feedback(&e, y, ua, xe));\n"
          "  return 0;\n}\n";
   Result g = rtigen((dir / "r.rti").string() + " -q -o " + (dir / "gen").string());

@@ -51,8 +51,7 @@ static void rti_masked_stage_res(const rti_solver *s, const rti_real *x, const r
 }
 #define rti_stage_res(x, u, p, r, drdx, drdu) rti_masked_stage_res(s, x, u, p, r, drdx, drdu)
 
-/* Every measurement row of the window and of the newest frame weighted 1, every gate
- * armed. */
+/* Every measurement row of the window and of the newest frame weighted 1; no gate yet. */
 static void rti_gate_init(rti_solver *s)
 {
   rti_int i;
@@ -61,7 +60,8 @@ static void rti_gate_init(rti_solver *s)
     s->ymask[i] = 1;
     s->refused[i] = RTI_REFUSED_NONE;
     s->streak[i] = 0;
-    s->rearm[i] = 0;
+    s->rearm[i] = RTI_N; /* from init: no gate until a sample inside it (the window may */
+    s->settled[i] = 0;   /* start far from the truth), the tight one after N in a row */
   }
 }
 
@@ -82,7 +82,7 @@ static rti_int rti_gate_entry(const rti_solver *s, rti_int i, rti_real y, rti_re
   const rti_real lim = s->rearm[i] == 0 ? RTI_PRED_GATE_SIGMAS : RTI_JUMP_GATE_SIGMAS;
   *within = e2 <= RTI_PRED_GATE_SIGMAS * RTI_PRED_GATE_SIGMAS;
   if (!(y >= rti_y_lo[i] && y <= rti_y_hi[i])) return RTI_REFUSED_RANGE;
-  return e2 > lim * lim ? RTI_REFUSED_GATE : RTI_REFUSED_NONE;
+  return s->settled[i] && e2 > lim * lim ? RTI_REFUSED_GATE : RTI_REFUSED_NONE;
 }
 
 /* The streak rule of entry i after this sample's verdict (refused) and innovation
@@ -96,6 +96,7 @@ static void rti_gate_count(rti_solver *s, rti_int i, rti_int refused, rti_int wi
     s->streak[i] = 0;
   }
   if (s->rearm[i] > 0 && !refused) s->rearm[i] = within ? s->rearm[i] - 1 : RTI_N;
+  if (!refused && within) s->settled[i] = 1;
 }
 
 /* feedback's gate: refused[] for y (NYN) and the measured controls (NMC) of u_applied,
