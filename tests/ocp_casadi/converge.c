@@ -9,7 +9,7 @@
  * STAGE -1..N: set_constraint_bounds(STAGE, LO, HI) before the first prepare; the
  * per-stage data of crosscheck_perstage.py: w, set_weight(STAGE, diag(D)); p,
  * set_params(STAGE, P); r, set_reference(STAGE, Y); in the order given. The JSON has the
- * bounds the solver held at the end (those given by parameters evaluated). */
+ * bounds the solver held at the end (those given by parameters evaluated).
  * Built with WITH_PREVIOUS_CONTROL (a solver with input rates), `prev U_1 .. U_NU` among
  * them sets u_{-1} (set_previous_control), which the loop keeps (no shift). */
 #include <math.h>
