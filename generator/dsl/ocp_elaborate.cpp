@@ -272,8 +272,16 @@ ocp::Problem elaborate_ocp(const ast::Block& b, const model::Model& m) {
     }
   }
   if (!have_horizon) throw Error(b.loc, "ocp '" + b.name + "' has no 'horizon' statement");
+  if (P.stage.residual.empty() && !P.cost_terms.empty() && !m.u_vars().empty()) {
+    P.stage.residual = m.u_vars();
+    P.stage.weight.assign(P.stage.residual.size(), 0.0);
+    P.stage.yref.assign(P.stage.residual.size(), 0.0);
+    P.stage.zero_filler = true;
+    P.stage.loc = b.loc;
+  }
   if (P.stage.residual.empty())
-    throw Error(b.loc, "ocp '" + b.name + "' has no 'minimize lsq' statement");
+    throw Error(b.loc, "ocp '" + b.name + "' has no cost: give it a 'minimize lsq' statement "
+                       "or a 'minimize' term");
   return P;
 }
 

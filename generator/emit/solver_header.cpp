@@ -67,6 +67,7 @@ std::string problem_text(const SolverLayout& L) {
       << " *   minimise over x_0..x_N, u_0..u_{N-1}   (N = " << P.N << " intervals over "
       << c_number(P.horizon) << " in " << t << ")\n"
       << " *     sum_k 1/2 |r(x_k, u_k) - yref_k|^2_W + 1/2 |rN(x_N) - yrefN|^2_WN\n"
+      << (P.stage.zero_filler ? " *     (no least squares in the file: r = u with W = 0, so that set_weight can add one)\n" : "")
       << " *     + sum_k (l1' s_k + 1/2 s_k' diag(l2) s_k) + l1N' s_N + 1/2 s_N' diag(l2N) s_N\n"
       << cost_text(P, [&](const dsl::SourceLoc& l) { return where(L, l); })
       << " *   subject to x_0 = x0 (the state measured at the sample: feedback's argument),\n"

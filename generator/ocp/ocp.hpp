@@ -39,6 +39,10 @@ struct LeastSquares {
   // `weight ... per stage` (stage cost only): a weight per stage, set_weight(s, k, W) for
   // one stage; otherwise one weight shared by the stages (N - 1 fewer NY x NY arrays)
   bool per_stage = false;
+  // an ocp without `minimize lsq` but with other cost terms (an economic problem): the
+  // residual is the controls with weight 0, so the solver keeps its one layout; the
+  // Hessian is the terms' own
+  bool zero_filler = false;
   diag::SourceLoc loc;
 };
 

@@ -81,7 +81,7 @@ TEST(DslErrors, OcpUnknownWarmStart) {
 }
 TEST(DslErrors, OcpWithoutStageCost) {
   EXPECT_DSL_ERROR(model(kCtl) + "ocp o of m\n  horizon 5 intervals over 1\nend\n", 6, 1,
-                   "has no 'minimize lsq'");
+                   "has no cost: give it a 'minimize lsq' statement or a 'minimize' term");
 }
 TEST(DslErrors, OcpWithoutEnd) {
   EXPECT_DSL_ERROR(model("  der x = 1\n") + "ocp o of m\n  horizon 10 intervals over 1\n", 5, 1,

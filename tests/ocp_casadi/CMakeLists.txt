@@ -65,7 +65,8 @@ crosscheck_tests(crosscheck_track.py)
 
 # The costs beyond least squares (costs.rti, crosscheck_costs.py): linear costs on the
 # states, a minimum-time race, general smooth costs.
-converge_drivers(ocp_casadi_costs_gen costs.rti pend_linear pend_general pend_clipped race_time)
+converge_drivers(ocp_casadi_costs_gen costs.rti pend_linear pend_general pend_clipped race_time
+  pend_econ)
 if(OpenMP_C_FOUND)  # 2 threads run 2 threads
   target_link_libraries(ocp_casadi_costs_gen PUBLIC OpenMP::OpenMP_C)
 endif()

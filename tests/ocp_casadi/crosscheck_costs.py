@@ -53,6 +53,8 @@ def race_stage(ca, x, u):
 
 PEND = dict(nx=4, nu=1, N=20, H=0.05, x0=PEND_X0, rhs=lambda ca, x, u, kap: pend_rhs(ca, x, u),
             stage=pend_stage, terminal=pend_terminal, ulo=[-30], uhi=[30], path=[], paths=[])
+# an economic problem: no least squares, only the `minimize` terms
+PEND_ECON = dict(PEND, stage=lambda ca, x, u: ([], []), terminal=None)
 RACE = dict(nx=4, nu=2, N=20, H=1.0, x0=RACE_X0, rhs=race_rhs, stage=race_stage,
             terminal=None, ulo=[-4, -0.35], uhi=[4, 0.35],
             # (expression, lo, hi, uses the controls): a state-only one also at node N
@@ -68,6 +70,9 @@ PROBLEMS = {
                      [lambda ca, x: 30 * (1 - ca.cos(x[1])) + 5 * x[0]**4]),
     "pend_clipped": (PEND, [lambda ca, x, u: 3 * ca.cos(x[1]) + 0.2 * x[2] * x[3]], []),
     "race_time": (RACE, [], [lambda ca, x: x[3]]),
+    "pend_econ": (PEND_ECON, [lambda ca, x, u: 5 * x[0]**2 + 5 * x[1]**2 + 0.05 * x[2]**2 +
+                              0.05 * x[3]**2 + 0.005 * u[0]**2 + 0.2 * ca.exp(x[2])],
+                  [lambda ca, x: 10 * x[0]**2 + 10 * x[1]**2 + 0.5 * x[2]**2 + 0.5 * x[3]**2]),
 }
 
 # case: (solver, threads)
@@ -78,6 +83,7 @@ CASES = {
     "general_cost_clipped": ("pend_clipped", 1),
     "minimum_time_race": ("race_time", 1),
     "minimum_time_race_2threads": ("race_time", 2),
+    "economic_no_least_squares": ("pend_econ", 1),
 }
 
 
@@ -204,10 +210,14 @@ def run_case(name, drivers):
     dJ = abs(J_rti - ip["J"])
     check(dJ <= 1e-8 * max(1.0, abs(ip["J"])),
           f"objective: {J_rti:.15g} against {ip['J']:.15g} (difference {dJ:.2e})")
-    without = Ocp(ca, solver, with_costs=False).solve()
-    dw = max(abs(a - b) for a, b in zip(u_rti, without["u"]))
-    check(without["ok"] and dw > 1e-2,
-          f"the cost terms change the plan: {dw:.3g} from the least squares' alone")
+    if ocp.m is PEND_ECON:  # the terms are the whole cost: the plan moves the cart
+        moved = max(abs(v) for v in u_rti)
+        check(moved > 1e-2, f"the terms alone drive the plan: max |u| {moved:.3g}")
+    else:
+        without = Ocp(ca, solver, with_costs=False).solve()
+        dw = max(abs(a - b) for a, b in zip(u_rti, without["u"]))
+        check(without["ok"] and dw > 1e-2,
+              f"the cost terms change the plan: {dw:.3g} from the least squares' alone")
     n = rti["nx"]
     if solver == "pend_clipped":  # d^2/dtheta^2 of 3 cos(theta) < 0, v*omega indefinite
         hmin = min(-3 * math.cos(rti["x"][n * k + 1]) for k in range(N))
