@@ -22,7 +22,8 @@ import os
 import subprocess
 import sys
 
-from crosscheck import IPOPT_OPTIONS, Checks, cli, flatten, midpoint_stages, pend_rhs
+from crosscheck import (IPOPT_OPTIONS, Checks, cli, compare_with_ipopt, flatten, midpoint_stages,
+                        pend_rhs)
 from crosscheck_track import L, curvature
 
 INF = math.inf
@@ -202,14 +203,8 @@ def run_case(name, drivers):
     J_rti, viol = ocp.evaluate(rti)
     check(viol <= 1e-8, f"RTI plan feasible in the independent model: violation {viol:.2e}")
     ip = ocp.solve()
-    check(ip["ok"], f"IPOPT: {ip['status']} after {ip['iterations']} iterations")
     u_rti = rti["u"][:nu * N]
-    du = max(abs(a - b) for a, b in zip(u_rti, ip["u"]))
-    scale = max(1.0, max(abs(b) for b in ip["u"]))
-    check(du <= 1e-6 * scale, f"controls: max |u_rti - u_ipopt| = {du:.2e} (scale {scale:.3g})")
-    dJ = abs(J_rti - ip["J"])
-    check(dJ <= 1e-8 * max(1.0, abs(ip["J"])),
-          f"objective: {J_rti:.15g} against {ip['J']:.15g} (difference {dJ:.2e})")
+    compare_with_ipopt(check, ip, u_rti, J_rti)
     if ocp.m is PEND_ECON:  # the terms are the whole cost: the plan moves the cart
         moved = max(abs(v) for v in u_rti)
         check(moved > 1e-2, f"the terms alone drive the plan: max |u| {moved:.3g}")
