@@ -144,12 +144,8 @@ class Ocp:
         ca, N, prob = self.ca, self.N, self.prob
         W, WN = prob["W"], prob["WN"]
         J = 0
-        g, lbg, ubg = [], [], []
-
-        def add(expr, lo, hi):
-            g.append(expr)
-            lbg.append(lo)
-            ubg.append(hi)
+        rows = Rows()
+        g, lbg, ubg, add = rows.g, rows.lo, rows.hi, rows.add
 
         add(X[0] - ca.DM(X0), [0] * 4, [0] * 4)
         for k in range(N):
@@ -304,6 +300,18 @@ def run_case(name, drivers):
             check(gap <= 1e-8, f"hard bound {i} ({prob['bounds'][i]['expr']}) reached: "
                                f"closest {gap:.2e}")
     return not check.fails
+
+
+class Rows:
+    """An NLP's constraint rows with their bounds: add(expr, lo, hi) appends one block."""
+
+    def __init__(self):
+        self.g, self.lo, self.hi = [], [], []
+
+    def add(self, expr, lo, hi):
+        self.g.append(expr)
+        self.lo.append(lo)
+        self.hi.append(hi)
 
 
 def midpoint_stages(ca, X, U, h, rhs, steps=2):

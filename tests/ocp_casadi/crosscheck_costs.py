@@ -22,8 +22,8 @@ import os
 import subprocess
 import sys
 
-from crosscheck import (IPOPT_OPTIONS, Checks, cli, compare_with_ipopt, flatten, midpoint_stages,
-                        pend_rhs)
+from crosscheck import (IPOPT_OPTIONS, Checks, Rows, cli, compare_with_ipopt, flatten,
+                        midpoint_stages, pend_rhs)
 from crosscheck_track import L, curvature
 
 INF = math.inf
@@ -111,12 +111,8 @@ class Ocp:
     def build(self, X, U, K):
         ca, m, N, nx = self.ca, self.m, self.N, self.nx
         J = 0
-        g, lbg, ubg = [], [], []
-
-        def add(e, lo, hi):
-            g.append(e)
-            lbg.append(lo)
-            ubg.append(hi)
+        rows = Rows()
+        g, lbg, ubg, add = rows.g, rows.lo, rows.hi, rows.add
 
         add(X[0] - ca.DM(self.x0), [0] * nx, [0] * nx)
         for k in range(N):

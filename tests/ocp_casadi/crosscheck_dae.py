@@ -23,7 +23,7 @@ import re
 import subprocess
 import sys
 
-from crosscheck import IPOPT_OPTIONS, Checks, cli, flatten
+from crosscheck import Rows, IPOPT_OPTIONS, Checks, cli, flatten
 
 X0 = [0.0, 0.35, 0.0, 0.0]
 M, MB, L, G = 1.0, 0.1, 0.8, 9.81
@@ -57,12 +57,8 @@ class DaeOcp:
         of interval k, Zn[k] node k's algebraic values."""
         ca, h = self.ca, self.h
         J = 0
-        G_, lb, ub = [], [], []
-
-        def add(e, lo, hi):
-            G_.append(e)
-            lb.append(lo)
-            ub.append(hi)
+        rows = Rows()
+        G_, lb, ub, add = rows.g, rows.lo, rows.hi, rows.add
 
         add(X[0] - ca.DM(X0), [0] * 4, [0] * 4)
         for k in range(N):

@@ -21,7 +21,7 @@ import os
 import subprocess
 import sys
 
-from crosscheck import IPOPT_OPTIONS, X0, Checks, cli, flatten, pend_rhs
+from crosscheck import Rows, IPOPT_OPTIONS, X0, Checks, cli, flatten, pend_rhs
 
 N, T = 20, 1.0
 W0, WN = [10, 10, 0.1, 0.1, 0.01], [20, 20, 1, 1]
@@ -55,12 +55,8 @@ class Ocp:
     def build(self, X, U, K):
         ca = self.ca
         J = 0
-        g, lbg, ubg = [], [], []
-
-        def add(e, lo, hi):
-            g.append(e)
-            lbg.append(lo)
-            ubg.append(hi)
+        rows = Rows()
+        g, lbg, ubg, add = rows.g, rows.lo, rows.hi, rows.add
 
         add(X[0] - ca.DM(X0), [0] * 4, [0] * 4)
         for k in range(N):

@@ -25,7 +25,7 @@ import sys
 
 import numpy as np
 
-from crosscheck import IPOPT_OPTIONS, Checks, cli, flatten
+from crosscheck import Rows, IPOPT_OPTIONS, Checks, cli, flatten
 
 S_KNOTS = [0, 4, 8, 12, 16, 20, 24, 28, 32, 36, 40]
 K_KNOTS = [0, 0, 0.04, 0.09, 0.08, 0.03, -0.02, -0.07, -0.04, 0, 0]
@@ -98,12 +98,8 @@ class Ocp:
     def build(self, X, U, K):
         ca = self.ca
         J = 0
-        g, lbg, ubg = [], [], []
-
-        def add(e, lo, hi):
-            g.append(e)
-            lbg.append(lo)
-            ubg.append(hi)
+        rows = Rows()
+        g, lbg, ubg, add = rows.g, rows.lo, rows.hi, rows.add
 
         add(X[0] - ca.DM(self.x0[:3]), [0] * 3, [0] * 3)
         for k in range(N):
