@@ -135,7 +135,7 @@ Expr ModelElaborator::clock(const SourceLoc& loc) {
 void ModelElaborator::add_clock_state() {
   if (clock_.id == 0) return;
   m_.clock = static_cast<int>(m_.states.size());
-  m_.states.push_back({clock_name_, clock_, clock_loc_});
+  m_.states.push_back({clock_name_, clock_, clock_loc_, std::nullopt});
   m_.xdot.push_back(g_->one());
 }
 
