@@ -7,6 +7,9 @@ A vehicle run (a state ey): DIR/figure2_trajectory.png (the lateral offset ey ov
 the obstacles, the road edges and the MHE's estimate; below it the estimated and the true
 friction mu) and DIR/figure3_errors.png (the estimation errors over s, per state group),
 after the paper's figures. Any other run: DIR/states.png (states and controls over time).
+A run with an integer control (outer convexification) also gets DIR/integer.png: the
+applied value, the relaxed multipliers, the per-value output against its bounds, the
+first state (a speed) with its obstacles.
 Reads DIR/log.csv and, for the obstacles and road edges, the scenario as run (default:
 DIR/scenario.toml, with the run's --set overrides, else the `file` in DIR/summary.json).
 Needs Debian's python3-matplotlib: run it with /usr/bin/python3.
@@ -58,6 +61,49 @@ def plot_states(out, log, summary):
     print("plots: %s" % os.path.join(out, "states.png"))
 
 
+def plot_integer(out, log, summary, scen):
+    """A run with an integer control (summary "integer"): over s (or t), the applied
+    value and the relaxed multipliers of the first interval, the per-value output in the
+    applied value against its bounds, and the speed (the first state) with the
+    obstacles on it."""
+    g = summary["integer"]
+    x = log.get("independent", log["t"])
+    xlabel = "s [m]" if "independent" in log else "t [s]"
+    stem = g["control"]
+    applied = [c for c in log if c.endswith("_applied") and not c.startswith("ua_")][0]
+    fig, axes = plt.subplots(4, 1, figsize=(10, 9), sharex=True)
+    axes[0].step(x, log[applied], where="post", color="k", lw=1.5, label="applied (rounded)")
+    axes[0].set_ylabel(applied.replace("_applied", ""))
+    axes[0].set_yticks(g["values"])
+    axes[0].legend(fontsize=8, loc="lower right")
+    for i, v in enumerate(g["values"]):
+        axes[1].plot(x, log["relaxed_%s[%d]" % (stem, i)], lw=1.0, label="%s = %d" % (stem, v))
+    axes[1].set_ylabel("relaxed %s\n(first interval)" % stem, fontsize=8)
+    axes[1].legend(fontsize=7, ncol=len(g["values"]), loc="center right")
+    if "integer_output" in log:
+        axes[2].plot(x, log["integer_output"], "b-", lw=1.2, label="%s (applied value)" % g["output"])
+        for key, name in (("output_upper", "upper"), ("output_lower", "lower")):
+            if g.get(key) is not None:
+                axes[2].axhline(g[key], color="r", ls="--", lw=0.8, label=name)
+        axes[2].set_ylabel(g["output"], fontsize=8)
+        axes[2].legend(fontsize=7, loc="upper right")
+    first = [c for c in log if c.startswith("x_")][0]
+    axes[3].plot(x, log[first], "k-", lw=1.3, label=first[2:])
+    for ob in scen.get("obstacle", []):
+        if ob.get("state") == first[2:] and "upper" in ob:
+            axes[3].plot([ob["from"], ob["to"]], [ob["upper"]] * 2, "r--", lw=1.0, label=ob.get("name"))
+    axes[3].set_ylabel(first[2:])
+    axes[3].legend(fontsize=7, loc="lower right")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    axes[-1].set_xlabel(xlabel)
+    fig.suptitle("%s: %d shifts, bang-bang %.0f %% of the horizons" %
+                 (summary.get("scenario"), g["shifts"], 100 * g["bangbang_fraction_of_horizon"]))
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "integer.png"), dpi=100)
+    print("plots: %s" % os.path.join(out, "integer.png"))
+
+
 def main():
     if len(sys.argv) < 2:
         sys.exit(__doc__)
@@ -67,6 +113,8 @@ def main():
     as_run = os.path.join(out, "scenario.toml")
     scen = read_toml(sys.argv[2] if len(sys.argv) > 2 else
                      as_run if os.path.exists(as_run) else summary.get("file"))
+    if "integer" in summary:
+        plot_integer(out, log, summary, scen)
     if "x_ey" not in log or "independent" not in log:
         return plot_states(out, log, summary)
     s = log["independent"]

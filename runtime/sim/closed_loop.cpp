@@ -246,6 +246,21 @@ RunLog run_closed_loop(const Scenario& sc, const Setup& st, const RunOptions& op
       if (std::isnan(mc) || c < mc) mc = c;
     }
   };
+  // An integer control: the plan rounded after feedback, its value applied (and the
+  // per-value output checked on every substep, with the plant's control and parameters).
+  IntegerRounding rounding(sc, st, ci ? ci->N : 0, log.control_names);
+  std::vector<double> up(std::max(nu, 1), 0.0);
+  auto plant_p = [&]() {
+    const std::vector<double>& p = plant.params();
+    return p.empty() ? up.data() : p.data();  // (any pointer for np = 0)
+  };
+  if (rounding.active()) {
+    auto obstacles = plant.observer;
+    plant.observer = [&, obstacles](const double* z, double where) {
+      obstacles(z, where);
+      rounding.observe(z, up.data(), plant_p());
+    };
+  }
   std::vector<double> plo(ci ? std::max(ci->np, 1) : 0), clo, chi;
   FaultInjector faults(sc.faults, st.fault_entry);
 
@@ -378,6 +393,7 @@ RunLog run_closed_loop(const Scenario& sc, const Setup& st, const RunOptions& op
       log.ctrl_status_names.push_back(ctrl->status(rc));
       log.ctrl_fallback.push_back(usable(*ctrl, rc) ? 0 : 1);
       log.fallback_controls += log.ctrl_fallback.back();
+      if (rounding.active()) rounding.round(ctrl->get(), uc.data());
       for (int j = 0; j < nu; ++j) u[j] = uc[st.plant_u_from[j]];
       double sl = std::nan("");
       if (st.ctrl_extras.get_control && st.ctrl_extras.nv > ci->nu) {
@@ -407,6 +423,8 @@ RunLog run_closed_loop(const Scenario& sc, const Setup& st, const RunOptions& op
     for (int f : st.est_truth)
       log.truth.push_back(f >= 0 ? x[f] : f <= -2 ? plant_param_now(-(f + 2)) : std::nan(""));
 
+    std::copy(ua.begin(), ua.end(), up.begin());
+    rounding.sample(x, up.data(), plant_p());
     t0 = Clock::now();
     plant.step(ua.data(), Ts);
     ns[kPlant] = since(t0);
@@ -467,6 +485,7 @@ RunLog run_closed_loop(const Scenario& sc, const Setup& st, const RunOptions& op
       break;
     }
   }
+  log.integer = std::move(rounding.log);
   log.final_x = plant.state();
   log.final_t = log.samples * Ts;
   log.final_independent = plant.independent();

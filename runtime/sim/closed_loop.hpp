@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "integer_control.hpp"
 #include "scenario.hpp"
 #include "scenario_check.hpp"
 
@@ -100,6 +101,7 @@ struct RunLog {
   std::string ctrl_init_error, est_init_error;
   std::vector<std::string> ctrl_status_names, est_status_names;  // feedback, per sample
   std::vector<std::string> ctrl_prepare_names, est_prepare_names;  // prepare, per sample
+  IntegerLog integer;                  // a controller with an integer control (count > 0)
 };
 
 // Throws std::runtime_error when a solver cannot be set up (init fails).

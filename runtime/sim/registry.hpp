@@ -25,6 +25,12 @@ struct SolverExtras {
   int nv = 0;
   int (*set_control_guess)(void* solver, int stage, const double* u) = nullptr;
   const double* (*get_control)(const void* solver, int stage) = nullptr;
+  // An integer control by outer convexification (docs/dsl.md): its multipliers are the
+  // controls first .. first + count - 1 (value lo + k for entry k); round_integer is the
+  // generated <p>_round_integer, its rounding state kept by the caller in last / since
+  // (-1 / 0: nothing applied yet). Null / count 0: the solver has none.
+  int integer_first = 0, integer_count = 0, integer_lo = 0, integer_dwell = 0;
+  int (*round_integer)(void* solver, long* last, long* since, int* value, double* gap) = nullptr;
 };
 
 struct Registry {

@@ -85,6 +85,21 @@ struct SuccessCriteria {
   // the distance after each jump until |estimate - truth| <= settle_tolerance.
   double settle_tolerance = 0.05;
   std::optional<double> max_settle_distance;    // criterion, when given
+  // A state that must come within reach_tolerance of reach_value by the time reach_within
+  // [s] (a speed target reached after a start from rest); empty: no such criterion.
+  std::string reach_state;
+  double reach_value = 0.0, reach_tolerance = 0.0;
+  std::optional<double> reach_within;
+};
+
+// [integer]: a controller with an integer control (docs/dsl.md, outer convexification)
+// rounds its plan after every feedback; this table names a model output with one entry
+// per integer value (the engine speed in each gear) whose entry of the applied value is
+// logged and bounded (lower / upper, checked on every plant substep).
+struct IntegerSpec {
+  std::string output;            // a registry output of the model; empty: none
+  std::optional<double> lower, upper;
+  double max_violation = 0.0;    // the criterion's tolerance on the bounds
 };
 
 struct Scenario {
@@ -137,6 +152,8 @@ struct Scenario {
   std::vector<Fault> faults;
   // [success]
   SuccessCriteria success;
+  // [integer]
+  IntegerSpec integer;
 
   // "table.key" -> line in the file, for messages of later checks; or the --set that
   // gave the value ("--set KEY=VALUE").

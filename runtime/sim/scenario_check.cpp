@@ -81,6 +81,30 @@ std::vector<int> map_signals(const Scenario& sc, const std::string& key, const S
 
 }  // namespace
 
+// [integer] and [success] reach_state: the names resolved, the sizes checked.
+static void check_integer(const Scenario& sc, const Registry& reg, Setup& st) {
+  const std::vector<std::string> xs = names_of(st.model->state_names, st.model->nx, "x");
+  if (!sc.success.reach_state.empty()) {
+    st.reach_state = index_of(xs, sc.success.reach_state);
+    if (st.reach_state < 0)
+      fail(sc, "success.reach_state", "'" + sc.success.reach_state + "' is not a state of the plant (states: " +
+                                          join(xs) + ")");
+  }
+  if (sc.integer.output.empty()) return;
+  const SolverExtras& e = st.ctrl_extras;
+  if (!st.controller || !e.round_integer)
+    fail(sc, "integer.output", "needs a controller with an integer control (control NAME in {lo..hi} convexify)");
+  auto m = reg.outputs.find(sc.model);
+  auto o = m == reg.outputs.end() ? decltype(m->second.end()){} : m->second.find(sc.integer.output);
+  if (m == reg.outputs.end() || o == m->second.end())
+    fail(sc, "integer.output", "'" + sc.integer.output + "' is not a registered output of '" + sc.model +
+                                   "' (RTIGEN_SIM_OUTPUTS_" + sc.model + ")");
+  if (o->second.ny != e.integer_count)
+    fail(sc, "integer.output", "'" + sc.integer.output + "' has " + std::to_string(o->second.ny) +
+                                   " entries, the integer control " + std::to_string(e.integer_count) + " values");
+  st.integer_output = o->second;
+}
+
 Setup check_scenario(const Scenario& sc, const Registry& reg) {
   Setup st;
   st.model = reg.model(sc.model);
@@ -318,6 +342,7 @@ Setup check_scenario(const Scenario& sc, const Registry& reg) {
   }
   st.measurement_names = channels.measurement;
   st.fault_entry = resolve_faults(sc, channels, st.fault_entry_name);
+  check_integer(sc, reg, st);
   return st;
 }
 

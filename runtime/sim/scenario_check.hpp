@@ -54,6 +54,10 @@ struct Setup {
   std::vector<std::string> measurement_names;
   std::vector<int> fault_entry;  // per [[fault]]: the entry it corrupts, -1: all
   std::vector<std::string> fault_entry_name;  // ... its name ("all")
+  // [integer] output (the controller has an integer control): the model's output with one
+  // entry per integer value; [success] reach_state: its plant state index (-1: none).
+  OutputFn integer_output;
+  int reach_state = -1;
 };
 
 Setup check_scenario(const Scenario& sc, const Registry& reg);

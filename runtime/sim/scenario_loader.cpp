@@ -408,12 +408,12 @@ Scenario parse_scenario(const std::string& text, const std::string& file,
   static const std::set<std::string> known = {"scenario", "initial", "reference", "params",
                                               "param_profile", "noise", "measurement",
                                               "limits", "obstacle", "success",
-                                              "estimate_group", "fault"};
+                                              "estimate_group", "fault", "integer"};
   for (const auto& [k, v] : root) {
     if (!known.count(std::string(k.str()))) {
       std::ostringstream os;
       os << origin(sc, &v) << ": [" << k.str() << "]: unknown table (known: scenario, initial, reference, params, "
-         << "param_profile, noise, measurement, limits, obstacle, success, estimate_group, fault)";
+         << "param_profile, noise, measurement, limits, obstacle, success, estimate_group, fault, integer)";
       throw ScenarioError(os.str());
     }
   }
@@ -504,6 +504,24 @@ Scenario parse_scenario(const std::string& text, const std::string& file,
     sc.success.obstacles = t.boolean("obstacles", false).value_or(true);
     sc.success.settle_tolerance = t.num("settle_tolerance", false).value_or(0.05);
     sc.success.max_settle_distance = t.num("max_settle_distance", false);
+    sc.success.reach_state = t.str("reach_state", false).value_or("");
+    sc.success.reach_value = t.num("reach_value", false).value_or(0.0);
+    sc.success.reach_tolerance = t.num("reach_tolerance", false).value_or(0.0);
+    sc.success.reach_within = t.num("reach_within", false);
+    if (sc.success.reach_tolerance < 0) t.fail("reach_tolerance", "must be >= 0");
+    if (sc.success.reach_state.empty() && sc.success.reach_within)
+      t.fail("reach_within", "needs reach_state (and reach_value, reach_tolerance)");
+    t.finish();
+  }
+  {
+    TableReader t = table(sc, root, "integer", false);
+    sc.integer.output = t.str("output", false).value_or("");
+    sc.integer.lower = t.num("lower", false);
+    sc.integer.upper = t.num("upper", false);
+    sc.integer.max_violation = t.num("max_violation", false).value_or(0.0);
+    if (sc.integer.output.empty() && (sc.integer.lower || sc.integer.upper))
+      t.fail(sc.integer.lower ? "lower" : "upper", "bounds the entry of `output`: name it");
+    if (!(sc.integer.max_violation >= 0)) t.fail("max_violation", "must be >= 0");
     t.finish();
   }
   return sc;

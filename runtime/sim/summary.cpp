@@ -263,7 +263,23 @@ Evaluation evaluate(const Scenario& sc, const Setup& st, const RunOptions& opt,
                              reached ? "margin " + fmt(margin) : "never reached"});
   }
   if (!sc.obstacles.empty()) metrics["obstacles"] = obstacles;
+  if (st.reach_state >= 0) {  // the first sample within the tolerance of the value
+    double at = std::nan("");
+    for (long k = 0; k <= log.samples && std::isnan(at); ++k) {
+      const double* x = k < log.samples ? &log.x[k * nx] : log.final_x.data();
+      if (std::abs(x[st.reach_state] - sx.reach_value) <= sx.reach_tolerance)
+        at = k < log.samples ? log.t[k] : log.final_t;
+    }
+    const bool ok = !std::isnan(at) && (!sx.reach_within || at <= *sx.reach_within);
+    metrics["reach"] = {{"state", sx.reach_state}, {"value", sx.reach_value},
+                        {"tolerance", sx.reach_tolerance}, {"time", std::isnan(at) ? json() : json(at)},
+                        {"within", sx.reach_within ? json(*sx.reach_within) : json()}, {"ok", ok}};
+    ev.criteria.push_back({"reach", ok, std::isnan(at) ? sx.reach_state + " never within " + fmt(sx.reach_tolerance) +
+                                                             " of " + fmt(sx.reach_value)
+                                                       : "at t = " + fmt(at)});
+  }
   j["metrics"] = metrics;
+  evaluate_integer(sc, log, j, ev.criteria);
 
   // The obstacle scenario's figures (issue 6): clearances, slack, estimation, timing.
   if (!sc.obstacles.empty()) {
@@ -421,6 +437,7 @@ void write_csv(const RunLog& log, const std::string& path, bool timing) {
   const bool has_c = !log.ctrl.empty(), has_e = !log.est.empty();
   const bool has_fault = std::find(log.faulted.begin(), log.faulted.end(), 1) != log.faulted.end();
   if (has_fault) out << ",fault";
+  integer_csv_header(log.integer, out);
   if (has_c) out << ",ctrl_prepare_status,ctrl_status,ctrl_qp_status,ctrl_qp_iter,ctrl_kkt,ctrl_fallback";
   if (has_e) out << ",est_prepare_status,est_status,est_qp_status,est_qp_iter,est_kkt,est_propagated";
   for (int p = 0; p < kPhaseCount && timing; ++p) {
@@ -444,6 +461,7 @@ void write_csv(const RunLog& log, const std::string& path, bool timing) {
       out << "," << c.prepare_status << "," << c.status << "," << c.qp_status << "," << c.qp_iterations << "," << c.kkt;
     };
     if (has_fault) out << "," << log.faulted[k];
+    integer_csv_row(log.integer, k, out);
     if (has_c) call(log.ctrl[k]), out << "," << log.ctrl_fallback[k];
     if (has_e) call(log.est[k]), out << "," << log.est_propagated[k];
     for (int p = 0; p < kPhaseCount && timing; ++p) {

@@ -2,6 +2,7 @@
 // What a run is judged by: metrics, the scenario's success criteria, and the files of a
 // run folder (log.csv, summary.json).
 #include <nlohmann/json.hpp>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,14 @@ Evaluation evaluate(const Scenario& sc, const Setup& setup, const RunOptions& op
 // status / QP status / QP iterations / KKT, and (timing) every phase's time in microseconds.
 void write_csv(const RunLog& log, const std::string& path, bool timing = true);
 void write_json(const nlohmann::ordered_json& j, const std::string& path);
+
+// A run with an integer control (integer_summary.cpp): summary["integer"] (shifts, the
+// fewest samples between two, the bang-bang fraction, the gap, the per-value output) and
+// the criteria integer_dwell and integer_output_bounds; the log.csv columns.
+void evaluate_integer(const Scenario& sc, const RunLog& log, nlohmann::ordered_json& summary,
+                      std::vector<Criterion>& criteria);
+void integer_csv_header(const IntegerLog& g, std::ostream& out);
+void integer_csv_row(const IntegerLog& g, long k, std::ostream& out);
 void write_text(const std::string& text, const std::string& path);
 
 }  // namespace rtigen::sim

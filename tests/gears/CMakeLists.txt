@@ -10,3 +10,13 @@ get_property(gearcar_dir TARGET gears_gearcar_gen PROPERTY RTIGEN_OUTPUT_DIR)
 add_test(NAME gears_gearcar_c89_and_cortex_m7
   COMMAND sh "${PROJECT_SOURCE_DIR}/tests/ocp/check_embedded.sh" "${gearcar_dir}")
 set_tests_properties(gears_gearcar_c89_and_cortex_m7 PROPERTIES LABELS integration)
+
+# The cost of the convexification: instructions per prepare and feedback (callgrind) of
+# the powertrain NMPC against the same OCP with the gear fixed (`make bench`).
+find_program(RTIGEN_GEARS_VALGRIND valgrind)
+if(RTIGEN_GEARS_VALGRIND)
+  add_test(NAME bench_gears_powertrain_instructions
+    COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/bench_powertrain.py" $<TARGET_FILE:rtigen>
+            "${CMAKE_CURRENT_BINARY_DIR}/bench_powertrain")
+  set_tests_properties(bench_gears_powertrain_instructions PROPERTIES LABELS bench TIMEOUT 900)
+endif()
