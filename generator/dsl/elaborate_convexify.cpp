@@ -7,20 +7,23 @@
 // every right-hand side is rebuilt once per value of the set with the placeholder
 // replaced by that constant (the Selects then fold to the entry), and the dynamics
 // become sum_k w_gear[k] f(x, u, lo + k): the convexification of the dynamics, each f_k
-// the model evaluated with gear k's data. The placeholder reaches no emitted function.
+// the model evaluated with gear k's data. Outputs that read the gear are kept apart
+// (Model::gear_outputs) for the bounds an ocp block convexifies on them
+// (ocp_convexify.cpp); the placeholder reaches no emitted function.
 #include <cmath>
 #include <cstdio>
 
+#include <stdexcept>
+
 #include "dsl/model_elaborator.hpp"
+#include "dsl/substitute.hpp"
 #include "symbolic/sparsity.hpp"
 
-namespace rtigen::dsl::elab {
+namespace rtigen::dsl {
 
-namespace {
+using sym::Expr;
 
-// `roots` with variable `v` replaced by the constant `c`: the nodes that depend on v
-// are rebuilt (in topological order, so operands come first), the others are shared.
-std::vector<Expr> substitute(sym::Graph& g, const std::vector<Expr>& roots, Expr v, double c) {
+std::vector<Expr> substitute_value(sym::Graph& g, const std::vector<Expr>& roots, Expr v, double c) {
   std::uint32_t top = 0;
   for (Expr r : roots) top = std::max(top, r.id);
   std::vector<Expr> to(top + 1);
@@ -47,6 +50,15 @@ std::vector<Expr> substitute(sym::Graph& g, const std::vector<Expr>& roots, Expr
       case Op::PowInt: to[i] = g.powi(a, n.ivalue); break;
       case Op::Table: to[i] = g.table(n.ivalue, a); break;
       case Op::Select: to[i] = g.select(a, b, cc, n.ivalue == 1); break;
+      case Op::ExtArg: break;  // (rebuilt with its External below)
+      case Op::External: {     // the user's function at the rebuilt arguments
+        std::vector<Expr> args = g.external_args(Expr{i});
+        for (Expr& x : args) x = to[x.id];
+        to[i] = g.external(n.ivalue, args).at(static_cast<std::size_t>(n.value));
+        break;
+      }
+      case Op::ExternalJac:  // only derivatives make these, and they come later
+        throw std::logic_error("substitute_value: an external Jacobian before differentiation");
       default: to[i] = g.unary(n.op, a); break;  // Neg, Sq, Sin ... Tanh
     }
   }
@@ -55,7 +67,9 @@ std::vector<Expr> substitute(sym::Graph& g, const std::vector<Expr>& roots, Expr
   return out;
 }
 
-}  // namespace
+}  // namespace rtigen::dsl
+
+namespace rtigen::dsl::elab {
 
 void ModelElaborator::integer_control(Kind k, const ast::Binding& b) {
   const ast::Target& t = b.target;
@@ -94,6 +108,8 @@ void ModelElaborator::integer_control(Kind k, const ast::Binding& b) {
   ic.first = static_cast<int>(m_.controls.size());
   ic.dwell = static_cast<int>(dwell);
   ic.loc = t.loc;
+  gear_ = g_->variable(t.name);
+  ic.value = gear_;
   Value w;
   w.vec = true;
   for (long i = 0; i < ic.count(); ++i) {
@@ -103,7 +119,6 @@ void ModelElaborator::integer_control(Kind k, const ast::Binding& b) {
     w.elems.push_back(var);
   }
   define(wname, t.loc, Entry::What::Control, w).first = ic.first;
-  gear_ = g_->variable(t.name);
   define(t.name, t.loc, Entry::What::Control, one(gear_));
   m_.integer_control = ic;
 }
@@ -140,22 +155,24 @@ Value ModelElaborator::select_call(const ast::Expr& x, const Frame& f) {
   return one(list.elems[k - 1]);
 }
 
-// sum_k w[k] f(x, u, lo + k) for every der; outputs must not read the integer control.
+// sum_k w[k] f(x, u, lo + k) for every der. Outputs that read the integer control move
+// to gear_outputs: an ocp block may bound them (convexified as vanishing constraints,
+// ocp_convexify.cpp), and they are not emitted.
 void ModelElaborator::convexify_dynamics() {
   if (!m_.integer_control || gear_.id == 0) return;
   const model::IntegerControl& ic = *m_.integer_control;
-  for (const model::Output& o : m_.outputs)
-    if (!sym::dependency_pattern(*g_, o.values, {gear_}).rowind.empty())
-      throw Error(o.loc, "output '" + o.name + "' depends on the integer control '" + ic.name +
-                             "': only the dynamics are convexified; write costs and constraints on "
-                             "the states or on the multipliers w_" + ic.name);
+  std::vector<model::Output> kept;
+  for (model::Output& o : m_.outputs)
+    (sym::dependency_pattern(*g_, o.values, {gear_}).rowind.empty() ? kept : m_.gear_outputs)
+        .push_back(std::move(o));
+  m_.outputs = std::move(kept);
   if (m_.independent && !sym::dependency_pattern(*g_, {m_.independent->rate}, {gear_}).rowind.empty())
     throw Error(m_.independent->loc, "the rate of the independent variable depends on the integer "
                                      "control '" + ic.name + "' (not supported: convexify its der "
                                      "equations through the states instead)");
   std::vector<Expr> sum(m_.xdot.size(), g_->zero());
   for (int k = 0; k < ic.count(); ++k) {
-    const std::vector<Expr> fk = substitute(*g_, m_.xdot, gear_, ic.lo + k);
+    const std::vector<Expr> fk = substitute_value(*g_, m_.xdot, gear_, ic.lo + k);
     const Expr w = m_.controls[ic.first + k].var;
     for (std::size_t j = 0; j < fk.size(); ++j) sum[j] = g_->add(sum[j], g_->mul(w, fk[j]));
   }

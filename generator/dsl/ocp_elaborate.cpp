@@ -117,8 +117,15 @@ void read_bound(const ast::OcpStmt& st, Items& it, const Scope& sc, ocp::Problem
       c.l2 = sc.number(it.expr("the L2 weight"));
     } else if (it.word("backoff")) {
       c.backoff = sc.number(it.expr("the backoff"));
+    } else if (!terminal && it.word("relax")) {  // (checked where it is used: ocp_convexify.cpp)
+      const ast::Expr& e = it.expr("the relaxation");
+      c.relax_loc = e.loc;
+      c.relax = sc.number(e);
+      if (!(c.relax >= 0) || !std::isfinite(c.relax))
+        throw Error(e.loc, "the relaxation of a vanishing constraint is a number >= 0");
     } else {
-      throw Error(it.loc(), "expected 'soft', 'l1', 'l2' or 'backoff'");
+      throw Error(it.loc(), "expected 'soft', 'l1', 'l2', 'backoff'" +
+                                std::string(terminal ? "" : " or 'relax'"));
     }
   }
   if ((c.l1 != 0 || c.l2 != 0 || c.backoff != 0) && !c.soft)

@@ -17,7 +17,8 @@ using sym::Expr;
 using Values = std::vector<Expr>;
 
 // Expressions of an ocp block see the model's states, controls, parameters, constants
-// and outputs (whole vectors, or one element with out[i]), and `inf`.
+// and outputs (whole vectors, or one element with out[i]; those that read an integer
+// control too), and `inf`.
 class Scope {
  public:
   explicit Scope(const model::Model& m) : m_(m), g_(*m.graph) {}
@@ -32,7 +33,7 @@ class Scope {
         if (const Expr* s = symbol(elem)) return {*s};
         auto c = m_.constants.find(elem);
         if (c != m_.constants.end()) return {g_.constant(c->second)};
-        if (const model::Output* o = m_.find_output(e.name)) {
+        if (const model::Output* o = output(e.name)) {
           if (i < 0 || i >= static_cast<long>(o->values.size()))
             throw Error(e.loc, "index " + std::to_string(i) + " is out of range for output '" +
                                    e.name + "' of size " + std::to_string(o->values.size()));
@@ -97,12 +98,21 @@ class Scope {
     return nullptr;
   }
 
+  // an output, or one that reads the integer control (its bounds are convexified,
+  // ocp_convexify.cpp; anything else on it is an error there)
+  const model::Output* output(const std::string& n) const {
+    if (const model::Output* o = m_.find_output(n)) return o;
+    for (const model::Output& o : m_.gear_outputs)
+      if (o.name == n) return &o;
+    return nullptr;
+  }
+
   Values name(const std::string& n, const SourceLoc& loc) const {
     if (n == "inf") return {g_.constant(1e300)};
     if (const Expr* s = symbol(n)) return {*s};
     auto c = m_.constants.find(n);
     if (c != m_.constants.end()) return {g_.constant(c->second)};
-    if (const model::Output* o = m_.find_output(n)) return o->values;
+    if (const model::Output* o = output(n)) return o->values;
     // A vector symbol declared as om[4]: its elements in order.
     Values elems;
     for (long i = 0;; ++i) {
@@ -226,8 +236,10 @@ bool rate_statement(const ast::OcpStmt& st, const Scope& sc, ocp::Problem& P);
 
 ocp::Problem elaborate_mhe(const ast::Block& b, const model::Model& m);
 // The rows an integer control by outer convexification adds to an ocp block (bounds
-// 0 <= w_gear[k] <= 1, the equality sum_k w_gear[k] = 1; ocp_convexify.cpp); an mhe block
-// of such a model is refused.
+// 0 <= w_gear[k] <= 1, the equality sum_k w_gear[k] = 1), and its bounds that read the
+// integer control rewritten as vanishing constraints, one row per value and side
+// (ocp_convexify.cpp); an mhe block of such a model is refused, and so is any cost that
+// reads the integer control.
 void add_convexification(const ast::Block& b, ocp::Problem& P);
 
 }  // namespace rtigen::dsl::ocp_detail

@@ -274,7 +274,7 @@ class Parser {
   // Words of ocp/mhe statements; anything else is parsed as an expression.
   static bool is_ocp_word(const std::string& w) {
     static const char* const words[] = {"intervals", "over", "steps", "newton", "weight", "at",
-                                        "soft", "l1", "l2", "backoff", "in", "lsq", "sigma",
+                                        "soft", "l1", "l2", "backoff", "relax", "in", "lsq", "sigma",
                                         "prior", "process", "rho", "ref", "linear", "max_iterations"};
     for (const char* x : words)
       if (w == x) return true;

@@ -45,12 +45,15 @@ struct Independent {
 // An integer control treated by partial outer convexification (`control gear in {1..5}
 // convexify`, docs/dsl.md): it is not a control of the model; its multipliers
 // w_gear[0..n-1] (w_gear[k] for the value lo + k) are, in [0, 1] with sum 1, and the
-// dynamics are sum_k w_gear[k] f(x, u, lo + k).
+// dynamics are sum_k w_gear[k] f(x, u, lo + k). Model::gear_outputs still read `value`,
+// the Var standing for the value (replaced by each value of the set where an ocp block
+// convexifies a bound on them: ocp_convexify.cpp).
 struct IntegerControl {
   std::string name;   // "gear"
   int lo = 1, hi = 1;  // the set {lo..hi}
   int first = 0;       // index in Model::controls of w_gear[0]; hi - lo + 1 follow
   int dwell = 0;       // the rounding's minimum dwell in intervals (0: none)
+  sym::Expr value;     // the placeholder Var of the integer control itself
   diag::SourceLoc loc;
   int count() const { return hi - lo + 1; }
 };
@@ -88,6 +91,9 @@ struct Model {
   std::map<std::string, double> constants;  // named scalar constants (for reports, OCPs)
   Precision precision = Precision::Double;  // of the generated model functions
   std::optional<IntegerControl> integer_control;  // at most one
+  // outputs that read the integer control (its placeholder IntegerControl::value): not
+  // emitted; an ocp block may bound them (vanishing constraints), nothing else
+  std::vector<Output> gear_outputs;
 
   int nx() const { return static_cast<int>(states.size()); }
   int nu() const { return static_cast<int>(controls.size()); }

@@ -67,7 +67,11 @@ struct Constraint {
   // a side given by an expression of the parameters (`bound u in [-umax, umax]`): lo/hi
   // are then unused, the side is evaluated from each stage's parameters at prepare
   std::optional<sym::Expr> lo_param, hi_param;
-  diag::SourceLoc loc;
+  // `relax e` (a bound that reads an integer control, convexified as the vanishing
+  // constraints w_i (c_i - hi) <= e, w_i (lo - c_i) <= e; dsl/ocp_convexify.cpp): e >= 0,
+  // negative when not given (the default then)
+  double relax = -1.0;
+  diag::SourceLoc loc, relax_loc;
 };
 
 // Σ_k cᵀ z_k for z = a control: the MHE's L1 part of a Huber penalty, rho*(wp + wm).

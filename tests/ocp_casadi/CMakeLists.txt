@@ -150,3 +150,10 @@ rtigen_add_gtest(test_ocp_external LABEL unit SOURCES test_external.cpp
 # IPOPT on the DAE's own collocation equations, and against its ODE form.
 converge_drivers(ocp_casadi_dae_gen dae.rti dae_pend ode_pend dae_sing)
 crosscheck_tests(crosscheck_dae.py)
+# The engine-speed bounds of an integer control (gears.rti, crosscheck_gears.py): the
+# vanishing constraints, hard and soft, against IPOPT.
+converge_drivers(ocp_casadi_gears_gen gears.rti gear_speed gear_speed_soft)
+if(OpenMP_C_FOUND)  # 2 threads run 2 threads
+  target_link_libraries(ocp_casadi_gears_gen PUBLIC OpenMP::OpenMP_C)
+endif()
+crosscheck_tests(crosscheck_gears.py)

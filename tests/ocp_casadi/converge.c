@@ -5,10 +5,13 @@
  * and SOLVER_UC (the prefix's macros) defined.
  *
  * converge THREADS X0_1 .. X0_NX [STAGE LO_1 .. LO_NH HI_1 .. HI_NH | w STAGE D_1 .. D_NY
- *                                 | p STAGE P_1 .. P_NP | r STAGE Y_1 .. Y_NY] ...
+ *                                 | p STAGE P_1 .. P_NP | r STAGE Y_1 .. Y_NY
+ *                                 | x STAGE X_1 .. X_NX | u STAGE U_1 .. U_NU] ...
  * STAGE -1..N: set_constraint_bounds(STAGE, LO, HI) before the first prepare; the
  * per-stage data of crosscheck_perstage.py: w, set_weight(STAGE, diag(D)); p,
- * set_params(STAGE, P); r, set_reference(STAGE, Y); in the order given. The JSON has the
+ * set_params(STAGE, P); r, set_reference(STAGE, Y); the initial guess of
+ * crosscheck_gears.py: x, set_state_guess(STAGE, X); u, set_control_guess(STAGE, U); in
+ * the order given. The JSON has the
  * bounds the solver held at the end (those given by parameters evaluated).
  * Built with WITH_PREVIOUS_CONTROL (a solver with input rates), `prev U_1 .. U_NU` among
  * them sets u_{-1} (set_previous_control), which the loop keeps (no shift). */
@@ -42,21 +45,24 @@ static void print_array(const char *name, const double *v, int n, const char *en
   printf("]%s\n", end);
 }
 
-/* One `w`, `p` or `r` item at argv[*a] (its letter): the call's status, *a moved past it;
+/* One `w`, `p`, `r`, `x` or `u` item at argv[*a] (its letter): the call's status, *a moved past it;
  * 2 for a short item. */
 static int set_item(int argc, char **argv, int *a)
 {
-  static double W[NY * NY], v[NY > DIM(NP) ? NY : (DIM(NP) > 0 ? DIM(NP) : 1)];
+  static double W[NY * NY], v[NY + NX + DIM(NU) + DIM(NP) + 1];
   const char *what = argv[(*a)++];
   int stage, n, i;
   if (*a >= argc) return 2;
   stage = atoi(argv[(*a)++]);
-  n = strcmp(what, "p") == 0 ? DIM(NP) : stage == DIM(N) ? DIM(NYN) : NY;
+  n = strcmp(what, "p") == 0 ? DIM(NP) : strcmp(what, "x") == 0 ? NX : strcmp(what, "u") == 0 ? DIM(NU)
+      : stage == DIM(N) ? DIM(NYN) : NY;
   if (*a + n > argc) return 2;
   for (i = 0; i < n; ++i) v[i] = atof(argv[*a + i]);
   *a += n;
   if (strcmp(what, "p") == 0) return API(set_params)(&s, stage, v);
   if (strcmp(what, "r") == 0) return API(set_reference)(&s, stage, v);
+  if (strcmp(what, "x") == 0) return API(set_state_guess)(&s, stage, v);
+  if (strcmp(what, "u") == 0) return API(set_control_guess)(&s, stage, v);
   for (i = 0; i < n * n; ++i) W[i] = 0;
   for (i = 0; i < n; ++i) W[i + n * i] = v[i];
   return API(set_weight)(&s, stage, W);
@@ -86,7 +92,7 @@ int main(int argc, char **argv)
       continue;
     }
 #endif
-    if (strchr("wpr", argv[a][0]) && argv[a][0] != 0) {
+    if (strchr("wprxu", argv[a][0]) && argv[a][0] != 0) {
       if (set_item(argc, argv, &a) != 0) return 3;
       continue;
     }
