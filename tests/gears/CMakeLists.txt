@@ -11,6 +11,14 @@ add_test(NAME gears_gearcar_c89_and_cortex_m7
   COMMAND sh "${PROJECT_SOURCE_DIR}/tests/ocp/check_embedded.sh" "${gearcar_dir}")
 set_tests_properties(gears_gearcar_c89_and_cortex_m7 PROPERTIES LABELS integration)
 
+# The powertrain vehicle (models/vehicle_powertrain.rti) in closed loop on
+# scenarios/gear_hill.toml: rtigen-sim's criteria, and the rounded gear, the engine speed
+# and the dwell recomputed from its log (check_gear_hill.py; about 5 s).
+add_test(NAME scenario.gear_hill
+  COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/check_gear_hill.py" $<TARGET_FILE:rtigen-sim>
+          "${PROJECT_SOURCE_DIR}/scenarios/gear_hill.toml" "${PROJECT_BINARY_DIR}/scenario-runs/gear_hill")
+set_tests_properties(scenario.gear_hill PROPERTIES LABELS "scenario;integration" TIMEOUT 300)
+
 # The cost of the convexification: instructions per prepare and feedback (callgrind) of
 # the powertrain NMPC against the same OCP with the gear fixed (`make bench`).
 find_program(RTIGEN_GEARS_VALGRIND valgrind)
