@@ -9,7 +9,7 @@ friction mu) and DIR/figure3_errors.png (the estimation errors over s, per state
 after the paper's figures. Any other run: DIR/states.png (states and controls over time).
 A run with an integer control (outer convexification) also gets DIR/integer.png: the
 applied value, the relaxed multipliers, the per-value output against its bounds, the
-first state (a speed) with its obstacles.
+speed (v or vx) with its obstacles.
 Reads DIR/log.csv and, for the obstacles and road edges, the scenario as run (default:
 DIR/scenario.toml, with the run's --set overrides, else the `file` in DIR/summary.json).
 Needs Debian's python3-matplotlib: run it with /usr/bin/python3.
@@ -64,8 +64,8 @@ def plot_states(out, log, summary):
 def plot_integer(out, log, summary, scen):
     """A run with an integer control (summary "integer"): over s (or t), the applied
     value and the relaxed multipliers of the first interval, the per-value output in the
-    applied value against its bounds, and the speed (the first state) with the
-    obstacles on it."""
+    applied value against its bounds, and the speed (the state v or vx, else the first
+    state) with the obstacles on it."""
     g = summary["integer"]
     x = log.get("independent", log["t"])
     xlabel = "s [m]" if "independent" in log else "t [s]"
@@ -87,7 +87,8 @@ def plot_integer(out, log, summary, scen):
                 axes[2].axhline(g[key], color="r", ls="--", lw=0.8, label=name)
         axes[2].set_ylabel(g["output"], fontsize=8)
         axes[2].legend(fontsize=7, loc="upper right")
-    first = [c for c in log if c.startswith("x_")][0]
+    speeds = [c for c in ("x_v", "x_vx") if c in log]
+    first = speeds[0] if speeds else [c for c in log if c.startswith("x_")][0]
     axes[3].plot(x, log[first], "k-", lw=1.3, label=first[2:])
     for ob in scen.get("obstacle", []):
         if ob.get("state") == first[2:] and "upper" in ob:

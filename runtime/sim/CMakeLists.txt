@@ -43,6 +43,10 @@ set(RTIGEN_SIM_OUTPUTS_cart_estimation pos)
 list(APPEND RTIGEN_SIM_MODELS vehicle_powertrain)
 set(RTIGEN_SIM_SOLVERS_vehicle_powertrain powertrain_nmpc)
 set(RTIGEN_SIM_OUTPUTS_vehicle_powertrain engine_speed)
+# ... and the paper's vehicle with the powertrain (scenarios/gear_obstacle.toml).
+list(APPEND RTIGEN_SIM_MODELS vehicle_gears)
+set(RTIGEN_SIM_SOLVERS_vehicle_gears vehicle_gears_nmpc)
+set(RTIGEN_SIM_OUTPUTS_vehicle_gears engine_speed)
 
 add_library(rtigen_sim_registry STATIC registry.cpp)
 target_include_directories(rtigen_sim_registry PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")

@@ -18,6 +18,13 @@ add_test(NAME scenario.gear_hill
   COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/check_gear_hill.py" $<TARGET_FILE:rtigen-sim>
           "${PROJECT_SOURCE_DIR}/scenarios/gear_hill.toml" "${PROJECT_BINARY_DIR}/scenario-runs/gear_hill")
 set_tests_properties(scenario.gear_hill PROPERTIES LABELS "scenario;integration" TIMEOUT 300)
+# The paper's obstacle course with the powertrain (models/vehicle_gears.rti): the
+# obstacles cleared, the engine speed within its bounds in the applied gear, the dwell
+# (rtigen-sim's criteria; about 2 s).
+add_test(NAME scenario.gear_obstacle
+  COMMAND rtigen-sim "${PROJECT_SOURCE_DIR}/scenarios/gear_obstacle.toml"
+          --out "${PROJECT_BINARY_DIR}/scenario-runs/gear_obstacle" -q)
+set_tests_properties(scenario.gear_obstacle PROPERTIES LABELS "scenario;integration" TIMEOUT 300)
 
 # The cost of the convexification: instructions per prepare and feedback (callgrind) of
 # the powertrain NMPC against the same OCP with the gear fixed (`make bench`).
