@@ -43,8 +43,10 @@ set(RTIGEN_SIM_OUTPUTS_cart_estimation pos)
 list(APPEND RTIGEN_SIM_MODELS vehicle_powertrain)
 set(RTIGEN_SIM_SOLVERS_vehicle_powertrain powertrain_nmpc)
 set(RTIGEN_SIM_OUTPUTS_vehicle_powertrain engine_speed)
-# ... and the paper's vehicle with the powertrain (scenarios/gear_obstacle.toml).
+# ... and the paper's vehicle with the powertrain (scenarios/gear_obstacle.toml), whose
+# file is tests/gears/vehicle_gears.rti (see its head).
 list(APPEND RTIGEN_SIM_MODELS vehicle_gears)
+set(RTIGEN_SIM_FILE_vehicle_gears ../tests/gears/vehicle_gears)
 set(RTIGEN_SIM_SOLVERS_vehicle_gears vehicle_gears_nmpc)
 set(RTIGEN_SIM_OUTPUTS_vehicle_gears engine_speed)
 

@@ -3,22 +3,11 @@
 // gap, the per-value output against its bounds; and their log.csv columns.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 
 #include "summary.hpp"
 
 namespace rtigen::sim {
-
-namespace {
-
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
-
-}  // namespace
 
 void evaluate_integer(const Scenario& sc, const RunLog& log, nlohmann::ordered_json& summary,
                       std::vector<Criterion>& criteria) {

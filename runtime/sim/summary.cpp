@@ -28,12 +28,6 @@ nlohmann::ordered_json named(const std::vector<std::string>& names, const double
   return j;
 }
 
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
-
 // max(0, lo - v, v - hi) over a flat log of rows of n values.
 double max_violation(const std::vector<double>& rows, std::size_t n,
                      const std::vector<double>& lo, const std::vector<double>& hi) {
@@ -48,6 +42,12 @@ double max_violation(const std::vector<double>& rows, std::size_t n,
 }
 
 }  // namespace
+
+std::string fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
 
 using json = nlohmann::ordered_json;
 

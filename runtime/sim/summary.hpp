@@ -22,6 +22,9 @@ struct Evaluation {
   nlohmann::ordered_json summary;  // the contents of summary.json (keys in insertion order)
 };
 
+// A figure for a criterion's line ("%.4g").
+std::string fmt(double v);
+
 // The error of x against target, state by state, with the listed angle states wrapped to
 // (-pi, pi].
 std::vector<double> state_error(const double* x, const std::vector<double>& target,

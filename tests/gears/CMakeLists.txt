@@ -18,13 +18,19 @@ add_test(NAME scenario.gear_hill
   COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/check_gear_hill.py" $<TARGET_FILE:rtigen-sim>
           "${PROJECT_SOURCE_DIR}/scenarios/gear_hill.toml" "${PROJECT_BINARY_DIR}/scenario-runs/gear_hill")
 set_tests_properties(scenario.gear_hill PROPERTIES LABELS "scenario;integration" TIMEOUT 300)
-# The paper's obstacle course with the powertrain (models/vehicle_gears.rti): the
+# The paper's obstacle course with the powertrain (tests/gears/vehicle_gears.rti): the
 # obstacles cleared, the engine speed within its bounds in the applied gear, the dwell
 # (rtigen-sim's criteria; about 2 s).
 add_test(NAME scenario.gear_obstacle
   COMMAND rtigen-sim "${PROJECT_SOURCE_DIR}/scenarios/gear_obstacle.toml"
           --out "${PROJECT_BINARY_DIR}/scenario-runs/gear_obstacle" -q)
 set_tests_properties(scenario.gear_obstacle PROPERTIES LABELS "scenario;integration" TIMEOUT 300)
+# Its convexified solver's C: strict C89 (with and without OpenMP), Cortex-M7, no heap
+# (the folder rtigen-sim's build generates).
+get_property(vehicle_gears_dir TARGET sim_gen_vehicle_gears PROPERTY RTIGEN_OUTPUT_DIR)
+add_test(NAME gears_vehicle_gears_c89_and_cortex_m7
+  COMMAND sh "${PROJECT_SOURCE_DIR}/tests/ocp/check_embedded.sh" "${vehicle_gears_dir}")
+set_tests_properties(gears_vehicle_gears_c89_and_cortex_m7 PROPERTIES LABELS integration TIMEOUT 900)
 
 # The cost of the convexification: instructions per prepare and feedback (callgrind) of
 # the powertrain NMPC against the same OCP with the gear fixed (`make bench`).

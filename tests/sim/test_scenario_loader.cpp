@@ -176,3 +176,40 @@ TEST(ScenarioLoader, RepositoryScenariosParse) {
     EXPECT_NO_THROW(check_scenario(sc, simtest::test_registry())) << f;
   }
 }
+
+// [integer] (a controller with an integer control) and the reach criterion.
+TEST(ScenarioLoader, IntegerTableAndReach) {
+  EXPECT_ERROR(kGood + std::string("[integer]\nupper = 3\n"), "[integer] upper", "name it");
+  EXPECT_ERROR(kGood + std::string("[integer]\noutput = \"engine_speed\"\nmax_violation = -1\n"),
+               "[integer] max_violation", ">= 0");
+  EXPECT_ERROR(kGood + std::string("[integer]\noutput = \"engine_speed\"\n"), "[integer] output",
+               "needs a controller with an integer control");
+  EXPECT_ERROR(replace(kGood, "[success]\n", "[success]\nreach_within = 3\n"), "[success] reach_within",
+               "needs reach_state");
+  EXPECT_ERROR(replace(kGood, "[success]\n", "[success]\nreach_state = \"v\"\n"), "[success] reach_state",
+               "'v' is not a state", "q, dq");
+  const std::string hill = std::string(RTIGEN_SOURCE_DIR) + "/scenarios/gear_hill.toml";
+  auto checked = [&](const std::vector<std::string>& set) {
+    try {
+      check_scenario(load_scenario(hill, set), simtest::test_registry());
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(checked({}), "no error");
+  EXPECT_NE(checked({"integer.output=wheels"}).find("'wheels' is not a registered output of 'vehicle_powertrain'"),
+            std::string::npos);
+}
+
+TEST(ScenarioLoader, GearScenariosResolve) {
+  for (const char* f : {"gear_hill", "gear_obstacle"}) {
+    Scenario sc = load_scenario(std::string(RTIGEN_SOURCE_DIR) + "/scenarios/" + f + ".toml");
+    rtigen::sim::Setup st;
+    ASSERT_NO_THROW(st = check_scenario(sc, simtest::test_registry())) << f;
+    EXPECT_EQ(st.ctrl_extras.integer_count, 5) << f;
+    EXPECT_EQ(st.ctrl_extras.integer_dwell, 5) << f;
+    EXPECT_NE(st.ctrl_extras.round_integer, nullptr) << f;
+    EXPECT_EQ(st.integer_output.ny, 5) << f;
+  }
+}
