@@ -22,6 +22,7 @@ constexpr int N = GEARCAR_SPEED_N, NU = GEARCAR_SPEED_NU, NH = GEARCAR_SPEED_NH;
 constexpr int NG = GEARCAR_SPEED_INTEGER_COUNT, W0 = GEARCAR_SPEED_INTEGER_FIRST;
 const double kRatio[NG] = {9.0, 5.0, 3.0}, kR = 0.3, kLo = 120, kHi = 350, kRelax = 1e-4;
 const double kDt = 5.0 / N;
+static_assert(NH == 2 * NG + 1, "the engine-speed rows and the sum row");
 const int kRows[2 * NG] = {GEARCAR_SPEED_H_ENGINE_LO_GEAR1, GEARCAR_SPEED_H_ENGINE_HI_GEAR1,
                            GEARCAR_SPEED_H_ENGINE_LO_GEAR2, GEARCAR_SPEED_H_ENGINE_HI_GEAR2,
                            GEARCAR_SPEED_H_ENGINE_LO_GEAR3, GEARCAR_SPEED_H_ENGINE_HI_GEAR3};
@@ -67,17 +68,21 @@ void set_guess(gearcar_speed_solver& s, double v0) {
   }
 }
 
-// Iterations at the fixed initial speed until the plan stops moving; with `open`, the
-// engine-speed rows on every stage have no upper end (the problem without the bound).
+// The engine-speed rows on every stage without an upper end: the problem without the
+// bound.
+void open_rows(gearcar_speed_solver& s) {
+  double lo[NH], hi[NH];
+  for (int i = 0; i < NH; ++i) lo[i] = hi[i] = 1;  // (the sum row: its own [1, 1])
+  for (int row : kRows) { lo[row] = -1e300; hi[row] = 1e300; }
+  EXPECT_EQ(gearcar_speed_set_constraint_bounds(&s, -1, lo, hi), GEARCAR_SPEED_SOLVED);
+}
+
+// Iterations at the fixed initial speed until the plan stops moving; with `open`,
+// without the bound.
 bool converge(gearcar_speed_solver& s, double v0, bool open) {
   EXPECT_EQ(gearcar_speed_init(&s), GEARCAR_SPEED_SOLVED);
   set_guess(s, v0);
-  if (open) {
-    double lo[NH], hi[NH];
-    for (int i = 0; i < NH; ++i) { lo[i] = -1e300; hi[i] = 1e300; }
-    lo[GEARCAR_SPEED_H_W_GEAR_SUM] = hi[GEARCAR_SPEED_H_W_GEAR_SUM] = 1;
-    EXPECT_EQ(gearcar_speed_set_constraint_bounds(&s, -1, lo, hi), GEARCAR_SPEED_SOLVED);
-  }
+  if (open) open_rows(s);
   double x0[1] = {v0}, u0[NU];
   std::vector<double> before(N * NU, 0.0);
   for (int it = 0; it < 100; ++it) {
@@ -146,12 +151,7 @@ Loop closed_loop(bool open) {
   EXPECT_EQ(gearcar_speed_init(&s), GEARCAR_SPEED_SOLVED);
   L.v = 6.0;
   set_guess(s, L.v);
-  if (open) {
-    double lo[NH], hi[NH];
-    for (int i = 0; i < NH; ++i) { lo[i] = -1e300; hi[i] = 1e300; }
-    lo[GEARCAR_SPEED_H_W_GEAR_SUM] = hi[GEARCAR_SPEED_H_W_GEAR_SUM] = 1;
-    EXPECT_EQ(gearcar_speed_set_constraint_bounds(&s, -1, lo, hi), GEARCAR_SPEED_SOLVED);
-  }
+  if (open) open_rows(s);
   gearcar_speed_rounding r;
   gearcar_speed_rounding_init(&r);
   EXPECT_EQ(gearcar_speed_prepare(&s), GEARCAR_SPEED_SOLVED);
