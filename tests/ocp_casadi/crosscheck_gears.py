@@ -20,9 +20,9 @@ Each case asserts:
   - IPOPT started from the guess both solvers start from (Ocp.guess) ends no lower: the
     relaxed problem has local optima (a gear kept just below its limit at a node is
     worth holding the speed there), and the RTI's is at least as good;
-  - the engine-speed bound matters: a gear past its limit is held by its row to
-    w_i = e / (we_i - hi + b) on some stage, and the plan differs from the optimum
-    without the bound.
+  - the engine-speed bound matters: the plan differs from the optimum without the
+    bound, and a gear past its limit is held by its row to w_i = e / (we_i - hi + b) on
+    some stage, or (below every gear's idle speed) the soft rows' slacks are used.
 """
 import json
 import math
@@ -43,15 +43,17 @@ INF = math.inf
 HARD = dict(lo=120.0, hi=350.0, soft=False, backoff=0.0, relax=1e-4)
 SOFT = dict(lo=120.0, hi=350.0, soft=True, l1=0.5, l2=0.05, backoff=5.0, relax=1e-3)
 PROBLEMS = {"gear_speed": HARD, "gear_speed_soft": SOFT}
-# case: (solver, threads, v0): in each, a gear past its limit is held by its upper row
-# to w_i = e / (we_i - hi + b) on some stage
+# case: (solver, threads, v0, checks): "held", a gear past its limit held by its upper row
+# to w_i = e / (we_i - hi + b) on some stage; "slack", a soft row's slack used (at 2 m/s
+# every gear is below its idle speed, where a hard lower bound has no feasible point)
 CASES = {
-    "gear_speed_from_6": ("gear_speed", 1, 6.0),
-    "gear_speed_from_11": ("gear_speed", 1, 11.0),
-    "gear_speed_from_11_2threads": ("gear_speed", 2, 11.0),
-    "gear_speed_from_12": ("gear_speed", 1, 12.0),
-    "gear_speed_from_14": ("gear_speed", 1, 14.0),
-    "gear_speed_soft": ("gear_speed_soft", 1, 11.0),
+    "gear_speed_from_6": ("gear_speed", 1, 6.0, ["held"]),
+    "gear_speed_from_11": ("gear_speed", 1, 11.0, ["held"]),
+    "gear_speed_from_11_2threads": ("gear_speed", 2, 11.0, ["held"]),
+    "gear_speed_from_12": ("gear_speed", 1, 12.0, ["held"]),
+    "gear_speed_from_14": ("gear_speed", 1, 14.0, ["held"]),
+    "gear_speed_soft": ("gear_speed_soft", 1, 11.0, ["held"]),
+    "gear_speed_soft_from_2": ("gear_speed_soft", 1, 2.0, ["slack"]),
 }
 
 
@@ -171,7 +173,7 @@ class Ocp:
 def run_case(name, drivers):
     import casadi as ca
 
-    solver, threads, v0 = CASES[name]
+    solver, threads, v0, checks = CASES[name]
     bound = PROBLEMS[solver]
     ocp = Ocp(ca, bound, v0)
     X0, U0, _ = ocp.guess()
@@ -198,8 +200,12 @@ def run_case(name, drivers):
     rows = [(k, i, rti["u"][nv * k + 1 + i], engine(rti["x"][k], i) - b["hi"] + b["backoff"])
             for k in range(N) for i in range(NG)]
     active = [(k, i, w, d) for k, i, w, d in rows if abs(w * d - b["relax"]) <= 1e-9]
-    held = [(k, i + 1, f"{w:.2e}") for k, i, w, d in active if d > 1]
-    check(bool(held), f"a gear past its limit held to w = e / excess: (stage, gear, w) {held}")
+    if "held" in checks:
+        held = [(k, i + 1, f"{w:.2e}") for k, i, w, d in active if d > 1]
+        check(bool(held), f"a gear past its limit held to w = e / excess: (stage, gear, w) {held}")
+    if "slack" in checks:
+        smax = max(rti["u"][nv * k + 1 + NG + j] for k in range(N) for j in range(ocp.ns))
+        check(smax > 1e-3, f"the soft rows' slacks are used: max {smax:.3g}")
     free = Ocp(ca, None, v0).solve()
     moved = max(abs(a - b) for a, b in zip(u_rti, free["u"]))
     check(free["ok"] and moved > 1e-2, f"the bound moves the optimum: max |u - u_unbounded| = {moved:.3g}")
