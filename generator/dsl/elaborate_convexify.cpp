@@ -12,7 +12,6 @@
 // (ocp_convexify.cpp); the placeholder reaches no emitted function.
 #include <cmath>
 #include <cstdio>
-
 #include <stdexcept>
 
 #include "dsl/model_elaborator.hpp"
