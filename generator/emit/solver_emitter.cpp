@@ -14,6 +14,7 @@
 #include "emit/rounding_emitter.hpp"
 #include "emit/kit_emitter.hpp"
 #include "emit/memory_guard.hpp"
+#include "emit/product_kernels.hpp"
 #include "emit/solver_memory.hpp"
 #include "emit/solver_perstage.hpp"
 #include "emit/solver_ranges.hpp"
@@ -231,7 +232,8 @@ std::string solver_source(const SolverLayout& L, const EmittedIntegrator& integ,
   replace_all(phases, L.PU + "_INTEGRATOR_SHIFT", p + "_shift_integrators(s);");
   if (L.mhe) c << "static void " << p << "_mhe_init(" << p << "_solver *s);\n";
   if (L.rates) c << "static void " << p << "_rates_init(" << p << "_solver *s);\n";
-  c << kernel_text("rti_linalg.c", p) << kernel_text("ocp_recovery.c", p)
+  c << kernel_text("rti_linalg.c", p) << with_prefix(product_kernels(condensing_shapes(L.nx, L.nu, L.mhe, L.nyn)), p)
+    << kernel_text("ocp_recovery.c", p)
     << with_prefix(range_tables(*L.problem), p) << "\n" << kernel_text("ocp_perstage.c", p) << kern
     << kernel_text("interval_claims.c", p) << (L.mhe ? kernel_text("mhe_gate.c", p) : std::string())
     << (L.rates ? kernel_text("ocp_rates.c", p) : std::string()) << kernel_text("ocp_costs.c", p)

@@ -58,12 +58,12 @@ static void rti_phase_products(rti_solver *s)
     for (j = 0; j < RTI_NYN; ++j) T[i + RTI_NX * j] = -WJ[j + RTI_NYN * i];
   rti_zero(n * RTI_NYN, s->Gy);
   rti_transpose(RTI_NX, RTI_NX, s->M + RTI_N * RTI_NX * RTI_NX, XT);
-  rti_gemm_nn_dense(RTI_NX, RTI_NYN, RTI_NX, XT, T, 0, C);
+  rti_mul_xyx(XT, T, 0, C);
   for (j = 0; j < RTI_NYN; ++j)
     for (i = 0; i < RTI_NX; ++i) s->Gy[i + n * j] = C[i + RTI_NX * j];
   for (k = 0; k < RTI_N; ++k) {
     rti_transpose(RTI_NX, RTI_NU, RTI_GAM(s, RTI_N, k), XT);
-    rti_gemm_nn_dense(RTI_NU, RTI_NYN, RTI_NX, XT, T, 0, C);
+    rti_mul_uyx(XT, T, 0, C);
     for (j = 0; j < RTI_NYN; ++j)
       for (i = 0; i < RTI_NU; ++i) s->Gy[RTI_NX + k * RTI_NV + i + n * j] = C[i + RTI_NU * j];
   }

@@ -3,7 +3,8 @@
  * Hessian, gradient and constraint rows in the controls, with the parts that depend on
  * the initial state kept apart (G, P_0, AX0), so NMPC embeds x0 at feedback and MHE
  * keeps it as a variable. See ocp_rti.c for the recursions. Template: pasted after
- * rti_linalg.c. */
+ * rti_linalg.c and the products rti_mul_xux, _xxx, _uxx, _uux (emit/product_kernels.cpp:
+ * register-tiled for this solver's NX and NU; "uxx" is NU x NX times NX x NX). */
 
 /* Q = Jx' W Jx, S = Jx' W Ju, R = Ju' W Ju for a diagonal W, given WJx = W Jx and
  * WJu = W Ju: residual row by row, each adding the products of its nonzeros (an
@@ -236,8 +237,7 @@ static void rti_condense_gam_column(rti_solver *s, rti_int j)
   rti_int k;
   rti_copy(RTI_NX * RTI_NU, s->B + j * RTI_NX * RTI_NU, RTI_GAM(s, j + 1, j));
   for (k = j + 1; k < RTI_N; ++k)
-    rti_gemm_nn_dense(RTI_NX, RTI_NU, RTI_NX, s->A + k * RTI_NX * RTI_NX, RTI_GAM(s, k, j), 0,
-                      RTI_GAM(s, k + 1, j));
+    rti_mul_xux(s->A + k * RTI_NX * RTI_NX, RTI_GAM(s, k, j), 0, RTI_GAM(s, k + 1, j));
 }
 
 /* The response to dx0 and to the shooting gaps: M_0 = I, M_{k+1} = A_k M_k, d_0 = 0,
@@ -251,8 +251,7 @@ static void rti_condense_free_response(rti_solver *s)
   for (k = 0; k < RTI_N; ++k) {
     const rti_real *Ak = s->A + k * RTI_NX * RTI_NX;
     rti_real *dk1 = s->d + (k + 1) * RTI_NX;
-    rti_gemm_nn_dense(RTI_NX, RTI_NX, RTI_NX, Ak, s->M + k * RTI_NX * RTI_NX, 0,
-                      s->M + (k + 1) * RTI_NX * RTI_NX);
+    rti_mul_xxx(Ak, s->M + k * RTI_NX * RTI_NX, 0, s->M + (k + 1) * RTI_NX * RTI_NX);
     for (i = 0; i < RTI_NX; ++i)
       dk1[i] = s->xend[k * RTI_NX + i] - s->x[(k + 1) * RTI_NX + i];
     rti_gemv(RTI_NX, RTI_NX, 1, Ak, s->d + k * RTI_NX, dk1);
@@ -289,10 +288,10 @@ static void rti_condense_cost_to_go(rti_solver *s, rti_rounds *r)
     rti_wait_for(r->shot + k, 1); /* interval k's blocks */
     if (rti_seen(&r->failed)) break;
     /* P_k = Q_k + A_k' (P_{k+1} A_k) */
-    rti_gemm_nn_dense(RTI_NX, RTI_NX, RTI_NX, P, Ak, 0, PA);
+    rti_mul_xxx(P, Ak, 0, PA);
     rti_copy(RTI_NX * RTI_NX, s->Q + k * RTI_NX * RTI_NX, Pk);
     rti_transpose(RTI_NX, RTI_NX, Ak, T);
-    rti_gemm_nn_dense(RTI_NX, RTI_NX, RTI_NX, T, PA, 1, Pk);
+    rti_mul_xxx(T, PA, 1, Pk);
     rti_count_one(&r->progress);
   }
   for (; k >= 0; --k) rti_count_one(&r->progress); /* the stages left after a failure */
@@ -309,12 +308,12 @@ static void rti_condense_stage_cost(rti_solver *s, rti_int k)
   rti_real *Ek = s->E + k * RTI_NU * RTI_NX;
   /* BP = B_k' P_{k+1}; E_k = S_k' + BP A_k; H(k, k) = R_k + BP B_k */
   rti_transpose(RTI_NX, RTI_NU, Bk, T);
-  rti_gemm_nn_dense(RTI_NU, RTI_NX, RTI_NX, T, P, 0, BP);
+  rti_mul_uxx(T, P, 0, BP);
   for (j = 0; j < RTI_NX; ++j)
     for (i = 0; i < RTI_NU; ++i) Ek[i + RTI_NU * j] = Sk[j + RTI_NX * i];
-  rti_gemm_nn_dense(RTI_NU, RTI_NX, RTI_NX, BP, Ak, 1, Ek);
+  rti_mul_uxx(BP, Ak, 1, Ek);
   rti_copy(RTI_NU * RTI_NU, s->R + k * RTI_NU * RTI_NU, blk);
-  rti_gemm_nn_dense(RTI_NU, RTI_NU, RTI_NX, BP, Bk, 1, blk);
+  rti_mul_uux(BP, Bk, 1, blk);
   rti_put_diagonal_block(s, k, blk);
 }
 
@@ -346,8 +345,7 @@ static void rti_condense_hessian_row(rti_solver *s, rti_int k)
   rti_real blk[RTI_NU * RTI_NU];
   rti_real *Hk = s->Hc + RTI_NZ * (k * RTI_NV); /* column k*NV of Hc */
   for (j = 0; j < k; ++j) {
-    rti_gemm_nn_dense(RTI_NU, RTI_NU, RTI_NX, s->E + k * RTI_NU * RTI_NX, RTI_GAM(s, k, j), 0,
-                      blk);
+    rti_mul_uux(s->E + k * RTI_NU * RTI_NX, RTI_GAM(s, k, j), 0, blk);
     for (a = 0; a < RTI_NU; ++a) {
       rti_real *col = Hk + RTI_NZ * a + j * RTI_NV;
       for (b = 0; b < RTI_NU; ++b) col[b] = blk[a + RTI_NU * b];
@@ -385,8 +383,7 @@ static void rti_condense_gradient_x0(rti_solver *s, rti_int k)
 {
   rti_int i, r2;
   rti_real Gk[RTI_NU * RTI_NX];
-  rti_gemm_nn_dense(RTI_NU, RTI_NX, RTI_NX, s->E + k * RTI_NU * RTI_NX,
-                    s->M + k * RTI_NX * RTI_NX, 0, Gk);
+  rti_mul_uxx(s->E + k * RTI_NU * RTI_NX, s->M + k * RTI_NX * RTI_NX, 0, Gk);
   for (i = 0; i < RTI_NX; ++i)
     for (r2 = 0; r2 < RTI_NV; ++r2)
       s->G[k * RTI_NV + r2 + RTI_NZ * i] = r2 < RTI_NU ? Gk[r2 + RTI_NU * i] : 0;
