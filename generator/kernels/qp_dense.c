@@ -20,8 +20,9 @@ void rti_qp_default_settings(rti_qp_settings *s)
     s->reduce = 1;
 }
 
-rti_int rti_qp_init(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
-                    rti_int *ibuf)
+/* The workspace in rbuf, ibuf (and h, rp: see rti_qp_init_in_h; 0: L and R in rbuf). */
+static rti_int rti_qp_lay_out(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
+                              rti_int *ibuf, rti_real *h, rti_real *rp)
 {
     rti_int i;
     rti_real *p = rbuf;
@@ -31,9 +32,17 @@ rti_int rti_qp_init(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
     w->n = n;
     w->m = m;
     rti_qp_default_settings(&w->settings);
-    w->L = p; p += n * n;
-    w->Q = p; p += n * n;
-    w->R = w->L; /* R's strict upper triangle in L's, which the factor leaves alone */
+    if (h) {
+        w->L = h; /* the strict lower triangle, which H leaves free */
+        w->Q = p; p += n * n;
+        w->R = rp; /* packed */
+        w->rpacked = 1;
+    } else {
+        w->L = p; p += n * n;
+        w->Q = p; p += n * n;
+        w->R = w->L; /* R's strict upper triangle in L's, which the factor leaves alone */
+        w->rpacked = 0;
+    }
     w->rdiag = p; p += n;
     w->rsub = p; p += n;
     w->z = p; p += n;
@@ -100,6 +109,18 @@ rti_int rti_qp_init(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
     w->prox_iter = 0;
     w->solver = RTI_QP_SOLVER_NONE;
     return RTI_QP_SOLVED;
+}
+
+rti_int rti_qp_init(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
+                    rti_int *ibuf)
+{
+    return rti_qp_lay_out(w, n, m, rbuf, ibuf, 0, 0);
+}
+
+rti_int rti_qp_init_in_h(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
+                         rti_int *ibuf, rti_real *h, rti_real *rp)
+{
+    return h == 0 || rp == 0 ? RTI_QP_BAD_INPUT : rti_qp_lay_out(w, n, m, rbuf, ibuf, h, rp);
 }
 
 void rti_qp_cold_start(rti_qp_workspace *w)

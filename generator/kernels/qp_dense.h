@@ -9,9 +9,14 @@
  * an orthonormal basis of L^-1 N, by Gram-Schmidt with one re-orthogonalisation when
  * it cancels) and the upper triangular R are stored: every product with J or J2 J2' is
  * a triangular solve with L and products with Q1, since J2 J2' = L^-T (I - Q1 Q1') L^-1.
- * L (lower) and R (strict upper part; its diagonal in a vector) share one n x n array,
- * Q1 has another: the workspace holds 2 n^2 reals and O(n + m) more (the rows are
- * read where the caller keeps A).
+ * L (strict lower part; its inverse diagonal in a vector) and R (strict upper part; its
+ * diagonal in a vector) share one n x n array, Q1 has another: the workspace holds
+ * 2 n^2 reals and O(n + m) more (the rows are read where the caller keeps A). A caller
+ * whose H array leaves its other half free (H is read in its row-major lower triangle
+ * only, its column-major upper one) lends that half to L (rti_qp_init_in_h): then R
+ * is packed, n (n - 1) / 2 reals the caller gives (storage it may use for other things
+ * outside the factors' lifetime, from a factorisation to the solves after it), and the
+ * workspace holds n^2 reals and O(n + m) more.
  * Adding a constraint costs O(n^2) (one solve, O(n q) for Q1); dropping one re-
  * triangularises R with Givens rotations applied to Q1. A simple bound has normal e_i
  * and L^-1 e_i is as sparse as column i of L, so bounds on decoupled variables (slacks)
@@ -32,7 +37,10 @@
  *   rti_qp_init(&w, N, M, rbuf, ibuf);            once; sets default settings
  *   each sample:  rti_qp_factor(&w, H, A);        preparation (H, A must stay valid)
  *                 rti_qp_solve(&w, g, lb, ub, lbA, ubA);   feedback; result in w.z, w.lam
- *   rti_qp_cold_start(&w) forgets the active set. */
+ *   rti_qp_cold_start(&w) forgets the active set.
+ * or, with L in the free half of the caller's H (which must then be h at every factor):
+ *   rti_real rbuf[RTI_QP_WORKSPACE_REALS_IN_H(N, M)], rp[RTI_QP_R_REALS(N)]; ...
+ *   rti_qp_init_in_h(&w, N, M, rbuf, ibuf, h, rp); */
 #ifndef RTI_QP_DENSE_H
 #define RTI_QP_DENSE_H
 
@@ -55,6 +63,8 @@
 
 /* Workspace sizes (numbers of rti_real and rti_int) for n variables and m rows. */
 #define RTI_QP_WORKSPACE_REALS(n, m) (2 * (n) * (n) + 21 * (n) + 6 * (m) + 4)
+#define RTI_QP_WORKSPACE_REALS_IN_H(n, m) ((n) * (n) + 21 * (n) + 6 * (m) + 4)
+#define RTI_QP_R_REALS(n) ((n) * ((n) - 1) / 2) /* R packed (rti_qp_init_in_h) */
 #define RTI_QP_WORKSPACE_INTS(n, m) (12 * (n) + (m) + 4)
 
 /* Settings (set by rti_qp_init; change between calls as needed). */
@@ -91,10 +101,14 @@ typedef struct {
     rti_int factored;
     rti_int h_factored;    /* rti_qp_factor_hessian done, rti_qp_factor_rows next */
     rti_int have_z;        /* z holds a previous solution (proximal start point) */
+    rti_int rpacked;       /* R's columns packed (rti_qp_init_in_h), else in L's array */
     rti_real *L, *Q, *R, *zdir, *d, *r, *u, *y, *av, *anorm, *gk, *zk, *tmp, *dinv;
     rti_real *rdiag, *rsub; /* n each: R's diagonal; the subdiagonal a drop leaves until
-                               its rotations clear it (R's strict upper triangle is in
-                               L's, R = L: one n x n array holds both factors) */
+                               its rotations clear it (rti_qp_init: R's strict upper
+                               triangle is in L's array, R = L, one n x n array holds
+                               both factors; rti_qp_init_in_h: L is the caller's H
+                               array, whose strict lower triangle (column-major) H
+                               leaves free, and R is packed) */
     rti_int *cstate;       /* n + m: 0 inactive, 1 active, 2 dependent (skip) */
     rti_int *perm, *pinv;  /* n: internal order of the variables (see rti_qp_factor) */
     rti_int ncpl, nfree;   /* coupled variables first (free ones, then bounded ones) */
@@ -134,6 +148,16 @@ typedef struct {
 /* Lays the workspace out in the caller's buffers (sizes above); default settings. */
 rti_int rti_qp_init(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
                     rti_int *ibuf);
+/* rti_qp_init with the factor L in the strict lower triangle (column-major) of the n x n
+ * array h, which the caller's H must leave free: every factor call then takes h as H
+ * (or an H that does not overlap h's lower half), and nothing else may write h's lower
+ * half while the workspace is in use; rbuf: RTI_QP_WORKSPACE_REALS_IN_H(n, m) reals;
+ * R packed in rp, RTI_QP_R_REALS(n) reals, whose contents matter only from a
+ * factorisation (rti_qp_factor, rti_qp_factor_rows_finish) to the solves after it: the
+ * caller may use rp for other things before the next factorisation, as long as it
+ * solves no QP in between. */
+rti_int rti_qp_init_in_h(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
+                         rti_int *ibuf, rti_real *h, rti_real *rp);
 void rti_qp_default_settings(rti_qp_settings *s);
 
 /* Preparation phase: Cholesky of H (+ eps I), and Q1, R for the kept active set.

@@ -56,7 +56,7 @@ static void rti_qp_active_point(rti_qp_workspace *w, const rti_real *g, const rt
                                 const rti_real *ubA)
 {
     rti_int n = w->n, q = w->nact, i, k, pass, a0, a1;
-    const rti_real *Q = w->Q, *R = w->R, *col;
+    const rti_real *Q = w->Q, *ri, *col;
     rti_real *v = w->y, *yb = w->tmp, *z = w->zdir, t, lo, hi;
     for (i = 0; i < n; ++i) {
         v[w->pinv[i]] = g[i];
@@ -65,8 +65,9 @@ static void rti_qp_active_point(rti_qp_workspace *w, const rti_real *g, const rt
     for (i = 0; i < q; ++i) {
         rti_qp_bounds_of(w, w->act[i], lb, ub, lbA, ubA, &lo, &hi);
         t = w->side[i] > 0 ? lo : -hi;
+        ri = rti_qp_rcol(w, i);
         for (k = 0; k < i; ++k) {
-            t -= R[k + i * n] * yb[k];
+            t -= ri[k] * yb[k];
         }
         yb[i] = t / w->rdiag[i];
     }

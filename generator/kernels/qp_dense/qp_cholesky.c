@@ -4,11 +4,11 @@
  * the next block from a counter and waits for the blocks before it on another). */
 
 /* Columns k0 .. k1-1 of L take the updates of the four columns c0..c3 (at j, a group
- * of the current panel) over rows k..nc-1 of column k:
+ * of the current panel) over rows k..nc-1 of column k (row k, the diagonal, in dg[k]):
  * (((ck - c0 l0) - c1 l1) - c2 l2) - c3 l3, the roundings of one column at a time with
  * a quarter of the passes over ck; zero multipliers skip the update. */
-static void rti_qp_chol_update4(rti_real *L, rti_int n, rti_int nc, rti_int j, rti_int k0,
-                                rti_int k1)
+static void rti_qp_chol_update4(rti_real *L, rti_real *dg, rti_int n, rti_int nc, rti_int j,
+                                rti_int k0, rti_int k1)
 {
     const rti_real *c0 = L + j * n, *c1 = c0 + n, *c2 = c1 + n, *c3 = c2 + n;
     rti_real l0, l1, l2, l3, *ck;
@@ -22,7 +22,8 @@ static void rti_qp_chol_update4(rti_real *L, rti_int n, rti_int nc, rti_int j, r
             continue;
         }
         ck = L + k * n;
-        for (i = k; i < nc; ++i) {
+        dg[k] = dg[k] - c0[k] * l0 - c1[k] * l1 - c2[k] * l2 - c3[k] * l3;
+        for (i = k + 1; i < nc; ++i) {
             ck[i] = ck[i] - c0[i] * l0 - c1[i] * l1 - c2[i] * l2 - c3[i] * l3;
         }
     }
@@ -31,6 +32,8 @@ static void rti_qp_chol_update4(rti_real *L, rti_int n, rti_int nc, rti_int j, r
 /* Factors the coupled columns j0 .. j1-1 of L (a panel; all earlier panels' updates
  * applied): groups of four columns, each column taking the updates of its group's
  * earlier columns one by one, then the later columns of the panel the whole group's.
+ * A column's diagonal entry is in dinv until its pivot is taken, then 1 / pivot (L's
+ * array holds its strict lower triangle only: the caller's H may have the rest).
  * Returns 1 on a pivot below thr, 2 when the panel ends the coupled block with a
  * group of fewer than four columns (nothing after it to update), 0 otherwise. */
 static rti_int rti_qp_chol_panel(rti_qp_workspace *w, rti_int j0, rti_int j1, rti_real thr)
@@ -44,16 +47,16 @@ static rti_int rti_qp_chol_panel(rti_qp_workspace *w, rti_int j0, rti_int j1, rt
             for (u = j; u < t; ++u) {
                 ck = L + u * n;
                 lkj = ck[t];
-                for (i = t; i < nc; ++i) {
+                w->dinv[t] -= ck[t] * lkj;
+                for (i = t + 1; i < nc; ++i) {
                     cj[i] -= ck[i] * lkj;
                 }
             }
-            s = cj[t];
+            s = w->dinv[t];
             if (!(s > thr)) {
                 return 1;
             }
             s = sqrt(s);
-            cj[t] = s;
             s = 1 / s;
             w->dinv[t] = s;
             for (i = t + 1; i < nc; ++i) {
@@ -63,7 +66,7 @@ static rti_int rti_qp_chol_panel(rti_qp_workspace *w, rti_int j0, rti_int j1, rt
         if (nb < 4) {
             return 2;
         }
-        rti_qp_chol_update4(L, n, nc, j, j + 4, j1);
+        rti_qp_chol_update4(L, w->dinv, n, nc, j, j + 4, j1);
     }
     return 0;
 }
@@ -84,8 +87,8 @@ static int rti_qp_team(rti_int threads)
 #define RTI_QP_BLOCK 8
 
 /* Cholesky P (H + eps I) P' = L L' in the internal order (position p holds variable
- * perm[p]; L column-major lower, from the lower triangle of H, its inverse diagonal
- * in dinv), left-looking by blocks of columns so the inner loops run down contiguous
+ * perm[p]; L column-major, its strict lower triangle, from the lower triangle of H,
+ * its inverse diagonal in dinv), left-looking by blocks of columns so the inner loops run down contiguous
  * columns: block b takes the updates of blocks 0 .. b-1 in their order, then is
  * factored (rti_qp_chol_panel). The decoupled variables (no off-diagonal entry in H)
  * come last, from position ncpl on: their part of L is diagonal, and the coupled
@@ -144,11 +147,11 @@ static void rti_qp_chol_blocks(rti_qp_workspace *w)
         for (j = j0; j < j1; ++j) { /* the block from H, by the thread that owns it */
             cj = L + j * n;
             pj = perm[j];
-            for (i = j; i < nc; ++i) {
+            w->dinv[j] = H[pj * n + pj] + w->chol_eps;
+            for (i = j + 1; i < nc; ++i) {
                 pi = perm[i];
                 cj[i] = pi >= pj ? H[pi * n + pj] : H[pj * n + pi];
             }
-            cj[j] += w->chol_eps;
         }
         st = 0;
         for (p = 0; p < b && st == 0; ++p) {
@@ -158,7 +161,7 @@ static void rti_qp_chol_blocks(rti_qp_workspace *w)
 #endif
             st = w->chol_status; /* set before done counted the failed block */
             for (q = p * RTI_QP_BLOCK; st == 0 && q < (p + 1) * RTI_QP_BLOCK; q += 4) {
-                rti_qp_chol_update4(L, n, nc, q, j0, j1);
+                rti_qp_chol_update4(L, w->dinv, n, nc, q, j0, j1);
             }
         }
         if (st == 0 && rti_qp_chol_panel(w, j0, j1, w->chol_thr) == 1) {
@@ -178,7 +181,7 @@ static void rti_qp_chol_blocks(rti_qp_workspace *w)
 static rti_int rti_qp_chol_finish(rti_qp_workspace *w)
 {
     rti_int n = w->n, j, pj;
-    rti_real s, *L = w->L;
+    rti_real s;
     if (w->chol_status == 1) {
         return 1;
     }
@@ -189,7 +192,6 @@ static rti_int rti_qp_chol_finish(rti_qp_workspace *w)
             return 1;
         }
         s = sqrt(s);
-        L[j + j * n] = s;
         w->dinv[j] = 1 / s;
     }
     return 0;

@@ -4,6 +4,19 @@
  * constraint to Q1 and R, dropping one (Givens rotations of R and Q1), and the solve
  * with R. */
 
+/* Column k of R: its rows 0 .. k-1 (the strict upper triangle; the diagonal is rdiag),
+ * in L's array with leading dimension n (rti_qp_init) or packed, column after column
+ * (rti_qp_init_in_h); the step from column k to column k + 1. */
+static rti_real *rti_qp_rcol(const rti_qp_workspace *w, rti_int k)
+{
+    return w->R + (w->rpacked ? k * (k - 1) / 2 : k * w->n);
+}
+
+static rti_int rti_qp_rstep(const rti_qp_workspace *w, rti_int k)
+{
+    return w->rpacked ? k : w->n;
+}
+
 /* sum of a[i] b[i] over i in [lo, hi), four independent partial sums (the loop is a
  * chain of dependent additions otherwise) */
 static rti_real rti_qp_dot(rti_int lo, rti_int hi, const rti_real *a, const rti_real *b)
@@ -219,13 +232,13 @@ static void rti_qp_add_factor(rti_qp_workspace *w, rti_int c, rti_int s, rti_rea
                               const rti_real *d, const rti_real *t, rti_real nrm2)
 {
     rti_int n = w->n, q = w->nact, k;
-    rti_real *Qc = w->Q + q * n, *R = w->R;
+    rti_real *Qc = w->Q + q * n, *Rc = rti_qp_rcol(w, q);
     rti_real h = sqrt(nrm2), hinv = 1 / h;
     for (k = 0; k < n; ++k) {
         Qc[k] = t[k] * hinv;
     }
     for (k = 0; k < q; ++k) {
-        R[k + q * n] = d[k];
+        Rc[k] = d[k];
     }
     w->rdiag[q] = h;
     w->qlo[q] = w->tlo;
@@ -258,21 +271,24 @@ static rti_real rti_qp_hypot(rti_real a, rti_real b)
 static void rti_qp_drop_factor(rti_qp_workspace *w, rti_int k)
 {
     rti_int n = w->n, q = w->nact, i, j, l, lo, hi;
-    rti_real *J = w->Q, *R = w->R;
+    rti_real *J = w->Q, *ri, *ri1, *rl;
     rti_real cc, ss, h, xny, t1, t2;
     w->cstate[w->act[k]] = 0;
     for (i = k; i < q - 1; ++i) {
         w->act[i] = w->act[i + 1];
         w->side[i] = w->side[i + 1];
         w->u[i] = w->u[i + 1];
+        ri = rti_qp_rcol(w, i);
+        ri1 = rti_qp_rcol(w, i + 1); /* packed: ri + i, ahead of what is copied */
         for (j = 0; j < i; ++j) {
-            R[j + i * n] = R[j + (i + 1) * n];
+            ri[j] = ri1[j];
         }
-        w->rdiag[i] = R[i + (i + 1) * n];
+        w->rdiag[i] = ri1[i];
         w->rsub[i] = w->rdiag[i + 1]; /* below the diagonal: R is Hessenberg from k on */
     }
+    ri = rti_qp_rcol(w, q - 1);
     for (j = 0; j < q - 1; ++j) {
-        R[j + (q - 1) * n] = 0;
+        ri[j] = 0;
     }
     w->rdiag[q - 1] = 0;
     q -= 1;
@@ -295,17 +311,19 @@ static void rti_qp_drop_factor(rti_qp_workspace *w, rti_int k)
             w->rdiag[j] = h;
         }
         xny = ss / (1 + cc);
+        rl = rti_qp_rcol(w, j + 1);
         if (j + 1 < q) { /* row j + 1 of column j + 1: its diagonal; later, above it */
-            t1 = R[j + (j + 1) * n];
+            t1 = rl[j];
             t2 = w->rdiag[j + 1];
-            R[j + (j + 1) * n] = t1 * cc + t2 * ss;
-            w->rdiag[j + 1] = xny * (t1 + R[j + (j + 1) * n]) - t2;
+            rl[j] = t1 * cc + t2 * ss;
+            w->rdiag[j + 1] = xny * (t1 + rl[j]) - t2;
         }
         for (l = j + 2; l < q; ++l) {
-            t1 = R[j + l * n];
-            t2 = R[j + 1 + l * n];
-            R[j + l * n] = t1 * cc + t2 * ss;
-            R[j + 1 + l * n] = xny * (t1 + R[j + l * n]) - t2;
+            rl += rti_qp_rstep(w, l - 1);
+            t1 = rl[j];
+            t2 = rl[j + 1];
+            rl[j] = t1 * cc + t2 * ss;
+            rl[j + 1] = xny * (t1 + rl[j]) - t2;
         }
         lo = w->qlo[j] < w->qlo[j + 1] ? w->qlo[j] : w->qlo[j + 1];
         hi = w->qhi[j] > w->qhi[j + 1] ? w->qhi[j] : w->qhi[j + 1];
@@ -320,16 +338,18 @@ static void rti_qp_drop_factor(rti_qp_workspace *w, rti_int k)
     }
 }
 
-/* r = R^-1 d (q x q upper triangular, column-major with leading dimension n) */
+/* r = R^-1 d (q x q upper triangular, its columns as rti_qp_rcol says) */
 static void rti_qp_rsolve(const rti_qp_workspace *w, const rti_real *d, rti_real *r)
 {
-    rti_int n = w->n, q = w->nact, i, k;
-    const rti_real *R = w->R;
+    rti_int q = w->nact, i, k;
+    const rti_real *rk;
     rti_real t;
     for (i = q - 1; i >= 0; --i) {
         t = d[i];
+        rk = rti_qp_rcol(w, i + 1);
         for (k = i + 1; k < q; ++k) {
-            t -= R[i + k * n] * r[k];
+            t -= rk[i] * r[k];
+            rk += rti_qp_rstep(w, k);
         }
         r[i] = t / w->rdiag[i];
     }
