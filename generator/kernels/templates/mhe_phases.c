@@ -371,7 +371,7 @@ static void rti_qr_echelon(rti_int m, rti_int n, rti_real *X, rti_int *piv, rti_
 static void rti_arrival_update(rti_solver *s)
 {
   enum { m = 2 * RTI_NX + RTI_NY, n = 2 * RTI_NX + RTI_NV };
-  rti_real *X = s->qr;
+  rti_real *X = RTI_QR_IN_HC ? s->Hc : s->qr;
   rti_real ht[RTI_NY], xt[RTI_NX], dot[n + 1];
   rti_int i, j;
   const rti_real *Jx = s->Jx, *Ju = s->Ju, *A0 = s->A, *B0 = s->B;

@@ -157,7 +157,8 @@ static void rti_prepare_terminal(rti_solver *s)
  * failed; intervals shot and stage costs done (one per stage); stages of the cost-to-go
  * (N + 1 when done), free response, Gam columns, the Hessian rows and the dx0 parts,
  * the tasks before the Hessian task, the stage rows and the Hessian task, the Hessian
- * task's factor begun, the row tasks and the gradient; round 2's next task.
+ * task's factor begun, the row tasks, the gradient and the products; round 2's next
+ * task.
  * Each group on cache lines of its own (the pads, RTI_CLAIM_STRIDE ints each, with
  * OpenMP only: the struct is on the stack): one thread spins on a counter while the
  * other counts another, takes its next task or reads `failed` before each task, and on
@@ -752,8 +753,9 @@ static void rti_condense_rounds(rti_solver *s, rti_rounds *r, rti_int slot)
     case RTI_TASK_ROWS: /* every row and the Hessian task */
       rti_wait_for(&r->built, RTI_N + 2);
       break;
-    default: /* RTI_TASK_FINAL: the rows' parts and g0 */
-      rti_wait_for(&r->ready, RTI_ROW_TASKS + 1);
+    default: /* RTI_TASK_FINAL: the rows' parts, g0 and the products (the last reader of
+                Gam, whose storage the factorisation's Q1 may take: RTI_GAM_IN_QP) */
+      rti_wait_for(&r->ready, RTI_ROW_TASKS + 2);
       break;
     }
     if (!rti_seen(&r->failed)) switch (kind) { /* the work */
@@ -770,7 +772,8 @@ static void rti_condense_rounds(rti_solver *s, rti_rounds *r, rti_int slot)
       default: rti_phase_final_task(s); break;
       }
     if (kind == RTI_TASK_HESSIAN_ROW || kind == RTI_TASK_DX0) rti_count_one(&r->blocks);
-    if (kind == RTI_TASK_GRADIENT || kind == RTI_TASK_ROWS) rti_count_one(&r->ready);
+    if (kind == RTI_TASK_GRADIENT || kind == RTI_TASK_ROWS || kind == RTI_TASK_PRODUCTS)
+      rti_count_one(&r->ready);
     if (kind == RTI_TASK_STAGE_ROWS) rti_count_one(&r->built);
     if (p < RTI_HESSIAN_TASK) rti_count_one(&r->done);
   }

@@ -75,8 +75,10 @@ static rti_int rti_weight_psd(rti_int dim, const rti_real *W)
   return 1;
 }
 
-/* Index of block Gam(k, j), 0 <= j < k <= N. */
-#define RTI_GAM(s, k, j) ((s)->Gam + ((k) * ((k) - 1) / 2 + (j)) * RTI_NX * RTI_NU)
+/* Index of block Gam(k, j), 0 <= j < k <= N (in the QP's Q1 while the condensing needs
+   it: RTI_GAM_IN_QP, ocp_rti_struct.h). */
+#define RTI_GAM(s, k, j) \
+  ((RTI_GAM_IN_QP ? (s)->qp.Q : (s)->Gam) + ((k) * ((k) - 1) / 2 + (j)) * RTI_NX * RTI_NU)
 
 const char *rti_status_string(rti_int status)
 {
@@ -127,7 +129,16 @@ rti_int rti_init(rti_solver *s)
   s->qp_predict_status = RTI_QP_NOT_FACTORED;
   s->qp_predict_iterations = 0;
   s->threads = s->team = 1;
-  rti_qp_init(&s->qp, RTI_NZQ, RTI_NC, s->qp_reals, s->qp_ints);
+  /* the QP's Cholesky factor in its Hessian's other half (the condensing and the MHE's
+     parts write the column-major upper triangle only, the half the QP reads); its R in
+     qp_r, or where the struct says (RTI_QP_R_IN_HC, RTI_QP_R_IN_GAM) */
+#if RTI_FREE_X0
+  rti_qp_init_in_h(&s->qp, RTI_NZQ, RTI_NC, s->qp_reals, s->qp_ints, s->Hm,
+                   RTI_QP_R_IN_HC ? s->Hc : s->qp_r);
+#else
+  rti_qp_init_in_h(&s->qp, RTI_NZQ, RTI_NC, s->qp_reals, s->qp_ints, s->Hc,
+                   RTI_QP_R_IN_GAM ? s->Gam : s->qp_r);
+#endif
   s->qp.settings.max_iter = RTI_QP_MAX_ITERATIONS; /* the file's `qp max_iterations` */
   RTI_INTEGRATOR_INIT
   RTI_EXTRA_INIT

@@ -15,6 +15,24 @@
                                                 per stage`) or one for all */
 #define RTI_STAGE_W(s, k) ((s)->W + (RTI_W_PER_STAGE ? (k) : 0) * RTI_NY * RTI_NY)
 #define RTI_CLAIM_STRIDE (64 / sizeof(rti_int)) /* a 64-byte cache line of rti_int */
+/* Arrays whose lifetimes do not overlap share storage, where it fits. The QP's basis Q1
+   and R (packed, rti_qp_init_in_h) matter from the end of its factorisation (the
+   condensing's last task rebuilds them) to the feedback's solves; no QP is solved from
+   then to the next factorisation (feedback needs a successful prepare). Gam is written
+   and read only by the condensing's tasks that the last one waits for (the Gam columns,
+   the Hessian's and the stage rows', the MHE's products), so it lives in Q1's storage
+   (RTI_GAM_IN_QP). The MHE's Hc is read only by its QP Hessian's parts, before the
+   factorisation: R lives there (RTI_QP_R_IN_HC), and in the shift, when neither
+   matters, the arrival update's scratch too (RTI_QR_IN_HC); else R is in Gam (an NMPC
+   whose Gam has storage of its own) or in qp_r, the scratch in qr. */
+#define RTI_GAM_REALS (RTI_NGAMMA * RTI_NX * RTI_NU)
+#define RTI_GAM_IN_QP (RTI_GAM_REALS <= RTI_NZQ * RTI_NZQ)
+#define RTI_QP_R_IN_HC (RTI_FREE_X0 && RTI_NZ * RTI_NZ >= RTI_QP_R_REALS(RTI_NZQ))
+#define RTI_QP_R_IN_GAM \
+  (!RTI_FREE_X0 && !RTI_GAM_IN_QP && RTI_GAM_REALS >= RTI_QP_R_REALS(RTI_NZQ))
+#define RTI_QR_REALS ((2 * RTI_NX + RTI_NY) * (2 * RTI_NX + RTI_NV + 1)) /* MHE: the arrival
+                                                                        update's QR */
+#define RTI_QR_IN_HC (RTI_FREE_X0 && RTI_NZ * RTI_NZ >= RTI_QR_REALS)
 
 /* Status of every solver call. Whatever feedback returns, it writes a control (an MHE:
  * an estimate) that is finite and, for a controller, within stage 0's control bounds: the
@@ -88,7 +106,8 @@ struct rti_solver {
   rti_real JxN[RTI_NYN > 0 ? RTI_NYN * RTI_NX : 1];
   rti_real h[RTI_N * RTI_NHP], Dx[RTI_N * RTI_NHP * RTI_NX], Du[RTI_N * RTI_NHP * RTI_NU];
   rti_real hN[RTI_NHNP], DxN[RTI_NHNP * RTI_NX];
-  rti_real Gam[RTI_NGAMMA * RTI_NX * RTI_NU]; /* d x_k / d u_j */
+  rti_real Gam[RTI_GAM_IN_QP ? 1 : RTI_GAM_REALS]; /* d x_k / d u_j (RTI_GAM: here or in
+                                       the QP's Q1; an NMPC's QP's R here: RTI_QP_R_IN_GAM) */
   rti_real M[(RTI_N + 1) * RTI_NX * RTI_NX];  /* d x_k / d x_0 */
   rti_real d[(RTI_N + 1) * RTI_NX];           /* x_k offsets from the defects */
   rti_real Wk[RTI_NX * RTI_NU], Wk2[RTI_NX * RTI_NU];  /* condensing scratch */
@@ -98,7 +117,10 @@ struct rti_solver {
   rti_real rowtmp[RTI_NHP * RTI_NU];
 
   /* condensed QP: g = g0 + G dx0, row bounds = bA0 - AX0 dx0 */
-  rti_real Hc[RTI_NZ * RTI_NZ]; /* column-major, upper triangle only (the QP reads that) */
+  rti_real Hc[RTI_NZ * RTI_NZ]; /* column-major, upper triangle only (the QP reads that;
+                                   an NMPC's QP keeps its factor L in the other half; the
+                                   MHE's its R once Hm is built, and the shift's
+                                   scratch: RTI_QP_R_IN_HC, RTI_QR_IN_HC) */
   rti_real g0[RTI_NZ], G[RTI_NZ * RTI_NX], g[RTI_NZ];
   rti_real Ac[RTI_NCP * RTI_NZ];                 /* row-major */
   rti_real AX0[RTI_NCP * RTI_NX];
@@ -106,7 +128,9 @@ struct rti_solver {
   rti_real lbz[RTI_NZ], ubz[RTI_NZ];
   rti_real dx0[RTI_NX];
   rti_qp_workspace qp;
-  rti_real qp_reals[RTI_QP_WORKSPACE_REALS(RTI_NZQ, RTI_NC)];
+  rti_real qp_reals[RTI_QP_WORKSPACE_REALS_IN_H(RTI_NZQ, RTI_NC)];
+  rti_real qp_r[RTI_QP_R_IN_HC || RTI_QP_R_IN_GAM ? 1 : RTI_QP_R_REALS(RTI_NZQ)]; /* the QP's
+                                       R (packed), unless in Hc or Gam (see above) */
   rti_int qp_ints[RTI_QP_WORKSPACE_INTS(RTI_NZQ, RTI_NC)];
 
   /* estimation (MHE) only: arrival cost, the QP with the free initial state */
