@@ -41,7 +41,8 @@ void emit_tile(std::ostringstream& o, const ProductShape& s, int i0, int r, int 
   o << " 0;\n" << ind << "}\n"
     << ind << "for (l = 0; l < " << s.k << "; ++l, a += " << s.m << ") {\n";
   o << ind << "  rti_real ";
-  for (int c = 0; c < q; ++c) o << (c ? ", " : "") << "b" << c << " = b[l" << (c ? " + " + std::to_string(s.k * c) : "") << "]";
+  for (int c = 0; c < q; ++c)
+    o << (c ? ", " : "") << "b" << c << " = b[l" << (c ? " + " + std::to_string(s.k * c) : "") << "]";
   o << ";\n";
   for (int t = 0; t < nsum; ++t)
     o << ind << "  c" << t << " += a[" << t % r << "] * b" << t / r << ";\n";
@@ -51,7 +52,8 @@ void emit_tile(std::ostringstream& o, const ProductShape& s, int i0, int r, int 
 }
 
 void emit_kernel(std::ostringstream& o, const ProductShape& s) {
-  if (s.m < 0 || s.n < 0 || s.k < 0) throw std::invalid_argument("product_kernels: negative size in " + s.name);
+  if (s.m < 0 || s.n < 0 || s.k < 0)
+    throw std::invalid_argument("product_kernels: negative size in " + s.name);
   o << "/* C = A B (add: C + A B) for A " << s.m << " x " << s.k << " and B " << s.k << " x " << s.n
     << ", column-major. */\n"
     << "static void rti_mul_" << s.name
