@@ -238,6 +238,23 @@ std::string ranges_text(const SolverLayout& L) {
     << ": a value outside is IMPLAUSIBLE_INPUT.\n * Each entry's range is +-" << L.PU
     << "_PLAUSIBLE_MAX (1e8, #define it to change)" << (xs.str().empty() ? ".\n" : ", but:\n")
     << xs.str();
+  if (!L.mhe) {  // the references' (set_reference), entry by entry where not +-PLAUSIBLE_MAX
+    std::ostringstream rs;
+    auto refs = [&](const char* what, const std::vector<sym::Expr>& res) {
+      const RangeTable t = reference_plausibility(P, res);
+      for (std::size_t r = 0; r < res.size(); ++r)
+        if (t.lo[r] || t.hi[r])
+          rs << " *   " << what << "[" << r << "] in " << range(t.lo[r], t.hi[r], "PLAUSIBLE_MAX") << "\n";
+    };
+    refs("yref", P.stage.residual);
+    if (P.terminal) refs("yrefN", P.terminal->residual);
+    if (!rs.str().empty())
+      s << " *\n * Plausibility of the references (set_reference: a value outside is\n"
+           " * IMPLAUSIBLE_INPUT, get_reference_range): an entry that is a state takes its\n"
+           " * range above, else its bounds, soft ones too, widened the same way; a control\n"
+           " * its bounds widened; any other +-PLAUSIBLE_MAX:\n"
+        << rs.str();
+  }
   return s.str();
 }
 
@@ -362,8 +379,13 @@ std::vector<Call> api_calls(const SolverLayout& L) {
                             "NAN_INPUT: nothing changed.";
   c.push_back({"rti_int rti_set_reference(rti_solver *s, rti_int stage, const rti_real *yref)",
                "stage 0..N-1: yref[NY], the stage reference, or every stage's for -1; stage N:\n"
-               "yref[NYN], the terminal one.\n" +
+               "yref[NYN], the terminal one. IMPLAUSIBLE_INPUT: an entry outside its\n"
+               "plausibility (get_reference_range), nothing changed.\n" +
                    later});
+  c.push_back({"rti_int rti_get_reference_range(rti_int stage, rti_real *lo, rti_real *hi)",
+               "The plausibility set_reference checks, entry by entry: lo/hi[NY] of a stage\n"
+               "reference (stage 0..N-1 or -1), lo/hi[NYN] of the terminal one (stage N).\n"
+               "BAD_ARGUMENT: stage out of range."});
   c.push_back({"rti_int rti_set_weight(rti_solver *s, rti_int stage, const rti_real *W)",
                std::string(L.problem->stage.per_stage
                                ? "stage 0..N-1: W[NY * NY], that stage's weight (the file's `per stage`), -1:\n"

@@ -73,6 +73,21 @@ inline double wild(std::mt19937_64& rng) {
 inline bool refusable(double v) { return !(std::fabs(v) <= 1e8); }
 inline bool usable(int st) { return st == 0 || st == 1; }
 
+// The plausibility of stage j's first reference entry (set_reference refuses a value
+// outside: the range of the state or control it is, from the file's ranges and bounds).
+template <class A>
+std::pair<double, double> reference_range(int j) {
+  const int n = j < A::N ? A::ny : A::nyn;
+  std::vector<double> lo(std::max(n, 1)), hi(lo.size());
+  EXPECT_EQ(A::reference_range(j, lo.data(), hi.data()), 0);
+  return {lo[0], hi[0]};
+}
+template <class A>
+bool refused_reference(int j, double v) {
+  const auto [lo, hi] = reference_range<A>(j);
+  return !(v >= lo && v <= hi);
+}
+
 // Every stage's first reference entry set to v (random: drawn by wild), checked refused
 // where it must be; with restore, the saved references given back.
 template <class A>
@@ -85,7 +100,8 @@ void set_references(typename A::S& s, double v, bool random, const std::vector<d
     const double w = random ? wild(rng) : v;
     if (!restore) y[0] = w;
     const int st = A::set_reference(&s, j, y.data());
-    if (restore || !refusable(w))
+    EXPECT_TRUE(refusable(w) <= refused_reference<A>(j, w)) << "a range beyond PLAUSIBLE_MAX";
+    if (restore || !refused_reference<A>(j, w))
       EXPECT_EQ(st, 0) << "stage " << j << ", " << w;
     else if (!std::isfinite(w))
       EXPECT_EQ(st, A::NAN_INPUT) << "stage " << j;
@@ -232,24 +248,9 @@ Run run_loop(const Fault& f, int threads, const Run* nominal,
   return run;
 }
 
-// Cases that fail the checks of check_run today, each reported on every run instead of
-// failing the test (open: see docs/fault_recovery.md). Nothing else is exempt.
-inline bool known_failure(const std::string& solver, const std::string& fault) {
-  static const char* const known[] = {
-      "vehicle_nmpc: references 1e6 x1",       // one QP_FAILED 6 samples after the fault
-  };
-  for (const char* k : known)
-    if (solver + ": " + fault == k) return true;
-  return false;
-}
-
 // The assertions on a faulty run against the fault-free one (the file's comment).
 template <class A>
 void check_run(const Fault& f, const Run& run, const Run& nominal) {
-  if (known_failure(A::name, f.name)) {
-    std::printf("%s: %s: KNOWN FAILURE, not checked after the fault\n", A::name, f.name.c_str());
-    return;
-  }
   // an MHE keeps an accepted measurement or control in its window for N samples: its
   // fault lasts until the input leaves it
   const bool in_window = A::mhe && f.target != Target::InvertedBounds;
@@ -282,15 +283,19 @@ std::vector<Fault> faults() {
     targets.push_back({Target::AppliedControl, "applied control"});
   else
     targets.push_back({Target::Reference, "references"});
+  // a reference the solver takes (within its plausibility) is followed: replayed
   for (const auto& [t, tname] : targets)
     for (int v = 0; v < 6; ++v)
       for (int len : {1, 10})
         list.push_back({t, values[v], len, tname + " " + names[v] + " x" + std::to_string(len),
-                        false, !A::mhe && !refusable(values[v])});
+                        false,
+                        !A::mhe && (t == Target::Reference ? !refused_reference<A>(0, values[v])
+                                                           : !refusable(values[v]))});
   if (A::mhe)
     list.push_back({Target::Measurement, 1e3, kLongest, "impossible measurement x20"});
-  else
-    list.push_back({Target::Reference, 1e3, kLongest, "impossible reference x20", false, true});
+  else  // far beyond the bounds, within the plausibility: taken
+    list.push_back({Target::Reference, std::min(1e3, reference_range<A>(0).second), kLongest,
+                    "impossible reference x20", false, true});
   list.push_back({Target::InvertedBounds, 0, 1, "inverted bounds"});
   list.push_back({Target::Stale, 0, 10, "stale measurement x10"});
   list.push_back({Target::RandomMeasurement, 0, 12, "random measurement x12"});

@@ -156,21 +156,33 @@ rti_int rti_set_max_qp_iterations(rti_solver *s, rti_int n)
 }
 
 /* Stage k < N: NY values, or every stage's for k == -1; k == N: the terminal reference
- * (NYN values). */
+ * (NYN values). An entry outside its plausibility (rti_yref_lo/hi, the tables before
+ * this text) is refused before it reaches the plan: a step toward an absurd aim drives
+ * every stage's controls to their bounds, and that plan is the next linearisation's. */
 rti_int rti_set_reference(rti_solver *s, rti_int stage, const rti_real *yref)
 {
   rti_int k;
   if (stage < -1 || stage > RTI_N) return RTI_BAD_ARGUMENT;
   if (stage == RTI_N) {
     if (!rti_all_finite(RTI_NYN, yref)) return RTI_NAN_INPUT;
-    if (!rti_all_plausible(RTI_NYN, yref)) return RTI_IMPLAUSIBLE_INPUT;
+    if (!rti_in_ranges(RTI_NYN, yref, rti_yrefN_lo, rti_yrefN_hi)) return RTI_IMPLAUSIBLE_INPUT;
     rti_copy(RTI_NYN, yref, s->yrefN);
     return RTI_SOLVED;
   }
   if (!rti_all_finite(RTI_NY, yref)) return RTI_NAN_INPUT;
-  if (!rti_all_plausible(RTI_NY, yref)) return RTI_IMPLAUSIBLE_INPUT;
+  if (!rti_in_ranges(RTI_NY, yref, rti_yref_lo, rti_yref_hi)) return RTI_IMPLAUSIBLE_INPUT;
   for (k = 0; k < RTI_N; ++k)
     if (stage == -1 || stage == k) rti_copy(RTI_NY, yref, s->yref + k * RTI_NY);
+  return RTI_SOLVED;
+}
+
+/* The plausibility set_reference checks: stage 0..N-1's (NY values; -1 too), stage N's
+ * (NYN). */
+rti_int rti_get_reference_range(rti_int stage, rti_real *lo, rti_real *hi)
+{
+  if (stage < -1 || stage > RTI_N) return RTI_BAD_ARGUMENT;
+  rti_copy(stage == RTI_N ? RTI_NYN : RTI_NY, stage == RTI_N ? rti_yrefN_lo : rti_yref_lo, lo);
+  rti_copy(stage == RTI_N ? RTI_NYN : RTI_NY, stage == RTI_N ? rti_yrefN_hi : rti_yref_hi, hi);
   return RTI_SOLVED;
 }
 
