@@ -20,3 +20,6 @@ rtigen_add_generated(mhe_lti2_gen MODEL "${CMAKE_CURRENT_SOURCE_DIR}/lti2.rti"
   SOURCES lti2_model.c lti2_model_interface.c lti2_mhe.c lti2_mhe_interface.c lti2_model.h lti2_mhe.h)
 rtigen_add_gtest(test_mhe_refused LABEL unit SOURCES test_mhe_refused.cpp
   LIBS mhe_lti2_gen Eigen3::Eigen)
+
+# The MHE's QP cap at run time: capped, reported, usable; SOLVED again once lifted.
+rtigen_add_gtest(test_mhe_qp_cap LABEL unit SOURCES test_mhe_qp_cap.cpp LIBS mhe_cart_gen)

@@ -251,7 +251,7 @@ static rti_int rti_prepare_once(rti_solver *s)
 rti_int rti_feedback(rti_solver *s, const rti_real *y, const rti_real *u_applied,
                      rti_real *x_est)
 {
-  rti_int i, k, qs, refused;
+  rti_int i, k, qs, refused, usable;
   rti_real dy[RTI_NYN > 0 ? RTI_NYN : 1], yw[RTI_NYN > 0 ? RTI_NYN : 1];
   const rti_int n = RTI_NZQ;
   if (!rti_all_finite(RTI_NYN, y) || !rti_all_finite(RTI_NUP, u_applied)) {
@@ -275,6 +275,7 @@ rti_int rti_feedback(rti_solver *s, const rti_real *y, const rti_real *u_applied
   for (i = 0; i < n; ++i) s->gm[i] *= s->cs[i];
   qs = rti_qp_solve(&s->qp, s->gm, s->lbzm, s->ubzm, s->lbAm, s->ubAm);
   rti_clamp_step(n, s->qp.z, s->lbzm, s->ubzm);
+  usable = rti_step_usable(&s->qp, qs, s->qp.z, s->lbAm, s->ubAm);
   for (i = 0; i < n; ++i) s->qp.z[i] *= s->cs[i];
   s->qp_status = qs;
   s->qp_iterations = s->qp.iter;
@@ -285,7 +286,7 @@ rti_int rti_feedback(rti_solver *s, const rti_real *y, const rti_real *u_applied
   for (i = 0; i < RTI_NMC; ++i)
     if (s->refused[RTI_NYN + i] == RTI_REFUSED_NONE)
       s->yref[(RTI_N - 1) * RTI_NY + RTI_NYN + i] = u_applied[rti_meas_ctrl[i]];
-  if (qs != RTI_QP_SOLVED && qs != RTI_QP_MAX_ITER) {
+  if (!usable) {
     rti_feedback_failed(s);
     return s->status = rti_fallback_estimate(s, x_est, RTI_QP_FAILED);
   }

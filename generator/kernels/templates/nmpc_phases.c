@@ -154,7 +154,7 @@ static rti_int rti_prepare_once(rti_solver *s)
  * when there is no usable step, ocp_recovery.c). */
 static rti_int rti_feedback_step(rti_solver *s, const rti_real *x0, rti_real *u0)
 {
-  rti_int i, k, qs;
+  rti_int i, k, qs, usable;
   if (!rti_all_finite(RTI_NX, x0)) return rti_fallback(s, u0, RTI_NAN_INPUT);
   if (!rti_in_ranges(RTI_NX, x0, rti_x_lo, rti_x_hi))
     return rti_fallback(s, u0, RTI_IMPLAUSIBLE_INPUT);
@@ -174,11 +174,12 @@ static rti_int rti_feedback_step(rti_solver *s, const rti_real *x0, rti_real *u0
   rti_qp_scale_vector(s, s->g);
   qs = rti_qp_solve(&s->qp, s->g, s->lbz, s->ubz, s->lbA, s->ubA);
   rti_clamp_step(RTI_NZ, s->qp.z, s->lbz, s->ubz);
+  usable = rti_step_usable(&s->qp, qs, s->qp.z, s->lbA, s->ubA);
   rti_qp_scale_vector(s, s->qp.z);
   s->qp_status = qs;
   s->qp_iterations = s->qp.iter;
   s->prepared = 0;
-  if (qs != RTI_QP_SOLVED && qs != RTI_QP_MAX_ITER) {
+  if (!usable) {
     /* keep the plan (this prepare's, the last good one); the next prepare starts over */
     rti_feedback_failed(s);
     return s->status = rti_fallback(s, u0, RTI_QP_FAILED);

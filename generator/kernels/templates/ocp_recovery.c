@@ -83,6 +83,28 @@ static void rti_clamp_step(rti_int n, rti_real *z, const rti_real *lb, const rti
   }
 }
 
+/* The rows' tolerance of a capped QP's iterate, relative to the bound. */
+#define RTI_ROW_TOL (1e-6 > 1000 * RTI_EPS ? 1e-6 : 1000 * RTI_EPS)
+
+/* A QP status whose step feedback takes: SOLVED, or the iteration cap's last iterate if
+ * it keeps the QP's rows (z, the QP's variables, against lbA/ubA, within RTI_ROW_TOL): the dual active set's iterates are primal feasible only at its end, and an
+ * iterate that leaves a hard row (a state bound: the MHE's friction at 1e4 against
+ * [0.01, 10] after one change of twenty) wrecks the plan the next samples start from. */
+static rti_int rti_step_usable(const rti_qp_workspace *w, rti_int qs, const rti_real *z,
+                               const rti_real *lbA, const rti_real *ubA)
+{
+  rti_int r, j;
+  if (qs == RTI_QP_SOLVED) return 1;
+  if (qs != RTI_QP_MAX_ITER) return 0;
+  for (r = 0; r < w->m; ++r) {
+    rti_real a = 0;
+    for (j = 0; j < w->n; ++j) a += w->A[r * w->n + j] * z[j];
+    if (lbA[r] > -RTI_INF && !(a >= lbA[r] - RTI_ROW_TOL * (1 + fabs(lbA[r])))) return 0;
+    if (ubA[r] < RTI_INF && !(a <= ubA[r] + RTI_ROW_TOL * (1 + fabs(ubA[r])))) return 0;
+  }
+  return 1;
+}
+
 /* The plan re-initialised, the warm starts cleared; the user's data stay. From the last
  * good plan, or, with `held` (or before any good plan), the held state on every node and
  * init's controls: the guess a user would give after init. */
