@@ -79,6 +79,15 @@ std::vector<std::string> names(const char* const* n, int count, const char* fall
 // success) and QP_ITERATION_LIMIT (the iterate is finite and within the bounds).
 bool usable(const SolverInstance& s, int rc) { return rc == 0 || s.status(rc) == "qp_iteration_limit"; }
 
+// An estimate the NMPC takes: a usable status, or an MHE's IMPLAUSIBLE_INPUT, with which
+// it refused the faulty entries of the frame, used the rest and wrote the step's
+// estimate (docs/fault_recovery.md); better informed than the previous one propagated,
+// which has none of the frame.
+bool usable_estimate(const SolverInstance& s, int rc) {
+  return usable(s, rc) ||
+         (s.itf().kind == RTIGEN_KIND_MHE && s.status(rc) == "implausible_input");
+}
+
 bool all_finite(const std::vector<double>& v) {
   for (double a : v)
     if (!std::isfinite(a)) return false;
@@ -104,6 +113,12 @@ RunLog run_closed_loop(const Scenario& sc, const Setup& st, const RunOptions& op
     if (ci->np > 0 && ci->set_params) ci->set_params(ctrl->get(), -1, st.ctrl_params.data());
   }
   if (est && ei->set_threads) ei->set_threads(est->get(), opt.threads);
+  // [scenario] max_qp_iterations: both solvers' QP cap (check_scenario made sure they
+  // have the call)
+  if (sc.max_qp_iterations > 0) {
+    if (ctrl) st.ctrl_extras.set_max_qp_iterations(ctrl->get(), sc.max_qp_iterations);
+    if (est) st.est_extras.set_max_qp_iterations(est->get(), sc.max_qp_iterations);
+  }
   auto set_references = [&](int from_stage) {
     if (!ctrl || !ci->set_reference) return;
     if (!sc.yref.empty())
@@ -249,8 +264,8 @@ RunLog run_closed_loop(const Scenario& sc, const Setup& st, const RunOptions& op
   std::vector<double> plo(ci ? std::max(ci->np, 1) : 0), clo, chi;
   FaultInjector faults(sc.faults, st.fault_entry);
 
-  // An unusable estimate: the previous one, propagated over the sample by the estimator's
-  // model with the control applied then (u_prev), at the plant's parameters (e.g. the
+  // An unusable estimate (usable_estimate): the previous one, propagated over the sample
+  // by the estimator's model with the control applied then (u_prev), at the plant's parameters (e.g. the
   // road's curvature); held when the estimator's model is not registered.
   std::unique_ptr<Plant> est_plant;
   std::vector<double> pe_now, ue_model;
@@ -352,7 +367,7 @@ RunLog run_closed_loop(const Scenario& sc, const Setup& st, const RunOptions& op
       log.est.push_back(est->stats(rc));
       log.est.back().prepare_status = est_prep;
       log.est_status_names.push_back(est->status(rc));
-      const bool good = usable(*est, rc) && all_finite(estimate);
+      const bool good = usable_estimate(*est, rc) && all_finite(estimate);
       if (!good) {
         if (k > 0) propagate(latest_est);  // from the previous sample's estimate
         estimate = latest_est;

@@ -13,8 +13,9 @@
 // state that is no longer finite ends the run early (RunLog::aborted).
 //
 // An estimator failure is an estimator failure: when the estimator's status is not a
-// usable one (code 0, SOLVED, or "qp_iteration_limit"; the generated solvers' contract)
-// or its estimate is not finite, the controller gets the last estimate it was given,
+// usable one (code 0, SOLVED, or "qp_iteration_limit"; the generated solvers' contract;
+// an MHE's "implausible_input" too: it refused the faulty entries and wrote the step's
+// estimate from the rest) or its estimate is not finite, the controller gets the last estimate it was given,
 // propagated over the sample by the estimator's model (RK4, `substeps` steps) with the
 // control applied (held, when the estimator's model is not registered); counted in
 // RunLog::propagated. A controller status that is not usable means its control is the

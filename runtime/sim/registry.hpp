@@ -20,11 +20,13 @@ struct OutputFn {
 };
 
 // What a solver offers beyond rtigen_interface.h (null when unknown): its control guess
-// (nv = controls + slacks per stage, the values set_control_guess copies).
+// (nv = controls + slacks per stage, the values set_control_guess copies), and the QP's
+// cap on active-set changes per solve.
 struct SolverExtras {
   int nv = 0;
   int (*set_control_guess)(void* solver, int stage, const double* u) = nullptr;
   const double* (*get_control)(const void* solver, int stage) = nullptr;
+  int (*set_max_qp_iterations)(void* solver, int n) = nullptr;
 };
 
 struct Registry {

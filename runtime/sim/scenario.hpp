@@ -96,6 +96,9 @@ struct Scenario {
   int substeps = 10;         // RK4 steps of the plant per sample
   std::uint64_t seed = 0;
   int threads = 1;
+  // the solvers' QP cap on active-set changes per solve (set_max_qp_iterations); 0: each
+  // solver's own (its file's `qp max_iterations`)
+  int max_qp_iterations = 0;
   // [initial]
   std::vector<double> x0;           // nx
   std::vector<double> u0;           // nu; default zeros: the control "applied before" sample 0

@@ -218,6 +218,8 @@ Setup check_scenario(const Scenario& sc, const Registry& reg) {
     }
     if (auto it = reg.extras.find(e.name ? e.name : ""); it != reg.extras.end())
       st.est_extras = it->second;
+    if (sc.max_qp_iterations > 0 && !st.est_extras.set_max_qp_iterations)
+      fail(sc, "scenario.max_qp_iterations", "the estimator '" + sc.estimator + "' has no QP cap to set");
     if (const rtigen_model_interface* em = e.model ? reg.model(e.model) : nullptr;
         em && em->f && em->nx == e.nx && em->nu <= e.nu && em->np == e.np)
       st.est_model = em;
@@ -289,6 +291,8 @@ Setup check_scenario(const Scenario& sc, const Registry& reg) {
     }
     if (auto it = reg.extras.find(c.name ? c.name : ""); it != reg.extras.end())
       st.ctrl_extras = it->second;
+    if (sc.max_qp_iterations > 0 && !st.ctrl_extras.set_max_qp_iterations)
+      fail(sc, "scenario.max_qp_iterations", "the controller '" + sc.controller + "' has no QP cap to set");
     if (!sc.constraint_lower.empty() && static_cast<int>(sc.constraint_lower.size()) != c.nh)
       fail(sc, "limits.constraint_lower", "has " + std::to_string(sc.constraint_lower.size()) +
                                               " values, the controller has " + std::to_string(c.nh) +

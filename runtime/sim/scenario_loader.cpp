@@ -226,6 +226,10 @@ void read_scenario_table(Scenario& sc, const toml::table& root) {
     if (*n < 1 || *n > 256) t.fail("threads", "must be in 1..256");
     sc.threads = static_cast<int>(*n);
   }
+  if (auto n = t.integer("max_qp_iterations", false)) {
+    if (*n < 1 || *n > 1000000000) t.fail("max_qp_iterations", "must be in 1..1000000000");
+    sc.max_qp_iterations = static_cast<int>(*n);
+  }
   t.finish();
 }
 

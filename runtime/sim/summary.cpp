@@ -79,6 +79,7 @@ Evaluation evaluate(const Scenario& sc, const Setup& st, const RunOptions& opt,
     j["omp_wait_policy"] = policy ? policy : "";
   }
   j["paced"] = opt.paced;
+  if (sc.max_qp_iterations > 0) j["max_qp_iterations"] = sc.max_qp_iterations;
   j["sample_time"] = sc.sample_time;
   j["substeps"] = sc.substeps;
   j["samples_requested"] = opt.samples;

@@ -3,10 +3,10 @@
 // must meet the scenario's own criteria (both obstacles cleared, the friction estimate
 // settled after its jump), with the fault seen and dealt with: the MHE refuses the
 // faulty entries (a non-SOLVED status, counted in refused_samples; they enter its window
-// with weight 0, mhe_gate.c), the NMPC gets the previous estimate propagated by the
-// model instead (counted, and close to the true state), both solvers are SOLVED again on
-// every sample from 3 after the fault on, and the friction estimate is within the
-// scenario's 0.05 after its jump.
+// with weight 0, mhe_gate.c) and the NMPC gets the MHE's estimate from the rest of the
+// frame (not the previous one propagated: close to the true state), both solvers are
+// SOLVED again on every sample from 3 after the fault on, and the friction estimate is
+// within the scenario's 0.05 after its jump. A run with the QP capped reports it.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -51,10 +51,10 @@ TEST_P(FaultScenario, RefusesTheFrameDeadReckonsAndClearsBothObstacles) {
   EXPECT_EQ(log.est_status_names[at], "implausible_input");
   EXPECT_EQ(e["not_solved"].value("implausible_input", 0), 1) << e.dump();
   EXPECT_EQ(j["refused_samples"].get<long>(), 1);
-  // ... and the NMPC got the previous estimate propagated by the model: close to the truth
-  EXPECT_GT(j["propagated_estimates"].get<long>(), 0);
-  EXPECT_EQ(j["propagated_estimates"].get<long>(), e["not_solved_total"].get<long>());
-  EXPECT_EQ(log.est_propagated[at], 1);
+  // ... and the NMPC got the MHE's estimate from the frame's other entries (no dead
+  // reckoning: the MHE's status was never one without an estimate): close to the truth
+  EXPECT_EQ(j["propagated_estimates"].get<long>(), 0);
+  EXPECT_EQ(log.est_propagated[at], 0);
   const int ey = 0, vx = 2;
   ASSERT_EQ(log.estimate_names[ey], "ey");
   ASSERT_EQ(log.estimate_names[vx], "vx");
@@ -85,6 +85,41 @@ TEST_P(FaultScenario, RefusesTheFrameDeadReckonsAndClearsBothObstacles) {
   EXPECT_LT(after["settle_distance"].get<double>(), 20.0);
   EXPECT_LT(after["rms_error_after_settling"].get<double>(), mu["tolerance"].get<double>());
   EXPECT_TRUE(ev.success) << j["failed_criteria"].dump();
+}
+
+// [scenario] max_qp_iterations (here through --set's override): both solvers' QP stops at
+// the cap, the loop reports the capped solves by the status the generated solvers give
+// (qp_iteration_limit: the last iterate used) and the cap in summary.json.
+TEST(ScenarioQpCap, CappedSolvesReportTheLimit) {
+  const std::string file = std::string(RTIGEN_SOURCE_DIR) + "/scenarios/icy_obstacles.toml";
+  const Scenario sc = load_scenario(file, {"scenario.max_qp_iterations=1"});
+  ASSERT_EQ(sc.max_qp_iterations, 1);
+  const rtigen::sim::Setup st = check_scenario(sc, builtin_registry());
+  const RunOptions opt = run_options(sc, -1, 1, 70);
+  const RunLog log = run_closed_loop(sc, st, opt);
+  const Evaluation ev = evaluate(sc, st, opt, log);
+  ASSERT_FALSE(log.aborted) << log.abort_reason;
+  EXPECT_EQ(ev.summary["max_qp_iterations"], 1);
+  long limited = 0;
+  for (long k = 0; k < log.samples; ++k)
+    for (const auto* calls : {&log.ctrl, &log.est}) {
+      const SolverCall& c = (*calls)[k];
+      const std::string& name = (calls == &log.ctrl ? log.ctrl_status_names : log.est_status_names)[k];
+      if (name == "qp_iteration_limit") {  // the QP stopped at the cap (RTI_QP_MAX_ITER)
+        ++limited;
+        EXPECT_EQ(c.qp_status, 1) << k;
+        EXPECT_GE(c.qp_iterations, 1) << k;
+      }
+      if (name == "solved") EXPECT_EQ(c.qp_status, 0) << k;
+    }
+  EXPECT_GT(limited, 0);
+  const auto& counts = ev.summary["status_counts"];
+  EXPECT_EQ(counts["controller"]["not_solved"].value("qp_iteration_limit", 0L) +
+                counts["estimator"]["not_solved"].value("qp_iteration_limit", 0L),
+            limited)
+      << counts.dump();
+  // a scenario that names a cap below 1 is refused
+  EXPECT_THROW(load_scenario(file, {"scenario.max_qp_iterations=0"}), ScenarioError);
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -15,8 +15,11 @@
  * yhat = h(x_N) + JxN d_N the window's prediction of the newest measurement (the newest
  * node with the shooting gaps' free response, from prepare) and sigma_i = WN_ii^-1/2,
  * the measurement noise's standard deviation. A frame with more than half of its entries
- * refused is refused whole (a frame fault, as a dropped frame read as zeros: its entries
- * near their predictions are as wrong as the others). Entry i's gate is disarmed after
+ * refused is refused whole (a frame fault: its entries near their predictions are as
+ * wrong as the others), and so is a frame of exact zeros with an entry refused (a
+ * dropped frame read as zeros: noisy sensors do not all read 0.0 at once while the
+ * prediction of one of them is far from it, and the entries whose true values happen to
+ * be near 0 would pass their gates and pull the estimate). Entry i's gate is disarmed after
  * RTI_GATE_STREAK refusals in a row (a real jump of what it measures is then followed:
  * its next samples are held only to the loose gate of RTI_JUMP_GATE_SIGMAS, 1e4
  * standard deviations, beyond which no jump is physical: GPS 100 m, a wheel speed 10
@@ -107,11 +110,13 @@ static void rti_gate_count(rti_solver *s, rti_int i, rti_int refused, rti_int wi
 static rti_int rti_gate(rti_solver *s, const rti_real *y, const rti_real *u_applied, rti_real *yw)
 {
   rti_real yhat[RTI_NYN > 0 ? RTI_NYN : 1];
-  rti_int i, n = 0, within[RTI_NYN > 0 ? RTI_NYN : 1];
+  rti_int i, n = 0, zeros = 0, within[RTI_NYN > 0 ? RTI_NYN : 1];
   rti_predicted_measurement(s, yhat);
-  for (i = 0; i < RTI_NYN; ++i)
+  for (i = 0; i < RTI_NYN; ++i) {
     n += (s->refused[i] = rti_gate_entry(s, i, y[i], yhat[i], within + i)) != RTI_REFUSED_NONE;
-  if (2 * n > RTI_NYN)
+    zeros += y[i] == 0;
+  }
+  if (2 * n > RTI_NYN || (n > 0 && zeros == RTI_NYN))
     for (i = 0; i < RTI_NYN; ++i) s->refused[i] = RTI_REFUSED_FRAME;
   for (i = 0, n = 0; i < RTI_NYN; ++i) {
     const rti_int refused = s->refused[i] != RTI_REFUSED_NONE;
