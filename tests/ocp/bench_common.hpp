@@ -10,7 +10,9 @@
 // state every K samples, 0: none; default 100), --only NAME (only that solver),
 // --max-qp-iterations K (the QP's cap, set after init),
 // --warmup K (K prepare + feedback at the initial state before the loop, untimed: the
-// first sample's QP then starts warm, as after a real loop's start-up).
+// first sample's QP then starts warm, as after a real loop's start-up), --realtime
+// (realtime_setup.hpp: mlockall, the stack faulted in, one CPU, SCHED_FIFO where
+// permitted; what was done is the row's "realtime").
 //
 // Work per call: under valgrind --tool=callgrind each prepare and feedback is dumped on
 // its own (client requests; no-ops otherwise): scripts/perf/work_per_call.py counts the
@@ -24,6 +26,8 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "realtime_setup.hpp"
 
 #if defined(__has_include)
 #if __has_include(<valgrind/callgrind.h>)
@@ -49,6 +53,7 @@ struct Options {
   std::string only;       // empty: every solver
   int max_qp_iterations = 0;  // > 0: set_max_qp_iterations after init
   int warmup = 0;         // RTI iterations at the initial state before the loop (untimed)
+  std::string realtime;   // --realtime: what realtime_setup did; empty: not asked
 };
 inline Options& options() {
   static Options o;
@@ -74,6 +79,7 @@ inline bool parse_option(int& i, int argc, char** argv) {
   else if (a == "--only") o.only = value();
   else if (a == "--max-qp-iterations") o.max_qp_iterations = std::max(1, std::atoi(value()));
   else if (a == "--warmup") o.warmup = std::max(0, std::atoi(value()));
+  else if (a == "--realtime") o.realtime = realtime_setup(true);
   else return false;
   return true;
 }
@@ -176,7 +182,8 @@ nlohmann::json run(const char* name, int N, int nx, int nz, int nc, size_t bytes
           {"step_us_median", p["median"].get<double>() + f["median"].get<double>()},
           {"qp_iterations", iteration_stats(iters)},
           {"qp_iterations_after_kick", iteration_stats(iters_after)},
-          {"max_qp_iterations", o.max_qp_iterations}, {"warmup", o.warmup}, {"final_state", x}};
+          {"max_qp_iterations", o.max_qp_iterations}, {"warmup", o.warmup},
+          {"realtime", o.realtime.empty() ? "off" : o.realtime}, {"final_state", x}};
   if (extra.prepare_iterations) row["prepare_qp_iterations"] = iteration_stats(prep_iters);
   return row;
 }

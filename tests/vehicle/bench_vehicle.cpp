@@ -12,7 +12,9 @@
 // Writes the JSON to argv[1] (default bench_vehicle.json) and prints the table;
 // argv[2], if given, is the number of repetitions (default 9). Options: --paced (each
 // sample at its tick of the wall clock, rtigen-sim's --paced: the solvers idle between
-// samples; run with OMP_WAIT_POLICY=active), --samples K (the first K of the scenario).
+// samples; run with OMP_WAIT_POLICY=active), --samples K (the first K of the scenario),
+// --realtime (realtime_setup.hpp: mlockall and the stack; neither one CPU nor SCHED_FIFO,
+// which the runs at 2 threads cannot have).
 // Beside the times (median, p99, p99.9, max): the QP iterations per feedback of both
 // solvers (percentiles and a histogram) over every repetition at 1 thread.
 #include <algorithm>
@@ -41,9 +43,11 @@ int main(int argc, char** argv) {
   std::vector<std::string> pos;
   bool paced = false;
   long samples = -1;
+  std::string realtime = "off";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--paced") paced = true;
+    else if (a == "--realtime") realtime = bench::realtime_setup(false);  // 1 and 2 threads: no pinning, no FIFO
     else if (a == "--samples" && i + 1 < argc) samples = std::atol(argv[++i]);
     else pos.push_back(a);
   }
@@ -65,6 +69,7 @@ int main(int argc, char** argv) {
   };
   json j;
   j["scenario"] = sc.name;
+  j["realtime"] = realtime;
   j["paper_ms"] = {{"nmpc_prepare", 5.8}, {"nmpc_feedback", 15.2}, {"mhe_prepare", 5.0},
                    {"mhe_feedback", 16.6}, {"nmpc_prepare_speedup_2_threads", 1.43},
                    {"mhe_prepare_speedup_2_threads", 1.43}, {"cpu", "2.8 GHz Intel i7 mobile"}};
