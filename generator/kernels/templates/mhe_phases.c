@@ -286,8 +286,8 @@ rti_int rti_feedback(rti_solver *s, const rti_real *y, const rti_real *u_applied
   for (i = 0; i < RTI_NMC; ++i)
     if (s->refused[RTI_NYN + i] == RTI_REFUSED_NONE)
       s->yref[(RTI_N - 1) * RTI_NY + RTI_NYN + i] = u_applied[rti_meas_ctrl[i]];
-  if (!usable) {
-    rti_feedback_failed(s);
+  if (!usable) { /* a capped solve: the window and the active set kept (nmpc_phases.c) */
+    if (qs != RTI_QP_MAX_ITER) rti_feedback_failed(s);
     return s->status = rti_fallback_estimate(s, x_est, RTI_QP_FAILED);
   }
   {

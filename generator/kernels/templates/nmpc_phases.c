@@ -136,8 +136,10 @@ static rti_int rti_prepare_once(rti_solver *s)
   if (rti_linearise_and_condense(s) != 0) return s->status = RTI_INTEGRATOR_FAILED;
   k = s->qp_factor_status;
 #if RTI_QP_PREDICT
-  if (k == RTI_QP_SOLVED && s->qp_predict_status != RTI_QP_SOLVED) {
-    /* the predicted QP failed: the factorisation rebuilt from scratch */
+  if (k == RTI_QP_SOLVED && s->qp_predict_status != RTI_QP_SOLVED &&
+      s->qp_predict_status != RTI_QP_MAX_ITER) {
+    /* the predicted QP failed: the factorisation rebuilt from scratch (stopped at the
+       cap, its active set is a warm start with the changes made so far) */
     rti_qp_cold_start(&s->qp);
     k = rti_qp_factor(&s->qp, s->Hc, s->Ac);
   }
@@ -180,8 +182,10 @@ static rti_int rti_feedback_step(rti_solver *s, const rti_real *x0, rti_real *u0
   s->qp_iterations = s->qp.iter;
   s->prepared = 0;
   if (!usable) {
-    /* keep the plan (this prepare's, the last good one); the next prepare starts over */
-    rti_feedback_failed(s);
+    /* keep the plan (this prepare's, the last good one); the next prepare starts over,
+       but not after a solve the cap stopped: its plan is good and its active set, the
+       next solve's warm start, has the changes made so far */
+    if (qs != RTI_QP_MAX_ITER) rti_feedback_failed(s);
     return s->status = rti_fallback(s, u0, RTI_QP_FAILED);
   }
   /* full step: controls, then states by the linearised dynamics */
