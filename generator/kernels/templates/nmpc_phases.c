@@ -136,8 +136,10 @@ static rti_int rti_prepare_once(rti_solver *s)
   if (rti_linearise_and_condense(s) != 0) return s->status = RTI_INTEGRATOR_FAILED;
   k = s->qp_factor_status;
 #if RTI_QP_PREDICT
-  if (k == RTI_QP_SOLVED && s->qp_predict_status != RTI_QP_SOLVED) {
-    /* the predicted QP failed: the factorisation rebuilt from scratch */
+  if (k == RTI_QP_SOLVED && s->qp_predict_status != RTI_QP_SOLVED &&
+      s->qp_predict_status != RTI_QP_MAX_ITER) {
+    /* the predicted QP failed: the factorisation rebuilt from scratch (stopped at the
+       cap, its active set is a warm start with the changes made so far) */
     rti_qp_cold_start(&s->qp);
     k = rti_qp_factor(&s->qp, s->Hc, s->Ac);
   }
@@ -154,7 +156,7 @@ static rti_int rti_prepare_once(rti_solver *s)
  * when there is no usable step, ocp_recovery.c). */
 static rti_int rti_feedback_step(rti_solver *s, const rti_real *x0, rti_real *u0)
 {
-  rti_int i, k, qs;
+  rti_int i, k, qs, usable;
   if (!rti_all_finite(RTI_NX, x0)) return rti_fallback(s, u0, RTI_NAN_INPUT);
   if (!rti_in_ranges(RTI_NX, x0, rti_x_lo, rti_x_hi))
     return rti_fallback(s, u0, RTI_IMPLAUSIBLE_INPUT);
@@ -174,13 +176,16 @@ static rti_int rti_feedback_step(rti_solver *s, const rti_real *x0, rti_real *u0
   rti_qp_scale_vector(s, s->g);
   qs = rti_qp_solve(&s->qp, s->g, s->lbz, s->ubz, s->lbA, s->ubA);
   rti_clamp_step(RTI_NZ, s->qp.z, s->lbz, s->ubz);
+  usable = rti_step_usable(&s->qp, qs, s->qp.z, s->lbA, s->ubA);
   rti_qp_scale_vector(s, s->qp.z);
   s->qp_status = qs;
   s->qp_iterations = s->qp.iter;
   s->prepared = 0;
-  if (qs != RTI_QP_SOLVED && qs != RTI_QP_MAX_ITER) {
-    /* keep the plan (this prepare's, the last good one); the next prepare starts over */
-    rti_feedback_failed(s);
+  if (!usable) {
+    /* keep the plan (this prepare's, the last good one); the next prepare starts over,
+       but not after a solve the cap stopped: its plan is good and its active set, the
+       next solve's warm start, has the changes made so far */
+    if (qs != RTI_QP_MAX_ITER) rti_feedback_failed(s);
     return s->status = rti_fallback(s, u0, RTI_QP_FAILED);
   }
   /* full step: controls, then states by the linearised dynamics */
