@@ -431,9 +431,10 @@ std::vector<Call> api_calls(const SolverLayout& L) {
                    std::string(L.problem->qp_predict && !mhe ? ", and prepare's at the\npredicted state" : "") +
                    "), RTI_QP_MAX_ITERATIONS after init (the file's `qp max_iterations`).\n"
                    "It bounds the worst-case feedback time. When the QP hits it, feedback takes the\n"
-                   "QP's last iterate as the step only if it passes the output contract (a finite plan,\n"
-                   "stage 0's controls within their bounds) and returns QP_ITERATION_LIMIT; else the\n"
-                   "step is undone, the fallback written and QP_FAILED returned\n"
+                   "QP's last iterate as the step only if it keeps the QP's rows and passes the output\n"
+                   "contract (a finite plan, stage 0's controls within their bounds) and returns\n"
+                   "QP_ITERATION_LIMIT; else the step is undone, the fallback written and QP_FAILED\n"
+                   "returned, the plan and the QP's active set kept for the next sample's solve\n"
                    "(docs/fault_recovery.md). The last solve's count: the host interface's get_stats.\n"
                    "n < 1: BAD_ARGUMENT, nothing changed."});
   c.push_back({"const rti_real *rti_get_state(const rti_solver *s, rti_int stage)",

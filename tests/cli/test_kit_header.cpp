@@ -37,17 +37,18 @@ int count(const std::string& s, const std::string& what) {
 TEST(KitHeader, TheNmpcHeaderIsTheDocumentedApiOnly) {
   fs::path out = generate("vehicle_nmpc");
   const std::string h = slurp(out / "vehicle_nmpc.h");
-  // the API: 18 calls, each right after its comment
+  // the API: 19 calls, each right after its comment
   const std::regex call(R"(\*/\n(const )?[a-z_]+ \*?vehicle_nmpc_[a-z_]+\([^;]*\);)");
   const auto n = std::distance(std::sregex_iterator(h.begin(), h.end(), call), std::sregex_iterator());
-  EXPECT_EQ(n, 18);
+  EXPECT_EQ(n, 19);
   // no kernel internals: no struct members, no QP or integrator types
   EXPECT_EQ(h.find("struct vehicle_nmpc_solver {"), std::string::npos);
   EXPECT_EQ(h.find("vehicle_nmpc_qp"), std::string::npos);
   EXPECT_EQ(h.find("vehicle_nmpc_integrator"), std::string::npos);
   EXPECT_NE(h.find("#include \"vehicle_nmpc_internal.h\""), std::string::npos);
-  // 18 documented calls, the statuses and the named rows: a page a call at most, no internals
-  EXPECT_LT(count(h, "\n"), 275);
+  // 19 documented calls, the statuses, the named rows and the plausibility of x0 and of the
+  // references: a page a call at most, no internals
+  EXPECT_LT(count(h, "\n"), 300);
   // the rows named from the model (`bound obstacle: ey ...`, `bound delta ...`), with lines
   EXPECT_NE(h.find("#define VEHICLE_NMPC_H_OBSTACLE 1 /* model/vehicle_nmpc.rti:33 */"),
             std::string::npos) << h;

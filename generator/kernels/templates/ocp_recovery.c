@@ -30,7 +30,9 @@
 #define RTI_GATE_SIGMAS 1e5
 #endif
 
-/* Every entry finite and within RTI_PLAUSIBLE_MAX in magnitude (NaN fails both tests). */
+#if RTI_FREE_X0
+/* Every entry finite and within RTI_PLAUSIBLE_MAX in magnitude (NaN fails both tests):
+ * the MHE's applied controls (mhe_gate.c). */
 static rti_int rti_all_plausible(rti_int n, const rti_real *v)
 {
   rti_int i;
@@ -38,6 +40,7 @@ static rti_int rti_all_plausible(rti_int n, const rti_real *v)
     if (!(v[i] >= -RTI_PLAUSIBLE_MAX && v[i] <= RTI_PLAUSIBLE_MAX)) return 0;
   return 1;
 }
+#endif
 
 /* The plan a successful prepare linearised at becomes the last good one. */
 static void rti_keep_good_plan(rti_solver *s)
