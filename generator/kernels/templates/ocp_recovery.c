@@ -90,9 +90,11 @@ static void rti_clamp_step(rti_int n, rti_real *z, const rti_real *lb, const rti
 #define RTI_ROW_TOL (1e-6 > 1000 * RTI_EPS ? 1e-6 : 1000 * RTI_EPS)
 
 /* A QP status whose step feedback takes: SOLVED, or the iteration cap's last iterate if
- * it keeps the QP's rows (z, the QP's variables, against lbA/ubA, within RTI_ROW_TOL): the dual active set's iterates are primal feasible only at its end, and an
- * iterate that leaves a hard row (a state bound: the MHE's friction at 1e4 against
- * [0.01, 10] after one change of twenty) wrecks the plan the next samples start from. */
+ * it keeps the QP's rows (z, the QP's variables, against lbA/ubA, within RTI_ROW_TOL;
+ * recomputed, as the clamp to the simple bounds has moved z): the dual active set's
+ * iterates are primal feasible only at its end, and an iterate that leaves a hard row
+ * (a state bound: the MHE's friction at 1e4 against [0.01, 10] after one change of
+ * twenty) wrecks the plan the next samples start from. */
 static rti_int rti_step_usable(const rti_qp_workspace *w, rti_int qs, const rti_real *z,
                                const rti_real *lbA, const rti_real *ubA)
 {
@@ -102,8 +104,8 @@ static rti_int rti_step_usable(const rti_qp_workspace *w, rti_int qs, const rti_
   for (r = 0; r < w->m; ++r) {
     rti_real a = 0;
     for (j = 0; j < w->n; ++j) a += w->A[r * w->n + j] * z[j];
-    if (lbA[r] > -RTI_INF && !(a >= lbA[r] - RTI_ROW_TOL * (1 + fabs(lbA[r])))) return 0;
-    if (ubA[r] < RTI_INF && !(a <= ubA[r] + RTI_ROW_TOL * (1 + fabs(ubA[r])))) return 0;
+    if (lbA[r] > -RTI_INF && !(a >= lbA[r] - RTI_ROW_TOL * (1 + rti_fabs(lbA[r])))) return 0;
+    if (ubA[r] < RTI_INF && !(a <= ubA[r] + RTI_ROW_TOL * (1 + rti_fabs(ubA[r])))) return 0;
   }
   return 1;
 }
