@@ -280,8 +280,9 @@ RunLog run_closed_loop(const Scenario& sc, const Setup& st, const RunOptions& op
   FaultInjector faults(sc.faults, st.fault_entry);
 
   // An unusable estimate (usable_estimate): the previous one, propagated over the sample
-  // by the estimator's model with the control applied then (u_prev), at the plant's parameters (e.g. the
-  // road's curvature); held when the estimator's model is not registered.
+  // by the estimator's model with the control applied then (u_prev), at the plant's
+  // parameters (e.g. the road's curvature); held when the estimator's model is not
+  // registered.
   std::unique_ptr<Plant> est_plant;
   std::vector<double> pe_now, ue_model;
   if (est && st.est_model) {
