@@ -547,15 +547,17 @@ std::string struct_text(const SolverLayout& L, std::string* status_enum) {
   replace("RTI_MHE_MEMBERS", L.mhe ? R"(rti_real Pa[RTI_NX * RTI_NX];      /* arrival cost: square-root weight, upper triangular */
   rti_real xbar[RTI_NX];             /* arrival cost: prior of x_0 */
   rti_real Wproc[RTI_NX];            /* 1 / process noise standard deviations */
-  rti_real Hm[RTI_NZQ * RTI_NZQ];    /* QP in (dx_0, du): Hessian, upper triangle (column-major);
-                                        the QP's factor in the other half */
+  rti_real Hm[RTI_NZQ * RTI_NZQ];    /* QP in (dx_0, du): Hessian, upper triangle (column-major),
+                                        Hc its block from (NX, NX) (RTI_HC); the QP's factor
+                                        in the other half */
+  rti_real hdiag[RTI_NZ];            /* Hc's diagonal before the parts scale it */
   rti_real gbase[RTI_NZQ], gm[RTI_NZQ];
   rti_real Gy[RTI_NZQ * RTI_NYN];    /* d gradient / d newest measurement */
   rti_real Am[RTI_NCP * RTI_NZQ];    /* rows, row-major */
   rti_real lbzm[RTI_NZQ], ubzm[RTI_NZQ];
   rti_real yN_prep[RTI_NYN];         /* the terminal reference at preparation */
   rti_real x0_lin[RTI_NX], u0_lin[RTI_NV]; /* node 0 at preparation (arrival update) */
-  rti_real qr[RTI_QR_IN_HC ? 1 : RTI_QR_REALS]; /* arrival update scratch, unless in Hc */
+  rti_real qr[RTI_QR_IN_PME ? 1 : RTI_QR_REALS]; /* arrival update scratch, unless in PME */
   rti_int qrpiv[2 * RTI_NX + RTI_NV];  /* its pivot rows */
   rti_real xest[RTI_NX];             /* the newest estimate */
   rti_real cs[RTI_NZQ], rs[RTI_NCP]; /* QP scaling: variables z = cs .* zs, rows times rs */

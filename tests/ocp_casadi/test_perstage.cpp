@@ -94,10 +94,15 @@ TEST(OcpPerstage, SharedWeightRefusesOneStage) {
   EXPECT_EQ(s->W[0], 5.0);
   EXPECT_EQ(ps_shift_set_weight(s.get(), N, WN.data()), 0);
   EXPECT_EQ(s->WN[3 + NYN * 3], 4.0);
-  // one weight for all stages takes N - 1 fewer NY x NY arrays (alignment aside)
+  // one weight for all stages takes N - 1 fewer NY x NY arrays and, its stage blocks
+  // then being the same at every stage (PS_SHIFT_LS_CONST), N - 1 fewer Q_k, S_k, R_k
+  // (alignment aside)
+  static_assert(PS_SHIFT_LS_CONST && !PS_WEIGHTS_LS_CONST, "the blocks kept once");
+  constexpr int NX = PS_SHIFT_NX, NU = PS_SHIFT_NU;
+  const size_t blocks = (N - 1) * (NX * NX + NX * NU + NU * NU) * sizeof(double);
   const size_t saved = sizeof(ps_weights_solver) - sizeof(ps_shift_solver);
-  EXPECT_GE(saved, (N - 1) * NY * NY * sizeof(double));
-  EXPECT_LE(saved, (N - 1) * NY * NY * sizeof(double) + 64);
+  EXPECT_GE(saved, (N - 1) * NY * NY * sizeof(double) + blocks);
+  EXPECT_LE(saved, (N - 1) * NY * NY * sizeof(double) + blocks + 64);
 }
 
 TEST(OcpPerstage, BoundsFromEachStagesParameters) {

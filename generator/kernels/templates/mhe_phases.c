@@ -57,7 +57,7 @@ static void rti_phase_products(rti_solver *s)
   for (i = 0; i < RTI_NX; ++i)
     for (j = 0; j < RTI_NYN; ++j) T[i + RTI_NX * j] = -WJ[j + RTI_NYN * i];
   rti_zero(n * RTI_NYN, s->Gy);
-  rti_transpose(RTI_NX, RTI_NX, s->M + RTI_N * RTI_NX * RTI_NX, XT);
+  rti_transpose(RTI_NX, RTI_NX, RTI_M(s) + RTI_N * RTI_NX * RTI_NX, XT);
   rti_mul_xyx(XT, T, 0, C);
   for (j = 0; j < RTI_NYN; ++j)
     for (i = 0; i < RTI_NX; ++i) s->Gy[i + n * j] = C[i + RTI_NX * j];
@@ -73,7 +73,7 @@ static void rti_phase_products(rti_solver *s)
  * Lambda_0 + Pa'Pa + lm (Lambda_0 = P_0, the cost-to-go's last). */
 static rti_real rti_mhe_arrival_entry(const rti_solver *s, rti_int i, rti_int j)
 {
-  rti_real acc = s->P[i + RTI_NX * j];
+  rti_real acc = RTI_P(s)[i + RTI_NX * j];
   rti_int l;
   for (l = 0; l < RTI_NX; ++l) acc += s->Pa[l + RTI_NX * i] * s->Pa[l + RTI_NX * j];
   return acc + (i == j ? s->levenberg : 0);
@@ -112,7 +112,7 @@ static void rti_qp_hessian_part(rti_solver *s, rti_int part)
   for (a = 0; a < s->ncand; ++a) mark[a] = 0;
   for (i = 0; i < c1; ++i)
     cs[i] = rti_mhe_scale_of(i < RTI_NX ? rti_mhe_arrival_entry(s, i, i)
-                                        : s->Hc[(i - RTI_NX) * (RTI_NZ + 1)]);
+                                        : s->hdiag[i - RTI_NX]);
   for (j = c0; j < c1; ++j) {
     rti_real *h = s->Hm + n * j;
     const rti_int c = j - RTI_NX; /* the control of column j */
@@ -123,7 +123,7 @@ static void rti_qp_hessian_part(rti_solver *s, rti_int part)
       s->ubzm[j] = RTI_INF;
     } else {
       for (i = 0; i < RTI_NX; ++i) h[i] = s->G[c + RTI_NZ * i] * (cs[i] * cs[j]);
-      for (i = 0; i <= c; ++i) h[RTI_NX + i] = s->Hc[i + RTI_NZ * c] * (cs[RTI_NX + i] * cs[j]);
+      for (i = 0; i <= c; ++i) h[RTI_NX + i] *= cs[RTI_NX + i] * cs[j]; /* Hc's column c */
       s->lbzm[j] = s->lbu[c] <= -RTI_INF ? -RTI_INF : (s->lbu[c] - s->u[c]) / cs[j];
       s->ubzm[j] = s->ubu[c] >= RTI_INF ? RTI_INF : (s->ubu[c] - s->u[c]) / cs[j];
     }
@@ -372,7 +372,7 @@ static void rti_qr_echelon(rti_int m, rti_int n, rti_real *X, rti_int *piv, rti_
 static void rti_arrival_update(rti_solver *s)
 {
   enum { m = 2 * RTI_NX + RTI_NY, n = 2 * RTI_NX + RTI_NV };
-  rti_real *X = RTI_QR_IN_HC ? s->Hc : s->qr;
+  rti_real *X = RTI_QR_IN_PME ? s->PME : s->qr;
   rti_real ht[RTI_NY], xt[RTI_NX], dot[n + 1];
   rti_int i, j;
   const rti_real *Jx = s->Jx, *Ju = s->Ju, *A0 = s->A, *B0 = s->B;

@@ -62,19 +62,14 @@ static void rti_gauss_newton_blocks(const rti_solver *s, rti_int k, const rti_re
 
 #if RTI_LS_CONST
 /* An affine stage residual (RTI_LS_CONST): its Jacobians are the same at every point and
- * stage, so the blocks Q, S, R of every stage and W Jx, W Ju are computed once per
- * weight (set_weight clears ls_ready) instead of once per stage and sample. */
+ * stage, so the blocks Q, S, R, the same for every stage (RTI_QK, RTI_SK, RTI_RK give
+ * every stage the one), and W Jx, W Ju are computed once per weight (set_weight clears
+ * ls_ready) instead of once per stage and sample. */
 static void rti_prepare_linear_ls(rti_solver *s)
 {
-  rti_int k;
   rti_real res[RTI_NY];
   rti_stage_res(s->x, s->u, s->p, res, s->Jx, s->Ju);
   rti_gauss_newton_blocks(s, 0, s->Jx, s->Ju, s->WJx, s->WJu, s->Q, s->S, s->R);
-  for (k = 1; k < RTI_N; ++k) {
-    rti_copy(RTI_NX * RTI_NX, s->Q, s->Q + k * RTI_NX * RTI_NX);
-    rti_copy(RTI_NX * RTI_NU, s->S, s->S + k * RTI_NX * RTI_NU);
-    rti_copy(RTI_NU * RTI_NU, s->R, s->R + k * RTI_NU * RTI_NU);
-  }
   s->ls_ready = 1;
 }
 #endif
@@ -100,16 +95,15 @@ static rti_int rti_prepare_stage(rti_solver *s, rti_int k, rti_int slot)
   rti_stage_res(x, u, p, res, Jx, Ju);
   for (i = 0; i < RTI_NY; ++i) res[i] -= s->yref[k * RTI_NY + i];
 #if !RTI_LS_CONST
-  rti_gauss_newton_blocks(s, k, Jx, Ju, WJx, WJu, s->Q + k * RTI_NX * RTI_NX,
-                          s->S + k * RTI_NX * RTI_NU, s->R + k * RTI_NU * RTI_NU);
+  rti_gauss_newton_blocks(s, k, Jx, Ju, WJx, WJu, RTI_QK(s, k), RTI_SK(s, k), RTI_RK(s, k));
 #endif
   /* q = Jx' W res, r = Ju' W res */
   rti_zero(RTI_NX, q);
   rti_gemv_t(RTI_NY, RTI_NX, 1, WJx, res, q);
   rti_zero(RTI_NU, r);
   rti_gemv_t(RTI_NY, RTI_NU, 1, WJu, res, r);
-  rti_add_stage_cost(x, u, p, q, r, s->Q + k * RTI_NX * RTI_NX, s->S + k * RTI_NX * RTI_NU,
-                     s->R + k * RTI_NU * RTI_NU); /* ocp_costs.c */
+  rti_add_stage_cost(x, u, p, q, r, RTI_QK(s, k), RTI_SK(s, k), RTI_RK(s, k)); /* ocp_costs.c;
+                                       adds to the blocks only where RTI_LS_CONST is 0 */
 #if RTI_NH > 0
   rti_path(x, u, p, s->h + k * RTI_NHP, s->Dx + k * RTI_NHP * RTI_NX,
            s->Du + k * RTI_NHP * RTI_NU);
@@ -120,7 +114,7 @@ static rti_int rti_prepare_stage(rti_solver *s, rti_int k, rti_int slot)
     if (!rti_is_finite(q[j])) return RTI_INTEGRATOR_FAILED;
 #if !RTI_LS_CONST
   for (j = 0; j < RTI_NX * RTI_NX; ++j)
-    if (!rti_is_finite(s->Q[k * RTI_NX * RTI_NX + j])) return RTI_INTEGRATOR_FAILED;
+    if (!rti_is_finite(RTI_QK(s, k)[j])) return RTI_INTEGRATOR_FAILED;
 #endif
   return 0;
 }
@@ -129,7 +123,7 @@ static void rti_prepare_terminal(rti_solver *s)
 {
   rti_int i;
   const rti_real *x = s->x + RTI_N * RTI_NX, *p = s->p + RTI_N * RTI_NPP;
-  rti_real *Q = s->Q + RTI_N * RTI_NX * RTI_NX, *q = s->q + RTI_N * RTI_NX;
+  rti_real *Q = RTI_QK(s, RTI_N), *q = s->q + RTI_N * RTI_NX;
 #if RTI_NYN > 0
   rti_real *res = s->res + RTI_N * (RTI_NY > RTI_NYN ? RTI_NY : RTI_NYN);
   rti_real WJ[RTI_NYN * RTI_NX];
@@ -246,13 +240,13 @@ static void rti_condense_gam_column(rti_solver *s, rti_int j)
 static void rti_condense_free_response(rti_solver *s)
 {
   rti_int k, i;
-  rti_zero(RTI_NX * RTI_NX, s->M);
-  for (i = 0; i < RTI_NX; ++i) s->M[i + RTI_NX * i] = 1;
+  rti_zero(RTI_NX * RTI_NX, RTI_M(s));
+  for (i = 0; i < RTI_NX; ++i) RTI_M(s)[i + RTI_NX * i] = 1;
   rti_zero(RTI_NX, s->d);
   for (k = 0; k < RTI_N; ++k) {
     const rti_real *Ak = s->A + k * RTI_NX * RTI_NX;
     rti_real *dk1 = s->d + (k + 1) * RTI_NX;
-    rti_mul_xxx(Ak, s->M + k * RTI_NX * RTI_NX, 0, s->M + (k + 1) * RTI_NX * RTI_NX);
+    rti_mul_xxx(Ak, RTI_M(s) + k * RTI_NX * RTI_NX, 0, RTI_M(s) + (k + 1) * RTI_NX * RTI_NX);
     for (i = 0; i < RTI_NX; ++i)
       dk1[i] = s->xend[k * RTI_NX + i] - s->x[(k + 1) * RTI_NX + i];
     rti_gemv(RTI_NX, RTI_NX, 1, Ak, s->d + k * RTI_NX, dk1);
@@ -265,32 +259,32 @@ static void rti_put_diagonal_block(rti_solver *s, rti_int k, const rti_real *blk
   rti_int i, j;
   for (j = 0; j < RTI_NU; ++j)
     for (i = 0; i < RTI_NU; ++i)
-      s->Hc[k * RTI_NV + i + RTI_NZ * (k * RTI_NV + j)] = blk[i + RTI_NU * j];
+      RTI_HC(s)[k * RTI_NV + i + RTI_HC_LD * (k * RTI_NV + j)] = blk[i + RTI_NU * j];
 }
 
 /* The cost-to-go P_k = Q_k + A_k' P_{k+1} A_k (P_N = Q_N) turns the backward recursion
  * of the column blocks (W = Q_k Gam(k, j) + A_k' W) into W = P_k Gam(k, j), so with
  * E_k = S_k' + B_k' P_{k+1} A_k (NU x NX, kept for the gradient) the blocks are
  * H(k, j) = E_k Gam(k, j) for k > j and H(j, j) = R_j + B_j' P_{j+1} B_j: O(N nx^3) for
- * the P_k (this recursion, serial: only the P_k, into s->P) and O(N nx^2 nu) for E_k
+ * the P_k (this recursion, serial: only the P_k, into RTI_P) and O(N nx^2 nu) for E_k
  * and H(k, k) (rti_condense_stage_cost, a task per stage once P_{k+1} is there) and
  * O(N^2 nx nu^2) for the blocks (the rows, in parallel). Stage k once interval k is
  * shot (shot[k]), unless an interval failed; counts progress once for P_N and once per
- * P_k: N + 1 counts in all, P_0 = Lambda_0 (s->P) the last. */
+ * P_k: N + 1 counts in all, P_0 = Lambda_0 (RTI_P) the last. */
 static void rti_condense_cost_to_go(rti_solver *s, rti_rounds *r)
 {
   rti_int k;
   rti_real PA[RTI_NX * RTI_NX], T[RTI_NX * RTI_NX];
-  rti_copy(RTI_NX * RTI_NX, s->Q + RTI_N * RTI_NX * RTI_NX, s->P + RTI_N * RTI_NX * RTI_NX);
+  rti_copy(RTI_NX * RTI_NX, RTI_QK(s, RTI_N), RTI_P(s) + RTI_N * RTI_NX * RTI_NX);
   rti_count_one(&r->progress);
   for (k = RTI_N - 1; k >= 0; --k) {
-    const rti_real *Ak = s->A + k * RTI_NX * RTI_NX, *P = s->P + (k + 1) * RTI_NX * RTI_NX;
-    rti_real *Pk = s->P + k * RTI_NX * RTI_NX;
+    const rti_real *Ak = s->A + k * RTI_NX * RTI_NX, *P = RTI_P(s) + (k + 1) * RTI_NX * RTI_NX;
+    rti_real *Pk = RTI_P(s) + k * RTI_NX * RTI_NX;
     rti_wait_for(r->shot + k, 1); /* interval k's blocks */
     if (rti_seen(&r->failed)) break;
     /* P_k = Q_k + A_k' (P_{k+1} A_k) */
     rti_mul_xxx(P, Ak, 0, PA);
-    rti_copy(RTI_NX * RTI_NX, s->Q + k * RTI_NX * RTI_NX, Pk);
+    rti_copy(RTI_NX * RTI_NX, RTI_QK(s, k), Pk);
     rti_transpose(RTI_NX, RTI_NX, Ak, T);
     rti_mul_xxx(T, PA, 1, Pk);
     rti_count_one(&r->progress);
@@ -305,15 +299,15 @@ static void rti_condense_stage_cost(rti_solver *s, rti_int k)
   rti_int i, j;
   rti_real blk[RTI_NU * RTI_NU], BP[RTI_NU * RTI_NX], T[RTI_NX * RTI_NU];
   const rti_real *Ak = s->A + k * RTI_NX * RTI_NX, *Bk = s->B + k * RTI_NX * RTI_NU;
-  const rti_real *Sk = s->S + k * RTI_NX * RTI_NU, *P = s->P + (k + 1) * RTI_NX * RTI_NX;
-  rti_real *Ek = s->E + k * RTI_NU * RTI_NX;
+  const rti_real *Sk = RTI_SK(s, k), *P = RTI_P(s) + (k + 1) * RTI_NX * RTI_NX;
+  rti_real *Ek = RTI_E(s) + k * RTI_NU * RTI_NX;
   /* BP = B_k' P_{k+1}; E_k = S_k' + BP A_k; H(k, k) = R_k + BP B_k */
   rti_transpose(RTI_NX, RTI_NU, Bk, T);
   rti_mul_uxx(T, P, 0, BP);
   for (j = 0; j < RTI_NX; ++j)
     for (i = 0; i < RTI_NU; ++i) Ek[i + RTI_NU * j] = Sk[j + RTI_NX * i];
   rti_mul_uxx(BP, Ak, 1, Ek);
-  rti_copy(RTI_NU * RTI_NU, s->R + k * RTI_NU * RTI_NU, blk);
+  rti_copy(RTI_NU * RTI_NU, RTI_RK(s, k), blk);
   rti_mul_uux(BP, Bk, 1, blk);
   rti_put_diagonal_block(s, k, blk);
 }
@@ -324,11 +318,11 @@ static void rti_condense_terminal_slack_columns(rti_solver *s)
 {
   rti_int i, c;
   for (c = RTI_N * RTI_NV; c < RTI_NZ; ++c)
-    for (i = 0; i <= c; ++i) s->Hc[i + RTI_NZ * c] = 0;
+    for (i = 0; i <= c; ++i) RTI_HC(s)[i + RTI_HC_LD * c] = 0;
   for (i = 0; i < RTI_NHN; ++i)
     if (rti_soft_slackN[i] >= 0) {
       c = RTI_N * RTI_NV + rti_soft_slackN[i];
-      s->Hc[c + RTI_NZ * c] = rti_soft_l2N[i] + s->levenberg;
+      RTI_HC(s)[c + RTI_HC_LD * c] = rti_soft_l2N[i] + s->levenberg;
     }
 }
 
@@ -344,27 +338,27 @@ static void rti_condense_hessian_row(rti_solver *s, rti_int k)
 {
   rti_int j, a, b, i;
   rti_real blk[RTI_NU * RTI_NU];
-  rti_real *Hk = s->Hc + RTI_NZ * (k * RTI_NV); /* column k*NV of Hc */
+  rti_real *Hk = RTI_HC(s) + RTI_HC_LD * (k * RTI_NV); /* column k*NV of Hc */
   for (j = 0; j < k; ++j) {
-    rti_mul_uux(s->E + k * RTI_NU * RTI_NX, RTI_GAM(s, k, j), 0, blk);
+    rti_mul_uux(RTI_E(s) + k * RTI_NU * RTI_NX, RTI_GAM(s, k, j), 0, blk);
     for (a = 0; a < RTI_NU; ++a) {
-      rti_real *col = Hk + RTI_NZ * a + j * RTI_NV;
+      rti_real *col = Hk + RTI_HC_LD * a + j * RTI_NV;
       for (b = 0; b < RTI_NU; ++b) col[b] = blk[a + RTI_NU * b];
       for (b = RTI_NU; b < RTI_NV; ++b) col[b] = 0;
     }
   }
   /* the slacks' part of the diagonal block and the slacks' columns above it */
   for (a = 0; a < RTI_NV; ++a)
-    for (b = a < RTI_NU ? RTI_NU : 0; b < RTI_NV; ++b) Hk[RTI_NZ * a + k * RTI_NV + b] = 0;
+    for (b = a < RTI_NU ? RTI_NU : 0; b < RTI_NV; ++b) Hk[RTI_HC_LD * a + k * RTI_NV + b] = 0;
   for (a = RTI_NU; a < RTI_NV; ++a)
-    for (i = 0; i < k * RTI_NV; ++i) Hk[RTI_NZ * a + i] = 0;
+    for (i = 0; i < k * RTI_NV; ++i) Hk[RTI_HC_LD * a + i] = 0;
   /* slacks: diagonal L2 weight */
   for (i = 0; i < RTI_NH; ++i)
     if (rti_soft_slack[i] >= 0) {
       rti_int c = k * RTI_NV + RTI_NU + rti_soft_slack[i];
-      s->Hc[c + RTI_NZ * c] += rti_soft_l2[i];
+      RTI_HC(s)[c + RTI_HC_LD * c] += rti_soft_l2[i];
     }
-  for (i = k * RTI_NV; i < (k + 1) * RTI_NV; ++i) s->Hc[i + RTI_NZ * i] += s->levenberg;
+  for (i = k * RTI_NV; i < (k + 1) * RTI_NV; ++i) RTI_HC(s)[i + RTI_HC_LD * i] += s->levenberg;
   if (k == RTI_N - 1) rti_condense_terminal_slack_columns(s);
 #ifdef RTI_RATES
   rti_rate_hessian_column(s, k); /* ocp_rates.c */
@@ -375,7 +369,13 @@ static void rti_condense_hessian_row(rti_solver *s, rti_int k)
      slacks' rows too */
   s->hrow_finite[k] = 1;
   for (i = k * RTI_NV; !RTI_FREE_X0 && i < (k == RTI_N - 1 ? RTI_NZ : (k + 1) * RTI_NV); ++i)
-    if (rti_qp_check_finite(i + 1, s->Hc + RTI_NZ * i) != RTI_QP_SOLVED) s->hrow_finite[k] = 0;
+    if (rti_qp_check_finite(i + 1, RTI_HC(s) + RTI_HC_LD * i) != RTI_QP_SOLVED) s->hrow_finite[k] = 0;
+#if RTI_FREE_X0
+  /* the MHE's QP Hessian's parts scale Hc in place (it is their block of Hm) and each
+     needs the unscaled diagonal of the columns before its own: kept here */
+  for (i = k * RTI_NV; i < (k == RTI_N - 1 ? RTI_NZ : (k + 1) * RTI_NV); ++i)
+    s->hdiag[i] = RTI_HC(s)[i + RTI_HC_LD * i];
+#endif
 }
 
 /* The dx0 part of the gradient of stage k: G_k = E_k M_k (NU x NX), in rows k*NV.. of G
@@ -384,7 +384,7 @@ static void rti_condense_gradient_x0(rti_solver *s, rti_int k)
 {
   rti_int i, r2;
   rti_real Gk[RTI_NU * RTI_NX];
-  rti_mul_uxx(s->E + k * RTI_NU * RTI_NX, s->M + k * RTI_NX * RTI_NX, 0, Gk);
+  rti_mul_uxx(RTI_E(s) + k * RTI_NU * RTI_NX, RTI_M(s) + k * RTI_NX * RTI_NX, 0, Gk);
   for (i = 0; i < RTI_NX; ++i)
     for (r2 = 0; r2 < RTI_NV; ++r2)
       s->G[k * RTI_NV + r2 + RTI_NZ * i] = r2 < RTI_NU ? Gk[r2 + RTI_NU * i] : 0;
@@ -393,17 +393,17 @@ static void rti_condense_gradient_x0(rti_solver *s, rti_int k)
 }
 
 /* g0: backward recursion on lam (the offset part). Leaves lam = lambda_0 and, from the
- * cost-to-go, P_0 = Lambda_0 in s->P (M_0 = I). */
+ * cost-to-go, P_0 = Lambda_0 in RTI_P (M_0 = I). */
 static void rti_condense_gradient(rti_solver *s)
 {
   rti_int k, i;
-  const rti_real *QN = s->Q + RTI_N * RTI_NX * RTI_NX;
+  const rti_real *QN = RTI_QK(s, RTI_N);
   /* lam = Q_N d_N + q_N */
   rti_copy(RTI_NX, s->q + RTI_N * RTI_NX, s->lam);
   rti_gemv(RTI_NX, RTI_NX, 1, QN, s->d + RTI_N * RTI_NX, s->lam);
   for (k = RTI_N - 1; k >= 0; --k) {
     const rti_real *Ak = s->A + k * RTI_NX * RTI_NX, *Bk = s->B + k * RTI_NX * RTI_NU;
-    const rti_real *Sk = s->S + k * RTI_NX * RTI_NU, *Qk = s->Q + k * RTI_NX * RTI_NX;
+    const rti_real *Sk = RTI_SK(s, k), *Qk = RTI_QK(s, k);
     const rti_real *dk = s->d + k * RTI_NX;
     rti_real *gk = s->g0 + k * RTI_NV;
     /* g_k = r_k + S_k' d_k + B_k' lam; the slacks' entries are written whole below
@@ -476,7 +476,7 @@ static void rti_condense_row(rti_solver *s, rti_int row, rti_int k, const rti_re
   for (l = 0; l < nnz; ++l) off += dx[l] * s->d[k * RTI_NX + nzi[l]];
   for (i = 0; i < RTI_NX; ++i) {
     rti_real acc = 0;
-    for (l = 0; l < nnz; ++l) acc += dx[l] * s->M[k * RTI_NX * RTI_NX + nzi[l] + RTI_NX * i];
+    for (l = 0; l < nnz; ++l) acc += dx[l] * RTI_M(s)[k * RTI_NX * RTI_NX + nzi[l] + RTI_NX * i];
     s->AX0[row * RTI_NX + i] = acc;
   }
   s->lbA0[row] = lo <= -RTI_INF ? -RTI_INF : lo - (off + sl);
@@ -570,9 +570,9 @@ static void rti_phase_final_task(rti_solver *s);
  *      _end), after the rows (NMPC) or after the parts (MHE); the constraint rows of
  *      every stage; helpers that share the Hessian task's Cholesky blocks; the QP's
  *      row-by-row part of its factorisation (rti_qp_factor_rows_range) in two tasks,
- *      which wait until the rows and the Hessian task are done, and the final task
- *      (the end of the factorisation; the NMPC's predicted solve), and for the NMPC
- *      last the dx0 parts, for the feedback only.
+ *      which wait until the rows and the Hessian task are done (for the NMPC, the dx0
+ *      parts, for the feedback only, before them), and the final task (the end of the
+ *      factorisation; the NMPC's predicted solve).
  * Round 1 ends without a barrier: each interval counts itself (shot), and round 2's
  * tasks wait for the intervals they need, so a thread done with its intervals starts
  * the recursion (interval N-1's stage first) and follows the other's intervals as they
@@ -604,8 +604,8 @@ typedef char rti_part_statuses_fit
      1];
 /* The order they are handed out in, kind and count: the NMPC, whose Hessian task is
  * long (it factors H), starts with the Hessian rows so that it starts soonest, then
- * hands out what the final task needs, the final task, and the dx0 parts last, the
- * other threads' work while the final task runs. The MHE's Hessian task needs the dx0
+ * hands out what the final task needs (the dx0 parts too: their M and E share storage
+ * with the QP's R, which the final task writes) and the final task. The MHE's Hessian task needs the dx0
  * parts and its Hessian's parts, which come first; the stage rows, the products and
  * the gradient, which nothing before the final task needs, follow it: the other
  * threads' work while the Hessian task factors alone, before they join it (helpers).
@@ -623,9 +623,9 @@ static const rti_int rti_later_count[RTI_LATER_KINDS] = {
 #define RTI_LATER_KINDS 8
 static const rti_int rti_later_kind[RTI_LATER_KINDS] = {
     RTI_TASK_HESSIAN_ROW, RTI_TASK_PRODUCTS, RTI_TASK_GRADIENT, RTI_TASK_STAGE_ROWS,
-    RTI_TASK_SHARE, RTI_TASK_ROWS, RTI_TASK_FINAL, RTI_TASK_DX0};
+    RTI_TASK_SHARE, RTI_TASK_DX0, RTI_TASK_ROWS, RTI_TASK_FINAL};
 static const rti_int rti_later_count[RTI_LATER_KINDS] = {
-    RTI_N, 1, 1, RTI_N + 1, RTI_SHARE_TASKS, RTI_ROW_TASKS, 1, RTI_N};
+    RTI_N, 1, 1, RTI_N + 1, RTI_SHARE_TASKS, RTI_N, RTI_ROW_TASKS, 1};
 #define RTI_HESSIAN_TASK RTI_N
 #endif
 #define RTI_LATER_TASKS \
@@ -751,8 +751,11 @@ static void rti_condense_rounds(rti_solver *s, rti_rounds *r, rti_int slot)
       rti_wait_for(&r->built, RTI_N + 2);
       break;
     default: /* RTI_TASK_FINAL: the rows' parts, g0 and the products (the last reader of
-                Gam, whose storage the factorisation's Q1 may take: RTI_GAM_IN_QP) */
+                Gam, whose storage the factorisation's Q1 may take: RTI_GAM_IN_QP), and
+                the dx0 parts (the last readers of M and E, whose storage its R may take:
+                RTI_QP_R_IN_PME) */
       rti_wait_for(&r->ready, RTI_ROW_TASKS + 2);
+      rti_wait_for(&r->blocks, 2 * RTI_N);
       break;
     }
     if (!rti_seen(&r->failed)) switch (kind) { /* the work */

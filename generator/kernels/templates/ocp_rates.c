@@ -46,8 +46,8 @@ static void rti_rate_hessian_column(rti_solver *s, rti_int k)
     const rti_real w = rti_rate_w[i];
     const rti_int c = k * RTI_NV + i;
     if (w == 0) continue;
-    s->Hc[c + RTI_NZ * c] += k < RTI_N - 1 ? 2 * w : w;
-    if (k > 0) s->Hc[c - RTI_NV + RTI_NZ * c] -= w;
+    RTI_HC(s)[c + RTI_HC_LD * c] += k < RTI_N - 1 ? 2 * w : w;
+    if (k > 0) RTI_HC(s)[c - RTI_NV + RTI_HC_LD * c] -= w;
   }
 }
 

@@ -131,13 +131,13 @@ rti_int rti_init(rti_solver *s)
   s->threads = s->team = 1;
   /* the QP's Cholesky factor in its Hessian's other half (the condensing and the MHE's
      parts write the column-major upper triangle only, the half the QP reads); its R in
-     qp_r, or where the struct says (RTI_QP_R_IN_HC, RTI_QP_R_IN_GAM) */
+     qp_r, or where the struct says (RTI_QP_R_IN_PME, RTI_QP_R_IN_GAM) */
 #if RTI_FREE_X0
   rti_qp_init_in_h(&s->qp, RTI_NZQ, RTI_NC, s->qp_reals, s->qp_ints, s->Hm,
-                   RTI_QP_R_IN_HC ? s->Hc : s->qp_r);
+                   RTI_QP_R_IN_PME ? s->PME : s->qp_r);
 #else
   rti_qp_init_in_h(&s->qp, RTI_NZQ, RTI_NC, s->qp_reals, s->qp_ints, s->Hc,
-                   RTI_QP_R_IN_GAM ? s->Gam : s->qp_r);
+                   RTI_QP_R_IN_PME ? s->PME : RTI_QP_R_IN_GAM ? s->Gam : s->qp_r);
 #endif
   s->qp.settings.max_iter = RTI_QP_MAX_ITERATIONS; /* the file's `qp max_iterations` */
   RTI_INTEGRATOR_INIT

@@ -21,18 +21,41 @@
    then to the next factorisation (feedback needs a successful prepare). Gam is written
    and read only by the condensing's tasks that the last one waits for (the Gam columns,
    the Hessian's and the stage rows', the MHE's products), so it lives in Q1's storage
-   (RTI_GAM_IN_QP). The MHE's Hc is read only by its QP Hessian's parts, before the
-   factorisation: R lives there (RTI_QP_R_IN_HC), and in the shift, when neither
-   matters, the arrival update's scratch too (RTI_QR_IN_HC); else R is in Gam (an NMPC
-   whose Gam has storage of its own) or in qp_r, the scratch in qr. */
+   (RTI_GAM_IN_QP). So are the cost-to-go P, the free response M and the products E (one
+   array, PME): R lives there (RTI_QP_R_IN_PME), and in the MHE's shift, when neither
+   matters, the arrival update's scratch too (RTI_QR_IN_PME). Else R is in Gam (an NMPC
+   whose Gam has storage of its own) or in qp_r, the scratch in qr. The MHE's condensed
+   Hessian Hc is a block of its QP Hessian Hm, where the condensing writes it (RTI_HC)
+   and the QP Hessian's parts scale it in place. */
 #define RTI_GAM_REALS (RTI_NGAMMA * RTI_NX * RTI_NU)
 #define RTI_GAM_IN_QP (RTI_GAM_REALS <= RTI_NZQ * RTI_NZQ)
-#define RTI_QP_R_IN_HC (RTI_FREE_X0 && RTI_NZ * RTI_NZ >= RTI_QP_R_REALS(RTI_NZQ))
-#define RTI_QP_R_IN_GAM \
-  (!RTI_FREE_X0 && !RTI_GAM_IN_QP && RTI_GAM_REALS >= RTI_QP_R_REALS(RTI_NZQ))
+#define RTI_XX_REALS ((RTI_N + 1) * RTI_NX * RTI_NX) /* P_k or M_k, k = 0..N */
+#define RTI_PME_REALS (2 * RTI_XX_REALS + RTI_N * RTI_NU * RTI_NX)
+#define RTI_P(s) ((s)->PME)                           /* P_k: NX x NX, P_0 = Lambda_0 */
+#define RTI_M(s) ((s)->PME + RTI_XX_REALS)            /* M_k = d x_k / d x_0: NX x NX */
+#define RTI_E(s) ((s)->PME + 2 * RTI_XX_REALS)        /* E_k: NU x NX, k < N */
+#define RTI_QP_R_IN_PME (RTI_PME_REALS >= RTI_QP_R_REALS(RTI_NZQ))
+#define RTI_QP_R_IN_GAM (!RTI_FREE_X0 && !RTI_GAM_IN_QP && !RTI_QP_R_IN_PME && \
+                         RTI_GAM_REALS >= RTI_QP_R_REALS(RTI_NZQ))
 #define RTI_QR_REALS ((2 * RTI_NX + RTI_NY) * (2 * RTI_NX + RTI_NV + 1)) /* MHE: the arrival
                                                                         update's QR */
-#define RTI_QR_IN_HC (RTI_FREE_X0 && RTI_NZ * RTI_NZ >= RTI_QR_REALS)
+#define RTI_QR_IN_PME (RTI_FREE_X0 && RTI_PME_REALS >= RTI_QR_REALS)
+/* The condensed Hessian Hc (column-major, NZ x NZ, upper triangle) and its leading
+   dimension: the NMPC's own array, the MHE's block (x_0's NX rows and columns on) of Hm */
+#if RTI_FREE_X0
+#define RTI_HC(s) ((s)->Hm + RTI_NX * (RTI_NZQ + 1))
+#define RTI_HC_LD RTI_NZQ
+#else
+#define RTI_HC(s) ((s)->Hc)
+#define RTI_HC_LD RTI_NZ
+#endif
+/* The stage blocks Q_k, S_k, R_k. An affine stage residual (RTI_LS_CONST) has the same
+   blocks at every stage (one, computed once per weight), and Q_N of its own. */
+#define RTI_Q_BLOCKS (RTI_LS_CONST ? 2 : RTI_N + 1)
+#define RTI_STAGE_BLOCKS (RTI_LS_CONST ? 1 : RTI_N)
+#define RTI_QK(s, k) ((s)->Q + (RTI_LS_CONST ? ((k) < RTI_N ? 0 : 1) : (k)) * RTI_NX * RTI_NX)
+#define RTI_SK(s, k) ((s)->S + (RTI_LS_CONST ? 0 : (k)) * RTI_NX * RTI_NU)
+#define RTI_RK(s, k) ((s)->R + (RTI_LS_CONST ? 0 : (k)) * RTI_NU * RTI_NU)
 
 /* Status of every solver call. Whatever feedback returns, it writes a control (an MHE:
  * an estimate) that is finite and, for a controller, within stage 0's control bounds: the
@@ -93,9 +116,9 @@ struct rti_solver {
   rti_real xend[RTI_N * RTI_NX];          /* end states of the intervals */
   rti_real A[RTI_N * RTI_NX * RTI_NX];    /* d xend / d x_k */
   rti_real B[RTI_N * RTI_NX * RTI_NU];    /* d xend / d u_k */
-  rti_real Q[(RTI_N + 1) * RTI_NX * RTI_NX];
-  rti_real S[RTI_N * RTI_NX * RTI_NU];
-  rti_real R[RTI_N * RTI_NU * RTI_NU];
+  rti_real Q[RTI_Q_BLOCKS * RTI_NX * RTI_NX]; /* the stage blocks: RTI_QK, RTI_SK, RTI_RK */
+  rti_real S[RTI_STAGE_BLOCKS * RTI_NX * RTI_NU];
+  rti_real R[RTI_STAGE_BLOCKS * RTI_NU * RTI_NU];
   rti_real q[(RTI_N + 1) * RTI_NX];
   rti_real r[RTI_N * RTI_NU];
   rti_real res[(RTI_N + 1) * (RTI_NY > RTI_NYN ? RTI_NY : RTI_NYN)]; /* residual - ref */
@@ -108,19 +131,18 @@ struct rti_solver {
   rti_real hN[RTI_NHNP], DxN[RTI_NHNP * RTI_NX];
   rti_real Gam[RTI_GAM_IN_QP ? 1 : RTI_GAM_REALS]; /* d x_k / d u_j (RTI_GAM: here or in
                                        the QP's Q1; an NMPC's QP's R here: RTI_QP_R_IN_GAM) */
-  rti_real M[(RTI_N + 1) * RTI_NX * RTI_NX];  /* d x_k / d x_0 */
   rti_real d[(RTI_N + 1) * RTI_NX];           /* x_k offsets from the defects */
   rti_real Wk[RTI_NX * RTI_NU], Wk2[RTI_NX * RTI_NU];  /* condensing scratch */
-  rti_real E[RTI_N * RTI_NU * RTI_NX];        /* S_k' + B_k' P_{k+1} A_k */
-  rti_real P[(RTI_N + 1) * RTI_NX * RTI_NX]; /* the cost-to-go P_k, P_0 = Lambda_0 */
+  rti_real PME[RTI_PME_REALS]; /* the cost-to-go P_k, the free response M_k = d x_k / d x_0,
+                                  E_k = S_k' + B_k' P_{k+1} A_k (RTI_P, RTI_M, RTI_E); the
+                                  QP's R afterwards (RTI_QP_R_IN_PME) */
   rti_real lam[RTI_NX], lam2[RTI_NX];
   rti_real rowtmp[RTI_NHP * RTI_NU];
 
   /* condensed QP: g = g0 + G dx0, row bounds = bA0 - AX0 dx0 */
-  rti_real Hc[RTI_NZ * RTI_NZ]; /* column-major, upper triangle only (the QP reads that;
-                                   an NMPC's QP keeps its factor L in the other half; the
-                                   MHE's its R once Hm is built, and the shift's
-                                   scratch: RTI_QP_R_IN_HC, RTI_QR_IN_HC) */
+  rti_real Hc[RTI_FREE_X0 ? 1 : RTI_NZ * RTI_NZ]; /* column-major, upper triangle only (the
+                                   QP reads that and keeps its factor L in the other
+                                   half); the MHE's is in Hm (RTI_HC) */
   rti_real g0[RTI_NZ], G[RTI_NZ * RTI_NX], g[RTI_NZ];
   rti_real Ac[RTI_NCP * RTI_NZ];                 /* row-major */
   rti_real AX0[RTI_NCP * RTI_NX];
@@ -129,8 +151,8 @@ struct rti_solver {
   rti_real dx0[RTI_NX];
   rti_qp_workspace qp;
   rti_real qp_reals[RTI_QP_WORKSPACE_REALS_IN_H(RTI_NZQ, RTI_NC)];
-  rti_real qp_r[RTI_QP_R_IN_HC || RTI_QP_R_IN_GAM ? 1 : RTI_QP_R_REALS(RTI_NZQ)]; /* the QP's
-                                       R (packed), unless in Hc or Gam (see above) */
+  rti_real qp_r[RTI_QP_R_IN_PME || RTI_QP_R_IN_GAM ? 1 : RTI_QP_R_REALS(RTI_NZQ)]; /* the
+                                       QP's R (packed), unless in PME or Gam (see above) */
   rti_int qp_ints[RTI_QP_WORKSPACE_INTS(RTI_NZQ, RTI_NC)];
 
   /* estimation (MHE) only: arrival cost, the QP with the free initial state */
