@@ -45,12 +45,15 @@ foreach(cfg "pendulum;m7;double;integration" "crane;m7;double;integration"
 endforeach()
 
 # Instructions per prepare / feedback: x86-64 -O2 and -O3 (callgrind) beside the
-# Cortex-M7's (the QEMU loops' JSON above, or a run of them): `make bench` prints them.
+# Cortex-M7's in double and the Cortex-M4F's in single (the QEMU loops' JSON above, or a
+# run of them): `make bench` prints them. The fixture bench_instructions: bench_rti and
+# bench.vehicle_table3 print its rows for their solvers.
 find_program(RTIGEN_VALGRIND valgrind)
 if(RTIGEN_VALGRIND)
   add_test(NAME bench.instructions_x86_arm
     COMMAND ${Python3_EXECUTABLE} "${here}/instructions.py" --rtigen $<TARGET_FILE:rtigen>
             --work "${work}/instructions" --qemu-json-dir "${PROJECT_BINARY_DIR}"
             --json "${PROJECT_BINARY_DIR}/bench_instructions.json")
-  set_tests_properties(bench.instructions_x86_arm PROPERTIES LABELS bench TIMEOUT 3600)
+  set_tests_properties(bench.instructions_x86_arm PROPERTIES LABELS bench TIMEOUT 3600
+    FIXTURES_SETUP bench_instructions)
 endif()

@@ -80,8 +80,19 @@ set(bench_args --size pendulum_swingup=${pend_dir}/pendulum_swingup.c
 if(RTIGEN_ARM_GCC)
   list(APPEND bench_args --arm-gcc ${RTIGEN_ARM_GCC})
 endif()
-add_test(NAME bench_rti COMMAND bench_rti "${CMAKE_CURRENT_BINARY_DIR}/bench_rti.json" ${bench_args})
-set_tests_properties(bench_rti PROPERTIES LABELS bench)
+# beside the times, the instructions per call that bench.instructions_x86_arm
+# (tests/embedded, the fixture; where valgrind and QEMU are) writes
+add_test(NAME bench_rti COMMAND bench_rti "${CMAKE_CURRENT_BINARY_DIR}/bench_rti.json" ${bench_args}
+  --instructions "${PROJECT_BINARY_DIR}/bench_instructions.json")
+set_tests_properties(bench_rti PROPERTIES LABELS bench FIXTURES_REQUIRED bench_instructions)
+# The instruction table from a given JSON: its numbers printed and copied, and a missing
+# file or solver said in one line (bench_instructions_check.cmake).
+foreach(case table missing)
+  add_test(NAME bench_rti_instructions_${case}
+    COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:bench_rti> "-DWORK=${CMAKE_CURRENT_BINARY_DIR}/instructions_check"
+            -DCASE=${case} -P "${CMAKE_CURRENT_SOURCE_DIR}/bench_instructions_check.cmake")
+  set_tests_properties(bench_rti_instructions_${case} PROPERTIES LABELS unit TIMEOUT 60)
+endforeach()
 # The bench's loop options in a short paced run (in make test): the QP cap reaches the
 # solver (no feedback above 3 iterations) and the p99.9 / distribution lines are printed.
 add_test(NAME bench_rti_options_smoke

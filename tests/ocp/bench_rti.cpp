@@ -2,10 +2,14 @@
 // RTI solvers in closed loop — median, p99, p99.9, max — with the distribution of the QP
 // iterations (the plant pushed every 100 samples), solver memory (sizeof the struct),
 // the Cortex-M7 code size of each solver's .c (-O2), and how the step grows with N and
-// with the state dimension (chain of masses).
+// with the state dimension (chain of masses); beside them the instructions per call of
+// the solvers instructions.py measures (bench_instructions.hpp: x86 -O2 / -O3, QEMU's
+// Cortex-M7 and Cortex-M4F), read from --instructions FILE (default
+// bench_instructions.json) and copied into OUT.json's "instructions".
 //
 //   bench_rti OUT.json [--chain EXE]... [--size NAME=FILE.c]... [--arm-gcc PATH]
-//             [--paced] [--period-us P] [--samples K] [--kick-every K] [--only NAME]
+//             [--instructions FILE] [--paced] [--period-us P] [--samples K]
+//             [--kick-every K] [--only NAME]
 //
 // The --chain executables (bench_chain.cpp, one per n_masses / N) write one row each;
 // their rows are merged into OUT.json and the table (not with --only). The loop options
@@ -17,6 +21,7 @@
 #include <string>
 
 #include "bench_common.hpp"
+#include "bench_instructions.hpp"
 #include "crane_model.h"
 #include "crane_nmpc.h"
 #include "crane_nmpc50.h"
@@ -69,7 +74,7 @@ double exponent(double t0, double t1, double n0, double n1) { return std::log(t1
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string out_file = argc > 1 ? argv[1] : "", arm_gcc;
+  std::string out_file = argc > 1 ? argv[1] : "", arm_gcc, instructions_file = "bench_instructions.json";
   std::vector<std::string> chains;
   std::string loop_args;  // the loop options, passed on to the chain executables
   std::map<std::string, std::string> sources;
@@ -83,6 +88,7 @@ int main(int argc, char** argv) {
     std::string opt = argv[i], val = argv[++i];
     if (opt == "--chain") chains.push_back(val);
     else if (opt == "--arm-gcc") arm_gcc = val;
+    else if (opt == "--instructions") instructions_file = val;
     else if (opt == "--size" && val.find('=') != std::string::npos)
       sources[val.substr(0, val.find('='))] = val.substr(val.find('=') + 1);
   }
@@ -223,6 +229,12 @@ int main(int argc, char** argv) {
   };
   report(byN, "N", growth["with_N"]);
   report(byNx, "nx", growth["with_nx"]);
-  if (!out_file.empty()) std::ofstream(out_file) << nlohmann::json({{"solvers", out}, {"growth", growth}}).dump(2) << "\n";
+  std::vector<std::string> timed;
+  for (auto& r : out) timed.push_back(r["solver"]);
+  const nlohmann::json instructions = bench::instruction_report(instructions_file, timed);
+  if (!out_file.empty())
+    std::ofstream(out_file) << nlohmann::json({{"solvers", out}, {"growth", growth}, {"instructions", instructions}})
+                                   .dump(2)
+                            << "\n";
   return 0;
 }

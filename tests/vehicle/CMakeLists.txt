@@ -9,9 +9,13 @@ add_executable(bench_vehicle bench_vehicle.cpp machine_probe.cpp)
 target_link_libraries(bench_vehicle PRIVATE rtigen_sim_registry)
 target_include_directories(bench_vehicle PRIVATE "${PROJECT_SOURCE_DIR}/tests/ocp")  # bench_common.hpp
 target_compile_definitions(bench_vehicle PRIVATE RTIGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Beside the times, both solvers' instructions per call (bench.instructions_x86_arm, the
+# fixture; where valgrind and QEMU are).
 add_test(NAME bench.vehicle_table3
-  COMMAND bench_vehicle "${PROJECT_BINARY_DIR}/bench_vehicle.json")
-set_tests_properties(bench.vehicle_table3 PROPERTIES LABELS bench TIMEOUT 900)
+  COMMAND bench_vehicle "${PROJECT_BINARY_DIR}/bench_vehicle.json"
+          --instructions "${PROJECT_BINARY_DIR}/bench_instructions.json")
+set_tests_properties(bench.vehicle_table3 PROPERTIES LABELS bench TIMEOUT 900
+  FIXTURES_REQUIRED bench_instructions)
 
 # A failing interval in either solver's preparation: a status, not a hang, at 1-3 threads.
 rtigen_add_gtest(test_vehicle_failure LABEL unit TIMEOUT 120

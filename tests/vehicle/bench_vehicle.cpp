@@ -16,7 +16,10 @@
 // --realtime (realtime_setup.hpp: mlockall and the stack; neither one CPU nor SCHED_FIFO,
 // which the runs at 2 threads cannot have).
 // Beside the times (median, p99, p99.9, max): the QP iterations per feedback of both
-// solvers (percentiles and a histogram) over every repetition at 1 thread.
+// solvers (percentiles and a histogram) over every repetition at 1 thread, and their
+// instructions per call (bench_instructions.hpp: x86 -O2 / -O3, QEMU's Cortex-M7 and
+// Cortex-M4F) from --instructions FILE (default bench_instructions.json), copied into
+// the JSON's "instructions".
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -28,6 +31,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench_common.hpp"
+#include "bench_instructions.hpp"
 #include "closed_loop.hpp"
 #include "machine_probe.hpp"
 #include "registry.hpp"
@@ -43,12 +47,13 @@ int main(int argc, char** argv) {
   std::vector<std::string> pos;
   bool paced = false;
   long samples = -1;
-  std::string realtime = "off";
+  std::string realtime = "off", instructions_file = "bench_instructions.json";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--paced") paced = true;
     else if (a == "--realtime") realtime = bench::realtime_setup(false);  // 1 and 2 threads: no pinning, no FIFO
     else if (a == "--samples" && i + 1 < argc) samples = std::atol(argv[++i]);
+    else if (a == "--instructions" && i + 1 < argc) instructions_file = argv[++i];
     else pos.push_back(a);
   }
   const std::string out = pos.size() > 0 ? pos[0] : "bench_vehicle.json";
@@ -243,8 +248,6 @@ int main(int argc, char** argv) {
     std::string l;
     if (la && std::getline(la, l)) j["loadavg"] = l;
   }
-  std::ofstream(out) << j.dump(2) << "\n";
-
   std::printf("Table 3 (paper's scenario, %s%s; ms; median / p99 / p99.9 / max over %d runs of each)\n",
               sc.name.c_str(), paced ? ", paced" : "", reps);
   std::printf("  %-14s %-35s %-35s %s\n", "", "1 thread", "2 threads", "paper");
@@ -262,6 +265,8 @@ int main(int argc, char** argv) {
                 it["median"].get<double>(), it["p99"].get<double>(), it["p99.9"].get<double>(),
                 it["max"].get<double>(), bench::histogram_text(it).c_str());
   }
+  // the NMPC's and the MHE's generated prefixes (models/vehicle_nmpc.rti, vehicle_estimator.rti)
+  j["instructions"] = json::parse(bench::instruction_report(instructions_file, {"vehicle_nmpc", "vehicle_est"}).dump());
   std::printf("  preparation speedup (median of paired per-sample ratios; the same of each sample's\n"
               "  fastest repetition; ratio of medians):\n");
   for (int threads = 2; threads <= max_threads; ++threads)
@@ -299,6 +304,7 @@ int main(int argc, char** argv) {
                                   : "");
   }
   if (j.contains("loadavg")) std::printf("  load average: %s\n", j["loadavg"].get<std::string>().c_str());
+  std::ofstream(out) << j.dump(2) << "\n";
   std::printf("  JSON: %s\n", out.c_str());
   return ok ? 0 : 1;
 }
