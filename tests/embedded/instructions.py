@@ -109,8 +109,9 @@ def main():
     print("%-18s %-9s %12s %12s %7s %12s %12s" % ("solver", "call", "x86 -O2", "x86 -O3", "O2/O3", "Cortex-M7",
                                                   "M4F single"))
     for r in rows:
-        print("%-18s %-9s %12d %12d %7s %12s %12s" % (r["solver"], r["call"], r["x86_O2"], r["x86_O3"],
-                                                     r["O2_over_O3"], r["cortex_m7"], r["cortex_m4f_single"]))
+        ratio = "-" if r["O2_over_O3"] is None else "%.2f" % r["O2_over_O3"]
+        print("%-18s %-9s %12d %12d %7s %12s %12s" % (r["solver"], r["call"], r["x86_O2"], r["x86_O3"], ratio,
+                                                     r["cortex_m7"], r["cortex_m4f_single"]))
     if args.json:
         with open(args.json, "w") as fh:
             json.dump({"samples": [2, args.samples], "instructions": rows}, fh, indent=2)
