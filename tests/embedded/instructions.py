@@ -60,7 +60,9 @@ def arm_counts(args, loop, cpu, precision):
     """solver -> call -> the mean over the samples the host counts cover (2 .. K); {} when
     run_loop.py writes no JSON"""
     path = os.path.join(args.qemu_json_dir or args.work, "bench_qemu_%s_%s_%s.json" % (loop, cpu, precision))
-    fresh = os.path.exists(path) and all("prepare_per_sample" in v for v in json.load(open(path))["instructions"].values())
+    # a JSON older than the generator holds another generator's code: run the loop again
+    fresh = (os.path.exists(path) and os.path.getmtime(path) >= os.path.getmtime(args.rtigen) and
+             all("prepare_per_sample" in v for v in json.load(open(path))["instructions"].values()))
     if not fresh:
         os.makedirs(os.path.dirname(path), exist_ok=True)
         # not check=True: a single-precision loop that misses its criteria still writes
