@@ -57,10 +57,7 @@ def run(cmd, both=False, **kw):
 def generate(args, models):
     gen = os.path.join(args.work, "gen")
     os.makedirs(gen, exist_ok=True)
-    help_text = run([args.rtigen, "--help"])
-    flags = []
-    if args.precision == "single" and "--precision" in help_text:
-        flags = ["--precision", "single"]  # real single-precision generation
+    flags = ["--precision", args.precision]
     for m in models:
         run([args.rtigen, os.path.join(SOURCE, "models", m), "-o", gen, "-q"] + flags)
     return gen, flags
@@ -135,18 +132,15 @@ def main():
     rtol = args.rtol if args.rtol is not None else (1e-9 if args.precision == "double" else 1e-4)
     models, files, prefixes, solvers = LOOPS[args.loop]
     os.makedirs(args.work, exist_ok=True)
-    gen, gen_flags = generate(args, models)
-    defs = []
-    if args.precision == "single" and not gen_flags:  # main's single: the units' macros
-        defs = ["-D%s_SINGLE" % p.upper() for p in prefixes]
+    gen, _ = generate(args, models)
     srcs = [os.path.join(gen, f) for f in files] + [os.path.join(HERE, "loop_%s.c" % args.loop)]
     inc = ["-I" + gen, "-I" + HERE]
     host_exe = os.path.join(args.work, "host_%s" % args.loop)
-    run(["gcc"] + COMMON + defs + inc + srcs + [os.path.join(HERE, "platform_host.c"), "-o", host_exe, "-lm"])
+    run(["gcc"] + COMMON + inc + srcs + [os.path.join(HERE, "platform_host.c"), "-o", host_exe, "-lm"])
     board, cpu_flags = CPUS[args.cpu]
     elf = os.path.join(args.work, "%s_%s_%s.elf" % (args.loop, args.cpu, args.precision))
     mapfile = elf[:-4] + ".map"
-    run(["arm-none-eabi-gcc"] + cpu_flags + COMMON + defs + inc + ["-ffunction-sections", "-fdata-sections"] + srcs +
+    run(["arm-none-eabi-gcc"] + cpu_flags + COMMON + inc + ["-ffunction-sections", "-fdata-sections"] + srcs +
         [os.path.join(HERE, "platform_mps2.c"), os.path.join(HERE, "startup_mps2.c"),
          "-T", os.path.join(HERE, "mps2.ld"), "-nostartfiles", "--specs=nano.specs",
          "-Wl,--gc-sections", "-Wl,-Map=" + mapfile, "-o", elf, "-lm"])
@@ -161,7 +155,7 @@ def main():
     same, rel, ab = compare(hs, ts)
     stats = cost_stats(tc, solvers)
     result = {"loop": args.loop, "cpu": args.cpu, "board": board, "precision": args.precision,
-              "precision_from": "rtigen --precision" if gen_flags else "<PREFIX>_SINGLE macros" if defs else "double",
+              "precision_from": "rtigen --precision",
               "samples": len(ts) // len(solvers), "statuses_equal": same, "max_relative_difference": rel,
               "max_absolute_difference": ab, "rtol": rtol, "host_accepts": h_accept,
               "target_accepts": t_accept, "heap_symbols_in_map": heap,
