@@ -79,10 +79,15 @@ int main(int argc, char** argv) {
   int threads_max = 0;
   app.add_option("--threads-max", threads_max,
                  "most threads a solver's preparation runs (set_threads asks for more: this "
-                 "many); each takes one integrator scratch in the solver's struct. Default 2")
+                 "many); each takes one integrator scratch in the solver's struct. Default 2; "
+                 "1 for a single-core target")
       ->check(CLI::Range(1, 256));
   bool no_openmp = false;
-  app.add_flag("--no-openmp", no_openmp, "no OpenMP pragmas over the shooting intervals");
+  app.add_flag("--no-openmp", no_openmp,
+               "no OpenMP pragmas over the shooting intervals of the standalone integrator "
+               "<model>_integrator.c (a solver's preparation is parallel only when compiled "
+               "with OpenMP; on a single-core MCU --threads-max 1 saves the other threads' "
+               "scratch)");
   app.add_flag("-q,--quiet", opt.quiet, "print no report");
   bool no_commit = false;
   app.add_flag("--stamp-without-commit", no_commit,

@@ -94,7 +94,9 @@ std::string readme(const json& r) {
     << "```\n\nCMake targets: one static library per model (`<model>_model`, `<model>_integrator`)\n"
     << "and per solver (`<solver>`), `example_<solver>` per solver and `example` for all;\n"
     << "`-DKIT_OPENMP=ON` runs prepare's intervals in parallel. With a cross toolchain file\n"
-    << "only the libraries are built.\n";
+    << "only the libraries are built. A solver's struct holds one integrator scratch per\n"
+    << "thread it may run (`<SOLVER>_THREADS_MAX`, `rtigen --threads-max`, default 2): for a\n"
+    << "single-core target, generate with `--threads-max 1`.\n";
   return s.str();
 }
 
