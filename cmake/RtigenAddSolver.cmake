@@ -1,5 +1,6 @@
 # rtigen_add_solver(<target> MODEL <file.rti> [SOLVERS <name> ...]
-#                   [PRECISION single|double] [OPENMP] [ARGS <generator options> ...])
+#                   [PRECISION single|double] [OPENMP] [THREADS_MAX <n>]
+#                   [ARGS <generator options> ...])
 #
 # Runs the rtigen generator (the target rtigen::rtigen: installed, or built in the same
 # tree) at build time on MODEL into ${CMAKE_CURRENT_BINARY_DIR}/<target>/ and compiles
@@ -12,8 +13,12 @@
 #              the double-precision generated code), `double` is the default.
 #   OPENMP     links OpenMP (prepare's intervals in parallel, set_threads); without it
 #              the OpenMP pragmas are ignored and the code is serial.
+#   THREADS_MAX  forwarded as `--threads-max`: the integrator scratches the solver's
+#              struct holds, one per thread prepare may run. Default: the generator's
+#              (2) with OPENMP, 1 without (a serial build uses one; on a single-core
+#              microcontroller the others are RAM for nothing).
 function(rtigen_add_solver target)
-  cmake_parse_arguments(S "OPENMP" "MODEL;PRECISION" "SOLVERS;ARGS" ${ARGN})
+  cmake_parse_arguments(S "OPENMP" "MODEL;PRECISION;THREADS_MAX" "SOLVERS;ARGS" ${ARGN})
   if(NOT S_MODEL)
     message(FATAL_ERROR "rtigen_add_solver(${target}): MODEL is required")
   endif()
@@ -46,6 +51,14 @@ function(rtigen_add_solver target)
         list(APPEND defs ${S}_SINGLE)
       endforeach()
     endif()
+  endif()
+  if(S_THREADS_MAX)
+    if(NOT S_THREADS_MAX MATCHES "^[1-9][0-9]*$")
+      message(FATAL_ERROR "rtigen_add_solver(${target}): THREADS_MAX is a positive integer")
+    endif()
+    list(APPEND args --threads-max ${S_THREADS_MAX})
+  elseif(NOT S_OPENMP AND RTIGEN_GENERATOR_HAS_THREADS_MAX)
+    list(APPEND args --threads-max 1)
   endif()
   get_filename_component(model_dir "${model}" DIRECTORY)
   file(GLOB siblings "${model_dir}/*.rti" "${model_dir}/*/*.rti")

@@ -14,6 +14,9 @@ int main(void)
   if (MASS_NMPC_NH != 1 || MASS_NMPC_H_SPEED != 0) return 3; /* the named bound's row */
 #ifdef CONSUMER_SINGLE
   if (sizeof(mass_nmpc_real) != sizeof(float)) return 4;
+  if (MASS_NMPC_THREADS_MAX != 2) return 5; /* OPENMP: the generator's default */
+#else
+  if (MASS_NMPC_THREADS_MAX != 1) return 5; /* serial: rtigen_add_solver's --threads-max 1 */
 #endif
   mass_nmpc_init(&s);
   for (k = 0; k < 40; ++k) {
