@@ -12,9 +12,12 @@ endif()
 set(here "${CMAKE_CURRENT_SOURCE_DIR}")
 set(work "${CMAKE_CURRENT_BINARY_DIR}")
 
+# The paper's NMPC + MHE stay within the RAM they take now (issue 27 aims at 1.0 MB in
+# double and 0.5 MB in single; see docs/embedded.md): a change that makes them larger fails.
 add_test(NAME embedded.memory_bytes_is_sizeof
   COMMAND ${Python3_EXECUTABLE} "${here}/footprint.py" --rtigen $<TARGET_FILE:rtigen>
-          --work "${work}/memory" --memory-only)
+          --work "${work}/memory" --memory-only
+          --ram-budget vehicle_nmpc+vehicle_est=1210000:617000)
 set_tests_properties(embedded.memory_bytes_is_sizeof PROPERTIES LABELS unit TIMEOUT 600)
 
 add_test(NAME embedded.footprint_cortex_m7

@@ -121,6 +121,9 @@ def main():
     ap.add_argument("--work", required=True)
     ap.add_argument("--json")
     ap.add_argument("--memory-only", action="store_true")
+    ap.add_argument("--ram-budget", action="append", default=[],
+                    help="NAME[+NAME...]=DOUBLE:SINGLE: the solvers' structs together on a "
+                         "Cortex-M take at most that many bytes in each precision")
     args = ap.parse_args()
     out = {"cortex_m7": {}, "memory_bytes_checked": []}
     # (solver, precision) -> its report, the folder of its generated files
@@ -152,6 +155,25 @@ def main():
         with open(args.json, "w") as fh:
             json.dump(out, fh, indent=2)
     print("MEMORY_BYTES == sizeof (host, Cortex-M7): %d solvers and precisions" % len(out["memory_bytes_checked"]))
+    check_budgets(args.ram_budget, reports)
+
+
+def check_budgets(budgets, reports):
+    """each NAME+...=DOUBLE:SINGLE: the solvers' Cortex-M struct sizes added up, within it;
+    over it, the largest members say where the bytes went"""
+    over = False
+    for b in budgets:
+        names, limits = b.split("=")
+        for prec, limit in zip(("double", "single"), (int(v) for v in limits.split(":"))):
+            total = sum(reports[n, prec]["memory"]["bytes"]["ilp32"] for n in names.split("+"))
+            print("RAM %s in %s: %d bytes (budget %d)" % (names, prec, total, limit))
+            if total > limit:
+                over = True
+                for n in names.split("+"):
+                    top = reports[n, prec]["memory"]["members_ilp32"][:6]
+                    print("  %s: %s" % (n, ", ".join("%s %d" % (m["member"], m["bytes"]) for m in top)))
+    if over:
+        sys.exit("over the RAM budget")
 
 
 if __name__ == "__main__":
