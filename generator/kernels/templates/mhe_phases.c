@@ -122,7 +122,7 @@ static void rti_qp_hessian_part(rti_solver *s, rti_int part)
       s->lbzm[j] = -RTI_INF;
       s->ubzm[j] = RTI_INF;
     } else {
-      for (i = 0; i < RTI_NX; ++i) h[i] = s->G[c + RTI_NZ * i] * (cs[i] * cs[j]);
+      for (i = 0; i < RTI_NX; ++i) h[i] *= cs[i] * cs[j]; /* G's row c (RTI_G_AT) */
       for (i = 0; i <= c; ++i) h[RTI_NX + i] *= cs[RTI_NX + i] * cs[j]; /* Hc's column c */
       s->lbzm[j] = s->lbu[c] <= -RTI_INF ? -RTI_INF : (s->lbu[c] - s->u[c]) / cs[j];
       s->ubzm[j] = s->ubu[c] >= RTI_INF ? RTI_INF : (s->ubu[c] - s->u[c]) / cs[j];
@@ -192,9 +192,7 @@ static void rti_qp_rows_task(rti_solver *s, rti_int part)
     return;
   }
   for (i = r0; i < r1; ++i) {
-    rti_real *a = s->Am + i * n, norm = 0;
-    rti_copy(RTI_NX, s->AX0 + i * RTI_NX, a);
-    rti_copy(RTI_NZ, s->Ac + i * RTI_NZ, a + RTI_NX);
+    rti_real *a = s->Am + i * n, norm = 0; /* [AX0, Ac] as the condensing wrote it */
     for (j = 0; j < n; ++j) {
       a[j] *= s->cs[j];
       norm += a[j] * a[j];

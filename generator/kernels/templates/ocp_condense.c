@@ -387,9 +387,9 @@ static void rti_condense_gradient_x0(rti_solver *s, rti_int k)
   rti_mul_uxx(RTI_E(s) + k * RTI_NU * RTI_NX, RTI_M(s) + k * RTI_NX * RTI_NX, 0, Gk);
   for (i = 0; i < RTI_NX; ++i)
     for (r2 = 0; r2 < RTI_NV; ++r2)
-      s->G[k * RTI_NV + r2 + RTI_NZ * i] = r2 < RTI_NU ? Gk[r2 + RTI_NU * i] : 0;
+      RTI_G_AT(s, k * RTI_NV + r2, i) = r2 < RTI_NU ? Gk[r2 + RTI_NU * i] : 0;
   for (i = 0; k == RTI_N - 1 && i < RTI_NX; ++i) /* the terminal slacks' rows: no dx0 */
-    for (r2 = RTI_N * RTI_NV; r2 < RTI_NZ; ++r2) s->G[r2 + RTI_NZ * i] = 0;
+    for (r2 = RTI_N * RTI_NV; r2 < RTI_NZ; ++r2) RTI_G_AT(s, r2, i) = 0;
 }
 
 /* g0: backward recursion on lam (the offset part). Leaves lam = lambda_0 and, from the
@@ -448,7 +448,7 @@ static void rti_condense_row(rti_solver *s, rti_int row, rti_int k, const rti_re
                              rti_real h, rti_real lo, rti_real hi, rti_real hi2)
 {
   rti_int j, c, i, l, nnz = 0, nzi[RTI_NX];
-  rti_real *a = s->Ac + row * RTI_NZ, off = h, dx[RTI_NX], sl = 0;
+  rti_real *a = RTI_AC_ROW(s, row), off = h, dx[RTI_NX], sl = 0;
   for (i = 0; i < RTI_NX; ++i) {
     rti_real v = Dx[ldD * i];
     if (v != 0) {
@@ -477,14 +477,14 @@ static void rti_condense_row(rti_solver *s, rti_int row, rti_int k, const rti_re
   for (i = 0; i < RTI_NX; ++i) {
     rti_real acc = 0;
     for (l = 0; l < nnz; ++l) acc += dx[l] * RTI_M(s)[k * RTI_NX * RTI_NX + nzi[l] + RTI_NX * i];
-    s->AX0[row * RTI_NX + i] = acc;
+    RTI_AX0_ROW(s, row)[i] = acc;
   }
   s->lbA0[row] = lo <= -RTI_INF ? -RTI_INF : lo - (off + sl);
   s->ubA0[row] = hi >= RTI_INF ? RTI_INF : hi - (off + sl);
   if (twin >= 0) {
-    rti_copy(RTI_NZ, a, s->Ac + twin * RTI_NZ);
-    rti_copy(RTI_NX, s->AX0 + row * RTI_NX, s->AX0 + twin * RTI_NX);
-    s->Ac[twin * RTI_NZ + slack_col] = -1;
+    rti_copy(RTI_NZ, a, RTI_AC_ROW(s, twin));
+    rti_copy(RTI_NX, RTI_AX0_ROW(s, row), RTI_AX0_ROW(s, twin));
+    RTI_AC_ROW(s, twin)[slack_col] = -1;
     s->lbA0[twin] = -RTI_INF;
     s->ubA0[twin] = hi2 >= RTI_INF ? RTI_INF : hi2 - (off - sl);
   }

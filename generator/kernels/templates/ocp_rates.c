@@ -69,11 +69,11 @@ static void rti_rate_rows(rti_solver *s, rti_int k, rti_int row)
   for (j = 0; j < RTI_NRATE; ++j, ++row) {
     const rti_int i = rti_rate_u[j];
     const rti_real now = rti_rate_now(s, k, i);
-    rti_real *a = s->Ac + row * RTI_NZ;
+    rti_real *a = RTI_AC_ROW(s, row);
     for (c = 0; c < RTI_NZ; ++c) a[c] = 0;
     a[k * RTI_NV + i] = 1;
     if (k > 0) a[(k - 1) * RTI_NV + i] = -1;
-    for (c = 0; c < RTI_NX; ++c) s->AX0[row * RTI_NX + c] = 0;
+    for (c = 0; c < RTI_NX; ++c) RTI_AX0_ROW(s, row)[c] = 0;
     s->lbA0[row] = rti_rate_lo[j] <= -RTI_INF ? -RTI_INF : rti_rate_lo[j] - now;
     s->ubA0[row] = rti_rate_hi[j] >= RTI_INF ? RTI_INF : rti_rate_hi[j] - now;
   }

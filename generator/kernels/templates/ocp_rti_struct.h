@@ -41,13 +41,23 @@
                                                                         update's QR */
 #define RTI_QR_IN_PME (RTI_FREE_X0 && RTI_PME_REALS >= RTI_QR_REALS)
 /* The condensed Hessian Hc (column-major, NZ x NZ, upper triangle) and its leading
-   dimension: the NMPC's own array, the MHE's block (x_0's NX rows and columns on) of Hm */
+   dimension, the dx0 part of the gradient G (NZ x NX, column-major: entry (r, i)) and
+   row r of the constraint rows Ac (NZ entries) and of their dx0 part AX0 (NX): the
+   NMPC's own arrays; the MHE's are blocks of its QP's Hm (Hc from (NX, NX) on, G' in
+   x_0's rows) and Am (each row [AX0, Ac]), where the condensing writes them and the
+   QP's parts and row tasks scale them in place. */
 #if RTI_FREE_X0
 #define RTI_HC(s) ((s)->Hm + RTI_NX * (RTI_NZQ + 1))
 #define RTI_HC_LD RTI_NZQ
+#define RTI_G_AT(s, r, i) ((s)->Hm[(i) + RTI_NZQ * (RTI_NX + (r))])
+#define RTI_AC_ROW(s, r) ((s)->Am + (r) * RTI_NZQ + RTI_NX)
+#define RTI_AX0_ROW(s, r) ((s)->Am + (r) * RTI_NZQ)
 #else
 #define RTI_HC(s) ((s)->Hc)
 #define RTI_HC_LD RTI_NZ
+#define RTI_G_AT(s, r, i) ((s)->G[(r) + RTI_NZ * (i)])
+#define RTI_AC_ROW(s, r) ((s)->Ac + (r) * RTI_NZ)
+#define RTI_AX0_ROW(s, r) ((s)->AX0 + (r) * RTI_NX)
 #endif
 /* The stage blocks Q_k, S_k, R_k. An affine stage residual (RTI_LS_CONST) has the same
    blocks at every stage (one, computed once per weight), and Q_N of its own. */
@@ -143,9 +153,10 @@ struct rti_solver {
   rti_real Hc[RTI_FREE_X0 ? 1 : RTI_NZ * RTI_NZ]; /* column-major, upper triangle only (the
                                    QP reads that and keeps its factor L in the other
                                    half); the MHE's is in Hm (RTI_HC) */
-  rti_real g0[RTI_NZ], G[RTI_NZ * RTI_NX], g[RTI_NZ];
-  rti_real Ac[RTI_NCP * RTI_NZ];                 /* row-major */
-  rti_real AX0[RTI_NCP * RTI_NX];
+  rti_real g0[RTI_NZ], G[RTI_FREE_X0 ? 1 : RTI_NZ * RTI_NX], g[RTI_NZ]; /* G, Ac, AX0: the
+                                       MHE's are in Hm and Am (RTI_G_AT, RTI_AC_ROW, ..) */
+  rti_real Ac[RTI_FREE_X0 ? 1 : RTI_NCP * RTI_NZ]; /* row-major */
+  rti_real AX0[RTI_FREE_X0 ? 1 : RTI_NCP * RTI_NX];
   rti_real lbA0[RTI_NCP], ubA0[RTI_NCP], lbA[RTI_NCP], ubA[RTI_NCP];
   rti_real lbz[RTI_NZ], ubz[RTI_NZ];
   rti_real dx0[RTI_NX];
