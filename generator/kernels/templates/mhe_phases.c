@@ -97,7 +97,8 @@ static rti_int rti_mhe_part_column(rti_int part)
 /* Part `part` of RTI_HESSIAN_PARTS of the QP Hessian [[Lam_0 + Pa'Pa + lm, G'], [G, Hc]]
  * (a task of round 2 of rti_linearise_and_condense, once Hc, G and P_0 are complete):
  * its columns c0..c1-1, upper triangle (column-major) only, the half the QP reads and
- * the half of Hc the condensing writes, scaled as they are written and checked while
+ * the half of Hc the condensing writes (Hc and G are already in place, RTI_HC and
+ * RTI_G_AT: the arrival block is written here, the rest scaled in place), checked while
  * they are in this thread's cache, with what the QP's factorisation would scan H for
  * (see rti_qp_hessian_task): the columns' largest diagonal entry, whether each holds a
  * nonzero above the diagonal (its first nonzero ends the search: usually the first
