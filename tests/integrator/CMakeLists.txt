@@ -127,16 +127,8 @@ set_target_properties(linalg_lu_kernel PROPERTIES C_STANDARD 90 C_EXTENSIONS OFF
 target_compile_options(linalg_lu_kernel PRIVATE -Wall -Wextra -pedantic -Werror)
 # The straight-line LU the integrator emits for small Newton systems
 # (emit/lu_fixed_size), every size, strict C89, against the kernel's loops bit for bit.
-add_executable(lu_fixed_testgen lu_fixed_testgen.cpp)
-target_link_libraries(lu_fixed_testgen PRIVATE rtigen_core)
-add_custom_command(OUTPUT "${gen}/lu_fixed_sizes.c" "${gen}/lu_fixed_sizes.h"
-  COMMAND ${CMAKE_COMMAND} -E make_directory "${gen}"
-  COMMAND lu_fixed_testgen "${gen}"
-  DEPENDS lu_fixed_testgen COMMENT "lu_fixed_testgen: straight-line LU, sizes 1..16" VERBATIM)
-add_library(lu_fixed_sizes STATIC "${gen}/lu_fixed_sizes.c")
-target_include_directories(lu_fixed_sizes PUBLIC "${gen}")
-set_target_properties(lu_fixed_sizes PROPERTIES C_STANDARD 90 C_EXTENSIONS OFF)
-target_compile_options(lu_fixed_sizes PRIVATE -Wall -Wextra -pedantic -Werror)
+rtigen_add_testgen(lu_fixed_sizes GENERATOR lu_fixed_testgen SOURCE lu_fixed_testgen.cpp
+  DIR "${gen}" STEM lu_fixed_sizes COMMENT "straight-line LU, sizes 1..16")
 target_link_libraries(lu_fixed_sizes PUBLIC m)
 rtigen_add_gtest(test_linalg_lu LABEL unit SOURCES test_linalg_lu.cpp
   LIBS linalg_lu_kernel lu_fixed_sizes Eigen3::Eigen)

@@ -102,16 +102,8 @@ set_tests_properties(bench_rti_options_smoke PROPERTIES LABELS unit TIMEOUT 60
   PASS_REGULAR_EXPRESSION "pendulum_swingup +[0-9.]+ +[0-9.]+ [|] all p50 [0-9]+ p99 [0-9]+ max [0-3] [[]")
 # The condensing's register-tiled products (emit/product_kernels), every tile form,
 # strict C89, against the plain loop bit for bit.
-set(pk_gen "${CMAKE_CURRENT_BINARY_DIR}/product_kernels")
-add_executable(product_kernels_testgen product_kernels_testgen.cpp)
-target_link_libraries(product_kernels_testgen PRIVATE rtigen_core)
-add_custom_command(OUTPUT "${pk_gen}/product_kernels_sizes.c" "${pk_gen}/product_kernels_sizes.h"
-  COMMAND ${CMAKE_COMMAND} -E make_directory "${pk_gen}"
-  COMMAND product_kernels_testgen "${pk_gen}"
-  DEPENDS product_kernels_testgen COMMENT "product_kernels_testgen: tiled products" VERBATIM)
-add_library(product_kernels_sizes STATIC "${pk_gen}/product_kernels_sizes.c")
-target_include_directories(product_kernels_sizes PUBLIC "${pk_gen}")
-set_target_properties(product_kernels_sizes PROPERTIES C_STANDARD 90 C_EXTENSIONS OFF)
-target_compile_options(product_kernels_sizes PRIVATE -Wall -Wextra -pedantic-errors -Werror)
+rtigen_add_testgen(product_kernels_sizes GENERATOR product_kernels_testgen
+  SOURCE product_kernels_testgen.cpp DIR "${CMAKE_CURRENT_BINARY_DIR}/product_kernels"
+  STEM product_kernels_sizes COMMENT "tiled products")
 rtigen_add_gtest(test_product_kernels LABEL unit SOURCES test_product_kernels.cpp
   LIBS product_kernels_sizes Eigen3::Eigen)
