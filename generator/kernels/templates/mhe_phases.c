@@ -41,31 +41,37 @@ const rti_real *rti_arrival_prior(const rti_solver *s) { return s->xbar; }
  * The Hessian and the scales: rti_qp_hessian_part below; the rows: rti_qp_rows_task. */
 static rti_real rti_mhe_scale_of(rti_real d) { return d > 0 ? 1 / sqrt(d) : 1; }
 
-/* A task of round 2 of rti_linearise_and_condense, once the free response and the Gam
- * columns are there (it does not need the cost-to-go, so it runs while the recursion
- * does): the newest measurement's gradient matrix Gy = -[M_N'; Gam(N, k)'] T with
- * T = JxN' WN (NX x NYN), block by block as products of the transposed sensitivities
- * with -T. */
-static void rti_phase_products(rti_solver *s)
+/* The newest measurement's gradient matrix Gy = -[M_N'; Gam(N, k)'] T with T = JxN' WN
+ * (NX x NYN), block by block as products of the transposed sensitivities with -T: its
+ * block of x_0 (j = -1, X = M_N, with the terminal slacks' zero rows) or of control j
+ * (X = Gam(N, j), with its slacks' zero rows), written by the condensing's column tasks
+ * as they make X (rti_condense_column, rti_condense_x0_column), after the terminal
+ * cost. Each computes T, the same each time. */
+static void rti_phase_terminal_block(rti_solver *s, rti_int j, const rti_real *X)
 {
   const rti_int n = RTI_NZQ;
-  rti_int i, j, k;
+  rti_int i, l;
   rti_real T[RTI_NX * RTI_NYN], WJ[RTI_NYN * RTI_NX];
   rti_real XT[RTI_NX * (RTI_NX > RTI_NU ? RTI_NX : RTI_NU)];
   rti_real C[(RTI_NX > RTI_NU ? RTI_NX : RTI_NU) * RTI_NYN];
   rti_gemm_nn(RTI_NYN, RTI_NX, RTI_NYN, s->WN, s->JxN, 0, WJ);
   for (i = 0; i < RTI_NX; ++i)
-    for (j = 0; j < RTI_NYN; ++j) T[i + RTI_NX * j] = -WJ[j + RTI_NYN * i];
-  rti_zero(n * RTI_NYN, s->Gy);
-  rti_transpose(RTI_NX, RTI_NX, RTI_M(s) + RTI_N * RTI_NX * RTI_NX, XT);
-  rti_mul_xyx(XT, T, 0, C);
-  for (j = 0; j < RTI_NYN; ++j)
-    for (i = 0; i < RTI_NX; ++i) s->Gy[i + n * j] = C[i + RTI_NX * j];
-  for (k = 0; k < RTI_N; ++k) {
-    rti_transpose(RTI_NX, RTI_NU, RTI_GAM(s, RTI_N, k), XT);
-    rti_mul_uyx(XT, T, 0, C);
-    for (j = 0; j < RTI_NYN; ++j)
-      for (i = 0; i < RTI_NU; ++i) s->Gy[RTI_NX + k * RTI_NV + i + n * j] = C[i + RTI_NU * j];
+    for (l = 0; l < RTI_NYN; ++l) T[i + RTI_NX * l] = -WJ[l + RTI_NYN * i];
+  if (j < 0) {
+    rti_transpose(RTI_NX, RTI_NX, X, XT);
+    rti_mul_xyx(XT, T, 0, C);
+    for (l = 0; l < RTI_NYN; ++l) {
+      for (i = 0; i < RTI_NX; ++i) s->Gy[i + n * l] = C[i + RTI_NX * l];
+      for (i = RTI_NX + RTI_N * RTI_NV; i < n; ++i) s->Gy[i + n * l] = 0;
+    }
+    return;
+  }
+  rti_transpose(RTI_NX, RTI_NU, X, XT);
+  rti_mul_uyx(XT, T, 0, C);
+  for (l = 0; l < RTI_NYN; ++l) {
+    rti_real *gy = s->Gy + RTI_NX + j * RTI_NV + n * l;
+    for (i = 0; i < RTI_NU; ++i) gy[i] = C[i + RTI_NU * l];
+    for (i = RTI_NU; i < RTI_NV; ++i) gy[i] = 0;
   }
 }
 

@@ -4,7 +4,12 @@
 
 /* Nothing to add: the feedback's matrices G and AX0 come from the condensing's own
  * tasks, and the QP Hessian is Hc. */
-static void rti_phase_products(rti_solver *s) { (void)s; }
+static void rti_phase_terminal_block(rti_solver *s, rti_int j, const rti_real *X)
+{
+  (void)s;
+  (void)j;
+  (void)X;
+}
 
 #if RTI_QP_SCALING
 /* Single precision: the QP in the variables zs = z ./ qscale, qscale_i = 1 / sqrt(Hc_ii),

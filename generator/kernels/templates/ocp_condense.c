@@ -150,10 +150,10 @@ static void rti_prepare_terminal(rti_solver *s)
 
 /* The counters and flags the tasks of rti_linearise_and_condense wait on: an interval
  * failed; intervals shot and stage costs done (one per stage); stages of the cost-to-go
- * (N + 1 when done), free response, Gam columns, the Hessian rows and the dx0 parts,
- * the tasks before the Hessian task, the stage rows and the Hessian task, the Hessian
- * task's factor begun, the row tasks, the gradient and the products; round 2's next
- * task.
+ * (N + 1 when done), the gap response d, the column tasks of Gam and the x0 column
+ * task, the Hessian rows, the tasks before the Hessian task, the stage rows and the
+ * Hessian task, the Hessian task's factor begun, the row tasks and the gradient; round
+ * 2's next task.
  * Each group on cache lines of its own (the pads, RTI_CLAIM_STRIDE ints each, with
  * OpenMP only: the struct is on the stack): one thread spins on a counter while the
  * other counts another, takes its next task or reads `failed` before each task, and on
@@ -176,7 +176,7 @@ typedef struct {
   RTI_LINE_PAD(pad4)
   rti_int staged[RTI_N];
   RTI_LINE_PAD(pad5)
-  rti_int response, columns;
+  rti_int response, columns, x0col;
   RTI_LINE_PAD(pad6)
   rti_int blocks;
   RTI_LINE_PAD(pad7)
@@ -225,28 +225,14 @@ static void rti_wait_for(rti_int *count, rti_int n)
   }
 }
 
-/* Column block j of Gam: Gam(j+1, j) = B_j, Gam(k+1, j) = A_k Gam(k, j). The columns
- * are independent of each other (tasks of the parallel condensing). */
-static void rti_condense_gam_column(rti_solver *s, rti_int j)
-{
-  rti_int k;
-  rti_copy(RTI_NX * RTI_NU, s->B + j * RTI_NX * RTI_NU, RTI_GAM(s, j + 1, j));
-  for (k = j + 1; k < RTI_N; ++k)
-    rti_mul_xux(s->A + k * RTI_NX * RTI_NX, RTI_GAM(s, k, j), 0, RTI_GAM(s, k + 1, j));
-}
-
-/* The response to dx0 and to the shooting gaps: M_0 = I, M_{k+1} = A_k M_k, d_0 = 0,
- * d_{k+1} = A_k d_k + (xend_k - x_{k+1}). */
+/* The gap response: d_0 = 0, d_{k+1} = A_k d_k + (xend_k - x_{k+1}). */
 static void rti_condense_free_response(rti_solver *s)
 {
   rti_int k, i;
-  rti_zero(RTI_NX * RTI_NX, RTI_M(s));
-  for (i = 0; i < RTI_NX; ++i) RTI_M(s)[i + RTI_NX * i] = 1;
   rti_zero(RTI_NX, s->d);
   for (k = 0; k < RTI_N; ++k) {
     const rti_real *Ak = s->A + k * RTI_NX * RTI_NX;
     rti_real *dk1 = s->d + (k + 1) * RTI_NX;
-    rti_mul_xxx(Ak, RTI_M(s) + k * RTI_NX * RTI_NX, 0, RTI_M(s) + (k + 1) * RTI_NX * RTI_NX);
     for (i = 0; i < RTI_NX; ++i)
       dk1[i] = s->xend[k * RTI_NX + i] - s->x[(k + 1) * RTI_NX + i];
     rti_gemv(RTI_NX, RTI_NX, 1, Ak, s->d + k * RTI_NX, dk1);
@@ -326,27 +312,18 @@ static void rti_condense_terminal_slack_columns(rti_solver *s)
     }
 }
 
-/* Block row k of the condensed Hessian, H(k, j) = E_k Gam(k, j) for j < k, with the
- * slacks' zeros and weights and the Levenberg-Marquardt term of stage k. Each task
- * writes only the columns k*NV .. (k+1)*NV - 1 of Hc, a contiguous region of memory,
- * so no two threads share a cache line there (writing the transposed blocks too made
- * them: neighbouring column tasks wrote neighbouring rows of every later column). The
- * blocks go above the diagonal (column-major), the half the QP reads (it reads the
- * row-major lower triangle, the same entries); the other half of Hc is not written.
- * The diagonal block's controls come from the cost-to-go. */
+/* Block row k of the condensed Hessian but its blocks H(k, j), j < k, which the column
+ * tasks write (rti_condense_column): the slacks' zeros and weights and the
+ * Levenberg-Marquardt term of stage k, its rates' part, then the checks of the whole
+ * block row (once every column task is done). Each task writes only the columns k*NV ..
+ * (k+1)*NV - 1 of Hc, a contiguous region of memory. The blocks go above the diagonal
+ * (column-major), the half the QP reads (it reads the row-major lower triangle, the
+ * same entries); the other half of Hc is not written. The diagonal block's controls
+ * come from the cost-to-go. */
 static void rti_condense_hessian_row(rti_solver *s, rti_int k)
 {
-  rti_int j, a, b, i;
-  rti_real blk[RTI_NU * RTI_NU];
+  rti_int a, b, i;
   rti_real *Hk = RTI_HC(s) + RTI_HC_LD * (k * RTI_NV); /* column k*NV of Hc */
-  for (j = 0; j < k; ++j) {
-    rti_mul_uux(RTI_E(s) + k * RTI_NU * RTI_NX, RTI_GAM(s, k, j), 0, blk);
-    for (a = 0; a < RTI_NU; ++a) {
-      rti_real *col = Hk + RTI_HC_LD * a + j * RTI_NV;
-      for (b = 0; b < RTI_NU; ++b) col[b] = blk[a + RTI_NU * b];
-      for (b = RTI_NU; b < RTI_NV; ++b) col[b] = 0;
-    }
-  }
   /* the slacks' part of the diagonal block and the slacks' columns above it */
   for (a = 0; a < RTI_NV; ++a)
     for (b = a < RTI_NU ? RTI_NU : 0; b < RTI_NV; ++b) Hk[RTI_HC_LD * a + k * RTI_NV + b] = 0;
@@ -379,12 +356,12 @@ static void rti_condense_hessian_row(rti_solver *s, rti_int k)
 }
 
 /* The dx0 part of the gradient of stage k: G_k = E_k M_k (NU x NX), in rows k*NV.. of G
- * (NZ x NX). Stages independent. */
-static void rti_condense_gradient_x0(rti_solver *s, rti_int k)
+ * (NZ x NX), given M_k (the x0 column task's, rti_condense_x0_column). */
+static void rti_condense_gradient_x0(rti_solver *s, rti_int k, const rti_real *Mk)
 {
   rti_int i, r2;
   rti_real Gk[RTI_NU * RTI_NX];
-  rti_mul_uxx(RTI_E(s) + k * RTI_NU * RTI_NX, RTI_M(s) + k * RTI_NX * RTI_NX, 0, Gk);
+  rti_mul_uxx(RTI_E(s) + k * RTI_NU * RTI_NX, Mk, 0, Gk);
   for (i = 0; i < RTI_NX; ++i)
     for (r2 = 0; r2 < RTI_NV; ++r2)
       RTI_G_AT(s, k * RTI_NV + r2, i) = r2 < RTI_NU ? Gk[r2 + RTI_NU * i] : 0;
@@ -436,37 +413,38 @@ static void rti_condense_gradient(rti_solver *s)
 #endif
 }
 
-/* One constraint row of stage k: coefficients Dx Gam(k, j) for j < k, the stage's own
- * Du and slack (slack_col: its column of the QP, -1: hard), offset Dx d_k + h, x0 part
- * Dx M_k. A soft constraint's second row (twin >= 0: slack sign -1, bounds -inf .. hi2)
- * is a copy with the slack negated.
- * A path constraint usually sees a few states (a bound on ey sees one), so the products
- * run over the nonzeros of Dx only: the same sums in the same order, without the
- * zero terms (vehicle NMPC: 168k of its 4.3M instructions per step before). */
-static void rti_condense_row(rti_solver *s, rti_int row, rti_int k, const rti_real *Dx,
-                             rti_int ldD, const rti_real *Du, rti_int slack_col, rti_int twin,
-                             rti_real h, rti_real lo, rti_real hi, rti_real hi2)
+/* The nonzeros of a constraint's Dx row (stride ld): their values and states. A path
+ * constraint usually sees a few states (a bound on ey sees one), so the rows' products
+ * run over these only: the same sums in the same order, without the zero terms
+ * (vehicle NMPC: 168k of its 4.3M instructions per step before). */
+static rti_int rti_dx_nonzeros(const rti_real *Dx, rti_int ld, rti_real *dx, rti_int *nzi)
 {
-  rti_int j, c, i, l, nnz = 0, nzi[RTI_NX];
-  rti_real *a = RTI_AC_ROW(s, row), off = h, dx[RTI_NX], sl = 0;
+  rti_int i, nnz = 0;
   for (i = 0; i < RTI_NX; ++i) {
-    rti_real v = Dx[ldD * i];
+    rti_real v = Dx[ld * i];
     if (v != 0) {
       dx[nnz] = v;
       nzi[nnz++] = i;
     }
   }
-  for (j = 0; j < k; ++j) {
-    const rti_real *G = RTI_GAM(s, k, j);
-    rti_real *aj = a + j * RTI_NV;
-    for (c = 0; c < RTI_NU; ++c) {
-      rti_real acc = 0;
-      for (l = 0; l < nnz; ++l) acc += dx[l] * G[nzi[l] + RTI_NX * c];
-      aj[c] = acc;
-    }
-    for (c = RTI_NU; c < RTI_NV; ++c) aj[c] = 0;
-  }
-  for (c = (k < RTI_N ? k : RTI_N) * RTI_NV; c < RTI_NZ; ++c) a[c] = 0;
+  return nnz;
+}
+
+/* One constraint row of stage k but its parts in the columns of the stages before
+ * (Dx Gam(k, j), j < k) and in dx0 (Dx M_k), which the column tasks write
+ * (rti_condense_column, rti_condense_x0_column): the stage's own Du and slack
+ * (slack_col: its column of the QP, -1: hard), zeros in the later columns, the offset
+ * Dx d_k + h and the bounds. A soft constraint's second row (twin >= 0: slack sign -1,
+ * bounds -inf .. hi2) is the same with the slack negated. */
+static void rti_condense_row(rti_solver *s, rti_int row, rti_int k, const rti_real *Dx,
+                             rti_int ldD, const rti_real *Du, rti_int slack_col, rti_int twin,
+                             rti_real h, rti_real lo, rti_real hi, rti_real hi2)
+{
+  const rti_int c0 = (k < RTI_N ? k : RTI_N) * RTI_NV; /* the stage's first column */
+  rti_int c, l, nnz, nzi[RTI_NX];
+  rti_real *a = RTI_AC_ROW(s, row), off = h, dx[RTI_NX], sl = 0;
+  nnz = rti_dx_nonzeros(Dx, ldD, dx, nzi);
+  for (c = c0; c < RTI_NZ; ++c) a[c] = 0;
   if (k < RTI_N && Du)
     for (c = 0; c < RTI_NU; ++c) a[k * RTI_NV + c] = Du[ldD * c];
   if (slack_col >= 0) {
@@ -474,16 +452,10 @@ static void rti_condense_row(rti_solver *s, rti_int row, rti_int k, const rti_re
     sl = s->u[slack_col];
   }
   for (l = 0; l < nnz; ++l) off += dx[l] * s->d[k * RTI_NX + nzi[l]];
-  for (i = 0; i < RTI_NX; ++i) {
-    rti_real acc = 0;
-    for (l = 0; l < nnz; ++l) acc += dx[l] * RTI_M(s)[k * RTI_NX * RTI_NX + nzi[l] + RTI_NX * i];
-    RTI_AX0_ROW(s, row)[i] = acc;
-  }
   s->lbA0[row] = lo <= -RTI_INF ? -RTI_INF : lo - (off + sl);
   s->ubA0[row] = hi >= RTI_INF ? RTI_INF : hi - (off + sl);
   if (twin >= 0) {
-    rti_copy(RTI_NZ, a, RTI_AC_ROW(s, twin));
-    rti_copy(RTI_NX, RTI_AX0_ROW(s, row), RTI_AX0_ROW(s, twin));
+    rti_copy(RTI_NZ - c0, a + c0, RTI_AC_ROW(s, twin) + c0);
     RTI_AC_ROW(s, twin)[slack_col] = -1;
     s->lbA0[twin] = -RTI_INF;
     s->ubA0[twin] = hi2 >= RTI_INF ? RTI_INF : hi2 - (off - sl);
@@ -534,19 +506,100 @@ static void rti_condense_stage_rows(rti_solver *s, rti_int k)
 #endif
 }
 
-/* Defined by the phases template (nmpc_phases.c, mhe_phases.c), tasks of round 2 below:
- * its own products of the condensing's results (the MHE's feedback matrix Gy, from the
- * sensitivities); part `part` of RTI_HESSIAN_PARTS of the QP Hessian (the MHE's, built
- * from Hc, G and P_0 and scaled, once they are complete); the QP Hessian, checked,
- * its factorisation begun, which the Hessian task then shares and ends (0 if it is not
- * to be factored: the status says why); part `part` of RTI_ROW_TASKS of the QP rows'
- * row-by-row factorisation; the final task (rti_phase_final_task: the end of the
- * factorisation). */
-static void rti_phase_products(rti_solver *s);
+/* Defined by the phases template (nmpc_phases.c, mhe_phases.c): its own product of a
+ * sensitivity of x_N as the column tasks make it (the MHE's feedback matrix Gy's block:
+ * j >= 0, X = Gam(N, j), NX x NU, that of control j; j = -1, X = M_N, NX x NX, that of
+ * x_0); tasks of round 2 below: part `part` of RTI_HESSIAN_PARTS of the QP Hessian (the
+ * MHE's, built from Hc, G and P_0 and scaled, once they are complete); the QP Hessian,
+ * checked, its factorisation begun, which the Hessian task then shares and ends (0 if
+ * it is not to be factored: the status says why); part `part` of RTI_ROW_TASKS of the
+ * QP rows' row-by-row factorisation; the final task (rti_phase_final_task: the end of
+ * the factorisation). */
+static void rti_phase_terminal_block(rti_solver *s, rti_int j, const rti_real *X);
 static void rti_qp_hessian_part(rti_solver *s, rti_int part);
 static const rti_real *rti_qp_hessian_task(rti_solver *s);
 static void rti_qp_rows_task(rti_solver *s, rti_int part);
 static void rti_phase_final_task(rti_solver *s);
+
+/* The parts of the constraint rows of stage k (k = N: the terminal ones) in the columns
+ * of a sensitivity X = d x_k / d v: Dx X, w columns. j >= 0: X = Gam(k, j) (w = NU), in
+ * the columns j*NV.. of Ac (the slacks' zero); j = -1: X = M_k (w = NX), the rows' dx0
+ * part AX0. A soft constraint's twin row (after it) gets the same entries (its slack's,
+ * -1, is the stage rows' task's). Rate rows (after the path rows) have no such part. */
+static void rti_condense_rows_part(rti_solver *s, rti_int k, rti_int j, const rti_real *X,
+                                   rti_int w)
+{
+  rti_int i, c, l, nnz, row = k * RTI_NROW, nzi[RTI_NX];
+  rti_real dx[RTI_NX];
+  for (i = 0; i < (k < RTI_N ? RTI_NH : RTI_NHN); ++i) {
+    const rti_int soft = (k < RTI_N ? rti_soft_slack[i] : rti_soft_slackN[i]) >= 0;
+    rti_real *a = j >= 0 ? RTI_AC_ROW(s, row) + j * RTI_NV : RTI_AX0_ROW(s, row);
+    nnz = k < RTI_N ? rti_dx_nonzeros(s->Dx + k * RTI_NHP * RTI_NX + i, RTI_NHP, dx, nzi)
+                    : rti_dx_nonzeros(s->DxN + i, RTI_NHNP, dx, nzi);
+    for (c = 0; c < w; ++c) {
+      rti_real acc = 0;
+      for (l = 0; l < nnz; ++l) acc += dx[l] * X[nzi[l] + RTI_NX * c];
+      a[c] = acc;
+    }
+    for (c = w; j >= 0 && c < RTI_NV; ++c) a[c] = 0;
+    if (soft)
+      rti_copy(j >= 0 ? RTI_NV : RTI_NX, a,
+               j >= 0 ? RTI_AC_ROW(s, row + 1) + j * RTI_NV : RTI_AX0_ROW(s, row + 1));
+    row += soft ? 2 : 1;
+  }
+}
+
+/* Column task j of the condensing: the sensitivities Gam(k, j) = d x_k / d u_j,
+ * Gam(j+1, j) = B_j, Gam(k+1, j) = A_k Gam(k, j), one at a time (two blocks on the
+ * stack), each used at once: for H(k, j) = E_k Gam(k, j) (k < N; see
+ * rti_condense_cost_to_go), in column block k of Hc with the zeros of stage j's slacks'
+ * rows, the constraint rows of stage k (rti_condense_rows_part) and the phases' block
+ * at k = N. Nothing stores Gam. The columns are independent of each other; two of them
+ * write neighbouring rows of the same columns of Hc and of the same rows of Ac
+ * (distinct entries: with two threads, some false sharing of those cache lines). */
+static void rti_condense_column(rti_solver *s, rti_int j)
+{
+  rti_int k, a, b;
+  rti_real X[2][RTI_NX * RTI_NU], blk[RTI_NU * RTI_NU], *x = X[0], *next = X[1], *t;
+  rti_copy(RTI_NX * RTI_NU, s->B + j * RTI_NX * RTI_NU, x);
+  for (k = j + 1; k < RTI_N; ++k) {
+    rti_mul_uux(RTI_E(s) + k * RTI_NU * RTI_NX, x, 0, blk);
+    for (a = 0; a < RTI_NU; ++a) {
+      rti_real *col = RTI_HC(s) + RTI_HC_LD * (k * RTI_NV + a) + j * RTI_NV;
+      for (b = 0; b < RTI_NU; ++b) col[b] = blk[a + RTI_NU * b];
+      for (b = RTI_NU; b < RTI_NV; ++b) col[b] = 0;
+    }
+    rti_condense_rows_part(s, k, j, x, RTI_NU);
+    rti_mul_xux(s->A + k * RTI_NX * RTI_NX, x, 0, next);
+    t = x;
+    x = next;
+    next = t;
+  }
+  rti_condense_rows_part(s, RTI_N, j, x, RTI_NU);
+  rti_phase_terminal_block(s, j, x);
+}
+
+/* The x0 column task: the free response M_k = d x_k / d x_0, M_0 = I, M_{k+1} = A_k M_k,
+ * one at a time as Gam's columns are (rti_condense_column), each used at once for the
+ * gradient's dx0 part G_k = E_k M_k (k < N), the rows' dx0 part Dx M_k and the phases'
+ * block of x_0 at k = N. */
+static void rti_condense_x0_column(rti_solver *s)
+{
+  rti_int k, i;
+  rti_real M[2][RTI_NX * RTI_NX], *m = M[0], *next = M[1], *t;
+  rti_zero(RTI_NX * RTI_NX, m);
+  for (i = 0; i < RTI_NX; ++i) m[i + RTI_NX * i] = 1;
+  for (k = 0; k < RTI_N; ++k) {
+    rti_condense_gradient_x0(s, k, m);
+    rti_condense_rows_part(s, k, -1, m, RTI_NX);
+    rti_mul_xxx(s->A + k * RTI_NX * RTI_NX, m, 0, next);
+    t = m;
+    m = next;
+    next = t;
+  }
+  rti_condense_rows_part(s, RTI_N, -1, m, RTI_NX);
+  rti_phase_terminal_block(s, -1, m);
+}
 
 /* The part of the preparation phase both the NMPC and the MHE run, in one parallel
  * region (at one thread without one, rti_condense_rounds): two rounds of tasks, the
@@ -557,22 +610,26 @@ static void rti_phase_final_task(rti_solver *s);
  *      sample, and a thread done with its block takes the others' last ones
  *      (rti_claim_intervals, interval_claims.c);
  *   2. the terminal cost and the cost-to-go recursion (P_k only: the one long serial
- *      task, first in the list so that it starts at once), the free response M, d, the
- *      columns of Gam, and per stage E_k and H(k, k) once P_{k+1} is there
- *      (rti_condense_stage_cost); then the tasks that need those: the phases
- *      template's products (rti_phase_products, which need only the sensitivities)
- *      and the gradient's offset part (a recursion over the stages); the block rows of
- *      the condensed Hessian (its upper triangle, the longest first) and the dx0 part
- *      of the gradient, which need only their stage's E_k, so they follow the
- *      recursion while it runs; for the MHE, the parts of its QP Hessian
- *      (rti_qp_hessian_part), once the rows, the dx0 parts and P_0 are there; the
- *      Hessian task, which factors the QP Hessian (rti_qp_factor_hessian_begin ..
- *      _end), after the rows (NMPC) or after the parts (MHE); the constraint rows of
- *      every stage; helpers that share the Hessian task's Cholesky blocks; the QP's
- *      row-by-row part of its factorisation (rti_qp_factor_rows_range) in two tasks,
- *      which wait until the rows and the Hessian task are done (for the NMPC, the dx0
- *      parts, for the feedback only, before them), and the final task (the end of the
- *      factorisation; the NMPC's predicted solve).
+ *      task, first in the list so that it starts at once), the gap response d, then
+ *      per stage k = N-1 down to 0 the column task of control k (rti_condense_column:
+ *      Gam's column k made and used block by block, for the Hessian's blocks below the
+ *      diagonal and the rows' parts, which need the E_l of the later stages) and E_k
+ *      and H(k, k) once P_{k+1} is there (rti_condense_stage_cost): in the order the
+ *      recursion makes them, so the columns follow it while it runs; then the tasks
+ *      that need those: the x0 column task (rti_condense_x0_column: M_k made and used
+ *      the same way, for G and the rows' dx0 part; it needs every E_k); the rest of the
+ *      block rows of the condensed Hessian (rti_condense_hessian_row: the slacks, the
+ *      Levenberg-Marquardt term, the rates, the checks, the longest first), once every
+ *      column task is done; the gradient's offset part (a recursion over the stages);
+ *      for the MHE, the parts of its QP Hessian (rti_qp_hessian_part), once the rows,
+ *      the x0 column and P_0 are there; the Hessian task, which factors the QP Hessian
+ *      (rti_qp_factor_hessian_begin .. _end), after the rows (NMPC) or after the parts
+ *      (MHE); the rest of the constraint rows of every stage (offsets, bounds, the
+ *      stage's own columns); helpers that share the Hessian task's Cholesky blocks;
+ *      the QP's row-by-row part of its factorisation (rti_qp_factor_rows_range) in two
+ *      tasks, which wait until the rows, the columns and the Hessian task are done (for
+ *      the NMPC, the x0 column, for the feedback only, before them), and the final task
+ *      (the end of the factorisation; the NMPC's predicted solve).
  * Round 1 ends without a barrier: each interval counts itself (shot), and round 2's
  * tasks wait for the intervals they need, so a thread done with its intervals starts
  * the recursion (interval N-1's stage first) and follows the other's intervals as they
@@ -581,17 +638,16 @@ static void rti_phase_final_task(rti_solver *s);
  * handed out before it, so they are running or done, and at most the other threads'
  * current tasks are left; the other threads go on to the tasks after it. The Hessian
  * task needs the Hessian rows and, with a free initial state (MHE), its parts, which
- * need the dx0 parts too (G is a block of that Hessian); the threads that reach a
+ * need the x0 column too (G is a block of that Hessian); the threads that reach a
  * helper take part in its Cholesky. Most of the factorisation is off the serial path.
- * Every task writes its own outputs and does its arithmetic in a fixed order, so the
- * result is bitwise the same at any thread count and schedule. Nonzero when an
+ * Every entry is written by one task, which does its arithmetic in a fixed order, so
+ * the result is bitwise the same at any thread count and schedule. Nonzero when an
  * interval failed. */
-/* The kinds of round 2's tasks after the cost-to-go, the free response, the Gam columns
+/* The kinds of round 2's tasks after the cost-to-go, the gap response, the column tasks
  * and the stage costs. */
 enum {
-  RTI_TASK_GRADIENT, RTI_TASK_PRODUCTS, RTI_TASK_HESSIAN_ROW, RTI_TASK_DX0,
-  RTI_TASK_HESSIAN_PART, RTI_TASK_STAGE_ROWS, RTI_TASK_SHARE, RTI_TASK_ROWS,
-  RTI_TASK_FINAL
+  RTI_TASK_GRADIENT, RTI_TASK_X0_COLUMN, RTI_TASK_HESSIAN_ROW, RTI_TASK_HESSIAN_PART,
+  RTI_TASK_STAGE_ROWS, RTI_TASK_SHARE, RTI_TASK_ROWS, RTI_TASK_FINAL
 };
 #define RTI_SHARE_TASKS 3                       /* helpers: up to 4 threads factor H */
 #define RTI_ROW_TASKS 2                         /* the QP rows' parts */
@@ -604,33 +660,34 @@ typedef char rti_part_statuses_fit
      1];
 /* The order they are handed out in, kind and count: the NMPC, whose Hessian task is
  * long (it factors H), starts with the Hessian rows so that it starts soonest, then
- * hands out what the final task needs (the dx0 parts too: their M and E share storage
- * with the QP's R, which the final task writes) and the final task. The MHE's Hessian task needs the dx0
- * parts and its Hessian's parts, which come first; the stage rows, the products and
- * the gradient, which nothing before the final task needs, follow it: the other
- * threads' work while the Hessian task factors alone, before they join it (helpers).
- * Handed out before the parts, they delayed the factorisation's start by each thread's
- * share of their time and shortened nothing after it. */
+ * hands out what the final task needs (the x0 column too: it reads E, whose storage
+ * the QP's R shares, which the final task writes) and the final task. The MHE's
+ * Hessian task needs the x0 column and its Hessian's parts, which come first (the x0
+ * column, the longest, first of all); the stage rows and the gradient, which nothing
+ * before the final task needs, follow it: the other threads' work while the Hessian
+ * task factors alone, before they join it (helpers). Handed out before the parts, they
+ * delayed the factorisation's start by each thread's share of their time and shortened
+ * nothing after it. */
 #if RTI_FREE_X0
-#define RTI_LATER_KINDS 9
-static const rti_int rti_later_kind[RTI_LATER_KINDS] = {
-    RTI_TASK_HESSIAN_ROW, RTI_TASK_DX0, RTI_TASK_HESSIAN_PART, RTI_TASK_STAGE_ROWS,
-    RTI_TASK_PRODUCTS, RTI_TASK_GRADIENT, RTI_TASK_SHARE, RTI_TASK_ROWS, RTI_TASK_FINAL};
-static const rti_int rti_later_count[RTI_LATER_KINDS] = {
-    RTI_N, RTI_N, RTI_HESSIAN_PARTS, RTI_N + 1, 1, 1, RTI_SHARE_TASKS, RTI_ROW_TASKS, 1};
-#define RTI_HESSIAN_TASK (2 * RTI_N + RTI_HESSIAN_PARTS) /* its place among them */
-#else
 #define RTI_LATER_KINDS 8
 static const rti_int rti_later_kind[RTI_LATER_KINDS] = {
-    RTI_TASK_HESSIAN_ROW, RTI_TASK_PRODUCTS, RTI_TASK_GRADIENT, RTI_TASK_STAGE_ROWS,
-    RTI_TASK_SHARE, RTI_TASK_DX0, RTI_TASK_ROWS, RTI_TASK_FINAL};
+    RTI_TASK_X0_COLUMN, RTI_TASK_HESSIAN_ROW, RTI_TASK_HESSIAN_PART, RTI_TASK_STAGE_ROWS,
+    RTI_TASK_GRADIENT, RTI_TASK_SHARE, RTI_TASK_ROWS, RTI_TASK_FINAL};
 static const rti_int rti_later_count[RTI_LATER_KINDS] = {
-    RTI_N, 1, 1, RTI_N + 1, RTI_SHARE_TASKS, RTI_N, RTI_ROW_TASKS, 1};
+    1, RTI_N, RTI_HESSIAN_PARTS, RTI_N + 1, 1, RTI_SHARE_TASKS, RTI_ROW_TASKS, 1};
+#define RTI_HESSIAN_TASK (RTI_N + 1 + RTI_HESSIAN_PARTS) /* its place among them */
+#else
+#define RTI_LATER_KINDS 7
+static const rti_int rti_later_kind[RTI_LATER_KINDS] = {
+    RTI_TASK_HESSIAN_ROW, RTI_TASK_GRADIENT, RTI_TASK_STAGE_ROWS, RTI_TASK_SHARE,
+    RTI_TASK_X0_COLUMN, RTI_TASK_ROWS, RTI_TASK_FINAL};
+static const rti_int rti_later_count[RTI_LATER_KINDS] = {
+    RTI_N, 1, RTI_N + 1, RTI_SHARE_TASKS, 1, RTI_ROW_TASKS, 1};
 #define RTI_HESSIAN_TASK RTI_N
 #endif
 #define RTI_LATER_TASKS \
-  (3 * RTI_N + 5 + RTI_SHARE_TASKS + RTI_ROW_TASKS + RTI_HESSIAN_PARTS)
-#define RTI_EARLY_TASKS (2 * RTI_N + 2) /* cost-to-go, free response, Gam, stage costs */
+  (2 * RTI_N + 5 + RTI_SHARE_TASKS + RTI_ROW_TASKS + RTI_HESSIAN_PARTS)
+#define RTI_EARLY_TASKS (2 * RTI_N + 2) /* cost-to-go, gap response, columns, stage costs */
 
 /* The kind of the later task at place p (the Hessian task's place left out), and its
  * index among those of its kind. */
@@ -688,29 +745,34 @@ static void rti_condense_rounds(rti_solver *s, rti_rounds *r, rti_int slot)
      preparation's serial path). */
   for (t = rti_take_next(&r->next); t < RTI_EARLY_TASKS + RTI_LATER_TASKS;
        t = rti_take_next(&r->next)) {
-    rti_int p = t - RTI_EARLY_TASKS, k = 0, kind;
+    rti_int p = t - RTI_EARLY_TASKS, k = 0, kind, l;
     if (t == 0) {
       rti_prepare_terminal(s); /* P_N = Q_N, at the plan's x_N: needs no interval */
       rti_condense_cost_to_go(s, r);
       continue;
     }
-    if (t >= RTI_N + 2 && p < 0) { /* the stage costs, k = N-1 first */
-      k = 2 * RTI_N + 1 - t;
+    if (t == 1) { /* the gap response */
+      for (k = 0; k < RTI_N; ++k) rti_wait_for(r->shot + k, 1);
+      if (!rti_seen(&r->failed)) rti_condense_free_response(s);
+      rti_count_one(&r->response);
+      continue;
+    }
+    if (p < 0 && (t - 2) % 2 == 0) { /* the column of control k = N-1 first: its intervals,
+                                        the later stages' E and the terminal rows */
+      k = RTI_N - 1 - (t - 2) / 2;
+      for (l = k; l < RTI_N; ++l) rti_wait_for(r->shot + l, 1);
+      for (l = k + 1; l < RTI_N; ++l) rti_wait_for(r->staged + l, 1);
+      rti_wait_for(&r->progress, 1);
+      if (!rti_seen(&r->failed)) rti_condense_column(s, k);
+      rti_count_one(&r->columns);
+      continue;
+    }
+    if (p < 0) { /* the stage cost of k = N-1 first, after the column of k */
+      k = RTI_N - 1 - (t - 2) / 2;
       rti_wait_for(r->shot + k, 1);
       rti_wait_for(&r->progress, RTI_N - k); /* P_{k+1} */
       if (!rti_seen(&r->failed)) rti_condense_stage_cost(s, k);
       rti_count_one(r->staged + k);
-      continue;
-    }
-    if (p < 0) { /* the free response (t = 1), the Gam columns (t - 2) */
-      for (k = t < 2 ? 0 : t - 2; k < RTI_N; ++k) rti_wait_for(r->shot + k, 1);
-      if (!rti_seen(&r->failed)) {
-        if (t == 1)
-          rti_condense_free_response(s);
-        else
-          rti_condense_gam_column(s, t - 2);
-      }
-      rti_count_one(t == 1 ? &r->response : &r->columns);
       continue;
     }
     if (p == RTI_HESSIAN_TASK) {
@@ -725,21 +787,22 @@ static void rti_condense_rounds(rti_solver *s, rti_rounds *r, rti_int slot)
     }
     kind = rti_later_task(p < RTI_HESSIAN_TASK ? p : p - 1, &k);
     switch (kind) { /* the waits */
-    case RTI_TASK_GRADIENT: /* needs d */
-    case RTI_TASK_DX0:      /* E_k and M_k */
-    case RTI_TASK_STAGE_ROWS: /* Gam, M and d */
-    case RTI_TASK_PRODUCTS: /* the terminal cost (counted with P_N), M and Gam */
+    case RTI_TASK_GRADIENT:   /* d and the terminal cost (counted with P_N) */
+    case RTI_TASK_STAGE_ROWS: /* d and the terminal constraints */
       rti_wait_for(&r->response, 1);
-      if (kind == RTI_TASK_DX0) rti_wait_for(r->staged + k, 1);
-      if (kind == RTI_TASK_PRODUCTS) rti_wait_for(&r->progress, 1);
-      if (kind == RTI_TASK_STAGE_ROWS || kind == RTI_TASK_PRODUCTS)
-        rti_wait_for(&r->columns, RTI_N);
+      rti_wait_for(&r->progress, 1);
+      break;
+    case RTI_TASK_X0_COLUMN: /* every interval and E_k, the terminal rows */
+      for (k = 0; k < RTI_N; ++k) rti_wait_for(r->staged + k, 1);
+      rti_wait_for(&r->progress, 1);
       break;
     case RTI_TASK_HESSIAN_PART: /* Hc, G and P_0 */
-      rti_wait_for(&r->blocks, 2 * RTI_N);
+      rti_wait_for(&r->blocks, RTI_N);
+      rti_wait_for(&r->x0col, 1);
       rti_wait_for(&r->progress, RTI_N + 1);
       break;
-    case RTI_TASK_HESSIAN_ROW: /* the longest first: k = N-1, whose E_k comes first */
+    case RTI_TASK_HESSIAN_ROW: /* the longest first: k = N-1; its diagonal block (the
+                                  stage cost's) and the column tasks' H(k, j), j < k */
       k = RTI_N - 1 - k;
       rti_wait_for(r->staged + k, 1);
       rti_wait_for(&r->columns, RTI_N);
@@ -747,22 +810,23 @@ static void rti_condense_rounds(rti_solver *s, rti_rounds *r, rti_int slot)
     case RTI_TASK_SHARE: /* the Hessian task's Cholesky, once it began */
       rti_wait_for(&r->opened, 1);
       break;
-    case RTI_TASK_ROWS: /* every row and the Hessian task */
+    case RTI_TASK_ROWS: /* every row: the stage rows, the columns' parts (the MHE's dx0
+                           parts too: its rows hold them) and the Hessian task */
       rti_wait_for(&r->built, RTI_N + 2);
+      rti_wait_for(&r->columns, RTI_N);
+      if (RTI_FREE_X0) rti_wait_for(&r->x0col, 1);
       break;
-    default: /* RTI_TASK_FINAL: the rows' parts, g0 and the products (the last reader of
-                Gam, whose storage the factorisation's Q1 may take: RTI_GAM_IN_QP), and
-                the dx0 parts (the last readers of M and E, whose storage its R may take:
-                RTI_QP_R_IN_PME) */
-      rti_wait_for(&r->ready, RTI_ROW_TASKS + 2);
-      rti_wait_for(&r->blocks, 2 * RTI_N);
+    default: /* RTI_TASK_FINAL: the rows' parts, g0 and the x0 column (with the column
+                tasks, which the rows' parts waited for, the last readers of E, whose
+                storage the QP's R shares: RTI_PME_REALS) */
+      rti_wait_for(&r->ready, RTI_ROW_TASKS + 1);
+      rti_wait_for(&r->x0col, 1);
       break;
     }
     if (!rti_seen(&r->failed)) switch (kind) { /* the work */
       case RTI_TASK_GRADIENT: rti_condense_gradient(s); break;
-      case RTI_TASK_DX0: rti_condense_gradient_x0(s, k); break;
+      case RTI_TASK_X0_COLUMN: rti_condense_x0_column(s); break;
       case RTI_TASK_STAGE_ROWS: rti_condense_stage_rows(s, k); break;
-      case RTI_TASK_PRODUCTS: rti_phase_products(s); break;
       case RTI_TASK_HESSIAN_ROW: rti_condense_hessian_row(s, k); break;
       case RTI_TASK_HESSIAN_PART: rti_qp_hessian_part(s, k); break;
       case RTI_TASK_SHARE:
@@ -771,9 +835,9 @@ static void rti_condense_rounds(rti_solver *s, rti_rounds *r, rti_int slot)
       case RTI_TASK_ROWS: rti_qp_rows_task(s, k); break;
       default: rti_phase_final_task(s); break;
       }
-    if (kind == RTI_TASK_HESSIAN_ROW || kind == RTI_TASK_DX0) rti_count_one(&r->blocks);
-    if (kind == RTI_TASK_GRADIENT || kind == RTI_TASK_ROWS || kind == RTI_TASK_PRODUCTS)
-      rti_count_one(&r->ready);
+    if (kind == RTI_TASK_HESSIAN_ROW) rti_count_one(&r->blocks);
+    if (kind == RTI_TASK_X0_COLUMN) rti_count_one(&r->x0col);
+    if (kind == RTI_TASK_GRADIENT || kind == RTI_TASK_ROWS) rti_count_one(&r->ready);
     if (kind == RTI_TASK_STAGE_ROWS) rti_count_one(&r->built);
     if (p < RTI_HESSIAN_TASK) rti_count_one(&r->done);
   }
@@ -786,7 +850,7 @@ static rti_int rti_linearise_and_condense(rti_solver *s)
 #if RTI_LS_CONST
   if (!s->ls_ready) rti_prepare_linear_ls(s);
 #endif
-  r.failed = r.progress = r.response = r.columns = r.blocks = r.done = r.built = r.opened =
+  r.failed = r.progress = r.response = r.columns = r.x0col = r.blocks = r.done = r.built = r.opened =
       r.ready = r.next = 0;
   for (t = 0; t < RTI_N; ++t) r.shot[t] = r.staged[t] = 0;
   rti_claims_next_epoch(s);

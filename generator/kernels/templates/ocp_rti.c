@@ -16,10 +16,11 @@
  * du = (du_0 .. du_{N-1}) has the Hessian blocks H(k,j) = E_k Gam(k,j) (k > j) and
  * H(j,j) = R_j + B_j' P_{j+1} B_j from the cost-to-go P_k = Q_k + A_k' P_{k+1} A_k and
  * E_k = S_k' + B_k' P_{k+1} A_k (ocp_condense.c): O(N nx^3) for the recursion and
- * O(N^2 nx nu (nx + nu)) for Gam and the blocks. The gradient and the constraint rows
- * are affine in dx0; their parts that do not depend on dx0 and the matrices that
- * multiply dx0 are all computed in the preparation phase, so feedback is two
- * matrix-vector products and the QP solve. */
+ * O(N^2 nx nu (nx + nu)) for Gam and the blocks; the blocks of Gam and M are used as
+ * they are made and not stored (a column task keeps one on its stack). The gradient and
+ * the constraint rows are affine in dx0; their parts that do not depend on dx0 and the
+ * matrices that multiply dx0 are all computed in the preparation phase, so feedback is
+ * two matrix-vector products and the QP solve. */
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -75,11 +76,6 @@ static rti_int rti_weight_psd(rti_int dim, const rti_real *W)
   return 1;
 }
 
-/* Index of block Gam(k, j), 0 <= j < k <= N (in the QP's Q1 while the condensing needs
-   it: RTI_GAM_IN_QP, ocp_rti_struct.h). */
-#define RTI_GAM(s, k, j) \
-  ((RTI_GAM_IN_QP ? (s)->qp.Q : (s)->Gam) + ((k) * ((k) - 1) / 2 + (j)) * RTI_NX * RTI_NU)
-
 const char *rti_status_string(rti_int status)
 {
   switch (status) {
@@ -131,13 +127,11 @@ rti_int rti_init(rti_solver *s)
   s->threads = s->team = 1;
   /* the QP's Cholesky factor in its Hessian's other half (the condensing and the MHE's
      parts write the column-major upper triangle only, the half the QP reads); its R in
-     qp_r, or where the struct says (RTI_QP_R_IN_PME, RTI_QP_R_IN_GAM) */
+     PME (ocp_rti_struct.h) */
 #if RTI_FREE_X0
-  rti_qp_init_in_h(&s->qp, RTI_NZQ, RTI_NC, s->qp_reals, s->qp_ints, s->Hm,
-                   RTI_QP_R_IN_PME ? s->PME : s->qp_r);
+  rti_qp_init_in_h(&s->qp, RTI_NZQ, RTI_NC, s->qp_reals, s->qp_ints, s->Hm, s->PME);
 #else
-  rti_qp_init_in_h(&s->qp, RTI_NZQ, RTI_NC, s->qp_reals, s->qp_ints, s->Hc,
-                   RTI_QP_R_IN_PME ? s->PME : RTI_QP_R_IN_GAM ? s->Gam : s->qp_r);
+  rti_qp_init_in_h(&s->qp, RTI_NZQ, RTI_NC, s->qp_reals, s->qp_ints, s->Hc, s->PME);
 #endif
   s->qp.settings.max_iter = RTI_QP_MAX_ITERATIONS; /* the file's `qp max_iterations` */
   RTI_INTEGRATOR_INIT

@@ -9,34 +9,27 @@
 #define RTI_NHP (RTI_NH > 0 ? RTI_NH : 1)
 #define RTI_NHNP (RTI_NHN > 0 ? RTI_NHN : 1)
 #define RTI_NCP (RTI_NC > 0 ? RTI_NC : 1)
-#define RTI_NGAMMA (RTI_N * (RTI_N + 1) / 2)  /* blocks Gamma(k, j), 0 <= j < k <= N */
 #define RTI_NZQ (RTI_NZ + (RTI_FREE_X0 ? RTI_NX : 0)) /* QP variables (MHE: x0 too) */
 #define RTI_NW (RTI_W_PER_STAGE ? RTI_N : 1) /* stage weights: one per stage (`weight ...
                                                 per stage`) or one for all */
 #define RTI_STAGE_W(s, k) ((s)->W + (RTI_W_PER_STAGE ? (k) : 0) * RTI_NY * RTI_NY)
 #define RTI_CLAIM_STRIDE (64 / sizeof(rti_int)) /* a 64-byte cache line of rti_int */
-/* Arrays whose lifetimes do not overlap share storage, where it fits. The QP's basis Q1
-   and R (packed, rti_qp_init_in_h) matter from the end of its factorisation (the
-   condensing's last task rebuilds them) to the feedback's solves; no QP is solved from
-   then to the next factorisation (feedback needs a successful prepare). Gam is written
-   and read only by the condensing's tasks that the last one waits for (the Gam columns,
-   the Hessian's and the stage rows', the MHE's products), so it lives in Q1's storage
-   (RTI_GAM_IN_QP). So are the cost-to-go P, the free response M and the products E (one
-   array, PME): R lives there (RTI_QP_R_IN_PME), and in the MHE's shift, when neither
-   matters, the arrival update's scratch too (RTI_QR_IN_PME). Else R is in Gam (an NMPC
-   whose Gam has storage of its own) or in qp_r, the scratch in qr. The MHE's condensed
-   Hessian Hc is a block of its QP Hessian Hm, where the condensing writes it (RTI_HC)
-   and the QP Hessian's parts scale it in place. */
-#define RTI_GAM_REALS (RTI_NGAMMA * RTI_NX * RTI_NU)
-#define RTI_GAM_IN_QP (RTI_GAM_REALS <= RTI_NZQ * RTI_NZQ)
-#define RTI_XX_REALS ((RTI_N + 1) * RTI_NX * RTI_NX) /* P_k or M_k, k = 0..N */
-#define RTI_PME_REALS (2 * RTI_XX_REALS + RTI_N * RTI_NU * RTI_NX)
-#define RTI_P(s) ((s)->PME)                           /* P_k: NX x NX, P_0 = Lambda_0 */
-#define RTI_M(s) ((s)->PME + RTI_XX_REALS)            /* M_k = d x_k / d x_0: NX x NX */
-#define RTI_E(s) ((s)->PME + 2 * RTI_XX_REALS)        /* E_k: NU x NX, k < N */
-#define RTI_QP_R_IN_PME (RTI_PME_REALS >= RTI_QP_R_REALS(RTI_NZQ))
-#define RTI_QP_R_IN_GAM (!RTI_FREE_X0 && !RTI_GAM_IN_QP && !RTI_QP_R_IN_PME && \
-                         RTI_GAM_REALS >= RTI_QP_R_REALS(RTI_NZQ))
+/* Arrays whose lifetimes do not overlap share storage. The condensing stores neither
+   the sensitivities Gam nor the free response M: its column tasks use each block as
+   they make it. The cost-to-go P and the products E (one array, PME) matter only to the
+   condensing's tasks that its last one, the QP's factorisation, waits for; the QP's R
+   (packed, rti_qp_init_in_h) matters from the end of that factorisation (the last task
+   rebuilds it) to the feedback's solves, and no QP is solved from then to the next
+   factorisation (feedback needs a successful prepare): R lives in PME, which is as
+   large as the larger of the two. So does, in the MHE's shift, when neither matters,
+   the arrival update's scratch where it fits (RTI_QR_IN_PME; else it is in qr). The
+   MHE's condensed Hessian Hc is a block of its QP Hessian Hm, where the condensing
+   writes it (RTI_HC) and the QP Hessian's parts scale it in place. */
+#define RTI_PE_REALS ((RTI_N + 1) * RTI_NX * RTI_NX + RTI_N * RTI_NU * RTI_NX)
+#define RTI_PME_REALS \
+  (RTI_PE_REALS > RTI_QP_R_REALS(RTI_NZQ) ? RTI_PE_REALS : RTI_QP_R_REALS(RTI_NZQ))
+#define RTI_P(s) ((s)->PME)                                 /* P_k: NX x NX, P_0 = Lambda_0 */
+#define RTI_E(s) ((s)->PME + (RTI_N + 1) * RTI_NX * RTI_NX) /* E_k: NU x NX, k < N */
 #define RTI_QR_REALS ((2 * RTI_NX + RTI_NY) * (2 * RTI_NX + RTI_NV + 1)) /* MHE: the arrival
                                                                         update's QR */
 #define RTI_QR_IN_PME (RTI_FREE_X0 && RTI_PME_REALS >= RTI_QR_REALS)
@@ -139,13 +132,10 @@ struct rti_solver {
   rti_real JxN[RTI_NYN > 0 ? RTI_NYN * RTI_NX : 1];
   rti_real h[RTI_N * RTI_NHP], Dx[RTI_N * RTI_NHP * RTI_NX], Du[RTI_N * RTI_NHP * RTI_NU];
   rti_real hN[RTI_NHNP], DxN[RTI_NHNP * RTI_NX];
-  rti_real Gam[RTI_GAM_IN_QP ? 1 : RTI_GAM_REALS]; /* d x_k / d u_j (RTI_GAM: here or in
-                                       the QP's Q1; an NMPC's QP's R here: RTI_QP_R_IN_GAM) */
   rti_real d[(RTI_N + 1) * RTI_NX];           /* x_k offsets from the defects */
   rti_real Wk[RTI_NX * RTI_NU], Wk2[RTI_NX * RTI_NU];  /* condensing scratch */
-  rti_real PME[RTI_PME_REALS]; /* the cost-to-go P_k, the free response M_k = d x_k / d x_0,
-                                  E_k = S_k' + B_k' P_{k+1} A_k (RTI_P, RTI_M, RTI_E); the
-                                  QP's R afterwards (RTI_QP_R_IN_PME) */
+  rti_real PME[RTI_PME_REALS]; /* the cost-to-go P_k and E_k = S_k' + B_k' P_{k+1} A_k
+                                  (RTI_P, RTI_E); the QP's R afterwards (see above) */
   rti_real lam[RTI_NX], lam2[RTI_NX];
   rti_real rowtmp[RTI_NHP * RTI_NU];
 
@@ -162,8 +152,6 @@ struct rti_solver {
   rti_real dx0[RTI_NX];
   rti_qp_workspace qp;
   rti_real qp_reals[RTI_QP_WORKSPACE_REALS_IN_H(RTI_NZQ, RTI_NC)];
-  rti_real qp_r[RTI_QP_R_IN_PME || RTI_QP_R_IN_GAM ? 1 : RTI_QP_R_REALS(RTI_NZQ)]; /* the
-                                       QP's R (packed), unless in PME or Gam (see above) */
   rti_int qp_ints[RTI_QP_WORKSPACE_INTS(RTI_NZQ, RTI_NC)];
 
   /* estimation (MHE) only: arrival cost, the QP with the free initial state */
