@@ -254,7 +254,8 @@ static void rti_put_diagonal_block(rti_solver *s, rti_int k, const rti_real *blk
  * H(k, j) = E_k Gam(k, j) for k > j and H(j, j) = R_j + B_j' P_{j+1} B_j: O(N nx^3) for
  * the P_k (this recursion, serial: only the P_k, into RTI_P) and O(N nx^2 nu) for E_k
  * and H(k, k) (rti_condense_stage_cost, a task per stage once P_{k+1} is there) and
- * O(N^2 nx nu^2) for the blocks (the rows, in parallel). Stage k once interval k is
+ * O(N^2 nx nu^2) for the blocks (the column tasks, in parallel, each with Gam's
+ * blocks as it makes them: rti_condense_column). Stage k once interval k is
  * shot (shot[k]), unless an interval failed; counts progress once for P_N and once per
  * P_k: N + 1 counts in all, P_0 = Lambda_0 (RTI_P) the last. */
 static void rti_condense_cost_to_go(rti_solver *s, rti_rounds *r)
@@ -462,8 +463,9 @@ static void rti_condense_row(rti_solver *s, rti_int row, rti_int k, const rti_re
   }
 }
 
-/* The constraint rows of stage k (k = N: the terminal constraints). Stages
- * independent: each writes its own rows. */
+/* The constraint rows of stage k (k = N: the terminal constraints) but their parts in
+ * the earlier stages' columns and in dx0 (the column tasks'). Stages independent: each
+ * writes its own rows. */
 static void rti_condense_stage_rows(rti_solver *s, rti_int k)
 {
   rti_int i, row = k * RTI_NROW; /* NROW rows per stage: two for a soft constraint */
