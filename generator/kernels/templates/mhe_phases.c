@@ -51,12 +51,11 @@ static void rti_phase_terminal_block(rti_solver *s, rti_int j, const rti_real *X
 {
   const rti_int n = RTI_NZQ;
   rti_int i, l;
-  rti_real T[RTI_NX * RTI_NYN], WJ[RTI_NYN * RTI_NX];
-  rti_real XT[RTI_NX * (RTI_NX > RTI_NU ? RTI_NX : RTI_NU)];
-  rti_real C[(RTI_NX > RTI_NU ? RTI_NX : RTI_NU) * RTI_NYN];
-  rti_gemm_nn(RTI_NYN, RTI_NX, RTI_NYN, s->WN, s->JxN, 0, WJ);
+  rti_real T[RTI_NX * RTI_NYN], XT[RTI_NX * (RTI_NX > RTI_NU ? RTI_NX : RTI_NU)];
+  rti_real C[(RTI_NX > RTI_NU ? RTI_NX : RTI_NU) * RTI_NYN]; /* WN JxN first (NYN x NX) */
+  rti_gemm_nn(RTI_NYN, RTI_NX, RTI_NYN, s->WN, s->JxN, 0, C);
   for (i = 0; i < RTI_NX; ++i)
-    for (l = 0; l < RTI_NYN; ++l) T[i + RTI_NX * l] = -WJ[l + RTI_NYN * i];
+    for (l = 0; l < RTI_NYN; ++l) T[i + RTI_NX * l] = -C[l + RTI_NYN * i];
   if (j < 0) {
     rti_transpose(RTI_NX, RTI_NX, X, XT);
     rti_mul_xyx(XT, T, 0, C);
