@@ -34,7 +34,7 @@ static rti_int rti_qp_lay_out(rti_qp_workspace *w, rti_int n, rti_int m, rti_rea
     rti_qp_default_settings(&w->settings);
     if (h) {
         w->L = h; /* the strict lower triangle, which H leaves free */
-        w->Q = p; p += n * n;
+        w->Q = 0; /* not stored: the implicit basis */
         w->R = rp; /* packed */
         w->rpacked = 1;
     } else {
@@ -55,6 +55,8 @@ static rti_int rti_qp_lay_out(rti_qp_workspace *w, rti_int n, rti_int m, rti_rea
     w->gk = p; p += n;
     w->zk = p; p += n;
     w->tmp = p; p += n;
+    w->s1 = p; p += n;
+    w->s2 = p; p += n;
     w->dinv = p; p += n;
     w->av = p; p += m;
     w->anorm = p; p += m;

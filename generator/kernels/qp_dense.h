@@ -5,26 +5,32 @@
  *
  * Method. With H = L L' and the active normals N (columns, sign-adjusted so that the
  * active constraints read N' z >= b), the Goldfarb-Idnani basis is J = L^-T Q with
- * L^-1 N = Q [R; 0]. Only L (Cholesky, column-major), Q1 (the first q columns of Q,
- * an orthonormal basis of L^-1 N, by Gram-Schmidt with one re-orthogonalisation when
- * it cancels) and the upper triangular R are stored: every product with J or J2 J2' is
- * a triangular solve with L and products with Q1, since J2 J2' = L^-T (I - Q1 Q1') L^-1.
- * L (strict lower part; its inverse diagonal in a vector) and R (strict upper part; its
- * diagonal in a vector) share one n x n array, Q1 has another: the workspace holds
- * 2 n^2 reals and O(n + m) more (the rows are read where the caller keeps A). A caller
- * whose H array leaves its other half free (H is read in its row-major lower triangle
- * only, its column-major upper one) lends that half to L (rti_qp_init_in_h): then R
- * is packed, n (n - 1) / 2 reals the caller gives (storage it may use for other things
- * outside the factors' lifetime, from a factorisation to the solves after it), and the
- * workspace holds n^2 reals and O(n + m) more.
- * Adding a constraint costs O(n^2) (one solve, O(n q) for Q1); dropping one re-
- * triangularises R with Givens rotations applied to Q1. A simple bound has normal e_i
- * and L^-1 e_i is as sparse as column i of L, so bounds on decoupled variables (slacks)
- * cost O(n + q). rti_qp_factor (preparation phase) computes L and rebuilds Q1, R for the
- * active set of the previous solve, never L^-1 itself; rti_qp_solve (feedback phase)
- * takes new g and bounds, computes the primal-dual point of that active set in O(n^2),
- * drops members whose multiplier has the wrong sign or whose bound vanished, and
- * continues the dual iterations from there.
+ * L^-1 N = Q [R; 0]. Only L (Cholesky, column-major), the upper triangular R and, with
+ * rti_qp_init, Q1 (the first q columns of Q, an orthonormal basis of L^-1 N, by
+ * Gram-Schmidt with one re-orthogonalisation when it cancels) are stored: every product
+ * with J or J2 J2' is a triangular solve with L and products with Q1, since
+ * J2 J2' = L^-T (I - Q1 Q1') L^-1. L (strict lower part; its inverse diagonal in a
+ * vector) and R (strict upper part; its diagonal in a vector) share one n x n array, Q1
+ * has another: the workspace holds 2 n^2 reals and O(n + m) more (the rows are read
+ * where the caller keeps A).
+ * A caller whose H array leaves its other half free (H is read in its row-major lower
+ * triangle only, its column-major upper one) lends that half to L (rti_qp_init_in_h):
+ * then R is packed, n (n - 1) / 2 reals the caller gives (storage it may use for other
+ * things outside the factors' lifetime, from a factorisation to the solves after it),
+ * and Q1 is not stored at all (the range-space form): Q1' x = R^-T N' L^-T x and
+ * Q1 y = L^-1 N R^-1 y are solves with L and R and products with the active normals.
+ * The workspace then holds O(n + m) reals: the whole QP needs H's array and R. The
+ * price: a few more solves with L per step, and an accuracy that falls with the
+ * condition of L (about eps cond(L) cond(R) against eps), which suits a regularised,
+ * scaled Hessian (the solvers' condensed ones) rather than a degenerate LP.
+ * Adding a constraint costs O(n^2) (one solve, O(n q) for Q1; without Q1 a few solves);
+ * dropping one re-triangularises R with Givens rotations applied to Q1. A simple bound
+ * has normal e_i and L^-1 e_i is as sparse as column i of L, so bounds on decoupled
+ * variables (slacks) cost O(n + q). rti_qp_factor (preparation phase) computes L and
+ * rebuilds Q1, R for the active set of the previous solve, never L^-1 itself;
+ * rti_qp_solve (feedback phase) takes new g and bounds, computes the primal-dual point
+ * of that active set in O(n^2), drops members whose multiplier has the wrong sign or
+ * whose bound vanished, and continues the dual iterations from there.
  *
  * Proximal variant (prox = 1, or prox = 2 and H found singular): the factor uses
  * H + eps I and the solve repeats  z_{k+1} = argmin 1/2 z'(H + eps I) z + (g - eps z_k)'z
@@ -62,8 +68,8 @@
 #endif
 
 /* Workspace sizes (numbers of rti_real and rti_int) for n variables and m rows. */
-#define RTI_QP_WORKSPACE_REALS(n, m) (2 * (n) * (n) + 21 * (n) + 6 * (m) + 4)
-#define RTI_QP_WORKSPACE_REALS_IN_H(n, m) ((n) * (n) + 21 * (n) + 6 * (m) + 4)
+#define RTI_QP_WORKSPACE_REALS(n, m) (2 * (n) * (n) + 23 * (n) + 6 * (m) + 4)
+#define RTI_QP_WORKSPACE_REALS_IN_H(n, m) (23 * (n) + 6 * (m) + 4)
 #define RTI_QP_R_REALS(n) ((n) * ((n) - 1) / 2) /* R packed (rti_qp_init_in_h) */
 #define RTI_QP_WORKSPACE_INTS(n, m) (12 * (n) + (m) + 4)
 
@@ -103,6 +109,8 @@ typedef struct {
     rti_int have_z;        /* z holds a previous solution (proximal start point) */
     rti_int rpacked;       /* R's columns packed (rti_qp_init_in_h), else in L's array */
     rti_real *L, *Q, *R, *zdir, *d, *r, *u, *y, *av, *anorm, *gk, *zk, *tmp, *dinv;
+                           /* Q: Q1 (rti_qp_init), 0: not stored (rti_qp_init_in_h) */
+    rti_real *s1, *s2;     /* n each: scratch of the implicit basis's products */
     rti_real *rdiag, *rsub; /* n each: R's diagonal; the subdiagonal a drop leaves until
                                its rotations clear it (rti_qp_init: R's strict upper
                                triangle is in L's array, R = L, one n x n array holds
@@ -149,7 +157,8 @@ typedef struct {
 rti_int rti_qp_init(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
                     rti_int *ibuf);
 /* rti_qp_init with the factor L in the strict lower triangle (column-major) of the n x n
- * array h, which the caller's H must leave free: every factor call then takes h as H
+ * array h, and no basis Q1 stored (its products are solves: see Method above), which
+ * the caller's H must leave free: every factor call then takes h as H
  * (or an H that does not overlap h's lower half), and nothing else may write h's lower
  * half while the workspace is in use; rbuf: RTI_QP_WORKSPACE_REALS_IN_H(n, m) reals;
  * R packed in rp, RTI_QP_R_REALS(n) reals, whose contents matter only from a

@@ -50,14 +50,15 @@ static void rti_qp_row_values(rti_qp_workspace *w)
 
 /* primal-dual point of the active set: with v = L^-1 g, y1 = Q1' v and yb = R^-T b,
  * z = L^-T (Q1 (yb + y1) - v) and u = R^-1 (yb + y1) (in the basis J = L^-T Q:
- * z = J [R^-T b; -J2' g], u = R^-1 (R^-T b + J1' g)) */
+ * z = J [R^-T b; -J2' g], u = R^-1 (R^-T b + J1' g)); without a stored Q1 its
+ * products are solves (rti_qp_q1t, rti_qp_q1_sub) */
 static void rti_qp_active_point(rti_qp_workspace *w, const rti_real *g, const rti_real *lb,
                                 const rti_real *ub, const rti_real *lbA,
                                 const rti_real *ubA)
 {
     rti_int n = w->n, q = w->nact, i, k, pass, a0, a1;
     const rti_real *Q = w->Q, *ri, *col;
-    rti_real *v = w->y, *yb = w->tmp, *z = w->zdir, t, lo, hi;
+    rti_real *v = w->y, *yb = w->tmp, *z = w->zdir, *e = w->s2, t, lo, hi;
     for (i = 0; i < n; ++i) {
         v[w->pinv[i]] = g[i];
     }
@@ -78,7 +79,18 @@ static void rti_qp_active_point(rti_qp_workspace *w, const rti_real *g, const rt
     for (k = 0; k < q; ++k) {
         w->d[k] = yb[k];
     }
-    for (pass = 0; pass < 2; ++pass) {
+    if (!Q) { /* the implicit basis; the second pass adds Q1 yb too */
+        for (pass = 0; pass < 2 && q > 0; ++pass) {
+            rti_qp_q1t(w, z, e); /* e = Q1' z = -(the correction of y1) */
+            for (k = 0; k < q; ++k) {
+                w->d[k] -= e[k];
+                e[k] -= pass == 1 ? yb[k] : 0;
+            }
+            rti_qp_q1_sub(w, e, z); /* z -= Q1 e */
+        }
+        q = 0; /* the rest of the explicit basis's steps: none */
+    }
+    for (pass = 0; pass < 2 && q > 0; ++pass) {
         for (k = 0; k < q; ++k) {
             col = Q + k * n;
             a0 = w->qlo[k];

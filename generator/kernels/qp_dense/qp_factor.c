@@ -66,7 +66,7 @@ static void rti_qp_unit_solve(const rti_qp_workspace *w, rti_int p, rti_int s, r
  * down): then v = s L^-1 e_p (given, from rti_qp_unit_solve; it may be the storage of
  * Q1's next column) vanishes before position p, Q1' v picks v's entries at those
  * positions and t = v - Q1 Q1' v = v_p e_p, so no Gram-Schmidt is needed and the new
- * column of Q1 is again a unit vector.
+ * column of Q1 is again a unit vector (of its bound's side's sign, up to rounding).
  * Returns 0 (nothing done) when the bound is dependent or Q1 is not as described. */
 static rti_int rti_qp_bound_direct(rti_qp_workspace *w, rti_int c, rti_int s,
                                    const rti_real *v)
@@ -85,8 +85,8 @@ static rti_int rti_qp_bound_direct(rti_qp_workspace *w, rti_int c, rti_int s,
     if (!(nrm2 > st->tol_dep * st->tol_dep * dd)) {
         return 0;
     }
-    for (i = 0; i < q; ++i) {
-        d[i] = Q[p + q - i + i * n] * v[p + q - i];
+    for (i = 0; i < q; ++i) { /* without a stored Q1: its column i is side[i] e_(p+q-i) */
+        d[i] = (Q ? Q[p + q - i + i * n] : (rti_real)w->side[i]) * v[p + q - i];
     }
     for (i = 0; i < n; ++i) {
         t[i] = 0;
@@ -102,7 +102,8 @@ static rti_int rti_qp_bound_direct(rti_qp_workspace *w, rti_int c, rti_int s,
 /* Rebuild step for the bound (c, s) of a decoupled variable (position p >= ncpl) while
  * no column of Q1 reaches position p: L^-1 e_p = dinv[p] e_p there, so d = Q1' v = 0
  * and t = v = s dinv[p] e_p, an O(n + q) step instead of a projection (the slacks of
- * soft constraints, mostly at their bound 0). Returns 0 (nothing done) otherwise. */
+ * soft constraints, mostly at their bound 0). Without a stored Q1, the same holds when no
+ * active row touches the variable. Returns 0 (nothing done) otherwise. */
 static rti_int rti_qp_decoupled_direct(rti_qp_workspace *w, rti_int c, rti_int s)
 {
     rti_int n = w->n, q = w->nact, p, k;
@@ -114,8 +115,11 @@ static rti_int rti_qp_decoupled_direct(rti_qp_workspace *w, rti_int c, rti_int s
     if (p < w->ncpl) {
         return 0;
     }
-    for (k = 0; k < q; ++k) {
-        if (w->qlo[k] <= p && p <= w->qhi[k]) {
+    for (k = 0; k < q; ++k) { /* without a stored Q1: no active row touches p (a
+                                 reduced factorisation's rows leave fixed ones out) */
+        if (w->Q ? w->qlo[k] <= p && p <= w->qhi[k]
+                 : w->act[k] >= n && !(w->reduced && w->fix[c]) &&
+                       w->A[(w->act[k] - n) * n + c] != 0) {
             return 0;
         }
     }
@@ -303,7 +307,7 @@ static void rti_qp_rows_prepare(rti_qp_workspace *w, const rti_real *A, rti_int 
 }
 
 /* Vector i of the chain (the coupled bounds of the kept active set, from the last
- * internal position down): L^-1 e_p of its variable into column i of Q1. */
+ * internal position down): L^-1 e_p of its variable into column i of Q1 (stored). */
 static void rti_qp_chain_vector(rti_qp_workspace *w, rti_int i, const rti_int *bside)
 {
     rti_int p = w->ncpl - 1 - i;
@@ -354,14 +358,16 @@ static void rti_qp_rebuild(rti_qp_workspace *w, const rti_real *A)
 #ifdef _OPENMP
     /* a parallel region only when it is one: an if clause that fails still calls the
      * runtime, which inside the condensing's region makes a team of one (about 1 us) */
-    if (st->threads > 1 && nchain >= 32 && !omp_in_parallel()) {
+    if (!w->Q) {
+        /* no stored Q1: each vector is solved where it is used, below */
+    } else if (st->threads > 1 && nchain >= 32 && !omp_in_parallel()) {
 #pragma omp parallel for schedule(dynamic, 4) num_threads(st->threads)
         for (i = 0; i < nchain; ++i) {
             rti_qp_chain_vector(w, i, bside);
         }
     } else
 #endif
-    for (i = 0; i < nchain; ++i) {
+    for (i = 0; w->Q && i < nchain; ++i) {
         rti_qp_chain_vector(w, i, bside);
     }
     direct = 1;
@@ -374,7 +380,10 @@ static void rti_qp_rebuild(rti_qp_workspace *w, const rti_real *A)
             s = os[i - nchain];
             direct = 0;
         }
-        if (direct && rti_qp_bound_direct(w, c, s, w->Q + i * n)) {
+        if (direct && !w->Q) {
+            rti_qp_unit_solve(w, w->pinv[c], s, w->tmp);
+        }
+        if (direct && rti_qp_bound_direct(w, c, s, w->Q ? w->Q + i * n : w->tmp)) {
             continue;
         }
         direct = 0;

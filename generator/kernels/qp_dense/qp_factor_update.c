@@ -1,8 +1,8 @@
 /* Part of qp_dense.c (included there: one translation unit, so these helpers stay
- * static): the factor updates. The triangular solves with L, the projection of a new
- * normal on the basis of the active set (Gram-Schmidt against Q1), appending a
- * constraint to Q1 and R, dropping one (Givens rotations of R and Q1), and the solve
- * with R. */
+ * static): the factor updates. The triangular solves with L and R, the products with
+ * the implicit basis (no Q1 stored), the projection of a new normal on the basis of the
+ * active set (Gram-Schmidt), appending a constraint to R (and Q1), dropping one (Givens
+ * rotations of R and Q1). */
 
 /* Column k of R: its rows 0 .. k-1 (the strict upper triangle; the diagonal is rdiag),
  * in L's array with leading dimension n (rti_qp_init) or packed, column after column
@@ -124,8 +124,154 @@ static void rti_qp_ltsolve(const rti_qp_workspace *w, rti_real *v)
     }
 }
 
+/* r = R^-1 d (q x q upper triangular, its columns as rti_qp_rcol says) */
+static void rti_qp_rsolve(const rti_qp_workspace *w, const rti_real *d, rti_real *r)
+{
+    rti_int q = w->nact, i, k;
+    const rti_real *rk;
+    rti_real t;
+    for (i = q - 1; i >= 0; --i) {
+        t = d[i];
+        rk = rti_qp_rcol(w, i + 1);
+        for (k = i + 1; k < q; ++k) {
+            t -= rk[i] * r[k];
+            rk += rti_qp_rstep(w, k);
+        }
+        r[i] = t / w->rdiag[i];
+    }
+}
+
+/* The normal of active member k (a bound's or a row's, with its side's sign, over the
+ * variables not fixed in a reduced factorisation) in the internal order: its dot
+ * product with x, and x += alpha times it; the smallest position it touches. */
+static rti_real rti_qp_normal_dot(const rti_qp_workspace *w, rti_int k, const rti_real *x)
+{
+    rti_int n = w->n, c = w->act[k], i, j;
+    const rti_real *a;
+    const rti_int *pinv = w->pinv;
+    rti_real s0 = 0, s1 = 0;
+    if (c < n) {
+        return w->side[k] * x[pinv[c]];
+    }
+    a = w->A + (c - n) * n;
+    if (w->reduced) {
+        for (i = 0; i < w->nf; ++i) {
+            j = w->fidx[i];
+            s0 += a[j] * x[pinv[j]];
+        }
+        return w->side[k] * s0;
+    }
+    for (i = 0; i + 1 < n; i += 2) {
+        s0 += a[i] * x[pinv[i]];
+        s1 += a[i + 1] * x[pinv[i + 1]];
+    }
+    if (i < n) {
+        s0 += a[i] * x[pinv[i]];
+    }
+    return w->side[k] * (s0 + s1);
+}
+
+static rti_int rti_qp_normal_axpy(const rti_qp_workspace *w, rti_int k, rti_real alpha,
+                                  rti_real *x)
+{
+    rti_int n = w->n, c = w->act[k], i, j, lo = n;
+    const rti_real *a;
+    const rti_int *pinv = w->pinv;
+    alpha *= w->side[k];
+    if (c < n) {
+        x[pinv[c]] += alpha;
+        return pinv[c];
+    }
+    a = w->A + (c - n) * n;
+    for (i = 0; i < (w->reduced ? w->nf : n); ++i) {
+        j = w->reduced ? w->fidx[i] : i;
+        if (a[j] != 0) {
+            x[pinv[j]] += alpha * a[j];
+            lo = pinv[j] < lo ? pinv[j] : lo;
+        }
+    }
+    return lo;
+}
+
+/* The basis of the active set, Q1 = L^-1 N R^-1 (N the active normals, L^-1 N = Q1 R),
+ * is never formed: its products are a solve with L and the normals' products. d = Q1' x
+ * = R^-T N' L^-T x (scratch: w->s1). */
+static void rti_qp_q1t(const rti_qp_workspace *w, const rti_real *x, rti_real *d)
+{
+    rti_int n = w->n, q = w->nact, i, k;
+    rti_real *y = w->s1, t;
+    const rti_real *rk;
+    for (i = 0; i < n; ++i) {
+        y[i] = x[i];
+    }
+    rti_qp_ltsolve(w, y);
+    for (k = 0; k < q; ++k) {
+        t = rti_qp_normal_dot(w, k, y);
+        rk = rti_qp_rcol(w, k);
+        for (i = 0; i < k; ++i) {
+            t -= rk[i] * d[i];
+        }
+        d[k] = t / w->rdiag[k];
+    }
+}
+
+/* x -= Q1 y = L^-1 N R^-1 y; y is overwritten (by R^-1 y; scratch: w->s1) */
+static void rti_qp_q1_sub(const rti_qp_workspace *w, rti_real *y, rti_real *x)
+{
+    rti_int n = w->n, q = w->nact, i, k, lo = n, l;
+    rti_real *v = w->s1;
+    rti_qp_rsolve(w, y, y);
+    for (i = 0; i < n; ++i) {
+        v[i] = 0;
+    }
+    for (k = 0; k < q; ++k) {
+        if (y[k] != 0) {
+            l = rti_qp_normal_axpy(w, k, y[k], v);
+            lo = l < lo ? l : lo;
+        }
+    }
+    if (lo == n) {
+        return;
+    }
+    rti_qp_lsolve(w, lo, v);
+    for (i = lo; i < n; ++i) {
+        x[i] -= v[i];
+    }
+}
+
+/* The Gram-Schmidt passes of rti_qp_project against the implicit basis (no Q1 stored):
+ * d += Q1' t, t -= Q1 d', repeated once when it cancels; returns |t|^2. */
+static rti_real rti_qp_project_implicit(rti_qp_workspace *w, rti_real *t, rti_real *d,
+                                        rti_real vv)
+{
+    rti_int n = w->n, q = w->nact, i, k, pass, changed;
+    rti_real tt = vv, *e = w->s2;
+    for (pass = 0; pass < 2 && q > 0; ++pass) {
+        rti_qp_q1t(w, t, e);
+        changed = 0;
+        for (k = 0; k < q; ++k) {
+            d[k] += e[k];
+            changed |= e[k] != 0;
+        }
+        if (!changed) {
+            break;
+        }
+        rti_qp_q1_sub(w, e, t);
+        tt = 0;
+        for (i = 0; i < n; ++i) {
+            tt += t[i] * t[i];
+        }
+        if (tt > 0.5 * vv) { /* see rti_qp_project */
+            break;
+        }
+        vv = tt;
+    }
+    return tt;
+}
+
 /* Projection of the normal of constraint c on side s: v = L^-1 n_c (|v|^2 in *dd),
- * d[0..q) = Q1' v and t = v - Q1 d (Gram-Schmidt, repeated once when it cancels);
+ * d[0..q) = Q1' v and t = v - Q1 d (Gram-Schmidt against Q1, or against the implicit
+ * basis without one, repeated once when it cancels);
  * returns |t|^2. In the basis J = L^-T Q these are d = J' n_c, |J2' n_c|^2, and
  * J2 J2' n_c = L^-T t. Vectors in the internal order; t vanishes outside
  * [w->tlo, w->thi], and column k of Q1 outside [qlo[k], qhi[k]]. */
@@ -184,6 +330,11 @@ static rti_real rti_qp_project(rti_qp_workspace *w, rti_int c, rti_int s,
     for (k = 0; k < q; ++k) {
         d[k] = 0;
     }
+    w->tlo = lo;
+    w->thi = hi;
+    if (!w->Q) {
+        return rti_qp_project_implicit(w, t, d, vv);
+    }
     tt = vv;
     for (pass = 0; pass < 2; ++pass) {
         changed = 0;
@@ -227,15 +378,16 @@ static rti_real rti_qp_project(rti_qp_workspace *w, rti_int c, rti_int s,
 }
 
 /* append constraint (c, s) with multiplier mu; d = Q1' v and t = v - Q1 d from
- * rti_qp_project, nrm2 = |t|^2 > 0: Q1 gains t / |t|, R gains column [d; |t|] */
+ * rti_qp_project, nrm2 = |t|^2 > 0: Q1 gains t / |t| (when stored), R gains column
+ * [d; |t|] */
 static void rti_qp_add_factor(rti_qp_workspace *w, rti_int c, rti_int s, rti_real mu,
                               const rti_real *d, const rti_real *t, rti_real nrm2)
 {
     rti_int n = w->n, q = w->nact, k;
-    rti_real *Qc = w->Q + q * n, *Rc = rti_qp_rcol(w, q);
+    rti_real *Rc = rti_qp_rcol(w, q);
     rti_real h = sqrt(nrm2), hinv = 1 / h;
-    for (k = 0; k < n; ++k) {
-        Qc[k] = t[k] * hinv;
+    for (k = 0; w->Q && k < n; ++k) {
+        w->Q[q * n + k] = t[k] * hinv;
     }
     for (k = 0; k < q; ++k) {
         Rc[k] = d[k];
@@ -267,7 +419,7 @@ static rti_real rti_qp_hypot(rti_real a, rti_real b)
 }
 
 /* remove the active constraint at position k; restore R upper triangular, rotating the
- * columns of Q1 alike (the last one leaves the basis) */
+ * columns of Q1 alike when it is stored (the last one leaves the basis) */
 static void rti_qp_drop_factor(rti_qp_workspace *w, rti_int k)
 {
     rti_int n = w->n, q = w->nact, i, j, l, lo, hi;
@@ -325,6 +477,9 @@ static void rti_qp_drop_factor(rti_qp_workspace *w, rti_int k)
             rl[j] = t1 * cc + t2 * ss;
             rl[j + 1] = xny * (t1 + rl[j]) - t2;
         }
+        if (!J) {
+            continue;
+        }
         lo = w->qlo[j] < w->qlo[j + 1] ? w->qlo[j] : w->qlo[j + 1];
         hi = w->qhi[j] > w->qhi[j + 1] ? w->qhi[j] : w->qhi[j + 1];
         w->qlo[j] = w->qlo[j + 1] = lo;
@@ -335,22 +490,5 @@ static void rti_qp_drop_factor(rti_qp_workspace *w, rti_int k)
             J[l + j * n] = t1 * cc + t2 * ss;
             J[l + (j + 1) * n] = xny * (J[l + j * n] + t1) - t2;
         }
-    }
-}
-
-/* r = R^-1 d (q x q upper triangular, its columns as rti_qp_rcol says) */
-static void rti_qp_rsolve(const rti_qp_workspace *w, const rti_real *d, rti_real *r)
-{
-    rti_int q = w->nact, i, k;
-    const rti_real *rk;
-    rti_real t;
-    for (i = q - 1; i >= 0; --i) {
-        t = d[i];
-        rk = rti_qp_rcol(w, i + 1);
-        for (k = i + 1; k < q; ++k) {
-            t -= rk[i] * r[k];
-            rk += rti_qp_rstep(w, k);
-        }
-        r[i] = t / w->rdiag[i];
     }
 }

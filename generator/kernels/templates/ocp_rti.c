@@ -78,7 +78,7 @@ static rti_int rti_weight_psd(rti_int dim, const rti_real *W)
 /* Index of block Gam(k, j), 0 <= j < k <= N (in the QP's Q1 while the condensing needs
    it: RTI_GAM_IN_QP, ocp_rti_struct.h). */
 #define RTI_GAM(s, k, j) \
-  ((RTI_GAM_IN_QP ? (s)->qp.Q : (s)->Gam) + ((k) * ((k) - 1) / 2 + (j)) * RTI_NX * RTI_NU)
+  ((s)->Gam + ((k) * ((k) - 1) / 2 + (j)) * RTI_NX * RTI_NU)
 
 const char *rti_status_string(rti_int status)
 {

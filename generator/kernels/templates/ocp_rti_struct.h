@@ -28,7 +28,7 @@
    Hessian Hc is a block of its QP Hessian Hm, where the condensing writes it (RTI_HC)
    and the QP Hessian's parts scale it in place. */
 #define RTI_GAM_REALS (RTI_NGAMMA * RTI_NX * RTI_NU)
-#define RTI_GAM_IN_QP (RTI_GAM_REALS <= RTI_NZQ * RTI_NZQ)
+#define RTI_GAM_IN_QP 0 /* the QP keeps no basis Q1 (qp_dense.h) */
 #define RTI_XX_REALS ((RTI_N + 1) * RTI_NX * RTI_NX) /* P_k or M_k, k = 0..N */
 #define RTI_PME_REALS (2 * RTI_XX_REALS + RTI_N * RTI_NU * RTI_NX)
 #define RTI_P(s) ((s)->PME)                           /* P_k: NX x NX, P_0 = Lambda_0 */
