@@ -211,8 +211,14 @@ bool common_statement(const ast::OcpStmt& st, Items& it, const Scope& sc, ocp::P
     P.levenberg_marquardt = sc.number(e);
     if (P.levenberg_marquardt < 0) throw Error(e.loc, "must be non-negative");
     it.finish();
+  } else if (st.keyword == "qp" && it.word_name("basis")) {
+    const SourceLoc at = it.loc();
+    const std::string basis = it.bare_name();
+    if (basis != "stored" && basis != "implicit") throw Error(at, "expected 'stored' or 'implicit'");
+    it.finish();
+    P.qp_basis_stored = basis == "stored";
   } else if (st.keyword == "qp") {
-    it.expect_word("max_iterations");
+    if (!it.word("max_iterations")) throw Error(it.loc(), "expected 'max_iterations' or 'basis' here");
     const ast::Expr& e = it.expr("the QP's iteration limit");
     const double v = sc.number(e);
     if (v != std::floor(v) || v < 1 || v > 1000000)

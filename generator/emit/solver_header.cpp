@@ -593,6 +593,8 @@ std::string public_header(const SolverLayout& L) {
     << " /* path rows per stage */\n#define " << PU << "_NHN " << L.nhn << " /* terminal rows */\n#define "
     << PU << "_QP_MAX_ITERATIONS " << P.qp_max_iterations
     << " /* qp max_iterations: the cap at init */\n"
+    << "#define " << PU << "_QP_BASIS_STORED " << (P.qp_basis_stored ? 1 : 0)
+    << " /* qp basis: the QP's basis Q1 stored (1) or implicit (0) */\n"
     << "#define " << PU << "_THREADS_MAX " << P.threads_max
     << " /* most threads prepare runs (rtigen --threads-max): asked for more, it runs this many */\n";
   if (L.mhe)

@@ -20,9 +20,10 @@ void rti_qp_default_settings(rti_qp_settings *s)
     s->reduce = 1;
 }
 
-/* The workspace in rbuf, ibuf (and h, rp: see rti_qp_init_in_h; 0: L and R in rbuf). */
+/* The workspace in rbuf, ibuf (and h, rp: see rti_qp_init_in_h; 0: L and R in rbuf;
+ * basis 0: no Q1, rti_qp_init_no_basis). */
 static rti_int rti_qp_lay_out(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
-                              rti_int *ibuf, rti_real *h, rti_real *rp)
+                              rti_int *ibuf, rti_real *h, rti_real *rp, rti_int basis)
 {
     rti_int i;
     rti_real *p = rbuf;
@@ -35,6 +36,9 @@ static rti_int rti_qp_lay_out(rti_qp_workspace *w, rti_int n, rti_int m, rti_rea
     if (h) {
         w->L = h; /* the strict lower triangle, which H leaves free */
         w->Q = 0; /* not stored: the implicit basis */
+        if (basis) {
+            w->Q = p; p += n * n;
+        }
         w->R = rp; /* packed */
         w->rpacked = 1;
     } else {
@@ -116,13 +120,19 @@ static rti_int rti_qp_lay_out(rti_qp_workspace *w, rti_int n, rti_int m, rti_rea
 rti_int rti_qp_init(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
                     rti_int *ibuf)
 {
-    return rti_qp_lay_out(w, n, m, rbuf, ibuf, 0, 0);
+    return rti_qp_lay_out(w, n, m, rbuf, ibuf, 0, 0, 1);
 }
 
 rti_int rti_qp_init_in_h(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
                          rti_int *ibuf, rti_real *h, rti_real *rp)
 {
-    return h == 0 || rp == 0 ? RTI_QP_BAD_INPUT : rti_qp_lay_out(w, n, m, rbuf, ibuf, h, rp);
+    return h == 0 || rp == 0 ? RTI_QP_BAD_INPUT : rti_qp_lay_out(w, n, m, rbuf, ibuf, h, rp, 1);
+}
+
+rti_int rti_qp_init_no_basis(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
+                             rti_int *ibuf, rti_real *h, rti_real *rp)
+{
+    return h == 0 || rp == 0 ? RTI_QP_BAD_INPUT : rti_qp_lay_out(w, n, m, rbuf, ibuf, h, rp, 0);
 }
 
 void rti_qp_cold_start(rti_qp_workspace *w)
@@ -144,8 +154,9 @@ void rti_qp_cold_start(rti_qp_workspace *w)
 #include "qp_dense/qp_factor.c"        /* factor of H and the rows */
 #include "qp_dense/qp_reduced.c"       /* the solve with fixed bounds */
 
-rti_int rti_qp_solve(rti_qp_workspace *w, const rti_real *g, const rti_real *lb,
-                     const rti_real *ub, const rti_real *lbA, const rti_real *ubA)
+static rti_int rti_qp_solve_from(rti_qp_workspace *w, const rti_real *g, const rti_real *lb,
+                                 const rti_real *ub, const rti_real *lbA,
+                                 const rti_real *ubA)
 {
     rti_int n = w->n, m = w->m, i, k, status, iter, done, capped;
     rti_real ginf, dz, t;
@@ -251,5 +262,23 @@ rti_int rti_qp_solve(rti_qp_workspace *w, const rti_real *g, const rti_real *lb,
         w->lam[w->act[i]] = -w->side[i] * w->u[i];
     }
     w->have_z = status == RTI_QP_SOLVED;
+    return status;
+}
+
+/* The solve from the kept active set. Without a stored Q1 a failure that rounding can
+ * cause (a step judged dependent, a NaN step) is tried once more from a cold start: the
+ * warm start's steps, whose products with the implicit basis drift with the condition of
+ * L, are then not in its answer; a QP that is infeasible is found so again. */
+rti_int rti_qp_solve(rti_qp_workspace *w, const rti_real *g, const rti_real *lb,
+                     const rti_real *ub, const rti_real *lbA, const rti_real *ubA)
+{
+    rti_int status = rti_qp_solve_from(w, g, lb, ub, lbA, ubA), iter;
+    if (!w->Q && w->factored && w->nact > 0 &&
+        (status == RTI_QP_PRIMAL_INFEASIBLE || status == RTI_QP_NUMERICAL)) {
+        iter = w->iter;
+        rti_qp_cold_start(w);
+        status = rti_qp_solve_from(w, g, lb, ub, lbA, ubA);
+        w->iter += iter;
+    }
     return status;
 }

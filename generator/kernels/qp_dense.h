@@ -17,12 +17,17 @@
  * triangle only, its column-major upper one) lends that half to L (rti_qp_init_in_h):
  * then R is packed, n (n - 1) / 2 reals the caller gives (storage it may use for other
  * things outside the factors' lifetime, from a factorisation to the solves after it),
- * and Q1 is not stored at all (the range-space form): Q1' x = R^-T N' L^-T x and
- * Q1 y = L^-1 N R^-1 y are solves with L and R and products with the active normals.
- * The workspace then holds O(n + m) reals: the whole QP needs H's array and R. The
- * price: a few more solves with L per step, and an accuracy that falls with the
- * condition of L (about eps cond(L) cond(R) against eps), which suits a regularised,
- * scaled Hessian (the solvers' condensed ones) rather than a degenerate LP.
+ * and the workspace holds n^2 reals (Q1) and O(n + m) more.
+ * rti_qp_init_no_basis does the same and stores no Q1 at all (the range-space form):
+ * Q1' x = R^-T N' L^-T x and Q1 y = L^-1 N R^-1 y are solves with L and R and products
+ * with the active normals, so the workspace holds O(n + m) reals. The price: a few more
+ * solves with L per step, and an accuracy that falls with the condition of L (about
+ * eps cond(L) cond(R) against eps): each point of an active set is refined (its active
+ * constraints' residual taken out), the final one computed afresh, and a failure that
+ * rounding can cause is retried once from a cold start; it suits a regularised, scaled
+ * Hessian of moderate condition (the vehicle's condensed ones), not a degenerate LP or
+ * Hessian entries of 1e26 (Maros-Meszaros' QBEACONF, a reference of 1e10 in the
+ * pendulum's fault tests), which need the stored basis.
  * Adding a constraint costs O(n^2) (one solve, O(n q) for Q1; without Q1 a few solves);
  * dropping one re-triangularises R with Givens rotations applied to Q1. A simple bound
  * has normal e_i and L^-1 e_i is as sparse as column i of L, so bounds on decoupled
@@ -46,7 +51,9 @@
  *   rti_qp_cold_start(&w) forgets the active set.
  * or, with L in the free half of the caller's H (which must then be h at every factor):
  *   rti_real rbuf[RTI_QP_WORKSPACE_REALS_IN_H(N, M)], rp[RTI_QP_R_REALS(N)]; ...
- *   rti_qp_init_in_h(&w, N, M, rbuf, ibuf, h, rp); */
+ *   rti_qp_init_in_h(&w, N, M, rbuf, ibuf, h, rp);
+ * or, without the basis Q1: rbuf[RTI_QP_WORKSPACE_REALS_NO_BASIS(N, M)] and
+ *   rti_qp_init_no_basis(&w, N, M, rbuf, ibuf, h, rp); */
 #ifndef RTI_QP_DENSE_H
 #define RTI_QP_DENSE_H
 
@@ -69,7 +76,8 @@
 
 /* Workspace sizes (numbers of rti_real and rti_int) for n variables and m rows. */
 #define RTI_QP_WORKSPACE_REALS(n, m) (2 * (n) * (n) + 23 * (n) + 6 * (m) + 4)
-#define RTI_QP_WORKSPACE_REALS_IN_H(n, m) (23 * (n) + 6 * (m) + 4)
+#define RTI_QP_WORKSPACE_REALS_IN_H(n, m) ((n) * (n) + 23 * (n) + 6 * (m) + 4)
+#define RTI_QP_WORKSPACE_REALS_NO_BASIS(n, m) (23 * (n) + 6 * (m) + 4)
 #define RTI_QP_R_REALS(n) ((n) * ((n) - 1) / 2) /* R packed (rti_qp_init_in_h) */
 #define RTI_QP_WORKSPACE_INTS(n, m) (12 * (n) + (m) + 4)
 
@@ -109,7 +117,7 @@ typedef struct {
     rti_int have_z;        /* z holds a previous solution (proximal start point) */
     rti_int rpacked;       /* R's columns packed (rti_qp_init_in_h), else in L's array */
     rti_real *L, *Q, *R, *zdir, *d, *r, *u, *y, *av, *anorm, *gk, *zk, *tmp, *dinv;
-                           /* Q: Q1 (rti_qp_init), 0: not stored (rti_qp_init_in_h) */
+                           /* Q: Q1, or 0: not stored (rti_qp_init_no_basis) */
     rti_real *s1, *s2;     /* n each: scratch of the implicit basis's products */
     rti_real *rdiag, *rsub; /* n each: R's diagonal; the subdiagonal a drop leaves until
                                its rotations clear it (rti_qp_init: R's strict upper
@@ -157,8 +165,7 @@ typedef struct {
 rti_int rti_qp_init(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
                     rti_int *ibuf);
 /* rti_qp_init with the factor L in the strict lower triangle (column-major) of the n x n
- * array h, and no basis Q1 stored (its products are solves: see Method above), which
- * the caller's H must leave free: every factor call then takes h as H
+ * array h, which the caller's H must leave free: every factor call then takes h as H
  * (or an H that does not overlap h's lower half), and nothing else may write h's lower
  * half while the workspace is in use; rbuf: RTI_QP_WORKSPACE_REALS_IN_H(n, m) reals;
  * R packed in rp, RTI_QP_R_REALS(n) reals, whose contents matter only from a
@@ -167,6 +174,11 @@ rti_int rti_qp_init(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
  * solves no QP in between. */
 rti_int rti_qp_init_in_h(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
                          rti_int *ibuf, rti_real *h, rti_real *rp);
+/* rti_qp_init_in_h without the basis Q1 (see Method above); rbuf:
+ * RTI_QP_WORKSPACE_REALS_NO_BASIS(n, m) reals. The answers are those of a stored basis
+ * to rounding (the same active sets on a well-conditioned QP). */
+rti_int rti_qp_init_no_basis(rti_qp_workspace *w, rti_int n, rti_int m, rti_real *rbuf,
+                             rti_int *ibuf, rti_real *h, rti_real *rp);
 void rti_qp_default_settings(rti_qp_settings *s);
 
 /* Preparation phase: Cholesky of H (+ eps I), and Q1, R for the kept active set.

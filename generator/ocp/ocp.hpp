@@ -156,6 +156,10 @@ struct Problem {
   // the QP's cap on active-set changes per solve (`qp max_iterations K`); the generated
   // <P>_QP_MAX_ITERATIONS, settable at run time (set_max_qp_iterations)
   int qp_max_iterations = 10000;
+  // the QP keeps its Goldfarb-Idnani basis Q1, an n x n array (`qp basis stored`, the
+  // default), or forms its products by solves (`qp basis implicit`: no Q1, for a large
+  // solver on a microcontroller; the generated <P>_QP_BASIS_STORED)
+  bool qp_basis_stored = true;
   // `shift references params`: rti_shift also moves the stage references / the stage
   // parameters one stage ahead with the plan (the last stage, and node N, keep theirs)
   bool shift_references = false, shift_params = false;

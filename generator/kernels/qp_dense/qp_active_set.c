@@ -48,6 +48,48 @@ static void rti_qp_row_values(rti_qp_workspace *w)
     }
 }
 
+/* The implicit basis's point refined (z in the internal order, d = yb + y1 on entry):
+ * the active constraints' residual r = b - N' z, when any exceeds a tenth of the primal
+ * tolerance, is taken out by the least-change step z += L^-T Q1 e, d += e with
+ * e = R^-T r (then N' z = b up to the rounding of that step), at most twice: the
+ * products with an implicit Q1 lose accuracy with the condition of L. */
+static void rti_qp_refine_point(rti_qp_workspace *w, const rti_real *lb, const rti_real *ub,
+                                const rti_real *lbA, const rti_real *ubA, rti_real *z)
+{
+    rti_int n = w->n, q = w->nact, i, k, round, big;
+    const rti_real *ri;
+    rti_real *e = w->s2, *c = w->r, t, lo, hi, b;
+    for (round = 0; round < 2 && q > 0; ++round) {
+        big = 0;
+        for (k = 0; k < q; ++k) {
+            rti_qp_bounds_of(w, w->act[k], lb, ub, lbA, ubA, &lo, &hi);
+            b = w->side[k] > 0 ? lo : -hi;
+            t = b - rti_qp_normal_dot(w, k, z);
+            big |= rti_fabs(t) > 0.1 * w->settings.tol_primal * rti_fmax(1, rti_fabs(b));
+            ri = rti_qp_rcol(w, k); /* e = R^-T r */
+            for (i = 0; i < k; ++i) {
+                t -= ri[i] * e[i];
+            }
+            e[k] = t / w->rdiag[k];
+        }
+        if (!big) {
+            return;
+        }
+        for (k = 0; k < q; ++k) {
+            w->d[k] += e[k];
+            e[k] = -e[k];
+        }
+        for (i = 0; i < n; ++i) {
+            c[i] = 0;
+        }
+        rti_qp_q1_sub(w, e, c); /* c = Q1 e */
+        rti_qp_ltsolve(w, c);
+        for (i = 0; i < n; ++i) {
+            z[i] += c[i];
+        }
+    }
+}
+
 /* primal-dual point of the active set: with v = L^-1 g, y1 = Q1' v and yb = R^-T b,
  * z = L^-T (Q1 (yb + y1) - v) and u = R^-1 (yb + y1) (in the basis J = L^-T Q:
  * z = J [R^-T b; -J2' g], u = R^-1 (R^-T b + J1' g)); without a stored Q1 its
@@ -118,6 +160,9 @@ static void rti_qp_active_point(rti_qp_workspace *w, const rti_real *g, const rt
         }
     }
     rti_qp_ltsolve(w, z);
+    if (!Q) {
+        rti_qp_refine_point(w, lb, ub, lbA, ubA, z);
+    }
     for (i = 0; i < n; ++i) {
         w->z[i] = z[w->pinv[i]];
     }
@@ -131,7 +176,7 @@ static rti_int rti_qp_inner(rti_qp_workspace *w, const rti_real *g, const rti_re
                             rti_int *iter)
 {
     rti_int n = w->n, m = w->m, nc = n + m;
-    rti_int i, k, c, p, sp, q, kb, dep;
+    rti_int i, k, c, p, sp, q, kb, dep, polished = 0;
     rti_real lo, hi, v, viol, best, bp, sv, t, t1, t2, nrm2, dd, up, umin, tol;
     const rti_qp_settings *st = &w->settings;
     rti_real *d = w->d, *r = w->r, *zdir = w->zdir;
@@ -222,6 +267,13 @@ static rti_int rti_qp_inner(rti_qp_workspace *w, const rti_real *g, const rti_re
         }
         if (p < 0 && best > 0) {
             p = kb;
+        }
+        if (p < 0 && !w->Q && !polished) {
+            /* the implicit basis's steps drift with the condition of L: the point of
+               the final active set afresh (refined), then its check again */
+            polished = 1;
+            rti_qp_active_point(w, g, lb, ub, lbA, ubA);
+            continue;
         }
         if (p < 0) {
             return RTI_QP_SOLVED;

@@ -75,10 +75,18 @@ static rti_int rti_weight_psd(rti_int dim, const rti_real *W)
   return 1;
 }
 
+/* The QP's layout: L in the Hessian's free half, and Q1 stored or not (the file's
+   `qp basis`, RTI_QP_BASIS_STORED). */
+#if RTI_QP_BASIS_STORED
+#define RTI_QP_INIT rti_qp_init_in_h
+#else
+#define RTI_QP_INIT rti_qp_init_no_basis
+#endif
+
 /* Index of block Gam(k, j), 0 <= j < k <= N (in the QP's Q1 while the condensing needs
    it: RTI_GAM_IN_QP, ocp_rti_struct.h). */
 #define RTI_GAM(s, k, j) \
-  ((s)->Gam + ((k) * ((k) - 1) / 2 + (j)) * RTI_NX * RTI_NU)
+  ((RTI_GAM_IN_QP ? (s)->qp.Q : (s)->Gam) + ((k) * ((k) - 1) / 2 + (j)) * RTI_NX * RTI_NU)
 
 const char *rti_status_string(rti_int status)
 {
@@ -131,13 +139,14 @@ rti_int rti_init(rti_solver *s)
   s->threads = s->team = 1;
   /* the QP's Cholesky factor in its Hessian's other half (the condensing and the MHE's
      parts write the column-major upper triangle only, the half the QP reads); its R in
-     qp_r, or where the struct says (RTI_QP_R_IN_PME, RTI_QP_R_IN_GAM) */
+     qp_r, or where the struct says (RTI_QP_R_IN_PME, RTI_QP_R_IN_GAM); its basis Q1 in
+     qp_reals, or none (`qp basis implicit`: RTI_QP_INIT) */
 #if RTI_FREE_X0
-  rti_qp_init_in_h(&s->qp, RTI_NZQ, RTI_NC, s->qp_reals, s->qp_ints, s->Hm,
-                   RTI_QP_R_IN_PME ? s->PME : s->qp_r);
+  RTI_QP_INIT(&s->qp, RTI_NZQ, RTI_NC, s->qp_reals, s->qp_ints, s->Hm,
+              RTI_QP_R_IN_PME ? s->PME : s->qp_r);
 #else
-  rti_qp_init_in_h(&s->qp, RTI_NZQ, RTI_NC, s->qp_reals, s->qp_ints, s->Hc,
-                   RTI_QP_R_IN_PME ? s->PME : RTI_QP_R_IN_GAM ? s->Gam : s->qp_r);
+  RTI_QP_INIT(&s->qp, RTI_NZQ, RTI_NC, s->qp_reals, s->qp_ints, s->Hc,
+              RTI_QP_R_IN_PME ? s->PME : RTI_QP_R_IN_GAM ? s->Gam : s->qp_r);
 #endif
   s->qp.settings.max_iter = RTI_QP_MAX_ITERATIONS; /* the file's `qp max_iterations` */
   RTI_INTEGRATOR_INIT

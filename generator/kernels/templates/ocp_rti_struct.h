@@ -28,7 +28,7 @@
    Hessian Hc is a block of its QP Hessian Hm, where the condensing writes it (RTI_HC)
    and the QP Hessian's parts scale it in place. */
 #define RTI_GAM_REALS (RTI_NGAMMA * RTI_NX * RTI_NU)
-#define RTI_GAM_IN_QP 0 /* the QP keeps no basis Q1 (qp_dense.h) */
+#define RTI_GAM_IN_QP (RTI_QP_BASIS_STORED && RTI_GAM_REALS <= RTI_NZQ * RTI_NZQ)
 #define RTI_XX_REALS ((RTI_N + 1) * RTI_NX * RTI_NX) /* P_k or M_k, k = 0..N */
 #define RTI_PME_REALS (2 * RTI_XX_REALS + RTI_N * RTI_NU * RTI_NX)
 #define RTI_P(s) ((s)->PME)                           /* P_k: NX x NX, P_0 = Lambda_0 */
@@ -161,7 +161,8 @@ struct rti_solver {
   rti_real lbz[RTI_NZ], ubz[RTI_NZ];
   rti_real dx0[RTI_NX];
   rti_qp_workspace qp;
-  rti_real qp_reals[RTI_QP_WORKSPACE_REALS_IN_H(RTI_NZQ, RTI_NC)];
+  rti_real qp_reals[RTI_QP_BASIS_STORED ? RTI_QP_WORKSPACE_REALS_IN_H(RTI_NZQ, RTI_NC)
+                                       : RTI_QP_WORKSPACE_REALS_NO_BASIS(RTI_NZQ, RTI_NC)];
   rti_real qp_r[RTI_QP_R_IN_PME || RTI_QP_R_IN_GAM ? 1 : RTI_QP_R_REALS(RTI_NZQ)]; /* the
                                        QP's R (packed), unless in PME or Gam (see above) */
   rti_int qp_ints[RTI_QP_WORKSPACE_INTS(RTI_NZQ, RTI_NC)];
