@@ -76,6 +76,14 @@ static rti_int rti_weight_psd(rti_int dim, const rti_real *W)
   return 1;
 }
 
+/* The QP's layout: L in the Hessian's free half, and Q1 stored or not (the file's
+   `qp basis`, RTI_QP_BASIS_STORED). */
+#if RTI_QP_BASIS_STORED
+#define RTI_QP_INIT rti_qp_init_in_h
+#else
+#define RTI_QP_INIT rti_qp_init_no_basis
+#endif
+
 const char *rti_status_string(rti_int status)
 {
   switch (status) {
@@ -127,11 +135,12 @@ rti_int rti_init(rti_solver *s)
   s->threads = s->team = 1;
   /* the QP's Cholesky factor in its Hessian's other half (the condensing and the MHE's
      parts write the column-major upper triangle only, the half the QP reads); its R in
-     PME (ocp_rti_struct.h) */
+     PME (ocp_rti_struct.h); its basis Q1 in qp_reals, or none (`qp basis implicit`:
+     RTI_QP_INIT) */
 #if RTI_FREE_X0
-  rti_qp_init_in_h(&s->qp, RTI_NZQ, RTI_NC, s->qp_reals, s->qp_ints, s->Hm, s->PME);
+  RTI_QP_INIT(&s->qp, RTI_NZQ, RTI_NC, s->qp_reals, s->qp_ints, s->Hm, s->PME);
 #else
-  rti_qp_init_in_h(&s->qp, RTI_NZQ, RTI_NC, s->qp_reals, s->qp_ints, s->Hc, s->PME);
+  RTI_QP_INIT(&s->qp, RTI_NZQ, RTI_NC, s->qp_reals, s->qp_ints, s->Hc, s->PME);
 #endif
   s->qp.settings.max_iter = RTI_QP_MAX_ITERATIONS; /* the file's `qp max_iterations` */
   RTI_INTEGRATOR_INIT

@@ -151,7 +151,8 @@ struct rti_solver {
   rti_real lbz[RTI_NZ], ubz[RTI_NZ];
   rti_real dx0[RTI_NX];
   rti_qp_workspace qp;
-  rti_real qp_reals[RTI_QP_WORKSPACE_REALS_IN_H(RTI_NZQ, RTI_NC)];
+  rti_real qp_reals[RTI_QP_BASIS_STORED ? RTI_QP_WORKSPACE_REALS_IN_H(RTI_NZQ, RTI_NC)
+                                       : RTI_QP_WORKSPACE_REALS_NO_BASIS(RTI_NZQ, RTI_NC)];
   rti_int qp_ints[RTI_QP_WORKSPACE_INTS(RTI_NZQ, RTI_NC)];
 
   /* estimation (MHE) only: arrival cost, the QP with the free initial state */
