@@ -17,7 +17,7 @@ set(work "${CMAKE_CURRENT_BINARY_DIR}")
 add_test(NAME embedded.memory_bytes_is_sizeof
   COMMAND ${Python3_EXECUTABLE} "${here}/footprint.py" --rtigen $<TARGET_FILE:rtigen>
           --work "${work}/memory" --memory-only
-          --ram-budget vehicle_nmpc+vehicle_est=1167000:596000)
+          --ram-budget vehicle_nmpc+vehicle_est=922000:474000)
 set_tests_properties(embedded.memory_bytes_is_sizeof PROPERTIES LABELS unit TIMEOUT 600)
 
 add_test(NAME embedded.footprint_cortex_m7
