@@ -169,6 +169,25 @@ static void rti_qp_active_point(rti_qp_workspace *w, const rti_real *g, const rt
     rti_qp_rsolve(w, w->d, w->u);
 }
 
+/* Whether an active constraint has drifted off its bound by more than a tenth of the
+ * primal tolerance (the values at z: rti_qp_row_values before) */
+static rti_int rti_qp_active_drifted(const rti_qp_workspace *w, const rti_real *lb,
+                                     const rti_real *ub, const rti_real *lbA,
+                                     const rti_real *ubA)
+{
+    rti_int k;
+    rti_real lo, hi, b;
+    for (k = 0; k < w->nact; ++k) {
+        rti_qp_bounds_of(w, w->act[k], lb, ub, lbA, ubA, &lo, &hi);
+        b = w->side[k] > 0 ? lo : hi;
+        if (rti_fabs(rti_qp_value(w, w->act[k]) - b) >
+            0.1 * w->settings.tol_primal * rti_fmax(1, rti_fabs(b))) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
 /* one dual active-set solve with linear term g, warm started from the active set;
  * *iter counts active-set changes against the cap */
 static rti_int rti_qp_inner(rti_qp_workspace *w, const rti_real *g, const rti_real *lb,
@@ -268,7 +287,7 @@ static rti_int rti_qp_inner(rti_qp_workspace *w, const rti_real *g, const rti_re
         if (p < 0 && best > 0) {
             p = kb;
         }
-        if (p < 0 && !w->Q && !polished) {
+        if (p < 0 && !w->Q && !polished && rti_qp_active_drifted(w, lb, ub, lbA, ubA)) {
             /* the implicit basis's steps drift with the condition of L: the point of
                the final active set afresh (refined), then its check again */
             polished = 1;
