@@ -121,12 +121,13 @@ static void rti_qp_active_point(rti_qp_workspace *w, const rti_real *g, const rt
     for (k = 0; k < q; ++k) {
         w->d[k] = yb[k];
     }
-    if (!Q) { /* the implicit basis; the second pass adds Q1 yb too */
-        for (pass = 0; pass < 2 && q > 0; ++pass) {
-            rti_qp_q1t(w, z, e); /* e = Q1' z = -(the correction of y1) */
+    if (!Q) { /* the implicit basis, in one pass with Q1 yb (rti_qp_refine_point
+                 takes out what its rounding leaves in the active rows) */
+        if (q > 0) {
+            rti_qp_q1t(w, z, e); /* e = Q1' z = -y1 */
             for (k = 0; k < q; ++k) {
                 w->d[k] -= e[k];
-                e[k] -= pass == 1 ? yb[k] : 0;
+                e[k] -= yb[k];
             }
             rti_qp_q1_sub(w, e, z); /* z -= Q1 e */
         }
