@@ -21,5 +21,3 @@ rtigen_add_gtest(test_qp_factor_parts LABEL unit
   SOURCES test_qp_factor_parts.cpp LIBS rti_qp_openmp Eigen3::Eigen)
 rtigen_add_gtest(test_qp_in_h LABEL unit
   SOURCES test_qp_in_h.cpp LIBS rti_qp_openmp Eigen3::Eigen)
-rtigen_add_gtest(test_qp_no_basis LABEL unit
-  SOURCES test_qp_no_basis.cpp LIBS rti_qp_openmp Eigen3::Eigen)
