@@ -3,7 +3,7 @@
 # CasADi on the same discretised problem, written independently in crosscheck.py.
 # CasADi is a test-only Python dependency (scripts/install-deps.sh installs it).
 find_package(Python3 COMPONENTS Interpreter)
-set(solvers pend_l1 pend_l2 pend_soft pend_predicted pend_path pend_terminal pend_tbound pend_piecewise)
+set(solvers pend_l1 pend_l2 pend_soft pend_predicted pend_implicit pend_path pend_terminal pend_tbound pend_piecewise)
 set(srcs)
 foreach(p ${solvers})
   list(APPEND srcs ${p}.c ${p}.h)
